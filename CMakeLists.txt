@@ -1,0 +1,40 @@
+cmake_minimum_required(VERSION 3.22)
+project(packwave VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(PACKWAVE_BUILD_TESTS "Build the test suite" ON)
+option(PACKWAVE_BUILD_BENCH "Build the benchmarks" ON)
+option(PACKWAVE_NATIVE "Optimise for the build machine (-march=native)" OFF)
+
+# All dependencies come from Debian packages (see README.md, "Dependencies").
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(fmt REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(OpenMP REQUIRED COMPONENTS CXX)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(TOMLPP REQUIRED IMPORTED_TARGET tomlplusplus)
+
+add_compile_options(-Wall -Wextra -Wpedantic)
+if(PACKWAVE_NATIVE)
+  add_compile_options(-march=native)
+endif()
+
+add_subdirectory(src)
+add_subdirectory(apps)
+
+if(PACKWAVE_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  add_subdirectory(tests)
+endif()
+if(PACKWAVE_BUILD_BENCH)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(bench)
+endif()

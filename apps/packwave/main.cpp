@@ -1,0 +1,446 @@
+// packwave command line: a thin layer over the library. It parses options,
+// loads configurations and packings, runs, prints (the library never does), and
+// maps errors to exit codes:
+//   0 success; 1 a run ended without reaching equilibrium or with numerical
+//   trouble (its last state is still written); 2 bad input; 3 a file could not
+//   be written.
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <optional>
+#include <sstream>
+
+#include "analysis/packing_stats.hpp"
+#include "config/config.hpp"
+#include "config/setup.hpp"
+#include "core/errors.hpp"
+#include "io/atomic_file.hpp"
+#include "io/json.hpp"
+#include "io/lammps_data.hpp"
+#include "io/state_file.hpp"
+#include "io/vtk_writer.hpp"
+#include "packwave/progress.hpp"
+#include "protocols/compression.hpp"
+
+namespace fs = std::filesystem;
+using namespace packwave;
+
+namespace {
+
+struct Common {
+  std::string config_path;
+  int threads = 0;  // 0: from the configuration
+  bool json = false;
+};
+
+Config load_common(const Common& c) {
+  Config cfg = c.config_path.empty() ? Config{} : load_config(c.config_path);
+  if (c.threads > 0) cfg.run.threads = c.threads;
+  return cfg;
+}
+
+JsonObject stats_json(const PackingStats& s) {
+  JsonObject o;
+  o.add("grains", static_cast<long>(s.grains))
+      .add("phi", s.phi)
+      .add("pressure", s.pressure)
+      .add("stress", s.stress)
+      .add("contacts", static_cast<long>(s.contacts))
+      .add("z", s.z)
+      .add("z_star", s.z_star)
+      .add("x0", s.x0)
+      .add("sliding_fraction", s.sliding_fraction)
+      .add("mean_normal_force", s.mean_normal_force)
+      .add("contact_numbers", s.contact_numbers)
+      .add("normal_force_histogram", s.normal_force_histogram)
+      .add("fabric", s.fabric);
+  return o;
+}
+
+void print_stats(const PackingStats& s) {
+  fmt::print("grains              {}\n", s.grains);
+  fmt::print("solid fraction Phi  {:.5f}\n", s.phi);
+  fmt::print("pressure            {:.6g} Pa\n", s.pressure);
+  fmt::print("stress (Pa)         [{:.4g} {:.4g} {:.4g}; {:.4g} {:.4g} {:.4g}; {:.4g} {:.4g} {:.4g}]\n",
+             s.stress(0, 0), s.stress(0, 1), s.stress(0, 2), s.stress(1, 0), s.stress(1, 1),
+             s.stress(1, 2), s.stress(2, 0), s.stress(2, 1), s.stress(2, 2));
+  fmt::print("contacts            {} force-carrying\n", s.contacts);
+  fmt::print("coordination z      {:.4f}  (z* = {:.4f} without rattlers, x0 = {:.4f})\n", s.z,
+             s.z_star, s.x0);
+  fmt::print("sliding contacts    {:.4f}\n", s.sliding_fraction);
+  fmt::print("mean normal force   {:.6g} N\n", s.mean_normal_force);
+}
+
+std::string residual_text(const EquilibriumResiduals& r, const EquilibriumTolerances& t) {
+  return fmt::format("force {:.2e}/{:.0e} torque {:.2e}/{:.0e} stress {:.2e}/{:.0e} kinetic {:.2e}/{:.0e}",
+                     r.force, t.force, r.torque, t.torque, r.stress, t.stress, r.kinetic, t.kinetic);
+}
+
+JsonObject residual_json(const EquilibriumResiduals& r) {
+  JsonObject o;
+  o.add("force", r.force).add("torque", r.torque).add("stress", r.stress).add("kinetic", r.kinetic);
+  return o;
+}
+
+void write_packing(const fs::path& out, const Simulation& sim) {
+  const std::string ext = out.extension().string();
+  if (ext == kStateExtension) save_state(out, sim);
+  else if (ext == ".data" || ext == ".lmp") write_lammps_data(out, sim);
+  else if (ext == ".vtu") write_vtk(out, sim);
+  else
+    throw InputError(fmt::format("{}: unknown output extension '{}' (expected {}, .data or .lmp "
+                                 "for LAMMPS, .vtu for VTK)",
+                                 out.string(), ext, kStateExtension));
+}
+
+void check_output_path(const fs::path& out, bool directory) {
+  const fs::path parent = directory ? out : (out.has_parent_path() ? out.parent_path() : fs::path("."));
+  if (directory) return;
+  if (!fs::is_directory(parent))
+    throw InputError(fmt::format("{}: the output directory {} does not exist", out.string(), parent.string()));
+}
+
+// ---------------------------------------------------------------- commands
+
+int cmd_config(bool defaults, const std::string& check) {
+  if (!check.empty()) {
+    const Config c = load_config(check);
+    fmt::print("{}: valid\n{}", check, config_toml(c));
+    return 0;
+  }
+  if (defaults) {
+    fmt::print("{}", default_config_toml());
+    return 0;
+  }
+  fmt::print("{}", config_toml(Config{}));
+  return 0;
+}
+
+int cmd_info(const std::string& file, const Common& common) {
+  const Config cfg = load_common(common);
+  PackingFormat fmt_in;
+  const Simulation sim = read_packing(file, cfg, static_cast<int>(cfg.run.threads), &fmt_in);
+  const PackingStats s = packing_stats(sim);
+  if (common.json) {
+    JsonObject o = stats_json(s);
+    o.add("file", file)
+        .add("format", fmt_in == PackingFormat::State ? "packwave-state" : "lammps-data")
+        .add("step", sim.step())
+        .add("cell", sim.cell().matrix())
+        .add("friction", sim.law().friction)
+        .add("time_step", sim.integration().time_step);
+    fmt::print("{}\n", o.str());
+  } else {
+    fmt::print("file                {} ({})\n", file,
+               fmt_in == PackingFormat::State ? "packwave state" : "LAMMPS data");
+    fmt::print("step                {}\n", sim.step());
+    print_stats(s);
+  }
+  return 0;
+}
+
+struct RunOptions {
+  std::string file;
+  long steps = 0;
+  std::string output;
+  std::optional<double> friction;
+  std::optional<double> dt;
+  std::optional<double> pressure;
+  std::optional<double> strain_rate;
+  std::string axis_control;
+  long checkpoint_interval = 0;
+};
+
+CellControl parse_axis_control(const std::string& spec, CellControl base) {
+  std::stringstream ss(spec);
+  std::string item;
+  int axis = 0;
+  while (std::getline(ss, item, ',')) {
+    if (axis > 2) throw InputError("--axis-control: at most three comma-separated entries (x,y,z)");
+    const auto colon = item.find(':');
+    if (colon == std::string::npos)
+      throw InputError(fmt::format("--axis-control: entry '{}' must be stress:VALUE_Pa or strain:RATE_per_s", item));
+    const std::string kind = item.substr(0, colon);
+    double value = 0.0;
+    try {
+      size_t used = 0;
+      value = std::stod(item.substr(colon + 1), &used);
+      if (used != item.size() - colon - 1) throw std::invalid_argument("trailing");
+    } catch (const std::exception&) {
+      throw InputError(fmt::format("--axis-control: '{}' is not a number", item.substr(colon + 1)));
+    }
+    if (kind == "stress") {
+      base.mode[axis] = AxisControl::Stress;
+      base.target_stress[axis] = value;
+    } else if (kind == "strain") {
+      base.mode[axis] = AxisControl::Strain;
+      base.prescribed_rate(axis, axis) = value;
+    } else {
+      throw InputError(fmt::format("--axis-control: kind '{}' must be 'stress' or 'strain'", kind));
+    }
+    ++axis;
+  }
+  if (axis != 3) throw InputError("--axis-control needs three entries, for x, y and z");
+  return base;
+}
+
+int cmd_run(const RunOptions& o, const Common& common) {
+  const Config cfg = load_common(common);
+  check_output_path(o.output, false);
+  Simulation sim = read_packing(o.file, cfg, static_cast<int>(cfg.run.threads));
+  if (o.friction) sim.set_friction(*o.friction, false);
+  if (o.dt) sim.set_time_step(*o.dt);
+  CellControl control = sim.control();
+  control.max_inertia_number = cfg.cell.max_inertia_number;
+  control.mass_factor = cfg.cell.mass_factor;
+  control.damping_ratio = cfg.cell.damping_ratio;
+  if (o.pressure) {
+    control.mode = {AxisControl::Stress, AxisControl::Stress, AxisControl::Stress};
+    control.target_stress = Vec3::Constant(*o.pressure);
+  }
+  if (o.strain_rate) {
+    control.mode = {AxisControl::Strain, AxisControl::Strain, AxisControl::Strain};
+    control.prescribed_rate = Mat3::Identity() * *o.strain_rate;
+  }
+  if (!o.axis_control.empty()) control = parse_axis_control(o.axis_control, control);
+  sim.set_control(control);
+
+  cli::Progress progress(common.json);
+  const long start_step = sim.step();
+  RunObserver obs;
+  obs.interval = std::max<long>(1, std::min<long>(cfg.run.progress_interval, o.steps));
+  obs.callback = [&](const Simulation& s) {
+    const long done = s.step() - start_step;
+    const double el = progress.elapsed_seconds();
+    const double rate = done / std::max(el, 1e-9);
+    progress.update(fmt::format("step {}/{}  P {:.4g} Pa  Phi {:.4f}  {:.3g} steps/s  ETA {:.0f} s", done,
+                                o.steps, s.pressure(), s.solid_fraction(), rate,
+                                (o.steps - done) / std::max(rate, 1e-9)));
+    if (o.checkpoint_interval > 0 && done % o.checkpoint_interval == 0) write_packing(o.output, s);
+    return true;
+  };
+  const auto t0 = std::chrono::steady_clock::now();
+  const RunReport rep = sim.run(o.steps, &obs);
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  progress.finish();
+  write_packing(o.output, sim);
+  const double pss = double(rep.steps) * sim.grains().size() / std::max(wall, 1e-12);
+  if (common.json) {
+    JsonObject j;
+    j.add("steps", rep.steps)
+        .add("wall_seconds", wall)
+        .add("particle_steps_per_second", pss)
+        .add("particle_steps_per_second_per_thread", pss / sim.threads())
+        .add("threads", sim.threads())
+        .add("grains", static_cast<long>(sim.grains().size()))
+        .add("pressure", sim.pressure())
+        .add("stress", sim.stress())
+        .add("phi", sim.solid_fraction())
+        .add("time_step", sim.integration().time_step)
+        .add("status", rep.status == RunStatus::NumericalTrouble ? "numerical_trouble" : "completed")
+        .add("message", rep.message)
+        .add("output", o.output);
+    fmt::print("{}\n", j.str());
+  } else {
+    fmt::print("advanced {} steps in {:.3f} s ({:.3g} particle-steps/s on {} thread(s))\n", rep.steps,
+               wall, pss, sim.threads());
+    fmt::print("pressure {:.6g} Pa, Phi {:.5f}; wrote {}\n", sim.pressure(), sim.solid_fraction(), o.output);
+  }
+  if (rep.status == RunStatus::NumericalTrouble) {
+    std::fprintf(stderr, "packwave: numerical trouble: %s\n", rep.message.c_str());
+    return 1;
+  }
+  return 0;
+}
+
+struct PrepareOptions {
+  std::string protocol = "A";
+  std::optional<long> grains;
+  std::optional<long> seed;
+  std::optional<double> pressure;
+  std::string output;
+};
+
+int cmd_prepare(const PrepareOptions& o, const Common& common) {
+  Config cfg = load_common(common);
+  if (o.grains) cfg.preparation.grains = *o.grains;
+  if (o.seed) cfg.preparation.seed = *o.seed;
+  if (o.pressure) {
+    if (!(*o.pressure > 0.0)) throw InputError("--pressure must be positive (Pa)");
+    cfg.preparation.pressure = *o.pressure;
+  }
+  if (o.protocol == "A") cfg.preparation.friction = 0.0;
+  else if (o.protocol == "B") cfg.preparation.friction = 0.02;
+  else if (o.protocol == "D") cfg.preparation.friction = cfg.contact.friction;
+  else throw InputError(fmt::format("--protocol: '{}' is not one of A, B, D", o.protocol));
+  if (cfg.preparation.grains < 2) throw InputError("--grains must be at least 2");
+  fs::create_directories(o.output);
+
+  Simulation sim = make_gas_simulation(cfg);
+  const CompressionParams cp = compression_for(cfg, cfg.preparation.pressure);
+  cli::Progress progress(common.json);
+  long last_step = 0;
+  auto last_time = std::chrono::steady_clock::now();
+  double rate = 0.0;
+  const CompressionProgress cb = [&](const Simulation& s, const EquilibriumResiduals& r) {
+    const auto now = std::chrono::steady_clock::now();
+    const double dtw = std::chrono::duration<double>(now - last_time).count();
+    if (dtw > 0.5) {
+      rate = (s.step() - last_step) / dtw;
+      last_step = s.step();
+      last_time = now;
+    }
+    progress.update(fmt::format("{}  step {}  P {:.4g} Pa  Phi {:.4f}  worst residual/tol {:.3g} "
+                                "(force {:.2e}/{:.0e})  {:.3g} steps/s  budget left {:.0f} s",
+                                o.protocol, s.step(), s.pressure(), s.solid_fraction(),
+                                r.worst_ratio(cp.tolerances), r.force, cp.tolerances.force, rate,
+                                (cp.max_steps - s.step()) / std::max(rate, 1e-9)));
+    return true;
+  };
+  const auto t0 = std::chrono::steady_clock::now();
+  const CompressionOutcome out = compress_to_equilibrium(sim, cp, cb);
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  progress.finish();
+
+  const fs::path state_path = fs::path(o.output) / (std::string("state") + kStateExtension);
+  save_state(state_path, sim);
+  const PackingStats s = packing_stats(sim);
+  JsonObject j = stats_json(s);
+  j.add("protocol", o.protocol)
+      .add("seed", static_cast<long>(cfg.preparation.seed))
+      .add("target_pressure", cfg.preparation.pressure)
+      .add("equilibrium", out.equilibrium)
+      .add("residuals", residual_json(out.residuals))
+      .add("steps", out.steps)
+      .add("wall_seconds", wall)
+      .add("threads", sim.threads())
+      .add("time_step", sim.integration().time_step)
+      .add("state", state_path.string());
+  write_file_atomically(fs::path(o.output) / "summary.json", j.str() + "\n");
+  if (common.json) {
+    fmt::print("{}\n", j.str());
+  } else {
+    fmt::print("protocol {} (assembly friction {}), {} grains, seed {}, P0 = {:.4g} Pa\n", o.protocol,
+               cfg.preparation.friction, s.grains, cfg.preparation.seed, cfg.preparation.pressure);
+    print_stats(s);
+    fmt::print("equilibrium         {}  ({})\n", out.equilibrium ? "yes" : "NO",
+               residual_text(out.residuals, cp.tolerances));
+    fmt::print("steps               {} in {:.2f} s\n", out.steps, wall);
+    fmt::print("wrote               {} and {}\n", state_path.string(),
+               (fs::path(o.output) / "summary.json").string());
+  }
+  if (out.status == RunStatus::NumericalTrouble) {
+    std::fprintf(stderr, "packwave: numerical trouble: %s\n", out.message.c_str());
+    return 1;
+  }
+  if (!out.equilibrium) {
+    std::fprintf(stderr, "packwave: no equilibrium within %ld steps: %s\n", out.steps,
+                 residual_text(out.residuals, cp.tolerances).c_str());
+    return 1;
+  }
+  return 0;
+}
+
+int cmd_convert(const std::string& in, const std::string& out, const Common& common) {
+  const Config cfg = load_common(common);
+  check_output_path(out, false);
+  const Simulation sim = read_packing(in, cfg, static_cast<int>(cfg.run.threads));
+  write_packing(out, sim);
+  if (!common.json) fmt::print("wrote {}\n", out);
+  return 0;
+}
+
+void add_common(CLI::App* app, Common& c, bool with_json = true) {
+  app->add_option("--config", c.config_path, "TOML configuration file (see 'packwave config --defaults')")
+      ->check(CLI::ExistingFile);
+  app->add_option("--threads", c.threads, "OpenMP threads (default: run.threads of the configuration)")
+      ->check(CLI::Range(1, 1024));
+  if (with_json) app->add_flag("--json", c.json, "print machine-readable JSON");
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"packwave: model granular packings prepared like laboratory ones, and the sound "
+               "speeds they carry\n(Agnolin, Roux, Massaad, Jia, Mills, Powders & Grains 2005)"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", "packwave 0.1.0");
+
+  Common common;
+  bool defaults = false;
+  std::string check;
+  auto* c_config = app.add_subcommand("config", "print the configuration (defaults with --defaults) or check a file");
+  c_config->add_flag("--defaults", defaults, "print the commented default configuration");
+  c_config->add_option("--check", check, "validate a configuration file and print its values")
+      ->check(CLI::ExistingFile);
+
+  std::string info_file;
+  auto* c_info = app.add_subcommand("info", "summarise a packing (state file or LAMMPS data file)");
+  c_info->add_option("FILE", info_file, "packwave state (.pwstate) or LAMMPS data file (atom_style sphere)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  add_common(c_info, common);
+
+  RunOptions ro;
+  auto* c_run = app.add_subcommand("run", "advance a packing by plain dynamics");
+  c_run->add_option("FILE", ro.file, "input packing (state or LAMMPS data file)")->required()->check(CLI::ExistingFile);
+  c_run->add_option("--steps", ro.steps, "number of time steps")->required()->check(CLI::Range(0L, 1L << 50));
+  c_run->add_option("--output", ro.output, "output packing (.pwstate, .data/.lmp, .vtu)")->required();
+  c_run->add_option("--friction", ro.friction, "set the friction coefficient mu")->check(CLI::Range(0.0, 100.0));
+  c_run->add_option("--dt", ro.dt, "time step [s]")->check(CLI::PositiveNumber);
+  auto* o_p = c_run->add_option("--pressure", ro.pressure, "isotropic stress control at this pressure [Pa]");
+  auto* o_s = c_run->add_option("--strain-rate", ro.strain_rate, "isotropic strain control at this rate [1/s]");
+  auto* o_a = c_run->add_option("--axis-control", ro.axis_control,
+                                "per-axis control, e.g. stress:1e4,stress:1e4,strain:-0.1 (x,y,z; Pa or 1/s)");
+  o_p->excludes(o_s)->excludes(o_a);
+  o_s->excludes(o_a);
+  c_run->add_option("--checkpoint-interval", ro.checkpoint_interval,
+                    "also write the output every N steps (atomically)")
+      ->check(CLI::NonNegativeNumber);
+  add_common(c_run, common);
+
+  PrepareOptions po;
+  auto* c_prep = app.add_subcommand("prepare", "assemble a packing from a granular gas and compress it to equilibrium");
+  c_prep->add_option("--protocol", po.protocol, "A (mu = 0), B (mu0 = 0.02) or D (mu = 0.3)")
+      ->check(CLI::IsMember({"A", "B", "D"}));
+  c_prep->add_option("--grains", po.grains, "number of grains (default: preparation.grains)")->check(CLI::Range(2L, 100000000L));
+  c_prep->add_option("--seed", po.seed, "random seed (default: preparation.seed)")->check(CLI::NonNegativeNumber);
+  c_prep->add_option("--pressure", po.pressure, "assembly pressure P0 [Pa] (default: preparation.pressure)");
+  c_prep->add_option("--output", po.output, "output directory (state.pwstate, summary.json)")->required();
+  add_common(c_prep, common);
+
+  std::string conv_in, conv_out;
+  auto* c_conv = app.add_subcommand("convert", "convert a packing between state, LAMMPS data and VTK files");
+  c_conv->add_option("INPUT", conv_in, "state or LAMMPS data file")->required()->check(CLI::ExistingFile);
+  c_conv->add_option("OUTPUT", conv_out, "output; format from the extension: .pwstate, .data/.lmp, .vtu")->required();
+  add_common(c_conv, common, false);
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+  try {
+    if (c_config->parsed()) return cmd_config(defaults, check);
+    if (c_info->parsed()) return cmd_info(info_file, common);
+    if (c_run->parsed()) return cmd_run(ro, common);
+    if (c_prep->parsed()) return cmd_prepare(po, common);
+    if (c_conv->parsed()) return cmd_convert(conv_in, conv_out, common);
+  } catch (const InputErrors& e) {
+    for (const auto& m : e.messages()) std::fprintf(stderr, "packwave: error: %s\n", m.c_str());
+    return 2;
+  } catch (const InputError& e) {
+    std::fprintf(stderr, "packwave: error: %s\n", e.what());
+    return 2;
+  } catch (const IoError& e) {
+    std::fprintf(stderr, "packwave: I/O error: %s\n", e.what());
+    return 3;
+  } catch (const std::filesystem::filesystem_error& e) {
+    std::fprintf(stderr, "packwave: I/O error: %s\n", e.what());
+    return 3;
+  }
+  return 0;
+}

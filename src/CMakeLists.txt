@@ -1,0 +1,33 @@
+# One static library per module; the link lines state the (acyclic) dependencies:
+#   core <- geometry <- contact <- dynamics <- {analysis, protocols} <- io <- config
+function(packwave_module name)
+  cmake_parse_arguments(M "" "" "SOURCES;DEPS" ${ARGN})
+  add_library(packwave_${name} STATIC ${M_SOURCES})
+  target_include_directories(packwave_${name} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(packwave_${name} PUBLIC ${M_DEPS})
+  add_library(packwave::${name} ALIAS packwave_${name})
+endfunction()
+
+add_library(packwave_core INTERFACE)
+target_include_directories(packwave_core INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(packwave_core INTERFACE Eigen3::Eigen)
+add_library(packwave::core ALIAS packwave_core)
+
+packwave_module(geometry SOURCES geometry/periodic_cell.cpp geometry/neighbor_list.cpp
+                DEPS packwave::core OpenMP::OpenMP_CXX)
+packwave_module(contact SOURCES contact/hertz_mindlin.cpp DEPS packwave::core)
+packwave_module(dynamics SOURCES dynamics/grains.cpp dynamics/cell_control.cpp
+                dynamics/simulation.cpp dynamics/equilibrium.cpp
+                DEPS packwave::geometry packwave::contact fmt::fmt OpenMP::OpenMP_CXX)
+packwave_module(analysis SOURCES analysis/packing_stats.cpp DEPS packwave::dynamics)
+packwave_module(protocols SOURCES protocols/granular_gas.cpp protocols/compression.cpp
+                DEPS packwave::dynamics packwave::analysis)
+packwave_module(io SOURCES io/atomic_file.cpp io/state_file.cpp io/lammps_data.cpp io/vtk_writer.cpp
+                DEPS packwave::dynamics fmt::fmt)
+packwave_module(config SOURCES config/config.cpp config/setup.cpp
+                DEPS packwave::protocols packwave::io PkgConfig::TOMLPP fmt::fmt)
+
+add_library(packwave_all INTERFACE)
+target_link_libraries(packwave_all INTERFACE packwave::config packwave::io packwave::protocols
+                      packwave::analysis)
+add_library(packwave::packwave ALIAS packwave_all)

@@ -1,0 +1,46 @@
+// Packing measurements of an equilibrium state (MODEL.md section 6).
+//
+//   Phi   = sum of grain volumes / V
+//   a contact is force-carrying when F_N^e > 0, i.e. h > 0
+//   rattlers: grains that carry no force. *Choice*: a grain with fewer than
+//     `min_contacts` (default 2) force-carrying contacts cannot carry force in
+//     equilibrium; such grains are removed recursively (their contacts do not
+//     count for their neighbours). x0 is their fraction of all grains.
+//   z     = 2 (force-carrying contacts between non-rattlers) / N
+//   z*    = z / (1 - x0), the mean over non-rattlers
+//   fabric <n (x) n> over force-carrying contacts
+#pragma once
+
+#include <vector>
+
+#include "dynamics/simulation.hpp"
+
+namespace packwave {
+
+struct PackingStatsOptions {
+  int min_contacts = 2;              ///< rattler rule (see header)
+  double force_bin_width = 0.25;     ///< bin of the F_N / <F_N> histogram [-]
+  int force_bins = 20;               ///< number of bins of that histogram
+};
+
+struct PackingStats {
+  Index grains = 0;
+  double phi = 0.0;
+  double pressure = 0.0;             ///< [Pa]
+  Mat3 stress = Mat3::Zero();        ///< [Pa]
+  Index contacts = 0;                ///< force-carrying contacts (all grains)
+  Index backbone_contacts = 0;       ///< force-carrying contacts between non-rattlers
+  double z = 0.0;
+  double z_star = 0.0;
+  double x0 = 0.0;                   ///< rattler fraction
+  std::vector<Index> contact_numbers;   ///< [k] = grains with k force-carrying contacts
+  double sliding_fraction = 0.0;     ///< of force-carrying contacts, |F_T| at mu F_N^e
+  double mean_normal_force = 0.0;    ///< <F_N^e> over force-carrying contacts [N]
+  std::vector<Index> normal_force_histogram;  ///< counts of F_N^e / <F_N^e> per bin
+  Mat3 fabric = Mat3::Zero();        ///< <n (x) n>
+  std::vector<char> rattler;         ///< per grain, 1 = rattler
+};
+
+[[nodiscard]] PackingStats packing_stats(const Simulation& sim, const PackingStatsOptions& options = {});
+
+}  // namespace packwave

@@ -1,0 +1,205 @@
+#include "config/config.hpp"
+
+#include <type_traits>
+
+#include "io/atomic_file.hpp"
+
+namespace packwave {
+
+namespace {
+
+using Field = SchemaField<Config>;
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+struct Range {
+  double min = -kInf;
+  double max = kInf;
+  bool min_exclusive = false;
+  bool max_exclusive = false;
+};
+constexpr Range kPositive{0.0, kInf, true, false};
+constexpr Range kNonNegative{0.0, kInf, false, false};
+
+Field numeric(std::string key, ValueType type, std::string unit, std::string doc, Range r) {
+  Field f;
+  f.key = std::move(key);
+  f.type = type;
+  f.unit = std::move(unit);
+  f.doc = std::move(doc);
+  f.min = r.min;
+  f.max = r.max;
+  f.min_exclusive = r.min_exclusive;
+  f.max_exclusive = r.max_exclusive;
+  return f;
+}
+
+/// A real-valued field; `acc` maps a (const or mutable) Config to the member.
+template <class Acc>
+Field real(std::string key, std::string unit, std::string doc, Range r, Acc acc) {
+  Field f = numeric(std::move(key), ValueType::Real, std::move(unit), std::move(doc), r);
+  f.set = [acc](Config& c, const ConfigValue& v) { acc(c) = v.real; };
+  f.get = [acc](const Config& c) {
+    ConfigValue v;
+    v.real = acc(c);
+    return v;
+  };
+  return f;
+}
+
+/// An integer field of any integral member type.
+template <class Acc>
+Field integer(std::string key, std::string unit, std::string doc, Range r, Acc acc) {
+  Field f = numeric(std::move(key), ValueType::Integer, std::move(unit), std::move(doc), r);
+  f.set = [acc](Config& c, const ConfigValue& v) {
+    using T = std::remove_reference_t<decltype(acc(c))>;
+    acc(c) = static_cast<T>(v.integer);
+  };
+  f.get = [acc](const Config& c) {
+    ConfigValue v;
+    v.integer = static_cast<std::int64_t>(acc(c));
+    return v;
+  };
+  return f;
+}
+
+std::vector<Field> make_schema() {
+  std::vector<Field> s;
+  // [material]
+  s.push_back(real("material.diameter", "m", "reference grain diameter a (0.3-0.4 mm beads in the experiments)",
+                   kPositive, [](auto& c) -> auto& { return c.material.diameter; }));
+  s.push_back(real("material.young_modulus", "Pa", "Young modulus E of the grains (glass: 70 GPa)", kPositive,
+                   [](auto& c) -> auto& { return c.material.young_modulus; }));
+  s.push_back(real("material.poisson_ratio", "-", "Poisson ratio nu of the grains (glass: 0.3)",
+                   Range{-1.0, 0.5, true, true}, [](auto& c) -> auto& { return c.material.poisson_ratio; }));
+  s.push_back(real("material.density", "kg/m^3", "grain density rho_s (choice: not stated in the papers)",
+                   kPositive, [](auto& c) -> auto& { return c.material.density; }));
+  // [contact]
+  s.push_back(real("contact.friction", "-", "Coulomb friction coefficient mu of loaded states", kNonNegative,
+                   [](auto& c) -> auto& { return c.contact.friction; }));
+  s.push_back(real("contact.damping_ratio", "-",
+                   "normal viscous damping zeta, as a fraction of the critical damping of the contact (choice)",
+                   Range{0.0, 10.0}, [](auto& c) -> auto& { return c.contact.damping_ratio; }));
+  {
+    Field f;
+    f.key = "contact.lever_arm";
+    f.type = ValueType::Choice;
+    f.unit = "-";
+    f.doc = "lever arm of the contact point: mid-overlap (objective under rigid rotations) or the radius";
+    f.choices = {"contact_point", "radius"};
+    f.set = [](Config& c, const ConfigValue& v) {
+      c.contact.lever_arm = v.text == "radius" ? LeverArm::Radius : LeverArm::ContactPoint;
+    };
+    f.get = [](const Config& c) {
+      ConfigValue v;
+      v.text = c.contact.lever_arm == LeverArm::Radius ? "radius" : "contact_point";
+      return v;
+    };
+    s.push_back(f);
+  }
+  // [integration]
+  s.push_back(real("integration.dt_factor", "-",
+                   "time step dt = dt_factor sqrt(m_min / K_N(F_max)); above 0.5 the damped contact is unstable",
+                   Range{0.0, 0.5, true, false}, [](auto& c) -> auto& { return c.integration.dt_factor; }));
+  s.push_back(real("integration.force_factor", "-",
+                   "largest contact force expected, in units of the mean force at the target pressure",
+                   Range{1.0, 1e3}, [](auto& c) -> auto& { return c.integration.force_factor; }));
+  s.push_back(real("integration.skin", "diameters", "Verlet list skin", Range{0.0, 2.0, true, false},
+                   [](auto& c) -> auto& { return c.integration.skin; }));
+  s.push_back(real("integration.max_step_displacement", "radii",
+                   "a grain moving farther than this in one step stops the run as unstable",
+                   Range{0.0, 1.0, true, false}, [](auto& c) -> auto& { return c.integration.max_step_displacement; }));
+  s.push_back(real("integration.free_grain_damping", "-",
+                   "viscous damping of grains with no contact (gas, rattlers), rate in units of 1/t_i, "
+                   "t_i = a sqrt(rho_s/P); 0 disables (choice)",
+                   kNonNegative, [](auto& c) -> auto& { return c.integration.free_grain_damping; }));
+  s.push_back(real("integration.global_damping", "-",
+                   "viscous damping of every grain's fluctuating velocity and spin, rate in units of 1/t_i "
+                   "(numerical accelerator of the approach to rest; choice)",
+                   kNonNegative, [](auto& c) -> auto& { return c.integration.global_damping; }));
+  // [cell]
+  s.push_back(real("cell.max_inertia_number", "-", "cap I_max on the strain rate of the cell, eps_dot <= I_max sqrt(a P / m)",
+                   Range{0.0, 1.0, true, false}, [](auto& c) -> auto& { return c.cell.max_inertia_number; }));
+  s.push_back(real("cell.mass_factor", "-", "inertia of the cell in units of the inertia of the sample", kPositive,
+                   [](auto& c) -> auto& { return c.cell.mass_factor; }));
+  s.push_back(real("cell.damping_ratio", "-", "damping of the cell as a fraction of critical", kNonNegative,
+                   [](auto& c) -> auto& { return c.cell.damping_ratio; }));
+  // [equilibrium]
+  s.push_back(real("equilibrium.force", "-", "tolerance on every grain's net force, in units of a^2 P", kPositive,
+                   [](auto& c) -> auto& { return c.equilibrium.force; }));
+  s.push_back(real("equilibrium.torque", "-", "tolerance on every grain's net torque, in units of a^3 P", kPositive,
+                   [](auto& c) -> auto& { return c.equilibrium.torque; }));
+  s.push_back(real("equilibrium.stress", "-", "tolerance on each controlled stress component, in units of P", kPositive,
+                   [](auto& c) -> auto& { return c.equilibrium.stress; }));
+  s.push_back(real("equilibrium.kinetic", "-", "tolerance on the kinetic energy per grain, in units of P a^3", kPositive,
+                   [](auto& c) -> auto& { return c.equilibrium.kinetic; }));
+  // [preparation]
+  s.push_back(integer("preparation.grains", "-", "number of grains N", Range{2.0, 1e8},
+                      [](auto& c) -> auto& { return c.preparation.grains; }));
+  s.push_back(integer("preparation.seed", "-", "random seed of the initial gas", Range{0.0, 9.2e18},
+                      [](auto& c) -> auto& { return c.preparation.seed; }));
+  s.push_back(real("preparation.initial_solid_fraction", "-", "solid fraction Phi0 of the initial granular gas (choice)",
+                   Range{0.0, 0.55, true, false}, [](auto& c) -> auto& { return c.preparation.initial_solid_fraction; }));
+  s.push_back(real("preparation.polydispersity", "-", "radii uniform in a/2 (1 +- p); 0 for equal beads",
+                   Range{0.0, 1.0, false, true}, [](auto& c) -> auto& { return c.preparation.polydispersity; }));
+  s.push_back(real("preparation.pressure", "Pa", "assembly pressure P0", kPositive,
+                   [](auto& c) -> auto& { return c.preparation.pressure; }));
+  s.push_back(real("preparation.friction", "-", "friction during the assembly (A: 0, B: 0.02, D: 0.3)", kNonNegative,
+                   [](auto& c) -> auto& { return c.preparation.friction; }));
+  s.push_back(integer("preparation.max_steps", "-", "step budget of the compression to equilibrium", Range{1.0, 1e15},
+                      [](auto& c) -> auto& { return c.preparation.max_steps; }));
+  s.push_back(integer("preparation.check_interval", "-", "steps between equilibrium checks", Range{1.0, 1e9},
+                      [](auto& c) -> auto& { return c.preparation.check_interval; }));
+  // [run]
+  s.push_back(integer("run.threads", "-", "OpenMP threads", Range{1.0, 1024.0},
+                      [](auto& c) -> auto& { return c.run.threads; }));
+  s.push_back(integer("run.progress_interval", "-", "steps between progress reports", Range{1.0, 1e12},
+                      [](auto& c) -> auto& { return c.run.progress_interval; }));
+  // [validation]
+  s.push_back(real("validation.max_overlap", "-", "largest overlap accepted in an input packing, as a fraction of the smaller radius",
+                   Range{0.0, 1.0, true, false}, [](auto& c) -> auto& { return c.validation.max_overlap; }));
+  return s;
+}
+
+const std::vector<std::pair<std::string, std::string>> kSections = {
+    {"material", "Grain material (MODEL.md section 1)"},
+    {"contact", "Hertz-Mindlin contact law (MODEL.md section 2)"},
+    {"integration", "Time integration and neighbour search"},
+    {"cell", "Stress control of the periodic cell (MODEL.md section 3)"},
+    {"equilibrium", "Static equilibrium criterion (MODEL.md section 4)"},
+    {"preparation", "Initial gas and assembly (MODEL.md section 5)"},
+    {"run", "Execution"},
+    {"validation", "Checks on input packings"},
+};
+
+}  // namespace
+
+HertzMindlinParams Config::contact_law() const {
+  HertzMindlinParams law;
+  law.plane_strain_modulus = material.plane_strain_modulus();
+  law.poisson_ratio = material.poisson_ratio;
+  law.friction = contact.friction;
+  law.damping_ratio = contact.damping_ratio;
+  law.lever_arm = contact.lever_arm;
+  return law;
+}
+
+const std::vector<SchemaField<Config>>& config_schema() {
+  static const std::vector<SchemaField<Config>> schema = make_schema();
+  return schema;
+}
+
+Config parse_config(const std::string& text, const std::string& source) {
+  Config c;
+  parse_with_schema(config_schema(), text, source, c);
+  return c;
+}
+
+Config load_config(const std::filesystem::path& path) {
+  return parse_config(read_file(path), path.string());
+}
+
+std::string default_config_toml() { return format_defaults(config_schema(), kSections); }
+
+std::string config_toml(const Config& config) { return format_values(config_schema(), config); }
+
+}  // namespace packwave

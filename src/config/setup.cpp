@@ -1,0 +1,83 @@
+#include "config/setup.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "io/atomic_file.hpp"
+#include "io/lammps_data.hpp"
+#include "io/state_file.hpp"
+#include "protocols/granular_gas.hpp"
+
+namespace packwave {
+
+double inertial_time(const Material& material, double pressure) {
+  return material.diameter * std::sqrt(material.density / pressure);
+}
+
+IntegrationParams integration_for(const Config& config, double min_radius, double max_pressure) {
+  IntegrationParams ip;
+  ip.time_step = stable_time_step(config.material, config.contact_law(), min_radius, max_pressure,
+                                  config.integration.dt_factor, config.integration.force_factor);
+  ip.skin = config.integration.skin * config.material.diameter;
+  ip.max_step_displacement = config.integration.max_step_displacement;
+  ip.free_grain_damping = config.integration.free_grain_damping / inertial_time(config.material, max_pressure);
+  ip.global_damping = config.integration.global_damping / inertial_time(config.material, max_pressure);
+  return ip;
+}
+
+Simulation make_gas_simulation(const Config& config) {
+  const PreparationConfig& p = config.preparation;
+  GasParams gp;
+  gp.grains = static_cast<Index>(p.grains);
+  gp.solid_fraction = p.initial_solid_fraction;
+  gp.polydispersity = p.polydispersity;
+  gp.seed = static_cast<std::uint64_t>(p.seed);
+  GranularGas gas = make_granular_gas(config.material, gp);
+  const double r_min = *std::min_element(gas.radii.begin(), gas.radii.end());
+  HertzMindlinParams law = config.contact_law();
+  law.friction = p.friction;
+  CellControl control = CellControl::isotropic_pressure(p.pressure, config.cell.max_inertia_number);
+  control.mass_factor = config.cell.mass_factor;
+  control.damping_ratio = config.cell.damping_ratio;
+  return Simulation(config.material, law, gas.cell, Grains::make(config.material, gas.radii, gas.reduced),
+                    integration_for(config, r_min, p.pressure), control,
+                    static_cast<int>(config.run.threads));
+}
+
+CompressionParams compression_for(const Config& config, double pressure) {
+  CompressionParams cp;
+  cp.pressure = pressure;
+  cp.max_inertia_number = config.cell.max_inertia_number;
+  cp.cell_mass_factor = config.cell.mass_factor;
+  cp.cell_damping_ratio = config.cell.damping_ratio;
+  cp.tolerances = config.equilibrium;
+  cp.max_steps = config.preparation.max_steps;
+  cp.check_interval = config.preparation.check_interval;
+  return cp;
+}
+
+Simulation read_packing(const std::filesystem::path& path, const Config& config, int threads,
+                        PackingFormat* format) {
+  const std::string bytes = read_file(path);
+  if (bytes.rfind("PKWSTATE", 0) == 0) {
+    if (format) *format = PackingFormat::State;
+    return decode_state(bytes, path.string(), threads, config.validation);
+  }
+  if (format) *format = PackingFormat::LammpsData;
+  const LammpsPacking lp = parse_lammps_data(bytes, path.string());
+  Material material = config.material;
+  double dsum = 0.0;
+  for (double r : lp.radius) dsum += 2.0 * r;
+  material.diameter = dsum / double(lp.radius.size());
+  material.density = lp.density.front();
+  Config local = config;
+  local.material = material;
+  const double r_min = *std::min_element(lp.radius.begin(), lp.radius.end());
+  Simulation sim(material, local.contact_law(), lp.cell, grains_from_lammps(lp),
+                 integration_for(local, r_min, config.preparation.pressure), CellControl::fixed(),
+                 threads);
+  validate_packing(sim, path.string(), config.validation);
+  return sim;
+}
+
+}  // namespace packwave

@@ -1,0 +1,35 @@
+// Assembling simulations from a configuration: the bridge between the typed
+// configuration and the engine, used by the command line and the tests.
+#pragma once
+
+#include <filesystem>
+
+#include "config/config.hpp"
+#include "dynamics/simulation.hpp"
+#include "protocols/compression.hpp"
+
+namespace packwave {
+
+/// Inertial time t_i = a sqrt(rho_s / P) [s].
+[[nodiscard]] double inertial_time(const Material& material, double pressure);
+
+/// Integration parameters (time step for pressures up to max_pressure [Pa], skin).
+[[nodiscard]] IntegrationParams integration_for(const Config& config, double min_radius,
+                                                double max_pressure);
+
+/// A fresh granular gas of `config.preparation`, at rest, as a simulation with
+/// the assembly friction, under isotropic control at the assembly pressure.
+[[nodiscard]] Simulation make_gas_simulation(const Config& config);
+
+/// Compression parameters of the configuration at pressure P [Pa].
+[[nodiscard]] CompressionParams compression_for(const Config& config, double pressure);
+
+enum class PackingFormat { State, LammpsData };
+
+/// A state file or a LAMMPS data file (recognised by its content). LAMMPS
+/// grains take the configured elastic constants and friction; the reference
+/// diameter becomes their mean diameter. Throws InputError naming the file.
+[[nodiscard]] Simulation read_packing(const std::filesystem::path& path, const Config& config,
+                                      int threads, PackingFormat* format = nullptr);
+
+}  // namespace packwave

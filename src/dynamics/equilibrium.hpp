@@ -1,0 +1,38 @@
+// Static equilibrium criterion (MODEL.md section 4).
+//
+// A configuration is in equilibrium at pressure P when, with a the reference
+// grain diameter,
+//   every grain:   |F| < tol_force  a^2 P   and  |T| < tol_torque a^3 P,
+//   each stress-controlled component: |sigma_aa - target_a| < tol_stress P,
+//   kinetic energy per grain < tol_kinetic P a^3.
+// Defaults 1e-4, 1e-4, 1e-4, 1e-8 (a *choice* following the papers' orders of
+// magnitude). Residuals are reported normalised by these scales.
+#pragma once
+
+#include "dynamics/simulation.hpp"
+
+namespace packwave {
+
+struct EquilibriumTolerances {
+  double force = 1e-4;    ///< max |F| / (a^2 P) [-]
+  double torque = 1e-4;   ///< max |T| / (a^3 P) [-]
+  double stress = 1e-4;   ///< max |sigma_aa - target| / P over stress axes [-]
+  double kinetic = 1e-8;  ///< kinetic energy per grain / (P a^3) [-]
+};
+
+struct EquilibriumResiduals {
+  double force = 0.0;
+  double torque = 0.0;
+  double stress = 0.0;
+  double kinetic = 0.0;
+  [[nodiscard]] bool satisfied(const EquilibriumTolerances& t) const {
+    return force < t.force && torque < t.torque && stress < t.stress && kinetic < t.kinetic;
+  }
+  /// The largest residual relative to its tolerance (1 = just at the bound).
+  [[nodiscard]] double worst_ratio(const EquilibriumTolerances& t) const;
+};
+
+/// Residuals of the current state, normalised with pressure scale P [Pa].
+[[nodiscard]] EquilibriumResiduals equilibrium_residuals(const Simulation& sim, double pressure);
+
+}  // namespace packwave

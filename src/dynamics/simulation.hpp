@@ -1,0 +1,196 @@
+// The simulation: owns the mutable state of a periodic packing (cell, grains,
+// neighbour list, contact history) and advances it in time.
+//
+// One time step (velocity Verlet, kick-drift-kick; Allen & Tildesley 2017 s.3.2):
+//   1. v~ += dt/2 F/m,  omega += dt/2 T/I                  (half kick)
+//   2. L from the cell control and the last stress          (cell_control.hpp)
+//   3. H <- (I + dt L) H                                    (cell update)
+//   4. s <- s + dt H^-1 v~                                  (drift, reduced coordinates)
+//   5. rebuild the Verlet list if the bound says so         (neighbor_list.hpp)
+//   6. forces, torques and stress at the new positions, with the half-step
+//      velocities (damping and tangential increments use them)
+//   7. v~ += dt/2 F/m,  omega += dt/2 T/I                  (half kick)
+// Newton's law acts on the fluctuating velocity v~ (MODEL.md section 3); the
+// contact law sees the full relative velocity, affine part L r_ij included.
+//
+// The force pass is contact-centric: one loop over the pairs of the Verlet list
+// evaluates the contact law and stores each pair's force and torques, then a
+// per-grain gather sums them in a fixed order (see neighbor_list.hpp). Both
+// loops are OpenMP-parallel, and the result is the same bits for any number of
+// threads; the stress is reduced over fixed blocks of pairs, in block order.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "contact/hertz_mindlin.hpp"
+#include "core/material.hpp"
+#include "dynamics/cell_control.hpp"
+#include "dynamics/grains.hpp"
+#include "geometry/neighbor_list.hpp"
+#include "geometry/periodic_cell.hpp"
+
+namespace packwave {
+
+struct IntegrationParams {
+  double time_step = 0.0;             ///< dt [s]
+  double skin = 0.0;                  ///< Verlet skin [m]
+  double max_step_displacement = 0.05;  ///< blow-up guard: largest |v| dt / R_min allowed [-]
+  /// Rate [1/s] of a viscous damping of the fluctuating velocity and the spin of
+  /// grains that touch nothing (gas grains, rattlers): v~ <- v~ exp(-rate dt).
+  /// It leaves every force-carrying contact, hence every static state, as it is;
+  /// it removes the energy of rattlers, which otherwise keep the kinetic energy
+  /// above the equilibrium bound for ever. 0 disables it. See docs/model_choices.md.
+  double free_grain_damping = 0.0;
+  /// Rate [1/s] of a viscous damping of the fluctuating velocity and spin of
+  /// every grain (a numerical accelerator of the approach to rest; 0 disables).
+  double global_damping = 0.0;
+};
+
+/// dt = dt_factor sqrt(m_min / K_N(F_max)), F_max = force_factor <F>(P_max):
+/// a fraction of the oscillation time of the stiffest contact expected up to
+/// the pressure P_max [s]. See docs/model_choices.md.
+[[nodiscard]] double stable_time_step(const Material& material, const HertzMindlinParams& law,
+                                      double min_radius, double max_pressure, double dt_factor,
+                                      double force_factor);
+
+enum class RunStatus { Completed, Stopped, NumericalTrouble };
+
+struct RunReport {
+  RunStatus status = RunStatus::Completed;
+  long steps = 0;            ///< steps advanced in this call
+  std::string message;       ///< what went wrong, for NumericalTrouble
+};
+
+/// Called by Simulation::run every `interval` steps; return false to stop the run.
+struct RunObserver {
+  long interval = 1000;
+  std::function<bool(const class Simulation&)> callback;
+};
+
+/// What the force pass stores for each pair of the Verlet list.
+struct PairForces {
+  std::vector<Vec3> force_on_i;
+  std::vector<Vec3> torque_i;
+  std::vector<Vec3> torque_j;
+  std::vector<std::uint8_t> touching;  ///< 1 when h > 0 at the last evaluation
+};
+
+class Simulation {
+ public:
+  Simulation(const Material& material, const HertzMindlinParams& law, const PeriodicCell& cell,
+             Grains grains, const IntegrationParams& integration, const CellControl& control,
+             int threads = 1);
+
+  /// Advance by `steps` time steps.
+  RunReport run(long steps, const RunObserver* observer = nullptr);
+
+  /// Recompute forces, torques and stress at the current positions and velocities,
+  /// updating the contact history by one step (this *is* step 6 above).
+  void compute_forces();
+
+  // --- changes of the procedure -------------------------------------------------
+  /// Change mu. Existing tangential forces are reset to zero when `reset` is
+  /// true (MODEL.md: switching friction on starts every contact at F_T = 0).
+  void set_friction(double mu, bool reset_tangential);
+  void set_control(const CellControl& control) { control_ = control; }
+  void set_time_step(double dt) { integration_.time_step = dt; }
+  void set_free_grain_damping(double rate) { integration_.free_grain_damping = rate; }
+  void set_global_damping(double rate) { integration_.global_damping = rate; }
+  void set_threads(int threads) {
+    threads_ = threads < 1 ? 1 : threads;
+    list_.set_threads(threads_);
+  }
+  /// Replace the cell matrix, moving grains affinely (reduced coordinates kept).
+  void set_cell_matrix(const Mat3& h);
+  /// Mutable grain access for procedures (velocities, positions); the list is
+  /// rebuilt on the next step if positions change enough.
+  Grains& mutable_grains() { return grains_; }
+  /// Forget all contact history and rebuild the neighbour list now.
+  void reset_contacts();
+
+  // --- read access ------------------------------------------------------------
+  [[nodiscard]] const Material& material() const { return material_; }
+  [[nodiscard]] const HertzMindlinParams& law() const { return law_; }
+  [[nodiscard]] const PeriodicCell& cell() const { return cell_; }
+  [[nodiscard]] const Grains& grains() const { return grains_; }
+  [[nodiscard]] const IntegrationParams& integration() const { return integration_; }
+  [[nodiscard]] const CellControl& control() const { return control_; }
+  [[nodiscard]] const NeighborList& neighbors() const { return list_; }
+  [[nodiscard]] const std::vector<ContactHistory>& history() const { return history_; }
+  [[nodiscard]] const PairForces& pair_forces() const { return pair_; }
+  [[nodiscard]] const Mat3& velocity_gradient() const { return velocity_gradient_; }
+  [[nodiscard]] long step() const { return step_; }
+  [[nodiscard]] double time() const { return time_; }
+  [[nodiscard]] int threads() const { return threads_; }
+  /// Stress tensor of the last force evaluation, positive in compression [Pa]:
+  /// sigma = (1/V) [ sum_c f_j (x) r_ij + sum_i m_i v~_i (x) v~_i ].
+  [[nodiscard]] const Mat3& stress() const { return stress_; }
+  [[nodiscard]] double pressure() const { return stress_.trace() / 3.0; }
+  /// Solid fraction Phi = sum of grain volumes / V.
+  [[nodiscard]] double solid_fraction() const;
+  [[nodiscard]] double kinetic_energy() const;  ///< translational + rotational [J]
+
+  /// Branch vector r_ij of a pair of the list at the current positions [m].
+  [[nodiscard]] Vec3 branch(const NeighborPair& p) const {
+    return cell_.matrix() * (grains_.reduced[p.j] + p.shift.as_vec() - grains_.reduced[p.i]);
+  }
+
+  // --- state restore (io/state_file) -------------------------------------------
+  struct Restore {
+    Mat3 velocity_gradient;
+    Mat3 stress;
+    long step;
+    double time;
+    NeighborList::Snapshot list;
+    std::vector<ContactHistory> history;
+    PairForces pair;
+  };
+  /// Rebuild a simulation exactly as it was saved (no force evaluation).
+  static Simulation restore(const Material& material, const HertzMindlinParams& law,
+                            const PeriodicCell& cell, Grains grains,
+                            const IntegrationParams& integration, const CellControl& control,
+                            Restore saved, int threads = 1);
+
+ private:
+  struct NoInit {};
+  Simulation(NoInit, const Material& material, const HertzMindlinParams& law,
+             const PeriodicCell& cell, Grains grains, const IntegrationParams& integration,
+             const CellControl& control, int threads);
+  void rebuild_neighbors();
+  void update_cell_rate();
+  [[nodiscard]] bool half_kick_and_check();
+
+  Material material_;
+  HertzMindlinParams law_;
+  PeriodicCell cell_;
+  Grains grains_;
+  IntegrationParams integration_;
+  CellControl control_;
+  int threads_ = 1;
+
+  NeighborList list_;
+  std::vector<ContactHistory> history_;  // parallel to list_.pairs()
+  PairForces pair_;
+  Mat3 velocity_gradient_ = Mat3::Zero();
+  Mat3 stress_ = Mat3::Zero();
+  long step_ = 0;
+  double time_ = 0.0;
+  std::vector<std::uint16_t> contact_count_;  // touching contacts per grain, last evaluation
+  double min_radius_ = 0.0;
+  double total_mass_ = 0.0;
+};
+
+/// Forces and torques on every grain by the all-pairs reference path (the
+/// oracle for the fast path): the same contact law, the current history of the
+/// simulation for pairs it lists, no neighbour list. O(N^2), tests only.
+struct ReferenceForces {
+  std::vector<Vec3> force;
+  std::vector<Vec3> torque;
+  Mat3 stress;
+};
+[[nodiscard]] ReferenceForces reference_forces(const Simulation& sim);
+
+}  // namespace packwave

@@ -1,0 +1,41 @@
+#include "geometry/periodic_cell.hpp"
+
+#include <Eigen/Dense>
+#include <cassert>
+#include <cmath>
+
+namespace packwave {
+
+void PeriodicCell::set_matrix(const Mat3& h) {
+  h_ = h;
+  volume_ = h.determinant();
+  assert(volume_ > 0.0 && "cell matrix must have a positive determinant");
+  h_inv_ = h.inverse();
+}
+
+double PeriodicCell::perpendicular_width(int k) const {
+  const Vec3 a = h_.col((k + 1) % 3);
+  const Vec3 b = h_.col((k + 2) % 3);
+  return volume_ / a.cross(b).norm();
+}
+
+double PeriodicCell::min_perpendicular_width() const {
+  return std::min({perpendicular_width(0), perpendicular_width(1), perpendicular_width(2)});
+}
+
+Vec3 PeriodicCell::minimum_image(const Vec3& ds) const {
+  Vec3 d = ds;
+  for (int k = 0; k < 3; ++k) d[k] -= std::nearbyint(d[k]);
+  return h_ * d;
+}
+
+int wrap_unit(double& s) {
+  const double f = std::floor(s);
+  s -= f;
+  if (s >= 1.0) {  // s was a tiny negative number: s - floor(s) rounds to 1
+    s = 0.0;
+  }
+  return static_cast<int>(f);
+}
+
+}  // namespace packwave

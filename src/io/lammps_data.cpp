@@ -1,0 +1,250 @@
+#include "io/lammps_data.hpp"
+
+#include <Eigen/QR>
+#include <charconv>
+#include <cmath>
+#include <fmt/format.h>
+#include <numbers>
+#include <sstream>
+
+#include "core/errors.hpp"
+#include "io/atomic_file.hpp"
+
+namespace packwave {
+
+namespace {
+
+std::vector<std::string> split(const std::string& line) {
+  std::vector<std::string> out;
+  std::istringstream ss(line);
+  std::string w;
+  while (ss >> w) out.push_back(w);
+  return out;
+}
+
+double number(const std::string& w, const std::string& source, int line, const char* what) {
+  double v = 0.0;
+  const auto* end = w.data() + w.size();
+  const auto res = std::from_chars(w.data(), end, v);
+  if (res.ec != std::errc() || res.ptr != end || !std::isfinite(v))
+    throw InputError(fmt::format("{}:{}: expected a finite number for {}, got '{}'", source, line,
+                                 what, w));
+  return v;
+}
+
+long integer(const std::string& w, const std::string& source, int line, const char* what) {
+  long v = 0;
+  const auto* end = w.data() + w.size();
+  const auto res = std::from_chars(w.data(), end, v);
+  if (res.ec != std::errc() || res.ptr != end)
+    throw InputError(fmt::format("{}:{}: expected an integer for {}, got '{}'", source, line, what, w));
+  return v;
+}
+
+}  // namespace
+
+LammpsPacking parse_lammps_data(const std::string& text, const std::string& source) {
+  std::istringstream in(text);
+  std::string line;
+  int lineno = 0;
+  long natoms = -1;
+  double lo[3] = {0, 0, 0}, hi[3] = {0, 0, 0};
+  bool have_box[3] = {false, false, false};
+  double xy = 0, xz = 0, yz = 0;
+  std::getline(in, line);  // the first line is a comment
+  ++lineno;
+  std::string section;
+  std::vector<char> seen_atom;
+  std::vector<char> seen_vel;
+  LammpsPacking out;
+  std::vector<Vec3> cart;
+
+  auto strip = [](std::string s) {
+    const auto hash = s.find('#');
+    if (hash != std::string::npos) s.erase(hash);
+    return s;
+  };
+  while (std::getline(in, line)) {
+    ++lineno;
+    const auto words = split(strip(line));
+    if (words.empty()) continue;
+    const std::string& w0 = words[0];
+    const bool is_section_header = std::isalpha(static_cast<unsigned char>(w0[0])) != 0;
+    if (is_section_header) {
+      section = w0;
+      if (section == "Atoms") {
+        if (natoms < 0) throw InputError(fmt::format("{}:{}: 'Atoms' before the 'atoms' count", source, lineno));
+        const auto raw = split(line);
+        if (raw.size() >= 3 && raw[1] == "#" && raw[2] != "sphere")
+          throw InputError(fmt::format("{}:{}: atom style '{}' is not supported (expected "
+                                       "'sphere')",
+                                       source, lineno, raw[2]));
+      } else if (section != "Velocities") {
+        // Masses, Pair Coeffs, ...: skipped.
+      }
+      continue;
+    }
+    if (section.empty()) {  // header
+      if (words.size() == 2 && words[1] == "atoms") {
+        natoms = integer(w0, source, lineno, "the number of atoms");
+        if (natoms <= 0 || natoms > (1L << 31))
+          throw InputError(fmt::format("{}:{}: the number of atoms must be positive", source, lineno));
+        out.radius.assign(natoms, 0.0);
+        out.density.assign(natoms, 0.0);
+        cart.assign(natoms, Vec3::Zero());
+        out.velocity.assign(natoms, Vec3::Zero());
+        out.omega.assign(natoms, Vec3::Zero());
+        seen_atom.assign(natoms, 0);
+        seen_vel.assign(natoms, 0);
+      } else if (words.size() == 4 && words[2].size() == 3 && words[2][1] == 'l' &&
+                 words[2][2] == 'o') {
+        const int k = words[2][0] - 'x';
+        if (k < 0 || k > 2 || words[3] != std::string(1, char('x' + k)) + "hi")
+          throw InputError(fmt::format("{}:{}: malformed box line '{}'", source, lineno, line));
+        lo[k] = number(words[0], source, lineno, "the box lower bound");
+        hi[k] = number(words[1], source, lineno, "the box upper bound");
+        if (!(hi[k] > lo[k]))
+          throw InputError(fmt::format("{}:{}: box upper bound must exceed the lower bound", source, lineno));
+        have_box[k] = true;
+      } else if (words.size() == 6 && words[3] == "xy" && words[4] == "xz" && words[5] == "yz") {
+        xy = number(words[0], source, lineno, "xy");
+        xz = number(words[1], source, lineno, "xz");
+        yz = number(words[2], source, lineno, "yz");
+      }
+      continue;
+    }
+    if (section == "Atoms") {
+      if (words.size() != 7 && words.size() != 10)
+        throw InputError(fmt::format("{}:{}: an 'Atoms # sphere' line has 7 or 10 columns (id type "
+                                     "diameter density x y z [ix iy iz]), got {}",
+                                     source, lineno, words.size()));
+      const long id = integer(words[0], source, lineno, "the atom id");
+      if (id < 1 || id > natoms)
+        throw InputError(fmt::format("{}:{}: atom id {} out of range 1..{}", source, lineno, id, natoms));
+      if (seen_atom[id - 1]) throw InputError(fmt::format("{}:{}: atom id {} appears twice", source, lineno, id));
+      seen_atom[id - 1] = 1;
+      const double d = number(words[2], source, lineno, "the diameter");
+      const double rho = number(words[3], source, lineno, "the density");
+      if (!(d > 0.0)) throw InputError(fmt::format("{}:{}: diameter must be positive, got {}", source, lineno, d));
+      if (!(rho > 0.0)) throw InputError(fmt::format("{}:{}: density must be positive, got {}", source, lineno, rho));
+      out.radius[id - 1] = 0.5 * d;
+      out.density[id - 1] = rho;
+      Vec3 x(number(words[4], source, lineno, "x"), number(words[5], source, lineno, "y"),
+             number(words[6], source, lineno, "z"));
+      if (words.size() == 10) {
+        // Image flags: unwrap so that the reduced coordinate is continuous.
+        const Vec3 img(double(integer(words[7], source, lineno, "ix")),
+                       double(integer(words[8], source, lineno, "iy")),
+                       double(integer(words[9], source, lineno, "iz")));
+        Mat3 h;
+        h << hi[0] - lo[0], xy, xz, 0, hi[1] - lo[1], yz, 0, 0, hi[2] - lo[2];
+        x += h * img;
+      }
+      cart[id - 1] = x;
+    } else if (section == "Velocities") {
+      if (words.size() != 7)
+        throw InputError(fmt::format("{}:{}: a 'Velocities' line of atom style sphere has 7 "
+                                     "columns (id vx vy vz wx wy wz), got {}",
+                                     source, lineno, words.size()));
+      const long id = integer(words[0], source, lineno, "the atom id");
+      if (id < 1 || id > natoms)
+        throw InputError(fmt::format("{}:{}: atom id {} out of range 1..{}", source, lineno, id, natoms));
+      seen_vel[id - 1] = 1;
+      out.velocity[id - 1] = Vec3(number(words[1], source, lineno, "vx"),
+                                  number(words[2], source, lineno, "vy"),
+                                  number(words[3], source, lineno, "vz"));
+      out.omega[id - 1] = Vec3(number(words[4], source, lineno, "wx"),
+                               number(words[5], source, lineno, "wy"),
+                               number(words[6], source, lineno, "wz"));
+    }
+  }
+  if (natoms < 0) throw InputError(source + ": no 'N atoms' line in the header");
+  for (int k = 0; k < 3; ++k)
+    if (!have_box[k])
+      throw InputError(fmt::format("{}: no '{}lo {}hi' line in the header", source, char('x' + k),
+                                   char('x' + k)));
+  for (long k = 0; k < natoms; ++k)
+    if (!seen_atom[k])
+      throw InputError(fmt::format("{}: atom {} is missing from the 'Atoms' section (truncated file?)",
+                                   source, k + 1));
+  Mat3 h;
+  h << hi[0] - lo[0], xy, xz, 0, hi[1] - lo[1], yz, 0, 0, hi[2] - lo[2];
+  out.cell = PeriodicCell(h);
+  const Vec3 origin(lo[0], lo[1], lo[2]);
+  out.reduced.resize(natoms);
+  for (long k = 0; k < natoms; ++k) out.reduced[k] = out.cell.to_reduced(cart[k] - origin);
+  return out;
+}
+
+LammpsPacking read_lammps_data(const std::filesystem::path& path) {
+  return parse_lammps_data(read_file(path), path.string());
+}
+
+Grains grains_from_lammps(const LammpsPacking& p) {
+  Grains g;
+  const size_t n = p.radius.size();
+  g.radius = p.radius;
+  g.mass.resize(n);
+  g.inertia.resize(n);
+  for (size_t k = 0; k < n; ++k) {
+    const double r = p.radius[k];
+    g.mass[k] = p.density[k] * 4.0 / 3.0 * std::numbers::pi * r * r * r;
+    g.inertia[k] = 0.4 * g.mass[k] * r * r;
+  }
+  g.reduced = p.reduced;
+  g.velocity = p.velocity;
+  g.omega = p.omega;
+  g.force.assign(n, Vec3::Zero());
+  g.torque.assign(n, Vec3::Zero());
+  return g;
+}
+
+std::string format_lammps_data(const Simulation& sim) {
+  // Rotate H to LAMMPS's upper-triangular form: H = Q R with diag(R) > 0.
+  const Mat3& h = sim.cell().matrix();
+  Eigen::HouseholderQR<Mat3> qr(h);
+  Mat3 q = qr.householderQ();
+  Mat3 r = qr.matrixQR().triangularView<Eigen::Upper>();
+  for (int k = 0; k < 3; ++k)
+    if (r(k, k) < 0.0) {
+      r.row(k) *= -1.0;
+      q.col(k) *= -1.0;
+    }
+  const Mat3 rot = q.transpose();
+  const Grains& g = sim.grains();
+  std::string out = fmt::format("LAMMPS data file written by packwave (step {})\n\n{} atoms\n1 atom types\n\n",
+                                sim.step(), g.size());
+  out += fmt::format("0 {:.17g} xlo xhi\n0 {:.17g} ylo yhi\n0 {:.17g} zlo zhi\n", r(0, 0), r(1, 1), r(2, 2));
+  if (r(0, 1) != 0.0 || r(0, 2) != 0.0 || r(1, 2) != 0.0)
+    out += fmt::format("{:.17g} {:.17g} {:.17g} xy xz yz\n", r(0, 1), r(0, 2), r(1, 2));
+  out += "\nAtoms # sphere\n\n";
+  for (Index k = 0; k < g.size(); ++k) {
+    Vec3 s = g.reduced[k];
+    int img[3];
+    for (int a = 0; a < 3; ++a) img[a] = 0;
+    for (int a = 0; a < 3; ++a) {
+      const double f = std::floor(s[a]);
+      s[a] -= f;
+      img[a] = static_cast<int>(f);
+    }
+    const Vec3 x = r * s;
+    const double rad = g.radius[k];
+    const double rho = g.mass[k] / (4.0 / 3.0 * std::numbers::pi * rad * rad * rad);
+    out += fmt::format("{} 1 {:.17g} {:.17g} {:.17g} {:.17g} {:.17g} {} {} {}\n", k + 1, 2.0 * rad,
+                       rho, x[0], x[1], x[2], img[0], img[1], img[2]);
+  }
+  out += "\nVelocities\n\n";
+  for (Index k = 0; k < g.size(); ++k) {
+    const Vec3 v = rot * g.velocity[k];
+    const Vec3 w = rot * g.omega[k];
+    out += fmt::format("{} {:.17g} {:.17g} {:.17g} {:.17g} {:.17g} {:.17g}\n", k + 1, v[0], v[1],
+                       v[2], w[0], w[1], w[2]);
+  }
+  return out;
+}
+
+void write_lammps_data(const std::filesystem::path& path, const Simulation& sim) {
+  write_file_atomically(path, format_lammps_data(sim));
+}
+
+}  // namespace packwave

@@ -1,0 +1,46 @@
+// Compression to static equilibrium under an isotropic pressure
+// (MODEL.md sections 4-5).
+//
+// The cell is put under isotropic stress control at the target pressure P with
+// the strain rate capped by the inertia number I_max; the simulation advances in
+// chunks of `check_interval` steps, and after each chunk the equilibrium
+// residuals of MODEL.md section 4 are evaluated. The run ends when all of them
+// are below their tolerances (equilibrium = true) or when the step budget is
+// spent (equilibrium = false, with the residuals reached): a state is never
+// reported as equilibrated unless the criterion holds.
+#pragma once
+
+#include <functional>
+#include <string>
+
+#include "dynamics/equilibrium.hpp"
+#include "dynamics/simulation.hpp"
+
+namespace packwave {
+
+struct CompressionParams {
+  double pressure = 1e4;               ///< target isotropic pressure P [Pa]
+  double max_inertia_number = 1e-3;    ///< I_max [-]
+  double cell_mass_factor = 1.0;       ///< see cell_control.hpp [-]
+  double cell_damping_ratio = 1.0;     ///< see cell_control.hpp [-]
+  EquilibriumTolerances tolerances;
+  long max_steps = 2'000'000;          ///< step budget
+  long check_interval = 200;           ///< steps between equilibrium checks
+};
+
+struct CompressionOutcome {
+  bool equilibrium = false;
+  long steps = 0;
+  EquilibriumResiduals residuals;
+  RunStatus status = RunStatus::Completed;
+  std::string message;
+};
+
+/// Progress callback: the simulation and its residuals after each check; return
+/// false to stop (the outcome then says equilibrium = false).
+using CompressionProgress = std::function<bool(const Simulation&, const EquilibriumResiduals&)>;
+
+CompressionOutcome compress_to_equilibrium(Simulation& sim, const CompressionParams& params,
+                                           const CompressionProgress& progress = {});
+
+}  // namespace packwave

@@ -1,0 +1,72 @@
+#include "protocols/granular_gas.hpp"
+
+#include <cmath>
+#include <numbers>
+#include <string>
+
+#include "core/errors.hpp"
+#include "core/rng.hpp"
+#include "geometry/neighbor_list.hpp"
+
+namespace packwave {
+
+GranularGas make_granular_gas(const Material& material, const GasParams& params) {
+  if (params.grains < 2) throw InputError("granular gas: need at least 2 grains");
+  if (!(params.solid_fraction > 0.0 && params.solid_fraction <= 0.55))
+    throw InputError("granular gas: solid fraction must be in (0, 0.55], got " +
+                     std::to_string(params.solid_fraction));
+  if (!(params.polydispersity >= 0.0 && params.polydispersity < 1.0))
+    throw InputError("granular gas: polydispersity must be in [0, 1)");
+
+  GranularGas gas;
+  const auto n = static_cast<size_t>(params.grains);
+  gas.radii.resize(n);
+  double solid = 0.0;
+  for (size_t k = 0; k < n; ++k) {
+    const double u = random_uniform(params.seed, RngStream::GasRadii, 0, k);
+    gas.radii[k] = 0.5 * material.diameter * (1.0 + params.polydispersity * (2.0 * u - 1.0));
+    solid += 4.0 / 3.0 * std::numbers::pi * std::pow(gas.radii[k], 3);
+  }
+  const double edge = std::cbrt(solid / params.solid_fraction);
+  gas.cell = PeriodicCell::cubic(edge);
+  gas.reduced.resize(n);
+  for (size_t k = 0; k < n; ++k)
+    for (int a = 0; a < 3; ++a)
+      gas.reduced[k][a] = random_uniform(params.seed, RngStream::GasPositions, a, k);
+
+  // Jacobi relaxation of the overlaps (see header).
+  constexpr double kMargin = 1e-3;  // target gap of a push, relative to R_i + R_j
+  const double skin = 0.3 * material.diameter;
+  const Mat3& h = gas.cell.matrix();
+  const Mat3& hinv = gas.cell.inverse();
+  NeighborList list;
+  std::vector<Vec3> push(n);
+  for (int sweep = 0; sweep < params.max_sweeps; ++sweep) {
+    if (list.needs_rebuild(gas.cell, gas.reduced)) list.build(gas.cell, gas.reduced, gas.radii, skin);
+    for (auto& p : push) p.setZero();
+    bool any = false;
+    for (const auto& p : list.pairs()) {
+      const Vec3 r = h * (gas.reduced[p.j] + p.shift.as_vec() - gas.reduced[p.i]);
+      const double target = (gas.radii[p.i] + gas.radii[p.j]) * (1.0 + kMargin);
+      const double d = r.norm();
+      if (d >= target) continue;
+      if (d < gas.radii[p.i] + gas.radii[p.j]) any = true;  // a true overlap remains
+      const Vec3 nrm = d > 0.0 ? Vec3(r / d) : Vec3::UnitX();
+      const Vec3 move = 0.5 * (target - d) * nrm;
+      push[p.i] -= move;
+      push[p.j] += move;
+    }
+    if (!any) {
+      gas.sweeps = sweep;
+      for (auto& s : gas.reduced)
+        for (int a = 0; a < 3; ++a) wrap_unit(s[a]);
+      return gas;
+    }
+    for (size_t k = 0; k < n; ++k) gas.reduced[k] += hinv * push[k];
+  }
+  throw InputError("granular gas: could not remove the overlaps in " +
+                   std::to_string(params.max_sweeps) +
+                   " sweeps; lower preparation.initial_solid_fraction");
+}
+
+}  // namespace packwave
