@@ -1,1 +1,32 @@
+# Test tiers (CTest labels): unit (fast, no physics validation), physics
+# (analytic validation), lammps (cross-check with Debian's LAMMPS, skipped when
+# lmp is not installed). Run one tier with `ctest -L unit`.
+include(GoogleTest)
 
+add_library(packwave_test_support STATIC support/packings.cpp)
+target_include_directories(packwave_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(packwave_test_support PUBLIC packwave::packwave GTest::gtest GTest::gtest_main)
+
+function(packwave_test name label)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE packwave_test_support)
+  gtest_discover_tests(${name} PROPERTIES LABELS ${label} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+packwave_test(test_hertz_mindlin unit unit/test_hertz_mindlin.cpp)
+packwave_test(test_neighbor_list unit unit/test_neighbor_list.cpp)
+packwave_test(test_simulation unit unit/test_simulation.cpp)
+packwave_test(test_config unit unit/test_config.cpp)
+packwave_test(test_state_file unit unit/test_state_file.cpp)
+packwave_test(test_lammps_data unit unit/test_lammps_data.cpp)
+packwave_test(test_hertz_impact physics physics/test_hertz_impact.cpp)
+packwave_test(test_fcc_stress physics physics/test_fcc_stress.cpp)
+packwave_test(test_energy physics physics/test_energy.cpp)
+packwave_test(test_stress_control physics physics/test_stress_control.cpp)
+
+# Command-line tests: bad input gives one clear error and a non-zero exit.
+add_test(NAME cli_bad_input COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/bad_input.sh $<TARGET_FILE:packwave>)
+set_tests_properties(cli_bad_input PROPERTIES LABELS unit)
+# Cross-check of the virial pressure with LAMMPS (pair_style granular hertz/material).
+add_test(NAME lammps_pressure COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/lammps/check_pressure.sh $<TARGET_FILE:packwave>)
+set_tests_properties(lammps_pressure PROPERTIES LABELS "physics;lammps" SKIP_RETURN_CODE 77)

@@ -1,0 +1,211 @@
+// Unit tests of the contact law alone (MODEL.md section 2), against analytic
+// results. The law is driven by imposed kinematics: the branch vector sets the
+// overlap h, the relative velocity sets the tangential displacement increments.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "contact/hertz_mindlin.hpp"
+#include "support/packings.hpp"
+
+using namespace packwave;
+
+namespace {
+
+const Material kGlass = test::glass();
+constexpr double kR = 0.175e-3;  // radius of both grains [m]
+
+PairKinematics pair_along_z(double h, const Vec3& rel_velocity) {
+  PairKinematics k;
+  k.branch = Vec3(0, 0, 2 * kR - h);
+  k.relative_velocity = rel_velocity;
+  k.omega_i = Vec3::Zero();
+  k.omega_j = Vec3::Zero();
+  k.radius_i = kR;
+  k.radius_j = kR;
+  k.reduced_mass = 0.5 * kGlass.sphere_mass(kR);
+  return k;
+}
+
+}  // namespace
+
+TEST(HertzMindlin, NormalForceMatchesEqualSphereForm) {
+  // MODEL.md: for equal spheres F_N^e = (E~ sqrt(a) / 3) h^(3/2). Same formula
+  // written two ways: agreement to rounding (1e-14 relative); through the law,
+  // h = 2R - |r| loses about eps a / h of relative precision, so 1e-15 a / h.
+  const auto law = test::law_of(kGlass, 0.3, 0.0);
+  const double a = 2 * kR;
+  for (double h : {1e-9, 1e-7, 3e-6}) {
+    const double expected = law.plane_strain_modulus * std::sqrt(a) / 3.0 * std::pow(h, 1.5);
+    EXPECT_NEAR(law.normal_force(0.25 * a, h), expected, 1e-14 * expected);
+    const ContactResult c = hertz_mindlin(law, pair_along_z(h, Vec3::Zero()), {}, 1e-9);
+    EXPECT_NEAR(c.normal_elastic, expected, 1e-15 * (a / h) * expected);
+    EXPECT_NEAR(law.overlap_for_force(0.25 * a, expected), h, 1e-12 * h);
+  }
+}
+
+TEST(HertzMindlin, NormalStiffnessIsTheDerivativeOfTheForce) {
+  // K_N = dF_N/dh; central difference with step 1e-4 h has relative error
+  // ~ (1e-4)^2 / 8 ~ 1e-9, so 1e-7 is a safe bound.
+  const auto law = test::law_of(kGlass, 0.3, 0.0);
+  const double rs = 0.5 * kR;
+  for (double h : {1e-8, 1e-6}) {
+    const double dh = 1e-4 * h;
+    const double fd = (law.normal_force(rs, h + dh) - law.normal_force(rs, h - dh)) / (2 * dh);
+    EXPECT_NEAR(law.normal_stiffness(rs, h), fd, 1e-7 * fd);
+  }
+}
+
+TEST(HertzMindlin, TangentialLoadingFollowsMindlinThenCoulomb) {
+  // At fixed overlap, a constant tangential velocity gives F_T = K_T u with
+  // K_T = 2 (1 - nu) / (2 - nu) K_N until |F_T| = mu F_N^e, then sliding at the bound.
+  const double mu = 0.3;
+  const auto law = test::law_of(kGlass, mu, 0.0);
+  const double h = 1e-6, dt = 1e-9, v = 1e-2;  // du = 1e-11 m per step; slides at u ~ 0.24 h
+  const double kn = law.normal_stiffness(0.5 * kR, h);
+  const double kt = 2 * (1 - 0.3) / (2 - 0.3) * kn;
+  const double bound = mu * law.normal_force(0.5 * kR, h);
+  ContactHistory hist;
+  int slid_at = -1;
+  for (int s = 1; s <= 200000 && slid_at < 0; ++s) {
+    const ContactResult c = hertz_mindlin(law, pair_along_z(h, Vec3(v, 0, 0)), hist, dt);
+    hist = c.history;
+    const double u = s * v * dt;
+    if (!c.sliding) {
+      // Elastic: the sum of s equal increments; rounding only (1e-10 relative).
+      EXPECT_NEAR(c.history.tangential_force.x(), kt * u, 1e-10 * kt * u);
+    } else {
+      slid_at = s;
+      EXPECT_NEAR(c.history.tangential_force.norm(), bound, 1e-12 * bound);
+      EXPECT_GE(kt * u, bound * (1 - 1e-9));  // sliding starts once K_T u reaches the bound
+      EXPECT_LT(kt * (u - v * dt), bound);
+    }
+    // Force on i is along +x: j moving +x drags i along.
+    EXPECT_GT(c.force_on_i.x(), 0.0);
+  }
+  ASSERT_GT(slid_at, 0) << "the contact never slid";
+  // Further sliding keeps the force at the Coulomb bound.
+  for (int s = 0; s < 100; ++s) hist = hertz_mindlin(law, pair_along_z(h, Vec3(v, 0, 0)), hist, dt).history;
+  EXPECT_NEAR(hist.tangential_force.norm(), bound, 1e-12 * bound);
+}
+
+TEST(HertzMindlin, NoEnergyIsCreatedOverALoadingCycle) {
+  // Cycle: tangential displacement u1 at overlap h1, normal unloading to h2 at
+  // fixed u, tangential return to u = 0, normal reloading to h1. With the
+  // rescaling F_T *= K_T(h2)/K_T(h1) on unloading, the work done on the contact
+  // over the cycle is W = (K_T(h1) - K_T(h2)) u1^2 / 2 >= 0 (the energy stored
+  // in the spring is released in proportion); without it, the contact would
+  // return more work than it received. Trapezoidal work with 4e4 steps: 1e-3.
+  const auto law = test::law_of(kGlass, 10.0, 0.0);  // no sliding in this cycle
+  const double h1 = 2e-6, h2 = 1e-6, u1 = 2e-8, dt = 1e-9;
+  const int steps = 10000;
+  ContactHistory hist = hertz_mindlin(law, pair_along_z(h1, Vec3::Zero()), {}, dt).history;
+  double work = 0.0;
+  double h = h1;
+  auto advance = [&](double dh, double du) {
+    const Vec3 f_before = hist.tangential_force;
+    const double fn_before = law.normal_force(0.5 * kR, h);
+    h += dh;
+    const ContactResult c = hertz_mindlin(law, pair_along_z(h, Vec3(du / dt, 0, -dh / dt)), hist, dt);
+    hist = c.history;
+    // The agent moves j by (du, 0, -dh): against -F_T tangentially, against F_N normally.
+    work += 0.5 * (f_before.x() + hist.tangential_force.x()) * du +
+            0.5 * (fn_before + c.normal_elastic) * dh;
+  };
+  for (int s = 0; s < steps; ++s) advance(0.0, u1 / steps);
+  const double ft_loaded = hist.tangential_force.x();
+  for (int s = 0; s < steps; ++s) advance((h2 - h1) / steps, 0.0);
+  const double k1 = law.tangential_ratio() * law.normal_stiffness(0.5 * kR, h1);
+  const double k2 = law.tangential_ratio() * law.normal_stiffness(0.5 * kR, h2);
+  // The rescaling compounds step by step into exactly K_T(h2)/K_T(h1).
+  EXPECT_NEAR(hist.tangential_force.x(), ft_loaded * k2 / k1, 1e-9 * ft_loaded);
+  for (int s = 0; s < steps; ++s) advance(0.0, -u1 / steps);
+  EXPECT_NEAR(hist.tangential_force.x(), 0.0, 1e-9 * ft_loaded);  // no residual force
+  for (int s = 0; s < steps; ++s) advance((h1 - h2) / steps, 0.0);
+  const double expected = 0.5 * (k1 - k2) * u1 * u1;
+  EXPECT_GT(work, 0.0);
+  EXPECT_NEAR(work, expected, 1e-3 * expected);
+}
+
+namespace {
+
+// Rotate a loaded pair rigidly by pi/2 about the y axis (perpendicular to the
+// normal), in `steps` steps, and return F_T in the pair's frame relative to its
+// initial value (rotated back).
+Vec3 rigid_rotation_drift(LeverArm lever, double& ft0_norm) {
+  auto law = test::law_of(kGlass, 0.3, 0.0);
+  law.lever_arm = lever;
+  const double h = 1e-6, dt = 1e-9;
+  ContactHistory hist;
+  for (int s = 0; s < 2000; ++s) hist = hertz_mindlin(law, pair_along_z(h, Vec3(1e-3, 0, 0)), hist, dt).history;
+  const Vec3 ft0 = hist.tangential_force;
+  ft0_norm = ft0.norm();
+  const int steps = 20000;
+  const double omega = (std::numbers::pi / 2) / (steps * dt);
+  const Vec3 spin(0, omega, 0);
+  Eigen::AngleAxisd rot(0.0, Vec3::UnitY());
+  for (int s = 1; s <= steps; ++s) {
+    rot = Eigen::AngleAxisd(s * omega * dt, Vec3::UnitY());
+    PairKinematics k = pair_along_z(h, Vec3::Zero());
+    k.branch = rot * k.branch;
+    k.relative_velocity = spin.cross(k.branch);  // v_j - v_i of a rigid rotation
+    k.omega_i = spin;
+    k.omega_j = spin;
+    hist = hertz_mindlin(law, k, hist, dt).history;
+  }
+  return rot.inverse() * hist.tangential_force - ft0;
+}
+
+}  // namespace
+
+TEST(HertzMindlin, RigidRotationLeavesTheForceInThePairFrame) {
+  // With the mid-overlap contact point (default), the contact-point velocity of
+  // a rigid rotation is zero, and step 1 turns F_T with the pair: after a
+  // quarter turn in 20000 steps, F_T in the pair frame is unchanged to 1e-9 of
+  // its magnitude (rounding of 20000 projections).
+  double ft0 = 0.0;
+  const Vec3 drift = rigid_rotation_drift(LeverArm::ContactPoint, ft0);
+  EXPECT_LT(drift.norm(), 1e-9 * ft0);
+}
+
+TEST(HertzMindlin, RadiusLeverArmIsNotObjective) {
+  // Documents the reason for the default: with lever arms R (MODEL.md's formula
+  // as written) the same rotation adds K_T h theta ~ 1.2 F_N theta to F_T, far
+  // above the 1e-6 of the default (here it saturates at the Coulomb bound).
+  double ft0 = 0.0;
+  const Vec3 drift = rigid_rotation_drift(LeverArm::Radius, ft0);
+  EXPECT_GT(drift.norm(), 0.1 * ft0);
+}
+
+TEST(HertzMindlin, SeparatedGrainsForgetTheirHistory) {
+  const auto law = test::law_of(kGlass, 0.3, 0.98);
+  ContactHistory hist;
+  hist.tangential_force = Vec3(1e-4, 0, 0);
+  hist.tangential_stiffness = 1e5;
+  const ContactResult c = hertz_mindlin(law, pair_along_z(-1e-9, Vec3::Zero()), hist, 1e-9);
+  EXPECT_FALSE(c.touching);
+  EXPECT_EQ(c.history.tangential_force, Vec3::Zero());
+  EXPECT_EQ(c.history.tangential_stiffness, 0.0);
+  EXPECT_EQ(c.force_on_i, Vec3::Zero());
+}
+
+TEST(HertzMindlin, DampingNeverMakesTheForceAttractive) {
+  // Fast separation: F_N^e + F_N^v < 0 would pull; the total is clamped at 0.
+  const auto law = test::law_of(kGlass, 0.3, 0.98);
+  const ContactResult c = hertz_mindlin(law, pair_along_z(1e-8, Vec3(0, 0, 10.0)), {}, 1e-9);
+  ASSERT_TRUE(c.touching);
+  EXPECT_EQ(c.normal_total, 0.0);
+  EXPECT_GT(c.normal_elastic, 0.0);
+}
+
+TEST(HertzMindlin, TorquesMatchTheLeverArms) {
+  // tau_i = l_i n x F_T with l_i = R_i - h/2 (default): check one configuration by hand.
+  const auto law = test::law_of(kGlass, 0.3, 0.0);
+  const double h = 1e-6;
+  const ContactResult c = hertz_mindlin(law, pair_along_z(h, Vec3(1e-3, 0, 0)), {}, 1e-9);
+  const Vec3 ft = c.history.tangential_force;
+  const Vec3 expected = (kR - 0.5 * h) * Vec3::UnitZ().cross(ft);
+  EXPECT_NEAR((c.torque_i - expected).norm(), 0.0, 1e-15 * ft.norm() * kR);
+  EXPECT_NEAR((c.torque_j - expected).norm(), 0.0, 1e-15 * ft.norm() * kR);
+}

@@ -1,0 +1,124 @@
+// The force pass of the simulation: invariants (Newton's third law, balance of
+// angular momentum), agreement with the all-pairs reference path, independence
+// from the thread count and from the neighbour-list skin.
+#include <gtest/gtest.h>
+
+#include <cstring>
+
+#include "support/packings.hpp"
+
+using namespace packwave;
+
+namespace {
+
+const Material kGlass = test::glass();
+
+Mat3 sheared_shape() {
+  Mat3 h;
+  h << 1.0, 0.3, 0.1, 0.0, 1.1, -0.2, 0.0, 0.0, 0.9;
+  return h;
+}
+
+Simulation frictional_packing(int threads = 1, double skin_diameters = 0.1) {
+  Simulation sim = test::dense_random(kGlass, test::law_of(kGlass, 0.3, 0.98), 400, 0.62, 21, 1e-2, 50.0,
+                                      sheared_shape(), threads);
+  IntegrationParams ip = sim.integration();
+  ip.skin = skin_diameters * kGlass.diameter;
+  return Simulation(sim.material(), sim.law(), sim.cell(), sim.grains(), ip, sim.control(), threads);
+}
+
+double max_force(const Simulation& sim) {
+  double m = 0.0;
+  for (const auto& f : sim.grains().force) m = std::max(m, f.norm());
+  return m;
+}
+
+}  // namespace
+
+TEST(Simulation, ForcesObeyNewtonsThirdLaw) {
+  Simulation sim = frictional_packing();
+  sim.run(50);  // build up tangential forces
+  Vec3 total = Vec3::Zero();
+  double scale = 0.0;
+  for (const auto& f : sim.grains().force) {
+    total += f;
+    scale += f.norm();
+  }
+  ASSERT_GT(scale, 0.0);
+  EXPECT_LT(total.norm(), 1e-13 * scale);
+}
+
+TEST(Simulation, ContactTorquesBalanceAngularMomentum) {
+  // Sum over grains of tau plus sum over pairs of r_ij x f_j is zero when the
+  // lever arms add up to |r_ij| (the default contact point).
+  Simulation sim = frictional_packing();
+  sim.run(50);
+  Vec3 total = Vec3::Zero();
+  double scale = 0.0;
+  for (const auto& t : sim.grains().torque) {
+    total += t;
+    scale += t.norm();
+  }
+  const auto pairs = sim.neighbors().pairs();
+  for (size_t p = 0; p < pairs.size(); ++p) {
+    const Vec3 r = sim.branch(pairs[p]);
+    total += r.cross(Vec3(-sim.pair_forces().force_on_i[p]));
+  }
+  ASSERT_GT(scale, 0.0);
+  EXPECT_LT(total.norm(), 1e-12 * scale);
+}
+
+TEST(Simulation, FastPathMatchesTheAllPairsReference) {
+  // Same contact law, same history: the only difference is the summation order
+  // and the wrapped vs unwrapped coordinates, so 1e-9 of the largest force.
+  Simulation sim = frictional_packing();
+  sim.run(100);
+  const ReferenceForces ref = reference_forces(sim);
+  sim.compute_forces();
+  const double fmax = max_force(sim);
+  ASSERT_GT(fmax, 0.0);
+  const double lever = kGlass.diameter;
+  for (Index k = 0; k < sim.grains().size(); ++k) {
+    EXPECT_NEAR((sim.grains().force[k] - ref.force[k]).norm(), 0.0, 1e-9 * fmax) << "grain " << k;
+    EXPECT_NEAR((sim.grains().torque[k] - ref.torque[k]).norm(), 0.0, 1e-9 * fmax * lever) << "grain " << k;
+  }
+  EXPECT_LT((sim.stress() - ref.stress).norm(), 1e-9 * sim.stress().norm());
+}
+
+TEST(Simulation, SameBitsForAnyThreadCount) {
+  Simulation one = frictional_packing(1);
+  Simulation two = frictional_packing(2);
+  one.run(300);
+  two.run(300);
+  const auto& a = one.grains();
+  const auto& b = two.grains();
+  ASSERT_EQ(a.size(), b.size());
+  EXPECT_EQ(std::memcmp(a.reduced.data(), b.reduced.data(), a.reduced.size() * sizeof(Vec3)), 0);
+  EXPECT_EQ(std::memcmp(a.velocity.data(), b.velocity.data(), a.velocity.size() * sizeof(Vec3)), 0);
+  EXPECT_EQ(std::memcmp(a.omega.data(), b.omega.data(), a.omega.size() * sizeof(Vec3)), 0);
+  EXPECT_EQ(std::memcmp(one.stress().data(), two.stress().data(), sizeof(Mat3)), 0);
+}
+
+TEST(Simulation, ContactHistorySurvivesNeighbourRebuilds) {
+  // Two skins rebuild the list at different steps; if history were lost at a
+  // rebuild, tangential forces (hence forces) would differ at order one. With
+  // history carried, only rounding differs: 1e-6 of the largest force.
+  Simulation thin = frictional_packing(1, 0.005);
+  Simulation thick = frictional_packing(1, 0.5);
+  thin.run(1500);
+  thick.run(1500);
+  EXPECT_GT(thin.neighbors().builds(), thick.neighbors().builds() + 3);
+  const double fmax = max_force(thick);
+  for (Index k = 0; k < thin.grains().size(); ++k)
+    ASSERT_NEAR((thin.grains().force[k] - thick.grains().force[k]).norm(), 0.0, 1e-6 * fmax) << "grain " << k;
+}
+
+TEST(Simulation, BlowUpIsReportedNotHidden) {
+  // A time step 100 times too large: the run must stop with NumericalTrouble.
+  Simulation sim = frictional_packing();
+  sim.set_time_step(2e-6);
+  const RunReport r = sim.run(2000);
+  EXPECT_EQ(r.status, RunStatus::NumericalTrouble);
+  EXPECT_FALSE(r.message.empty());
+  EXPECT_LT(r.steps, 2000);
+}

@@ -1,0 +1,82 @@
+// State files: a save/load round trip resumes bit for bit; damaged files are
+// rejected with a message naming the file.
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <filesystem>
+
+#include "core/errors.hpp"
+#include "io/state_file.hpp"
+#include "support/packings.hpp"
+
+using namespace packwave;
+
+namespace {
+
+const Material kGlass = test::glass();
+
+Simulation running_packing() {
+  Simulation sim = test::dense_random(kGlass, test::law_of(kGlass, 0.3, 0.98), 300, 0.57, 5, 1e-2, 50.0);
+  CellControl c = CellControl::isotropic_pressure(1e6);
+  sim.set_control(c);
+  sim.run(200);
+  return sim;
+}
+
+template <class T>
+bool same_bits(const std::vector<T>& a, const std::vector<T>& b) {
+  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0;
+}
+
+}  // namespace
+
+TEST(StateFile, ResumedRunContinuesBitForBit) {
+  Simulation straight = running_packing();
+  Simulation resumed = decode_state(encode_state(straight), "memory");
+  EXPECT_EQ(encode_state(resumed), encode_state(straight));  // the round trip itself is exact
+  straight.run(700);
+  resumed.run(700);
+  EXPECT_EQ(straight.step(), resumed.step());
+  EXPECT_TRUE(same_bits(straight.grains().reduced, resumed.grains().reduced));
+  EXPECT_TRUE(same_bits(straight.grains().velocity, resumed.grains().velocity));
+  EXPECT_TRUE(same_bits(straight.grains().omega, resumed.grains().omega));
+  EXPECT_EQ(std::memcmp(straight.cell().matrix().data(), resumed.cell().matrix().data(), sizeof(Mat3)), 0);
+  EXPECT_EQ(encode_state(straight), encode_state(resumed));
+}
+
+TEST(StateFile, SavedFileLoadsBack) {
+  const Simulation sim = running_packing();
+  const auto path = std::filesystem::temp_directory_path() / "packwave_test_state.pwstate";
+  save_state(path, sim);
+  const Simulation back = load_state(path);
+  EXPECT_EQ(encode_state(back), encode_state(sim));
+  std::filesystem::remove(path);
+}
+
+TEST(StateFile, TruncatedFileIsRejected) {
+  const std::string bytes = encode_state(running_packing());
+  for (size_t cut : {size_t(4), size_t(20), bytes.size() / 2, bytes.size() - 1}) {
+    try {
+      (void)decode_state(bytes.substr(0, cut), "cut.pwstate");
+      FAIL() << "accepted a file cut at " << cut;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("cut.pwstate"), std::string::npos);
+    }
+  }
+}
+
+TEST(StateFile, CorruptedFileIsRejectedByTheChecksum) {
+  std::string bytes = encode_state(running_packing());
+  bytes[bytes.size() / 2] ^= 0x10;
+  try {
+    (void)decode_state(bytes, "flip.pwstate");
+    FAIL() << "accepted a corrupted file";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("checksum"), std::string::npos) << e.what();
+  }
+}
+
+TEST(StateFile, OtherFilesAreRejected) {
+  EXPECT_THROW((void)decode_state("LAMMPS data file\n", "x.data"), InputError);
+  EXPECT_THROW((void)load_state("/nonexistent/dir/state.pwstate"), InputError);
+}
