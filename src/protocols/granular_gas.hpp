@@ -10,6 +10,7 @@
 // converges in tens of sweeps; the result is a random non-overlapping state
 // at exactly Phi0 (the cell is never rescaled). Radii: a/2 (1 + p (2u - 1)),
 // u uniform in [0,1), p the polydispersity (0 for the paper's equal beads).
+// Grains are numbered along a Morton curve (memory locality of neighbours).
 #pragma once
 
 #include <cstdint>

@@ -1,0 +1,63 @@
+// Timed throughput run: particle-steps per second per core of full time steps
+// (Verlet list rebuilds included) on dense frictional packings, for several
+// sizes and thread counts, and the memory per grain. Median of `repeats` runs.
+//   build/bench/bench_throughput [grains...]     (default 4000 100000 1000000)
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdlib>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "dense_packing.hpp"
+
+using namespace packwave;
+
+namespace {
+
+double resident_mib() {
+  std::ifstream f("/proc/self/status");
+  std::string key;
+  while (f >> key) {
+    if (key == "VmRSS:") {
+      double kib = 0;
+      f >> kib;
+      return kib / 1024.0;
+    }
+    std::getline(f, key);
+  }
+  return 0.0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::vector<long> sizes;
+  for (int k = 1; k < argc; ++k) sizes.push_back(std::atol(argv[k]));
+  if (sizes.empty()) sizes = {4000, 100000, 1000000};
+  const int repeats = 3;
+  fmt::print("{:>9} {:>7} {:>7} {:>12} {:>16} {:>14} {:>12}\n", "grains", "threads", "steps", "wall_s",
+             "p-steps/s/core", "pairs/grain", "bytes/grain");
+  for (long n : sizes) {
+    for (int threads : {1, 2}) {
+      const double before = resident_mib();
+      Simulation sim = bench::dense_packing(static_cast<Index>(n), threads);
+      const double bytes_per_grain = (resident_mib() - before) * 1024.0 * 1024.0 / double(n);
+      const long steps = std::max(20L, 40000000L / n);
+      std::vector<double> rates;
+      double wall = 0.0;
+      for (int r = 0; r < repeats; ++r) {
+        const auto t0 = std::chrono::steady_clock::now();
+        sim.run(steps);
+        wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        rates.push_back(double(steps) * double(n) / wall / threads);
+      }
+      std::sort(rates.begin(), rates.end());
+      fmt::print("{:>9} {:>7} {:>7} {:>12.3f} {:>16.4g} {:>14.2f} {:>12.0f}\n", n, threads, steps, wall,
+                 rates[repeats / 2], double(sim.neighbors().pairs().size()) / double(n), bytes_per_grain);
+    }
+  }
+  return 0;
+}
