@@ -38,8 +38,8 @@ int main(int argc, char** argv) {
   for (int k = 1; k < argc; ++k) sizes.push_back(std::atol(argv[k]));
   if (sizes.empty()) sizes = {4000, 100000, 1000000};
   const int repeats = 3;
-  fmt::print("{:>9} {:>7} {:>7} {:>12} {:>16} {:>14} {:>12}\n", "grains", "threads", "steps", "wall_s",
-             "p-steps/s/core", "pairs/grain", "bytes/grain");
+  fmt::print("{:>9} {:>7} {:>7} {:>12} {:>16} {:>14} {:>12} {:>14}\n", "grains", "threads", "steps", "wall_s",
+             "p-steps/s/core", "pairs/grain", "bytes/grain", "steps/rebuild");
   for (long n : sizes) {
     for (int threads : {1, 2}) {
       const double before = resident_mib();
@@ -48,6 +48,7 @@ int main(int argc, char** argv) {
       const long steps = std::max(20L, 40000000L / n);
       std::vector<double> rates;
       double wall = 0.0;
+      const long builds0 = sim.neighbors().builds();
       for (int r = 0; r < repeats; ++r) {
         const auto t0 = std::chrono::steady_clock::now();
         sim.run(steps);
@@ -55,8 +56,10 @@ int main(int argc, char** argv) {
         rates.push_back(double(steps) * double(n) / wall / threads);
       }
       std::sort(rates.begin(), rates.end());
-      fmt::print("{:>9} {:>7} {:>7} {:>12.3f} {:>16.4g} {:>14.2f} {:>12.0f}\n", n, threads, steps, wall,
-                 rates[repeats / 2], double(sim.neighbors().pairs().size()) / double(n), bytes_per_grain);
+      const double per_build = double(repeats * steps) / double(std::max(1L, sim.neighbors().builds() - builds0));
+      fmt::print("{:>9} {:>7} {:>7} {:>12.3f} {:>16.4g} {:>14.2f} {:>12.0f} {:>14.0f}\n", n, threads, steps, wall,
+                 rates[repeats / 2], double(sim.neighbors().pairs().size()) / double(n), bytes_per_grain,
+                 per_build);
     }
   }
   return 0;

@@ -1,0 +1,31 @@
+#!/usr/bin/env bash
+# Install the Debian packages packwave needs (when missing) and build it in
+# ./build (Release). Safe to run again: installs and builds only what changed.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+packages=(
+  build-essential cmake ninja-build pkg-config  # toolchain
+  libeigen3-dev                                 # small dense algebra (Vec3, Mat3)
+  libtomlplusplus-dev                           # TOML configuration
+  libcli11-dev                                  # command line
+  libfmt-dev                                    # formatting
+  libgtest-dev libgmock-dev                     # tests
+  libbenchmark-dev                              # benchmarks
+  lammps                                        # cross-check test (lmp)
+)
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  SUDO=""
+  [ "$(id -u)" -eq 0 ] || SUDO="sudo"
+  echo "bootstrap: installing ${missing[*]}"
+  $SUDO apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}" > /dev/null
+fi
+
+jobs=$(nproc 2>/dev/null || echo 2)
+[ -f build/build.ninja ] || cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release > /dev/null
+cmake --build build --parallel "$jobs"
