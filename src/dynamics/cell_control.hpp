@@ -15,9 +15,12 @@
 // l_a the length of cell vector a, so mass_factor = 1 gives the cell the inertia
 // of the sample itself; the damping rate is a fraction of the critical one for
 // the estimated stiffness of the packing at the reference pressure:
-//     gamma_a = 2 damping_ratio sqrt(B_est / M_a),
+//     gamma_a = 2 damping_ratio sqrt(B_est / M_a) * clamp(sigma_aa / sigma_target_a, 0, 1),
 //     B_est   = z Phi K_N(<F>) / (3 pi a),  <F> = pi a^2 P / (z Phi),  z = 6, Phi = 0.64
-// (the effective-medium bulk modulus of MODEL.md section 9). The strain rate is
+// (the effective-medium bulk modulus of MODEL.md section 9). The last factor
+// switches the damping off while the sample is loose (a gas has no stiffness to
+// oscillate against, and a damped cell would compress it more slowly the larger
+// the cell, as 1 / l_a); it is full once the stress reaches the target. The strain rate is
 // capped so that the inertia number never exceeds I_max:
 //     |eps_dot_a| <= I_max sqrt(a P_ref / m).
 // The damping term is integrated implicitly, so the law is stable for any gamma.

@@ -190,7 +190,9 @@ void Simulation::update_cell_rate() {
       if (control_.mode[a] != AxisControl::Stress) continue;
       const double len = cell_.matrix().col(a).norm();
       const double m_cell = control_.mass_factor * density * len * len;
-      const double gamma = 2.0 * control_.damping_ratio * std::sqrt(b_est / m_cell);
+      const double target = control_.target_stress[a];
+      const double loaded = target > 0.0 ? std::clamp(stress_(a, a) / target, 0.0, 1.0) : 1.0;
+      const double gamma = 2.0 * control_.damping_ratio * std::sqrt(b_est / m_cell) * loaded;
       double rate = velocity_gradient_(a, a);
       rate = (rate + dt * (stress_(a, a) - control_.target_stress[a]) / m_cell) / (1.0 + dt * gamma);
       L(a, a) = std::clamp(rate, -cap, cap);
