@@ -110,6 +110,7 @@ void Simulation::compute_forces() {
   const Index nblocks = (np + kStressBlock - 1) / kStressBlock;
   std::vector<Mat3> partial(static_cast<size_t>(nblocks), Mat3::Zero());
   const Grains& g = grains_;
+  const HertzMindlinParams law = law_;  // a local copy: no aliasing with the outputs
 
 #pragma omp parallel for schedule(static) num_threads(threads_)
   for (Index b = 0; b < nblocks; ++b) {
@@ -127,7 +128,7 @@ void Simulation::compute_forces() {
         history_[p] = ContactHistory{};
         continue;
       }
-      const ContactResult c = hertz_mindlin(law_, kinematics(g, pr, r, L), history_[p], dt);
+      const ContactResult c = hertz_mindlin(law, kinematics(g, pr, r, L), history_[p], dt);
       pair_.force_on_i[p] = c.force_on_i;
       pair_.torque_i[p] = c.torque_i;
       pair_.torque_j[p] = c.torque_j;
