@@ -20,7 +20,7 @@ packwave_module(dynamics SOURCES dynamics/grains.cpp dynamics/cell_control.cpp
                 dynamics/simulation.cpp dynamics/equilibrium.cpp
                 DEPS packwave::geometry packwave::contact fmt::fmt OpenMP::OpenMP_CXX)
 packwave_module(analysis SOURCES analysis/packing_stats.cpp DEPS packwave::dynamics)
-packwave_module(protocols SOURCES protocols/granular_gas.cpp protocols/compression.cpp
+packwave_module(protocols SOURCES protocols/granular_gas.cpp protocols/compression.cpp protocols/mixing.cpp protocols/preparation.cpp protocols/pressure_path.cpp
                 DEPS packwave::dynamics packwave::analysis)
 packwave_module(io SOURCES io/atomic_file.cpp io/state_file.cpp io/lammps_data.cpp io/vtk_writer.cpp
                 DEPS packwave::dynamics fmt::fmt)

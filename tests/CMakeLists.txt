@@ -23,6 +23,7 @@ packwave_test(test_hertz_impact physics physics/test_hertz_impact.cpp)
 packwave_test(test_fcc_stress physics physics/test_fcc_stress.cpp)
 packwave_test(test_energy physics physics/test_energy.cpp)
 packwave_test(test_stress_control physics physics/test_stress_control.cpp)
+packwave_test(test_procedures physics physics/test_procedures.cpp)
 
 # Command-line tests: bad input gives one clear error and a non-zero exit.
 add_test(NAME cli_bad_input COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/bad_input.sh $<TARGET_FILE:packwave>)

@@ -7,7 +7,9 @@
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <optional>
@@ -24,6 +26,7 @@
 #include "io/vtk_writer.hpp"
 #include "packwave/progress.hpp"
 #include "protocols/compression.hpp"
+#include "protocols/preparation.hpp"
 
 namespace fs = std::filesystem;
 using namespace packwave;
@@ -272,20 +275,18 @@ int cmd_prepare(const PrepareOptions& o, const Common& common) {
     if (!(*o.pressure > 0.0)) throw InputError("--pressure must be positive (Pa)");
     cfg.preparation.pressure = *o.pressure;
   }
-  if (o.protocol == "A") cfg.preparation.friction = 0.0;
-  else if (o.protocol == "B") cfg.preparation.friction = 0.02;
-  else if (o.protocol == "D") cfg.preparation.friction = cfg.contact.friction;
-  else throw InputError(fmt::format("--protocol: '{}' is not one of A, B, D", o.protocol));
+  const Protocol protocol = parse_protocol(o.protocol);
   if (cfg.preparation.grains < 2) throw InputError("--grains must be at least 2");
   fs::create_directories(o.output);
 
-  Simulation sim = make_gas_simulation(cfg);
-  const CompressionParams cp = compression_for(cfg, cfg.preparation.pressure);
+  const PreparationPlan plan = preparation_plan(cfg, protocol);
+  Simulation sim = make_gas_simulation(cfg, assembly_friction(plan));
+  const EquilibriumTolerances& tol = plan.compression.tolerances;
   cli::Progress progress(common.json);
   long last_step = 0;
   auto last_time = std::chrono::steady_clock::now();
   double rate = 0.0;
-  const CompressionProgress cb = [&](const Simulation& s, const EquilibriumResiduals& r) {
+  const auto cb = [&](const std::string& stage, const Simulation& s, const EquilibriumResiduals& r) {
     const auto now = std::chrono::steady_clock::now();
     const double dtw = std::chrono::duration<double>(now - last_time).count();
     if (dtw > 0.5) {
@@ -294,14 +295,13 @@ int cmd_prepare(const PrepareOptions& o, const Common& common) {
       last_time = now;
     }
     progress.update(fmt::format("{}  step {}  P {:.4g} Pa  Phi {:.4f}  worst residual/tol {:.3g} "
-                                "(force {:.2e}/{:.0e})  {:.3g} steps/s  budget left {:.0f} s",
-                                o.protocol, s.step(), s.pressure(), s.solid_fraction(),
-                                r.worst_ratio(cp.tolerances), r.force, cp.tolerances.force, rate,
-                                (cp.max_steps - s.step()) / std::max(rate, 1e-9)));
+                                "(force {:.2e}/{:.0e})  {:.3g} steps/s",
+                                stage, s.step(), s.pressure(), s.solid_fraction(), r.worst_ratio(tol),
+                                r.force, tol.force, rate));
     return true;
   };
   const auto t0 = std::chrono::steady_clock::now();
-  const CompressionOutcome out = compress_to_equilibrium(sim, cp, cb);
+  const PreparationOutcome out = prepare_packing(sim, plan, cb);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   progress.finish();
 
@@ -317,28 +317,161 @@ int cmd_prepare(const PrepareOptions& o, const Common& common) {
       .add("steps", out.steps)
       .add("wall_seconds", wall)
       .add("threads", sim.threads())
-      .add("time_step", sim.integration().time_step)
+      .add("time_step", plan.time_step)
       .add("state", state_path.string());
+  if (out.mixing) {
+    JsonObject m;
+    m.add("contacts_after_dilation", static_cast<long>(out.mixing->contacts_after_dilation))
+        .add("msd", out.mixing->msd)
+        .add("reached", out.mixing->reached)
+        .add("plateau", out.mixing->plateau)
+        .add("steps", out.mixing->steps)
+        .add("time_step", out.mixing->time_step);
+    j.add("mixing", m);
+  }
+  if (!out.equilibrium) j.add("failed_stage", out.failed_stage);
   write_file_atomically(fs::path(o.output) / "summary.json", j.str() + "\n");
   if (common.json) {
     fmt::print("{}\n", j.str());
   } else {
     fmt::print("protocol {} (assembly friction {}), {} grains, seed {}, P0 = {:.4g} Pa\n", o.protocol,
-               cfg.preparation.friction, s.grains, cfg.preparation.seed, cfg.preparation.pressure);
+               assembly_friction(plan), s.grains, cfg.preparation.seed, cfg.preparation.pressure);
+    if (out.mixing)
+      fmt::print("mixing              {} steps, mean square displacement {:.3g} a^2 (target {}{}), {} "
+                 "contacts after dilation\n",
+                 out.mixing->steps, out.mixing->msd, plan.mixing.msd_target,
+                 out.mixing->reached ? ", reached" : (out.mixing->plateau ? ", levelled off" : ", budget spent"),
+                 out.mixing->contacts_after_dilation);
     print_stats(s);
-    fmt::print("equilibrium         {}  ({})\n", out.equilibrium ? "yes" : "NO",
-               residual_text(out.residuals, cp.tolerances));
+    fmt::print("equilibrium         {}  ({})\n", out.equilibrium ? "yes" : "NO", residual_text(out.residuals, tol));
     fmt::print("steps               {} in {:.2f} s\n", out.steps, wall);
-    fmt::print("wrote               {} and {}\n", state_path.string(),
-               (fs::path(o.output) / "summary.json").string());
+    fmt::print("wrote               {} and {}\n", state_path.string(), (fs::path(o.output) / "summary.json").string());
   }
   if (out.status == RunStatus::NumericalTrouble) {
-    std::fprintf(stderr, "packwave: numerical trouble: %s\n", out.message.c_str());
+    std::fprintf(stderr, "packwave: numerical trouble in %s: %s\n", out.failed_stage.c_str(), out.message.c_str());
     return 1;
   }
   if (!out.equilibrium) {
-    std::fprintf(stderr, "packwave: no equilibrium within %ld steps: %s\n", out.steps,
-                 residual_text(out.residuals, cp.tolerances).c_str());
+    std::fprintf(stderr, "packwave: no equilibrium in %s within the step budget: %s\n", out.failed_stage.c_str(),
+                 residual_text(out.residuals, tol).c_str());
+    return 1;
+  }
+  if (out.mixing && !out.mixing->reached)
+    std::fprintf(stderr, "packwave: note: the mixing ended %s at a mean square displacement of %.3g a^2 "
+                 "(target %.3g)\n", out.mixing->plateau ? "on a plateau" : "at mixing.max_steps",
+                 out.mixing->msd, plan.mixing.msd_target);
+  return 0;
+}
+
+struct CompressOptions {
+  std::string file;
+  std::string pressures;
+  bool cycle = false;
+  std::string output;
+  bool resume = false;
+};
+
+std::vector<double> parse_pressures(const std::string& text) {
+  if (text.empty()) return paper_pressures();
+  std::vector<double> out;
+  std::stringstream ss(text);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    double v = 0.0;
+    size_t used = 0;
+    try {
+      v = std::stod(item, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used != item.size() || !(v > 0.0) || !std::isfinite(v))
+      throw InputError(fmt::format("--pressures: '{}' is not a positive number of pascals", item));
+    out.push_back(v);
+  }
+  if (out.empty()) throw InputError("--pressures: give at least one pressure (Pa), comma-separated");
+  return out;
+}
+
+const char* kPathColumns =
+    "index,branch,target_pressure,pressure,phi,z,z_star,x0,sliding_fraction,mean_normal_force,"
+    "fabric_xx,fabric_yy,fabric_zz,equilibrium,steps,wall_seconds,residual_force,residual_torque,"
+    "residual_stress,residual_kinetic,state";
+
+std::string path_row(const PathResult& r, const std::string& state) {
+  const PackingStats& s = r.stats;
+  const EquilibriumResiduals& q = r.outcome.residuals;
+  return fmt::format("{},{},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{},{},{:.4f},{:.4g},{:.4g},{:.4g},{:.4g},{}",
+                     r.point.index, r.point.unloading ? "unloading" : "loading", r.point.pressure, s.pressure,
+                     s.phi, s.z, s.z_star, s.x0, s.sliding_fraction, s.mean_normal_force, s.fabric(0, 0),
+                     s.fabric(1, 1), s.fabric(2, 2), r.outcome.equilibrium ? "true" : "false", r.outcome.steps,
+                     r.wall_seconds, q.force, q.torque, q.stress, q.kinetic, state);
+}
+
+int cmd_compress(const CompressOptions& o, const Common& common) {
+  const Config cfg = load_common(common);
+  const std::vector<PathPoint> points = path_points(parse_pressures(o.pressures), o.cycle);
+  const fs::path dir(o.output);
+  const fs::path table = dir / "path.csv";
+  std::vector<std::string> rows;
+  size_t first = 0;
+  std::optional<Simulation> sim;
+  if (o.resume && fs::exists(table)) {
+    std::istringstream in(read_file(table));
+    std::string line;
+    std::getline(in, line);
+    if (line != kPathColumns) throw InputError(table.string() + ": not a packwave path table (header differs)");
+    while (std::getline(in, line))
+      if (!line.empty()) rows.push_back(line);
+    for (size_t k = 0; k < rows.size(); ++k) {
+      const auto c1 = rows[k].find(','), c2 = rows[k].find(',', c1 + 1), c3 = rows[k].find(',', c2 + 1);
+      const double p = std::stod(rows[k].substr(c2 + 1, c3 - c2 - 1));
+      if (k >= points.size() || std::abs(p - points[k].pressure) > 1e-6 * points[k].pressure)
+        throw InputError(fmt::format("{}:{}: the table does not follow the requested pressures; use another --output",
+                                     table.string(), k + 2));
+      if (rows[k].find(",false,") != std::string::npos)
+        throw InputError(fmt::format("{}:{}: this step did not reach equilibrium; nothing to resume", table.string(), k + 2));
+    }
+    if (!rows.empty()) {
+      first = rows.size();
+      const std::string state = rows.back().substr(rows.back().rfind(',') + 1);
+      sim.emplace(read_packing(dir / state, cfg, static_cast<int>(cfg.run.threads)));
+    }
+  }
+  if (!sim) {
+    sim.emplace(read_packing(o.file, cfg, static_cast<int>(cfg.run.threads)));
+    // Loaded states carry mu = 0.3; assemblies with less friction (A, B) start
+    // every contact at F_T = 0 (MODEL.md sections 2 and 5).
+    if (sim->law().friction != cfg.contact.friction) sim->set_friction(cfg.contact.friction, true);
+  }
+  fs::create_directories(dir);
+  const double r_min = *std::min_element(sim->grains().radius.begin(), sim->grains().radius.end());
+  cli::Progress progress(common.json);
+  const bool ok = follow_pressure_path(
+      *sim, points, first, [&](double p) { return step_settings(cfg, r_min, p); },
+      [&](const Simulation& s, const PathResult& r) {
+        const std::string name = fmt::format("state_{:02d}_{:.3g}Pa{}", r.point.index, r.point.pressure, kStateExtension);
+        save_state(dir / name, s);
+        rows.push_back(path_row(r, name));
+        std::string text = std::string(kPathColumns) + "\n";
+        for (const auto& row : rows) text += row + "\n";
+        write_file_atomically(table, text);
+        progress.finish();
+        if (!common.json)
+          fmt::print("{:>2} {:>9} P {:>10.4g} Pa  Phi {:.5f}  z* {:.4f}  x0 {:.4f}  equilibrium {}  {} steps  {:.1f} s\n",
+                     r.point.index, r.point.unloading ? "unloading" : "loading", r.stats.pressure, r.stats.phi,
+                     r.stats.z_star, r.stats.x0, r.outcome.equilibrium ? "yes" : "NO", r.outcome.steps, r.wall_seconds);
+        return true;
+      },
+      [&](const Simulation& s, const EquilibriumResiduals& r) {
+        progress.update(fmt::format("step {}  P {:.4g} Pa  Phi {:.4f}  worst residual/tol {:.3g}", s.step(),
+                                    s.pressure(), s.solid_fraction(), r.worst_ratio(cfg.equilibrium)));
+        return true;
+      });
+  progress.finish();
+  if (common.json) fmt::print("{{\n  \"table\": {},\n  \"completed\": {}\n}}\n", JsonObject::quote(table.string()), ok);
+  else fmt::print("wrote {}\n", table.string());
+  if (!ok) {
+    std::fprintf(stderr, "packwave: the path stopped at a step without equilibrium (see %s)\n", table.c_str());
     return 1;
   }
   return 0;
@@ -404,13 +537,24 @@ int main(int argc, char** argv) {
 
   PrepareOptions po;
   auto* c_prep = app.add_subcommand("prepare", "assemble a packing from a granular gas and compress it to equilibrium");
-  c_prep->add_option("--protocol", po.protocol, "A (mu = 0), B (mu0 = 0.02) or D (mu = 0.3)")
-      ->check(CLI::IsMember({"A", "B", "D"}));
+  c_prep->add_option("--protocol", po.protocol,
+                     "A (mu = 0), B (mu0 = 0.02), C (A, dilated, mixed, compressed with mu = 0.3) or D (mu = 0.3)")
+      ->check(CLI::IsMember({"A", "B", "C", "D"}));
   c_prep->add_option("--grains", po.grains, "number of grains (default: preparation.grains)")->check(CLI::Range(2L, 100000000L));
   c_prep->add_option("--seed", po.seed, "random seed (default: preparation.seed)")->check(CLI::NonNegativeNumber);
   c_prep->add_option("--pressure", po.pressure, "assembly pressure P0 [Pa] (default: preparation.pressure)");
   c_prep->add_option("--output", po.output, "output directory (state.pwstate, summary.json)")->required();
   add_common(c_prep, common);
+
+  CompressOptions co;
+  auto* c_comp = app.add_subcommand("compress", "follow an isotropic pressure path from a state, each step to equilibrium");
+  c_comp->add_option("STATE", co.file, "starting equilibrium state")->required()->check(CLI::ExistingFile);
+  c_comp->add_option("--pressures", co.pressures,
+                     "comma-separated pressures [Pa] (default: 1e4,3.16e4,...,1e8, the paper's half-decades)");
+  c_comp->add_flag("--cycle", co.cycle, "come back down the same pressures after the last one");
+  c_comp->add_option("--output", co.output, "output directory (path.csv, one state per pressure)")->required();
+  c_comp->add_flag("--resume", co.resume, "continue a path from the last completed step in --output");
+  add_common(c_comp, common);
 
   std::string conv_in, conv_out;
   auto* c_conv = app.add_subcommand("convert", "convert a packing between state, LAMMPS data and VTK files");
@@ -429,6 +573,7 @@ int main(int argc, char** argv) {
     if (c_run->parsed()) return cmd_run(ro, common);
     if (c_prep->parsed()) return cmd_prepare(po, common);
     if (c_conv->parsed()) return cmd_convert(conv_in, conv_out, common);
+    if (c_comp->parsed()) return cmd_compress(co, common);
   } catch (const InputErrors& e) {
     for (const auto& m : e.messages()) std::fprintf(stderr, "packwave: error: %s\n", m.c_str());
     return 2;

@@ -143,12 +143,28 @@ std::vector<Field> make_schema() {
                    Range{0.0, 1.0, false, true}, [](auto& c) -> auto& { return c.preparation.polydispersity; }));
   s.push_back(real("preparation.pressure", "Pa", "assembly pressure P0", kPositive,
                    [](auto& c) -> auto& { return c.preparation.pressure; }));
-  s.push_back(real("preparation.friction", "-", "friction during the assembly (A: 0, B: 0.02, D: 0.3)", kNonNegative,
-                   [](auto& c) -> auto& { return c.preparation.friction; }));
+  s.push_back(real("preparation.lubricated_friction", "-",
+                   "friction mu0 of the assembly of procedure B (imperfect lubrication); A uses 0, C and D "
+                   "contact.friction",
+                   kNonNegative, [](auto& c) -> auto& { return c.preparation.lubricated_friction; }));
   s.push_back(integer("preparation.max_steps", "-", "step budget of the compression to equilibrium", Range{1.0, 1e15},
                       [](auto& c) -> auto& { return c.preparation.max_steps; }));
   s.push_back(integer("preparation.check_interval", "-", "steps between equilibrium checks", Range{1.0, 1e9},
                       [](auto& c) -> auto& { return c.preparation.check_interval; }));
+  // [mixing]
+  s.push_back(real("mixing.dilation", "-", "procedure C: factor lambda on the cell and the coordinates of the A state",
+                   Range{1.0, 1.5, true, false}, [](auto& c) -> auto& { return c.mixing.dilation; }));
+  s.push_back(real("mixing.velocity", "m/s",
+                   "procedure C: r.m.s. velocity per component of the agitation (elastic frictionless collisions; choice)",
+                   kPositive, [](auto& c) -> auto& { return c.mixing.velocity; }));
+  s.push_back(real("mixing.msd_target", "-", "procedure C: mix until the mean square displacement reaches this, in a^2",
+                   kPositive, [](auto& c) -> auto& { return c.mixing.msd_target; }));
+  s.push_back(integer("mixing.max_steps", "-", "procedure C: step budget of the mixing", Range{1.0, 1e15},
+                      [](auto& c) -> auto& { return c.mixing.max_steps; }));
+  s.push_back(integer("mixing.plateau_window", "-",
+                      "procedure C: the mixing also ends when the MSD grew by less than 2 % over this many steps "
+                      "(0: never)",
+                      Range{0.0, 1e15}, [](auto& c) -> auto& { return c.mixing.plateau_window; }));
   // [run]
   s.push_back(integer("run.threads", "-", "OpenMP threads", Range{1.0, 1024.0},
                       [](auto& c) -> auto& { return c.run.threads; }));
@@ -167,6 +183,7 @@ const std::vector<std::pair<std::string, std::string>> kSections = {
     {"cell", "Stress control of the periodic cell (MODEL.md section 3)"},
     {"equilibrium", "Static equilibrium criterion (MODEL.md section 4)"},
     {"preparation", "Initial gas and assembly (MODEL.md section 5)"},
+    {"mixing", "Dilation and mixing of procedure C (MODEL.md section 5)"},
     {"run", "Execution"},
     {"validation", "Checks on input packings"},
 };

@@ -46,9 +46,17 @@ struct PreparationConfig {
   double initial_solid_fraction = 0.45;  ///< Phi0 [-]
   double polydispersity = 0.0;           ///< relative radius spread [-]
   double pressure = 1e4;                 ///< P0 [Pa]
-  double friction = 0.0;                 ///< mu during assembly (A: 0, B: 0.02, D: 0.3) [-]
+  double lubricated_friction = 0.02;     ///< mu0 of procedure B [-]
   std::int64_t max_steps = 3'000'000;
   std::int64_t check_interval = 200;
+};
+
+struct MixingConfig {
+  double dilation = 1.005;       ///< lambda of procedure C [-]
+  double velocity = 1.0;         ///< r.m.s. agitation velocity per component [m/s]
+  double msd_target = 1.0;       ///< mean square displacement to reach [a^2]
+  std::int64_t max_steps = 2'000'000;
+  std::int64_t plateau_window = 100000;  ///< steps; 0 disables the plateau criterion
 };
 
 struct RunConfig {
@@ -63,6 +71,7 @@ struct Config {
   CellConfig cell;
   EquilibriumTolerances equilibrium;
   PreparationConfig preparation;
+  MixingConfig mixing;
   RunConfig run;
   StateValidation validation;
 

@@ -25,7 +25,7 @@ IntegrationParams integration_for(const Config& config, double min_radius, doubl
   return ip;
 }
 
-Simulation make_gas_simulation(const Config& config) {
+Simulation make_gas_simulation(const Config& config, double friction) {
   const PreparationConfig& p = config.preparation;
   GasParams gp;
   gp.grains = static_cast<Index>(p.grains);
@@ -35,13 +35,46 @@ Simulation make_gas_simulation(const Config& config) {
   GranularGas gas = make_granular_gas(config.material, gp);
   const double r_min = *std::min_element(gas.radii.begin(), gas.radii.end());
   HertzMindlinParams law = config.contact_law();
-  law.friction = p.friction;
+  law.friction = friction;
   CellControl control = CellControl::isotropic_pressure(p.pressure, config.cell.max_inertia_number);
   control.mass_factor = config.cell.mass_factor;
   control.damping_ratio = config.cell.damping_ratio;
   return Simulation(config.material, law, gas.cell, Grains::make(config.material, gas.radii, gas.reduced),
                     integration_for(config, r_min, p.pressure), control,
                     static_cast<int>(config.run.threads));
+}
+
+PreparationPlan preparation_plan(const Config& config, Protocol protocol) {
+  const double p0 = config.preparation.pressure;
+  const double r_min = 0.5 * config.material.diameter * (1.0 - config.preparation.polydispersity);
+  const IntegrationParams ip = integration_for(config, r_min, p0);
+  PreparationPlan plan;
+  plan.protocol = protocol;
+  plan.lubricated_friction = config.preparation.lubricated_friction;
+  plan.loading_friction = config.contact.friction;
+  plan.damping_ratio = config.contact.damping_ratio;
+  plan.free_grain_damping = ip.free_grain_damping;
+  plan.global_damping = ip.global_damping;
+  plan.time_step = ip.time_step;
+  plan.compression = compression_for(config, p0);
+  plan.mixing.dilation = config.mixing.dilation;
+  plan.mixing.velocity = config.mixing.velocity;
+  plan.mixing.msd_target = config.mixing.msd_target;
+  plan.mixing.max_steps = config.mixing.max_steps;
+  plan.mixing.plateau_window = config.mixing.plateau_window;
+  plan.mixing.dt_factor = config.integration.dt_factor;
+  plan.mixing.seed = static_cast<std::uint64_t>(config.preparation.seed);
+  return plan;
+}
+
+StepSettings step_settings(const Config& config, double min_radius, double pressure) {
+  const IntegrationParams ip = integration_for(config, min_radius, pressure);
+  StepSettings st;
+  st.time_step = ip.time_step;
+  st.free_grain_damping = ip.free_grain_damping;
+  st.global_damping = ip.global_damping;
+  st.compression = compression_for(config, pressure);
+  return st;
 }
 
 CompressionParams compression_for(const Config& config, double pressure) {

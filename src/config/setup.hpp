@@ -7,6 +7,8 @@
 #include "config/config.hpp"
 #include "dynamics/simulation.hpp"
 #include "protocols/compression.hpp"
+#include "protocols/preparation.hpp"
+#include "protocols/pressure_path.hpp"
 
 namespace packwave {
 
@@ -18,11 +20,17 @@ namespace packwave {
                                                 double max_pressure);
 
 /// A fresh granular gas of `config.preparation`, at rest, as a simulation with
-/// the assembly friction, under isotropic control at the assembly pressure.
-[[nodiscard]] Simulation make_gas_simulation(const Config& config);
+/// friction `friction`, under isotropic control at the assembly pressure.
+[[nodiscard]] Simulation make_gas_simulation(const Config& config, double friction);
+
+/// The plan of procedure `protocol` with the parameters of the configuration.
+[[nodiscard]] PreparationPlan preparation_plan(const Config& config, Protocol protocol);
 
 /// Compression parameters of the configuration at pressure P [Pa].
 [[nodiscard]] CompressionParams compression_for(const Config& config, double pressure);
+
+/// Settings of a compression-path step at pressure P [Pa] (time step, damping, tolerances).
+[[nodiscard]] StepSettings step_settings(const Config& config, double min_radius, double pressure);
 
 enum class PackingFormat { State, LammpsData };
 

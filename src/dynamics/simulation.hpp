@@ -96,6 +96,8 @@ class Simulation {
   /// true (MODEL.md: switching friction on starts every contact at F_T = 0).
   void set_friction(double mu, bool reset_tangential);
   void set_control(const CellControl& control) { control_ = control; }
+  /// Replace the contact law (e.g. the elastic, frictionless mixing of procedure C).
+  void set_law(const HertzMindlinParams& law) { law_ = law; }
   void set_time_step(double dt) { integration_.time_step = dt; }
   void set_free_grain_damping(double rate) { integration_.free_grain_damping = rate; }
   void set_global_damping(double rate) { integration_.global_damping = rate; }

@@ -16,9 +16,8 @@ using namespace packwave;
 TEST(StressControl, CompressionReachesEquilibriumAtTheTargetPressure) {
   Config cfg;
   cfg.preparation.grains = 150;
-  cfg.preparation.friction = 0.3;
   cfg.preparation.seed = 2;
-  Simulation sim = make_gas_simulation(cfg);
+  Simulation sim = make_gas_simulation(cfg, 0.3);
   const double p = cfg.preparation.pressure;
   const double cap = cfg.material.strain_rate_for_inertia(cfg.cell.max_inertia_number, p);
   double worst_rate = 0.0;
@@ -47,8 +46,7 @@ TEST(StressControl, MixedControlHoldsTheStrainAxis) {
   // vector never changes while x and y reach their target.
   Config cfg;
   cfg.preparation.grains = 80;
-  cfg.preparation.friction = 0.3;
-  Simulation sim = make_gas_simulation(cfg);
+  Simulation sim = make_gas_simulation(cfg, 0.3);
   const double lz = sim.cell().matrix()(2, 2);
   CellControl c = CellControl::isotropic_pressure(1e4);
   c.mode[2] = AxisControl::Strain;

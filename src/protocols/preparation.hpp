@@ -1,0 +1,55 @@
+// The preparation procedures A, B, C, D of MODEL.md section 5, from a granular
+// gas to an equilibrium state at P0:
+//   A  compression with mu = 0 (perfect lubrication);
+//   B  compression with mu0 = 0.02 (imperfect lubrication);
+//   C  an A state, dilated by lambda and mixed at constant volume (mixing.hpp),
+//      then compressed with mu = 0.3 and viscous damping ("vibrated" dry grains);
+//   D  compression with mu = 0.3 (direct frictional assembly).
+#pragma once
+
+#include <optional>
+#include <string>
+
+#include "protocols/compression.hpp"
+#include "protocols/mixing.hpp"
+
+namespace packwave {
+
+enum class Protocol { A, B, C, D };
+
+[[nodiscard]] const char* protocol_name(Protocol p);
+/// "A".."D"; throws InputError otherwise.
+[[nodiscard]] Protocol parse_protocol(const std::string& name);
+
+struct PreparationPlan {
+  Protocol protocol = Protocol::A;
+  double lubricated_friction = 0.02;   ///< mu0 of B [-]
+  double loading_friction = 0.3;       ///< mu of C, D and of every loaded state [-]
+  double damping_ratio = 0.98;         ///< zeta of the compressions [-]
+  double free_grain_damping = 0.0;     ///< rate restored after the mixing of C [1/s]
+  double global_damping = 0.0;         ///< rate restored after the mixing of C [1/s]
+  double time_step = 0.0;              ///< dt of the compressions [s]
+  CompressionParams compression;
+  MixingParams mixing;
+};
+
+struct PreparationOutcome {
+  bool equilibrium = false;
+  long steps = 0;                      ///< all stages
+  EquilibriumResiduals residuals;      ///< of the final stage
+  RunStatus status = RunStatus::Completed;
+  std::string message;
+  std::string failed_stage;            ///< where it stopped, when not in equilibrium
+  std::optional<MixingOutcome> mixing; ///< for C
+};
+
+/// The assembly friction of a procedure (A: 0, B: mu0, C: 0 for its A stage, D: mu).
+[[nodiscard]] double assembly_friction(const PreparationPlan& plan);
+
+/// Run the procedure on `sim`, a granular gas at rest (make it with the
+/// assembly friction). Progress: `stage` names the current stage.
+PreparationOutcome prepare_packing(Simulation& sim, const PreparationPlan& plan,
+                                   const std::function<bool(const std::string& stage, const Simulation&,
+                                                            const EquilibriumResiduals&)>& progress = {});
+
+}  // namespace packwave

@@ -1,0 +1,44 @@
+#include "protocols/pressure_path.hpp"
+
+#include <chrono>
+#include <cmath>
+
+namespace packwave {
+
+std::vector<double> paper_pressures() {
+  std::vector<double> p;
+  for (int k = 0; k <= 8; ++k) p.push_back(1e4 * std::pow(10.0, 0.5 * k));
+  return p;
+}
+
+std::vector<PathPoint> path_points(const std::vector<double>& pressures, bool cycle) {
+  std::vector<PathPoint> out;
+  for (double p : pressures) out.push_back({static_cast<int>(out.size()), p, false});
+  if (cycle)
+    for (size_t k = pressures.size(); k-- > 1;)
+      out.push_back({static_cast<int>(out.size()), pressures[k - 1], true});
+  return out;
+}
+
+bool follow_pressure_path(Simulation& sim, const std::vector<PathPoint>& points, size_t first,
+                          const std::function<StepSettings(double)>& settings,
+                          const std::function<bool(const Simulation&, const PathResult&)>& done,
+                          const CompressionProgress& progress) {
+  for (size_t k = first; k < points.size(); ++k) {
+    const StepSettings st = settings(points[k].pressure);
+    sim.set_time_step(st.time_step);
+    sim.set_free_grain_damping(st.free_grain_damping);
+    sim.set_global_damping(st.global_damping);
+    const auto t0 = std::chrono::steady_clock::now();
+    PathResult r;
+    r.point = points[k];
+    r.outcome = compress_to_equilibrium(sim, st.compression, progress);
+    r.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    r.stats = packing_stats(sim);
+    if (!done(sim, r)) return false;
+    if (!r.outcome.equilibrium) return false;
+  }
+  return true;
+}
+
+}  // namespace packwave

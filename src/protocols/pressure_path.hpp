@@ -1,0 +1,57 @@
+// Isotropic compression paths (MODEL.md section 5): from an equilibrium state,
+// loaded with mu = 0.3, through a list of pressures (by default the
+// half-decades 10 kPa ... 100 MPa), each step to equilibrium, and optionally
+// back down the same steps (a pressure cycle).
+//
+// At each step the time step and the damping rates are set for the new
+// pressure (their scales depend on P), and the cell is driven to it with the
+// compression of compression.hpp.
+#pragma once
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "analysis/packing_stats.hpp"
+#include "protocols/compression.hpp"
+
+namespace packwave {
+
+/// The half-decades 1e4, 3.16e4, ..., 1e8 Pa of the paper [Pa].
+[[nodiscard]] std::vector<double> paper_pressures();
+
+struct PathPoint {
+  int index = 0;              ///< position along the path, from 0
+  double pressure = 0.0;      ///< target [Pa]
+  bool unloading = false;     ///< on the way down of a cycle
+};
+
+/// The points of a path: `pressures` in the given order, then, with `cycle`,
+/// the same ones back down (the top is not repeated).
+[[nodiscard]] std::vector<PathPoint> path_points(const std::vector<double>& pressures, bool cycle);
+
+/// What a step needs that depends on the pressure.
+struct StepSettings {
+  double time_step = 0.0;          ///< [s]
+  double free_grain_damping = 0.0; ///< [1/s]
+  double global_damping = 0.0;     ///< [1/s]
+  CompressionParams compression;
+};
+
+struct PathResult {
+  PathPoint point;
+  CompressionOutcome outcome;
+  PackingStats stats;
+  double wall_seconds = 0.0;
+};
+
+/// Follow `points` from `first` on. `settings(P)` gives the step settings at P;
+/// `done(sim, result)` is called after each step (to save it) and may return
+/// false to stop. Returns false when a step failed to reach equilibrium (the
+/// path stops there) or was stopped.
+bool follow_pressure_path(Simulation& sim, const std::vector<PathPoint>& points, size_t first,
+                          const std::function<StepSettings(double)>& settings,
+                          const std::function<bool(const Simulation&, const PathResult&)>& done,
+                          const CompressionProgress& progress = {});
+
+}  // namespace packwave
