@@ -265,6 +265,7 @@ struct PrepareOptions {
   std::optional<long> seed;
   std::optional<double> pressure;
   std::string output;
+  std::string from;
 };
 
 int cmd_prepare(const PrepareOptions& o, const Common& common) {
@@ -280,7 +281,16 @@ int cmd_prepare(const PrepareOptions& o, const Common& common) {
   fs::create_directories(o.output);
 
   const PreparationPlan plan = preparation_plan(cfg, protocol);
-  Simulation sim = make_gas_simulation(cfg, assembly_friction(plan));
+  if (!o.from.empty() && protocol != Protocol::C)
+    throw InputError("--from: only procedure C starts from an existing (A) state");
+  Simulation sim = o.from.empty() ? make_gas_simulation(cfg, assembly_friction(plan))
+                                  : read_packing(o.from, cfg, static_cast<int>(cfg.run.threads));
+  if (!o.from.empty()) {
+    if (sim.law().friction != 0.0)
+      throw InputError(o.from + ": --from needs a frictionless (procedure A) state, this one has friction " +
+                       fmt::format("{}", sim.law().friction));
+    sim.set_threads(static_cast<int>(cfg.run.threads));
+  }
   const EquilibriumTolerances& tol = plan.compression.tolerances;
   cli::Progress progress(common.json);
   long last_step = 0;
@@ -301,7 +311,7 @@ int cmd_prepare(const PrepareOptions& o, const Common& common) {
     return true;
   };
   const auto t0 = std::chrono::steady_clock::now();
-  const PreparationOutcome out = prepare_packing(sim, plan, cb);
+  const PreparationOutcome out = prepare_packing(sim, plan, cb, !o.from.empty());
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   progress.finish();
 
@@ -544,6 +554,8 @@ int main(int argc, char** argv) {
   c_prep->add_option("--seed", po.seed, "random seed (default: preparation.seed)")->check(CLI::NonNegativeNumber);
   c_prep->add_option("--pressure", po.pressure, "assembly pressure P0 [Pa] (default: preparation.pressure)");
   c_prep->add_option("--output", po.output, "output directory (state.pwstate, summary.json)")->required();
+  c_prep->add_option("--from", po.from, "procedure C only: start from this equilibrated A state")
+      ->check(CLI::ExistingFile);
   add_common(c_prep, common);
 
   CompressOptions co;

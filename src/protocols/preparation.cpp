@@ -34,7 +34,8 @@ double assembly_friction(const PreparationPlan& plan) {
 
 PreparationOutcome prepare_packing(
     Simulation& sim, const PreparationPlan& plan,
-    const std::function<bool(const std::string&, const Simulation&, const EquilibriumResiduals&)>& progress) {
+    const std::function<bool(const std::string&, const Simulation&, const EquilibriumResiduals&)>& progress,
+    bool from_a_state) {
   PreparationOutcome out;
   auto compress = [&](const std::string& stage) {
     const CompressionOutcome c = compress_to_equilibrium(
@@ -50,13 +51,16 @@ PreparationOutcome prepare_packing(
     return c.equilibrium;
   };
 
-  sim.set_friction(assembly_friction(plan), true);
   sim.set_time_step(plan.time_step);
   if (plan.protocol != Protocol::C) {
+    sim.set_friction(assembly_friction(plan), true);
     compress(std::string("assembly ") + protocol_name(plan.protocol));
     return out;
   }
-  if (!compress("C: assembly A")) return out;
+  if (!from_a_state) {
+    sim.set_friction(0.0, true);
+    if (!compress("C: assembly A")) return out;
+  }
   const MixingOutcome mix = dilate_and_mix(sim, plan.mixing, [&](const Simulation& s, double) {
     return !progress || progress("C: mixing", s, EquilibriumResiduals{});
   });

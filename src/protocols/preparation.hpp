@@ -47,9 +47,12 @@ struct PreparationOutcome {
 [[nodiscard]] double assembly_friction(const PreparationPlan& plan);
 
 /// Run the procedure on `sim`, a granular gas at rest (make it with the
-/// assembly friction). Progress: `stage` names the current stage.
+/// assembly friction). Progress: `stage` names the current stage. With
+/// `from_a_state`, `sim` is already an equilibrated A state and procedure C
+/// starts at its dilation (the A stage is skipped).
 PreparationOutcome prepare_packing(Simulation& sim, const PreparationPlan& plan,
                                    const std::function<bool(const std::string& stage, const Simulation&,
-                                                            const EquilibriumResiduals&)>& progress = {});
+                                                            const EquilibriumResiduals&)>& progress = {},
+                                   bool from_a_state = false);
 
 }  // namespace packwave
