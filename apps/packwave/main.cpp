@@ -266,6 +266,7 @@ struct PrepareOptions {
   std::optional<double> pressure;
   std::string output;
   std::string from;
+  bool resume = false;
 };
 
 int cmd_prepare(const PrepareOptions& o, const Common& common) {
@@ -283,20 +284,44 @@ int cmd_prepare(const PrepareOptions& o, const Common& common) {
   const PreparationPlan plan = preparation_plan(cfg, protocol);
   if (!o.from.empty() && protocol != Protocol::C)
     throw InputError("--from: only procedure C starts from an existing (A) state");
-  Simulation sim = o.from.empty() ? make_gas_simulation(cfg, assembly_friction(plan))
-                                  : read_packing(o.from, cfg, static_cast<int>(cfg.run.threads));
-  if (!o.from.empty()) {
-    if (sim.law().friction != 0.0)
+  const fs::path dir(o.output);
+  const fs::path ckpt_state = dir / (std::string("checkpoint") + kStateExtension);
+  const fs::path ckpt_info = dir / "checkpoint.txt";
+  PreparationStart start;
+  std::optional<Simulation> loaded;
+  if (o.resume && fs::exists(ckpt_state) && fs::exists(ckpt_info)) {
+    // checkpoint.txt: "<protocol> <stage number> <step>"
+    std::istringstream in(read_file(ckpt_info));
+    std::string proto;
+    int stage = -1;
+    long step = -1;
+    if (!(in >> proto >> stage >> step) || stage < 0 || stage > 2)
+      throw InputError(ckpt_info.string() + ": malformed checkpoint record (expected '<protocol> <stage 0-2> <step>')");
+    if (proto != o.protocol)
+      throw InputError(fmt::format("{}: the checkpoint is of procedure {}, not {}", ckpt_info.string(), proto, o.protocol));
+    loaded.emplace(read_packing(ckpt_state, cfg, static_cast<int>(cfg.run.threads)));
+    start = {static_cast<PreparationStage>(stage), true};
+    if (!common.json) fmt::print("resuming procedure {} at step {} ({})\n", proto, step, stage_name(start.stage));
+  } else if (o.resume && fs::exists(dir / "summary.json") && fs::exists(dir / (std::string("state") + kStateExtension))) {
+    if (!common.json) fmt::print("{}: already complete (summary.json present)\n", dir.string());
+    return 0;
+  } else if (!o.from.empty()) {
+    loaded.emplace(read_packing(o.from, cfg, static_cast<int>(cfg.run.threads)));
+    if (loaded->law().friction != 0.0)
       throw InputError(o.from + ": --from needs a frictionless (procedure A) state, this one has friction " +
-                       fmt::format("{}", sim.law().friction));
-    sim.set_threads(static_cast<int>(cfg.run.threads));
+                       fmt::format("{}", loaded->law().friction));
+    start = {PreparationStage::Mixing, false};
   }
+  Simulation sim = loaded ? std::move(*loaded) : make_gas_simulation(cfg, assembly_friction(plan));
+  sim.set_threads(static_cast<int>(cfg.run.threads));
+
   const EquilibriumTolerances& tol = plan.compression.tolerances;
   cli::Progress progress(common.json);
-  long last_step = 0;
+  long last_step = sim.step();
+  long last_checkpoint = sim.step();
   auto last_time = std::chrono::steady_clock::now();
   double rate = 0.0;
-  const auto cb = [&](const std::string& stage, const Simulation& s, const EquilibriumResiduals& r) {
+  const PreparationProgress cb = [&](PreparationStage stage, const Simulation& s, const EquilibriumResiduals& r) {
     const auto now = std::chrono::steady_clock::now();
     const double dtw = std::chrono::duration<double>(now - last_time).count();
     if (dtw > 0.5) {
@@ -304,14 +329,21 @@ int cmd_prepare(const PrepareOptions& o, const Common& common) {
       last_step = s.step();
       last_time = now;
     }
-    progress.update(fmt::format("{}  step {}  P {:.4g} Pa  Phi {:.4f}  worst residual/tol {:.3g} "
+    // Checkpoints during compressions (the mixing of C restarts from its A state).
+    if (cfg.run.checkpoint_interval > 0 && stage != PreparationStage::Mixing &&
+        s.step() - last_checkpoint >= cfg.run.checkpoint_interval) {
+      save_state(ckpt_state, s);
+      write_file_atomically(ckpt_info, fmt::format("{} {} {}\n", o.protocol, static_cast<int>(stage), s.step()));
+      last_checkpoint = s.step();
+    }
+    progress.update(fmt::format("{} {}  step {}  P {:.4g} Pa  Phi {:.4f}  worst residual/tol {:.3g} "
                                 "(force {:.2e}/{:.0e})  {:.3g} steps/s",
-                                stage, s.step(), s.pressure(), s.solid_fraction(), r.worst_ratio(tol),
-                                r.force, tol.force, rate));
+                                o.protocol, stage_name(stage), s.step(), s.pressure(), s.solid_fraction(),
+                                r.worst_ratio(tol), r.force, tol.force, rate));
     return true;
   };
   const auto t0 = std::chrono::steady_clock::now();
-  const PreparationOutcome out = prepare_packing(sim, plan, cb, !o.from.empty());
+  const PreparationOutcome out = prepare_packing(sim, plan, cb, start);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   progress.finish();
 
@@ -341,6 +373,10 @@ int cmd_prepare(const PrepareOptions& o, const Common& common) {
   }
   if (!out.equilibrium) j.add("failed_stage", out.failed_stage);
   write_file_atomically(fs::path(o.output) / "summary.json", j.str() + "\n");
+  if (out.equilibrium) {  // the checkpoint is no longer needed
+    fs::remove(ckpt_state);
+    fs::remove(ckpt_info);
+  }
   if (common.json) {
     fmt::print("{}\n", j.str());
   } else {
@@ -556,6 +592,8 @@ int main(int argc, char** argv) {
   c_prep->add_option("--output", po.output, "output directory (state.pwstate, summary.json)")->required();
   c_prep->add_option("--from", po.from, "procedure C only: start from this equilibrated A state")
       ->check(CLI::ExistingFile);
+  c_prep->add_flag("--resume", po.resume,
+                   "continue from DIR/checkpoint.pwstate (written every run.checkpoint_interval steps)");
   add_common(c_prep, common);
 
   CompressOptions co;

@@ -170,6 +170,9 @@ std::vector<Field> make_schema() {
                       [](auto& c) -> auto& { return c.run.threads; }));
   s.push_back(integer("run.progress_interval", "-", "steps between progress reports", Range{1.0, 1e12},
                       [](auto& c) -> auto& { return c.run.progress_interval; }));
+  s.push_back(integer("run.checkpoint_interval", "-",
+                      "steps between checkpoints of prepare (DIR/checkpoint.pwstate, resumed by --resume); 0: none",
+                      Range{0.0, 1e15}, [](auto& c) -> auto& { return c.run.checkpoint_interval; }));
   // [validation]
   s.push_back(real("validation.max_overlap", "-", "largest overlap accepted in an input packing, as a fraction of the smaller radius",
                    Range{0.0, 1.0, true, false}, [](auto& c) -> auto& { return c.validation.max_overlap; }));

@@ -32,12 +32,19 @@ double assembly_friction(const PreparationPlan& plan) {
   return 0.0;
 }
 
-PreparationOutcome prepare_packing(
-    Simulation& sim, const PreparationPlan& plan,
-    const std::function<bool(const std::string&, const Simulation&, const EquilibriumResiduals&)>& progress,
-    bool from_a_state) {
+const char* stage_name(PreparationStage s) {
+  switch (s) {
+    case PreparationStage::Assembly: return "assembly";
+    case PreparationStage::Mixing: return "mixing";
+    case PreparationStage::FinalCompression: return "final compression";
+  }
+  return "?";
+}
+
+PreparationOutcome prepare_packing(Simulation& sim, const PreparationPlan& plan,
+                                   const PreparationProgress& progress, PreparationStart start) {
   PreparationOutcome out;
-  auto compress = [&](const std::string& stage) {
+  auto compress = [&](PreparationStage stage) {
     const CompressionOutcome c = compress_to_equilibrium(
         sim, plan.compression, [&](const Simulation& s, const EquilibriumResiduals& r) {
           return !progress || progress(stage, s, r);
@@ -47,42 +54,46 @@ PreparationOutcome prepare_packing(
     out.equilibrium = c.equilibrium;
     out.status = c.status;
     out.message = c.message;
-    if (!c.equilibrium) out.failed_stage = stage;
+    if (!c.equilibrium) out.failed_stage = stage_name(stage);
     return c.equilibrium;
   };
+  // Loading law of C after its mixing: friction (every contact at F_T = 0), damping.
+  auto restore_loading = [&] {
+    HertzMindlinParams law = sim.law();
+    law.friction = plan.loading_friction;
+    law.damping_ratio = plan.damping_ratio;
+    sim.set_law(law);
+    sim.set_friction(plan.loading_friction, true);
+    sim.set_free_grain_damping(plan.free_grain_damping);
+    sim.set_global_damping(plan.global_damping);
+    sim.set_time_step(plan.time_step);
+  };
 
-  sim.set_time_step(plan.time_step);
-  if (plan.protocol != Protocol::C) {
-    sim.set_friction(assembly_friction(plan), true);
-    compress(std::string("assembly ") + protocol_name(plan.protocol));
-    return out;
+  if (start.stage == PreparationStage::Assembly) {
+    if (!start.resumed) {
+      sim.set_time_step(plan.time_step);
+      sim.set_friction(assembly_friction(plan), true);
+    }
+    if (!compress(PreparationStage::Assembly) || plan.protocol != Protocol::C) return out;
   }
-  if (!from_a_state) {
-    sim.set_friction(0.0, true);
-    if (!compress("C: assembly A")) return out;
+  if (plan.protocol != Protocol::C) return out;
+  if (start.stage != PreparationStage::FinalCompression) {
+    const MixingOutcome mix = dilate_and_mix(sim, plan.mixing, [&](const Simulation& s, double) {
+      return !progress || progress(PreparationStage::Mixing, s, EquilibriumResiduals{});
+    });
+    out.mixing = mix;
+    out.steps += mix.steps;
+    if (mix.status == RunStatus::NumericalTrouble) {
+      out.equilibrium = false;
+      out.status = mix.status;
+      out.message = mix.message;
+      out.failed_stage = stage_name(PreparationStage::Mixing);
+      return out;
+    }
+    restore_loading();
   }
-  const MixingOutcome mix = dilate_and_mix(sim, plan.mixing, [&](const Simulation& s, double) {
-    return !progress || progress("C: mixing", s, EquilibriumResiduals{});
-  });
-  out.mixing = mix;
-  out.steps += mix.steps;
-  if (mix.status == RunStatus::NumericalTrouble) {
-    out.equilibrium = false;
-    out.status = mix.status;
-    out.message = mix.message;
-    out.failed_stage = "C: mixing";
-    return out;
-  }
-  // Back to the loading law: friction (every contact starts at F_T = 0), damping.
-  HertzMindlinParams law = sim.law();
-  law.friction = plan.loading_friction;
-  law.damping_ratio = plan.damping_ratio;
-  sim.set_law(law);
-  sim.set_friction(plan.loading_friction, true);
-  sim.set_free_grain_damping(plan.free_grain_damping);
-  sim.set_global_damping(plan.global_damping);
-  sim.set_time_step(plan.time_step);
-  compress("C: compression");
+  if (start.stage == PreparationStage::FinalCompression && !start.resumed) restore_loading();
+  compress(PreparationStage::FinalCompression);
   return out;
 }
 

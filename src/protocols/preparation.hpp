@@ -43,16 +43,32 @@ struct PreparationOutcome {
   std::optional<MixingOutcome> mixing; ///< for C
 };
 
+/// Stages of a procedure: A, B, D have only the assembly; C has the assembly of
+/// its A state, the dilation and mixing, and the final frictional compression.
+enum class PreparationStage { Assembly = 0, Mixing = 1, FinalCompression = 2 };
+[[nodiscard]] const char* stage_name(PreparationStage s);
+
+/// Where prepare_packing starts. `resumed`: `sim` is a checkpoint taken during
+/// `stage` (a compression), which continues without resetting anything.
+/// {Mixing, false}: `sim` is an equilibrated A state, C starts at its dilation.
+struct PreparationStart {
+  PreparationStage stage = PreparationStage::Assembly;
+  bool resumed = false;
+};
+
 /// The assembly friction of a procedure (A: 0, B: mu0, C: 0 for its A stage, D: mu).
 [[nodiscard]] double assembly_friction(const PreparationPlan& plan);
 
-/// Run the procedure on `sim`, a granular gas at rest (make it with the
-/// assembly friction). Progress: `stage` names the current stage. With
-/// `from_a_state`, `sim` is already an equilibrated A state and procedure C
-/// starts at its dilation (the A stage is skipped).
+/// Progress of a preparation: the stage, the simulation and its residuals
+/// (called at every equilibrium check, so a checkpoint taken here resumes on
+/// the same chunking); return false to stop.
+using PreparationProgress =
+    std::function<bool(PreparationStage, const Simulation&, const EquilibriumResiduals&)>;
+
+/// Run the procedure on `sim` (at the start: a granular gas at rest, made with
+/// the assembly friction).
 PreparationOutcome prepare_packing(Simulation& sim, const PreparationPlan& plan,
-                                   const std::function<bool(const std::string& stage, const Simulation&,
-                                                            const EquilibriumResiduals&)>& progress = {},
-                                   bool from_a_state = false);
+                                   const PreparationProgress& progress = {},
+                                   PreparationStart start = {});
 
 }  // namespace packwave
