@@ -315,7 +315,7 @@ int cmd_prepare(const PrepareOptions& o, const Common& common) {
   Simulation sim = loaded ? std::move(*loaded) : make_gas_simulation(cfg, assembly_friction(plan));
   sim.set_threads(static_cast<int>(cfg.run.threads));
 
-  const EquilibriumTolerances& tol = plan.compression.tolerances;
+  const EquilibriumTolerances& tol = plan.settings.compression.tolerances;
   cli::Progress progress(common.json);
   long last_step = sim.step();
   long last_checkpoint = sim.step();
@@ -359,7 +359,7 @@ int cmd_prepare(const PrepareOptions& o, const Common& common) {
       .add("steps", out.steps)
       .add("wall_seconds", wall)
       .add("threads", sim.threads())
-      .add("time_step", plan.time_step)
+      .add("time_step", plan.settings.time_step)
       .add("state", state_path.string());
   if (out.mixing) {
     JsonObject m;

@@ -47,16 +47,12 @@ Simulation make_gas_simulation(const Config& config, double friction) {
 PreparationPlan preparation_plan(const Config& config, Protocol protocol) {
   const double p0 = config.preparation.pressure;
   const double r_min = 0.5 * config.material.diameter * (1.0 - config.preparation.polydispersity);
-  const IntegrationParams ip = integration_for(config, r_min, p0);
   PreparationPlan plan;
   plan.protocol = protocol;
   plan.lubricated_friction = config.preparation.lubricated_friction;
   plan.loading_friction = config.contact.friction;
   plan.damping_ratio = config.contact.damping_ratio;
-  plan.free_grain_damping = ip.free_grain_damping;
-  plan.global_damping = ip.global_damping;
-  plan.time_step = ip.time_step;
-  plan.compression = compression_for(config, p0);
+  plan.settings = step_settings(config, r_min, p0);
   plan.mixing.dilation = config.mixing.dilation;
   plan.mixing.velocity = config.mixing.velocity;
   plan.mixing.msd_target = config.mixing.msd_target;

@@ -28,6 +28,15 @@ struct CompressionParams {
   long check_interval = 200;           ///< steps between equilibrium checks
 };
 
+/// What a compression at pressure P needs that depends on P: the time step, the
+/// damping rates (their scales depend on P) and the compression parameters.
+struct StepSettings {
+  double time_step = 0.0;          ///< [s]
+  double free_grain_damping = 0.0; ///< [1/s]
+  double global_damping = 0.0;     ///< [1/s]
+  CompressionParams compression;
+};
+
 struct CompressionOutcome {
   bool equilibrium = false;
   long steps = 0;

@@ -46,7 +46,7 @@ PreparationOutcome prepare_packing(Simulation& sim, const PreparationPlan& plan,
   PreparationOutcome out;
   auto compress = [&](PreparationStage stage) {
     const CompressionOutcome c = compress_to_equilibrium(
-        sim, plan.compression, [&](const Simulation& s, const EquilibriumResiduals& r) {
+        sim, plan.settings.compression, [&](const Simulation& s, const EquilibriumResiduals& r) {
           return !progress || progress(stage, s, r);
         });
     out.steps += c.steps;
@@ -64,14 +64,14 @@ PreparationOutcome prepare_packing(Simulation& sim, const PreparationPlan& plan,
     law.damping_ratio = plan.damping_ratio;
     sim.set_law(law);
     sim.set_friction(plan.loading_friction, true);
-    sim.set_free_grain_damping(plan.free_grain_damping);
-    sim.set_global_damping(plan.global_damping);
-    sim.set_time_step(plan.time_step);
+    sim.set_free_grain_damping(plan.settings.free_grain_damping);
+    sim.set_global_damping(plan.settings.global_damping);
+    sim.set_time_step(plan.settings.time_step);
   };
 
   if (start.stage == PreparationStage::Assembly) {
     if (!start.resumed) {
-      sim.set_time_step(plan.time_step);
+      sim.set_time_step(plan.settings.time_step);
       sim.set_friction(assembly_friction(plan), true);
     }
     if (!compress(PreparationStage::Assembly) || plan.protocol != Protocol::C) return out;

@@ -26,10 +26,7 @@ struct PreparationPlan {
   double lubricated_friction = 0.02;   ///< mu0 of B [-]
   double loading_friction = 0.3;       ///< mu of C, D and of every loaded state [-]
   double damping_ratio = 0.98;         ///< zeta of the compressions [-]
-  double free_grain_damping = 0.0;     ///< rate restored after the mixing of C [1/s]
-  double global_damping = 0.0;         ///< rate restored after the mixing of C [1/s]
-  double time_step = 0.0;              ///< dt of the compressions [s]
-  CompressionParams compression;
+  StepSettings settings;               ///< time step, damping and compression at P0
   MixingParams mixing;
 };
 

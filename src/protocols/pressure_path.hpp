@@ -30,14 +30,6 @@ struct PathPoint {
 /// the same ones back down (the top is not repeated).
 [[nodiscard]] std::vector<PathPoint> path_points(const std::vector<double>& pressures, bool cycle);
 
-/// What a step needs that depends on the pressure.
-struct StepSettings {
-  double time_step = 0.0;          ///< [s]
-  double free_grain_damping = 0.0; ///< [1/s]
-  double global_damping = 0.0;     ///< [1/s]
-  CompressionParams compression;
-};
-
 struct PathResult {
   PathPoint point;
   CompressionOutcome outcome;
