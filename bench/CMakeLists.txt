@@ -9,3 +9,6 @@ target_link_libraries(bench_engine PRIVATE packwave_bench_support benchmark::ben
 
 add_executable(bench_throughput bench_throughput.cpp)
 target_link_libraries(bench_throughput PRIVATE packwave_bench_support fmt::fmt)
+
+add_executable(bench_preparation bench_preparation.cpp)
+target_link_libraries(bench_preparation PRIVATE packwave::packwave fmt::fmt)
