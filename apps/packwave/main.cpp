@@ -470,7 +470,12 @@ int cmd_compress(const CompressOptions& o, const Common& common) {
       if (!line.empty()) rows.push_back(line);
     for (size_t k = 0; k < rows.size(); ++k) {
       const auto c1 = rows[k].find(','), c2 = rows[k].find(',', c1 + 1), c3 = rows[k].find(',', c2 + 1);
-      const double p = std::stod(rows[k].substr(c2 + 1, c3 - c2 - 1));
+      double p = 0.0;
+      try {
+        p = std::stod(rows[k].substr(c2 + 1, c3 - c2 - 1));
+      } catch (const std::exception&) {
+        throw InputError(fmt::format("{}:{}: expected the target pressure in column 3", table.string(), k + 2));
+      }
       if (k >= points.size() || std::abs(p - points[k].pressure) > 1e-6 * points[k].pressure)
         throw InputError(fmt::format("{}:{}: the table does not follow the requested pressures; use another --output",
                                      table.string(), k + 2));
@@ -636,6 +641,9 @@ int main(int argc, char** argv) {
   } catch (const std::filesystem::filesystem_error& e) {
     std::fprintf(stderr, "packwave: I/O error: %s\n", e.what());
     return 3;
+  } catch (const std::exception& e) {  // a bug: say so rather than abort
+    std::fprintf(stderr, "packwave: internal error: %s\n", e.what());
+    return 4;
   }
   return 0;
 }

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/errors.hpp"
 #include "io/atomic_file.hpp"
 #include "io/lammps_data.hpp"
 #include "io/state_file.hpp"
@@ -85,8 +86,10 @@ CompressionParams compression_for(const Config& config, double pressure) {
   return cp;
 }
 
-Simulation read_packing(const std::filesystem::path& path, const Config& config, int threads,
-                        PackingFormat* format) {
+namespace {
+
+Simulation read_packing_unchecked(const std::filesystem::path& path, const Config& config, int threads,
+                                  PackingFormat* format) {
   const std::string bytes = read_file(path);
   if (bytes.rfind("PKWSTATE", 0) == 0) {
     if (format) *format = PackingFormat::State;
@@ -107,6 +110,21 @@ Simulation read_packing(const std::filesystem::path& path, const Config& config,
                  threads);
   validate_packing(sim, path.string(), config.validation);
   return sim;
+}
+
+}  // namespace
+
+Simulation read_packing(const std::filesystem::path& path, const Config& config, int threads,
+                        PackingFormat* format) {
+  try {
+    return read_packing_unchecked(path, config, threads, format);
+  } catch (const InputError& e) {
+    // Messages from deeper layers (e.g. a cell too narrow for the neighbour
+    // search) do not know the file: name it.
+    const std::string what = e.what();
+    if (what.find(path.string()) != std::string::npos) throw;
+    throw InputError(path.string() + ": " + what);
+  }
 }
 
 }  // namespace packwave
