@@ -99,9 +99,9 @@ void write_packing(const fs::path& out, const Simulation& sim) {
                                  out.string(), ext, kStateExtension));
 }
 
-void check_output_path(const fs::path& out, bool directory) {
-  const fs::path parent = directory ? out : (out.has_parent_path() ? out.parent_path() : fs::path("."));
-  if (directory) return;
+/// The directory of an output file must exist before a run starts.
+void check_output_path(const fs::path& out) {
+  const fs::path parent = out.has_parent_path() ? out.parent_path() : fs::path(".");
   if (!fs::is_directory(parent))
     throw InputError(fmt::format("{}: the output directory {} does not exist", out.string(), parent.string()));
 }
@@ -192,7 +192,7 @@ CellControl parse_axis_control(const std::string& spec, CellControl base) {
 
 int cmd_run(const RunOptions& o, const Common& common) {
   const Config cfg = load_common(common);
-  check_output_path(o.output, false);
+  check_output_path(o.output);
   Simulation sim = read_packing(o.file, cfg, static_cast<int>(cfg.run.threads));
   if (o.friction) sim.set_friction(*o.friction, false);
   if (o.dt) sim.set_time_step(*o.dt);
@@ -530,7 +530,7 @@ int cmd_compress(const CompressOptions& o, const Common& common) {
 
 int cmd_convert(const std::string& in, const std::string& out, const Common& common) {
   const Config cfg = load_common(common);
-  check_output_path(out, false);
+  check_output_path(out);
   const Simulation sim = read_packing(in, cfg, static_cast<int>(cfg.run.threads));
   write_packing(out, sim);
   if (!common.json) fmt::print("wrote {}\n", out);

@@ -163,7 +163,6 @@ class Simulation {
              const CellControl& control, int threads);
   void rebuild_neighbors();
   void update_cell_rate();
-  [[nodiscard]] bool half_kick_and_check();
 
   Material material_;
   HertzMindlinParams law_;

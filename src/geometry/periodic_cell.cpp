@@ -19,16 +19,6 @@ double PeriodicCell::perpendicular_width(int k) const {
   return volume_ / a.cross(b).norm();
 }
 
-double PeriodicCell::min_perpendicular_width() const {
-  return std::min({perpendicular_width(0), perpendicular_width(1), perpendicular_width(2)});
-}
-
-Vec3 PeriodicCell::minimum_image(const Vec3& ds) const {
-  Vec3 d = ds;
-  for (int k = 0; k < 3; ++k) d[k] -= std::nearbyint(d[k]);
-  return h_ * d;
-}
-
 int wrap_unit(double& s) {
   const double f = std::floor(s);
   s -= f;

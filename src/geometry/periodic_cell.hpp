@@ -31,12 +31,6 @@ class PeriodicCell {
 
   /// Distance between opposite faces along cell vector k: V / |a_l x a_m|.
   [[nodiscard]] double perpendicular_width(int k) const;
-  [[nodiscard]] double min_perpendicular_width() const;
-
-  /// Branch vector H (ds - round(ds)): the minimum image in reduced coordinates.
-  /// Exact nearest image only for moderately sheared cells; the force loop uses
-  /// explicit image shifts instead, this is for diagnostics and the oracle.
-  [[nodiscard]] Vec3 minimum_image(const Vec3& ds) const;
 
  private:
   Mat3 h_;
