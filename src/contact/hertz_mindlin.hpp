@@ -106,7 +106,7 @@ inline ContactResult hertz_mindlin(const HertzMindlinParams& law, const PairKine
   if (dist2 >= rsum * rsum) return out;  // not touching: history forgotten
 
   const double dist = std::sqrt(dist2);
-  const Vec3 n = k.branch / dist;
+  const Vec3 n = k.branch * (1.0 / dist);
   const double h = rsum - dist;
   const double r_star = k.radius_i * k.radius_j / rsum;
   const double sqrt_rh = std::sqrt(r_star * h);
@@ -126,11 +126,11 @@ inline ContactResult hertz_mindlin(const HertzMindlinParams& law, const PairKine
   // Tangential force: steps 1-4 of the header.
   Vec3 ft = previous.tangential_force;
   if (previous.tangential_stiffness > 0.0) {
-    const double mag = ft.norm();
-    if (mag > 0.0) {
+    const double mag2 = ft.squaredNorm();
+    if (mag2 > 0.0) {
       ft -= ft.dot(n) * n;  // 1. into the new tangent plane ...
-      const double m2 = ft.norm();
-      ft *= (m2 > 0.0 ? mag / m2 : 0.0);  // ... keeping the magnitude
+      const double m2 = ft.squaredNorm();
+      ft *= (m2 > 0.0 ? std::sqrt(mag2 / m2) : 0.0);  // ... keeping the magnitude
     }
     if (kt < previous.tangential_stiffness) ft *= kt / previous.tangential_stiffness;  // 2.
   } else {
@@ -138,10 +138,10 @@ inline ContactResult hertz_mindlin(const HertzMindlinParams& law, const PairKine
   }
   ft += (kt * dt) * (vc - vn * n);  // 3.
   const double bound = law.friction * fne;
-  const double ft_mag = ft.norm();
+  const double ft2 = ft.squaredNorm();
   bool sliding = false;
-  if (ft_mag > bound) {  // 4. Coulomb
-    ft *= (ft_mag > 0.0 ? bound / ft_mag : 0.0);
+  if (ft2 > bound * bound) {  // 4. Coulomb (the square root only when sliding)
+    ft *= bound / std::sqrt(ft2);
     sliding = law.friction > 0.0;
   }
 
