@@ -157,6 +157,17 @@ struct RunOptions {
   long checkpoint_interval = 0;
 };
 
+/// The whole of `text` as a finite number, or nothing.
+std::optional<double> parse_number(const std::string& text) {
+  try {
+    size_t used = 0;
+    const double v = std::stod(text, &used);
+    if (used == text.size() && std::isfinite(v)) return v;
+  } catch (const std::exception&) {
+  }
+  return std::nullopt;
+}
+
 CellControl parse_axis_control(const std::string& spec, CellControl base) {
   std::stringstream ss(spec);
   std::string item;
@@ -167,14 +178,9 @@ CellControl parse_axis_control(const std::string& spec, CellControl base) {
     if (colon == std::string::npos)
       throw InputError(fmt::format("--axis-control: entry '{}' must be stress:VALUE_Pa or strain:RATE_per_s", item));
     const std::string kind = item.substr(0, colon);
-    double value = 0.0;
-    try {
-      size_t used = 0;
-      value = std::stod(item.substr(colon + 1), &used);
-      if (used != item.size() - colon - 1) throw std::invalid_argument("trailing");
-    } catch (const std::exception&) {
-      throw InputError(fmt::format("--axis-control: '{}' is not a number", item.substr(colon + 1)));
-    }
+    const std::optional<double> parsed = parse_number(item.substr(colon + 1));
+    if (!parsed) throw InputError(fmt::format("--axis-control: '{}' is not a number", item.substr(colon + 1)));
+    const double value = *parsed;
     if (kind == "stress") {
       base.mode[axis] = AxisControl::Stress;
       base.target_stress[axis] = value;
@@ -423,16 +429,10 @@ std::vector<double> parse_pressures(const std::string& text) {
   std::stringstream ss(text);
   std::string item;
   while (std::getline(ss, item, ',')) {
-    double v = 0.0;
-    size_t used = 0;
-    try {
-      v = std::stod(item, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used != item.size() || !(v > 0.0) || !std::isfinite(v))
+    const std::optional<double> v = parse_number(item);
+    if (!v || !(*v > 0.0))
       throw InputError(fmt::format("--pressures: '{}' is not a positive number of pascals", item));
-    out.push_back(v);
+    out.push_back(*v);
   }
   if (out.empty()) throw InputError("--pressures: give at least one pressure (Pa), comma-separated");
   return out;
@@ -470,12 +470,10 @@ int cmd_compress(const CompressOptions& o, const Common& common) {
       if (!line.empty()) rows.push_back(line);
     for (size_t k = 0; k < rows.size(); ++k) {
       const auto c1 = rows[k].find(','), c2 = rows[k].find(',', c1 + 1), c3 = rows[k].find(',', c2 + 1);
-      double p = 0.0;
-      try {
-        p = std::stod(rows[k].substr(c2 + 1, c3 - c2 - 1));
-      } catch (const std::exception&) {
+      const std::optional<double> target = parse_number(rows[k].substr(c2 + 1, c3 - c2 - 1));
+      if (!target)
         throw InputError(fmt::format("{}:{}: expected the target pressure in column 3", table.string(), k + 2));
-      }
+      const double p = *target;
       if (k >= points.size() || std::abs(p - points[k].pressure) > 1e-6 * points[k].pressure)
         throw InputError(fmt::format("{}:{}: the table does not follow the requested pressures; use another --output",
                                      table.string(), k + 2));

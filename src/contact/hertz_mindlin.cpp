@@ -20,4 +20,10 @@ double HertzMindlinParams::normal_energy(double r_star, double h) const {
   return 0.4 * normal_force(r_star, h) * h;
 }
 
+double HertzMindlinParams::impact_overlap(double r_star, double m_star, double v) const {
+  // (2/5) k h^(5/2) = m* v^2 / 2 with F_N^e = k h^(3/2).
+  const double k = normal_force(r_star, 1.0);
+  return std::pow(5.0 * m_star * v * v / (4.0 * k), 0.4);
+}
+
 }  // namespace packwave

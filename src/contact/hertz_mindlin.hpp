@@ -59,6 +59,9 @@ struct HertzMindlinParams {
   [[nodiscard]] double overlap_for_force(double r_star, double f) const;
   /// Elastic energy stored in the normal spring, (2/5) F_N^e h [J].
   [[nodiscard]] double normal_energy(double r_star, double h) const;
+  /// Largest overlap of an undamped head-on impact at relative speed v [m/s]
+  /// between grains of reduced mass m_star [kg]: (2/5) F_N^e h = m* v^2 / 2 [m].
+  [[nodiscard]] double impact_overlap(double r_star, double m_star, double v) const;
 };
 
 /// The history a contact carries from step to step.

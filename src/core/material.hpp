@@ -13,6 +13,11 @@
 
 namespace packwave {
 
+/// Volume of a sphere of radius r, (4/3) pi r^3 [m^3].
+[[nodiscard]] constexpr double sphere_volume(double radius) {
+  return 4.0 / 3.0 * std::numbers::pi * radius * radius * radius;
+}
+
 struct Material {
   double diameter = 0.35e-3;     ///< reference grain diameter a [m]
   double young_modulus = 70e9;   ///< E [Pa]
@@ -29,7 +34,7 @@ struct Material {
   }
   /// Mass of a sphere of radius r [kg].
   [[nodiscard]] double sphere_mass(double radius) const {
-    return density * 4.0 / 3.0 * std::numbers::pi * radius * radius * radius;
+    return density * sphere_volume(radius);
   }
   /// Moment of inertia of a solid sphere, (2/5) m r^2 [kg m^2].
   [[nodiscard]] double sphere_inertia(double radius) const {

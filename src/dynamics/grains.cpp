@@ -1,7 +1,6 @@
 #include "dynamics/grains.hpp"
 
 #include <cassert>
-#include <numbers>
 
 namespace packwave {
 
@@ -27,7 +26,7 @@ Grains Grains::make(const Material& material, const std::vector<double>& radii,
 
 double Grains::solid_volume() const {
   double v = 0.0;
-  for (double r : radius) v += 4.0 / 3.0 * std::numbers::pi * r * r * r;
+  for (double r : radius) v += sphere_volume(r);
   return v;
 }
 

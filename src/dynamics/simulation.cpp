@@ -48,6 +48,14 @@ Simulation::Simulation(NoInit, const Material& material, const HertzMindlinParam
                     ? 0.0
                     : *std::min_element(grains_.radius.begin(), grains_.radius.end());
   total_mass_ = grains_.total_mass();
+  refresh_control_scales();
+}
+
+void Simulation::refresh_control_scales() {
+  const double p_ref = control_.effective_reference_pressure();
+  control_rate_cap_ =
+      p_ref > 0.0 ? material_.strain_rate_for_inertia(control_.max_inertia_number, p_ref) : 0.0;
+  control_bulk_estimate_ = p_ref > 0.0 ? expected_bulk_modulus(material_, p_ref) : 0.0;
 }
 
 Simulation::Simulation(const Material& material, const HertzMindlinParams& law,
@@ -181,10 +189,8 @@ void Simulation::compute_forces() {
 void Simulation::update_cell_rate() {
   Mat3 L = control_.prescribed_rate;
   if (control_.any_stress_axis()) {
-    const double p_ref = control_.effective_reference_pressure();
-    const double cap = p_ref > 0.0 ? material_.strain_rate_for_inertia(control_.max_inertia_number, p_ref)
-                                   : 0.0;
-    const double b_est = p_ref > 0.0 ? expected_bulk_modulus(material_, p_ref) : 0.0;
+    const double cap = control_rate_cap_;
+    const double b_est = control_bulk_estimate_;
     const double dt = integration_.time_step;
     const double density = total_mass_ / cell_.volume();
     for (int a = 0; a < 3; ++a) {

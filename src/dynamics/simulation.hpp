@@ -95,7 +95,10 @@ class Simulation {
   /// Change mu. Existing tangential forces are reset to zero when `reset` is
   /// true (MODEL.md: switching friction on starts every contact at F_T = 0).
   void set_friction(double mu, bool reset_tangential);
-  void set_control(const CellControl& control) { control_ = control; }
+  void set_control(const CellControl& control) {
+    control_ = control;
+    refresh_control_scales();
+  }
   /// Replace the contact law (e.g. the elastic, frictionless mixing of procedure C).
   void set_law(const HertzMindlinParams& law) { law_ = law; }
   void set_time_step(double dt) { integration_.time_step = dt; }
@@ -162,6 +165,10 @@ class Simulation {
              const PeriodicCell& cell, Grains grains, const IntegrationParams& integration,
              const CellControl& control, int threads);
   void rebuild_neighbors();
+  /// The strain-rate cap and the stiffness estimate of the cell law depend only
+  /// on the control and the material: computed when the control changes, not
+  /// at every step.
+  void refresh_control_scales();
   void update_cell_rate();
 
   Material material_;
@@ -180,6 +187,8 @@ class Simulation {
   long step_ = 0;
   double time_ = 0.0;
   std::vector<std::uint16_t> contact_count_;  // touching contacts per grain, last evaluation
+  double control_rate_cap_ = 0.0;        // |L_aa| bound from I_max [1/s]
+  double control_bulk_estimate_ = 0.0;   // B_est of the cell damping [Pa]
   double min_radius_ = 0.0;
   double total_mass_ = 0.0;
 };

@@ -4,7 +4,6 @@
 #include <charconv>
 #include <cmath>
 #include <fmt/format.h>
-#include <numbers>
 #include <sstream>
 
 #include "core/errors.hpp"
@@ -187,9 +186,10 @@ Grains grains_from_lammps(const LammpsPacking& p) {
   g.mass.resize(n);
   g.inertia.resize(n);
   for (size_t k = 0; k < n; ++k) {
-    const double r = p.radius[k];
-    g.mass[k] = p.density[k] * 4.0 / 3.0 * std::numbers::pi * r * r * r;
-    g.inertia[k] = 0.4 * g.mass[k] * r * r;
+    Material m;  // only the density matters for the mass and inertia
+    m.density = p.density[k];
+    g.mass[k] = m.sphere_mass(p.radius[k]);
+    g.inertia[k] = m.sphere_inertia(p.radius[k]);
   }
   g.reduced = p.reduced;
   g.velocity = p.velocity;
@@ -229,7 +229,7 @@ std::string format_lammps_data(const Simulation& sim) {
     }
     const Vec3 x = r * s;
     const double rad = g.radius[k];
-    const double rho = g.mass[k] / (4.0 / 3.0 * std::numbers::pi * rad * rad * rad);
+    const double rho = g.mass[k] / sphere_volume(rad);
     out += fmt::format("{} 1 {:.17g} {:.17g} {:.17g} {:.17g} {:.17g} {} {} {}\n", k + 1, 2.0 * rad,
                        rho, x[0], x[1], x[2], img[0], img[1], img[2]);
   }

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <numbers>
 #include <string>
 
 #include "core/errors.hpp"
@@ -74,7 +73,7 @@ GranularGas make_granular_gas(const Material& material, const GasParams& params)
   for (size_t k = 0; k < n; ++k) {
     const double u = random_uniform(params.seed, RngStream::GasRadii, 0, k);
     gas.radii[k] = 0.5 * material.diameter * (1.0 + params.polydispersity * (2.0 * u - 1.0));
-    solid += 4.0 / 3.0 * std::numbers::pi * std::pow(gas.radii[k], 3);
+    solid += sphere_volume(gas.radii[k]);
   }
   const double edge = std::cbrt(solid / params.solid_fraction);
   gas.cell = PeriodicCell::cubic(edge);

@@ -10,8 +10,7 @@ MixingOutcome dilate_and_mix(Simulation& sim, const MixingParams& params, const 
   MixingOutcome out;
   sim.set_control(CellControl::fixed());
   sim.set_cell_matrix(sim.cell().matrix() * params.dilation);
-  sim.reset_contacts();
-  sim.set_friction(0.0, true);
+  sim.reset_contacts();  // every contact opened: no history is kept
   HertzMindlinParams elastic = sim.law();
   elastic.friction = 0.0;
   elastic.damping_ratio = 0.0;
@@ -41,8 +40,7 @@ MixingOutcome dilate_and_mix(Simulation& sim, const MixingParams& params, const 
   }
   const double v_rel = 4.0 * std::sqrt(6.0) * params.velocity;
   const double r_star = 0.5 * r_min;
-  const double k_hertz = (2.0 / 3.0) * elastic.plane_strain_modulus * std::sqrt(r_star);
-  const double h_max = std::pow(5.0 * 0.5 * m_min * v_rel * v_rel / (4.0 * k_hertz), 0.4);
+  const double h_max = elastic.impact_overlap(r_star, 0.5 * m_min, v_rel);
   const double dt = params.dt_factor * std::sqrt(m_min / elastic.normal_stiffness(r_star, h_max));
   out.time_step = std::min(dt, sim.integration().time_step);
   sim.set_time_step(out.time_step);
