@@ -1,4 +1,12 @@
-add_executable(packwave packwave/main.cpp packwave/progress.cpp)
+# The embedded default study and report script: the binary carries them, so
+# `packwave study` works from any directory (README's first command).
+file(READ ${PROJECT_SOURCE_DIR}/examples/quick.toml PACKWAVE_QUICK_STUDY)
+file(READ ${PROJECT_SOURCE_DIR}/scripts/study_report.py PACKWAVE_REPORT_SCRIPT)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
+             ${PROJECT_SOURCE_DIR}/examples/quick.toml ${PROJECT_SOURCE_DIR}/scripts/study_report.py)
+configure_file(packwave/embedded.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/packwave/embedded.hpp @ONLY)
+
+add_executable(packwave packwave/main.cpp packwave/progress.cpp packwave/study.cpp)
 target_link_libraries(packwave PRIVATE packwave::packwave CLI11::CLI11 fmt::fmt)
 set_target_properties(packwave PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
-target_include_directories(packwave PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(packwave PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/generated)

@@ -12,3 +12,6 @@ target_link_libraries(bench_throughput PRIVATE packwave_bench_support fmt::fmt)
 
 add_executable(bench_preparation bench_preparation.cpp)
 target_link_libraries(bench_preparation PRIVATE packwave::packwave fmt::fmt)
+
+add_executable(bench_moduli bench_moduli.cpp)
+target_link_libraries(bench_moduli PRIVATE packwave_bench_support fmt::fmt)

@@ -7,12 +7,15 @@ cd "$(dirname "$0")/.."
 packages=(
   build-essential cmake ninja-build pkg-config  # toolchain
   libeigen3-dev                                 # small dense algebra (Vec3, Mat3)
+  libsuitesparse-dev                            # CHOLMOD: the sparse Cholesky of the stiffness matrix
+  libopenblas0-openmp                           # fast BLAS for CHOLMOD's dense kernels (else the reference BLAS)
   libtomlplusplus-dev                           # TOML configuration
   libcli11-dev                                  # command line
   libfmt-dev                                    # formatting
   libgtest-dev libgmock-dev                     # tests
   libbenchmark-dev                              # benchmarks
   lammps                                        # cross-check test (lmp)
+  python3-matplotlib                            # figures of the study report (/usr/bin/python3)
 )
 missing=()
 for p in "${packages[@]}"; do

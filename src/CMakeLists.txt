@@ -1,5 +1,5 @@
 # One static library per module; the link lines state the (acyclic) dependencies:
-#   core <- geometry <- contact <- dynamics <- {analysis, protocols} <- io <- config
+#   core <- geometry <- contact <- dynamics <- {analysis, protocols} <- {elasticity, io} <- config
 function(packwave_module name)
   cmake_parse_arguments(M "" "" "SOURCES;DEPS" ${ARGN})
   add_library(packwave_${name} STATIC ${M_SOURCES})
@@ -22,12 +22,14 @@ packwave_module(dynamics SOURCES dynamics/grains.cpp dynamics/cell_control.cpp
 packwave_module(analysis SOURCES analysis/packing_stats.cpp DEPS packwave::dynamics)
 packwave_module(protocols SOURCES protocols/granular_gas.cpp protocols/compression.cpp protocols/mixing.cpp protocols/preparation.cpp protocols/pressure_path.cpp
                 DEPS packwave::dynamics packwave::analysis)
+packwave_module(elasticity SOURCES elasticity/stiffness.cpp elasticity/strain_probe.cpp
+                DEPS packwave::analysis packwave::protocols SuiteSparse::CHOLMOD fmt::fmt OpenMP::OpenMP_CXX)
 packwave_module(io SOURCES io/atomic_file.cpp io/state_file.cpp io/lammps_data.cpp io/vtk_writer.cpp
                 DEPS packwave::dynamics fmt::fmt)
 packwave_module(config SOURCES config/config.cpp config/setup.cpp
-                DEPS packwave::protocols packwave::io PkgConfig::TOMLPP fmt::fmt)
+                DEPS packwave::protocols packwave::elasticity packwave::io PkgConfig::TOMLPP fmt::fmt)
 
 add_library(packwave_all INTERFACE)
 target_link_libraries(packwave_all INTERFACE packwave::config packwave::io packwave::protocols
-                      packwave::analysis)
+                      packwave::elasticity packwave::analysis)
 add_library(packwave::packwave ALIAS packwave_all)

@@ -19,11 +19,13 @@ packwave_test(test_simulation unit unit/test_simulation.cpp)
 packwave_test(test_config unit unit/test_config.cpp)
 packwave_test(test_state_file unit unit/test_state_file.cpp)
 packwave_test(test_lammps_data unit unit/test_lammps_data.cpp)
+packwave_test(test_stiffness unit unit/test_stiffness.cpp)
 packwave_test(test_hertz_impact physics physics/test_hertz_impact.cpp)
 packwave_test(test_fcc_stress physics physics/test_fcc_stress.cpp)
 packwave_test(test_energy physics physics/test_energy.cpp)
 packwave_test(test_stress_control physics physics/test_stress_control.cpp)
 packwave_test(test_procedures physics physics/test_procedures.cpp)
+packwave_test(test_moduli physics physics/test_moduli.cpp)
 
 # Command-line tests: bad input gives one clear error and a non-zero exit.
 add_test(NAME cli_bad_input COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/bad_input.sh $<TARGET_FILE:packwave>)
@@ -36,3 +38,6 @@ set_tests_properties(example_frictional_small PROPERTIES LABELS unit)
 # Interrupted and resumed preparations end bit for bit where uninterrupted ones do.
 add_test(NAME cli_resume COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/resume.sh $<TARGET_FILE:packwave>)
 set_tests_properties(cli_resume PROPERTIES LABELS unit)
+# The study runner at a tiny size (needs /usr/bin/python3 with matplotlib, from scripts/bootstrap.sh).
+add_test(NAME cli_study COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/study.sh $<TARGET_FILE:packwave>)
+set_tests_properties(cli_study PROPERTIES LABELS unit)

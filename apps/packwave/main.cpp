@@ -18,6 +18,8 @@
 #include "analysis/packing_stats.hpp"
 #include "config/config.hpp"
 #include "config/setup.hpp"
+#include "elasticity/stiffness.hpp"
+#include "elasticity/strain_probe.hpp"
 #include "core/errors.hpp"
 #include "io/atomic_file.hpp"
 #include "io/json.hpp"
@@ -25,6 +27,7 @@
 #include "io/state_file.hpp"
 #include "io/vtk_writer.hpp"
 #include "packwave/progress.hpp"
+#include "packwave/study.hpp"
 #include "protocols/compression.hpp"
 #include "protocols/preparation.hpp"
 
@@ -142,6 +145,99 @@ int cmd_info(const std::string& file, const Common& common) {
     fmt::print("step                {}\n", sim.step());
     print_stats(s);
   }
+  return 0;
+}
+
+JsonObject moduli_json(const Moduli& m) {
+  JsonObject o;
+  o.add("status", moduli_status_name(m.status))
+      .add("message", m.message)
+      .add("B", m.bulk)
+      .add("G", m.shear)
+      .add_matrix("C", m.stiffness)
+      .add("V_P", m.v_p)
+      .add("V_S", m.v_s)
+      .add("rho", m.density)
+      .add("B_voigt", m.bulk_voigt)
+      .add("G_voigt", m.shear_voigt)
+      .add_matrix("C_voigt", m.affine_stiffness)
+      .add("B_emt", m.bulk_emt)
+      .add("G_emt", m.shear_emt)
+      .add("floppy_modes", static_cast<long>(m.floppy_modes))
+      .add("grains_in_network", static_cast<long>(m.grains))
+      .add("removed_grains", static_cast<long>(m.removed_grains))
+      .add("contacts_in_network", static_cast<long>(m.contacts))
+      .add("unknowns", static_cast<long>(m.unknowns))
+      .add("singular_grains", m.singular_grains)
+      .add("regularized", m.regularized)
+      .add("geometric_dropped", m.geometric_dropped)
+      .add("residual", m.residual)
+      .add("assembly_seconds", m.assembly_seconds)
+      .add("factor_seconds", m.factor_seconds)
+      .add("solve_seconds", m.solve_seconds);
+  return o;
+}
+
+struct ModuliOptions {
+  std::string file;
+  bool probe = false;
+  bool no_geometric = false;
+  bool no_tangential = false;
+};
+
+int cmd_moduli(const ModuliOptions& o, const Common& common) {
+  Config cfg = load_common(common);
+  if (o.no_geometric) cfg.elasticity.geometric = false;
+  if (o.no_tangential) cfg.elasticity.tangential = false;
+  PackingFormat fmt_in;
+  const Simulation sim = read_packing(o.file, cfg, static_cast<int>(cfg.run.threads), &fmt_in);
+  const PackingStats s = packing_stats(sim);
+  const Moduli m = compute_moduli(sim, stiffness_options(cfg));
+  std::optional<StrainProbeResult> probe;
+  if (o.probe && m.status == ModuliStatus::Ok) probe = strain_probe_moduli(sim, probe_params(cfg));
+  if (common.json) {
+    JsonObject j = moduli_json(m);
+    j.add("file", o.file).add("pressure", s.pressure).add("phi", s.phi).add("z", s.z).add("z_star", s.z_star)
+        .add("geometric", cfg.elasticity.geometric).add("tangential", cfg.elasticity.tangential);
+    if (probe) {
+      JsonObject p;
+      p.add("converged", probe->converged)
+          .add("message", probe->message)
+          .add("B", bulk_modulus_of(probe->stiffness))
+          .add("G", shear_modulus_of(probe->stiffness))
+          .add_matrix("C", probe->stiffness)
+          .add("strain", cfg.elasticity.probe_strain)
+          .add("steps", probe->steps);
+      j.add("probe", p);
+    }
+    fmt::print("{}\n", j.str());
+  } else {
+    fmt::print("file                {}\n", o.file);
+    fmt::print("pressure            {:.6g} Pa   Phi {:.5f}   z* {:.4f}\n", s.pressure, s.phi, s.z_star);
+    fmt::print("status              {}{}\n", moduli_status_name(m.status), m.message.empty() ? "" : ": " + m.message);
+    if (m.status == ModuliStatus::Ok) {
+      fmt::print("bulk modulus B      {:.6g} Pa   (Voigt {:.6g}, EMT {:.6g})\n", m.bulk, m.bulk_voigt, m.bulk_emt);
+      fmt::print("shear modulus G     {:.6g} Pa   (Voigt {:.6g}, EMT {:.6g})\n", m.shear, m.shear_voigt, m.shear_emt);
+      fmt::print("density rho         {:.6g} kg/m^3\n", m.density);
+      fmt::print("V_P, V_S            {:.2f} m/s, {:.2f} m/s\n", m.v_p, m.v_s);
+      fmt::print("C (Pa)\n");
+      for (int r = 0; r < 6; ++r)
+        fmt::print("  {:>12.5g} {:>12.5g} {:>12.5g} {:>12.5g} {:>12.5g} {:>12.5g}\n", m.stiffness(r, 0),
+                   m.stiffness(r, 1), m.stiffness(r, 2), m.stiffness(r, 3), m.stiffness(r, 4), m.stiffness(r, 5));
+    }
+    fmt::print("network             {} grains ({} left out), {} contacts, {} unknowns, {} floppy modes\n", m.grains,
+               m.removed_grains, m.contacts, m.unknowns, m.floppy_modes);
+    fmt::print("solve               {:.3f} s, relative residual {:.2e}\n", m.solve_seconds, m.residual);
+    if (probe)
+      fmt::print("strain probes       B {:.6g} Pa, G {:.6g} Pa ({}, {} steps){}\n", bulk_modulus_of(probe->stiffness),
+                 shear_modulus_of(probe->stiffness), probe->converged ? "converged" : "NOT converged", probe->steps,
+                 probe->message.empty() ? "" : ": " + probe->message);
+  }
+  if (m.status != ModuliStatus::Ok) {
+    std::fprintf(stderr, "packwave: no moduli for %s: %s\n", o.file.c_str(), m.message.c_str());
+    return 1;
+  }
+  if (probe && !probe->converged) return 1;
   return 0;
 }
 
@@ -421,6 +517,7 @@ struct CompressOptions {
   bool cycle = false;
   std::string output;
   bool resume = false;
+  bool no_moduli = false;
 };
 
 std::vector<double> parse_pressures(const std::string& text) {
@@ -441,16 +538,27 @@ std::vector<double> parse_pressures(const std::string& text) {
 const char* kPathColumns =
     "index,branch,target_pressure,pressure,phi,z,z_star,x0,sliding_fraction,mean_normal_force,"
     "fabric_xx,fabric_yy,fabric_zz,equilibrium,steps,wall_seconds,residual_force,residual_torque,"
-    "residual_stress,residual_kinetic,state";
+    "residual_stress,residual_kinetic,B,G,V_P,V_S,rho,B_voigt,G_voigt,B_emt,G_emt,floppy_modes,"
+    "moduli_status,moduli_seconds,contact_numbers,state";
 
-std::string path_row(const PathResult& r, const std::string& state) {
+/// One row of the path table; `moduli` is empty with --no-moduli.
+std::string path_row(const PathResult& r, const std::optional<Moduli>& moduli, const std::string& state) {
   const PackingStats& s = r.stats;
   const EquilibriumResiduals& q = r.outcome.residuals;
-  return fmt::format("{},{},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{},{},{:.4f},{:.4g},{:.4g},{:.4g},{:.4g},{}",
+  std::string counts;
+  for (size_t k = 0; k < s.contact_numbers.size(); ++k) counts += fmt::format("{}{}", k ? ";" : "", s.contact_numbers[k]);
+  std::string mod = ",,,,,,,,,,skipped,";
+  if (moduli) {
+    const Moduli& m = *moduli;
+    mod = fmt::format("{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{},{},{:.3f}", m.bulk, m.shear,
+                      m.v_p, m.v_s, m.density, m.bulk_voigt, m.shear_voigt, m.bulk_emt, m.shear_emt, m.floppy_modes,
+                      moduli_status_name(m.status), m.solve_seconds);
+  }
+  return fmt::format("{},{},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{},{},{:.4f},{:.4g},{:.4g},{:.4g},{:.4g},{},{},{}",
                      r.point.index, r.point.unloading ? "unloading" : "loading", r.point.pressure, s.pressure,
                      s.phi, s.z, s.z_star, s.x0, s.sliding_fraction, s.mean_normal_force, s.fabric(0, 0),
                      s.fabric(1, 1), s.fabric(2, 2), r.outcome.equilibrium ? "true" : "false", r.outcome.steps,
-                     r.wall_seconds, q.force, q.torque, q.stress, q.kinetic, state);
+                     r.wall_seconds, q.force, q.torque, q.stress, q.kinetic, mod, counts, state);
 }
 
 int cmd_compress(const CompressOptions& o, const Common& common) {
@@ -500,15 +608,22 @@ int cmd_compress(const CompressOptions& o, const Common& common) {
       [&](const Simulation& s, const PathResult& r) {
         const std::string name = fmt::format("state_{:02d}_{:.3g}Pa{}", r.point.index, r.point.pressure, kStateExtension);
         save_state(dir / name, s);
-        rows.push_back(path_row(r, name));
+        std::optional<Moduli> moduli;
+        if (!o.no_moduli && r.outcome.equilibrium) moduli = compute_moduli(s, stiffness_options(cfg));
+        rows.push_back(path_row(r, moduli, name));
         std::string text = std::string(kPathColumns) + "\n";
         for (const auto& row : rows) text += row + "\n";
         write_file_atomically(table, text);
         progress.finish();
         if (!common.json)
-          fmt::print("{:>2} {:>9} P {:>10.4g} Pa  Phi {:.5f}  z* {:.4f}  x0 {:.4f}  equilibrium {}  {} steps  {:.1f} s\n",
+          fmt::print("{:>2} {:>9} P {:>10.4g} Pa  Phi {:.5f}  z* {:.4f}  x0 {:.4f}  equilibrium {}  {} steps  {:.1f} s{}\n",
                      r.point.index, r.point.unloading ? "unloading" : "loading", r.stats.pressure, r.stats.phi,
-                     r.stats.z_star, r.stats.x0, r.outcome.equilibrium ? "yes" : "NO", r.outcome.steps, r.wall_seconds);
+                     r.stats.z_star, r.stats.x0, r.outcome.equilibrium ? "yes" : "NO", r.outcome.steps, r.wall_seconds,
+                     moduli ? (moduli->status == ModuliStatus::Ok
+                                   ? fmt::format("  B {:.4g} G {:.4g} Pa  V_P {:.1f} V_S {:.1f} m/s", moduli->bulk,
+                                                 moduli->shear, moduli->v_p, moduli->v_s)
+                                   : fmt::format("  moduli: {}", moduli->message))
+                            : std::string());
         return true;
       },
       [&](const Simulation& s, const EquilibriumResiduals& r) {
@@ -607,7 +722,32 @@ int main(int argc, char** argv) {
   c_comp->add_flag("--cycle", co.cycle, "come back down the same pressures after the last one");
   c_comp->add_option("--output", co.output, "output directory (path.csv, one state per pressure)")->required();
   c_comp->add_flag("--resume", co.resume, "continue a path from the last completed step in --output");
+  c_comp->add_flag("--no-moduli", co.no_moduli, "do not compute the elastic moduli of each state (columns B ... left empty)");
   add_common(c_comp, common);
+
+  ModuliOptions mo;
+  auto* c_mod = app.add_subcommand("moduli", "elastic moduli and sound velocities of an equilibrium packing (stiffness matrix)");
+  c_mod->add_option("FILE", mo.file, "packwave state (.pwstate) or LAMMPS data file of a packing in equilibrium")
+      ->required()
+      ->check(CLI::ExistingFile);
+  c_mod->add_flag("--probe", mo.probe, "also measure the static moduli by strain probes in the dynamics (slow)");
+  c_mod->add_flag("--no-geometric", mo.no_geometric, "leave out the geometric term of the pre-existing forces");
+  c_mod->add_flag("--no-tangential", mo.no_tangential, "leave out the tangential stiffness K_T");
+  add_common(c_mod, common);
+
+  std::string study_file, study_out;
+  int study_parallel = 0;
+  bool study_report_only = false;
+  auto* c_study = app.add_subcommand(
+      "study", "the paper's study: prepare samples, compress them, moduli at every pressure, tables, figures, report");
+  c_study->add_option("STUDY", study_file, "study file: a configuration with a [study] section (default: the "
+                                           "embedded examples/quick.toml)")
+      ->check(CLI::ExistingFile);
+  c_study->add_option("--output", study_out, "output directory (run again with the same one to resume)")->required();
+  c_study->add_option("--parallel", study_parallel, "samples run at once (default: study.parallel)")
+      ->check(CLI::Range(1, 1024));
+  c_study->add_flag("--report-only", study_report_only, "only gather the tables and the report of what is finished");
+  c_study->add_flag("--json", common.json, "print a machine-readable summary at the end");
 
   std::string conv_in, conv_out;
   auto* c_conv = app.add_subcommand("convert", "convert a packing between state, LAMMPS data and VTK files");
@@ -627,6 +767,8 @@ int main(int argc, char** argv) {
     if (c_prep->parsed()) return cmd_prepare(po, common);
     if (c_conv->parsed()) return cmd_convert(conv_in, conv_out, common);
     if (c_comp->parsed()) return cmd_compress(co, common);
+    if (c_mod->parsed()) return cmd_moduli(mo, common);
+    if (c_study->parsed()) return cli::cmd_study(study_file, study_out, study_parallel, study_report_only, common.json);
   } catch (const InputErrors& e) {
     for (const auto& m : e.messages()) std::fprintf(stderr, "packwave: error: %s\n", m.c_str());
     return 2;

@@ -62,6 +62,23 @@ Field integer(std::string key, std::string unit, std::string doc, Range r, Acc a
   return f;
 }
 
+/// A boolean field.
+template <class Acc>
+Field boolean(std::string key, std::string doc, Acc acc) {
+  Field f;
+  f.key = std::move(key);
+  f.type = ValueType::Boolean;
+  f.unit = "-";
+  f.doc = std::move(doc);
+  f.set = [acc](Config& c, const ConfigValue& v) { acc(c) = v.boolean; };
+  f.get = [acc](const Config& c) {
+    ConfigValue v;
+    v.boolean = acc(c);
+    return v;
+  };
+  return f;
+}
+
 std::vector<Field> make_schema() {
   std::vector<Field> s;
   // [material]
@@ -165,6 +182,71 @@ std::vector<Field> make_schema() {
                       "procedure C: the mixing also ends when the MSD grew by less than 2 % over this many steps "
                       "(0: never)",
                       Range{0.0, 1e15}, [](auto& c) -> auto& { return c.mixing.plateau_window; }));
+  // [elasticity]
+  s.push_back(boolean("elasticity.tangential", "include the tangential stiffness K_T in the stiffness matrix",
+                      [](auto& c) -> auto& { return c.elasticity.tangential; }));
+  s.push_back(boolean("elasticity.geometric",
+                      "include the geometric term of the pre-existing normal forces (relative order h/a)",
+                      [](auto& c) -> auto& { return c.elasticity.geometric; }));
+  s.push_back(real("elasticity.floppy_tolerance", "-",
+                   "a grain's own stiffness eigenvalue below this fraction of its largest is a floppy mode",
+                   Range{0.0, 1.0, true, true}, [](auto& c) -> auto& { return c.elasticity.floppy_tolerance; }));
+  s.push_back(real("elasticity.probe_strain", "-", "amplitude of the strain probes (packwave moduli --probe)",
+                   Range{0.0, 1e-3, true, false}, [](auto& c) -> auto& { return c.elasticity.probe_strain; }));
+  s.push_back(real("elasticity.probe_tolerance", "-",
+                   "the probes relax until every net force is below this times a^2 P", Range{0.0, 1e-2, true, false},
+                   [](auto& c) -> auto& { return c.elasticity.probe_tolerance; }));
+  // [study]
+  {
+    Field f;
+    f.key = "study.procedures";
+    f.type = ValueType::TextList;
+    f.unit = "-";
+    f.doc = "procedures of the study (C also prepares the A state of its seed)";
+    f.choices = {"A", "B", "C", "D"};
+    f.set = [](Config& c, const ConfigValue& v) { c.study.procedures = v.texts; };
+    f.get = [](const Config& c) {
+      ConfigValue v;
+      v.texts = c.study.procedures;
+      return v;
+    };
+    s.push_back(f);
+  }
+  s.push_back(integer("study.samples", "-", "independent samples per procedure", Range{1.0, 1e6},
+                      [](auto& c) -> auto& { return c.study.samples; }));
+  s.push_back(integer("study.first_seed", "-", "seed of the first sample; the others follow", Range{0.0, 1e15},
+                      [](auto& c) -> auto& { return c.study.first_seed; }));
+  {
+    Field f = numeric("study.pressures", ValueType::RealList, "Pa",
+                      "pressures of the compression path, increasing (the first is the assembly pressure)",
+                      kPositive);
+    f.set = [](Config& c, const ConfigValue& v) { c.study.pressures = v.reals; };
+    f.get = [](const Config& c) {
+      ConfigValue v;
+      v.reals = c.study.pressures;
+      return v;
+    };
+    s.push_back(f);
+  }
+  s.push_back(boolean("study.cycle", "also come back down the pressures (a cycle)",
+                      [](auto& c) -> auto& { return c.study.cycle; }));
+  s.push_back(integer("study.parallel", "-", "samples run at once, one core each (0: the number of cores)",
+                      Range{0.0, 1024.0}, [](auto& c) -> auto& { return c.study.parallel; }));
+  {
+    Field f;
+    f.key = "study.lab_data";
+    f.type = ValueType::TextList;
+    f.unit = "-";
+    f.doc = "laboratory or literature velocities to overlay: CSV files with columns source,sample,pressure,V_P,V_S "
+            "(relative paths from the study file)";
+    f.set = [](Config& c, const ConfigValue& v) { c.study.lab_data = v.texts; };
+    f.get = [](const Config& c) {
+      ConfigValue v;
+      v.texts = c.study.lab_data;
+      return v;
+    };
+    s.push_back(f);
+  }
   // [run]
   s.push_back(integer("run.threads", "-", "OpenMP threads", Range{1.0, 1024.0},
                       [](auto& c) -> auto& { return c.run.threads; }));
@@ -187,6 +269,8 @@ const std::vector<std::pair<std::string, std::string>> kSections = {
     {"equilibrium", "Static equilibrium criterion (MODEL.md section 4)"},
     {"preparation", "Initial gas and assembly (MODEL.md section 5)"},
     {"mixing", "Dilation and mixing of procedure C (MODEL.md section 5)"},
+    {"elasticity", "Stiffness matrix and strain probes (MODEL.md section 7)"},
+    {"study", "The study run by 'packwave study' (procedures, samples, pressures)"},
     {"run", "Execution"},
     {"validation", "Checks on input packings"},
 };

@@ -59,6 +59,26 @@ struct MixingConfig {
   std::int64_t plateau_window = 100000;  ///< steps; 0 disables the plateau criterion
 };
 
+struct ElasticityConfig {
+  bool tangential = true;            ///< include K_T in the stiffness matrix
+  bool geometric = true;             ///< include the geometric term of the normal forces
+  double floppy_tolerance = 1e-8;    ///< grain-block eigenvalue / largest one below which a mode is floppy [-]
+  double probe_strain = 1e-6;        ///< amplitude of the strain probes [-]
+  double probe_tolerance = 1e-7;     ///< relaxation bound of the probes, |F| / (a^2 P) [-]
+};
+
+/// `packwave study` (a configuration file with a [study] section).
+struct StudyConfig {
+  std::vector<std::string> procedures{"A", "B", "C", "D"};
+  std::int64_t samples = 1;          ///< independent samples per procedure
+  std::int64_t first_seed = 1;       ///< seeds first_seed, first_seed + 1, ...
+  std::vector<double> pressures{1e4, 3.16227766016838e4, 1e5, 3.16227766016838e5, 1e6,
+                                3.16227766016838e6, 1e7, 3.16227766016838e7, 1e8};  ///< [Pa]
+  bool cycle = false;                ///< come back down the pressures
+  std::int64_t parallel = 0;         ///< samples run at once; 0: the number of cores
+  std::vector<std::string> lab_data; ///< overlay CSV files (columns source,sample,pressure,V_P,V_S)
+};
+
 struct RunConfig {
   std::int64_t threads = 1;
   std::int64_t progress_interval = 2000;  ///< steps between progress reports
@@ -73,6 +93,8 @@ struct Config {
   EquilibriumTolerances equilibrium;
   PreparationConfig preparation;
   MixingConfig mixing;
+  ElasticityConfig elasticity;
+  StudyConfig study;
   RunConfig run;
   StateValidation validation;
 

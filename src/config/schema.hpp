@@ -13,7 +13,7 @@
 
 namespace packwave {
 
-enum class ValueType { Real, Integer, Boolean, Choice };
+enum class ValueType { Real, Integer, Boolean, Choice, RealList, TextList };
 
 /// One configuration value after TOML parsing (type-erased).
 struct ConfigValue {
@@ -21,6 +21,8 @@ struct ConfigValue {
   std::int64_t integer = 0;
   bool boolean = false;
   std::string text;
+  std::vector<double> reals;        ///< RealList: each element within [min, max]
+  std::vector<std::string> texts;   ///< TextList: each element one of `choices` when given
 };
 
 template <class Target>
@@ -33,7 +35,7 @@ struct SchemaField {
   double max = std::numeric_limits<double>::infinity();
   bool min_exclusive = false;
   bool max_exclusive = false;
-  std::vector<std::string> choices;  ///< for ValueType::Choice
+  std::vector<std::string> choices;  ///< for ValueType::Choice (and TextList, when not empty)
   std::function<void(Target&, const ConfigValue&)> set;
   std::function<ConfigValue(const Target&)> get;
 

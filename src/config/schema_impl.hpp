@@ -28,8 +28,22 @@ inline std::string format_value(ValueType type, const ConfigValue& v) {
     case ValueType::Integer: return fmt::format("{}", v.integer);
     case ValueType::Boolean: return v.boolean ? "true" : "false";
     case ValueType::Choice: return "\"" + v.text + "\"";
+    case ValueType::RealList: {
+      std::string out = "[";
+      for (size_t k = 0; k < v.reals.size(); ++k) out += (k ? ", " : "") + format_number(v.reals[k]);
+      return out + "]";
+    }
+    case ValueType::TextList: {
+      std::string out = "[";
+      for (size_t k = 0; k < v.texts.size(); ++k) out += (k ? ", \"" : "\"") + v.texts[k] + "\"";
+      return out + "]";
+    }
   }
   return {};
+}
+
+inline bool in_range(double x, double min, double max, bool min_exclusive, bool max_exclusive) {
+  return !(x < min || (min_exclusive && x == min) || x > max || (max_exclusive && x == max));
 }
 
 }  // namespace schema_detail
@@ -39,8 +53,11 @@ std::string SchemaField<Target>::expected() const {
   const std::string u = unit.empty() || unit == "-" ? "" : " [" + unit + "]";
   switch (type) {
     case ValueType::Real:
-    case ValueType::Integer: {
-      const char* what = type == ValueType::Real ? "a number" : "an integer";
+    case ValueType::Integer:
+    case ValueType::RealList: {
+      const char* what = type == ValueType::Real      ? "a number"
+                         : type == ValueType::Integer ? "an integer"
+                                                      : "a non-empty array of numbers, each";
       const bool has_min = std::isfinite(min), has_max = std::isfinite(max);
       std::string range;
       if (has_min && has_max)
@@ -59,6 +76,12 @@ std::string SchemaField<Target>::expected() const {
     case ValueType::Boolean: return "true or false";
     case ValueType::Choice: {
       std::string s = "one of";
+      for (size_t k = 0; k < choices.size(); ++k) s += (k ? ", \"" : " \"") + choices[k] + "\"";
+      return s;
+    }
+    case ValueType::TextList: {
+      if (choices.empty()) return "an array of strings";
+      std::string s = "a non-empty array of strings, each one of";
       for (size_t k = 0; k < choices.size(); ++k) s += (k ? ", \"" : " \"") + choices[k] + "\"";
       return s;
     }
@@ -131,12 +154,42 @@ void parse_with_schema(const std::vector<SchemaField<Target>>& fields, const std
             ok = false;
           }
           break;
+        case ValueType::RealList:
+          if (auto a = node.as_array(); a && !a->empty()) {
+            for (auto&& e : *a) {
+              double x = 0.0;
+              if (auto d = e.as_floating_point()) x = d->get();
+              else if (auto i = e.as_integer()) x = double(i->get());
+              else ok = false;
+              if (!ok || !std::isfinite(x) || !schema_detail::in_range(x, f.min, f.max, f.min_exclusive, f.max_exclusive)) {
+                ok = false;
+                break;
+              }
+              v.reals.push_back(x);
+            }
+          } else {
+            ok = false;
+          }
+          break;
+        case ValueType::TextList:
+          if (auto a = node.as_array(); a && (!a->empty() || f.choices.empty())) {
+            for (auto&& e : *a) {
+              const auto t = e.as_string();
+              if (!t || (!f.choices.empty() &&
+                         std::find(f.choices.begin(), f.choices.end(), t->get()) == f.choices.end())) {
+                ok = false;
+                break;
+              }
+              v.texts.push_back(t->get());
+            }
+          } else {
+            ok = false;
+          }
+          break;
       }
-      if (ok && (f.type == ValueType::Real || f.type == ValueType::Integer)) {
-        const double x = v.real;
-        if (x < f.min || (f.min_exclusive && x == f.min) || x > f.max || (f.max_exclusive && x == f.max))
-          ok = false;
-      }
+      if (ok && (f.type == ValueType::Real || f.type == ValueType::Integer) &&
+          !schema_detail::in_range(v.real, f.min, f.max, f.min_exclusive, f.max_exclusive))
+        ok = false;
       if (!ok) {
         std::ostringstream got;
         node.visit([&](auto&& v) { got << v; });

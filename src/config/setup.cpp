@@ -127,4 +127,21 @@ Simulation read_packing(const std::filesystem::path& path, const Config& config,
   }
 }
 
+StiffnessOptions stiffness_options(const Config& config) {
+  StiffnessOptions o;
+  o.tangential = config.elasticity.tangential;
+  o.geometric = config.elasticity.geometric;
+  o.floppy_tolerance = config.elasticity.floppy_tolerance;
+  o.threads = static_cast<int>(config.run.threads);
+  return o;
+}
+
+StrainProbeParams probe_params(const Config& config) {
+  StrainProbeParams p;
+  p.strain = config.elasticity.probe_strain;
+  p.force_tolerance = config.elasticity.probe_tolerance;
+  p.friction = config.contact.friction;
+  return p;
+}
+
 }  // namespace packwave

@@ -7,6 +7,8 @@
 #include "config/config.hpp"
 #include "dynamics/simulation.hpp"
 #include "protocols/compression.hpp"
+#include "elasticity/stiffness.hpp"
+#include "elasticity/strain_probe.hpp"
 #include "protocols/preparation.hpp"
 #include "protocols/pressure_path.hpp"
 
@@ -37,6 +39,10 @@ enum class PackingFormat { State, LammpsData };
 /// A state file or a LAMMPS data file (recognised by its content). LAMMPS
 /// grains take the configured elastic constants and friction; the reference
 /// diameter becomes their mean diameter. Throws InputError naming the file.
+/// Options of the stiffness matrix and of the strain probes ([elasticity]).
+[[nodiscard]] StiffnessOptions stiffness_options(const Config& config);
+[[nodiscard]] StrainProbeParams probe_params(const Config& config);
+
 [[nodiscard]] Simulation read_packing(const std::filesystem::path& path, const Config& config,
                                       int threads, PackingFormat* format = nullptr);
 

@@ -24,11 +24,14 @@ class JsonObject {
   JsonObject& add(std::string_view key, bool v) { return raw(key, v ? "true" : "false"); }
   JsonObject& add(std::string_view key, std::string_view v) { return raw(key, quote(v)); }
   JsonObject& add(std::string_view key, const char* v) { return raw(key, quote(v)); }
-  JsonObject& add(std::string_view key, const Mat3& m) {
+  JsonObject& add(std::string_view key, const Mat3& m) { return add_matrix(key, m); }
+  /// A dense matrix as an array of rows.
+  template <class D>
+  JsonObject& add_matrix(std::string_view key, const Eigen::MatrixBase<D>& m) {
     std::string s = "[";
-    for (int r = 0; r < 3; ++r) {
+    for (Eigen::Index r = 0; r < m.rows(); ++r) {
       s += r ? ", [" : "[";
-      for (int c = 0; c < 3; ++c) s += (c ? ", " : "") + number(m(r, c));
+      for (Eigen::Index c = 0; c < m.cols(); ++c) s += (c ? ", " : "") + number(m(r, c));
       s += "]";
     }
     return raw(key, s + "]");

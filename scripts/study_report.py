@@ -1,0 +1,309 @@
+#!/usr/bin/python3
+"""Figures and report of a packwave study directory.
+
+Run by `packwave study` (which writes this script into the study directory);
+it can be run again by hand: /usr/bin/python3 DIR/study_report.py DIR
+
+Reads DIR/table.csv, DIR/summary.csv, DIR/lab_data.csv, DIR/study.toml and
+DIR/failures.csv; writes DIR/figures/*.png and *.svg, DIR/report.md and
+DIR/report.html (figures inline). Uses matplotlib (Debian python3-matplotlib).
+"""
+import base64
+import csv
+import html
+import math
+import os
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+NAMES = {
+    "A": "A (mu = 0, perfect lubrication)",
+    "B": "B (mu0 = 0.02, imperfect lubrication)",
+    "C": "C (dilated, mixed, mu = 0.3: vibrated dry)",
+    "D": "D (direct compression, mu = 0.3)",
+}
+MARKERS = {"A": "s", "B": "*", "C": "o", "D": "^"}
+COLORS = {"A": "tab:blue", "B": "tab:orange", "C": "tab:green", "D": "tab:red"}
+
+
+def read_csv(path):
+    if not os.path.exists(path):
+        return []
+    with open(path, newline="") as f:
+        return [r for r in csv.DictReader(line for line in f if not line.startswith("#"))]
+
+
+def num(x):
+    try:
+        return float(x)
+    except (TypeError, ValueError):
+        return float("nan")
+
+
+def series(summary, proc, key):
+    """(pressure, mean, std) of the loading branch of one procedure."""
+    rows = [r for r in summary if r["procedure"] == proc and r["branch"] == "loading"]
+    rows.sort(key=lambda r: num(r["target_pressure"]))
+    return ([num(r["target_pressure"]) for r in rows], [num(r[key + "_mean"]) for r in rows],
+            [num(r[key + "_std"]) for r in rows])
+
+
+def save(fig, outdir, name):
+    os.makedirs(os.path.join(outdir, "figures"), exist_ok=True)
+    for ext in ("png", "svg"):
+        fig.savefig(os.path.join(outdir, "figures", name + "." + ext), dpi=130, bbox_inches="tight")
+    plt.close(fig)
+    return "figures/" + name + ".png"
+
+
+def fig_phi_z(summary, procs, outdir):
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4.2))
+    for p in procs:
+        for ax, key, label in ((axes[0], "phi", "solid fraction $\\Phi$"),
+                               (axes[1], "z_star", "coordination $z^*$ (rattlers removed)")):
+            x, y, e = series(summary, p, key)
+            ax.errorbar(x, y, yerr=e, marker=MARKERS[p], color=COLORS[p], capsize=3, label=NAMES[p])
+            ax.set_ylabel(label)
+    for ax in axes:
+        ax.set_xscale("log")
+        ax.set_xlabel("pressure P [Pa]")
+        ax.grid(True, which="both", alpha=0.3)
+    axes[0].legend(fontsize=8)
+    fig.suptitle("Solid fraction and coordination number along the isotropic compression")
+    return save(fig, outdir, "phi_zstar")
+
+
+def fig_velocities(summary, lab, procs, outdir):
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4.2))
+    for ax, key, label in ((axes[0], "V_P", "$V_P$ [m/s]"), (axes[1], "V_S", "$V_S$ [m/s]")):
+        for p in procs:
+            x, y, e = series(summary, p, key)
+            ax.errorbar(x, y, yerr=e, marker=MARKERS[p], color=COLORS[p], capsize=3, label=NAMES[p])
+        sources = sorted({(r["source"], r["sample"]) for r in lab})
+        for k, (src, sample) in enumerate(sources):
+            rows = [r for r in lab if r["source"] == src and r["sample"] == sample and r[key]]
+            if rows:
+                ax.plot([num(r["pressure"]) for r in rows], [num(r[key]) for r in rows], ls="none",
+                        marker="x+.dv"[k % 5], color="k", label=f"lab: {src} {sample}")
+        ax.set_xscale("log")
+        ax.set_yscale("log")
+        ax.set_xlabel("pressure P [Pa]")
+        ax.set_ylabel(label)
+        ax.grid(True, which="both", alpha=0.3)
+    axes[0].legend(fontsize=7)
+    fig.suptitle("Sound velocities from the stiffness-matrix moduli")
+    return save(fig, outdir, "velocities")
+
+
+def fig_moduli(summary, procs, outdir):
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4.2))
+    for ax, key, label in ((axes[0], "B", "bulk modulus B [Pa]"), (axes[1], "G", "shear modulus G [Pa]")):
+        for p in procs:
+            x, y, e = series(summary, p, key)
+            ax.errorbar(x, y, yerr=e, marker=MARKERS[p], color=COLORS[p], capsize=3, label=NAMES[p])
+            xe, ye, _ = series(summary, p, key + "_emt")
+            ax.plot(xe, ye, ls="--", color=COLORS[p], alpha=0.7, label=f"{p}: effective medium")
+        ax.set_xscale("log")
+        ax.set_yscale("log")
+        ax.set_xlabel("pressure P [Pa]")
+        ax.set_ylabel(label)
+        ax.grid(True, which="both", alpha=0.3)
+    axes[0].legend(fontsize=7)
+    fig.suptitle("Elastic moduli (symbols) and Digby-Walton effective-medium estimates (dashed)")
+    return save(fig, outdir, "moduli")
+
+
+def fig_contacts(table, procs, outdir):
+    fig, ax = plt.subplots(figsize=(7, 4.2))
+    width = 0.8 / max(1, len(procs))
+    pmin = min(num(r["target_pressure"]) for r in table)
+    for k, p in enumerate(procs):
+        counts = {}
+        for r in table:
+            if r["procedure"] == p and r["branch"] == "loading" and num(r["target_pressure"]) == pmin:
+                for c, n in enumerate(r["contact_numbers"].split(";")):
+                    counts[c] = counts.get(c, 0) + int(n)
+        total = sum(counts.values()) or 1
+        xs = sorted(counts)
+        ax.bar([x + (k - (len(procs) - 1) / 2) * width for x in xs], [counts[x] / total for x in xs], width,
+               color=COLORS[p], label=NAMES[p])
+    ax.set_xlabel("force-carrying contacts per grain")
+    ax.set_ylabel("fraction of grains")
+    ax.set_title(f"Distribution of contact numbers at P = {pmin:.3g} Pa")
+    ax.legend(fontsize=8)
+    ax.grid(True, axis="y", alpha=0.3)
+    return save(fig, outdir, "contact_numbers")
+
+
+def at(summary, proc, key, which=0):
+    x, y, e = series(summary, proc, key)
+    return (y[which], e[which], x[which]) if y else (float("nan"), float("nan"), float("nan"))
+
+
+def nearest(summary, proc, key, pressure):
+    x, y, _ = series(summary, proc, key)
+    if not x:
+        return float("nan")
+    k = min(range(len(x)), key=lambda i: abs(math.log(x[i] / pressure)))
+    return y[k]
+
+
+def findings(summary, procs):
+    """The paper's qualitative findings, checked on the study's numbers."""
+    out = []
+
+    def check(claim, ok, detail):
+        out.append((claim, "holds" if ok else "differs", detail))
+
+    has = set(procs)
+    if "A" in has:
+        z, _, p = at(summary, "A", "z_star")
+        check("A: random close packing, isostatic (z* close to 6)", abs(z - 6) < 0.3 and at(summary, "A", "phi")[0] > 0.63,
+              f"Phi = {at(summary, 'A', 'phi')[0]:.4f}, z* = {z:.2f} at {p:.3g} Pa")
+    if {"A", "B"} <= has:
+        pa, pb = at(summary, "A", "phi")[0], at(summary, "B", "phi")[0]
+        za, zb = at(summary, "A", "z_star")[0], at(summary, "B", "z_star")[0]
+        check("B slightly looser and less coordinated than A", pb < pa and zb < za,
+              f"Phi {pb:.4f} vs {pa:.4f}, z* {zb:.2f} vs {za:.2f}")
+    if {"A", "B", "C"} <= has:
+        pa, pb, pc = (at(summary, k, "phi")[0] for k in "ABC")
+        za, zc = at(summary, "A", "z_star")[0], at(summary, "C", "z_star")[0]
+        check("C nearly as dense as A, denser than B, with a much lower z*",
+              abs(pc - pa) < 0.01 and pc > pb and zc < za - 0.7,
+              f"Phi C {pc:.4f}, A {pa:.4f}, B {pb:.4f}; z* C {zc:.2f}, A {za:.2f}")
+        x, ya, _ = series(summary, "A", "z_star")
+        _, yc, _ = series(summary, "C", "z_star")
+        if len(x) > 1 and len(ya) == len(yc):
+            check("the C-A coordination gap shrinks as P grows", ya[-1] - yc[-1] < ya[0] - yc[0],
+                  f"{ya[0] - yc[0]:.2f} at {x[0]:.3g} Pa, {ya[-1] - yc[-1]:.2f} at {x[-1]:.3g} Pa")
+    if "D" in has:
+        pd, zd = at(summary, "D", "phi")[0], at(summary, "D", "z_star")[0]
+        check("D: Phi about 0.593 and z* about 4.5 (published values)", abs(pd - 0.593) < 0.01 and abs(zd - 4.5) < 0.3,
+              f"Phi = {pd:.4f}, z* = {zd:.2f}")
+    if {"A", "C"} <= has:
+        ba, bc = at(summary, "A", "B")[0], at(summary, "C", "B")[0]
+        ga, gc = at(summary, "A", "G")[0], at(summary, "C", "G")[0]
+        check("well-coordinated states are stiffer, by much more in G than in B (A against C)",
+              ga / gc > ba / bc > 1, f"B_A / B_C = {ba / bc:.2f}, G_A / G_C = {ga / gc:.2f} at the lowest pressure")
+    for p in procs:
+        b, be = at(summary, p, "B")[0], at(summary, p, "B_emt")[0]
+        g, ge = at(summary, p, "G")[0], at(summary, p, "G_emt")[0]
+        out.append((f"effective medium, {p}", "", f"B_EMT / B = {be / b:.2f}, G_EMT / G = {ge / g:.2f} at the lowest pressure"))
+    if {"B", "C"} <= has:
+        vb, vc = nearest(summary, "B", "V_P", 1e5), nearest(summary, "C", "V_P", 1e5)
+        sb, sc = nearest(summary, "B", "V_S", 1e5), nearest(summary, "C", "V_S", 1e5)
+        check("laboratory trend: lubricated (B, like E2) less dense but faster than dry vibrated (C, like E1); "
+              "E2 is 10-20 % faster than E1 (MODEL.md section 9)",
+              vb > vc and at(summary, "B", "phi")[0] < at(summary, "C", "phi")[0],
+              f"near 100 kPa: V_P(B) / V_P(C) = {vb / vc:.2f}, V_S(B) / V_S(C) = {sb / sc:.2f}")
+        x, yb, _ = series(summary, "B", "V_P")
+        _, yc, _ = series(summary, "C", "V_P")
+        if len(x) > 1 and len(yb) == len(yc):
+            i0 = min(range(len(x)), key=lambda i: abs(math.log(x[i] / 1e5)))
+            i1 = min(range(len(x)), key=lambda i: abs(math.log(x[i] / 1e6)))
+            if i1 > i0:
+                slope = lambda y: math.log(y[i1] / y[i0]) / math.log(x[i1] / x[i0])  # noqa: E731
+                check("velocities of the lubricated samples grow a little slower with P (B against C)",
+                      slope(yb) < slope(yc),
+                      f"d ln V_P / d ln P between {x[i0]:.3g} and {x[i1]:.3g} Pa: B {slope(yb):.3f}, C {slope(yc):.3f}")
+    return out
+
+
+def fmt_pm(m, s, digits=4):
+    if math.isnan(m):
+        return "-"
+    return f"{m:.{digits}g} ± {s:.2g}" if s > 0 else f"{m:.{digits}g}"
+
+
+def main():
+    outdir = sys.argv[1] if len(sys.argv) > 1 else "."
+    table = read_csv(os.path.join(outdir, "table.csv"))
+    summary = read_csv(os.path.join(outdir, "summary.csv"))
+    lab = read_csv(os.path.join(outdir, "lab_data.csv"))
+    failures = read_csv(os.path.join(outdir, "failures.csv"))
+    study = open(os.path.join(outdir, "study.toml")).read() if os.path.exists(os.path.join(outdir, "study.toml")) else ""
+    if not table:
+        print("no finished sample: nothing to plot", file=sys.stderr)
+        return 1
+    procs = [p for p in "ABCD" if any(r["procedure"] == p for r in summary)]
+    figures = [
+        ("Solid fraction and coordination number", fig_phi_z(summary, procs, outdir)),
+        ("Sound velocities", fig_velocities(summary, lab, procs, outdir)),
+        ("Elastic moduli and effective-medium estimates", fig_moduli(summary, procs, outdir)),
+        ("Contact-number distribution", fig_contacts(table, procs, outdir)),
+    ]
+    samples = sorted({(r["procedure"], r["seed"]) for r in table})
+    grains = next((line.split("=")[1].strip() for line in study.splitlines() if line.startswith("grains")), "?")
+
+    md, body = [], []
+
+    def para(text):
+        md.append(text + "\n")
+        body.append(f"<p>{html.escape(text)}</p>")
+
+    def heading(text, level=2):
+        md.append("#" * level + " " + text + "\n")
+        body.append(f"<h{level}>{html.escape(text)}</h{level}>")
+
+    def table_out(header, rows):
+        md.append("| " + " | ".join(header) + " |")
+        md.append("|" + "---|" * len(header))
+        for r in rows:
+            md.append("| " + " | ".join(r) + " |")
+        md.append("")
+        body.append("<table><tr>" + "".join(f"<th>{html.escape(h)}</th>" for h in header) + "</tr>" +
+                    "".join("<tr>" + "".join(f"<td>{html.escape(c)}</td>" for c in r) + "</tr>" for r in rows) +
+                    "</table>")
+
+    heading("packwave study report", 1)
+    para(f"{len(samples)} sample(s) of {grains} grains: " +
+         ", ".join(f"{p} ({sum(1 for s in samples if s[0] == p)})" for p in procs) +
+         ". Glass beads, Hertz-Mindlin contacts with Coulomb friction (MODEL.md); every state in static "
+         "equilibrium; moduli from the contact stiffness matrix. Configuration: study.toml; every state: table.csv.")
+    if failures:
+        para("Samples not finished: " + "; ".join(f"{r['procedure']} s{r['seed']}: {r['reason']}" for r in failures))
+    heading("Findings of the paper, checked")
+    table_out(["finding", "here", "numbers"], [list(f) for f in findings(summary, procs)])
+    heading("Mean over samples (± standard deviation), loading branch")
+    rows = []
+    for p in procs:
+        for r in sorted((r for r in summary if r["procedure"] == p and r["branch"] == "loading"),
+                        key=lambda r: num(r["target_pressure"])):
+            rows.append([p, f"{num(r['target_pressure']):.3g}", r["samples"],
+                         fmt_pm(num(r["phi_mean"]), num(r["phi_std"])), fmt_pm(num(r["z_star_mean"]), num(r["z_star_std"]), 3),
+                         fmt_pm(num(r["x0_mean"]), num(r["x0_std"]), 2),
+                         fmt_pm(num(r["B_mean"]) / 1e6, num(r["B_std"]) / 1e6), fmt_pm(num(r["G_mean"]) / 1e6, num(r["G_std"]) / 1e6),
+                         fmt_pm(num(r["V_P_mean"]), num(r["V_P_std"])), fmt_pm(num(r["V_S_mean"]), num(r["V_S_std"])),
+                         f"{num(r['B_emt_mean']) / 1e6:.4g}", f"{num(r['G_emt_mean']) / 1e6:.4g}"])
+    table_out(["proc.", "P [Pa]", "n", "Phi", "z*", "x0", "B [MPa]", "G [MPa]", "V_P [m/s]", "V_S [m/s]",
+               "B_EMT [MPa]", "G_EMT [MPa]"], rows)
+    heading("Figures")
+    for title, path in figures:
+        md.append(f"![{title}]({path})\n")
+        with open(os.path.join(outdir, path), "rb") as f:
+            data = base64.b64encode(f.read()).decode()
+        body.append(f"<figure><img alt='{html.escape(title)}' src='data:image/png;base64,{data}' style='max-width:100%'>"
+                    f"<figcaption>{html.escape(title)} (SVG: {html.escape(path[:-4])}.svg)</figcaption></figure>")
+    if lab:
+        para("Laboratory data overlaid: " + ", ".join(sorted({r["source"] for r in lab})) + " (lab_data.csv).")
+    else:
+        para("No laboratory data overlaid (study.lab_data is empty). The comparison with the experiments uses the "
+             "paper's reported trend: lubricated E2 samples (Phi about 0.62) carry sound 10-20 % faster than dry "
+             "vibrated E1 ones (Phi about 0.64), with velocities that grow slightly slower with pressure.")
+    with open(os.path.join(outdir, "report.md"), "w") as f:
+        f.write("\n".join(md) + "\n")
+    with open(os.path.join(outdir, "report.html"), "w") as f:
+        f.write("<!DOCTYPE html><html><head><meta charset='utf-8'><title>packwave study report</title>"
+                "<style>body{font-family:sans-serif;max-width:1100px;margin:auto}table{border-collapse:collapse}"
+                "td,th{border:1px solid #bbb;padding:2px 6px;font-size:90%}</style></head><body>" +
+                "\n".join(body) + "</body></html>\n")
+    print(f"wrote {os.path.join(outdir, 'report.md')}, report.html and {len(figures)} figures")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,105 @@
+#include "elasticity/strain_probe.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include <fmt/format.h>
+
+namespace packwave {
+
+namespace {
+
+/// Symmetric strain tensor of Voigt component k (engineering shears).
+Mat3 voigt_tensor(int k, double e) {
+  Mat3 m = Mat3::Zero();
+  static constexpr int a[6] = {0, 1, 2, 1, 0, 0};
+  static constexpr int b[6] = {0, 1, 2, 2, 2, 1};
+  if (k < 3) {
+    m(a[k], a[k]) = e;
+  } else {
+    m(a[k], b[k]) = m(b[k], a[k]) = 0.5 * e;
+  }
+  return m;
+}
+
+Vec6 voigt_of(const Mat3& s) {
+  Vec6 v;
+  v << s(0, 0), s(1, 1), s(2, 2), s(1, 2), s(0, 2), s(0, 1);
+  return v;
+}
+
+/// Largest |F| / (a^2 P) and |T| / (a^3 P) of the last force evaluation.
+double worst_residual(const Simulation& sim, double a, double p) {
+  double f = 0.0, t = 0.0;
+  for (const Vec3& x : sim.grains().force) f = std::max(f, x.squaredNorm());
+  for (const Vec3& x : sim.grains().torque) t = std::max(t, x.squaredNorm());
+  return std::max(std::sqrt(f) / (a * a * p), std::sqrt(t) / (a * a * a * p));
+}
+
+/// Relax at fixed cell; returns steps taken, or -1 when the budget ran out.
+long relax(Simulation& sim, const StrainProbeParams& params, double a, double p, double* worst) {
+  long steps = 0;
+  for (;;) {
+    *worst = worst_residual(sim, a, p);
+    if (*worst < params.force_tolerance) return steps;
+    if (steps >= params.max_steps) return -1;
+    const RunReport r = sim.run(params.check_interval);
+    steps += r.steps;
+    if (r.status == RunStatus::NumericalTrouble) return -1;
+  }
+}
+
+}  // namespace
+
+StrainProbeResult strain_probe_moduli(const Simulation& state, const StrainProbeParams& params) {
+  StrainProbeResult out;
+  Simulation base = state;
+  const double a = base.material().diameter;
+  const double p = std::abs(base.pressure());
+  base.set_control(CellControl::fixed());
+  if (params.friction >= 0.0 && params.friction != base.law().friction) base.set_friction(params.friction, true);
+  if (params.global_damping >= 0.0) base.set_global_damping(params.global_damping);
+  base.compute_forces();
+  double worst = 0.0;
+  long s = relax(base, params, a, p, &worst);
+  if (s < 0) {
+    out.message = fmt::format("the starting state did not relax below {:.1e} (reached {:.2e})",
+                              params.force_tolerance, worst);
+    out.worst_force = worst;
+    return out;
+  }
+  out.steps += s;
+  const double dt = base.integration().time_step;
+  for (int k = 0; k < 6; ++k) {
+    Vec6 sigma[2];
+    double applied[2];
+    for (int side = 0; side < 2; ++side) {
+      Simulation sim = base;
+      const Mat3 h0 = sim.cell().matrix();
+      const double e = side == 0 ? params.strain : -params.strain;
+      CellControl ramp = CellControl::fixed();
+      ramp.prescribed_rate = voigt_tensor(k, e) / (static_cast<double>(params.ramp_steps) * dt);
+      sim.set_control(ramp);
+      sim.run(params.ramp_steps);
+      sim.set_control(CellControl::fixed());
+      // Applied strain, read back from the cell: sym(H H0^-1) - I.
+      const Mat3 f = sim.cell().matrix() * h0.inverse();
+      const Mat3 eps = 0.5 * (f + f.transpose()) - Mat3::Identity();
+      applied[side] = k < 3 ? eps(k, k) : 2.0 * voigt_of(eps)(k);
+      s = relax(sim, params, a, p, &worst);
+      out.worst_force = std::max(out.worst_force, worst);
+      if (s < 0) {
+        out.message = fmt::format("probe {} ({}) did not relax below {:.1e} in {} steps (reached {:.2e})", k,
+                                  side == 0 ? "+" : "-", params.force_tolerance, params.max_steps, worst);
+        return out;
+      }
+      out.steps += s + params.ramp_steps;
+      sigma[side] = voigt_of(sim.stress());
+    }
+    out.stiffness.col(k) = -(sigma[0] - sigma[1]) / (applied[0] - applied[1]);
+  }
+  out.converged = true;
+  return out;
+}
+
+}  // namespace packwave

@@ -1,0 +1,126 @@
+// Elastic moduli of packings against closed forms (MODEL.md section 7).
+//
+// FCC: a Bravais lattice responds affinely. With nearest neighbours at
+// distance d, contact stiffnesses K_N, K_T and pre-existing normal force F,
+// summing the contact energies 1/2 [K_N (n.E d n)^2 + K_T' |(I - nn) E d n|^2]
+// over the 6 contacts per grain (volume d^3 / sqrt 2 per grain) gives
+//   C11 = sqrt2 (K_N + K_T') / d,  C12 = (K_N - K_T') / (sqrt2 d),
+//   C44 = (K_N + K_T') / (sqrt2 d),  K_T' = K_T - F / d (geometric term on),
+// so that B = (C11 + 2 C12) / 3 = (2 sqrt2 / 3) K_N / d (MODEL.md).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+
+#include "config/setup.hpp"
+#include "elasticity/stiffness.hpp"
+#include "elasticity/strain_probe.hpp"
+#include "protocols/preparation.hpp"
+#include "support/packings.hpp"
+
+using namespace packwave;
+
+TEST(Moduli, FccLatticeMatchesTheAffineClosedForm) {
+  const Material m = test::glass();
+  const HertzMindlinParams law = test::law_of(m, 0.3, 0.98);
+  for (double rel : {1e-4, 1e-2}) {
+    const double h = rel * m.diameter, d = m.diameter - h;
+    const Simulation sim = test::fcc_lattice(m, law, 2, h, 1e-9);
+    const double kn = law.normal_stiffness(0.25 * m.diameter, h);
+    const double f = law.normal_force(0.25 * m.diameter, h);
+    for (bool tangential : {true, false})
+      for (bool geometric : {false, true}) {
+        StiffnessOptions opt;
+        opt.tangential = tangential;
+        opt.geometric = geometric;
+        const Moduli mod = compute_moduli(sim, opt);
+        ASSERT_EQ(mod.status, ModuliStatus::Ok) << mod.message;
+        const double kt = (tangential ? law.tangential_ratio() * kn : 0.0) - (geometric ? f / d : 0.0);
+        const double c11 = std::sqrt(2.0) * (kn + kt) / d, c12 = (kn - kt) / (std::sqrt(2.0) * d),
+                     c44 = (kn + kt) / (std::sqrt(2.0) * d);
+        // Rounding only (the overlap h = a - |r| carries eps a / h).
+        const double tol = 1e-12 / rel * c11;
+        Mat6 expected = Mat6::Zero();
+        for (int a = 0; a < 3; ++a)
+          for (int b = 0; b < 3; ++b) expected(a, b) = a == b ? c11 : c12;
+        for (int a = 3; a < 6; ++a) expected(a, a) = c44;
+        EXPECT_LT((mod.stiffness - expected).cwiseAbs().maxCoeff(), tol) << tangential << geometric;
+        // Affine: relaxation changes nothing.
+        EXPECT_LT((mod.affine_stiffness - expected).cwiseAbs().maxCoeff(), tol);
+        if (!geometric) EXPECT_NEAR(mod.bulk, 2.0 * std::sqrt(2.0) / 3.0 * kn / d, tol);
+        // The effective-medium estimate is the lattice's B (z = 12) as h/a -> 0;
+        // it uses a where the lattice has d = a - h, an error of order h/a.
+        EXPECT_NEAR(mod.bulk_emt, 2.0 * std::sqrt(2.0) / 3.0 * kn / d, 5.0 * rel * mod.bulk_emt);
+        const double rho = mod.density;
+        EXPECT_NEAR(mod.v_p, std::sqrt((mod.bulk + 4.0 * mod.shear / 3.0) / rho), 1e-12 * mod.v_p);
+      }
+  }
+}
+
+TEST(Moduli, DoNotDependOnTheGrainDiameter) {
+  // The same packing built at two diameters (all lengths scaled by 3): Hertz
+  // stiffnesses scale as the length, moduli as stiffness / length.
+  auto build = [](double diameter) {
+    const Material m = test::glass(diameter);
+    return test::dense_random(m, test::law_of(m, 0.3, 0.98), 150, 0.66, 11, 0.0, 0.0);
+  };
+  // Not an equilibrium state, so without the geometric term (which makes the
+  // matrix of an unbalanced packing indefinite).
+  StiffnessOptions opt;
+  opt.geometric = false;
+  const Moduli small = compute_moduli(build(0.35e-3), opt), large = compute_moduli(build(1.05e-3), opt);
+  ASSERT_EQ(small.status, ModuliStatus::Ok) << small.message;
+  ASSERT_EQ(large.status, ModuliStatus::Ok) << large.message;
+  // Rounding of the overlaps and of the solve: 1e-9 relative.
+  EXPECT_NEAR(small.bulk, large.bulk, 1e-9 * small.bulk);
+  EXPECT_NEAR(small.shear, large.shear, 1e-9 * small.shear);
+  EXPECT_NEAR(small.v_p, large.v_p, 1e-9 * small.v_p);
+  EXPECT_LE(small.shear, small.shear_voigt);
+  EXPECT_LE(small.bulk, small.bulk_voigt);
+}
+
+namespace {
+
+/// A 200-grain frictionless (A) packing in equilibrium at 10 kPa, given
+/// mu = 0.3 with F_T = 0 as the paper does before measuring moduli: no contact
+/// is at the Coulomb bound, so small probes are elastic.
+const Simulation& equilibrated_a() {
+  static const Simulation sim = [] {
+    Config cfg;
+    cfg.preparation.grains = 200;
+    cfg.preparation.seed = 3;
+    const PreparationPlan plan = preparation_plan(cfg, Protocol::A);
+    Simulation s = make_gas_simulation(cfg, assembly_friction(plan));
+    const PreparationOutcome out = prepare_packing(s, plan);
+    EXPECT_TRUE(out.equilibrium);
+    s.set_friction(cfg.contact.friction, true);
+    return s;
+  }();
+  return sim;
+}
+
+}  // namespace
+
+TEST(Moduli, StiffnessMatrixAgreesWithStrainProbes) {
+  const Simulation& sim = equilibrated_a();
+  const Moduli mod = compute_moduli(sim);
+  ASSERT_EQ(mod.status, ModuliStatus::Ok) << mod.message;
+  StrainProbeParams probe;
+  probe.strain = 1e-6;
+  const StrainProbeResult st = strain_probe_moduli(sim, probe);
+  ASSERT_TRUE(st.converged) << st.message;
+  std::printf("matrix: B %.6g G %.6g  probes: B %.6g G %.6g  (%ld steps)\n", mod.bulk, mod.shear,
+              bulk_modulus_of(st.stiffness), shear_modulus_of(st.stiffness), st.steps);
+  std::printf("C11 %.6g / %.6g, C44 %.6g / %.6g\n", mod.stiffness(0, 0), st.stiffness(0, 0), mod.stiffness(3, 3),
+              st.stiffness(3, 3));
+  // Budget: pre-stress terms of the Cauchy stress ~ P / C ~ 1e-4; Hertz
+  // non-linearity after the central difference ~ (e a / h)^2 ~ 2e-3; residual
+  // forces 1e-7 a^2 P against stress increments ~ 1e-2 P. Bound: 1 %.
+  const double scale = mod.stiffness.diagonal().maxCoeff();
+  EXPECT_LT((mod.stiffness - st.stiffness).cwiseAbs().maxCoeff(), 1e-2 * scale);
+  EXPECT_NEAR(bulk_modulus_of(st.stiffness), mod.bulk, 1e-2 * mod.bulk);
+  EXPECT_NEAR(shear_modulus_of(st.stiffness), mod.shear, 1e-2 * mod.shear);
+  // Relaxation lowers the energy: C below its affine bound.
+  EXPECT_LT(mod.bulk, mod.bulk_voigt);
+  EXPECT_LT(mod.shear, mod.shear_voigt);
+}
