@@ -32,8 +32,18 @@ if(PACKWAVE_NATIVE)
   add_compile_options(-march=native)
 endif()
 
+option(PACKWAVE_FUZZ "build the libFuzzer targets in fuzz/ (clang; ASan + UBSan)" OFF)
+if(PACKWAVE_FUZZ)
+  # The whole library is instrumented for coverage and checked by the sanitizers.
+  add_compile_options(-fsanitize=address,undefined,fuzzer-no-link -fno-sanitize-recover=all -g)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 add_subdirectory(src)
 add_subdirectory(apps)
+if(PACKWAVE_FUZZ)
+  add_subdirectory(fuzz)
+endif()
 
 if(PACKWAVE_BUILD_TESTS)
   enable_testing()

@@ -77,23 +77,32 @@ def fig_phi_z(summary, procs, outdir):
     return save(fig, outdir, "phi_zstar")
 
 
+def plot_procedures(ax, summary, procs, key):
+    """One series per procedure, mean with the standard deviation as error bars."""
+    for p in procs:
+        x, y, e = series(summary, p, key)
+        ax.errorbar(x, y, yerr=e, marker=MARKERS[p], color=COLORS[p], capsize=3, label=NAMES[p])
+
+
+def log_axes(ax, label):
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_xlabel("pressure P [Pa]")
+    ax.set_ylabel(label)
+    ax.grid(True, which="both", alpha=0.3)
+
+
 def fig_velocities(summary, lab, procs, outdir):
     fig, axes = plt.subplots(1, 2, figsize=(11, 4.2))
     for ax, key, label in ((axes[0], "V_P", "$V_P$ [m/s]"), (axes[1], "V_S", "$V_S$ [m/s]")):
-        for p in procs:
-            x, y, e = series(summary, p, key)
-            ax.errorbar(x, y, yerr=e, marker=MARKERS[p], color=COLORS[p], capsize=3, label=NAMES[p])
+        plot_procedures(ax, summary, procs, key)
         sources = sorted({(r["source"], r["sample"]) for r in lab})
         for k, (src, sample) in enumerate(sources):
             rows = [r for r in lab if r["source"] == src and r["sample"] == sample and r[key]]
             if rows:
                 ax.plot([num(r["pressure"]) for r in rows], [num(r[key]) for r in rows], ls="none",
                         marker="x+.dv"[k % 5], color="k", label=f"lab: {src} {sample}")
-        ax.set_xscale("log")
-        ax.set_yscale("log")
-        ax.set_xlabel("pressure P [Pa]")
-        ax.set_ylabel(label)
-        ax.grid(True, which="both", alpha=0.3)
+        log_axes(ax, label)
     axes[0].legend(fontsize=7)
     fig.suptitle("Sound velocities from the stiffness-matrix moduli")
     return save(fig, outdir, "velocities")
@@ -102,16 +111,11 @@ def fig_velocities(summary, lab, procs, outdir):
 def fig_moduli(summary, procs, outdir):
     fig, axes = plt.subplots(1, 2, figsize=(11, 4.2))
     for ax, key, label in ((axes[0], "B", "bulk modulus B [Pa]"), (axes[1], "G", "shear modulus G [Pa]")):
+        plot_procedures(ax, summary, procs, key)
         for p in procs:
-            x, y, e = series(summary, p, key)
-            ax.errorbar(x, y, yerr=e, marker=MARKERS[p], color=COLORS[p], capsize=3, label=NAMES[p])
             xe, ye, _ = series(summary, p, key + "_emt")
             ax.plot(xe, ye, ls="--", color=COLORS[p], alpha=0.7, label=f"{p}: effective medium")
-        ax.set_xscale("log")
-        ax.set_yscale("log")
-        ax.set_xlabel("pressure P [Pa]")
-        ax.set_ylabel(label)
-        ax.grid(True, which="both", alpha=0.3)
+        log_axes(ax, label)
     axes[0].legend(fontsize=7)
     fig.suptitle("Elastic moduli (symbols) and Digby-Walton effective-medium estimates (dashed)")
     return save(fig, outdir, "moduli")

@@ -27,8 +27,8 @@ packwave_test(test_stress_control physics physics/test_stress_control.cpp)
 packwave_test(test_procedures physics physics/test_procedures.cpp)
 packwave_test(test_moduli physics physics/test_moduli.cpp)
 
-# Command-line tests: bad input gives one clear error and a non-zero exit.
-add_test(NAME cli_bad_input COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/bad_input.sh $<TARGET_FILE:packwave>)
+# Bad input (the case directory tests/bad_input): one clear error, a non-zero exit, no output changed.
+add_test(NAME cli_bad_input COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/bad_input_cases.sh $<TARGET_FILE:packwave>)
 set_tests_properties(cli_bad_input PROPERTIES LABELS unit)
 # Cross-check of the virial pressure with LAMMPS (pair_style granular hertz/material).
 add_test(NAME lammps_pressure COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/lammps/check_pressure.sh $<TARGET_FILE:packwave>)

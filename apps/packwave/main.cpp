@@ -5,12 +5,17 @@
 //   trouble (its last state is still written); 2 bad input; 3 a file could not
 //   be written.
 #include <CLI/CLI.hpp>
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
 #include <fmt/format.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <optional>
 #include <sstream>
@@ -108,6 +113,29 @@ void check_output_path(const fs::path& out) {
   if (!fs::is_directory(parent))
     throw InputError(fmt::format("{}: the output directory {} does not exist", out.string(), parent.string()));
 }
+
+/// An exclusive lock on an output directory for the life of the command
+/// (flock on DIR/.lock, released by the kernel when the process ends, even by
+/// SIGKILL): two runs never write the same directory, e.g. a study restarted
+/// while an orphaned child of the killed one still works on a sample.
+class DirectoryLock {
+ public:
+  explicit DirectoryLock(const fs::path& dir) {
+    const fs::path file = dir / ".lock";
+    fd_ = ::open(file.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+    if (fd_ < 0) throw IoError(fmt::format("{}: cannot open the lock file: {}", file.string(), std::strerror(errno)));
+    if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+      ::close(fd_);
+      throw IoError(fmt::format("{} is in use by another packwave process; wait for it or stop it", dir.string()));
+    }
+  }
+  ~DirectoryLock() { ::close(fd_); }
+  DirectoryLock(const DirectoryLock&) = delete;
+  DirectoryLock& operator=(const DirectoryLock&) = delete;
+
+ private:
+  int fd_ = -1;
+};
 
 // ---------------------------------------------------------------- commands
 
@@ -382,6 +410,7 @@ int cmd_prepare(const PrepareOptions& o, const Common& common) {
   const Protocol protocol = parse_protocol(o.protocol);
   if (cfg.preparation.grains < 2) throw InputError("--grains must be at least 2");
   fs::create_directories(o.output);
+  const DirectoryLock lock(o.output);
 
   const PreparationPlan plan = preparation_plan(cfg, protocol);
   if (!o.from.empty() && protocol != Protocol::C)
@@ -391,14 +420,16 @@ int cmd_prepare(const PrepareOptions& o, const Common& common) {
   const fs::path ckpt_info = dir / "checkpoint.txt";
   PreparationStart start;
   std::optional<Simulation> loaded;
+  long first_step = 0;  // step counter when the procedure began (C: that of its A state)
   if (o.resume && fs::exists(ckpt_state) && fs::exists(ckpt_info)) {
-    // checkpoint.txt: "<protocol> <stage number> <step>"
+    // checkpoint.txt: "<protocol> <stage number> <step> [<first step of the procedure>]"
     std::istringstream in(read_file(ckpt_info));
     std::string proto;
     int stage = -1;
     long step = -1;
     if (!(in >> proto >> stage >> step) || stage < 0 || stage > 2)
       throw InputError(ckpt_info.string() + ": malformed checkpoint record (expected '<protocol> <stage 0-2> <step>')");
+    if (!(in >> first_step)) first_step = -1;  // written by an older packwave: unknown
     if (proto != o.protocol)
       throw InputError(fmt::format("{}: the checkpoint is of procedure {}, not {}", ckpt_info.string(), proto, o.protocol));
     loaded.emplace(read_packing(ckpt_state, cfg, static_cast<int>(cfg.run.threads)));
@@ -413,6 +444,7 @@ int cmd_prepare(const PrepareOptions& o, const Common& common) {
       throw InputError(o.from + ": --from needs a frictionless (procedure A) state, this one has friction " +
                        fmt::format("{}", loaded->law().friction));
     start = {PreparationStage::Mixing, false};
+    first_step = loaded->step();
   }
   Simulation sim = loaded ? std::move(*loaded) : make_gas_simulation(cfg, assembly_friction(plan));
   sim.set_threads(static_cast<int>(cfg.run.threads));
@@ -435,7 +467,8 @@ int cmd_prepare(const PrepareOptions& o, const Common& common) {
     if (cfg.run.checkpoint_interval > 0 && stage != PreparationStage::Mixing &&
         s.step() - last_checkpoint >= cfg.run.checkpoint_interval) {
       save_state(ckpt_state, s);
-      write_file_atomically(ckpt_info, fmt::format("{} {} {}\n", o.protocol, static_cast<int>(stage), s.step()));
+      write_file_atomically(ckpt_info,
+                            fmt::format("{} {} {} {}\n", o.protocol, static_cast<int>(stage), s.step(), first_step));
       last_checkpoint = s.step();
     }
     progress.update(fmt::format("{} {}  step {}  P {:.4g} Pa  Phi {:.4f}  worst residual/tol {:.3g} "
@@ -458,7 +491,9 @@ int cmd_prepare(const PrepareOptions& o, const Common& common) {
       .add("target_pressure", cfg.preparation.pressure)
       .add("equilibrium", out.equilibrium)
       .add("residuals", residual_json(out.residuals))
-      .add("steps", out.steps)
+      .add("steps", first_step >= 0 ? sim.step() - first_step : out.steps)
+      .add("steps_this_run", out.steps)
+      .add("resumed", start.resumed)
       .add("wall_seconds", wall)
       .add("threads", sim.threads())
       .add("time_step", plan.settings.time_step)
@@ -601,6 +636,7 @@ int cmd_compress(const CompressOptions& o, const Common& common) {
     if (sim->law().friction != cfg.contact.friction) sim->set_friction(cfg.contact.friction, true);
   }
   fs::create_directories(dir);
+  const DirectoryLock lock(dir);
   const double r_min = *std::min_element(sim->grains().radius.begin(), sim->grains().radius.end());
   cli::Progress progress(common.json);
   const bool ok = follow_pressure_path(

@@ -229,7 +229,6 @@ int cmd_study(const std::string& file, const std::string& output, int parallel_o
   const fs::path base = file.empty() ? fs::current_path() : fs::absolute(file).parent_path();
   for (auto& f : cfg.study.lab_data)
     if (fs::path(f).is_relative()) f = (base / f).lexically_normal().string();
-  if (parallel_override > 0) cfg.study.parallel = parallel_override;
   const std::vector<double>& pressures = cfg.study.pressures;
   if (!std::is_sorted(pressures.begin(), pressures.end()) ||
       std::adjacent_find(pressures.begin(), pressures.end()) != pressures.end())
@@ -246,6 +245,8 @@ int cmd_study(const std::string& file, const std::string& output, int parallel_o
                                  config_copy.string()));
   write_file_atomically(config_copy, effective);
   write_file_atomically(out / "lab_data.csv", lab);
+  // How many samples run at once does not change the study.
+  if (parallel_override > 0) cfg.study.parallel = parallel_override;
 
   // Samples: A first (C waits for the A state of its seed), then D, B, C.
   std::vector<std::string> procs;
@@ -290,6 +291,13 @@ int cmd_study(const std::string& file, const std::string& output, int parallel_o
       bool busy = false;
       for (const auto& [pid, r] : running) busy |= r == &s;
       if (busy) continue;
+      // Look again on disk: another study working on the same directory (two
+      // runners share the samples through the directory locks) may have
+      // finished this stage meanwhile.
+      if (s.stage == Sample::Stage::Prepare && prepared(s.dir))
+        s.stage = wants(s.procedure.c_str()) ? Sample::Stage::Path : Sample::Stage::Done;
+      if (s.stage == Sample::Stage::Path && path_done(s.dir, points)) s.stage = Sample::Stage::Done;
+      if (s.stage == Sample::Stage::Done) continue;
       if (s.procedure == "C" && s.stage == Sample::Stage::Prepare) {
         Sample* a = find_a(s.seed);
         if (a->stage == Sample::Stage::Failed) {
@@ -354,7 +362,10 @@ int cmd_study(const std::string& file, const std::string& output, int parallel_o
         fmt::print("[{}] {} s{}: prepared ({:.0f} s into the study)\n", now_text(), s->procedure, s->seed, t);
       } else {
         s->stage = Sample::Stage::Failed;
-        s->failure = fmt::format("preparation exited with {} (see {})", rc, (s->dir / "prepare.log").string());
+        s->failure = rc == 3 ? fmt::format("its directory is in use by another packwave process, or could not be "
+                                           "written (see {})",
+                                           (s->dir / "prepare.log").string())
+                             : fmt::format("preparation exited with {} (see {})", rc, (s->dir / "prepare.log").string());
       }
     } else {
       if (rc == 0 && path_done(s->dir, points)) {

@@ -62,6 +62,37 @@ Field integer(std::string key, std::string unit, std::string doc, Range r, Acc a
   return f;
 }
 
+/// An array of numbers, each within the range.
+template <class Acc>
+Field real_list(std::string key, std::string unit, std::string doc, Range r, Acc acc) {
+  Field f = numeric(std::move(key), ValueType::RealList, std::move(unit), std::move(doc), r);
+  f.set = [acc](Config& c, const ConfigValue& v) { acc(c) = v.reals; };
+  f.get = [acc](const Config& c) {
+    ConfigValue v;
+    v.reals = acc(c);
+    return v;
+  };
+  return f;
+}
+
+/// An array of strings, each one of `choices` when not empty.
+template <class Acc>
+Field text_list(std::string key, std::string doc, std::vector<std::string> choices, Acc acc) {
+  Field f;
+  f.key = std::move(key);
+  f.type = ValueType::TextList;
+  f.unit = "-";
+  f.doc = std::move(doc);
+  f.choices = std::move(choices);
+  f.set = [acc](Config& c, const ConfigValue& v) { acc(c) = v.texts; };
+  f.get = [acc](const Config& c) {
+    ConfigValue v;
+    v.texts = acc(c);
+    return v;
+  };
+  return f;
+}
+
 /// A boolean field.
 template <class Acc>
 Field boolean(std::string key, std::string doc, Acc acc) {
@@ -197,56 +228,23 @@ std::vector<Field> make_schema() {
                    "the probes relax until every net force is below this times a^2 P", Range{0.0, 1e-2, true, false},
                    [](auto& c) -> auto& { return c.elasticity.probe_tolerance; }));
   // [study]
-  {
-    Field f;
-    f.key = "study.procedures";
-    f.type = ValueType::TextList;
-    f.unit = "-";
-    f.doc = "procedures of the study (C also prepares the A state of its seed)";
-    f.choices = {"A", "B", "C", "D"};
-    f.set = [](Config& c, const ConfigValue& v) { c.study.procedures = v.texts; };
-    f.get = [](const Config& c) {
-      ConfigValue v;
-      v.texts = c.study.procedures;
-      return v;
-    };
-    s.push_back(f);
-  }
+  s.push_back(text_list("study.procedures", "procedures of the study (C also prepares the A state of its seed)",
+                        {"A", "B", "C", "D"}, [](auto& c) -> auto& { return c.study.procedures; }));
   s.push_back(integer("study.samples", "-", "independent samples per procedure", Range{1.0, 1e6},
                       [](auto& c) -> auto& { return c.study.samples; }));
   s.push_back(integer("study.first_seed", "-", "seed of the first sample; the others follow", Range{0.0, 1e15},
                       [](auto& c) -> auto& { return c.study.first_seed; }));
-  {
-    Field f = numeric("study.pressures", ValueType::RealList, "Pa",
-                      "pressures of the compression path, increasing (the first is the assembly pressure)",
-                      kPositive);
-    f.set = [](Config& c, const ConfigValue& v) { c.study.pressures = v.reals; };
-    f.get = [](const Config& c) {
-      ConfigValue v;
-      v.reals = c.study.pressures;
-      return v;
-    };
-    s.push_back(f);
-  }
+  s.push_back(real_list("study.pressures", "Pa",
+                        "pressures of the compression path, increasing (from the state prepared at preparation.pressure)",
+                        kPositive, [](auto& c) -> auto& { return c.study.pressures; }));
   s.push_back(boolean("study.cycle", "also come back down the pressures (a cycle)",
                       [](auto& c) -> auto& { return c.study.cycle; }));
   s.push_back(integer("study.parallel", "-", "samples run at once, one core each (0: the number of cores)",
                       Range{0.0, 1024.0}, [](auto& c) -> auto& { return c.study.parallel; }));
-  {
-    Field f;
-    f.key = "study.lab_data";
-    f.type = ValueType::TextList;
-    f.unit = "-";
-    f.doc = "laboratory or literature velocities to overlay: CSV files with columns source,sample,pressure,V_P,V_S "
-            "(relative paths from the study file)";
-    f.set = [](Config& c, const ConfigValue& v) { c.study.lab_data = v.texts; };
-    f.get = [](const Config& c) {
-      ConfigValue v;
-      v.texts = c.study.lab_data;
-      return v;
-    };
-    s.push_back(f);
-  }
+  s.push_back(text_list("study.lab_data",
+                        "laboratory or literature velocities to overlay: CSV files with columns "
+                        "source,sample,pressure,V_P,V_S (relative paths from the study file)",
+                        {}, [](auto& c) -> auto& { return c.study.lab_data; }));
   // [run]
   s.push_back(integer("run.threads", "-", "OpenMP threads", Range{1.0, 1024.0},
                       [](auto& c) -> auto& { return c.run.threads; }));

@@ -192,7 +192,8 @@ void parse_with_schema(const std::vector<SchemaField<Target>>& fields, const std
         ok = false;
       if (!ok) {
         std::ostringstream got;
-        node.visit([&](auto&& v) { got << v; });
+        if (auto d = node.as_floating_point()) got << fmt::format("{}", d->get());  // shortest form: 0.7, not 0.69999...
+        else node.visit([&](auto&& v) { got << v; });
         errors.push_back(fmt::format("{}: key '{}' expects {}, got {}", where(node), key, f.expected(),
                                      got.str()));
         continue;

@@ -91,7 +91,9 @@ namespace {
 Simulation read_packing_unchecked(const std::filesystem::path& path, const Config& config, int threads,
                                   PackingFormat* format) {
   const std::string bytes = read_file(path);
-  if (bytes.rfind("PKWSTATE", 0) == 0) {
+  // By content, and by name: a .pwstate file that is not one is a damaged
+  // state, not a LAMMPS file.
+  if (bytes.rfind("PKWSTATE", 0) == 0 || path.extension() == kStateExtension) {
     if (format) *format = PackingFormat::State;
     return decode_state(bytes, path.string(), threads, config.validation);
   }

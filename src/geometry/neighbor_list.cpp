@@ -28,16 +28,19 @@ void NeighborList::build(const PeriodicCell& cell, std::span<Vec3> reduced,
   for (double r : radii) r_max = std::max(r_max, r);
   const double cutoff = 2.0 * r_max + skin;
 
+  if (!(cutoff > 0.0) || !std::isfinite(cutoff))
+    throw InputError("neighbour cutoff " + std::to_string(cutoff) + " m (2 R_max + skin) is not a positive length");
   std::array<int, 3> nb{};
   for (int k = 0; k < 3; ++k) {
     const double w = cell.perpendicular_width(k);
-    if (w < cutoff) {
+    if (!(w >= cutoff) || !std::isfinite(w)) {  // NaN or inf: a degenerate cell
       throw InputError("periodic cell is " + std::to_string(w) + " m wide along cell vector " +
                        std::to_string(k) + ", narrower than one neighbour cutoff (" +
                        std::to_string(cutoff) +
                        " m = 2 R_max + skin): use more grains or a smaller skin");
     }
-    nb[k] = std::clamp(static_cast<int>(std::floor(w / cutoff)), 1, 1 << 10);
+    // Clamped as a double: w / cutoff may be huge (a corrupted state, found by fuzz_state).
+    nb[k] = static_cast<int>(std::clamp(std::floor(w / cutoff), 1.0, 1024.0));
   }
 
   // Wrap into [0,1), remembering the integer shifts for the history transfer.

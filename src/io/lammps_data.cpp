@@ -88,6 +88,12 @@ LammpsPacking parse_lammps_data(const std::string& text, const std::string& sour
         natoms = integer(w0, source, lineno, "the number of atoms");
         if (natoms <= 0 || natoms > (1L << 31))
           throw InputError(fmt::format("{}:{}: the number of atoms must be positive", source, lineno));
+        // Each atom needs a line of at least 14 characters (7 numbers): a
+        // count the text cannot hold is an error, not a huge allocation
+        // (found by fuzz/fuzz_lammps.cpp).
+        if (static_cast<size_t>(natoms) > text.size() / 14)
+          throw InputError(fmt::format("{}:{}: {} atoms announced, but the file is too short to hold them",
+                                       source, lineno, natoms));
         out.radius.assign(natoms, 0.0);
         out.density.assign(natoms, 0.0);
         cart.assign(natoms, Vec3::Zero());
@@ -171,7 +177,14 @@ LammpsPacking parse_lammps_data(const std::string& text, const std::string& sour
   out.cell = PeriodicCell(h);
   const Vec3 origin(lo[0], lo[1], lo[2]);
   out.reduced.resize(natoms);
-  for (long k = 0; k < natoms; ++k) out.reduced[k] = out.cell.to_reduced(cart[k] - origin);
+  for (long k = 0; k < natoms; ++k) {
+    out.reduced[k] = out.cell.to_reduced(cart[k] - origin);
+    // LAMMPS writes atoms inside the box or a few images out (image flags);
+    // farther is a broken file (and would overflow the image counts).
+    if (!(out.reduced[k].cwiseAbs().maxCoeff() < 1e6) || !(h.determinant() > 0.0))
+      throw InputError(fmt::format("{}: atom {} lies {} box lengths away from the box (or the box is empty)",
+                                   source, k + 1, out.reduced[k].cwiseAbs().maxCoeff()));
+  }
   return out;
 }
 

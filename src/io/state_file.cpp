@@ -65,11 +65,18 @@ class Reader {
     for (int k = 0; k < 9; ++k) m.data()[k] = real(field);
     return m;
   }
-  std::uint64_t count(const char* field, std::uint64_t max) {
+  /// A count of elements of at least `bytes_each` bytes: checked against the
+  /// bytes that remain before anything is allocated (a corrupted count must
+  /// not become a huge allocation; found by fuzz/fuzz_state.cpp).
+  std::uint64_t count(const char* field, std::uint64_t max, std::uint64_t bytes_each) {
     const auto n = get<std::uint64_t>(field);
     if (n > max)
       throw InputError(fmt::format("{}: state file field '{}' has count {} (at most {} expected)",
                                    source_, field, n, max));
+    if (n * bytes_each > b_.size() - pos_)
+      throw InputError(fmt::format("{}: state file truncated: field '{}' counts {} elements, more than the {} "
+                                   "bytes left hold",
+                                   source_, field, n, b_.size() - pos_));
     return n;
   }
   [[nodiscard]] bool at_end() const { return pos_ == b_.size(); }
@@ -225,16 +232,17 @@ Simulation decode_state(std::string_view bytes, const std::string& source, int t
   saved.step = static_cast<long>(r.get<std::int64_t>("step"));
   saved.time = r.real("time");
   const Mat3 h = r.mat("cell");
-  if (!(h.determinant() > 0.0)) throw InputError(source + ": state file cell matrix is not positive");
+  if (!(h.determinant() > 0.0) || !std::isfinite(h.determinant()))
+    throw InputError(source + ": state file cell matrix is not a positive, finite volume");
   saved.velocity_gradient = r.mat("velocity_gradient");
   saved.stress = r.mat("stress");
   Grains g;
   auto reals = [&](std::vector<double>& v, const char* f) {
-    v.resize(r.count(f, kMaxCount));
+    v.resize(r.count(f, kMaxCount, sizeof(double)));
     for (auto& x : v) x = r.real(f);
   };
   auto vecs = [&](std::vector<Vec3>& v, const char* f, size_t n) {
-    if (r.count(f, kMaxCount) != n)
+    if (r.count(f, kMaxCount, 3 * sizeof(double)) != n)
       throw InputError(fmt::format("{}: state file field '{}' has the wrong length", source, f));
     v.resize(n);
     for (auto& x : v) x = r.vec(f);
@@ -247,12 +255,17 @@ Simulation decode_state(std::string_view bytes, const std::string& source, int t
   if (g.mass.size() != n || g.inertia.size() != n)
     throw InputError(source + ": state file grain arrays have different lengths");
   vecs(g.reduced, "grains.reduced", n);
+  // Reduced coordinates lie in [0, 1) after a list rebuild, and drift by less
+  // than a skin between rebuilds; far outside is corruption (fuzz_state).
+  for (size_t k = 0; k < n; ++k)
+    if (!(g.reduced[k].minCoeff() > -1.0 && g.reduced[k].maxCoeff() < 2.0))
+      throw InputError(fmt::format("{}: state file grain {} has reduced coordinates outside the cell", source, k));
   vecs(g.velocity, "grains.velocity", n);
   vecs(g.omega, "grains.omega", n);
   vecs(g.force, "grains.force", n);
   vecs(g.torque, "grains.torque", n);
   NeighborList::Snapshot snap;
-  snap.pairs.resize(r.count("pairs", kMaxCount));
+  snap.pairs.resize(r.count("pairs", kMaxCount, 2 * sizeof(Index) + 3));
   for (auto& p : snap.pairs) {
     p.i = r.get<Index>("pairs.i");
     p.j = r.get<Index>("pairs.j");

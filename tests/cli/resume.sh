@@ -40,4 +40,42 @@ for t in 0.5 1.5; do
   "$PW" prepare --protocol D --config "$tmp/base.toml" --output "$tmp/kill" --resume > /dev/null 2>&1 || { echo "FAIL: resume after kill at $t s"; fail=1; }
   cmp -s "$tmp/straight/state.pwstate" "$tmp/kill/state.pwstate" && echo "ok: killed at $t s, resumed bit for bit" || { echo "FAIL: state after kill at $t s differs"; fail=1; }
 done
+# 3. Killed again and again: each resume is itself killed, four times, then
+#    left to finish.
+rm -rf "$tmp/chain"
+timeout -s KILL 0.7 "$PW" prepare --protocol D --config "$tmp/base.toml" --output "$tmp/chain" > /dev/null 2>&1
+kills=1
+for k in 1 2 3; do
+  [ -f "$tmp/chain/state.pwstate" ] && break
+  timeout -s KILL 0.7 "$PW" prepare --protocol D --config "$tmp/base.toml" --output "$tmp/chain" --resume > /dev/null 2>&1
+  kills=$((kills + 1))
+done
+"$PW" prepare --protocol D --config "$tmp/base.toml" --output "$tmp/chain" --resume > /dev/null 2>&1 || { echo "FAIL: resume after $kills kills"; fail=1; }
+cmp -s "$tmp/straight/state.pwstate" "$tmp/chain/state.pwstate" && echo "ok: killed $kills times in a row, resumed bit for bit" || { echo "FAIL: state after $kills kills differs"; fail=1; }
+
+# 4. A compression path killed during a step and resumed: the same final state.
+P=1e4,3.16e4,1e5,3.16e5,1e6,3.16e6,1e7,3.16e7,1e8
+"$PW" compress "$tmp/straight/state.pwstate" --pressures $P --output "$tmp/path_straight" > /dev/null 2>&1 || { echo "FAIL: path"; fail=1; }
+for t in 0.4 0.7; do
+  rm -rf "$tmp/path_kill"
+  timeout -s KILL "$t" "$PW" compress "$tmp/straight/state.pwstate" --pressures $P --output "$tmp/path_kill" > /dev/null 2>&1
+  done_steps=$(($(wc -l < "$tmp/path_kill/path.csv" 2>/dev/null || echo 1) - 1))
+  "$PW" compress "$tmp/straight/state.pwstate" --pressures $P --output "$tmp/path_kill" --resume > /dev/null 2>&1 || { echo "FAIL: path resume"; fail=1; }
+  last=$(ls "$tmp/path_straight" | grep "^state_08")
+  cmp -s "$tmp/path_straight/$last" "$tmp/path_kill/$last" && echo "ok: path killed at $t s (after $done_steps steps), resumed bit for bit" || { echo "FAIL: path state after kill at $t s differs"; fail=1; }
+done
+# 5. Two runs on one directory: the second is refused (exit 3) while the first works.
+rm -rf "$tmp/lock"
+"$PW" prepare --protocol D --config "$tmp/base.toml" --output "$tmp/lock" > /dev/null 2>&1 &
+first=$!
+sleep 0.3
+msg=$("$PW" prepare --protocol D --config "$tmp/base.toml" --output "$tmp/lock" --resume 2>&1)
+rc=$?
+wait $first
+if [ "$rc" = 3 ] && grep -q "in use by another packwave process" <<< "$msg"; then
+  echo "ok: a second run on a directory in use is refused"
+else
+  echo "FAIL: second run on a locked directory: exit $rc: $msg"; fail=1
+fi
+cmp -s "$tmp/straight/state.pwstate" "$tmp/lock/state.pwstate" || { echo "FAIL: the first run's state differs"; fail=1; }
 exit $fail

@@ -1,0 +1,38 @@
+// libFuzzer target: the state-file reader (io/state_file.hpp). The input is
+// taken as a payload and wrapped in a valid header and checksum, so that the
+// fuzzer explores the payload parser and the validation rather than the
+// checksum test; with a first byte of 0 it is decoded raw instead. Any input
+// must either decode or throw InputError.
+#include <cstddef>
+#include <cstdint>
+#include <cstring>
+#include <string>
+
+#include "core/errors.hpp"
+#include "io/state_file.hpp"
+
+namespace {
+
+void put_u32(std::string& s, std::uint32_t v) { s.append(reinterpret_cast<const char*>(&v), 4); }
+void put_u64(std::string& s, std::uint64_t v) { s.append(reinterpret_cast<const char*>(&v), 8); }
+
+}  // namespace
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  std::string bytes;
+  if (size > 0 && data[0] == 0) {
+    bytes.assign(reinterpret_cast<const char*>(data) + 1, size - 1);
+  } else {
+    const std::string payload(reinterpret_cast<const char*>(data), size);
+    bytes = "PKWSTATE";
+    put_u32(bytes, 1);
+    put_u64(bytes, payload.size());
+    bytes += payload;
+    put_u64(bytes, packwave::fnv1a64(payload));
+  }
+  try {
+    (void)packwave::decode_state(bytes, "fuzz.pwstate");
+  } catch (const packwave::InputError&) {
+  }
+  return 0;
+}

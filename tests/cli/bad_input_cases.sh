@@ -1,0 +1,48 @@
+#!/usr/bin/env bash
+# The directory of bad-input cases, tests/bad_input/<case>/:
+#   args     the packwave arguments (one line); $D is the case directory, $OUT a
+#            scratch directory, $STATE a valid state file (a 60-grain D packing)
+#   expect   line 1: the exit code; line 2: a fragment the message must contain
+#   setup    optional: bash run first (makes damaged inputs from $STATE)
+#   other files: the inputs
+# Each case must exit with its code, print the fragment, and change nothing in
+# $OUT (which holds a sentinel file, and whatever setup put there).
+set -u
+PW=$(realpath "$1")
+CASES=$(dirname "$0")/../bad_input
+TMP=$(mktemp -d)
+trap 'rm -rf "$TMP"' EXIT
+"$PW" prepare --protocol D --grains 60 --output "$TMP/ok" > /dev/null 2>&1
+STATE="$TMP/ok/state.pwstate"
+[ -f "$STATE" ] || { echo "FAIL: could not prepare the valid state"; exit 1; }
+fail=0
+n=0
+for dir in "$CASES"/*/; do
+  name=$(basename "$dir")
+  D=$(realpath "$dir")
+  OUT="$TMP/out_$name"
+  mkdir -p "$OUT"
+  cp "$STATE" "$OUT/sentinel.pwstate"
+  export D OUT STATE
+  [ -f "$D/setup" ] && bash "$D/setup"
+  before=$(cd "$OUT" && find . -type f | sort | xargs md5sum)
+  code=$(sed -n 1p "$D/expect")
+  frag=$(sed -n 2p "$D/expect")
+  args=$(envsubst '$D $OUT $STATE' < "$D/args")
+  # shellcheck disable=SC2086
+  out=$("$PW" $args 2>&1)
+  rc=$?
+  after=$(cd "$OUT" && find . -type f | sort | xargs md5sum)
+  n=$((n + 1))
+  if [ "$rc" != "$code" ]; then
+    echo "FAIL $name: exit $rc, expected $code"; echo "$out" | head -3; fail=1
+  elif ! grep -qF -- "$frag" <<< "$out"; then
+    echo "FAIL $name: message lacks '$frag'"; echo "$out" | head -3; fail=1
+  elif [ "$before" != "$after" ]; then
+    echo "FAIL $name: files in the output directory changed"; fail=1
+  else
+    echo "ok   $name: $(head -1 <<< "$out" | cut -c1-150)"
+  fi
+done
+echo "$n bad-input cases, $([ $fail = 0 ] && echo all passed || echo some FAILED)"
+exit $fail
