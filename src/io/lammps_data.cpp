@@ -88,10 +88,11 @@ LammpsPacking parse_lammps_data(const std::string& text, const std::string& sour
         natoms = integer(w0, source, lineno, "the number of atoms");
         if (natoms <= 0 || natoms > (1L << 31))
           throw InputError(fmt::format("{}:{}: the number of atoms must be positive", source, lineno));
-        // Each atom needs a line of at least 14 characters (7 numbers): a
-        // count the text cannot hold is an error, not a huge allocation
-        // (found by fuzz/fuzz_lammps.cpp).
-        if (static_cast<size_t>(natoms) > text.size() / 14)
+        // Each atom needs a line of several characters: a count larger than
+        // the text is an error, not a huge allocation (found by
+        // fuzz/fuzz_lammps.cpp); a merely truncated file still gets the
+        // friendlier "atom k is missing" below.
+        if (static_cast<size_t>(natoms) > text.size())
           throw InputError(fmt::format("{}:{}: {} atoms announced, but the file is too short to hold them",
                                        source, lineno, natoms));
         out.radius.assign(natoms, 0.0);
