@@ -33,17 +33,33 @@ Field numeric(std::string key, ValueType type, std::string unit, std::string doc
   return f;
 }
 
-/// A real-valued field; `acc` maps a (const or mutable) Config to the member.
-template <class Acc>
-Field real(std::string key, std::string unit, std::string doc, Range r, Acc acc) {
-  Field f = numeric(std::move(key), ValueType::Real, std::move(unit), std::move(doc), r);
-  f.set = [acc](Config& c, const ConfigValue& v) { acc(c) = v.real; };
-  f.get = [acc](const Config& c) {
+/// Binds a field to a Config member: `acc` maps a (const or mutable) Config
+/// to the member, `slot` is the ConfigValue member of the field's type.
+template <class Acc, class T>
+Field bound(Field f, Acc acc, T ConfigValue::*slot) {
+  f.set = [acc, slot](Config& c, const ConfigValue& v) { acc(c) = v.*slot; };
+  f.get = [acc, slot](const Config& c) {
     ConfigValue v;
-    v.real = acc(c);
+    v.*slot = acc(c);
     return v;
   };
   return f;
+}
+
+Field plain(std::string key, ValueType type, std::string doc, std::vector<std::string> choices = {}) {
+  Field f;
+  f.key = std::move(key);
+  f.type = type;
+  f.unit = "-";
+  f.doc = std::move(doc);
+  f.choices = std::move(choices);
+  return f;
+}
+
+/// A real-valued field.
+template <class Acc>
+Field real(std::string key, std::string unit, std::string doc, Range r, Acc acc) {
+  return bound(numeric(std::move(key), ValueType::Real, std::move(unit), std::move(doc), r), acc, &ConfigValue::real);
 }
 
 /// An integer field of any integral member type.
@@ -65,49 +81,21 @@ Field integer(std::string key, std::string unit, std::string doc, Range r, Acc a
 /// An array of numbers, each within the range.
 template <class Acc>
 Field real_list(std::string key, std::string unit, std::string doc, Range r, Acc acc) {
-  Field f = numeric(std::move(key), ValueType::RealList, std::move(unit), std::move(doc), r);
-  f.set = [acc](Config& c, const ConfigValue& v) { acc(c) = v.reals; };
-  f.get = [acc](const Config& c) {
-    ConfigValue v;
-    v.reals = acc(c);
-    return v;
-  };
-  return f;
+  return bound(numeric(std::move(key), ValueType::RealList, std::move(unit), std::move(doc), r), acc,
+               &ConfigValue::reals);
 }
 
 /// An array of strings, each one of `choices` when not empty.
 template <class Acc>
 Field text_list(std::string key, std::string doc, std::vector<std::string> choices, Acc acc) {
-  Field f;
-  f.key = std::move(key);
-  f.type = ValueType::TextList;
-  f.unit = "-";
-  f.doc = std::move(doc);
-  f.choices = std::move(choices);
-  f.set = [acc](Config& c, const ConfigValue& v) { acc(c) = v.texts; };
-  f.get = [acc](const Config& c) {
-    ConfigValue v;
-    v.texts = acc(c);
-    return v;
-  };
-  return f;
+  return bound(plain(std::move(key), ValueType::TextList, std::move(doc), std::move(choices)), acc,
+               &ConfigValue::texts);
 }
 
 /// A boolean field.
 template <class Acc>
 Field boolean(std::string key, std::string doc, Acc acc) {
-  Field f;
-  f.key = std::move(key);
-  f.type = ValueType::Boolean;
-  f.unit = "-";
-  f.doc = std::move(doc);
-  f.set = [acc](Config& c, const ConfigValue& v) { acc(c) = v.boolean; };
-  f.get = [acc](const Config& c) {
-    ConfigValue v;
-    v.boolean = acc(c);
-    return v;
-  };
-  return f;
+  return bound(plain(std::move(key), ValueType::Boolean, std::move(doc)), acc, &ConfigValue::boolean);
 }
 
 std::vector<Field> make_schema() {
