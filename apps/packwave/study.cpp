@@ -285,6 +285,14 @@ int cmd_study(const std::string& file, const std::string& output, int parallel_o
       if (s.procedure == "A" && s.seed == seed) return &s;
     return nullptr;
   };
+  // Advance a sample past the stages finished on disk; true when it is done.
+  // (An A sample run only for the C of its seed needs no path.)
+  auto refresh = [&](Sample& s) {
+    if (s.stage == Sample::Stage::Prepare && prepared(s.dir))
+      s.stage = wants(s.procedure.c_str()) ? Sample::Stage::Path : Sample::Stage::Done;
+    if (s.stage == Sample::Stage::Path && path_done(s.dir, points)) s.stage = Sample::Stage::Done;
+    return s.stage == Sample::Stage::Done;
+  };
   auto next_ready = [&]() -> Sample* {
     for (auto& s : samples) {
       if (s.stage == Sample::Stage::Done || s.stage == Sample::Stage::Failed) continue;
@@ -294,10 +302,7 @@ int cmd_study(const std::string& file, const std::string& output, int parallel_o
       // Look again on disk: another study working on the same directory (two
       // runners share the samples through the directory locks) may have
       // finished this stage meanwhile.
-      if (s.stage == Sample::Stage::Prepare && prepared(s.dir))
-        s.stage = wants(s.procedure.c_str()) ? Sample::Stage::Path : Sample::Stage::Done;
-      if (s.stage == Sample::Stage::Path && path_done(s.dir, points)) s.stage = Sample::Stage::Done;
-      if (s.stage == Sample::Stage::Done) continue;
+      if (refresh(s)) continue;
       if (s.procedure == "C" && s.stage == Sample::Stage::Prepare) {
         Sample* a = find_a(s.seed);
         if (a->stage == Sample::Stage::Failed) {
@@ -312,13 +317,9 @@ int cmd_study(const std::string& file, const std::string& output, int parallel_o
     return nullptr;
   };
   // Skip what is finished already.
-  for (auto& s : samples) {
-    if (prepared(s.dir)) s.stage = wants(s.procedure.c_str()) ? Sample::Stage::Path : Sample::Stage::Done;
-    if (s.stage == Sample::Stage::Path && path_done(s.dir, points)) {
-      s.stage = Sample::Stage::Done;
+  for (auto& s : samples)
+    if (refresh(s) && wants(s.procedure.c_str()))
       fmt::print("[{}] {} s{}: finished before, kept\n", now_text(), s.procedure, s.seed);
-    }
-  }
   for (;;) {
     while (!report_only && static_cast<int>(running.size()) < workers) {
       Sample* s = next_ready();

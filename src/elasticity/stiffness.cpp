@@ -183,22 +183,16 @@ Moduli compute_moduli_once(const Simulation& sim, const StiffnessOptions& option
   out.density = sim.solid_fraction() * sim.material().density;
   const std::vector<StiffnessContact> all = stiffness_contacts(sim, options);
 
-  // 1. Rattlers, recursively; then the largest connected cluster.
+  // 1. Rattlers: the recursive rule of the packing statistics (same
+  //    criterion h > 0), with 4 contacts instead of 2 without K_T. The
+  //    statistics also give z and Phi for the effective-medium estimate.
   const int min_contacts = options.tangential ? 2 : 4;
-  std::vector<int> count(static_cast<size_t>(n), 0);
+  const PackingStats stats = packing_stats(sim, PackingStatsOptions{min_contacts});
+  std::vector<int> count(static_cast<size_t>(n), 0);  // contacts per grain, for messages
   for (const auto& c : all) ++count[c.i], ++count[c.j];
-  std::vector<std::vector<Index>> touching(static_cast<size_t>(n));
-  for (const auto& c : all) touching[c.i].push_back(c.j), touching[c.j].push_back(c.i);
-  std::vector<char> active(static_cast<size_t>(n), 1);
+  std::vector<char> active(static_cast<size_t>(n));
+  for (Index g = 0; g < n; ++g) active[g] = !stats.rattler[g];
   std::vector<Index> queue;
-  for (Index g = 0; g < n; ++g)
-    if (count[g] < min_contacts) active[g] = 0, queue.push_back(g);
-  while (!queue.empty()) {  // a removed grain's contacts no longer hold its neighbours
-    const Index g = queue.back();
-    queue.pop_back();
-    for (const Index other : touching[g])
-      if (active[other] && --count[other] < min_contacts) active[other] = 0, queue.push_back(other);
-  }
   // Clusters of the remaining network, and whether each one wraps around the
   // periodic cell (a loop of contacts with a non-zero net image shift). A
   // cluster that does not wrap carries no force in equilibrium (virial of an
@@ -398,7 +392,6 @@ Moduli compute_moduli_once(const Simulation& sim, const StiffnessOptions& option
   out.shear_voigt = shear_modulus_of(out.affine_stiffness);
   out.v_p = p_wave_velocity(out.bulk, out.shear, out.density);
   out.v_s = s_wave_velocity(out.shear, out.density);
-  const PackingStats stats = packing_stats(sim, PackingStatsOptions{min_contacts});
   const double diameter =
       2.0 * std::accumulate(grains.radius.begin(), grains.radius.end(), 0.0) / static_cast<double>(n);
   const EffectiveMedium emt =
