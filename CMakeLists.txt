@@ -27,7 +27,14 @@ add_library(SuiteSparse::CHOLMOD UNKNOWN IMPORTED)
 set_target_properties(SuiteSparse::CHOLMOD PROPERTIES IMPORTED_LOCATION ${CHOLMOD_LIBRARY}
                       INTERFACE_INCLUDE_DIRECTORIES ${CHOLMOD_INCLUDE_DIR})
 
-add_compile_options(-Wall -Wextra -Wpedantic)
+add_compile_options(-Wall -Wextra -Wpedantic -Wno-psabi)
+# No contraction of a * b + c into one rounding (an FMA): the force pass evaluates
+# a cross pair in one place and the others in another, and both must give the
+# same bits (docs/performance.md); it is also what ISO C++ arithmetic means.
+add_compile_options(-ffp-contract=off)
+# std::sqrt of a negative number would set errno; nothing reads errno, and
+# without this flag every square root carries a test and a library call.
+add_compile_options(-fno-math-errno)
 if(PACKWAVE_NATIVE)
   add_compile_options(-march=native)
 endif()

@@ -165,7 +165,12 @@ int cmd_info(const std::string& file, const Common& common) {
         .add("step", sim.step())
         .add("cell", sim.cell().matrix())
         .add("friction", sim.law().friction)
-        .add("time_step", sim.integration().time_step);
+        .add("time_step", sim.integration().time_step)
+        .add("skin", sim.integration().skin)
+        .add("list_pairs", static_cast<long>(sim.neighbors().pairs().size()))
+        .add("damping_ratio", sim.law().damping_ratio)
+        .add("poisson_ratio", sim.law().poisson_ratio)
+        .add("young_modulus", sim.material().young_modulus);
     fmt::print("{}\n", o.str());
   } else {
     fmt::print("file                {} ({})\n", file,

@@ -34,6 +34,9 @@
 #include <algorithm>
 #include <cmath>
 
+#include <type_traits>
+
+#include "contact/lanes.hpp"
 #include "core/types.hpp"
 
 namespace packwave {
@@ -93,75 +96,176 @@ struct ContactResult {
   ContactHistory history;      ///< history after this step (reset when not touching)
 };
 
-/// One step of the contact law: a pure function of the geometry, the time step
-/// dt [s] and the previous history. Defined inline: it is the body of the hot
-/// loop of the force pass.
-[[nodiscard]] inline ContactResult hertz_mindlin(const HertzMindlinParams& law, const PairKinematics& k,
-                                                 const ContactHistory& previous, double dt);
+/// Geometry of a contact from its branch vector: distance, normal, overlap and
+/// lever arms. Shared by the law and by whoever rebuilds a pair's force from its
+/// normal and tangential parts (Simulation::pair_contact), so that both give the
+/// same bits.
+struct ContactGeometry {
+  double distance = 0.0;  ///< |r_ij| [m]
+  Vec3 normal;            ///< n = r_ij / |r_ij|
+  double overlap = 0.0;   ///< h = R_i + R_j - |r_ij| [m]
+  double lever_i = 0.0;   ///< l_i [m]
+  double lever_j = 0.0;   ///< l_j [m]
+};
+[[nodiscard, gnu::always_inline]] inline ContactGeometry contact_geometry(const HertzMindlinParams& law,
+                                                                          const Vec3& branch, double radius_i,
+                                                                          double radius_j) {
+  // The same operations, in the same order, as hertz_mindlin_touching.
+  const Vec3T<double> b{branch.x(), branch.y(), branch.z()};
+  ContactGeometry c;
+  c.distance = std::sqrt(dot(b, b));
+  const Vec3T<double> n = (1.0 / c.distance) * b;
+  c.normal = {n.x, n.y, n.z};
+  c.overlap = (radius_i + radius_j) - c.distance;
+  c.lever_i = radius_i;
+  c.lever_j = radius_j;
+  if (law.lever_arm == LeverArm::ContactPoint) {
+    c.lever_i -= 0.5 * c.overlap;
+    c.lever_j -= 0.5 * c.overlap;
+  }
+  return c;
+}
 
-// ---------------------------------------------------------------- implementation
+/// One contact, or kLanes contacts side by side (T = double or Lanes): what the
+/// law needs, for a pair known to touch. The reduced radius is an input so
+/// that a force pass can compute it once per pair and list build.
+template <class T>
+struct LawInput {
+  Vec3T<T> branch;             ///< r_ij [m]
+  Vec3T<T> relative_velocity;  ///< v_j - v_i, affine part included [m/s]
+  Vec3T<T> omega_i, omega_j;   ///< [rad/s]
+  T radius_i, radius_j;        ///< [m]
+  T reduced_radius;            ///< R* = R_i R_j / (R_i + R_j) [m]
+  T reduced_mass;              ///< m* [kg]
+  Vec3T<T> tangential_force;   ///< F_T of the last step [N]
+  T tangential_stiffness;      ///< K_T of the last step, 0 for a new contact [N/m]
+};
 
-inline ContactResult hertz_mindlin(const HertzMindlinParams& law, const PairKinematics& k,
-                            const ContactHistory& previous, double dt) {
-  ContactResult out;
-  const double dist2 = k.branch.squaredNorm();
-  const double rsum = k.radius_i + k.radius_j;
-  if (dist2 >= rsum * rsum) return out;  // not touching: history forgotten
+template <class T>
+struct LawOutput {
+  Vec3T<T> force_on_i, torque_i, torque_j;
+  Vec3T<T> tangential_force;  ///< history after this step
+  T tangential_stiffness;
+  T overlap, normal_elastic, normal_total;
+  decltype(T{} < T{}) sliding;
+};
 
-  const double dist = std::sqrt(dist2);
-  const Vec3 n = k.branch * (1.0 / dist);
-  const double h = rsum - dist;
-  const double r_star = k.radius_i * k.radius_j / rsum;
-  const double sqrt_rh = std::sqrt(r_star * h);
-  const double kn = law.plane_strain_modulus * sqrt_rh;
-  const double fne = (2.0 / 3.0) * kn * h;  // (2/3) E~ sqrt(R*) h^(3/2)
-  const double kt = law.tangential_ratio() * kn;
+/// R* = R_i R_j / (R_i + R_j), and m* likewise: the one expression of each.
+[[nodiscard, gnu::always_inline]] inline double reduced_radius(double ri, double rj) { return ri * rj / (ri + rj); }
+[[nodiscard, gnu::always_inline]] inline double reduced_mass(double mi, double mj) { return mi * mj / (mi + mj); }
 
-  double li = k.radius_i;
-  double lj = k.radius_j;
+/// The law for touching contacts (steps 1-4 of the header, then the normal
+/// force), written once for T = double and T = Lanes. Branches of the scalar
+/// instantiation and selects of the lane one compute the same values.
+template <class T>
+[[nodiscard, gnu::always_inline]] inline LawOutput<T> hertz_mindlin_touching(const HertzMindlinParams& law,
+                                                                             const LawInput<T>& k, double dt) {
+  using Mask = decltype(T{} < T{});
+  const T zero = T{} * 0.0;
+  const Vec3T<T> zero3{zero, zero, zero};
+  // Geometry (as contact_geometry).
+  const T dist = lane_sqrt(dot(k.branch, k.branch));
+  const Vec3T<T> n = (1.0 / dist) * k.branch;
+  const T h = (k.radius_i + k.radius_j) - dist;
+  T li = k.radius_i;
+  T lj = k.radius_j;
   if (law.lever_arm == LeverArm::ContactPoint) {
     li -= 0.5 * h;
     lj -= 0.5 * h;
   }
-  const Vec3 vc = k.relative_velocity - (li * k.omega_i + lj * k.omega_j).cross(n);
-  const double vn = vc.dot(n);
+  const T sqrt_rh = lane_sqrt(k.reduced_radius * h);
+  const T kn = law.plane_strain_modulus * sqrt_rh;
+  const T fne = (2.0 / 3.0) * kn * h;  // (2/3) E~ sqrt(R*) h^(3/2)
+  const T kt = law.tangential_ratio() * kn;
 
-  // Tangential force: steps 1-4 of the header.
-  Vec3 ft = previous.tangential_force;
-  if (previous.tangential_stiffness > 0.0) {
-    const double mag2 = ft.squaredNorm();
-    if (mag2 > 0.0) {
-      ft -= ft.dot(n) * n;  // 1. into the new tangent plane ...
-      const double m2 = ft.squaredNorm();
-      ft *= (m2 > 0.0 ? std::sqrt(mag2 / m2) : 0.0);  // ... keeping the magnitude
-    }
-    if (kt < previous.tangential_stiffness) ft *= kt / previous.tangential_stiffness;  // 2.
-  } else {
-    ft.setZero();  // a new contact starts with no tangential force
-  }
-  ft += (kt * dt) * (vc - vn * n);  // 3.
-  const double bound = law.friction * fne;
-  const double ft2 = ft.squaredNorm();
-  bool sliding = false;
-  if (ft2 > bound * bound) {  // 4. Coulomb (the square root only when sliding)
-    ft *= bound / std::sqrt(ft2);
-    sliding = law.friction > 0.0;
-  }
+  const Vec3T<T> vc = k.relative_velocity - cross(li * k.omega_i + lj * k.omega_j, n);
+  const T vn = dot(vc, n);
 
-  // Normal force with viscous damping; dh/dt = -v_c.n.
-  const double alpha = 2.0 * law.damping_ratio * std::sqrt(k.reduced_mass * kn);
-  const double fn = std::max(0.0, fne - alpha * vn);
+  // 1. F_T into the new tangent plane, its magnitude kept: the factor
+  // |F_T| / |F_T - (F_T.n) n| = (1 - x)^(-1/2), x = (F_T.n)^2 / |F_T|^2, is
+  // 1 + x/2 + 3x^2/8 to within 0.32 x^3 (below one rounding for x < 1e-8, which
+  // is nearly every step of a quasi-static contact: x ~ (rotation per step)^2);
+  // the square root only for larger x.
+  // One division gives both x and the ratio K_T / K_T(old) of step 2:
+  // d = 1 / (|F_T|^2 K_T(old)). (For a new contact or |F_T| = 0, d is infinite
+  // and the results below are not used.)
+  const Vec3T<T>& ft0 = k.tangential_force;
+  const T ktp = k.tangential_stiffness;
+  const T mag2 = dot(ft0, ft0);
+  const T c = dot(ft0, n);
+  const Vec3T<T> ftr = ft0 - c * n;
+  const T m2 = dot(ftr, ftr);
+  const T d = 1.0 / (mag2 * ktp);
+  const T x = (c * c) * (ktp * d);
+  T factor = 1.0 + x * (0.5 + 0.375 * x);
+  const Mask large = x >= 1e-8;
+  if (any(large)) factor = select(large, lane_sqrt(mag2 / m2), factor);
+  // |F_T| = 0, or F_T along n (m2 = 0): nothing to carry.
+  const Mask carried = Mask((mag2 > 0.0) & (m2 > 0.0));
+  // 2. Scaled by K_T / K_T(old) when K_T decreased (a factor 1 is exact).
+  const T shrink = select(kt < ktp, kt * (mag2 * d), zero + 1.0);
+  Vec3T<T> ft = select(carried, shrink * (factor * ftr), zero3);
+  ft = select(ktp > 0.0, ft, zero3);  // a new contact starts with no tangential force
+  // 3. Elastic increment.
+  ft = ft + (kt * dt) * (vc - vn * n);
+  // 4. Coulomb (the square root only when some contact slides).
+  const T bound = law.friction * fne;
+  const T ft2 = dot(ft, ft);
+  const Mask slide = ft2 > bound * bound;
+  if (any(slide)) ft = select(slide, (bound / lane_sqrt(ft2)) * ft, ft);
 
-  out.touching = true;
+  // Normal force with viscous damping; dh/dt = -v_c.n; never attractive.
+  const T alpha = 2.0 * law.damping_ratio * lane_sqrt(k.reduced_mass * kn);
+  const T fn_raw = fne - alpha * vn;
+  const T fn = select(0.0 < fn_raw, fn_raw, zero);
+
+  LawOutput<T> out;
+  out.force_on_i = ft - fn * n;
+  const Vec3T<T> nxft = cross(n, ft);
+  out.torque_i = li * nxft;
+  out.torque_j = lj * nxft;
+  out.tangential_force = ft;
+  out.tangential_stiffness = kt;
   out.overlap = h;
   out.normal_elastic = fne;
   out.normal_total = fn;
-  out.sliding = sliding;
-  out.force_on_i = ft - fn * n;
-  out.torque_i = li * n.cross(ft);
-  out.torque_j = lj * n.cross(ft);
-  out.history.tangential_force = ft;
-  out.history.tangential_stiffness = kt;
+  out.sliding = law.friction > 0.0 ? slide : Mask{};
+  return out;
+}
+
+[[gnu::always_inline]] inline Vec3T<double> lanes_of(const Vec3& v) { return {v.x(), v.y(), v.z()}; }
+[[gnu::always_inline]] inline Vec3 vec_of(const Vec3T<double>& v) { return {v.x, v.y, v.z}; }
+
+/// One step of the contact law: a pure function of the geometry, the time step
+/// dt [s] and the previous history. Defined inline: it is the body of the hot
+/// loop of the force pass (which runs the same template on lanes of contacts).
+[[nodiscard, gnu::always_inline]] inline ContactResult hertz_mindlin(const HertzMindlinParams& law,
+                                                                     const PairKinematics& k,
+                                                                     const ContactHistory& previous, double dt) {
+  ContactResult out;
+  const double rsum = k.radius_i + k.radius_j;
+  if (k.branch.squaredNorm() >= rsum * rsum) return out;  // not touching: history forgotten
+  const LawInput<double> in{lanes_of(k.branch),
+                            lanes_of(k.relative_velocity),
+                            lanes_of(k.omega_i),
+                            lanes_of(k.omega_j),
+                            k.radius_i,
+                            k.radius_j,
+                            reduced_radius(k.radius_i, k.radius_j),
+                            k.reduced_mass,
+                            lanes_of(previous.tangential_force),
+                            previous.tangential_stiffness};
+  const LawOutput<double> r = hertz_mindlin_touching(law, in, dt);
+  out.touching = true;
+  out.overlap = r.overlap;
+  out.normal_elastic = r.normal_elastic;
+  out.normal_total = r.normal_total;
+  out.sliding = r.sliding;
+  out.force_on_i = vec_of(r.force_on_i);
+  out.torque_i = vec_of(r.torque_i);
+  out.torque_j = vec_of(r.torque_j);
+  out.history.tangential_force = vec_of(r.tangential_force);
+  out.history.tangential_stiffness = r.tangential_stiffness;
   return out;
 }
 

@@ -4,14 +4,19 @@
 #include <cmath>
 #include <fmt/format.h>
 
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
 namespace packwave {
 
 namespace {
-// Pairs per block of the stress reduction; fixed so that the sum does not depend
-// on the number of threads.
-constexpr Index kStressBlock = 2048;
+// Grains per block of the stress sum; fixed so that the sum does not depend on
+// the number of threads (thread ranges are whole blocks).
+constexpr Index kGrainBlock = 256;
 
-PairKinematics kinematics(const Grains& g, const NeighborPair& p, const Vec3& r, const Mat3& L) {
+[[gnu::always_inline]] inline PairKinematics kinematics(const Grains& g, const NeighborPair& p, const Vec3& r,
+                                                        const Mat3& L) {
   PairKinematics k;
   k.branch = r;
   k.relative_velocity = g.velocity[p.j] - g.velocity[p.i] + L * r;
@@ -19,9 +24,57 @@ PairKinematics kinematics(const Grains& g, const NeighborPair& p, const Vec3& r,
   k.omega_j = g.omega[p.j];
   k.radius_i = g.radius[p.i];
   k.radius_j = g.radius[p.j];
-  k.reduced_mass = g.mass[p.i] * g.mass[p.j] / (g.mass[p.i] + g.mass[p.j]);
+  k.reduced_mass = reduced_mass(g.mass[p.i], g.mass[p.j]);
   return k;
 }
+
+/// Image shifts with components in [-2, 2] have their Cartesian vector H n in
+/// a table (kImages entries, refreshed at each force pass); others (which the
+/// list builder never makes) are computed from H.
+constexpr int kImages = 125;
+constexpr std::uint8_t kNoImage = 255;
+std::uint8_t image_code(const ImageShift& n) {
+  auto in = [](int v) { return v >= -2 && v <= 2; };
+  if (!in(n.x) || !in(n.y) || !in(n.z)) return kNoImage;
+  return static_cast<std::uint8_t>(((n.x + 2) * 5 + (n.y + 2)) * 5 + (n.z + 2));
+}
+
+/// r_ij = x_j - x_i + H n, with x = H s the Cartesian positions of the pass:
+/// the one expression of the branch vector in the force pass, so that
+/// pair_contact() gets the same bits.
+struct Branches {
+  const Vec3* x;
+  const Vec3* image;
+  const std::uint8_t* code;
+  Mat3 h;
+  [[gnu::always_inline]] Vec3 operator()(const NeighborPair& p, Index k) const {
+    const Vec3 d = x[p.j] - x[p.i];
+    return code[k] != kNoImage ? Vec3(d + image[code[k]]) : Vec3(d + h * p.shift.as_vec());
+  }
+};
+
+/// Lane l of a batch of contacts: the pair's geometry and motion, its reduced
+/// radius and mass (computed at the list build) and its history.
+[[gnu::always_inline]] inline void load_lane(LawInput<Lanes>& in, int l, const Grains& g, const NeighborPair& p,
+                                             const Vec3& r, const Mat3& L, const std::array<double, 2>& reduced,
+                                             const ContactHistory& h) {
+  auto put = [l](Vec3T<Lanes>& to, const Vec3& v) {
+    to.x[l] = v.x();
+    to.y[l] = v.y();
+    to.z[l] = v.z();
+  };
+  put(in.branch, r);
+  put(in.relative_velocity, g.velocity[p.j] - g.velocity[p.i] + L * r);  // as kinematics()
+  put(in.omega_i, g.omega[p.i]);
+  put(in.omega_j, g.omega[p.j]);
+  in.radius_i[l] = g.radius[p.i];
+  in.radius_j[l] = g.radius[p.j];
+  in.reduced_radius[l] = reduced[0];
+  in.reduced_mass[l] = reduced[1];
+  put(in.tangential_force, h.tangential_force);
+  in.tangential_stiffness[l] = h.tangential_stiffness;
+}
+
 }  // namespace
 
 double stable_time_step(const Material& material, const HertzMindlinParams& law, double min_radius,
@@ -75,7 +128,14 @@ Simulation Simulation::restore(const Material& material, const HertzMindlinParam
   sim.list_.restore(std::move(saved.list), sim.grains_.size());
   sim.history_ = std::move(saved.history);
   sim.pair_ = std::move(saved.pair);
-  sim.pair_.touching.resize(sim.pair_.force_on_i.size(), 0);
+  sim.pair_.touching.resize(sim.history_.size(), 0);
+  sim.pair_.normal_force.resize(sim.history_.size(), 0.0);
+  // A pair with a history touched at the last evaluation (the pass relies on it
+  // to know which pairs have a history to forget).
+  for (size_t p = 0; p < sim.history_.size(); ++p)
+    if (sim.history_[p].tangential_stiffness != 0.0 || !sim.history_[p].tangential_force.isZero(0.0))
+      sim.pair_.touching[p] = 1;
+  sim.partition_pairs();
   sim.velocity_gradient_ = saved.velocity_gradient;
   sim.stress_ = saved.stress;
   sim.step_ = saved.step;
@@ -87,13 +147,25 @@ void Simulation::rebuild_neighbors() {
   list_.build(cell_, grains_.reduced, grains_.radius, integration_.skin);
   const auto prev = list_.previous_index();
   std::vector<ContactHistory> fresh(list_.pairs().size());
+  std::vector<std::uint8_t> touching(list_.pairs().size(), 0);
+  std::vector<double> normal(list_.pairs().size(), 0.0);
   for (size_t p = 0; p < fresh.size(); ++p)
-    if (!prev.empty() && prev[p] >= 0) fresh[p] = history_[static_cast<size_t>(prev[p])];
+    if (!prev.empty() && prev[p] >= 0) {
+      const auto q = static_cast<size_t>(prev[p]);
+      fresh[p] = history_[q];
+      if (q < pair_.touching.size()) touching[p] = pair_.touching[q];
+      if (q < pair_.normal_force.size()) normal[p] = pair_.normal_force[q];
+    }
   history_ = std::move(fresh);
+  pair_.touching = std::move(touching);
+  pair_.normal_force = std::move(normal);
+  partition_pairs();
 }
 
 void Simulation::reset_contacts() {
   history_.assign(history_.size(), ContactHistory{});
+  pair_.touching.assign(pair_.touching.size(), 0);
+  pair_.normal_force.assign(pair_.normal_force.size(), 0.0);
   rebuild_neighbors();
 }
 
@@ -105,85 +177,263 @@ void Simulation::set_friction(double mu, bool reset_tangential) {
 
 void Simulation::set_cell_matrix(const Mat3& h) { cell_.set_matrix(h); }
 
-void Simulation::compute_forces() {
+void Simulation::partition_pairs() {
+  const Index n = grains_.size();
   const auto pairs = list_.pairs();
   const auto np = static_cast<Index>(pairs.size());
-  pair_.force_on_i.resize(static_cast<size_t>(np));
-  pair_.torque_i.resize(static_cast<size_t>(np));
-  pair_.torque_j.resize(static_cast<size_t>(np));
-  pair_.touching.resize(static_cast<size_t>(np));
-  const Mat3 h = cell_.matrix();
-  const Mat3 L = velocity_gradient_;
-  const double dt = integration_.time_step;
-  const Index nblocks = (np + kStressBlock - 1) / kStressBlock;
-  std::vector<Mat3> partial(static_cast<size_t>(nblocks), Mat3::Zero());
-  const Grains& g = grains_;
-  const HertzMindlinParams law = law_;  // a local copy: no aliasing with the outputs
+  pair_begin_by_grain_.assign(static_cast<size_t>(n) + 1, 0);
+  for (const NeighborPair& p : pairs) ++pair_begin_by_grain_[p.i + 1];
+  for (Index k = 0; k < n; ++k) pair_begin_by_grain_[k + 1] += pair_begin_by_grain_[k];
 
-#pragma omp parallel for schedule(static) num_threads(threads_)
-  for (Index b = 0; b < nblocks; ++b) {
-    Mat3 acc = Mat3::Zero();
-    const Index end = std::min(np, (b + 1) * kStressBlock);
-    for (Index p = b * kStressBlock; p < end; ++p) {
-      const NeighborPair& pr = pairs[p];
-      const Vec3 r = h * (g.reduced[pr.j] + pr.shift.as_vec() - g.reduced[pr.i]);
-      const double rsum = g.radius[pr.i] + g.radius[pr.j];
-      if (r.squaredNorm() >= rsum * rsum) {  // not touching: no force, history forgotten
-        pair_.force_on_i[p].setZero();
-        pair_.torque_i[p].setZero();
-        pair_.torque_j[p].setZero();
-        pair_.touching[p] = 0;
+  // Thread ranges: whole grain blocks, each thread starting at the first block
+  // boundary past its share t np / T of the pairs.
+  const int nt = threads_;
+  const Index nblocks = (n + kGrainBlock - 1) / kGrainBlock;
+  thread_grain_begin_.assign(static_cast<size_t>(nt) + 1, n);
+  thread_grain_begin_[0] = 0;
+  Index b = 0;
+  for (int t = 1; t < nt; ++t) {
+    const auto target = static_cast<Index>(std::int64_t(np) * t / nt);
+    while (b < nblocks && pair_begin_by_grain_[std::min(n, b * kGrainBlock)] < target) ++b;
+    thread_grain_begin_[t] = std::min(n, b * kGrainBlock);
+  }
+
+  // Cross pairs (second grain owned by a later thread), by owner of the first
+  // grain; then, for each thread, the cross pairs that reach its grains.
+  cross_.clear();
+  cross_begin_.assign(static_cast<size_t>(nt) + 1, 0);
+  for (int t = 0; t < nt; ++t) {
+    const Index g1 = thread_grain_begin_[t + 1];
+    for (Index p = pair_begin_by_grain_[thread_grain_begin_[t]]; p < pair_begin_by_grain_[g1]; ++p)
+      if (pairs[p].j >= g1) cross_.push_back(p);
+    cross_begin_[t + 1] = static_cast<Index>(cross_.size());
+  }
+  incoming_.clear();
+  incoming_begin_.assign(static_cast<size_t>(nt) + 1, 0);
+  for (int t = 0; t < nt; ++t) {
+    for (Index c = 0; c < static_cast<Index>(cross_.size()); ++c) {
+      const Index j = pairs[cross_[c]].j;
+      if (j >= thread_grain_begin_[t] && j < thread_grain_begin_[t + 1]) incoming_.push_back(c);
+    }
+    incoming_begin_[t + 1] = static_cast<Index>(incoming_.size());
+  }
+  cross_share_.resize(cross_.size());
+  pair_reduced_.resize(pairs.size());
+  image_code_.resize(pairs.size());
+  for (Index p = 0; p < np; ++p) {
+    const NeighborPair& pr = pairs[p];
+    image_code_[p] = image_code(pr.shift);
+    pair_reduced_[p] = {reduced_radius(grains_.radius[pr.i], grains_.radius[pr.j]),
+                        reduced_mass(grains_.mass[pr.i], grains_.mass[pr.j])};
+  }
+  screened_.resize(static_cast<size_t>(nt));
+  block_stress_.resize(static_cast<size_t>(nblocks));
+}
+
+namespace {
+/// The constants of one force pass and the one evaluation of a pair, inlined in
+/// both phases. The build uses -ffp-contract=off, so the two copies compute the
+/// same bits.
+struct PairEvaluator {
+  const Grains& g;
+  Mat3 h;
+  Mat3 L;
+  double dt;
+  HertzMindlinParams law;  // a local copy: no aliasing with the outputs
+
+  [[gnu::always_inline]] ContactResult operator()(const NeighborPair& p, const Vec3& r,
+                                                  const ContactHistory& previous) const {
+    return hertz_mindlin(law, kinematics(g, p, r, L), previous, dt);
+  }
+};
+}  // namespace
+
+void Simulation::force_phase_a(int t) {
+  const auto pairs = list_.pairs();
+  const PairEvaluator eval{grains_, cell_.matrix(), velocity_gradient_, integration_.time_step, law_};
+  const Branches branch{position_.data(), image_.data(), image_code_.data(), cell_.matrix()};
+  for (Index c = cross_begin_[t]; c < cross_begin_[t + 1]; ++c) {
+    const Index p = cross_[c];
+    const NeighborPair& pr = pairs[p];
+    CrossShare& share = cross_share_[c];
+    const Vec3 r = branch(pr, p);
+    const double rsum = grains_.radius[pr.i] + grains_.radius[pr.j];
+    if (r.squaredNorm() >= rsum * rsum) {  // not touching: no force, history forgotten
+      share.touching = 0;
+      if (pair_.touching[p]) {
         history_[p] = ContactHistory{};
+        pair_.normal_force[p] = 0.0;
+        pair_.touching[p] = 0;
+      }
+      continue;
+    }
+    const ContactResult res = eval(pr, r, history_[p]);
+    share = {res.force_on_i, res.torque_i, res.torque_j, r, 1};
+    pair_.touching[p] = 1;
+    pair_.normal_force[p] = res.normal_total;
+    history_[p] = res.history;
+  }
+}
+
+void Simulation::force_phase_b(int t, bool kick) {
+  const auto pairs = list_.pairs();
+  const PairEvaluator eval{grains_, cell_.matrix(), velocity_gradient_, integration_.time_step, law_};
+  const Branches branch{position_.data(), image_.data(), image_code_.data(), cell_.matrix()};
+  Grains& g = grains_;
+  const Index g0 = thread_grain_begin_[t];
+  const Index g1 = thread_grain_begin_[t + 1];
+  for (Index k = g0; k < g1; ++k) {
+    g.force[k].setZero();
+    g.torque[k].setZero();
+    contact_count_[k] = 0;
+  }
+  // The shares of the cross pairs that reach this thread's grains come first in
+  // pair order (their first grain belongs to an earlier thread).
+  for (Index q = incoming_begin_[t]; q < incoming_begin_[t + 1]; ++q) {
+    const CrossShare& share = cross_share_[incoming_[q]];
+    if (!share.touching) continue;
+    const Index j = pairs[cross_[incoming_[q]]].j;
+    g.force[j] -= share.force_on_i;
+    g.torque[j] += share.torque_j;
+    ++contact_count_[j];
+  }
+
+  std::vector<Screened>& list = screened_[t];
+  Index cross_cursor = cross_begin_[t];
+  for (Index b0 = g0; b0 < g1; b0 += kGrainBlock) {
+    const Index b1 = std::min(g1, b0 + kGrainBlock);
+    const Index p0 = pair_begin_by_grain_[b0];
+    const Index p1 = pair_begin_by_grain_[b1];
+    // Screening: every pair is written to the list, and the list advances only
+    // past touching ones (no branch on the outcome).
+    list.resize(static_cast<size_t>(p1 - p0));
+    Index m = 0;
+    for (Index p = p0; p < p1; ++p) {
+      const NeighborPair& pr = pairs[p];
+      if (pr.j >= g1) {  // cross pair, evaluated in phase A
+        const Index c = cross_cursor++;
+        list[m] = {p, c, cross_share_[c].branch};
+        m += cross_share_[c].touching;
         continue;
       }
-      const ContactResult c = hertz_mindlin(law, kinematics(g, pr, r, L), history_[p], dt);
-      pair_.force_on_i[p] = c.force_on_i;
-      pair_.torque_i[p] = c.torque_i;
-      pair_.torque_j[p] = c.torque_j;
-      pair_.touching[p] = 1;
-      history_[p] = c.history;
-      acc.noalias() -= c.force_on_i * r.transpose();  // f_j (x) r_ij, f_j = -f_i
+      const Vec3 r = branch(pr, p);
+      const double rsum = g.radius[pr.i] + g.radius[pr.j];
+      const bool touching = r.squaredNorm() < rsum * rsum;
+      if (!touching && pair_.touching[p]) {  // a contact just opened: it forgets its history
+        history_[p] = ContactHistory{};
+        pair_.normal_force[p] = 0.0;
+      }
+      pair_.touching[p] = touching ? 1 : 0;
+      list[m] = {p, -1, r};
+      m += touching ? 1 : 0;
     }
-    partial[b] = acc;
-  }
-
-  const Index n = grains_.size();
-  contact_count_.resize(static_cast<size_t>(n));
-#pragma omp parallel for schedule(static) num_threads(threads_)
-  for (Index k = 0; k < n; ++k) {
-    Vec3 f = Vec3::Zero();
-    Vec3 t = Vec3::Zero();
-    unsigned touching = 0;
-    for (const GrainPairRef& ref : list_.grain_pairs(k)) {
-      touching += pair_.touching[ref.pair];
-      if (ref.is_first) {
-        f += pair_.force_on_i[ref.pair];
-        t += pair_.torque_i[ref.pair];
-      } else {
-        f -= pair_.force_on_i[ref.pair];
-        t += pair_.torque_j[ref.pair];
+    // The contact law on the touching pairs, kLanes at a time (a cross pair in a
+    // lane is computed and its result dropped: its share is already known),
+    // then added to the grains in pair order.
+    Mat3 acc = Mat3::Zero();
+    for (Index e0 = 0; e0 < m; e0 += kLanes) {
+      const int lanes = static_cast<int>(std::min<Index>(kLanes, m - e0));
+      LawInput<Lanes> in;
+      for (int l = 0; l < kLanes; ++l) {
+        const Screened& s = list[e0 + std::min(l, lanes - 1)];  // spare lanes repeat the last pair
+        load_lane(in, l, g, pairs[s.pair], s.branch, eval.L, pair_reduced_[s.pair], history_[s.pair]);
+      }
+      const LawOutput<Lanes> res = hertz_mindlin_touching(eval.law, in, eval.dt);
+      for (int l = 0; l < lanes; ++l) {
+        const Screened& s = list[e0 + l];
+        const NeighborPair& pr = pairs[s.pair];
+        if (s.cross >= 0) {
+          const CrossShare& share = cross_share_[s.cross];
+          g.force[pr.i] += share.force_on_i;
+          g.torque[pr.i] += share.torque_i;
+          ++contact_count_[pr.i];
+          acc.noalias() -= share.force_on_i * share.branch.transpose();
+          continue;
+        }
+        const Vec3 f(res.force_on_i.x[l], res.force_on_i.y[l], res.force_on_i.z[l]);
+        g.force[pr.i] += f;
+        g.torque[pr.i] += Vec3(res.torque_i.x[l], res.torque_i.y[l], res.torque_i.z[l]);
+        g.force[pr.j] -= f;
+        g.torque[pr.j] += Vec3(res.torque_j.x[l], res.torque_j.y[l], res.torque_j.z[l]);
+        ++contact_count_[pr.i];
+        ++contact_count_[pr.j];
+        pair_.normal_force[s.pair] = res.normal_total[l];
+        ContactHistory& hist = history_[s.pair];
+        hist.tangential_force = {res.tangential_force.x[l], res.tangential_force.y[l], res.tangential_force.z[l]};
+        hist.tangential_stiffness = res.tangential_stiffness[l];
+        acc.noalias() -= f * s.branch.transpose();  // f_j (x) r_ij, f_j = -f_i
       }
     }
-    grains_.force[k] = f;
-    grains_.torque[k] = t;
-    contact_count_[k] = static_cast<std::uint16_t>(std::min(touching, 65535U));
+    // Kinetic part of the stress, m v~ (x) v~, for the grains of the block.
+    for (Index k = b0; k < b1; ++k) acc.noalias() += g.mass[k] * g.velocity[k] * g.velocity[k].transpose();
+    block_stress_[static_cast<size_t>(b0 / kGrainBlock)] = acc;
   }
 
-  Mat3 contact = Mat3::Zero();
-  for (const Mat3& m : partial) contact += m;
-  // Kinetic part, also reduced in fixed blocks.
-  const Index gblocks = (n + kStressBlock - 1) / kStressBlock;
-  std::vector<Mat3> kin(static_cast<size_t>(gblocks), Mat3::Zero());
-#pragma omp parallel for schedule(static) num_threads(threads_)
-  for (Index b = 0; b < gblocks; ++b) {
-    Mat3 acc = Mat3::Zero();
-    const Index end = std::min(n, (b + 1) * kStressBlock);
-    for (Index k = b * kStressBlock; k < end; ++k)
-      acc.noalias() += g.mass[k] * g.velocity[k] * g.velocity[k].transpose();
-    kin[b] = acc;
+  if (!kick) return;
+  // Step 7, the closing half kick, and the damping of grains that touch nothing:
+  // every contribution to these grains is in.
+  const double half = 0.5 * integration_.time_step;
+  for (Index k = g0; k < g1; ++k) {
+    g.velocity[k] += (half / g.mass[k]) * g.force[k];
+    g.omega[k] += (half / g.inertia[k]) * g.torque[k];
+    const double f = contact_count_[k] == 0 ? kick_factor_free_ : kick_factor_all_;
+    g.velocity[k] *= f;
+    g.omega[k] *= f;
   }
-  for (const Mat3& m : kin) contact += m;
-  stress_ = contact / cell_.volume();
+}
+
+void Simulation::force_pass(bool kick) {
+  const auto np = list_.pairs().size();
+  pair_.touching.resize(np);
+  pair_.normal_force.resize(np);
+  contact_count_.resize(static_cast<size_t>(grains_.size()));
+  if (static_cast<int>(screened_.size()) != threads_ ||
+      static_cast<Index>(pair_begin_by_grain_.size()) != grains_.size() + 1)
+    partition_pairs();
+  // Cartesian positions x = H s and the image table of this pass.
+  const Mat3 h = cell_.matrix();
+  for (int c = 0; c < kImages; ++c)
+    image_[c] = h * Vec3(c / 25 - 2, (c / 5) % 5 - 2, c % 5 - 2);
+  const Index n = grains_.size();
+  position_.resize(static_cast<size_t>(n));
+  const int nt = threads_;
+  if (nt == 1) {
+    for (Index k = 0; k < n; ++k) position_[k] = h * grains_.reduced[k];
+    force_phase_b(0, kick);  // one range: no cross pairs
+  } else {
+    // Work is divided by thread range, not by the threads the runtime grants:
+    // with fewer threads, one thread runs several ranges, in the same phases.
+#pragma omp parallel num_threads(nt)
+    {
+#pragma omp for schedule(static)
+      for (Index k = 0; k < n; ++k) position_[k] = h * grains_.reduced[k];
+#pragma omp for schedule(static, 1)
+      for (int t = 0; t < nt; ++t) force_phase_a(t);
+#pragma omp for schedule(static, 1)
+      for (int t = 0; t < nt; ++t) force_phase_b(t, kick);
+    }
+  }
+  Mat3 total = Mat3::Zero();
+  for (const Mat3& m : block_stress_) total += m;
+  stress_ = total / cell_.volume();
+}
+
+void Simulation::compute_forces() { force_pass(false); }
+
+PairContact Simulation::pair_contact(Index p) const {
+  PairContact out;
+  if (pair_.touching.empty() || !pair_.touching[p]) return out;
+  const NeighborPair& pr = list_.pairs()[p];
+  const Branches branch{position_.data(), image_.data(), image_code_.data(), cell_.matrix()};
+  const ContactGeometry geo = contact_geometry(law_, branch(pr, p), grains_.radius[pr.i], grains_.radius[pr.j]);
+  // The operations of hertz_mindlin_touching, on its outputs F_N and F_T.
+  const Vec3T<double> ft = lanes_of(history_[p].tangential_force);
+  const Vec3T<double> n = lanes_of(geo.normal);
+  const Vec3T<double> nxft = cross(n, ft);
+  out.force_on_i = vec_of(ft - pair_.normal_force[p] * n);
+  out.torque_i = vec_of(geo.lever_i * nxft);
+  out.torque_j = vec_of(geo.lever_j * nxft);
+  return out;
 }
 
 void Simulation::update_cell_rate() {
@@ -214,45 +464,48 @@ RunReport Simulation::run(long steps, const RunObserver* observer) {
   const double dt = integration_.time_step;
   const double limit = integration_.max_step_displacement * min_radius_;
   for (long s = 0; s < steps; ++s) {
-    // 1. half kick
-#pragma omp parallel for schedule(static) num_threads(threads_)
-    for (Index k = 0; k < n; ++k) {
-      grains_.velocity[k] += (0.5 * dt / grains_.mass[k]) * grains_.force[k];
-      grains_.omega[k] += (0.5 * dt / grains_.inertia[k]) * grains_.torque[k];
-    }
-    // 2-3. cell
+    // 2-3. cell: the rate depends only on the stress of the last evaluation, so
+    // it comes before the half kick, which then fuses with the drift.
     update_cell_rate();
     if (!velocity_gradient_.isZero(0.0)) {
       cell_.set_matrix(cell_.matrix() + dt * velocity_gradient_ * cell_.matrix());
     }
-    // 4. drift, with the blow-up guard
+    // 1 and 4. half kick and drift, with the blow-up guard and the distance
+    // each grain has moved since the list was built (the rebuild criterion).
     const Mat3 hinv = cell_.inverse();
     const Mat3 h = cell_.matrix();
+    const double list_limit2 = list_.displacement_limit2(cell_, n);
+    const auto s_ref = list_.reference_positions();
+    const bool list_stale = list_limit2 < 0.0;  // rebuild whatever the grains did
     double max_disp2 = 0.0;
     int bad = 0;
-#pragma omp parallel for schedule(static) num_threads(threads_) reduction(max : max_disp2) reduction(| : bad)
-    for (Index k = 0; k < n; ++k) {
-      const Vec3 ds = dt * (hinv * grains_.velocity[k]);
-      grains_.reduced[k] += ds;
-      const double d2 = (h * ds).squaredNorm();
-      if (!std::isfinite(d2)) bad = 1;
-      max_disp2 = std::max(max_disp2, d2);
+    int rebuild = 0;
+    const double half = 0.5 * dt;
+    // The guard uses |dt v~|, the displacement of the step (H H^-1 = I).
+    auto drift = [&, h, hinv](Index k, double& disp2, int& nonfinite, int& moved) __attribute__((always_inline)) {
+      Vec3& v = grains_.velocity[k];
+      v += (half / grains_.mass[k]) * grains_.force[k];
+      grains_.omega[k] += (half / grains_.inertia[k]) * grains_.torque[k];
+      Vec3& sk = grains_.reduced[k];
+      sk += dt * (hinv * v);
+      const double d2 = dt * dt * v.squaredNorm();
+      if (!std::isfinite(d2)) nonfinite = 1;
+      disp2 = std::max(disp2, d2);
+      if (!list_stale && (h * (sk - s_ref[k])).squaredNorm() >= list_limit2) moved = 1;
+    };
+    if (threads_ == 1) {
+      for (Index k = 0; k < n; ++k) drift(k, max_disp2, bad, rebuild);
+    } else {
+#pragma omp parallel for schedule(static) num_threads(threads_) reduction(max : max_disp2) \
+    reduction(| : bad, rebuild)
+      for (Index k = 0; k < n; ++k) drift(k, max_disp2, bad, rebuild);
     }
     // 5. neighbours
-    if (list_.needs_rebuild(cell_, grains_.reduced)) rebuild_neighbors();
-    // 6. forces
-    compute_forces();
-    // 7. half kick (and the damping of grains that touch nothing)
-    const double all_factor = std::exp(-integration_.global_damping * dt);
-    const double free_factor = all_factor * std::exp(-integration_.free_grain_damping * dt);
-#pragma omp parallel for schedule(static) num_threads(threads_)
-    for (Index k = 0; k < n; ++k) {
-      grains_.velocity[k] += (0.5 * dt / grains_.mass[k]) * grains_.force[k];
-      grains_.omega[k] += (0.5 * dt / grains_.inertia[k]) * grains_.torque[k];
-      const double f = contact_count_[k] == 0 ? free_factor : all_factor;
-      grains_.velocity[k] *= f;
-      grains_.omega[k] *= f;
-    }
+    if (list_stale || rebuild) rebuild_neighbors();
+    // 6-7. forces, then the closing half kick in the same pass
+    kick_factor_all_ = std::exp(-integration_.global_damping * dt);
+    kick_factor_free_ = kick_factor_all_ * std::exp(-integration_.free_grain_damping * dt);
+    force_pass(true);
     ++step_;
     time_ += dt;
     ++report.steps;

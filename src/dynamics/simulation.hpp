@@ -14,12 +14,28 @@
 // contact law sees the full relative velocity, affine part L r_ij included.
 //
 // The force pass is contact-centric: one loop over the pairs of the Verlet list
-// evaluates the contact law and stores each pair's force and torques, then a
-// per-grain gather sums them in a fixed order (see neighbor_list.hpp). Both
-// loops are OpenMP-parallel, and the result is the same bits for any number of
-// threads; the stress is reduced over fixed blocks of pairs, in block order.
+// (sorted by first grain, then second) evaluates the contact law once per pair
+// and adds its force and torques to both grains at once (Newton's third law).
+// Each grain therefore receives its contributions in ascending pair order, and
+// the threaded pass keeps that order exactly, so the result is the same bits for
+// any number of threads:
+//   - thread t owns a contiguous range of grains (whole blocks of kGrainBlock
+//     grains, balanced by pair count) and the pairs whose first grain it owns;
+//   - a pair whose second grain belongs to a later thread (a "cross" pair, a few
+//     per cent of the list with grains numbered along a space-filling curve) is
+//     evaluated first, in phase A, by the thread that owns its first grain, and
+//     its share for the second grain is kept;
+//   - after one barrier, phase B: each thread starts its grains from the shares
+//     of the cross pairs that reach them (all earlier in pair order than its own
+//     pairs), then runs its own pairs in order, adding everything directly;
+//   - the stress is summed per grain block, in pair order, and the blocks in
+//     block order, whatever the thread count.
+// Within a block the pairs are first screened (touching or not) and the
+// touching ones compacted, so the contact law runs in a loop without the
+// unpredictable branch of the screening.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <functional>
 #include <string>
@@ -70,12 +86,18 @@ struct RunObserver {
   std::function<bool(const class Simulation&)> callback;
 };
 
-/// What the force pass stores for each pair of the Verlet list.
+/// What the force pass keeps for each pair of the Verlet list (with the
+/// contact history, enough to give back each pair's force: pair_contact()).
 struct PairForces {
-  std::vector<Vec3> force_on_i;
-  std::vector<Vec3> torque_i;
-  std::vector<Vec3> torque_j;
+  std::vector<double> normal_force;    ///< F_N = max(0, F_N^e + F_N^v) of the last evaluation [N]
   std::vector<std::uint8_t> touching;  ///< 1 when h > 0 at the last evaluation
+};
+
+/// Force and torques of one pair at the last evaluation.
+struct PairContact {
+  Vec3 force_on_i = Vec3::Zero();  ///< f_i = -F_N n + F_T; f_j = -f_i [N]
+  Vec3 torque_i = Vec3::Zero();    ///< [N m]
+  Vec3 torque_j = Vec3::Zero();    ///< [N m]
 };
 
 class Simulation {
@@ -107,6 +129,7 @@ class Simulation {
   void set_threads(int threads) {
     threads_ = threads < 1 ? 1 : threads;
     list_.set_threads(threads_);
+    partition_pairs();
   }
   /// Replace the cell matrix, moving grains affinely (reduced coordinates kept).
   void set_cell_matrix(const Mat3& h);
@@ -126,6 +149,11 @@ class Simulation {
   [[nodiscard]] const NeighborList& neighbors() const { return list_; }
   [[nodiscard]] const std::vector<ContactHistory>& history() const { return history_; }
   [[nodiscard]] const PairForces& pair_forces() const { return pair_; }
+  /// Force and torques of pair p of the list at the last evaluation, from its
+  /// normal force, its tangential force (history) and the geometry; the same bits
+  /// as the force pass used, as long as neither the grains nor the cell have
+  /// changed since.
+  [[nodiscard]] PairContact pair_contact(Index p) const;
   [[nodiscard]] const Mat3& velocity_gradient() const { return velocity_gradient_; }
   [[nodiscard]] long step() const { return step_; }
   [[nodiscard]] double time() const { return time_; }
@@ -165,6 +193,14 @@ class Simulation {
              const PeriodicCell& cell, Grains grains, const IntegrationParams& integration,
              const CellControl& control, int threads);
   void rebuild_neighbors();
+  /// Thread ranges, cross pairs and their shares (see the header comment);
+  /// recomputed after each rebuild and when the thread count changes.
+  void partition_pairs();
+  /// Phase A (cross pairs) or B (own pairs, then the kick when `kick`) of the
+  /// force pass for thread t.
+  void force_phase_a(int t);
+  void force_phase_b(int t, bool kick);
+  void force_pass(bool kick);
   /// The strain-rate cap and the stiffness estimate of the cell law depend only
   /// on the control and the material: computed when the control changes, not
   /// at every step.
@@ -187,6 +223,32 @@ class Simulation {
   long step_ = 0;
   double time_ = 0.0;
   std::vector<std::uint16_t> contact_count_;  // touching contacts per grain, last evaluation
+
+  // Force-pass partition (partition_pairs) and scratch.
+  struct CrossShare {
+    Vec3 force_on_i, torque_i, torque_j, branch;
+    std::uint8_t touching = 0;
+  };
+  struct Screened {  // a touching pair of a block, after the screening
+    Index pair;
+    Index cross;     // slot in cross_ when the pair is a cross pair, else -1
+    Vec3 branch;
+  };
+  std::vector<Index> thread_grain_begin_;    // thread t owns [begin[t], begin[t+1])
+  std::vector<Index> pair_begin_by_grain_;   // CSR of pairs by first grain
+  std::vector<Index> cross_;                 // cross pairs, ascending
+  std::vector<Index> cross_begin_;           // per thread (owner of i), into cross_
+  std::vector<Index> incoming_;              // slots of cross_, grouped by owner of j, ascending
+  std::vector<Index> incoming_begin_;        // per thread, into incoming_
+  std::vector<CrossShare> cross_share_;      // per slot of cross_
+  std::vector<std::array<double, 2>> pair_reduced_;  // R*, m* per pair
+  std::vector<std::uint8_t> image_code_;     // per pair, into image_ (255: not in the table)
+  std::array<Vec3, 125> image_;              // H n for n in [-2, 2]^3, this pass
+  std::vector<Vec3> position_;               // x = H s, this pass
+  std::vector<std::vector<Screened>> screened_;  // per thread
+  std::vector<Mat3> block_stress_;           // per grain block, contact + kinetic parts
+  double kick_factor_all_ = 1.0;             // damping factors of the closing half kick
+  double kick_factor_free_ = 1.0;
   double control_rate_cap_ = 0.0;        // |L_aa| bound from I_max [1/s]
   double control_bulk_estimate_ = 0.0;   // B_est of the cell damping [Pa]
   double min_radius_ = 0.0;

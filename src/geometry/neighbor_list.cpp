@@ -159,32 +159,23 @@ void NeighborList::build(const PeriodicCell& cell, std::span<Vec3> reduced,
 
 void NeighborList::index_grains(Index n) {
   pair_begin_by_i_.assign(static_cast<size_t>(n) + 1, 0);
-  grain_begin_.assign(static_cast<size_t>(n) + 1, 0);
-  for (const auto& p : pairs_) {
-    ++pair_begin_by_i_[p.i + 1];
-    ++grain_begin_[p.i + 1];
-    ++grain_begin_[p.j + 1];
-  }
-  for (Index g = 0; g < n; ++g) {
-    pair_begin_by_i_[g + 1] += pair_begin_by_i_[g];
-    grain_begin_[g + 1] += grain_begin_[g];
-  }
-  grain_refs_.resize(static_cast<size_t>(grain_begin_[n]));
-  std::vector<Index> fill(grain_begin_.begin(), grain_begin_.end() - 1);
-  for (Index p = 0; p < static_cast<Index>(pairs_.size()); ++p) {
-    grain_refs_[fill[pairs_[p].i]++] = {p, true};
-    grain_refs_[fill[pairs_[p].j]++] = {p, false};
-  }
+  for (const auto& p : pairs_) ++pair_begin_by_i_[p.i + 1];
+  for (Index g = 0; g < n; ++g) pair_begin_by_i_[g + 1] += pair_begin_by_i_[g];
+}
+
+double NeighborList::displacement_limit2(const PeriodicCell& cell, Index grain_count) const {
+  if (!built_ || static_cast<size_t>(grain_count) != s_ref_.size()) return -1.0;
+  const double eps = (cell.matrix() * h_ref_inv_ - Mat3::Identity()).norm();
+  const double budget = skin_ - eps * (2.0 * r_max_ + skin_);
+  if (budget <= 0.0) return -1.0;
+  return 0.25 * budget * budget;  // (2 delta)^2 < budget^2
 }
 
 bool NeighborList::needs_rebuild(const PeriodicCell& cell, std::span<const Vec3> reduced) const {
-  if (!built_ || reduced.size() != s_ref_.size()) return true;
-  const Mat3& h = cell.matrix();
-  const double eps = (h * h_ref_inv_ - Mat3::Identity()).norm();
-  const double budget = skin_ - eps * (2.0 * r_max_ + skin_);
-  if (budget <= 0.0) return true;
-  const double limit2 = 0.25 * budget * budget;  // (2 delta)^2 < budget^2
   const auto n = static_cast<Index>(reduced.size());
+  const double limit2 = displacement_limit2(cell, n);
+  if (limit2 < 0.0) return true;
+  const Mat3& h = cell.matrix();
   int exceed = 0;
 #pragma omp parallel for schedule(static) reduction(| : exceed) num_threads(threads_)
   for (Index g = 0; g < n; ++g) {

@@ -18,9 +18,9 @@
 // within contact by moving its two grains or by the affine deformation of its
 // branch vector.
 //
-// Pairs are sorted by (i, j, n), and each grain's list of pairs (for the
-// force gather) is in pair order, so the summation order of forces depends
-// neither on the thread count nor on how the bins were traversed.
+// Pairs are sorted by (i, j, n), so the order in which the force pass adds up
+// the forces on a grain depends neither on the thread count nor on how the
+// bins were traversed.
 #pragma once
 
 #include <span>
@@ -38,12 +38,6 @@ struct NeighborPair {
   friend auto operator<=>(const NeighborPair&, const NeighborPair&) = default;
 };
 
-/// One entry of a grain's pair list: pair index and whether the grain is the pair's i.
-struct GrainPairRef {
-  Index pair = 0;
-  bool is_first = true;
-};
-
 class NeighborList {
  public:
   /// Build (or rebuild) the list. Wraps `reduced` into [0,1) in place.
@@ -55,12 +49,16 @@ class NeighborList {
              double skin);
 
   [[nodiscard]] bool needs_rebuild(const PeriodicCell& cell, std::span<const Vec3> reduced) const;
+  /// The bound of the rebuild criterion for `grain_count` grains in this cell:
+  /// rebuild when some |H (s - s_ref)|^2 >= the value returned; negative when
+  /// the list must be rebuilt whatever the grains did (not built, other grain
+  /// count, or a cell deformed past the skin).
+  [[nodiscard]] double displacement_limit2(const PeriodicCell& cell, Index grain_count) const;
+  /// Reduced positions at the last build (s_ref).
+  [[nodiscard]] std::span<const Vec3> reference_positions() const { return s_ref_; }
 
   [[nodiscard]] std::span<const NeighborPair> pairs() const { return pairs_; }
   [[nodiscard]] std::span<const Index> previous_index() const { return previous_; }
-  [[nodiscard]] std::span<const GrainPairRef> grain_pairs(Index g) const {
-    return {grain_refs_.data() + grain_begin_[g], grain_refs_.data() + grain_begin_[g + 1]};
-  }
   [[nodiscard]] bool empty() const { return built_ == false; }
   /// OpenMP threads used by build() and needs_rebuild().
   void set_threads(int threads) { threads_ = threads < 1 ? 1 : threads; }
@@ -85,8 +83,6 @@ class NeighborList {
 
   std::vector<NeighborPair> pairs_;
   std::vector<Index> previous_;
-  std::vector<Index> grain_begin_;
-  std::vector<GrainPairRef> grain_refs_;
   std::vector<Index> pair_begin_by_i_;  // CSR of pairs by first grain
   std::vector<Vec3> s_ref_;
   Mat3 h_ref_ = Mat3::Identity();

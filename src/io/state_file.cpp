@@ -13,7 +13,9 @@ namespace packwave {
 namespace {
 
 constexpr char kMagic[8] = {'P', 'K', 'W', 'S', 'T', 'A', 'T', 'E'};
-constexpr std::uint32_t kVersion = 1;
+// Version 2 keeps, per pair, the normal force and the touching flag; version 1
+// (still read) kept the pair's force and torques, from which both follow.
+constexpr std::uint32_t kVersion = 2;
 
 class Writer {
  public:
@@ -159,9 +161,8 @@ std::string encode_state(const Simulation& sim) {
   }
   const PairForces& pf = sim.pair_forces();
   for (size_t p = 0; p < snap.pairs.size(); ++p) {
-    w.put(pf.force_on_i[p]);
-    w.put(pf.torque_i[p]);
-    w.put(pf.torque_j[p]);
+    w.put(p < pf.normal_force.size() ? pf.normal_force[p] : 0.0);
+    w.put(static_cast<std::uint8_t>(p < pf.touching.size() ? pf.touching[p] : 0));
   }
 
   std::string payload = std::move(w.str());
@@ -181,7 +182,7 @@ Simulation decode_state(std::string_view bytes, const std::string& source, int t
     throw InputError(source + ": not a packwave state file (expected the 'PKWSTATE' header)");
   Reader head(bytes.substr(sizeof(kMagic)), source);
   const auto version = head.get<std::uint32_t>("version");
-  if (version != kVersion)
+  if (version != kVersion && version != 1)
     throw InputError(fmt::format("{}: state file version {} is not supported (expected {})", source,
                                  version, kVersion));
   const auto size = head.get<std::uint64_t>("payload size");
@@ -285,13 +286,26 @@ Simulation decode_state(std::string_view bytes, const std::string& source, int t
     hist.tangential_force = r.vec("history.tangential_force");
     hist.tangential_stiffness = r.real("history.tangential_stiffness");
   }
-  saved.pair.force_on_i.resize(snap.pairs.size());
-  saved.pair.torque_i.resize(snap.pairs.size());
-  saved.pair.torque_j.resize(snap.pairs.size());
+  saved.pair.normal_force.resize(snap.pairs.size());
+  saved.pair.touching.resize(snap.pairs.size());
   for (size_t p = 0; p < snap.pairs.size(); ++p) {
-    saved.pair.force_on_i[p] = r.vec("pair.force_on_i");
-    saved.pair.torque_i[p] = r.vec("pair.torque_i");
-    saved.pair.torque_j[p] = r.vec("pair.torque_j");
+    if (version == 1) {
+      // F_N = (F_T - f_i) . n, touching when h > 0, from the version-1 force.
+      const Vec3 f = r.vec("pair.force_on_i");
+      (void)r.vec("pair.torque_i");
+      (void)r.vec("pair.torque_j");
+      const NeighborPair& pr = snap.pairs[p];
+      const Vec3 b = h * (g.reduced[pr.j] + pr.shift.as_vec() - g.reduced[pr.i]);
+      const double rsum = g.radius[pr.i] + g.radius[pr.j];
+      const bool touching = b.squaredNorm() < rsum * rsum;
+      saved.pair.touching[p] = touching ? 1 : 0;
+      saved.pair.normal_force[p] = touching ? (saved.history[p].tangential_force - f).dot(b.normalized()) : 0.0;
+    } else {
+      saved.pair.normal_force[p] = r.real("pair.normal_force");
+      const auto t = r.get<std::uint8_t>("pair.touching");
+      if (t > 1) throw InputError(source + ": state file has an invalid touching flag");
+      saved.pair.touching[p] = t;
+    }
   }
   if (!r.at_end()) throw InputError(source + ": state file has unexpected trailing data");
   saved.list = std::move(snap);

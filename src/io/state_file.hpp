@@ -4,14 +4,15 @@
 //
 // Layout (little-endian, as written by x86-64 and arm64):
 //   "PKWSTATE"            8 bytes magic
-//   u32 version           (currently 1)
+//   u32 version           (currently 2; version 1 is still read)
 //   u64 payload size
 //   payload               material, contact law, integration and cell-control
 //                         parameters, step and time, cell matrix, velocity
 //                         gradient and stress, grains (radius, mass, inertia,
 //                         reduced position, velocity, angular velocity, force,
 //                         torque), the Verlet list with its reference positions,
-//                         the contact history and the per-pair forces
+//                         the contact history, and per pair the normal force
+//                         and whether it touches (version 1: force and torques)
 //   u64 checksum          FNV-1a 64 of the payload
 // A truncated or corrupted file is rejected with an InputError that names the
 // file and the field; no partial state is ever returned.

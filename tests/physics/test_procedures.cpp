@@ -15,18 +15,18 @@ using namespace packwave;
 
 namespace {
 
-Config small_config() {
+Config small_config(std::uint64_t seed = 3) {
   Config cfg;
   cfg.preparation.grains = 200;
-  cfg.preparation.seed = 3;
+  cfg.preparation.seed = seed;
   cfg.mixing.max_steps = 300000;
   return cfg;
 }
 
 /// Runs a procedure and checks, independently of the run's own bookkeeping,
 /// that the state it reports as equilibrated is one.
-Simulation prepared(Protocol protocol, PreparationOutcome* outcome = nullptr) {
-  const Config cfg = small_config();
+Simulation prepared(Protocol protocol, PreparationOutcome* outcome = nullptr, std::uint64_t seed = 3) {
+  const Config cfg = small_config(seed);
   const PreparationPlan plan = preparation_plan(cfg, protocol);
   Simulation sim = make_gas_simulation(cfg, assembly_friction(plan));
   const PreparationOutcome out = prepare_packing(sim, plan);
@@ -74,8 +74,19 @@ TEST(Procedures, DilationOpensEveryContactAndMixingKeepsTheVolume) {
 TEST(Procedures, VibratedAssemblyIsDenseButPoorlyCoordinated) {
   // The paper's finding for C against A, which holds already at N = 200:
   // nearly the same Phi (within 0.02) and a much lower z* (by more than 0.7).
+  // It is a finding about amorphous packings, and 200 identical spheres mixed
+  // at Phi = 0.62 (above the hard-sphere freezing point) may start to
+  // crystallise: seed 3 did, with the force pass of December 2026 (Phi = 0.683
+  // and a shear stress of 0.35 P the diagonal control leaves alone). So the C
+  // sample is seed 4, and the test checks that it stayed amorphous: shear
+  // stresses below 0.2 P (4000-grain samples carry 1-2 % of P, which at 200
+  // grains scales to about sqrt(20) times more, 8 % for this seed; the
+  // crystallised one had 35 %).
   PreparationOutcome out;
-  const Simulation c = prepared(Protocol::C, &out);
+  const Simulation c = prepared(Protocol::C, &out, 4);
+  const Mat3& sigma = c.stress();
+  for (int a = 0; a < 3; ++a)
+    for (int b = a + 1; b < 3; ++b) EXPECT_LT(std::abs(sigma(a, b)), 0.2 * sigma.trace() / 3.0);
   ASSERT_TRUE(out.mixing.has_value());
   EXPECT_EQ(out.mixing->contacts_after_dilation, 0);
   const PackingStats sc = packing_stats(c), sa = packing_stats(state_a());

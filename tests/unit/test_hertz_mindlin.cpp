@@ -4,7 +4,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <numbers>
+#include <random>
+#include <vector>
 
 #include "contact/hertz_mindlin.hpp"
 #include "support/packings.hpp"
@@ -208,4 +211,101 @@ TEST(HertzMindlin, TorquesMatchTheLeverArms) {
   const Vec3 expected = (kR - 0.5 * h) * Vec3::UnitZ().cross(ft);
   EXPECT_NEAR((c.torque_i - expected).norm(), 0.0, 1e-15 * ft.norm() * kR);
   EXPECT_NEAR((c.torque_j - expected).norm(), 0.0, 1e-15 * ft.norm() * kR);
+}
+
+TEST(HertzMindlin, LanesGiveTheBitsOfTheScalarLaw) {
+  // The force pass runs the law on four contacts side by side; the single
+  // contact API runs it alone. Every operation is element-wise and IEEE-exact,
+  // so a contact must get the same bits in any lane and alone. The contacts
+  // mix every branch of the law: new contacts, carried forces with small and
+  // large rotations (the series and the square root of step 1), K_T rising and
+  // falling, sliding and sticking, separating fast (F_N clipped to 0).
+  const auto law = test::law_of(kGlass, 0.3, 0.98);
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  auto vec = [&](double s) { return Vec3(s * u(rng), s * u(rng), s * u(rng)); };
+  std::vector<PairKinematics> ks;
+  std::vector<ContactHistory> hs;
+  for (int c = 0; c < 64; ++c) {
+    PairKinematics k;
+    const double h = std::pow(10.0, -9.0 + 3.0 * (u(rng) + 1.0) / 2.0);
+    k.radius_i = kR * (1.0 + 0.2 * u(rng));
+    k.radius_j = kR * (1.0 + 0.2 * u(rng));
+    k.branch = (k.radius_i + k.radius_j - h) * vec(1.0).normalized();
+    k.relative_velocity = vec(c % 7 == 0 ? 5.0 : 1e-3);
+    k.omega_i = vec(c % 5 == 0 ? 1e4 : 1.0);
+    k.omega_j = vec(1.0);
+    k.reduced_mass = 0.5 * kGlass.sphere_mass(kR);
+    ks.push_back(k);
+    ContactHistory hist;
+    if (c % 4 != 0) {  // every fourth contact is new
+      const Vec3 n = k.branch.normalized();
+      const double tilt = c % 3 == 0 ? 1e-2 : 1e-7;  // large and small rotations of the tangent plane
+      Vec3 t = vec(1.0);
+      t -= t.dot(n) * n;
+      const double kn = law.normal_stiffness(reduced_radius(k.radius_i, k.radius_j), h);
+      hist.tangential_force = (c % 6 == 1 ? 2.0 : 0.1) * law.friction * law.normal_force(reduced_radius(k.radius_i, k.radius_j), h) *
+                                  (t.normalized() + tilt * n);
+      hist.tangential_stiffness = law.tangential_ratio() * kn * (c % 2 == 0 ? 1.3 : 0.8);
+    }
+    hs.push_back(hist);
+  }
+  const double dt = 1e-7;
+  for (size_t base = 0; base + kLanes <= ks.size(); base += kLanes) {
+    LawInput<Lanes> in{};
+    for (int l = 0; l < kLanes; ++l) {
+      const PairKinematics& k = ks[base + l];
+      const ContactHistory& h = hs[base + l];
+      auto put = [l](Vec3T<Lanes>& to, const Vec3& v) {
+        to.x[l] = v.x();
+        to.y[l] = v.y();
+        to.z[l] = v.z();
+      };
+      put(in.branch, k.branch);
+      put(in.relative_velocity, k.relative_velocity);
+      put(in.omega_i, k.omega_i);
+      put(in.omega_j, k.omega_j);
+      in.radius_i[l] = k.radius_i;
+      in.radius_j[l] = k.radius_j;
+      in.reduced_radius[l] = reduced_radius(k.radius_i, k.radius_j);
+      in.reduced_mass[l] = k.reduced_mass;
+      put(in.tangential_force, h.tangential_force);
+      in.tangential_stiffness[l] = h.tangential_stiffness;
+    }
+    const LawOutput<Lanes> lanes = hertz_mindlin_touching(law, in, dt);
+    for (int l = 0; l < kLanes; ++l) {
+      const ContactResult one = hertz_mindlin(law, ks[base + l], hs[base + l], dt);
+      ASSERT_TRUE(one.touching);
+      const double got[] = {lanes.force_on_i.x[l], lanes.force_on_i.y[l], lanes.force_on_i.z[l],
+                            lanes.torque_i.x[l], lanes.torque_i.y[l], lanes.torque_i.z[l],
+                            lanes.torque_j.x[l], lanes.torque_j.y[l], lanes.torque_j.z[l],
+                            lanes.tangential_force.x[l], lanes.tangential_force.y[l], lanes.tangential_force.z[l],
+                            lanes.tangential_stiffness[l], lanes.normal_total[l]};
+      const double want[] = {one.force_on_i.x(), one.force_on_i.y(), one.force_on_i.z(),
+                             one.torque_i.x(), one.torque_i.y(), one.torque_i.z(),
+                             one.torque_j.x(), one.torque_j.y(), one.torque_j.z(),
+                             one.history.tangential_force.x(), one.history.tangential_force.y(),
+                             one.history.tangential_force.z(), one.history.tangential_stiffness, one.normal_total};
+      EXPECT_EQ(std::memcmp(got, want, sizeof(got)), 0) << "contact " << base + l;
+      EXPECT_EQ(lanes.sliding[l] != 0, one.sliding) << "contact " << base + l;
+    }
+  }
+}
+
+TEST(HertzMindlin, CarriedForceKeepsItsMagnitudeOnRotation) {
+  // Step 1 rescales F_T to its old magnitude after the projection; for small
+  // rotations by the series 1 + x/2 + 3x^2/8, for large ones by the square
+  // root. Both must keep |F_T| to rounding (1e-15 relative), so with K_T
+  // unchanged and no motion, |F_T| after the step equals |F_T| before.
+  const auto law = test::law_of(kGlass, 10.0, 0.0);  // no sliding
+  for (double tilt : {1e-9, 1e-5, 1e-3, 0.3}) {
+    PairKinematics k = pair_along_z(1e-7, Vec3::Zero());
+    ContactHistory h;
+    h.tangential_force = Vec3(1e-3, 2e-3, 1e-3 * tilt);
+    h.tangential_stiffness = law.tangential_ratio() * law.normal_stiffness(0.5 * kR, 1e-7);
+    const ContactResult r = hertz_mindlin(law, k, h, 1e-7);
+    EXPECT_NEAR(r.history.tangential_force.norm(), h.tangential_force.norm(), 1e-15 * h.tangential_force.norm())
+        << "tilt " << tilt;
+    EXPECT_NEAR(r.history.tangential_force.z(), 0.0, 1e-18) << "tilt " << tilt;  // in the tangent plane
+  }
 }

@@ -62,7 +62,7 @@ TEST(Simulation, ContactTorquesBalanceAngularMomentum) {
   const auto pairs = sim.neighbors().pairs();
   for (size_t p = 0; p < pairs.size(); ++p) {
     const Vec3 r = sim.branch(pairs[p]);
-    total += r.cross(Vec3(-sim.pair_forces().force_on_i[p]));
+    total += r.cross(Vec3(-sim.pair_contact(static_cast<Index>(p)).force_on_i));
   }
   ASSERT_GT(scale, 0.0);
   EXPECT_LT(total.norm(), 1e-12 * scale);
