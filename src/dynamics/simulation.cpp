@@ -136,6 +136,11 @@ Simulation Simulation::restore(const Material& material, const HertzMindlinParam
     if (sim.history_[p].tangential_stiffness != 0.0 || !sim.history_[p].tangential_force.isZero(0.0))
       sim.pair_.touching[p] = 1;
   sim.partition_pairs();
+  // The positions and images of the pass that produced the saved forces, for
+  // pair_contact() before the next pass.
+  sim.refresh_images();
+  sim.position_.resize(sim.grains_.reduced.size());
+  for (size_t k = 0; k < sim.position_.size(); ++k) sim.position_[k] = sim.cell_.matrix() * sim.grains_.reduced[k];
   sim.velocity_gradient_ = saved.velocity_gradient;
   sim.stress_ = saved.stress;
   sim.step_ = saved.step;
@@ -392,8 +397,7 @@ void Simulation::force_pass(bool kick) {
     partition_pairs();
   // Cartesian positions x = H s and the image table of this pass.
   const Mat3 h = cell_.matrix();
-  for (int c = 0; c < kImages; ++c)
-    image_[c] = h * Vec3(c / 25 - 2, (c / 5) % 5 - 2, c % 5 - 2);
+  refresh_images();
   const Index n = grains_.size();
   position_.resize(static_cast<size_t>(n));
   const int nt = threads_;
@@ -419,6 +423,11 @@ void Simulation::force_pass(bool kick) {
 }
 
 void Simulation::compute_forces() { force_pass(false); }
+
+void Simulation::refresh_images() {
+  const Mat3& h = cell_.matrix();
+  for (int c = 0; c < kImages; ++c) image_[c] = h * Vec3(c / 25 - 2, (c / 5) % 5 - 2, c % 5 - 2);
+}
 
 PairContact Simulation::pair_contact(Index p) const {
   PairContact out;

@@ -50,6 +50,15 @@ TEST(StateFile, SavedFileLoadsBack) {
   save_state(path, sim);
   const Simulation back = load_state(path);
   EXPECT_EQ(encode_state(back), encode_state(sim));
+  // Each pair's force and torques, rebuilt from the saved normal force and
+  // history, are those of the pass that ran before the save, bit for bit.
+  long touching = 0;
+  for (Index p = 0; p < static_cast<Index>(sim.neighbors().pairs().size()); ++p) {
+    const PairContact a = sim.pair_contact(p), b = back.pair_contact(p);
+    touching += sim.pair_forces().touching[p];
+    ASSERT_EQ(std::memcmp(&a, &b, sizeof(PairContact)), 0) << "pair " << p;
+  }
+  EXPECT_GT(touching, 0);
   std::filesystem::remove(path);
 }
 
