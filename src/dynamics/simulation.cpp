@@ -379,8 +379,8 @@ void Simulation::force_phase_b(int t, bool kick) {
   // every contribution to these grains is in.
   const double half = 0.5 * integration_.time_step;
   for (Index k = g0; k < g1; ++k) {
-    g.velocity[k] += (half / g.mass[k]) * g.force[k];
-    g.omega[k] += (half / g.inertia[k]) * g.torque[k];
+    g.velocity[k] += (half * inverse_mass_[k]) * g.force[k];
+    g.omega[k] += (half * inverse_inertia_[k]) * g.torque[k];
     const double f = contact_count_[k] == 0 ? kick_factor_free_ : kick_factor_all_;
     g.velocity[k] *= f;
     g.omega[k] *= f;
@@ -470,6 +470,14 @@ void Simulation::update_cell_rate() {
 RunReport Simulation::run(long steps, const RunObserver* observer) {
   RunReport report;
   const Index n = grains_.size();
+  // 1/m and 1/I once per call (a procedure may have replaced the grains),
+  // not two divisions per grain and half kick.
+  inverse_mass_.resize(static_cast<size_t>(n));
+  inverse_inertia_.resize(static_cast<size_t>(n));
+  for (Index k = 0; k < n; ++k) {
+    inverse_mass_[k] = 1.0 / grains_.mass[k];
+    inverse_inertia_[k] = 1.0 / grains_.inertia[k];
+  }
   const double dt = integration_.time_step;
   const double limit = integration_.max_step_displacement * min_radius_;
   for (long s = 0; s < steps; ++s) {
@@ -493,8 +501,8 @@ RunReport Simulation::run(long steps, const RunObserver* observer) {
     // The guard uses |dt v~|, the displacement of the step (H H^-1 = I).
     auto drift = [&, h, hinv](Index k, double& disp2, int& nonfinite, int& moved) __attribute__((always_inline)) {
       Vec3& v = grains_.velocity[k];
-      v += (half / grains_.mass[k]) * grains_.force[k];
-      grains_.omega[k] += (half / grains_.inertia[k]) * grains_.torque[k];
+      v += (half * inverse_mass_[k]) * grains_.force[k];
+      grains_.omega[k] += (half * inverse_inertia_[k]) * grains_.torque[k];
       Vec3& sk = grains_.reduced[k];
       sk += dt * (hinv * v);
       const double d2 = dt * dt * v.squaredNorm();

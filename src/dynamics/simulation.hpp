@@ -248,6 +248,8 @@ class Simulation {
   std::vector<Vec3> position_;               // x = H s, this pass
   std::vector<std::vector<Screened>> screened_;  // per thread
   std::vector<Mat3> block_stress_;           // per grain block, contact + kinetic parts
+  std::vector<double> inverse_mass_;         // 1/m, 1/I: refreshed by each run()
+  std::vector<double> inverse_inertia_;
   double kick_factor_all_ = 1.0;             // damping factors of the closing half kick
   double kick_factor_free_ = 1.0;
   double control_rate_cap_ = 0.0;        // |L_aa| bound from I_max [1/s]

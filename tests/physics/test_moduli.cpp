@@ -47,7 +47,9 @@ TEST(Moduli, FccLatticeMatchesTheAffineClosedForm) {
         EXPECT_LT((mod.stiffness - expected).cwiseAbs().maxCoeff(), tol) << tangential << geometric;
         // Affine: relaxation changes nothing.
         EXPECT_LT((mod.affine_stiffness - expected).cwiseAbs().maxCoeff(), tol);
-        if (!geometric) EXPECT_NEAR(mod.bulk, 2.0 * std::sqrt(2.0) / 3.0 * kn / d, tol);
+        if (!geometric) {
+          EXPECT_NEAR(mod.bulk, 2.0 * std::sqrt(2.0) / 3.0 * kn / d, tol);
+        }
         // The effective-medium estimate is the lattice's B (z = 12) as h/a -> 0;
         // it uses a where the lattice has d = a - h, an error of order h/a.
         EXPECT_NEAR(mod.bulk_emt, 2.0 * std::sqrt(2.0) / 3.0 * kn / d, 5.0 * rel * mod.bulk_emt);
