@@ -1,8 +1,10 @@
 // libFuzzer target: the state-file reader (io/state_file.hpp). The input is
 // taken as a payload and wrapped in a valid header and checksum, so that the
 // fuzzer explores the payload parser and the validation rather than the
-// checksum test; with a first byte of 0 it is decoded raw instead. Any input
-// must either decode or throw InputError.
+// checksum test; with a first byte of 0 the rest is decoded raw instead, with
+// a first byte of 1 the rest is wrapped as a version-1 file (still read), any
+// other input is wrapped as the current version. Any input must either decode
+// or throw InputError.
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
@@ -23,9 +25,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   if (size > 0 && data[0] == 0) {
     bytes.assign(reinterpret_cast<const char*>(data) + 1, size - 1);
   } else {
-    const std::string payload(reinterpret_cast<const char*>(data), size);
+    const bool v1 = size > 0 && data[0] == 1;
+    const std::string payload(reinterpret_cast<const char*>(data) + (v1 ? 1 : 0), size - (v1 ? 1 : 0));
     bytes = "PKWSTATE";
-    put_u32(bytes, 1);
+    put_u32(bytes, v1 ? 1 : 2);
     put_u64(bytes, payload.size());
     bytes += payload;
     put_u64(bytes, packwave::fnv1a64(payload));
