@@ -4,10 +4,6 @@
 #include <cmath>
 #include <fmt/format.h>
 
-#ifdef _OPENMP
-#include <omp.h>
-#endif
-
 namespace packwave {
 
 namespace {
