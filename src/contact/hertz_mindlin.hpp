@@ -97,9 +97,34 @@ struct ContactResult {
 };
 
 /// Geometry of a contact from its branch vector: distance, normal, overlap and
-/// lever arms. Shared by the law and by whoever rebuilds a pair's force from its
-/// normal and tangential parts (Simulation::pair_contact), so that both give the
-/// same bits.
+/// lever arms, for one contact or lanes of them. The law computes its geometry
+/// with this template, and so does whoever rebuilds a pair's force from its
+/// normal and tangential parts (Simulation::pair_contact): both get the same bits.
+template <class T>
+struct GeometryT {
+  T distance;       ///< |r_ij| [m]
+  Vec3T<T> normal;  ///< n = r_ij / |r_ij|
+  T overlap;        ///< h = R_i + R_j - |r_ij| [m]
+  T lever_i;        ///< l_i [m]
+  T lever_j;        ///< l_j [m]
+};
+template <class T>
+[[nodiscard, gnu::always_inline]] inline GeometryT<T> geometry_of(const HertzMindlinParams& law,
+                                                                  const Vec3T<T>& branch, T radius_i, T radius_j) {
+  GeometryT<T> c;
+  c.distance = lane_sqrt(dot(branch, branch));
+  c.normal = (1.0 / c.distance) * branch;
+  c.overlap = (radius_i + radius_j) - c.distance;
+  c.lever_i = radius_i;
+  c.lever_j = radius_j;
+  if (law.lever_arm == LeverArm::ContactPoint) {
+    c.lever_i -= 0.5 * c.overlap;
+    c.lever_j -= 0.5 * c.overlap;
+  }
+  return c;
+}
+
+/// The geometry of one contact, with Eigen vectors.
 struct ContactGeometry {
   double distance = 0.0;  ///< |r_ij| [m]
   Vec3 normal;            ///< n = r_ij / |r_ij|
@@ -110,20 +135,9 @@ struct ContactGeometry {
 [[nodiscard, gnu::always_inline]] inline ContactGeometry contact_geometry(const HertzMindlinParams& law,
                                                                           const Vec3& branch, double radius_i,
                                                                           double radius_j) {
-  // The same operations, in the same order, as hertz_mindlin_touching.
-  const Vec3T<double> b{branch.x(), branch.y(), branch.z()};
-  ContactGeometry c;
-  c.distance = std::sqrt(dot(b, b));
-  const Vec3T<double> n = (1.0 / c.distance) * b;
-  c.normal = {n.x, n.y, n.z};
-  c.overlap = (radius_i + radius_j) - c.distance;
-  c.lever_i = radius_i;
-  c.lever_j = radius_j;
-  if (law.lever_arm == LeverArm::ContactPoint) {
-    c.lever_i -= 0.5 * c.overlap;
-    c.lever_j -= 0.5 * c.overlap;
-  }
-  return c;
+  const GeometryT<double> g =
+      geometry_of(law, Vec3T<double>{branch.x(), branch.y(), branch.z()}, radius_i, radius_j);
+  return {g.distance, Vec3(g.normal.x, g.normal.y, g.normal.z), g.overlap, g.lever_i, g.lever_j};
 }
 
 /// One contact, or kLanes contacts side by side (T = double or Lanes): what the
@@ -163,16 +177,11 @@ template <class T>
   using Mask = decltype(T{} < T{});
   const T zero = T{} * 0.0;
   const Vec3T<T> zero3{zero, zero, zero};
-  // Geometry (as contact_geometry).
-  const T dist = lane_sqrt(dot(k.branch, k.branch));
-  const Vec3T<T> n = (1.0 / dist) * k.branch;
-  const T h = (k.radius_i + k.radius_j) - dist;
-  T li = k.radius_i;
-  T lj = k.radius_j;
-  if (law.lever_arm == LeverArm::ContactPoint) {
-    li -= 0.5 * h;
-    lj -= 0.5 * h;
-  }
+  const GeometryT<T> geo = geometry_of(law, k.branch, k.radius_i, k.radius_j);
+  const Vec3T<T>& n = geo.normal;
+  const T h = geo.overlap;
+  const T li = geo.lever_i;
+  const T lj = geo.lever_j;
   const T sqrt_rh = lane_sqrt(k.reduced_radius * h);
   const T kn = law.plane_strain_modulus * sqrt_rh;
   const T fne = (2.0 / 3.0) * kn * h;  // (2/3) E~ sqrt(R*) h^(3/2)
