@@ -11,11 +11,24 @@ namespace {
 // the number of threads (thread ranges are whole blocks).
 constexpr Index kGrainBlock = 256;
 
+/// The affine velocity difference L r_ij. Under isotropic or per-axis control L
+/// is diagonal (or zero), and then L r is the three products of the diagonal:
+/// the same values as the full product (whose other terms add exact zeros),
+/// for a third of the work.
+[[gnu::always_inline]] inline Vec3 affine_velocity(const Mat3& L, bool diagonal, const Vec3& r) {
+  if (diagonal) return {L(0, 0) * r.x(), L(1, 1) * r.y(), L(2, 2) * r.z()};
+  return L * r;
+}
+[[gnu::always_inline]] inline bool is_diagonal(const Mat3& L) {
+  return L(0, 1) == 0.0 && L(0, 2) == 0.0 && L(1, 0) == 0.0 && L(1, 2) == 0.0 && L(2, 0) == 0.0 &&
+         L(2, 1) == 0.0;
+}
+
 [[gnu::always_inline]] inline PairKinematics kinematics(const Grains& g, const NeighborPair& p, const Vec3& r,
-                                                        const Mat3& L) {
+                                                        const Mat3& L, bool diagonal) {
   PairKinematics k;
   k.branch = r;
-  k.relative_velocity = g.velocity[p.j] - g.velocity[p.i] + L * r;
+  k.relative_velocity = g.velocity[p.j] - g.velocity[p.i] + affine_velocity(L, diagonal, r);
   k.omega_i = g.omega[p.i];
   k.omega_j = g.omega[p.j];
   k.radius_i = g.radius[p.i];
@@ -52,15 +65,15 @@ struct Branches {
 /// Lane l of a batch of contacts: the pair's geometry and motion, its reduced
 /// radius and mass (computed at the list build) and its history.
 [[gnu::always_inline]] inline void load_lane(LawInput<Lanes>& in, int l, const Grains& g, const NeighborPair& p,
-                                             const Vec3& r, const Mat3& L, const std::array<double, 2>& reduced,
-                                             const ContactHistory& h) {
+                                             const Vec3& r, const Mat3& L, bool diagonal,
+                                             const std::array<double, 2>& reduced, const ContactHistory& h) {
   auto put = [l](Vec3T<Lanes>& to, const Vec3& v) {
     to.x[l] = v.x();
     to.y[l] = v.y();
     to.z[l] = v.z();
   };
   put(in.branch, r);
-  put(in.relative_velocity, g.velocity[p.j] - g.velocity[p.i] + L * r);  // as kinematics()
+  put(in.relative_velocity, g.velocity[p.j] - g.velocity[p.i] + affine_velocity(L, diagonal, r));  // as kinematics()
   put(in.omega_i, g.omega[p.i]);
   put(in.omega_j, g.omega[p.j]);
   in.radius_i[l] = g.radius[p.i];
@@ -241,10 +254,11 @@ struct PairEvaluator {
   Mat3 L;
   double dt;
   HertzMindlinParams law;  // a local copy: no aliasing with the outputs
+  bool diagonal = is_diagonal(L);
 
   [[gnu::always_inline]] ContactResult operator()(const NeighborPair& p, const Vec3& r,
                                                   const ContactHistory& previous) const {
-    return hertz_mindlin(law, kinematics(g, p, r, L), previous, dt);
+    return hertz_mindlin(law, kinematics(g, p, r, L, diagonal), previous, dt);
   }
 };
 }  // namespace
@@ -337,7 +351,8 @@ void Simulation::force_phase_b(int t, bool kick) {
       LawInput<Lanes> in;
       for (int l = 0; l < kLanes; ++l) {
         const Screened& s = list[e0 + std::min(l, lanes - 1)];  // spare lanes repeat the last pair
-        load_lane(in, l, g, pairs[s.pair], s.branch, eval.L, pair_reduced_[s.pair], history_[s.pair]);
+        load_lane(in, l, g, pairs[s.pair], s.branch, eval.L, eval.diagonal, pair_reduced_[s.pair],
+                  history_[s.pair]);
       }
       const LawOutput<Lanes> res = hertz_mindlin_touching(eval.law, in, eval.dt);
       for (int l = 0; l < lanes; ++l) {
@@ -585,7 +600,7 @@ ReferenceForces reference_forces(const Simulation& sim) {
     const auto it = std::lower_bound(listed.begin(), listed.end(), key);
     if (it != listed.end() && *it == key) hist = sim.history()[static_cast<size_t>(it - listed.begin())];
     const Vec3 r = h * (wrapped[p.j] + p.shift.as_vec() - wrapped[p.i]);
-    const PairKinematics k = kinematics(g, p, r, sim.velocity_gradient());
+    const PairKinematics k = kinematics(g, p, r, sim.velocity_gradient(), false);
     const ContactResult c = hertz_mindlin(sim.law(), k, hist, sim.integration().time_step);
     out.force[p.i] += c.force_on_i;
     out.force[p.j] -= c.force_on_i;
