@@ -245,6 +245,40 @@ template <class T>
 [[gnu::always_inline]] inline Vec3T<double> lanes_of(const Vec3& v) { return {v.x(), v.y(), v.z()}; }
 [[gnu::always_inline]] inline Vec3 vec_of(const Vec3T<double>& v) { return {v.x, v.y, v.z}; }
 
+/// The law's input for one contact from its kinematics and history.
+[[nodiscard, gnu::always_inline]] inline LawInput<double> law_input(const PairKinematics& k,
+                                                                    const ContactHistory& previous) {
+  return {lanes_of(k.branch),
+          lanes_of(k.relative_velocity),
+          lanes_of(k.omega_i),
+          lanes_of(k.omega_j),
+          k.radius_i,
+          k.radius_j,
+          reduced_radius(k.radius_i, k.radius_j),
+          k.reduced_mass,
+          lanes_of(previous.tangential_force),
+          previous.tangential_stiffness};
+}
+
+/// Puts one contact's input into lane l of a batch.
+[[gnu::always_inline]] inline void set_lane(LawInput<Lanes>& in, int l, const LawInput<double>& one) {
+  auto put = [l](Vec3T<Lanes>& to, const Vec3T<double>& v) {
+    to.x[l] = v.x;
+    to.y[l] = v.y;
+    to.z[l] = v.z;
+  };
+  put(in.branch, one.branch);
+  put(in.relative_velocity, one.relative_velocity);
+  put(in.omega_i, one.omega_i);
+  put(in.omega_j, one.omega_j);
+  in.radius_i[l] = one.radius_i;
+  in.radius_j[l] = one.radius_j;
+  in.reduced_radius[l] = one.reduced_radius;
+  in.reduced_mass[l] = one.reduced_mass;
+  put(in.tangential_force, one.tangential_force);
+  in.tangential_stiffness[l] = one.tangential_stiffness;
+}
+
 /// One step of the contact law: a pure function of the geometry, the time step
 /// dt [s] and the previous history. Defined inline: it is the body of the hot
 /// loop of the force pass (which runs the same template on lanes of contacts).
@@ -254,17 +288,7 @@ template <class T>
   ContactResult out;
   const double rsum = k.radius_i + k.radius_j;
   if (k.branch.squaredNorm() >= rsum * rsum) return out;  // not touching: history forgotten
-  const LawInput<double> in{lanes_of(k.branch),
-                            lanes_of(k.relative_velocity),
-                            lanes_of(k.omega_i),
-                            lanes_of(k.omega_j),
-                            k.radius_i,
-                            k.radius_j,
-                            reduced_radius(k.radius_i, k.radius_j),
-                            k.reduced_mass,
-                            lanes_of(previous.tangential_force),
-                            previous.tangential_stiffness};
-  const LawOutput<double> r = hertz_mindlin_touching(law, in, dt);
+  const LawOutput<double> r = hertz_mindlin_touching(law, law_input(k, previous), dt);
   out.touching = true;
   out.overlap = r.overlap;
   out.normal_elastic = r.normal_elastic;

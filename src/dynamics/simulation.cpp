@@ -24,11 +24,17 @@ constexpr Index kGrainBlock = 256;
          L(2, 1) == 0.0;
 }
 
+/// v_j - v_i + L r_ij: the one expression of the relative velocity.
+[[gnu::always_inline]] inline Vec3 relative_velocity(const Grains& g, const NeighborPair& p, const Vec3& r,
+                                                     const Mat3& L, bool diagonal) {
+  return g.velocity[p.j] - g.velocity[p.i] + affine_velocity(L, diagonal, r);
+}
+
 [[gnu::always_inline]] inline PairKinematics kinematics(const Grains& g, const NeighborPair& p, const Vec3& r,
                                                         const Mat3& L, bool diagonal) {
   PairKinematics k;
   k.branch = r;
-  k.relative_velocity = g.velocity[p.j] - g.velocity[p.i] + affine_velocity(L, diagonal, r);
+  k.relative_velocity = relative_velocity(g, p, r, L, diagonal);
   k.omega_i = g.omega[p.i];
   k.omega_j = g.omega[p.j];
   k.radius_i = g.radius[p.i];
@@ -62,26 +68,28 @@ struct Branches {
   }
 };
 
-/// Lane l of a batch of contacts: the pair's geometry and motion, its reduced
-/// radius and mass (computed at the list build) and its history.
-[[gnu::always_inline]] inline void load_lane(LawInput<Lanes>& in, int l, const Grains& g, const NeighborPair& p,
-                                             const Vec3& r, const Mat3& L, bool diagonal,
-                                             const std::array<double, 2>& reduced, const ContactHistory& h) {
-  auto put = [l](Vec3T<Lanes>& to, const Vec3& v) {
-    to.x[l] = v.x();
-    to.y[l] = v.y();
-    to.z[l] = v.z();
-  };
-  put(in.branch, r);
-  put(in.relative_velocity, g.velocity[p.j] - g.velocity[p.i] + affine_velocity(L, diagonal, r));  // as kinematics()
-  put(in.omega_i, g.omega[p.i]);
-  put(in.omega_j, g.omega[p.j]);
-  in.radius_i[l] = g.radius[p.i];
-  in.radius_j[l] = g.radius[p.j];
-  in.reduced_radius[l] = reduced[0];
-  in.reduced_mass[l] = reduced[1];
-  put(in.tangential_force, h.tangential_force);
-  in.tangential_stiffness[l] = h.tangential_stiffness;
+/// The law's input for a pair of the force pass: as law_input(kinematics()),
+/// with R* and m* from the list build instead of two divisions.
+[[gnu::always_inline]] inline LawInput<double> pair_input(const Grains& g, const NeighborPair& p, const Vec3& r,
+                                                          const Mat3& L, bool diagonal,
+                                                          const std::array<double, 2>& reduced,
+                                                          const ContactHistory& h) {
+  return {lanes_of(r),
+          lanes_of(relative_velocity(g, p, r, L, diagonal)),
+          lanes_of(g.omega[p.i]),
+          lanes_of(g.omega[p.j]),
+          g.radius[p.i],
+          g.radius[p.j],
+          reduced[0],
+          reduced[1],
+          lanes_of(h.tangential_force),
+          h.tangential_stiffness};
+}
+
+/// A contact that opened: it forgets its history and its normal force.
+[[gnu::always_inline]] inline void forget(ContactHistory& history, double& normal_force) {
+  history = ContactHistory{};
+  normal_force = 0.0;
 }
 
 }  // namespace
@@ -148,8 +156,7 @@ Simulation Simulation::restore(const Material& material, const HertzMindlinParam
   // The positions and images of the pass that produced the saved forces, for
   // pair_contact() before the next pass.
   sim.refresh_images();
-  sim.position_.resize(sim.grains_.reduced.size());
-  for (size_t k = 0; k < sim.position_.size(); ++k) sim.position_[k] = sim.cell_.matrix() * sim.grains_.reduced[k];
+  sim.refresh_positions();
   sim.velocity_gradient_ = saved.velocity_gradient;
   sim.stress_ = saved.stress;
   sim.step_ = saved.step;
@@ -250,7 +257,6 @@ namespace {
 /// same bits.
 struct PairEvaluator {
   const Grains& g;
-  Mat3 h;
   Mat3 L;
   double dt;
   HertzMindlinParams law;  // a local copy: no aliasing with the outputs
@@ -265,7 +271,7 @@ struct PairEvaluator {
 
 void Simulation::force_phase_a(int t) {
   const auto pairs = list_.pairs();
-  const PairEvaluator eval{grains_, cell_.matrix(), velocity_gradient_, integration_.time_step, law_};
+  const PairEvaluator eval{grains_, velocity_gradient_, integration_.time_step, law_};
   const Branches branch{position_.data(), image_.data(), image_code_.data(), cell_.matrix()};
   for (Index c = cross_begin_[t]; c < cross_begin_[t + 1]; ++c) {
     const Index p = cross_[c];
@@ -275,11 +281,8 @@ void Simulation::force_phase_a(int t) {
     const double rsum = grains_.radius[pr.i] + grains_.radius[pr.j];
     if (r.squaredNorm() >= rsum * rsum) {  // not touching: no force, history forgotten
       share.touching = 0;
-      if (pair_.touching[p]) {
-        history_[p] = ContactHistory{};
-        pair_.normal_force[p] = 0.0;
-        pair_.touching[p] = 0;
-      }
+      if (pair_.touching[p]) forget(history_[p], pair_.normal_force[p]);
+      pair_.touching[p] = 0;
       continue;
     }
     const ContactResult res = eval(pr, r, history_[p]);
@@ -292,7 +295,7 @@ void Simulation::force_phase_a(int t) {
 
 void Simulation::force_phase_b(int t, bool kick) {
   const auto pairs = list_.pairs();
-  const PairEvaluator eval{grains_, cell_.matrix(), velocity_gradient_, integration_.time_step, law_};
+  const PairEvaluator eval{grains_, velocity_gradient_, integration_.time_step, law_};
   const Branches branch{position_.data(), image_.data(), image_code_.data(), cell_.matrix()};
   Grains& g = grains_;
   const Index g0 = thread_grain_begin_[t];
@@ -334,10 +337,7 @@ void Simulation::force_phase_b(int t, bool kick) {
       const Vec3 r = branch(pr, p);
       const double rsum = g.radius[pr.i] + g.radius[pr.j];
       const bool touching = r.squaredNorm() < rsum * rsum;
-      if (!touching && pair_.touching[p]) {  // a contact just opened: it forgets its history
-        history_[p] = ContactHistory{};
-        pair_.normal_force[p] = 0.0;
-      }
+      if (!touching && pair_.touching[p]) forget(history_[p], pair_.normal_force[p]);
       pair_.touching[p] = touching ? 1 : 0;
       list[m] = {p, -1, r};
       m += touching ? 1 : 0;
@@ -351,8 +351,9 @@ void Simulation::force_phase_b(int t, bool kick) {
       LawInput<Lanes> in;
       for (int l = 0; l < kLanes; ++l) {
         const Screened& s = list[e0 + std::min(l, lanes - 1)];  // spare lanes repeat the last pair
-        load_lane(in, l, g, pairs[s.pair], s.branch, eval.L, eval.diagonal, pair_reduced_[s.pair],
-                  history_[s.pair]);
+        set_lane(in, l,
+                 pair_input(g, pairs[s.pair], s.branch, eval.L, eval.diagonal, pair_reduced_[s.pair],
+                            history_[s.pair]));
       }
       const LawOutput<Lanes> res = hertz_mindlin_touching(eval.law, in, eval.dt);
       for (int l = 0; l < lanes; ++l) {
@@ -413,7 +414,7 @@ void Simulation::force_pass(bool kick) {
   position_.resize(static_cast<size_t>(n));
   const int nt = threads_;
   if (nt == 1) {
-    for (Index k = 0; k < n; ++k) position_[k] = h * grains_.reduced[k];
+    refresh_positions();
     force_phase_b(0, kick);  // one range: no cross pairs
   } else {
     // Work is divided by thread range, not by the threads the runtime grants:
@@ -434,6 +435,12 @@ void Simulation::force_pass(bool kick) {
 }
 
 void Simulation::compute_forces() { force_pass(false); }
+
+void Simulation::refresh_positions() {
+  const Mat3& h = cell_.matrix();
+  position_.resize(grains_.reduced.size());
+  for (size_t k = 0; k < position_.size(); ++k) position_[k] = h * grains_.reduced[k];
+}
 
 void Simulation::refresh_images() {
   const Mat3& h = cell_.matrix();

@@ -201,7 +201,8 @@ class Simulation {
   void force_phase_a(int t);
   void force_phase_b(int t, bool kick);
   void force_pass(bool kick);
-  void refresh_images();  // image_ from the current cell
+  void refresh_images();     // image_ from the current cell
+  void refresh_positions();  // position_ = H s, serially (the threaded pass has its own loop)
   /// The strain-rate cap and the stiffness estimate of the cell law depend only
   /// on the control and the material: computed when the control changes, not
   /// at every step.

@@ -253,25 +253,7 @@ TEST(HertzMindlin, LanesGiveTheBitsOfTheScalarLaw) {
   const double dt = 1e-7;
   for (size_t base = 0; base + kLanes <= ks.size(); base += kLanes) {
     LawInput<Lanes> in{};
-    for (int l = 0; l < kLanes; ++l) {
-      const PairKinematics& k = ks[base + l];
-      const ContactHistory& h = hs[base + l];
-      auto put = [l](Vec3T<Lanes>& to, const Vec3& v) {
-        to.x[l] = v.x();
-        to.y[l] = v.y();
-        to.z[l] = v.z();
-      };
-      put(in.branch, k.branch);
-      put(in.relative_velocity, k.relative_velocity);
-      put(in.omega_i, k.omega_i);
-      put(in.omega_j, k.omega_j);
-      in.radius_i[l] = k.radius_i;
-      in.radius_j[l] = k.radius_j;
-      in.reduced_radius[l] = reduced_radius(k.radius_i, k.radius_j);
-      in.reduced_mass[l] = k.reduced_mass;
-      put(in.tangential_force, h.tangential_force);
-      in.tangential_stiffness[l] = h.tangential_stiffness;
-    }
+    for (int l = 0; l < kLanes; ++l) set_lane(in, l, law_input(ks[base + l], hs[base + l]));
     const LawOutput<Lanes> lanes = hertz_mindlin_touching(law, in, dt);
     for (int l = 0; l < kLanes; ++l) {
       const ContactResult one = hertz_mindlin(law, ks[base + l], hs[base + l], dt);
