@@ -11,7 +11,12 @@ endif()
 
 option(PACKWAVE_BUILD_TESTS "Build the test suite" ON)
 option(PACKWAVE_BUILD_BENCH "Build the benchmarks" ON)
-option(PACKWAVE_NATIVE "Optimise for the build machine (-march=native)" OFF)
+# The default build is for the machine that builds it (-march=native): the
+# contact law then runs on the widest vector unit there is (contact/lanes.hpp),
+# 1.3x-1.6x faster than the x86-64 baseline (docs/performance.md). Results do
+# not depend on it (no contraction into FMAs, see below). OFF gives a binary
+# that runs on any x86-64 (or whatever the compiler's baseline is).
+option(PACKWAVE_NATIVE "Optimise for the build machine (-march=native)" ON)
 
 # All dependencies come from Debian packages (see README.md, "Dependencies").
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
@@ -36,7 +41,13 @@ add_compile_options(-ffp-contract=off)
 # without this flag every square root carries a test and a library call.
 add_compile_options(-fno-math-errno)
 if(PACKWAVE_NATIVE)
-  add_compile_options(-march=native)
+  include(CheckCXXCompilerFlag)
+  check_cxx_compiler_flag(-march=native PACKWAVE_HAS_MARCH_NATIVE)
+  if(PACKWAVE_HAS_MARCH_NATIVE)
+    add_compile_options(-march=native)
+  else()
+    message(STATUS "packwave: -march=native not supported by this compiler; portable build")
+  endif()
 endif()
 
 option(PACKWAVE_FUZZ "build the libFuzzer targets in fuzz/ (clang; ASan + UBSan)" OFF)

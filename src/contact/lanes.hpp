@@ -4,8 +4,8 @@
 // and IEEE-exact (+, -, *, /, sqrt, compare and select; the build forbids
 // contraction into FMAs), so a contact gets the same bits whichever lane, batch
 // or instantiation computes it. The compiler maps Lanes onto the widest vector
-// unit it may use (two SSE2 registers in the portable build, one AVX register
-// with -march=native); even unvectorised, the lanes are independent chains of
+// unit it may use (two SSE2 registers in a portable build, one AVX or AVX-512
+// register in the default -march=native build); even unvectorised, the lanes are independent chains of
 // square roots and divisions that the core can overlap.
 #pragma once
 
@@ -14,7 +14,16 @@
 
 namespace packwave {
 
+/// Contacts side by side: as many doubles as one register of the widest vector
+/// unit the build may use holds, and at least 4 (which a portable SSE2 build
+/// computes in two halves, still overlapping the latencies of 4 chains). With
+/// AVX-512, 8 lanes are one register and 1.2x faster than 4 on the 4000-grain
+/// packing of docs/performance.md. The bits of a contact do not depend on it.
+#if defined(__AVX512F__)
+inline constexpr int kLanes = 8;
+#else
 inline constexpr int kLanes = 4;
+#endif
 using Lanes = double __attribute__((vector_size(kLanes * sizeof(double))));
 using LaneMask = std::int64_t __attribute__((vector_size(kLanes * sizeof(double))));
 
