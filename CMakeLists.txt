@@ -45,6 +45,14 @@ if(PACKWAVE_NATIVE)
   check_cxx_compiler_flag(-march=native PACKWAVE_HAS_MARCH_NATIVE)
   if(PACKWAVE_HAS_MARCH_NATIVE)
     add_compile_options(-march=native)
+    # GCC 12 warns inside its own AVX-512 headers when Eigen's packet code is
+    # inlined (_mm512_undefined_pd, GCC bug 105593), and about the 8-double
+    # loads of a 6-vector on paths Eigen never takes (-Warray-bounds), and
+    # about std::string copies (-Wrestrict, GCC bug 105651): false
+    # positives of GCC 12, gone in GCC 13.
+    if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+      add_compile_options(-Wno-maybe-uninitialized -Wno-array-bounds -Wno-restrict)
+    endif()
   else()
     message(STATUS "packwave: -march=native not supported by this compiler; portable build")
   endif()

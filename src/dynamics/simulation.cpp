@@ -23,6 +23,13 @@ constexpr Index kGrainBlock = 256;
   return L(0, 1) == 0.0 && L(0, 2) == 0.0 && L(1, 0) == 0.0 && L(1, 2) == 0.0 && L(2, 0) == 0.0 &&
          L(2, 1) == 0.0;
 }
+/// A x for a matrix A known to be diagonal or not: the one expression of x = H s,
+/// H^-1 v and H (s - s_ref) in the step (an orthorhombic cell, the usual one,
+/// has diagonal H and H^-1: three products, the same values as the full product).
+[[gnu::always_inline]] inline Vec3 apply(const Mat3& A, bool diagonal, const Vec3& x) {
+  if (diagonal) return {A(0, 0) * x.x(), A(1, 1) * x.y(), A(2, 2) * x.z()};
+  return A * x;
+}
 
 /// v_j - v_i + L r_ij: the one expression of the relative velocity.
 [[gnu::always_inline]] inline Vec3 relative_velocity(const Grains& g, const NeighborPair& p, const Vec3& r,
@@ -345,7 +352,32 @@ void Simulation::force_phase_b(int t, bool kick) {
     // The contact law on the touching pairs, kLanes at a time (a cross pair in a
     // lane is computed and its result dropped: its share is already known),
     // then added to the grains in pair order.
-    Mat3 acc = Mat3::Zero();
+    // The contact stress of the block, -sum f_i (x) r_ij, summed per lane (the
+    // lanes of a block are the same whatever the thread count), then over the
+    // lanes in lane order.
+    std::array<Lanes, 9> lane_stress;
+    lane_stress.fill(Lanes{} * 0.0);
+    // The pairs of a grain i as first grain are consecutive: its force, torque
+    // and count stay in registers while they last (the same additions in the
+    // same order as in memory, without a store and reload between them).
+    Index cur = -1;
+    Vec3 f_cur = Vec3::Zero();
+    Vec3 t_cur = Vec3::Zero();
+    int n_cur = 0;
+    auto flush = [&]() __attribute__((always_inline)) {
+      if (cur < 0) return;
+      g.force[cur] = f_cur;
+      g.torque[cur] = t_cur;
+      contact_count_[cur] = static_cast<std::uint16_t>(n_cur);
+    };
+    auto take = [&](Index i) __attribute__((always_inline)) {
+      if (i == cur) return;
+      flush();
+      cur = i;
+      f_cur = g.force[i];
+      t_cur = g.torque[i];
+      n_cur = contact_count_[i];
+    };
     for (Index e0 = 0; e0 < m; e0 += kLanes) {
       const int lanes = static_cast<int>(std::min<Index>(kLanes, m - e0));
       LawInput<Lanes> in;
@@ -356,31 +388,50 @@ void Simulation::force_phase_b(int t, bool kick) {
                             history_[s.pair]));
       }
       const LawOutput<Lanes> res = hertz_mindlin_touching(eval.law, in, eval.dt);
+      Vec3T<Lanes> f_stress = res.force_on_i;  // with the shares of cross pairs, spare lanes 0
+      for (int l = 0; l < kLanes; ++l)
+        if (l >= lanes) f_stress.x[l] = f_stress.y[l] = f_stress.z[l] = 0.0;
       for (int l = 0; l < lanes; ++l) {
         const Screened& s = list[e0 + l];
         const NeighborPair& pr = pairs[s.pair];
+        take(pr.i);
         if (s.cross >= 0) {
           const CrossShare& share = cross_share_[s.cross];
-          g.force[pr.i] += share.force_on_i;
-          g.torque[pr.i] += share.torque_i;
-          ++contact_count_[pr.i];
-          acc.noalias() -= share.force_on_i * share.branch.transpose();
+          f_cur += share.force_on_i;
+          t_cur += share.torque_i;
+          ++n_cur;
+          f_stress.x[l] = share.force_on_i.x();
+          f_stress.y[l] = share.force_on_i.y();
+          f_stress.z[l] = share.force_on_i.z();
           continue;
         }
         const Vec3 f(res.force_on_i.x[l], res.force_on_i.y[l], res.force_on_i.z[l]);
-        g.force[pr.i] += f;
-        g.torque[pr.i] += Vec3(res.torque_i.x[l], res.torque_i.y[l], res.torque_i.z[l]);
-        g.force[pr.j] -= f;
+        f_cur += f;
+        t_cur += Vec3(res.torque_i.x[l], res.torque_i.y[l], res.torque_i.z[l]);
+        ++n_cur;
+        g.force[pr.j] -= f;  // j > i: never the grain in registers
         g.torque[pr.j] += Vec3(res.torque_j.x[l], res.torque_j.y[l], res.torque_j.z[l]);
-        ++contact_count_[pr.i];
         ++contact_count_[pr.j];
         pair_.normal_force[s.pair] = res.normal_total[l];
         ContactHistory& hist = history_[s.pair];
         hist.tangential_force = {res.tangential_force.x[l], res.tangential_force.y[l], res.tangential_force.z[l]};
         hist.tangential_stiffness = res.tangential_stiffness[l];
-        acc.noalias() -= f * s.branch.transpose();  // f_j (x) r_ij, f_j = -f_i
       }
+      // f_j (x) r_ij, f_j = -f_i (a cross pair's branch is the one of its share)
+      const Vec3T<Lanes>& r = in.branch;
+      const Lanes* fa[3] = {&f_stress.x, &f_stress.y, &f_stress.z};
+      const Lanes* rb[3] = {&r.x, &r.y, &r.z};
+      for (int a = 0; a < 3; ++a)
+        for (int b = 0; b < 3; ++b) lane_stress[3 * a + b] -= *fa[a] * *rb[b];
     }
+    flush();  // the last grain of the block
+    Mat3 acc;
+    for (int a = 0; a < 3; ++a)
+      for (int b = 0; b < 3; ++b) {
+        double sum = 0.0;
+        for (int l = 0; l < kLanes; ++l) sum += lane_stress[3 * a + b][l];
+        acc(a, b) = sum;
+      }
     // Kinetic part of the stress, m v~ (x) v~, for the grains of the block.
     for (Index k = b0; k < b1; ++k) acc.noalias() += g.mass[k] * g.velocity[k] * g.velocity[k].transpose();
     block_stress_[static_cast<size_t>(b0 / kGrainBlock)] = acc;
@@ -409,20 +460,25 @@ void Simulation::force_pass(bool kick) {
     partition_pairs();
   // Cartesian positions x = H s and the image table of this pass.
   const Mat3 h = cell_.matrix();
+  const bool hdiag = is_diagonal(h);
   refresh_images();
   const Index n = grains_.size();
+  const bool fresh = positions_fresh_ && static_cast<Index>(position_.size()) == n;
+  positions_fresh_ = false;
   position_.resize(static_cast<size_t>(n));
   const int nt = threads_;
   if (nt == 1) {
-    refresh_positions();
+    if (!fresh) refresh_positions();
     force_phase_b(0, kick);  // one range: no cross pairs
   } else {
     // Work is divided by thread range, not by the threads the runtime grants:
     // with fewer threads, one thread runs several ranges, in the same phases.
 #pragma omp parallel num_threads(nt)
     {
+      if (!fresh) {
 #pragma omp for schedule(static)
-      for (Index k = 0; k < n; ++k) position_[k] = h * grains_.reduced[k];
+        for (Index k = 0; k < n; ++k) position_[k] = apply(h, hdiag, grains_.reduced[k]);
+      }
 #pragma omp for schedule(static, 1)
       for (int t = 0; t < nt; ++t) force_phase_a(t);
 #pragma omp for schedule(static, 1)
@@ -438,8 +494,9 @@ void Simulation::compute_forces() { force_pass(false); }
 
 void Simulation::refresh_positions() {
   const Mat3& h = cell_.matrix();
+  const bool hdiag = is_diagonal(h);
   position_.resize(grains_.reduced.size());
-  for (size_t k = 0; k < position_.size(); ++k) position_[k] = h * grains_.reduced[k];
+  for (size_t k = 0; k < position_.size(); ++k) position_[k] = apply(h, hdiag, grains_.reduced[k]);
 }
 
 void Simulation::refresh_images() {
@@ -509,6 +566,7 @@ RunReport Simulation::run(long steps, const RunObserver* observer) {
     // each grain has moved since the list was built (the rebuild criterion).
     const Mat3 hinv = cell_.inverse();
     const Mat3 h = cell_.matrix();
+    const bool hdiag = is_diagonal(h);
     const double list_limit2 = list_.displacement_limit2(cell_, n);
     const auto s_ref = list_.reference_positions();
     const bool list_stale = list_limit2 < 0.0;  // rebuild whatever the grains did
@@ -517,16 +575,22 @@ RunReport Simulation::run(long steps, const RunObserver* observer) {
     int rebuild = 0;
     const double half = 0.5 * dt;
     // The guard uses |dt v~|, the displacement of the step (H H^-1 = I).
-    auto drift = [&, h, hinv](Index k, double& disp2, int& nonfinite, int& moved) __attribute__((always_inline)) {
+    // The Cartesian positions x = H s of the next force pass come out of the
+    // same loop (they are recomputed if the rebuild wraps the grains).
+    position_.resize(static_cast<size_t>(n));
+      auto drift = [&, h, hinv, hdiag](Index k, double& disp2, int& nonfinite, int& moved)
+                     __attribute__((always_inline)) {
       Vec3& v = grains_.velocity[k];
       v += (half * inverse_mass_[k]) * grains_.force[k];
-      grains_.omega[k] += (half * inverse_inertia_[k]) * grains_.torque[k];
+      Vec3& w = grains_.omega[k];
+      w += (half * inverse_inertia_[k]) * grains_.torque[k];
       Vec3& sk = grains_.reduced[k];
-      sk += dt * (hinv * v);
+      sk += dt * apply(hinv, hdiag, v);
+      position_[k] = apply(h, hdiag, sk);
       const double d2 = dt * dt * v.squaredNorm();
       if (!std::isfinite(d2)) nonfinite = 1;
       disp2 = std::max(disp2, d2);
-      if (!list_stale && (h * (sk - s_ref[k])).squaredNorm() >= list_limit2) moved = 1;
+      if (!list_stale && apply(h, hdiag, sk - s_ref[k]).squaredNorm() >= list_limit2) moved = 1;
     };
     if (threads_ == 1) {
       for (Index k = 0; k < n; ++k) drift(k, max_disp2, bad, rebuild);
@@ -536,7 +600,11 @@ RunReport Simulation::run(long steps, const RunObserver* observer) {
       for (Index k = 0; k < n; ++k) drift(k, max_disp2, bad, rebuild);
     }
     // 5. neighbours
-    if (list_stale || rebuild) rebuild_neighbors();
+    positions_fresh_ = true;
+    if (list_stale || rebuild) {
+      rebuild_neighbors();
+      positions_fresh_ = false;  // the build wrapped s into [0, 1)
+    }
     // 6-7. forces, then the closing half kick in the same pass
     kick_factor_all_ = std::exp(-integration_.global_damping * dt);
     kick_factor_free_ = kick_factor_all_ * std::exp(-integration_.free_grain_damping * dt);

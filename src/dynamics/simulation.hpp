@@ -247,6 +247,7 @@ class Simulation {
   std::vector<std::uint8_t> image_code_;     // per pair, into image_ (255: not in the table)
   std::array<Vec3, 125> image_;              // H n for n in [-2, 2]^3, this pass
   std::vector<Vec3> position_;               // x = H s, this pass
+  bool positions_fresh_ = false;             // position_ set by the drift of run(), for its pass
   std::vector<std::vector<Screened>> screened_;  // per thread
   std::vector<Mat3> block_stress_;           // per grain block, contact + kinetic parts
   std::vector<double> inverse_mass_;         // 1/m, 1/I: refreshed by each run()
