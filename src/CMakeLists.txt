@@ -13,7 +13,7 @@ target_include_directories(packwave_core INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(packwave_core INTERFACE Eigen3::Eigen)
 add_library(packwave::core ALIAS packwave_core)
 
-packwave_module(geometry SOURCES geometry/periodic_cell.cpp geometry/neighbor_list.cpp
+packwave_module(geometry SOURCES geometry/periodic_cell.cpp geometry/neighbor_list.cpp geometry/space_filling.cpp
                 DEPS packwave::core OpenMP::OpenMP_CXX)
 packwave_module(contact SOURCES contact/hertz_mindlin.cpp DEPS packwave::core)
 packwave_module(dynamics SOURCES dynamics/grains.cpp dynamics/cell_control.cpp
@@ -21,6 +21,7 @@ packwave_module(dynamics SOURCES dynamics/grains.cpp dynamics/cell_control.cpp
                 DEPS packwave::geometry packwave::contact fmt::fmt OpenMP::OpenMP_CXX)
 packwave_module(analysis SOURCES analysis/packing_stats.cpp DEPS packwave::dynamics)
 packwave_module(protocols SOURCES protocols/granular_gas.cpp protocols/compression.cpp protocols/mixing.cpp protocols/preparation.cpp protocols/pressure_path.cpp
+                        protocols/replicate.cpp
                 DEPS packwave::dynamics packwave::analysis)
 packwave_module(elasticity SOURCES elasticity/stiffness.cpp elasticity/strain_probe.cpp
                 DEPS packwave::analysis packwave::protocols SuiteSparse::CHOLMOD fmt::fmt OpenMP::OpenMP_CXX)

@@ -35,6 +35,7 @@
 #include "packwave/study.hpp"
 #include "protocols/compression.hpp"
 #include "protocols/preparation.hpp"
+#include "protocols/replicate.hpp"
 
 namespace fs = std::filesystem;
 using namespace packwave;
@@ -374,6 +375,7 @@ int cmd_run(const RunOptions& o, const Common& common) {
         .add("particle_steps_per_second_per_thread", pss / sim.threads())
         .add("threads", sim.threads())
         .add("grains", static_cast<long>(sim.grains().size()))
+        .add("engine_bytes_per_grain", double(sim.memory_bytes()) / double(std::max<Index>(1, sim.grains().size())))
         .add("pressure", sim.pressure())
         .add("stress", sim.stress())
         .add("phi", sim.solid_fraction())
@@ -682,12 +684,19 @@ int cmd_compress(const CompressOptions& o, const Common& common) {
   return 0;
 }
 
-int cmd_convert(const std::string& in, const std::string& out, const Common& common) {
+int cmd_convert(const std::string& in, const std::string& out, const std::vector<int>& times,
+                const Common& common) {
   const Config cfg = load_common(common);
   check_output_path(out);
-  const Simulation sim = read_packing(in, cfg, static_cast<int>(cfg.run.threads));
+  const int threads = static_cast<int>(cfg.run.threads);
+  Simulation sim = read_packing(in, cfg, threads);
+  if (!times.empty()) {
+    const std::array<int, 3> k = times.size() == 1 ? std::array<int, 3>{times[0], times[0], times[0]}
+                                                   : std::array<int, 3>{times[0], times[1], times[2]};
+    sim = replicate(sim, k, threads);
+  }
   write_packing(out, sim);
-  if (!common.json) fmt::print("wrote {}\n", out);
+  if (!common.json) fmt::print("wrote {} ({} grains)\n", out, sim.grains().size());
   return 0;
 }
 
@@ -794,6 +803,13 @@ int main(int argc, char** argv) {
   auto* c_conv = app.add_subcommand("convert", "convert a packing between state, LAMMPS data and VTK files");
   c_conv->add_option("INPUT", conv_in, "state or LAMMPS data file")->required()->check(CLI::ExistingFile);
   c_conv->add_option("OUTPUT", conv_out, "output; format from the extension: .pwstate, .data/.lmp, .vtu")->required();
+  std::vector<int> conv_times;
+  c_conv->add_option("--replicate", conv_times,
+                     "repeat the periodic packing K or KX,KY,KZ times along the cell vectors (contacts and "
+                     "their history copied; grains renumbered along a Morton curve)")
+      ->delimiter(',')
+      ->expected(1, 3)
+      ->check(CLI::Range(1, 1000));
   add_common(c_conv, common, false);
 
   try {
@@ -806,7 +822,10 @@ int main(int argc, char** argv) {
     if (c_info->parsed()) return cmd_info(info_file, common);
     if (c_run->parsed()) return cmd_run(ro, common);
     if (c_prep->parsed()) return cmd_prepare(po, common);
-    if (c_conv->parsed()) return cmd_convert(conv_in, conv_out, common);
+    if (c_conv->parsed()) {
+      if (conv_times.size() == 2) throw InputError("convert --replicate: give K or KX,KY,KZ, got two numbers");
+      return cmd_convert(conv_in, conv_out, conv_times, common);
+    }
     if (c_comp->parsed()) return cmd_compress(co, common);
     if (c_mod->parsed()) return cmd_moduli(mo, common);
     if (c_study->parsed()) return cli::cmd_study(study_file, study_out, study_parallel, study_report_only, common.json);

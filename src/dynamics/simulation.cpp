@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <type_traits>
 #include <fmt/format.h>
 
 namespace packwave {
@@ -10,6 +11,12 @@ namespace {
 // Grains per block of the stress sum; fixed so that the sum does not depend on
 // the number of threads (thread ranges are whole blocks).
 constexpr Index kGrainBlock = 256;
+// Pairs ahead whose second grain's position the screening prefetches.
+constexpr Index kPrefetch = 16;
+// Below this many grains the grain data stays in a core's cache (L2) and the
+// prefetches only cost (5 % at 4000 grains); above, they save 15-40 %
+// (docs/performance.md, "Size").
+constexpr Index kPrefetchGrains = 16384;
 
 /// The affine velocity difference L r_ij. Under isotropic or per-axis control L
 /// is diagonal (or zero), and then L r is the three products of the diagonal:
@@ -324,6 +331,7 @@ void Simulation::force_phase_b(int t, bool kick) {
   }
 
   std::vector<Screened>& list = screened_[t];
+  const bool prefetch = g.size() > kPrefetchGrains;
   Index cross_cursor = cross_begin_[t];
   for (Index b0 = g0; b0 < g1; b0 += kGrainBlock) {
     const Index b1 = std::min(g1, b0 + kGrainBlock);
@@ -335,6 +343,16 @@ void Simulation::force_phase_b(int t, bool kick) {
     Index m = 0;
     for (Index p = p0; p < p1; ++p) {
       const NeighborPair& pr = pairs[p];
+      // In a large packing some second grains are far along the curve, out of
+      // cache: ask for the position of the pair kPrefetch ahead, and for what
+      // the law and the scatter will read of this pair's second grain.
+      if (prefetch) {
+        if (p + kPrefetch < p1) __builtin_prefetch(&position_[pairs[p + kPrefetch].j]);
+        __builtin_prefetch(&g.velocity[pr.j]);
+        __builtin_prefetch(&g.omega[pr.j]);
+        __builtin_prefetch(&g.force[pr.j], 1);
+        __builtin_prefetch(&g.torque[pr.j], 1);
+      }
       if (pr.j >= g1) {  // cross pair, evaluated in phase A
         const Index c = cross_cursor++;
         list[m] = {p, c, cross_share_[c].branch};
@@ -639,6 +657,20 @@ RunReport Simulation::run(long steps, const RunObserver* observer) {
     }
   }
   return report;
+}
+
+std::size_t Simulation::memory_bytes() const {
+  auto bytes = [](const auto& v) { return v.capacity() * sizeof(typename std::decay_t<decltype(v)>::value_type); };
+  const Grains& g = grains_;
+  std::size_t total = bytes(g.radius) + bytes(g.mass) + bytes(g.inertia) + bytes(g.reduced) + bytes(g.velocity) +
+                      bytes(g.omega) + bytes(g.force) + bytes(g.torque);
+  total += list_.memory_bytes() + bytes(history_) + bytes(pair_.normal_force) + bytes(pair_.touching);
+  total += bytes(contact_count_) + bytes(thread_grain_begin_) + bytes(pair_begin_by_grain_) + bytes(cross_) +
+           bytes(cross_begin_) + bytes(incoming_) + bytes(incoming_begin_) + bytes(cross_share_) +
+           bytes(pair_reduced_) + bytes(image_code_) + bytes(position_) + bytes(block_stress_) +
+           bytes(inverse_mass_) + bytes(inverse_inertia_);
+  for (const auto& s : screened_) total += bytes(s);
+  return total;
 }
 
 double Simulation::solid_fraction() const { return grains_.solid_volume() / cell_.volume(); }

@@ -165,6 +165,10 @@ class Simulation {
   /// Solid fraction Phi = sum of grain volumes / V.
   [[nodiscard]] double solid_fraction() const;
   [[nodiscard]] double kinetic_energy() const;  ///< translational + rotational [J]
+  /// Bytes held by the simulation's arrays (grains, neighbour list, contact
+  /// history, force-pass partition and scratch; capacities, not sizes): the
+  /// engine's memory, without the transients of reading or writing files.
+  [[nodiscard]] std::size_t memory_bytes() const;
 
   /// Branch vector r_ij of a pair of the list at the current positions [m].
   [[nodiscard]] Vec3 branch(const NeighborPair& p) const {

@@ -184,6 +184,11 @@ bool NeighborList::needs_rebuild(const PeriodicCell& cell, std::span<const Vec3>
   return exceed != 0;
 }
 
+std::size_t NeighborList::memory_bytes() const {
+  return pairs_.capacity() * sizeof(NeighborPair) + previous_.capacity() * sizeof(Index) +
+         pair_begin_by_i_.capacity() * sizeof(Index) + s_ref_.capacity() * sizeof(Vec3);
+}
+
 NeighborList::Snapshot NeighborList::snapshot() const {
   return {pairs_, s_ref_, h_ref_, skin_, r_max_, builds_};
 }

@@ -63,7 +63,11 @@ class NeighborList {
   /// OpenMP threads used by build() and needs_rebuild().
   void set_threads(int threads) { threads_ = threads < 1 ? 1 : threads; }
   [[nodiscard]] double skin() const { return skin_; }
+  [[nodiscard]] const Mat3& cell_at_build() const { return h_ref_; }
+  [[nodiscard]] double max_radius() const { return r_max_; }
   [[nodiscard]] long builds() const { return builds_; }
+  /// Bytes held by the list's arrays (capacity, not size).
+  [[nodiscard]] std::size_t memory_bytes() const;
 
   // Serialisation support (state files): the list is part of the state so that a
   // resumed run rebuilds at exactly the same steps as an uninterrupted one.

@@ -16,6 +16,8 @@ constexpr char kMagic[8] = {'P', 'K', 'W', 'S', 'T', 'A', 'T', 'E'};
 // Version 2 keeps, per pair, the normal force and the touching flag; version 1
 // (still read) kept the pair's force and torques, from which both follow.
 constexpr std::uint32_t kVersion = 2;
+/// Magic, version and payload size.
+constexpr std::size_t kHeader = sizeof(kMagic) + sizeof(std::uint32_t) + sizeof(std::uint64_t);
 
 class Writer {
  public:
@@ -36,6 +38,7 @@ class Writer {
     for (const auto& x : v) put(x);
   }
   std::string& str() { return buf_; }
+  void reserve(std::size_t bytes) { buf_.reserve(bytes); }
 
  private:
   std::string buf_;
@@ -101,7 +104,18 @@ std::uint64_t fnv1a64(std::string_view bytes) {
 }
 
 std::string encode_state(const Simulation& sim) {
+  // The file is written into one buffer of its final size (header, payload,
+  // checksum): no doubling of the buffer and no copy of the payload, so that
+  // saving a state costs the engine about its own size once more in memory
+  // (docs/performance.md, memory per grain).
+  const auto n = static_cast<std::size_t>(sim.grains().size());
+  const std::size_t np = sim.neighbors().pairs().size();
+  const std::size_t expected = 2048 + 8 * 8 + n * (3 * 8 + 6 * 24) + np * (11 + 32 + 9);
   Writer w;
+  w.reserve(expected);
+  w.str().append(kMagic, sizeof(kMagic));
+  w.put(kVersion);
+  w.put(std::uint64_t{0});  // the payload size, written below
   const Material& m = sim.material();
   w.put(m.diameter);
   w.put(m.young_modulus);
@@ -141,43 +155,42 @@ std::string encode_state(const Simulation& sim) {
   w.put_vector(g.omega);
   w.put_vector(g.force);
   w.put_vector(g.torque);
-  const NeighborList::Snapshot snap = sim.neighbors().snapshot();
-  w.put(static_cast<std::uint64_t>(snap.pairs.size()));
-  for (const auto& p : snap.pairs) {
+  const NeighborList& list = sim.neighbors();
+  const auto pairs = list.pairs();
+  w.put(static_cast<std::uint64_t>(pairs.size()));
+  for (const auto& p : pairs) {
     w.put(p.i);
     w.put(p.j);
     w.put(p.shift.x);
     w.put(p.shift.y);
     w.put(p.shift.z);
   }
-  w.put_vector(snap.reduced_at_build);
-  w.put(snap.cell_at_build);
-  w.put(snap.skin);
-  w.put(snap.max_radius);
-  w.put(static_cast<std::int64_t>(snap.builds));
+  const auto s_ref = list.reference_positions();
+  w.put(static_cast<std::uint64_t>(s_ref.size()));
+  for (const auto& s : s_ref) w.put(s);
+  w.put(list.cell_at_build());
+  w.put(list.skin());
+  w.put(list.max_radius());
+  w.put(static_cast<std::int64_t>(list.builds()));
   for (const auto& h : sim.history()) {
     w.put(h.tangential_force);
     w.put(h.tangential_stiffness);
   }
   const PairForces& pf = sim.pair_forces();
-  for (size_t p = 0; p < snap.pairs.size(); ++p) {
+  for (size_t p = 0; p < pairs.size(); ++p) {
     w.put(p < pf.normal_force.size() ? pf.normal_force[p] : 0.0);
     w.put(static_cast<std::uint8_t>(p < pf.touching.size() ? pf.touching[p] : 0));
   }
 
-  std::string payload = std::move(w.str());
-  Writer out;
-  out.str().append(kMagic, sizeof(kMagic));
-  out.put(kVersion);
-  out.put(static_cast<std::uint64_t>(payload.size()));
-  out.str() += payload;
-  out.put(fnv1a64(payload));
-  return std::move(out.str());
+  std::string& out = w.str();
+  const std::uint64_t payload_size = out.size() - kHeader;
+  std::memcpy(out.data() + sizeof(kMagic) + sizeof(std::uint32_t), &payload_size, sizeof(payload_size));
+  w.put(fnv1a64(std::string_view(out).substr(kHeader, payload_size)));
+  return std::move(out);
 }
 
 Simulation decode_state(std::string_view bytes, const std::string& source, int threads,
                         const StateValidation& validation) {
-  constexpr size_t kHeader = sizeof(kMagic) + sizeof(std::uint32_t) + sizeof(std::uint64_t);
   if (bytes.size() < kHeader || std::memcmp(bytes.data(), kMagic, sizeof(kMagic)) != 0)
     throw InputError(source + ": not a packwave state file (expected the 'PKWSTATE' header)");
   Reader head(bytes.substr(sizeof(kMagic)), source);

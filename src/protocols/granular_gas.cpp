@@ -8,24 +8,11 @@
 #include "core/errors.hpp"
 #include "core/rng.hpp"
 #include "geometry/neighbor_list.hpp"
+#include "geometry/space_filling.hpp"
 
 namespace packwave {
 
 namespace {
-
-/// Interleave the low 21 bits of x, y, z (Morton / Z-order code).
-std::uint64_t morton(std::uint32_t x, std::uint32_t y, std::uint32_t z) {
-  auto spread = [](std::uint64_t v) {
-    v &= 0x1fffffULL;
-    v = (v | v << 32U) & 0x1f00000000ffffULL;
-    v = (v | v << 16U) & 0x1f0000ff0000ffULL;
-    v = (v | v << 8U) & 0x100f00f00f00f00fULL;
-    v = (v | v << 4U) & 0x10c30c30c30c30c3ULL;
-    v = (v | v << 2U) & 0x1249249249249249ULL;
-    return v;
-  };
-  return spread(x) | spread(y) << 1U | spread(z) << 2U;
-}
 
 /// Renumber the grains along a Morton curve of cells about one diameter wide,
 /// so that grains close in space are close in memory (the force pass and the
@@ -35,22 +22,12 @@ void sort_along_morton_curve(GranularGas& gas) {
   const size_t n = gas.reduced.size();
   double r_mean = 0.0;
   for (double r : gas.radii) r_mean += r / double(n);
-  std::array<double, 3> bins{};
-  for (int a = 0; a < 3; ++a)
-    bins[a] = std::max(1.0, std::floor(gas.cell.perpendicular_width(a) / (2.0 * r_mean)));
-  std::vector<std::pair<std::uint64_t, size_t>> key(n);
-  for (size_t k = 0; k < n; ++k) {
-    const Vec3& s = gas.reduced[k];
-    key[k] = {morton(static_cast<std::uint32_t>(s[0] * bins[0]), static_cast<std::uint32_t>(s[1] * bins[1]),
-                     static_cast<std::uint32_t>(s[2] * bins[2])),
-              k};
-  }
-  std::sort(key.begin(), key.end());
+  const std::vector<Index> order = morton_order(gas.cell, gas.reduced, 2.0 * r_mean);
   std::vector<Vec3> s(n);
   std::vector<double> r(n);
   for (size_t k = 0; k < n; ++k) {
-    s[k] = gas.reduced[key[k].second];
-    r[k] = gas.radii[key[k].second];
+    s[k] = gas.reduced[static_cast<size_t>(order[k])];
+    r[k] = gas.radii[static_cast<size_t>(order[k])];
   }
   gas.reduced = std::move(s);
   gas.radii = std::move(r);
