@@ -1,13 +1,15 @@
 #!/usr/bin/env bash
 # Side-by-side throughput of packwave and LAMMPS on the same packing.
 #
-#   bash bench/side_by_side.sh [--state FILE] [--grains N] [--steps S] [--repeats R] [--packwave BIN]
+#   bash bench/side_by_side.sh [--state FILE] [--grains N] [--replicate K] [--steps S] [--repeats R]
+#                              [--packwave BIN]
 #
 # One command: installs Debian's lammps package if `lmp` is missing, prepares a
 # dense frictional packing with packwave (procedure D, mu = 0.3, at 10 kPa, N =
-# 4000 by default; or takes --state), exports it as a LAMMPS data file, then
+# 4000 by default; or takes --state; --replicate K repeats it K x K x K times,
+# contacts and histories included), exports it as a LAMMPS data file, then
 # runs S steps of the same Hertz-Mindlin law at the same time step and skin,
-# fixed cell, in both programs, R times each, one after the other:
+# fixed cell, in both programs, R times, the programs taking turns:
 #   LAMMPS   pair_style granular, hertz/material + tangential mindlin_rescale
 #            (K_T from E and nu, Coulomb mu, no tangential damping) + damping
 #            tsuji (normal damping ~ sqrt(m* K_N), like packwave's),
@@ -25,12 +27,14 @@ state=""
 grains=4000
 steps=5000
 repeats=3
+replicate=1
 while [ $# -gt 0 ]; do
   case "$1" in
     --state) state="$2"; shift 2 ;;
     --grains) grains="$2"; shift 2 ;;
     --steps) steps="$2"; shift 2 ;;
     --repeats) repeats="$2"; shift 2 ;;
+    --replicate) replicate="$2"; shift 2 ;;
     --packwave) pw="$2"; shift 2 ;;
     -h|--help) sed -n '2,20p' "$0"; exit 0 ;;
     *) echo "side_by_side.sh: unknown argument '$1' (see --help)" >&2; exit 2 ;;
@@ -50,6 +54,10 @@ if [ -z "$state" ]; then
   "$pw" prepare --protocol D --grains "$grains" --seed 1 --output "$tmp/prep" > "$tmp/prep.log" 2>&1 ||
     { echo "side_by_side.sh: preparation failed, see below" >&2; tail -5 "$tmp/prep.log" >&2; exit 1; }
   state="$tmp/prep/state.pwstate"
+fi
+if [ "$replicate" != 1 ]; then
+  "$pw" convert "$state" "$tmp/replicated.pwstate" --replicate "$replicate" > /dev/null
+  state="$tmp/replicated.pwstate"
 fi
 "$pw" convert "$state" "$tmp/packing.data" > /dev/null
 info=$("$pw" info "$state" --json)
@@ -98,33 +106,45 @@ if command -v taskset > /dev/null; then pin=(taskset -c "$(($(nproc) - 1))"); fi
 
 median() { sort -g | awk '{a[NR] = $1} END {print a[int((NR + 1) / 2)]}'; }
 
+# The programs take turns within each repeat (LAMMPS, packwave on one thread,
+# packwave on two), so that a change of the machine's speed during the
+# benchmark (common on shared machines) falls on all three alike; the ratios
+# are medians of the per-repeat ratios.
 lmp_rates=()
+pw_rates=()
+pw2_rates=()
+ratios=()
+speedups=()
 for r in $(seq "$repeats"); do
   rss_lmp=$(cd "$tmp" && peak_rss "$tmp/lmp.out" "${pin[@]}" lmp -in in.bench -log none -echo none)
   loop=$(awk '/^Loop time of/ {print $4}' "$tmp/lmp.out")
   [ -n "$loop" ] || { echo "side_by_side.sh: LAMMPS failed:" >&2; tail -5 "$tmp/lmp.out" >&2; exit 1; }
-  lmp_rates+=("$(awk -v n="$n" -v s="$steps" -v t="$loop" 'BEGIN {printf "%.6g", n * s / t}')")
-done
-pw_rates=()
-pw2_rates=()
-for r in $(seq "$repeats"); do
+  lmp_rate=$(awk -v n="$n" -v s="$steps" -v t="$loop" 'BEGIN {printf "%.6g", n * s / t}')
+  lmp_rates+=("$lmp_rate")
   for t in 1 2; do
     if [ "$t" = 1 ]; then how=("${pin[@]}"); else how=(); fi
     rss=$(peak_rss "$tmp/pw.out" "${how[@]}" "$pw" run "$state" --steps "$steps" --strain-rate 0 --threads "$t" \
       --output "$tmp/after.pwstate" --json)
     rate=$(/usr/bin/python3 -c "import json; print(json.load(open('$tmp/pw.out'))['particle_steps_per_second'])")
-    if [ "$t" = 1 ]; then pw_rates+=("$rate"); rss_pw=$rss; else pw2_rates+=("$rate"); fi
+    if [ "$t" = 1 ]; then one_rate=$rate; rss_pw=$rss; else two_rate=$rate; fi
   done
+  pw_rates+=("$one_rate")
+  pw2_rates+=("$two_rate")
+  ratios+=("$(awk -v a="$one_rate" -v b="$lmp_rate" 'BEGIN {printf "%.6g", a / b}')")
+  speedups+=("$(awk -v a="$two_rate" -v b="$one_rate" 'BEGIN {printf "%.6g", a / b}')")
+  echo "  repeat $r: LAMMPS $lmp_rate, packwave $one_rate (1 thread), $two_rate (2 threads, total)"
 done
 lmp=$(printf '%s\n' "${lmp_rates[@]}" | median)
 one=$(printf '%s\n' "${pw_rates[@]}" | median)
 two=$(printf '%s\n' "${pw2_rates[@]}" | median)
+ratio=$(printf '%s\n' "${ratios[@]}" | median)
+speedup=$(printf '%s\n' "${speedups[@]}" | median)
 awk -v n="$n" -v s="$steps" -v r="$repeats" -v lmp="$lmp" -v one="$one" -v two="$two" \
-    -v rl="$rss_lmp" -v rp="$rss_pw" 'BEGIN {
+    -v ratio="$ratio" -v speedup="$speedup" -v rl="$rss_lmp" -v rp="$rss_pw" 'BEGIN {
   printf "\n%d grains, %d steps, median of %d runs (particle-steps per second per core)\n", n, s, r
   printf "  LAMMPS   1 core     %10.4g\n", lmp
-  printf "  packwave 1 thread   %10.4g   %.2fx LAMMPS\n", one, one / lmp
-  printf "  packwave 2 threads  %10.4g   (total %.4g: %.2fx the 1-thread rate)\n", two / 2, two, two / one
+  printf "  packwave 1 thread   %10.4g   %.2fx LAMMPS (median of the per-repeat ratios)\n", one, ratio
+  printf "  packwave 2 threads  %10.4g   (total %.4g: %.2fx the 1-thread rate, median of the per-repeat ratios)\n", two / 2, two, speedup
   printf "  peak RSS: LAMMPS %.0f KiB (%.0f B/grain), packwave %.0f KiB (%.0f B/grain, binary and libraries included)\n",
          rl, rl * 1024 / n, rp, rp * 1024 / n
 }'
