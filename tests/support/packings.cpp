@@ -62,4 +62,10 @@ Simulation dense_random(const Material& m, const HertzMindlinParams& law, Index 
   return Simulation(m, law, PeriodicCell(h), std::move(g), ip, CellControl::fixed(), threads);
 }
 
+Mat3 sheared_shape() {
+  Mat3 h;
+  h << 1.0, 0.3, 0.1, 0.0, 1.1, -0.2, 0.0, 0.0, 0.9;
+  return h;
+}
+
 }  // namespace packwave::test

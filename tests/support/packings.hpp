@@ -16,6 +16,9 @@ HertzMindlinParams law_of(const Material& m, double mu, double zeta);
 Simulation fcc_lattice(const Material& m, const HertzMindlinParams& law, int cells, double overlap,
                        double dt, int threads = 1);
 
+/// A triclinic cell shape (sheared and stretched), for tests of the general-H paths.
+Mat3 sheared_shape();
+
 /// A dense random packing: a granular gas of N grains scaled affinely to
 /// solid fraction phi (many overlaps), then given random velocities and spins
 /// of scale v [m/s] and w [rad/s]; fixed cell matrix h_shape * edge.

@@ -19,9 +19,8 @@ const Material kGlass = test::glass();
 /// A sheared frictional packing with tangential histories (200 steps of
 /// dynamics after the affine compression of a gas).
 Simulation moving_packing() {
-  Mat3 shape;
-  shape << 1.0, 0.3, 0.1, 0.0, 1.1, -0.2, 0.0, 0.0, 0.9;
-  Simulation sim = test::dense_random(kGlass, test::law_of(kGlass, 0.3, 0.98), 300, 0.62, 5, 1e-2, 50.0, shape);
+  Simulation sim =
+      test::dense_random(kGlass, test::law_of(kGlass, 0.3, 0.98), 300, 0.62, 5, 1e-2, 50.0, test::sheared_shape());
   EXPECT_EQ(sim.run(200).status, RunStatus::Completed);
   return sim;
 }

@@ -13,15 +13,9 @@ namespace {
 
 const Material kGlass = test::glass();
 
-Mat3 sheared_shape() {
-  Mat3 h;
-  h << 1.0, 0.3, 0.1, 0.0, 1.1, -0.2, 0.0, 0.0, 0.9;
-  return h;
-}
-
 Simulation frictional_packing(int threads = 1, double skin_diameters = 0.1) {
   Simulation sim = test::dense_random(kGlass, test::law_of(kGlass, 0.3, 0.98), 400, 0.62, 21, 1e-2, 50.0,
-                                      sheared_shape(), threads);
+                                      test::sheared_shape(), threads);
   IntegrationParams ip = sim.integration();
   ip.skin = skin_diameters * kGlass.diameter;
   return Simulation(sim.material(), sim.law(), sim.cell(), sim.grains(), ip, sim.control(), threads);
