@@ -1,9 +1,9 @@
 #include "dynamics/simulation.hpp"
 
+#include <fmt/format.h>
 #include <algorithm>
 #include <cmath>
 #include <type_traits>
-#include <fmt/format.h>
 
 namespace packwave {
 
@@ -18,21 +18,16 @@ constexpr Index kPrefetch = 16;
 // (docs/performance.md, "Size").
 constexpr Index kPrefetchGrains = 16384;
 
-/// The affine velocity difference L r_ij. Under isotropic or per-axis control L
-/// is diagonal (or zero), and then L r is the three products of the diagonal:
-/// the same values as the full product (whose other terms add exact zeros),
-/// for a third of the work.
-[[gnu::always_inline]] inline Vec3 affine_velocity(const Mat3& L, bool diagonal, const Vec3& r) {
-  if (diagonal) return {L(0, 0) * r.x(), L(1, 1) * r.y(), L(2, 2) * r.z()};
-  return L * r;
-}
 [[gnu::always_inline]] inline bool is_diagonal(const Mat3& L) {
   return L(0, 1) == 0.0 && L(0, 2) == 0.0 && L(1, 0) == 0.0 && L(1, 2) == 0.0 && L(2, 0) == 0.0 &&
          L(2, 1) == 0.0;
 }
-/// A x for a matrix A known to be diagonal or not: the one expression of x = H s,
-/// H^-1 v and H (s - s_ref) in the step (an orthorhombic cell, the usual one,
-/// has diagonal H and H^-1: three products, the same values as the full product).
+/// A x for a matrix A known to be diagonal or not: the one expression of the
+/// affine velocity L r_ij, x = H s, H^-1 v and H (s - s_ref). Under isotropic or
+/// per-axis control L is diagonal (or zero), and so are H and H^-1 of an
+/// orthorhombic cell: then A x is the three products of the diagonal, the same
+/// values as the full product (whose other terms add exact zeros), for a third
+/// of the work.
 [[gnu::always_inline]] inline Vec3 apply(const Mat3& A, bool diagonal, const Vec3& x) {
   if (diagonal) return {A(0, 0) * x.x(), A(1, 1) * x.y(), A(2, 2) * x.z()};
   return A * x;
@@ -41,7 +36,7 @@ constexpr Index kPrefetchGrains = 16384;
 /// v_j - v_i + L r_ij: the one expression of the relative velocity.
 [[gnu::always_inline]] inline Vec3 relative_velocity(const Grains& g, const NeighborPair& p, const Vec3& r,
                                                      const Mat3& L, bool diagonal) {
-  return g.velocity[p.j] - g.velocity[p.i] + affine_velocity(L, diagonal, r);
+  return g.velocity[p.j] - g.velocity[p.i] + apply(L, diagonal, r);
 }
 
 [[gnu::always_inline]] inline PairKinematics kinematics(const Grains& g, const NeighborPair& p, const Vec3& r,
@@ -84,8 +79,8 @@ struct Branches {
 
 /// The law's input for a pair of the force pass: as law_input(kinematics()),
 /// with R* and m* from the list build instead of two divisions.
-[[gnu::always_inline]] inline LawInput<double> pair_input(const Grains& g, const NeighborPair& p, const Vec3& r,
-                                                          const Mat3& L, bool diagonal,
+[[gnu::always_inline]] inline LawInput<double> pair_input(const Grains& g, const NeighborPair& p,
+                                                          const Vec3& r, const Mat3& L, bool diagonal,
                                                           const std::array<double, 2>& reduced,
                                                           const ContactHistory& h) {
   return {lanes_of(r),
@@ -117,9 +112,8 @@ double stable_time_step(const Material& material, const HertzMindlinParams& law,
 }
 
 Simulation::Simulation(NoInit, const Material& material, const HertzMindlinParams& law,
-                       const PeriodicCell& cell, Grains grains,
-                       const IntegrationParams& integration, const CellControl& control,
-                       int threads)
+                       const PeriodicCell& cell, Grains grains, const IntegrationParams& integration,
+                       const CellControl& control, int threads)
     : material_(material),
       law_(law),
       cell_(cell),
@@ -128,9 +122,8 @@ Simulation::Simulation(NoInit, const Material& material, const HertzMindlinParam
       control_(control),
       threads_(threads < 1 ? 1 : threads) {
   list_.set_threads(threads_);
-  min_radius_ = grains_.radius.empty()
-                    ? 0.0
-                    : *std::min_element(grains_.radius.begin(), grains_.radius.end());
+  min_radius_ =
+      grains_.radius.empty() ? 0.0 : *std::min_element(grains_.radius.begin(), grains_.radius.end());
   total_mass_ = grains_.total_mass();
   refresh_control_scales();
 }
@@ -142,9 +135,8 @@ void Simulation::refresh_control_scales() {
   control_bulk_estimate_ = p_ref > 0.0 ? expected_bulk_modulus(material_, p_ref) : 0.0;
 }
 
-Simulation::Simulation(const Material& material, const HertzMindlinParams& law,
-                       const PeriodicCell& cell, Grains grains,
-                       const IntegrationParams& integration, const CellControl& control,
+Simulation::Simulation(const Material& material, const HertzMindlinParams& law, const PeriodicCell& cell,
+                       Grains grains, const IntegrationParams& integration, const CellControl& control,
                        int threads)
     : Simulation(NoInit{}, material, law, cell, std::move(grains), integration, control, threads) {
   rebuild_neighbors();
@@ -152,9 +144,8 @@ Simulation::Simulation(const Material& material, const HertzMindlinParams& law,
 }
 
 Simulation Simulation::restore(const Material& material, const HertzMindlinParams& law,
-                               const PeriodicCell& cell, Grains grains,
-                               const IntegrationParams& integration, const CellControl& control,
-                               Restore saved, int threads) {
+                               const PeriodicCell& cell, Grains grains, const IntegrationParams& integration,
+                               const CellControl& control, Restore saved, int threads) {
   Simulation sim(NoInit{}, material, law, cell, std::move(grains), integration, control, threads);
   sim.list_.restore(std::move(saved.list), sim.grains_.size());
   sim.history_ = std::move(saved.history);
@@ -432,7 +423,8 @@ void Simulation::force_phase_b(int t, bool kick) {
         ++contact_count_[pr.j];
         pair_.normal_force[s.pair] = res.normal_total[l];
         ContactHistory& hist = history_[s.pair];
-        hist.tangential_force = {res.tangential_force.x[l], res.tangential_force.y[l], res.tangential_force.z[l]};
+        hist.tangential_force = {res.tangential_force.x[l], res.tangential_force.y[l],
+                                 res.tangential_force.z[l]};
         hist.tangential_stiffness = res.tangential_stiffness[l];
       }
       // f_j (x) r_ij, f_j = -f_i (a cross pair's branch is the one of its share)
@@ -476,7 +468,8 @@ void Simulation::force_pass(bool kick) {
   if (static_cast<int>(screened_.size()) != threads_ ||
       static_cast<Index>(pair_begin_by_grain_.size()) != grains_.size() + 1)
     partition_pairs();
-  // Cartesian positions x = H s and the image table of this pass.
+  // The image table of this pass, and the Cartesian positions x = H s unless
+  // the drift of run() has just made them.
   const Mat3 h = cell_.matrix();
   const bool hdiag = is_diagonal(h);
   refresh_images();
@@ -527,7 +520,8 @@ PairContact Simulation::pair_contact(Index p) const {
   if (pair_.touching.empty() || !pair_.touching[p]) return out;
   const NeighborPair& pr = list_.pairs()[p];
   const Branches branch{position_.data(), image_.data(), image_code_.data(), cell_.matrix()};
-  const ContactGeometry geo = contact_geometry(law_, branch(pr, p), grains_.radius[pr.i], grains_.radius[pr.j]);
+  const ContactGeometry geo =
+      contact_geometry(law_, branch(pr, p), grains_.radius[pr.i], grains_.radius[pr.j]);
   // The operations of hertz_mindlin_touching, on its outputs F_N and F_T.
   const Vec3T<double> ft = lanes_of(history_[p].tangential_force);
   const Vec3T<double> n = lanes_of(geo.normal);
@@ -596,8 +590,8 @@ RunReport Simulation::run(long steps, const RunObserver* observer) {
     // The Cartesian positions x = H s of the next force pass come out of the
     // same loop (they are recomputed if the rebuild wraps the grains).
     position_.resize(static_cast<size_t>(n));
-      auto drift = [&, h, hinv, hdiag](Index k, double& disp2, int& nonfinite, int& moved)
-                     __attribute__((always_inline)) {
+    auto drift = [&, h, hinv, hdiag ](Index k, double& disp2, int& nonfinite, int& moved)
+        __attribute__((always_inline)) {
       Vec3& v = grains_.velocity[k];
       v += (half * inverse_mass_[k]) * grains_.force[k];
       Vec3& w = grains_.omega[k];
@@ -613,8 +607,10 @@ RunReport Simulation::run(long steps, const RunObserver* observer) {
     if (threads_ == 1) {
       for (Index k = 0; k < n; ++k) drift(k, max_disp2, bad, rebuild);
     } else {
-#pragma omp parallel for schedule(static) num_threads(threads_) reduction(max : max_disp2) \
-    reduction(| : bad, rebuild)
+#pragma omp parallel for schedule(static) num_threads(threads_) reduction(max          \
+                                                                          : max_disp2) \
+    reduction(|                                                                        \
+              : bad, rebuild)
       for (Index k = 0; k < n; ++k) drift(k, max_disp2, bad, rebuild);
     }
     // 5. neighbours
@@ -648,8 +644,7 @@ RunReport Simulation::run(long steps, const RunObserver* observer) {
           std::sqrt(max_disp2) / min_radius_, step_, integration_.max_step_displacement);
       return report;
     }
-    if (observer && observer->callback && observer->interval > 0 &&
-        step_ % observer->interval == 0) {
+    if (observer && observer->callback && observer->interval > 0 && step_ % observer->interval == 0) {
       if (!observer->callback(*this)) {
         report.status = RunStatus::Stopped;
         return report;
@@ -660,10 +655,12 @@ RunReport Simulation::run(long steps, const RunObserver* observer) {
 }
 
 std::size_t Simulation::memory_bytes() const {
-  auto bytes = [](const auto& v) { return v.capacity() * sizeof(typename std::decay_t<decltype(v)>::value_type); };
+  auto bytes = [](const auto& v) {
+    return v.capacity() * sizeof(typename std::decay_t<decltype(v)>::value_type);
+  };
   const Grains& g = grains_;
-  std::size_t total = bytes(g.radius) + bytes(g.mass) + bytes(g.inertia) + bytes(g.reduced) + bytes(g.velocity) +
-                      bytes(g.omega) + bytes(g.force) + bytes(g.torque);
+  std::size_t total = bytes(g.radius) + bytes(g.mass) + bytes(g.inertia) + bytes(g.reduced) +
+                      bytes(g.velocity) + bytes(g.omega) + bytes(g.force) + bytes(g.torque);
   total += list_.memory_bytes() + bytes(history_) + bytes(pair_.normal_force) + bytes(pair_.touching);
   total += bytes(contact_count_) + bytes(thread_grain_begin_) + bytes(pair_begin_by_grain_) + bytes(cross_) +
            bytes(cross_begin_) + bytes(incoming_) + bytes(incoming_begin_) + bytes(cross_share_) +

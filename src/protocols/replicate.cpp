@@ -13,7 +13,8 @@ namespace packwave {
 Simulation replicate(const Simulation& sim, const std::array<int, 3>& times, int threads) {
   for (int a = 0; a < 3; ++a)
     if (times[a] < 1 || times[a] > 1000)
-      throw InputError("replicate: each repetition count must be in [1, 1000], got " + std::to_string(times[a]));
+      throw InputError("replicate: each repetition count must be in [1, 1000], got " +
+                       std::to_string(times[a]));
   const Index n = sim.grains().size();
   const long tiles = long(times[0]) * times[1] * times[2];
   if (tiles * n >= (1L << 31)) throw InputError("replicate: the copy would have 2^31 grains or more");
@@ -26,13 +27,17 @@ Simulation replicate(const Simulation& sim, const std::array<int, 3>& times, int
 
   // Tile t = (a0 k1 + a1) k2 + a2; the copy of grain i in tile t is t n + i
   // before the renumbering.
-  auto tile_of = [&](long t) { return std::array<int, 3>{int(t / (times[1] * times[2])), int(t / times[2] % times[1]), int(t % times[2])}; };
+  auto tile_of = [&](long t) {
+    return std::array<int, 3>{int(t / (times[1] * times[2])), int(t / times[2] % times[1]),
+                              int(t % times[2])};
+  };
   auto reduced_copy = [&](const Vec3& s, const std::array<int, 3>& a) {
     return Vec3((s.x() + a[0]) / times[0], (s.y() + a[1]) / times[1], (s.z() + a[2]) / times[2]);
   };
   std::vector<Vec3> reduced(static_cast<size_t>(total));
   for (long t = 0; t < tiles; ++t)
-    for (Index i = 0; i < n; ++i) reduced[static_cast<size_t>(t * n + i)] = reduced_copy(g.reduced[i], tile_of(t));
+    for (Index i = 0; i < n; ++i)
+      reduced[static_cast<size_t>(t * n + i)] = reduced_copy(g.reduced[i], tile_of(t));
   double r_mean = 0.0;
   for (double r : g.radius) r_mean += r / double(n);
   const std::vector<Index> order = morton_order(PeriodicCell(h), reduced, 2.0 * r_mean);
@@ -85,13 +90,15 @@ Simulation replicate(const Simulation& sim, const std::array<int, 3>& times, int
       Copy cp;
       cp.pair.i = rank[static_cast<size_t>(t * n + q.i)];
       cp.pair.j = rank[static_cast<size_t>(tb * n + q.j)];
-      cp.pair.shift = {static_cast<std::int8_t>(m[0]), static_cast<std::int8_t>(m[1]), static_cast<std::int8_t>(m[2])};
+      cp.pair.shift = {static_cast<std::int8_t>(m[0]), static_cast<std::int8_t>(m[1]),
+                       static_cast<std::int8_t>(m[2])};
       cp.history = sim.history()[p];
       cp.normal_force = p < pf.normal_force.size() ? pf.normal_force[p] : 0.0;
       cp.touching = p < pf.touching.size() ? pf.touching[p] : 0;
       if (cp.pair.i > cp.pair.j) {
         std::swap(cp.pair.i, cp.pair.j);
-        cp.pair.shift = {static_cast<std::int8_t>(-m[0]), static_cast<std::int8_t>(-m[1]), static_cast<std::int8_t>(-m[2])};
+        cp.pair.shift = {static_cast<std::int8_t>(-m[0]), static_cast<std::int8_t>(-m[1]),
+                         static_cast<std::int8_t>(-m[2])};
         cp.history.tangential_force = -cp.history.tangential_force;
       }
       copies.push_back(cp);

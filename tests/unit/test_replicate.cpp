@@ -19,8 +19,8 @@ const Material kGlass = test::glass();
 /// A sheared frictional packing with tangential histories (200 steps of
 /// dynamics after the affine compression of a gas).
 Simulation moving_packing() {
-  Simulation sim =
-      test::dense_random(kGlass, test::law_of(kGlass, 0.3, 0.98), 300, 0.62, 5, 1e-2, 50.0, test::sheared_shape());
+  Simulation sim = test::dense_random(kGlass, test::law_of(kGlass, 0.3, 0.98), 300, 0.62, 5, 1e-2, 50.0,
+                                      test::sheared_shape());
   EXPECT_EQ(sim.run(200).status, RunStatus::Completed);
   return sim;
 }
