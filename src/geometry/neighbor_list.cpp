@@ -42,6 +42,15 @@ void NeighborList::build(const PeriodicCell& cell, std::span<Vec3> reduced,
     // Clamped as a double: w / cutoff may be huge (a corrupted state, found by fuzz_state).
     nb[k] = static_cast<int>(std::clamp(std::floor(w / cutoff), 1.0, 1024.0));
   }
+  // At most about 8 bins per grain: a sparse packing (a dilute gas, a cell much
+  // larger than its grains; found by fuzz_state) would otherwise ask for up to
+  // 1024^3 bins. Fewer bins are wider than the cutoff, which the search allows;
+  // the pairs, sorted, are the same. Dense packings have under one bin per grain.
+  const double max_bins = 8.0 * double(n) + 27.0;
+  while (double(nb[0]) * nb[1] * nb[2] > max_bins) {
+    const int k = nb[0] >= nb[1] && nb[0] >= nb[2] ? 0 : (nb[1] >= nb[2] ? 1 : 2);
+    nb[k] = std::max(1, nb[k] / 2);
+  }
 
   // Wrap into [0,1), remembering the integer shifts for the history transfer.
   std::vector<IntVec> wraps(static_cast<size_t>(n));

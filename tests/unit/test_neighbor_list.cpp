@@ -61,6 +61,22 @@ INSTANTIATE_TEST_SUITE_P(Shapes, CellShapes,
                          ::testing::Values(Mat3(Mat3::Identity()), diag(1.4, 0.8, 1.0), sheared(), general(),
                                            diag(0.25, 1.2, 1.0)));  // 0.25: fewer than 3 bins
 
+TEST(NeighborList, SparsePackingUsesFewerWiderBins) {
+  // 40 grains in a cell 60 cutoffs wide would ask for 60^3 bins; the list caps
+  // the bins near 8 per grain (wider than the cutoff) and must still find
+  // exactly the oracle's pairs. Clustered points make some pairs.
+  Points p = random_points(40, 11, 0.004);
+  for (auto& s : p.s) s *= 0.5;  // in half the cell
+  for (size_t k = 0; k + 1 < p.s.size(); k += 2) p.s[k + 1] = p.s[k] + Vec3(0.006, 0.0, 0.003);
+  const PeriodicCell cell(Mat3(Mat3::Identity()));
+  const double skin = 0.0005;
+  NeighborList list;
+  list.build(cell, p.s, p.r, skin);
+  const auto oracle = all_pairs_within(cell, p.s, p.r, skin);
+  ASSERT_GE(oracle.size(), 10u);
+  EXPECT_EQ(listed(list), oracle);
+}
+
 TEST(NeighborList, WrappingKeepsEveryPairAndItsImage) {
   // Translate every grain by the same vector, far enough that a third of them
   // cross the periodic boundaries (the coordinates move continuously, as in a
