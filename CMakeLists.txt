@@ -40,6 +40,11 @@ add_compile_options(-ffp-contract=off)
 # std::sqrt of a negative number would set errno; nothing reads errno, and
 # without this flag every square root carries a test and a library call.
 add_compile_options(-fno-math-errno)
+# GCC 12 warns about std::string copies at -O3 (-Wrestrict, GCC bug 105651), a
+# false positive gone in GCC 13.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  add_compile_options(-Wno-restrict)
+endif()
 if(PACKWAVE_NATIVE)
   include(CheckCXXCompilerFlag)
   check_cxx_compiler_flag(-march=native PACKWAVE_HAS_MARCH_NATIVE)
@@ -47,11 +52,10 @@ if(PACKWAVE_NATIVE)
     add_compile_options(-march=native)
     # GCC 12 warns inside its own AVX-512 headers when Eigen's packet code is
     # inlined (_mm512_undefined_pd, GCC bug 105593), and about the 8-double
-    # loads of a 6-vector on paths Eigen never takes (-Warray-bounds), and
-    # about std::string copies (-Wrestrict, GCC bug 105651): false
+    # loads of a 6-vector on paths Eigen never takes (-Warray-bounds): false
     # positives of GCC 12, gone in GCC 13.
     if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
-      add_compile_options(-Wno-maybe-uninitialized -Wno-array-bounds -Wno-restrict)
+      add_compile_options(-Wno-maybe-uninitialized -Wno-array-bounds)
     endif()
   else()
     message(STATUS "packwave: -march=native not supported by this compiler; portable build")
