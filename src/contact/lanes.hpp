@@ -5,8 +5,9 @@
 // contraction into FMAs), so a contact gets the same bits whichever lane, batch
 // or instantiation computes it. The compiler maps Lanes onto the widest vector
 // unit it may use (two SSE2 registers in a portable build, one AVX or AVX-512
-// register in the default -march=native build); even unvectorised, the lanes are independent chains of
-// square roots and divisions that the core can overlap.
+// register in the default -march=native build); even unvectorised, the lanes
+// are independent chains of square roots and divisions that the core can
+// overlap.
 #pragma once
 
 #include <cmath>

@@ -198,10 +198,6 @@ std::size_t NeighborList::memory_bytes() const {
          pair_begin_by_i_.capacity() * sizeof(Index) + s_ref_.capacity() * sizeof(Vec3);
 }
 
-NeighborList::Snapshot NeighborList::snapshot() const {
-  return {pairs_, s_ref_, h_ref_, skin_, r_max_, builds_};
-}
-
 void NeighborList::restore(Snapshot snap, Index grain_count) {
   pairs_ = std::move(snap.pairs);
   s_ref_ = std::move(snap.reduced_at_build);

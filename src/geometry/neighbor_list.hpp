@@ -70,7 +70,9 @@ class NeighborList {
   [[nodiscard]] std::size_t memory_bytes() const;
 
   // Serialisation support (state files): the list is part of the state so that a
-  // resumed run rebuilds at exactly the same steps as an uninterrupted one.
+  // resumed run rebuilds at exactly the same steps as an uninterrupted one. A
+  // writer reads it through pairs(), reference_positions(), cell_at_build(),
+  // skin(), max_radius() and builds(); a reader gives it back whole.
   struct Snapshot {
     std::vector<NeighborPair> pairs;
     std::vector<Vec3> reduced_at_build;
@@ -79,7 +81,6 @@ class NeighborList {
     double max_radius = 0.0;
     long builds = 0;
   };
-  [[nodiscard]] Snapshot snapshot() const;
   void restore(Snapshot snap, Index grain_count);
 
  private:

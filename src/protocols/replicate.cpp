@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <numeric>
 #include <string>
 
 #include "core/errors.hpp"
@@ -20,7 +19,9 @@ Simulation replicate(const Simulation& sim, const std::array<int, 3>& times, int
   if (tiles * n >= (1L << 31)) throw InputError("replicate: the copy would have 2^31 grains or more");
   const auto total = static_cast<Index>(tiles * n);
   const Grains& g = sim.grains();
-  const NeighborList::Snapshot snap = sim.neighbors().snapshot();
+  const NeighborList& list = sim.neighbors();  // read in place: no copy of the pairs
+  const auto pairs = list.pairs();
+  const auto s_ref_small = list.reference_positions();
   Mat3 scale = Mat3::Zero();
   for (int a = 0; a < 3; ++a) scale(a, a) = times[a];
   const Mat3 h = sim.cell().matrix() * scale;
@@ -59,8 +60,7 @@ Simulation replicate(const Simulation& sim, const std::array<int, 3>& times, int
     out.omega[k] = g.omega[i];
     out.force[k] = g.force[i];
     out.torque[k] = g.torque[i];
-    if (!snap.reduced_at_build.empty())
-      s_ref[k] = reduced_copy(snap.reduced_at_build[i], tile_of(long(c) / n));
+    if (!s_ref_small.empty()) s_ref[k] = reduced_copy(s_ref_small[i], tile_of(long(c) / n));
   }
 
   // Pairs: copies in every tile, reversed where the numbering requires it,
@@ -73,11 +73,11 @@ Simulation replicate(const Simulation& sim, const std::array<int, 3>& times, int
   };
   const PairForces& pf = sim.pair_forces();
   std::vector<Copy> copies;
-  copies.reserve(static_cast<size_t>(tiles) * snap.pairs.size());
+  copies.reserve(static_cast<size_t>(tiles) * pairs.size());
   for (long t = 0; t < tiles; ++t) {
     const std::array<int, 3> a = tile_of(t);
-    for (size_t p = 0; p < snap.pairs.size(); ++p) {
-      const NeighborPair& q = snap.pairs[p];
+    for (size_t p = 0; p < pairs.size(); ++p) {
+      const NeighborPair& q = pairs[p];
       const int shift[3] = {q.shift.x, q.shift.y, q.shift.z};
       std::array<int, 3> b{};
       int m[3];
@@ -111,12 +111,12 @@ Simulation replicate(const Simulation& sim, const std::array<int, 3>& times, int
   saved.stress = sim.stress();
   saved.step = sim.step();
   saved.time = sim.time();
-  if (snap.reduced_at_build.empty()) s_ref.clear();  // never built: the copy builds its own list
+  if (s_ref_small.empty()) s_ref.clear();  // never built: the copy builds its own list
   saved.list.reduced_at_build = std::move(s_ref);
-  saved.list.cell_at_build = snap.cell_at_build * scale;
-  saved.list.skin = snap.skin;
-  saved.list.max_radius = snap.max_radius;
-  saved.list.builds = snap.builds;
+  saved.list.cell_at_build = list.cell_at_build() * scale;
+  saved.list.skin = list.skin();
+  saved.list.max_radius = list.max_radius();
+  saved.list.builds = list.builds();
   saved.list.pairs.reserve(copies.size());
   saved.history.reserve(copies.size());
   for (const Copy& c : copies) {
