@@ -1,7 +1,10 @@
 // Time to equilibrium of the preparation procedures (a timed run, not a test):
 // for each procedure, from the same granular gas, the steps and the wall time
 // to the equilibrium criterion of MODEL.md section 4, with Phi and z*.
-//   build/bench/bench_preparation [grains] [seed] [procedures]   (default 500 1 ABCD)
+//   build/bench/bench_preparation [grains] [seed] [procedures] [config.toml]
+// (default 500 1 ABCD and the default configuration; a configuration file
+// compares settings, e.g. cell.assembly_deviatoric_damping_ratio = 1.0 for the
+// cell law before the shape changes had their own damping).
 #include <fmt/format.h>
 
 #include <chrono>
@@ -9,13 +12,14 @@
 #include <string>
 
 #include "analysis/packing_stats.hpp"
+#include "config/config.hpp"
 #include "config/setup.hpp"
 #include "protocols/preparation.hpp"
 
 using namespace packwave;
 
-int main(int argc, char** argv) {
-  Config cfg;
+int main(int argc, char** argv) try {
+  Config cfg = argc > 4 ? load_config(argv[4]) : Config{};
   cfg.preparation.grains = argc > 1 ? std::atol(argv[1]) : 500;
   cfg.preparation.seed = argc > 2 ? std::atol(argv[2]) : 1;
   const std::string which = argc > 3 ? argv[3] : "ABCD";
@@ -34,4 +38,7 @@ int main(int argc, char** argv) {
     std::fflush(stdout);
   }
   return 0;
+} catch (const std::exception& e) {
+  fmt::print(stderr, "bench_preparation: {}\n", e.what());
+  return 2;
 }

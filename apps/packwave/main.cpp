@@ -336,6 +336,7 @@ int cmd_run(const RunOptions& o, const Common& common) {
   control.max_inertia_number = cfg.cell.max_inertia_number;
   control.mass_factor = cfg.cell.mass_factor;
   control.damping_ratio = cfg.cell.damping_ratio;
+  control.deviatoric_damping_ratio = cfg.cell.deviatoric_damping_ratio;
   if (o.pressure) {
     control.mode = {AxisControl::Stress, AxisControl::Stress, AxisControl::Stress};
     control.target_stress = Vec3::Constant(*o.pressure);

@@ -159,6 +159,14 @@ std::vector<Field> make_schema() {
                    [](auto& c) -> auto& { return c.cell.mass_factor; }));
   s.push_back(real("cell.damping_ratio", "-", "damping of the cell as a fraction of critical", kNonNegative,
                    [](auto& c) -> auto& { return c.cell.damping_ratio; }));
+  s.push_back(real("cell.deviatoric_damping_ratio", "-",
+                   "damping of the changes of shape of the cell (the stress axes' strain rates about their mean), as a "
+                   "fraction of the same critical damping, on compression paths and runs",
+                   kNonNegative, [](auto& c) -> auto& { return c.cell.deviatoric_damping_ratio; }));
+  s.push_back(real("cell.assembly_deviatoric_damping_ratio", "-",
+                   "the same during the assemblies of the procedures (from the gas, and the final compression of C), "
+                   "where the packing is near jamming and far softer in shear than in compression",
+                   kNonNegative, [](auto& c) -> auto& { return c.cell.assembly_deviatoric_damping_ratio; }));
   // [equilibrium]
   s.push_back(real("equilibrium.force", "-", "tolerance on every grain's net force, in units of a^2 P", kPositive,
                    [](auto& c) -> auto& { return c.equilibrium.force; }));

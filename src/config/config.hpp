@@ -38,6 +38,9 @@ struct CellConfig {
   double max_inertia_number = 1e-3;  ///< I_max [-]
   double mass_factor = 1.0;          ///< cell inertia / sample inertia [-]
   double damping_ratio = 1.0;        ///< fraction of critical damping of the cell [-]
+  double deviatoric_damping_ratio = 1.0;  ///< same, for the shape changes of the cell [-]
+  /// The same during the assemblies of the procedures (near jamming) [-].
+  double assembly_deviatoric_damping_ratio = 0.1;
 };
 
 struct PreparationConfig {

@@ -40,6 +40,7 @@ Simulation make_gas_simulation(const Config& config, double friction) {
   CellControl control = CellControl::isotropic_pressure(p.pressure, config.cell.max_inertia_number);
   control.mass_factor = config.cell.mass_factor;
   control.damping_ratio = config.cell.damping_ratio;
+  control.deviatoric_damping_ratio = config.cell.assembly_deviatoric_damping_ratio;
   return Simulation(config.material, law, gas.cell, Grains::make(config.material, gas.radii, gas.reduced),
                     integration_for(config, r_min, p.pressure), control,
                     static_cast<int>(config.run.threads));
@@ -54,6 +55,9 @@ PreparationPlan preparation_plan(const Config& config, Protocol protocol) {
   plan.loading_friction = config.contact.friction;
   plan.damping_ratio = config.contact.damping_ratio;
   plan.settings = step_settings(config, r_min, p0);
+  // The assemblies damp the shape changes of the cell less than the paths do
+  // (docs/model_choices.md, stress control of the cell).
+  plan.settings.compression.cell_deviatoric_damping_ratio = config.cell.assembly_deviatoric_damping_ratio;
   plan.mixing.dilation = config.mixing.dilation;
   plan.mixing.velocity = config.mixing.velocity;
   plan.mixing.msd_target = config.mixing.msd_target;
@@ -80,6 +84,7 @@ CompressionParams compression_for(const Config& config, double pressure) {
   cp.max_inertia_number = config.cell.max_inertia_number;
   cp.cell_mass_factor = config.cell.mass_factor;
   cp.cell_damping_ratio = config.cell.damping_ratio;
+  cp.cell_deviatoric_damping_ratio = config.cell.deviatoric_damping_ratio;
   cp.tolerances = config.equilibrium;
   cp.max_steps = config.preparation.max_steps;
   cp.check_interval = config.preparation.check_interval;

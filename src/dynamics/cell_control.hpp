@@ -24,6 +24,15 @@
 // capped so that the inertia number never exceeds I_max:
 //     |eps_dot_a| <= I_max sqrt(a P_ref / m).
 // The damping term is integrated implicitly, so the law is stable for any gamma.
+//
+// The shape changes of the cell (each stress axis's rate minus the mean rate of
+// the stress axes) may be damped with their own ratio, deviatoric_damping_ratio
+// in place of damping_ratio in gamma_a, the mean rate keeping damping_ratio
+// (with the mean of the axes' gamma): near jamming a packing is far softer in
+// shear than in compression (G / B ~ 1e-2 for a frictionless assembly at 10 kPa),
+// so a damping critical for B overdamps the shape changes by ~sqrt(B / G) and the
+// last percent of stress anisotropy relaxes over tens of thousands of steps
+// (docs/model_choices.md). Equal ratios give the per-axis law above exactly.
 #pragma once
 
 #include <array>
@@ -42,6 +51,9 @@ struct CellControl {
   double max_inertia_number = 1e-3;           ///< I_max [-]
   double mass_factor = 1.0;                   ///< cell inertia / sample inertia [-]
   double damping_ratio = 1.0;                 ///< fraction of critical damping of the cell [-]
+  /// Damping of the shape changes (the rates of the stress axes about their
+  /// mean), as a fraction of the same critical damping [-]; see the header.
+  double deviatoric_damping_ratio = 1.0;
   double reference_pressure = 0.0;            ///< P_ref for the cap and the tuning [Pa]; 0: max |target|
 
   /// Isotropic pressure control at P [Pa].

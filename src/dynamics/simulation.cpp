@@ -539,16 +539,41 @@ void Simulation::update_cell_rate() {
     const double b_est = control_bulk_estimate_;
     const double dt = integration_.time_step;
     const double density = total_mass_ / cell_.volume();
+    // Explicit push by the stress gap, then the implicit damping: of the whole
+    // rate with damping_ratio, or, when the shape changes have their own ratio,
+    // of the mean over the stress axes with damping_ratio and of each axis's
+    // departure from that mean with deviatoric_damping_ratio.
+    std::array<double, 3> rate{};
+    std::array<double, 3> root{};
+    std::array<double, 3> loaded{};
+    int count = 0;
+    double mean = 0.0;
     for (int a = 0; a < 3; ++a) {
       if (control_.mode[a] != AxisControl::Stress) continue;
       const double len = cell_.matrix().col(a).norm();
       const double m_cell = control_.mass_factor * density * len * len;
       const double target = control_.target_stress[a];
-      const double loaded = target > 0.0 ? std::clamp(stress_(a, a) / target, 0.0, 1.0) : 1.0;
-      const double gamma = 2.0 * control_.damping_ratio * std::sqrt(b_est / m_cell) * loaded;
-      double rate = velocity_gradient_(a, a);
-      rate = (rate + dt * (stress_(a, a) - control_.target_stress[a]) / m_cell) / (1.0 + dt * gamma);
-      L(a, a) = std::clamp(rate, -cap, cap);
+      loaded[a] = target > 0.0 ? std::clamp(stress_(a, a) / target, 0.0, 1.0) : 1.0;
+      root[a] = std::sqrt(b_est / m_cell);
+      rate[a] = velocity_gradient_(a, a) + dt * (stress_(a, a) - target) / m_cell;
+      mean += rate[a];
+      ++count;
+    }
+    mean /= count;
+    const bool split = count > 1 && control_.deviatoric_damping_ratio != control_.damping_ratio;
+    // gamma_a = 2 ratio sqrt(B_est / M_a) (sigma_aa / target, clipped): cell_control.hpp.
+    const auto gamma = [&](int a, double ratio) { return 2.0 * ratio * root[a] * loaded[a]; };
+    // The mean is damped with the mean of the axes' rates, so that unequal
+    // cell masses do not feed the mean part into the shape changes.
+    double mean_gamma = 0.0;
+    for (int a = 0; a < 3; ++a)
+      if (control_.mode[a] == AxisControl::Stress) mean_gamma += gamma(a, control_.damping_ratio) / count;
+    for (int a = 0; a < 3; ++a) {
+      if (control_.mode[a] != AxisControl::Stress) continue;
+      const double r = split ? mean / (1.0 + dt * mean_gamma) +
+                                   (rate[a] - mean) / (1.0 + dt * gamma(a, control_.deviatoric_damping_ratio))
+                             : rate[a] / (1.0 + dt * gamma(a, control_.damping_ratio));
+      L(a, a) = std::clamp(r, -cap, cap);
     }
   }
   velocity_gradient_ = L;
@@ -680,7 +705,7 @@ double Simulation::kinetic_energy() const {
   return e;
 }
 
-ReferenceForces reference_forces(const Simulation& sim) {
+ReferenceForces reference_forces(const Simulation& sim, bool advance_history) {
   const Grains& g = sim.grains();
   const Index n = g.size();
   std::vector<Vec3> wrapped(g.reduced.begin(), g.reduced.end());
@@ -705,7 +730,8 @@ ReferenceForces reference_forces(const Simulation& sim) {
     if (it != listed.end() && *it == key) hist = sim.history()[static_cast<size_t>(it - listed.begin())];
     const Vec3 r = h * (wrapped[p.j] + p.shift.as_vec() - wrapped[p.i]);
     const PairKinematics k = kinematics(g, p, r, sim.velocity_gradient(), false);
-    const ContactResult c = hertz_mindlin(sim.law(), k, hist, sim.integration().time_step);
+    const ContactResult c =
+        hertz_mindlin(sim.law(), k, hist, advance_history ? sim.integration().time_step : 0.0);
     out.force[p.i] += c.force_on_i;
     out.force[p.j] -= c.force_on_i;
     out.torque[p.i] += c.torque_i;

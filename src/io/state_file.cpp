@@ -13,9 +13,11 @@ namespace packwave {
 namespace {
 
 constexpr char kMagic[8] = {'P', 'K', 'W', 'S', 'T', 'A', 'T', 'E'};
-// Version 2 keeps, per pair, the normal force and the touching flag; version 1
-// (still read) kept the pair's force and torques, from which both follow.
-constexpr std::uint32_t kVersion = 2;
+// Version 3 adds the cell's deviatoric damping ratio (versions 1 and 2: equal
+// to its damping ratio, the law they were written with). Version 2 keeps, per
+// pair, the normal force and the touching flag; version 1 kept the pair's force
+// and torques, from which both follow. All three are read.
+constexpr std::uint32_t kVersion = 3;
 /// Magic, version and payload size.
 constexpr std::size_t kHeader = sizeof(kMagic) + sizeof(std::uint32_t) + sizeof(std::uint64_t);
 
@@ -140,6 +142,7 @@ std::string encode_state(const Simulation& sim) {
   w.put(c.max_inertia_number);
   w.put(c.mass_factor);
   w.put(c.damping_ratio);
+  w.put(c.deviatoric_damping_ratio);
   w.put(c.reference_pressure);
   w.put(static_cast<std::int64_t>(sim.step()));
   w.put(sim.time());
@@ -195,7 +198,7 @@ Simulation decode_state(std::string_view bytes, const std::string& source, int t
     throw InputError(source + ": not a packwave state file (expected the 'PKWSTATE' header)");
   Reader head(bytes.substr(sizeof(kMagic)), source);
   const auto version = head.get<std::uint32_t>("version");
-  if (version != kVersion && version != 1)
+  if (version < 1 || version > kVersion)
     throw InputError(fmt::format("{}: state file version {} is not supported (expected {})", source,
                                  version, kVersion));
   const auto size = head.get<std::uint64_t>("payload size");
@@ -241,6 +244,7 @@ Simulation decode_state(std::string_view bytes, const std::string& source, int t
   c.max_inertia_number = r.real("control.max_inertia_number");
   c.mass_factor = r.real("control.mass_factor");
   c.damping_ratio = r.real("control.damping_ratio");
+  c.deviatoric_damping_ratio = version >= 3 ? r.real("control.deviatoric_damping_ratio") : c.damping_ratio;
   c.reference_pressure = r.real("control.reference_pressure");
   Simulation::Restore saved;
   saved.step = static_cast<long>(r.get<std::int64_t>("step"));

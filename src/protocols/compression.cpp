@@ -7,6 +7,7 @@ CompressionOutcome compress_to_equilibrium(Simulation& sim, const CompressionPar
   CellControl control = CellControl::isotropic_pressure(params.pressure, params.max_inertia_number);
   control.mass_factor = params.cell_mass_factor;
   control.damping_ratio = params.cell_damping_ratio;
+  control.deviatoric_damping_ratio = params.cell_deviatoric_damping_ratio;
   sim.set_control(control);
 
   CompressionOutcome out;

@@ -23,6 +23,7 @@ struct CompressionParams {
   double max_inertia_number = 1e-3;    ///< I_max [-]
   double cell_mass_factor = 1.0;       ///< see cell_control.hpp [-]
   double cell_damping_ratio = 1.0;     ///< see cell_control.hpp [-]
+  double cell_deviatoric_damping_ratio = 1.0;  ///< see cell_control.hpp [-]
   EquilibriumTolerances tolerances;
   long max_steps = 2'000'000;          ///< step budget
   long check_interval = 200;           ///< steps between equilibrium checks

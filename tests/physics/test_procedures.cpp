@@ -33,9 +33,18 @@ Simulation prepared(Protocol protocol, PreparationOutcome* outcome = nullptr, st
   EXPECT_TRUE(out.equilibrium) << protocol_name(protocol) << " stopped in " << out.failed_stage;
   const EquilibriumResiduals r = equilibrium_residuals(sim, cfg.preparation.pressure);
   EXPECT_TRUE(r.satisfied(cfg.equilibrium));
-  const ReferenceForces ref = reference_forces(sim);  // the all-pairs path
+  // The all-pairs path at the reported state (the tangential forces the last
+  // pass left, dt = 0). It takes the damping with the full-step velocities, the
+  // pass with the half-step ones: measured, this moves a net force by about
+  // 1e-3 of the tolerance (the next evaluation, with one more tangential
+  // increment, would move it by up to 0.8 of it), hence 1e-2 of it here.
+  const ReferenceForces ref = reference_forces(sim, false);
   const double a = cfg.material.diameter, p = cfg.preparation.pressure;
-  for (const auto& f : ref.force) EXPECT_LT(f.norm(), cfg.equilibrium.force * a * a * p);
+  const double tol = cfg.equilibrium.force * a * a * p;
+  for (Index k = 0; k < sim.grains().size(); ++k) {
+    EXPECT_LT((ref.force[k] - sim.grains().force[k]).norm(), 1e-2 * tol) << "grain " << k;
+    EXPECT_LT(ref.force[k].norm(), (1.0 + 1e-2) * tol) << "grain " << k;
+  }
   for (int k = 0; k < 3; ++k) EXPECT_NEAR(sim.stress()(k, k), p, cfg.equilibrium.stress * p);
   if (outcome) *outcome = out;
   return sim;

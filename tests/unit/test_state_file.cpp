@@ -18,6 +18,7 @@ const Material kGlass = test::glass();
 Simulation running_packing() {
   Simulation sim = test::dense_random(kGlass, test::law_of(kGlass, 0.3, 0.98), 300, 0.57, 5, 1e-2, 50.0);
   CellControl c = CellControl::isotropic_pressure(1e6);
+  c.deviatoric_damping_ratio = 0.25;  // its own damping of the shape changes, which the file must keep
   sim.set_control(c);
   sim.run(200);
   return sim;
@@ -60,6 +61,34 @@ TEST(StateFile, SavedFileLoadsBack) {
   }
   EXPECT_GT(touching, 0);
   std::filesystem::remove(path);
+}
+
+TEST(StateFile, VersionTwoFileLoadsWithTheDampingItWasWrittenWith) {
+  // A version-2 file is a version-3 one without the deviatoric damping ratio
+  // (8 bytes after the cell's damping ratio, at byte 240 of the payload: the
+  // material, law, integration and control fields before it). It was written
+  // by a build whose cell damped its shape changes with damping_ratio.
+  const Simulation sim = running_packing();
+  const std::string v3 = encode_state(sim);
+  constexpr size_t kHeader = 8 + 4 + 8;
+  constexpr size_t kOffset = kHeader + 4 * 8 + (4 * 8 + 4) + 5 * 8 + (3 * 4 + 3 * 8 + 9 * 8) + 3 * 8;
+  double stored = 0.0;
+  std::memcpy(&stored, v3.data() + kOffset, sizeof(double));
+  ASSERT_EQ(stored, 0.25);  // the layout assumed here is the writer's
+  std::string payload = v3.substr(kHeader, v3.size() - kHeader - 8);
+  payload.erase(kOffset - kHeader, sizeof(double));
+  std::string v2 = v3.substr(0, kHeader);
+  const std::uint32_t version = 2;
+  const std::uint64_t size = payload.size();
+  std::memcpy(v2.data() + 8, &version, sizeof(version));
+  std::memcpy(v2.data() + 12, &size, sizeof(size));
+  const std::uint64_t sum = fnv1a64(payload);
+  v2 += payload;
+  v2.append(reinterpret_cast<const char*>(&sum), sizeof(sum));
+  const Simulation old = decode_state(v2, "v2.pwstate");
+  EXPECT_EQ(old.control().deviatoric_damping_ratio, sim.control().damping_ratio);
+  EXPECT_EQ(old.control().damping_ratio, sim.control().damping_ratio);
+  EXPECT_TRUE(same_bits(old.grains().reduced, sim.grains().reduced));
 }
 
 TEST(StateFile, TruncatedFileIsRejected) {
