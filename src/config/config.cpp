@@ -157,7 +157,10 @@ std::vector<Field> make_schema() {
                    Range{0.0, 1.0, true, false}, [](auto& c) -> auto& { return c.cell.max_inertia_number; }));
   s.push_back(real("cell.mass_factor", "-", "inertia of the cell in units of the inertia of the sample", kPositive,
                    [](auto& c) -> auto& { return c.cell.mass_factor; }));
-  s.push_back(real("cell.damping_ratio", "-", "damping of the cell as a fraction of critical", kNonNegative,
+  s.push_back(real("cell.damping_ratio", "-",
+                   "damping of the cell's changes of volume (the mean strain rate of its stress axes) as a fraction "
+                   "of critical",
+                   kNonNegative,
                    [](auto& c) -> auto& { return c.cell.damping_ratio; }));
   s.push_back(real("cell.deviatoric_damping_ratio", "-",
                    "damping of the changes of shape of the cell (the stress axes' strain rates about their mean), as a "

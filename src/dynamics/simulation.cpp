@@ -563,11 +563,12 @@ void Simulation::update_cell_rate() {
     const bool split = count > 1 && control_.deviatoric_damping_ratio != control_.damping_ratio;
     // gamma_a = 2 ratio sqrt(B_est / M_a) (sigma_aa / target, clipped): cell_control.hpp.
     const auto gamma = [&](int a, double ratio) { return 2.0 * ratio * root[a] * loaded[a]; };
-    // The mean is damped with the mean of the axes' rates, so that unequal
+    // The mean is damped with the mean of the axes' gamma_a, so that unequal
     // cell masses do not feed the mean part into the shape changes.
     double mean_gamma = 0.0;
-    for (int a = 0; a < 3; ++a)
-      if (control_.mode[a] == AxisControl::Stress) mean_gamma += gamma(a, control_.damping_ratio) / count;
+    if (split)
+      for (int a = 0; a < 3; ++a)
+        if (control_.mode[a] == AxisControl::Stress) mean_gamma += gamma(a, control_.damping_ratio) / count;
     for (int a = 0; a < 3; ++a) {
       if (control_.mode[a] != AxisControl::Stress) continue;
       const double r = split ? mean / (1.0 + dt * mean_gamma) +

@@ -267,16 +267,16 @@ class Simulation {
 /// Forces and torques on every grain by the all-pairs reference path (the
 /// oracle for the fast path): the same contact law, the current history of the
 /// simulation for pairs it lists, no neighbour list. O(N^2), tests only.
-/// By default the law advances the history by one step, as compute_forces()
-/// does (the next force evaluation); with `advance_history = false` it is
-/// evaluated with dt = 0, which gives the tangential forces the last pass left
-/// (the forces of the current state, the damping taken with the current
-/// velocities).
 struct ReferenceForces {
   std::vector<Vec3> force;
   std::vector<Vec3> torque;
   Mat3 stress;
 };
+/// By default the law advances the history by one step, as compute_forces()
+/// does (the next force evaluation); with `advance_history = false` it is
+/// evaluated with dt = 0, which gives the tangential forces the last pass left
+/// (the forces of the current state, the damping taken with the current
+/// velocities).
 [[nodiscard]] ReferenceForces reference_forces(const Simulation& sim, bool advance_history = true);
 
 }  // namespace packwave
