@@ -633,10 +633,10 @@ RunReport Simulation::run(long steps, const RunObserver* observer) {
     if (threads_ == 1) {
       for (Index k = 0; k < n; ++k) drift(k, max_disp2, bad, rebuild);
     } else {
-#pragma omp parallel for schedule(static) num_threads(threads_) reduction(max          \
-                                                                          : max_disp2) \
-    reduction(|                                                                        \
-              : bad, rebuild)
+      // One line: clang-format would split the reduction clauses mid-word.
+      // clang-format off
+#pragma omp parallel for schedule(static) num_threads(threads_) reduction(max : max_disp2) reduction(| : bad, rebuild)
+      // clang-format on
       for (Index k = 0; k < n; ++k) drift(k, max_disp2, bad, rebuild);
     }
     // 5. neighbours
