@@ -20,7 +20,7 @@ Simulation dense_packing(Index grains, int threads, std::uint64_t seed) {
     for (int a = 0; a < 3; ++a) g.velocity[k][a] = 1e-3 * random_normal(seed, RngStream::Test, a, k);
   // Time step for the largest overlaps of this state (~1 MPa-like contacts).
   Simulation sim(cfg.material, cfg.contact_law(), PeriodicCell(gas.cell.matrix() * scale), std::move(g),
-                 integration_for(cfg, 0.5 * cfg.material.diameter, 1e7), CellControl::fixed(), threads);
+                 integration_for(cfg, 0.5 * cfg.material.diameter, 1e7), CellControl{}, threads);
   sim.run(200);
   return sim;
 }

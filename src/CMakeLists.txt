@@ -16,8 +16,9 @@ add_library(packwave::core ALIAS packwave_core)
 packwave_module(geometry SOURCES geometry/periodic_cell.cpp geometry/neighbor_list.cpp geometry/space_filling.cpp
                 DEPS packwave::core OpenMP::OpenMP_CXX)
 packwave_module(contact SOURCES contact/hertz_mindlin.cpp DEPS packwave::core)
-packwave_module(dynamics SOURCES dynamics/grains.cpp dynamics/cell_control.cpp
-                dynamics/simulation.cpp dynamics/equilibrium.cpp
+packwave_module(dynamics SOURCES dynamics/grains.cpp dynamics/cell_control.cpp dynamics/contact_table.cpp
+                dynamics/contact_view.cpp dynamics/force_pass.cpp dynamics/simulation.cpp dynamics/time_step.cpp
+                dynamics/reference_forces.cpp dynamics/equilibrium.cpp
                 DEPS packwave::geometry packwave::contact fmt::fmt OpenMP::OpenMP_CXX)
 packwave_module(analysis SOURCES analysis/packing_stats.cpp DEPS packwave::dynamics)
 packwave_module(protocols SOURCES protocols/granular_gas.cpp protocols/compression.cpp protocols/mixing.cpp protocols/preparation.cpp protocols/pressure_path.cpp

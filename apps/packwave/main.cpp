@@ -221,8 +221,8 @@ struct ModuliOptions {
 
 int cmd_moduli(const ModuliOptions& o, const Common& common) {
   Config cfg = load_common(common);
-  if (o.no_geometric) cfg.elasticity.geometric = false;
-  if (o.no_tangential) cfg.elasticity.tangential = false;
+  if (o.no_geometric) cfg.elasticity.stiffness.geometric = false;
+  if (o.no_tangential) cfg.elasticity.stiffness.tangential = false;
   PackingFormat fmt_in;
   const Simulation sim = read_packing(o.file, cfg, static_cast<int>(cfg.run.threads), &fmt_in);
   const PackingStats s = packing_stats(sim);
@@ -232,7 +232,7 @@ int cmd_moduli(const ModuliOptions& o, const Common& common) {
   if (common.json) {
     JsonObject j = moduli_json(m);
     j.add("file", o.file).add("pressure", s.pressure).add("phi", s.phi).add("z", s.z).add("z_star", s.z_star)
-        .add("geometric", cfg.elasticity.geometric).add("tangential", cfg.elasticity.tangential);
+        .add("geometric", cfg.elasticity.stiffness.geometric).add("tangential", cfg.elasticity.stiffness.tangential);
     if (probe) {
       JsonObject p;
       p.add("converged", probe->converged)
@@ -240,7 +240,7 @@ int cmd_moduli(const ModuliOptions& o, const Common& common) {
           .add("B", bulk_modulus_of(probe->stiffness))
           .add("G", shear_modulus_of(probe->stiffness))
           .add_matrix("C", probe->stiffness)
-          .add("strain", cfg.elasticity.probe_strain)
+          .add("strain", cfg.elasticity.probe.strain)
           .add("steps", probe->steps);
       j.add("probe", p);
     }
@@ -298,7 +298,7 @@ std::optional<double> parse_number(const std::string& text) {
   return std::nullopt;
 }
 
-CellControl parse_axis_control(const std::string& spec, CellControl base) {
+CellDrive parse_axis_control(const std::string& spec, CellDrive base) {
   std::stringstream ss(spec);
   std::string item;
   int axis = 0;
@@ -333,19 +333,16 @@ int cmd_run(const RunOptions& o, const Common& common) {
   if (o.friction) sim.set_friction(*o.friction, false);
   if (o.dt) sim.set_time_step(*o.dt);
   CellControl control = sim.control();
-  control.max_inertia_number = cfg.cell.max_inertia_number;
-  control.mass_factor = cfg.cell.mass_factor;
-  control.damping_ratio = cfg.cell.damping_ratio;
-  control.deviatoric_damping_ratio = cfg.cell.deviatoric_damping_ratio;
+  control.law = cfg.cell.law;
   if (o.pressure) {
-    control.mode = {AxisControl::Stress, AxisControl::Stress, AxisControl::Stress};
-    control.target_stress = Vec3::Constant(*o.pressure);
+    control.drive.mode = {AxisControl::Stress, AxisControl::Stress, AxisControl::Stress};
+    control.drive.target_stress = Vec3::Constant(*o.pressure);
   }
   if (o.strain_rate) {
-    control.mode = {AxisControl::Strain, AxisControl::Strain, AxisControl::Strain};
-    control.prescribed_rate = Mat3::Identity() * *o.strain_rate;
+    control.drive.mode = {AxisControl::Strain, AxisControl::Strain, AxisControl::Strain};
+    control.drive.prescribed_rate = Mat3::Identity() * *o.strain_rate;
   }
-  if (!o.axis_control.empty()) control = parse_axis_control(o.axis_control, control);
+  if (!o.axis_control.empty()) control.drive = parse_axis_control(o.axis_control, control.drive);
   sim.set_control(control);
 
   cli::Progress progress(common.json);

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "dynamics/contact_view.hpp"
+
 namespace packwave {
 
 PackingStats packing_stats(const Simulation& sim, const PackingStatsOptions& options) {
@@ -14,29 +16,19 @@ PackingStats packing_stats(const Simulation& sim, const PackingStatsOptions& opt
   s.stress = sim.stress();
   s.pressure = sim.pressure();
 
-  const auto pairs = sim.neighbors().pairs();
-  const auto& law = sim.law();
-  std::vector<Index> touching;
+  // The force-carrying contacts (docs/physics.md, section 6): touching with F_N^e > 0.
+  std::vector<ContactView> touching;
+  for (const ContactView& c : touching_contacts(sim))
+    if (c.carries_force()) touching.push_back(c);
   std::vector<int> count(static_cast<size_t>(n), 0);
   double fsum = 0.0;
   Index sliding = 0;
-  std::vector<double> fne;
-  for (size_t p = 0; p < pairs.size(); ++p) {
-    const Vec3 r = sim.branch(pairs[p]);
-    const double ri = g.radius[pairs[p].i];
-    const double rj = g.radius[pairs[p].j];
-    const double h = ri + rj - r.norm();
-    if (h <= 0.0) continue;
-    const double f = law.normal_force(ri * rj / (ri + rj), h);
-    touching.push_back(static_cast<Index>(p));
-    fne.push_back(f);
-    fsum += f;
-    ++count[pairs[p].i];
-    ++count[pairs[p].j];
-    const Vec3 nrm = r.normalized();
-    s.fabric += nrm * nrm.transpose();
-    const double ft = sim.history()[p].tangential_force.norm();
-    if (law.friction > 0.0 && ft >= law.friction * f * (1.0 - 1e-9)) ++sliding;
+  for (const ContactView& c : touching) {
+    fsum += c.normal_elastic;
+    ++count[c.i];
+    ++count[c.j];
+    s.fabric += c.normal * c.normal.transpose();
+    if (c.sliding) ++sliding;
   }
   s.contacts = static_cast<Index>(touching.size());
   if (s.contacts > 0) {
@@ -50,7 +42,8 @@ PackingStats packing_stats(const Simulation& sim, const PackingStatsOptions& opt
 
   s.normal_force_histogram.assign(static_cast<size_t>(options.force_bins), 0);
   if (s.mean_normal_force > 0.0)
-    for (double f : fne) {
+    for (const ContactView& c : touching) {
+      const double f = c.normal_elastic;
       const int b = std::min(options.force_bins - 1,
                              static_cast<int>(f / s.mean_normal_force / options.force_bin_width));
       ++s.normal_force_histogram[b];
@@ -59,17 +52,17 @@ PackingStats packing_stats(const Simulation& sim, const PackingStatsOptions& opt
   // Rattlers: recursive removal of grains with fewer than min_contacts contacts,
   // with a work list over a per-grain adjacency (linear in the contact count).
   std::vector<Index> adj_begin(static_cast<size_t>(n) + 1, 0);
-  for (Index p : touching) {
-    ++adj_begin[pairs[p].i + 1];
-    ++adj_begin[pairs[p].j + 1];
+  for (const ContactView& c : touching) {
+    ++adj_begin[c.i + 1];
+    ++adj_begin[c.j + 1];
   }
   for (Index k = 0; k < n; ++k) adj_begin[k + 1] += adj_begin[k];
   std::vector<Index> adj(static_cast<size_t>(adj_begin[n]));
   {
     std::vector<Index> fill(adj_begin.begin(), adj_begin.end() - 1);
-    for (Index p : touching) {
-      adj[fill[pairs[p].i]++] = pairs[p].j;
-      adj[fill[pairs[p].j]++] = pairs[p].i;
+    for (const ContactView& c : touching) {
+      adj[fill[c.i]++] = c.j;
+      adj[fill[c.j]++] = c.i;
     }
   }
   s.rattler.assign(static_cast<size_t>(n), 0);
@@ -94,8 +87,8 @@ PackingStats packing_stats(const Simulation& sim, const PackingStatsOptions& opt
   }
   Index rattlers = 0;
   for (char r : s.rattler) rattlers += r;
-  for (Index p : touching)
-    if (!s.rattler[pairs[p].i] && !s.rattler[pairs[p].j]) ++s.backbone_contacts;
+  for (const ContactView& c : touching)
+    if (!s.rattler[c.i] && !s.rattler[c.j]) ++s.backbone_contacts;
   if (n > 0) {
     s.x0 = double(rattlers) / double(n);
     s.z = 2.0 * double(s.backbone_contacts) / double(n);

@@ -1,7 +1,7 @@
-// Packing measurements of an equilibrium state (MODEL.md section 6).
+// Packing measurements of an equilibrium state (docs/physics.md, section 6).
 //
 //   Phi   = sum of grain volumes / V
-//   a contact is force-carrying when F_N^e > 0, i.e. h > 0
+//   a contact is force-carrying when F_N^e > 0, i.e. h > 0 (dynamics/contact_view.hpp)
 //   rattlers: grains that carry no force. *Choice*: a grain with fewer than
 //     `min_contacts` (default 2) force-carrying contacts cannot carry force in
 //     equilibrium; such grains are removed recursively (their contacts do not

@@ -98,6 +98,47 @@ Field boolean(std::string key, std::string doc, Acc acc) {
   return bound(plain(std::move(key), ValueType::Boolean, std::move(doc)), acc, &ConfigValue::boolean);
 }
 
+/// The fields of a struct that declares its parameters (core/parameter.hpp),
+/// as keys "section.name" of the struct `acc` maps a Config to.
+template <class Struct, class Acc>
+void add_declared(std::vector<Field>& schema, const std::string& section, Acc acc) {
+  Struct defaults{};
+  Struct::parameters(defaults, [&](auto& member, const ParameterSpec& spec) {
+    using T = std::remove_cvref_t<decltype(member)>;
+    const ValueType type = std::is_same_v<T, bool> ? ValueType::Boolean
+                           : std::is_integral_v<T> ? ValueType::Integer
+                                                   : ValueType::Real;
+    Field f = numeric(section + "." + spec.name, type, spec.unit, spec.doc,
+                      Range{spec.min, spec.max, spec.min_exclusive, spec.max_exclusive});
+    const std::string name = spec.name;
+    // Each accessor finds its member by name in the struct's own list.
+    auto with_member = [acc, name](auto& config, auto&& use) {
+      Struct::parameters(acc(config), [&](auto& m, const ParameterSpec& sp) {
+        if (name == sp.name) use(m);
+      });
+    };
+    f.set = [with_member](Config& c, const ConfigValue& v) {
+      with_member(c, [&](auto& m) {
+        using M = std::remove_cvref_t<decltype(m)>;
+        if constexpr (std::is_same_v<M, bool>) m = v.boolean;
+        else if constexpr (std::is_integral_v<M>) m = static_cast<M>(v.integer);
+        else m = v.real;
+      });
+    };
+    f.get = [with_member](const Config& c) {
+      ConfigValue v;
+      with_member(c, [&](const auto& m) {
+        using M = std::remove_cvref_t<decltype(m)>;
+        if constexpr (std::is_same_v<M, bool>) v.boolean = m;
+        else if constexpr (std::is_integral_v<M>) v.integer = static_cast<std::int64_t>(m);
+        else v.real = m;
+      });
+      return v;
+    };
+    schema.push_back(std::move(f));
+  });
+}
+
 std::vector<Field> make_schema() {
   std::vector<Field> s;
   // [material]
@@ -153,19 +194,7 @@ std::vector<Field> make_schema() {
                    "(numerical accelerator of the approach to rest; choice)",
                    kNonNegative, [](auto& c) -> auto& { return c.integration.global_damping; }));
   // [cell]
-  s.push_back(real("cell.max_inertia_number", "-", "cap I_max on the strain rate of the cell, eps_dot <= I_max sqrt(a P / m)",
-                   Range{0.0, 1.0, true, false}, [](auto& c) -> auto& { return c.cell.max_inertia_number; }));
-  s.push_back(real("cell.mass_factor", "-", "inertia of the cell in units of the inertia of the sample", kPositive,
-                   [](auto& c) -> auto& { return c.cell.mass_factor; }));
-  s.push_back(real("cell.damping_ratio", "-",
-                   "damping of the cell's changes of volume (the mean strain rate of its stress axes) as a fraction "
-                   "of critical",
-                   kNonNegative,
-                   [](auto& c) -> auto& { return c.cell.damping_ratio; }));
-  s.push_back(real("cell.deviatoric_damping_ratio", "-",
-                   "damping of the changes of shape of the cell (the stress axes' strain rates about their mean), as a "
-                   "fraction of the same critical damping, on compression paths and runs",
-                   kNonNegative, [](auto& c) -> auto& { return c.cell.deviatoric_damping_ratio; }));
+  add_declared<CellLaw>(s, "cell", [](auto& c) -> auto& { return c.cell.law; });
   s.push_back(real("cell.assembly_deviatoric_damping_ratio", "-",
                    "the same during the assemblies of the procedures (from the gas, and the final compression of C), "
                    "where the packing is near jamming and far softer in shear than in compression",
@@ -214,18 +243,18 @@ std::vector<Field> make_schema() {
                       Range{0.0, 1e15}, [](auto& c) -> auto& { return c.mixing.plateau_window; }));
   // [elasticity]
   s.push_back(boolean("elasticity.tangential", "include the tangential stiffness K_T in the stiffness matrix",
-                      [](auto& c) -> auto& { return c.elasticity.tangential; }));
+                      [](auto& c) -> auto& { return c.elasticity.stiffness.tangential; }));
   s.push_back(boolean("elasticity.geometric",
                       "include the geometric term of the pre-existing normal forces (relative order h/a)",
-                      [](auto& c) -> auto& { return c.elasticity.geometric; }));
+                      [](auto& c) -> auto& { return c.elasticity.stiffness.geometric; }));
   s.push_back(real("elasticity.floppy_tolerance", "-",
                    "a grain's own stiffness eigenvalue below this fraction of its largest is a floppy mode",
-                   Range{0.0, 1.0, true, true}, [](auto& c) -> auto& { return c.elasticity.floppy_tolerance; }));
+                   Range{0.0, 1.0, true, true}, [](auto& c) -> auto& { return c.elasticity.stiffness.floppy_tolerance; }));
   s.push_back(real("elasticity.probe_strain", "-", "amplitude of the strain probes (packwave moduli --probe)",
-                   Range{0.0, 1e-3, true, false}, [](auto& c) -> auto& { return c.elasticity.probe_strain; }));
+                   Range{0.0, 1e-3, true, false}, [](auto& c) -> auto& { return c.elasticity.probe.strain; }));
   s.push_back(real("elasticity.probe_tolerance", "-",
                    "the probes relax until every net force is below this times a^2 P", Range{0.0, 1e-2, true, false},
-                   [](auto& c) -> auto& { return c.elasticity.probe_tolerance; }));
+                   [](auto& c) -> auto& { return c.elasticity.probe.force_tolerance; }));
   // [study]
   s.push_back(text_list("study.procedures", "procedures of the study (C also prepares the A state of its seed)",
                         {"A", "B", "C", "D"}, [](auto& c) -> auto& { return c.study.procedures; }));

@@ -12,6 +12,9 @@
 #include "contact/hertz_mindlin.hpp"
 #include "core/material.hpp"
 #include "dynamics/equilibrium.hpp"
+#include "elasticity/stiffness.hpp"
+#include "elasticity/strain_probe.hpp"
+#include "protocols/mixing.hpp"
 #include "io/state_file.hpp"
 
 namespace packwave {
@@ -34,13 +37,17 @@ struct IntegrationConfig {
   double global_damping = 0.3;
 };
 
+/// [cell]: the library's cell law (paths and runs), and the damping of the
+/// shape changes during the assemblies of the procedures (near jamming).
 struct CellConfig {
-  double max_inertia_number = 1e-3;  ///< I_max [-]
-  double mass_factor = 1.0;          ///< cell inertia / sample inertia [-]
-  double damping_ratio = 1.0;        ///< fraction of critical damping of the cell [-]
-  double deviatoric_damping_ratio = 1.0;  ///< same, for the shape changes of the cell [-]
-  /// The same during the assemblies of the procedures (near jamming) [-].
-  double assembly_deviatoric_damping_ratio = 0.1;
+  CellLaw law;
+  double assembly_deviatoric_damping_ratio = 0.1;  ///< [-]
+  /// The law of the assemblies: `law` with the assembly damping of the shape changes.
+  [[nodiscard]] CellLaw assembly_law() const {
+    CellLaw l = law;
+    l.deviatoric_damping_ratio = assembly_deviatoric_damping_ratio;
+    return l;
+  }
 };
 
 struct PreparationConfig {
@@ -54,20 +61,20 @@ struct PreparationConfig {
   std::int64_t check_interval = 200;
 };
 
-struct MixingConfig {
-  double dilation = 1.005;       ///< lambda of procedure C [-]
-  double velocity = 1.0;         ///< r.m.s. agitation velocity per component [m/s]
-  double msd_target = 1.0;       ///< mean square displacement to reach [a^2]
-  std::int64_t max_steps = 2'000'000;
-  std::int64_t plateau_window = 100000;  ///< steps; 0 disables the plateau criterion
-};
+/// [mixing]: the library's MixingParams, with the configuration's default step
+/// budget (its time-step factor and seed come from [integration] and
+/// [preparation] in preparation_plan()).
+inline MixingParams default_mixing() {
+  MixingParams m;
+  m.max_steps = 2'000'000;
+  return m;
+}
 
+/// [elasticity]: the library's stiffness options (its thread count comes from
+/// [run]) and strain-probe parameters (friction from [contact]).
 struct ElasticityConfig {
-  bool tangential = true;            ///< include K_T in the stiffness matrix
-  bool geometric = true;             ///< include the geometric term of the normal forces
-  double floppy_tolerance = 1e-8;    ///< grain-block eigenvalue / largest one below which a mode is floppy [-]
-  double probe_strain = 1e-6;        ///< amplitude of the strain probes [-]
-  double probe_tolerance = 1e-7;     ///< relaxation bound of the probes, |F| / (a^2 P) [-]
+  StiffnessOptions stiffness;
+  StrainProbeParams probe;
 };
 
 /// `packwave study` (a configuration file with a [study] section).
@@ -95,7 +102,7 @@ struct Config {
   CellConfig cell;
   EquilibriumTolerances equilibrium;
   PreparationConfig preparation;
-  MixingConfig mixing;
+  MixingParams mixing = default_mixing();
   ElasticityConfig elasticity;
   StudyConfig study;
   RunConfig run;

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "core/errors.hpp"
+#include "dynamics/time_step.hpp"
 #include "io/atomic_file.hpp"
 #include "io/lammps_data.hpp"
 #include "io/state_file.hpp"
@@ -37,10 +38,7 @@ Simulation make_gas_simulation(const Config& config, double friction) {
   const double r_min = *std::min_element(gas.radii.begin(), gas.radii.end());
   HertzMindlinParams law = config.contact_law();
   law.friction = friction;
-  CellControl control = CellControl::isotropic_pressure(p.pressure, config.cell.max_inertia_number);
-  control.mass_factor = config.cell.mass_factor;
-  control.damping_ratio = config.cell.damping_ratio;
-  control.deviatoric_damping_ratio = config.cell.assembly_deviatoric_damping_ratio;
+  const CellControl control{CellDrive::isotropic_pressure(p.pressure), config.cell.assembly_law()};
   return Simulation(config.material, law, gas.cell, Grains::make(config.material, gas.radii, gas.reduced),
                     integration_for(config, r_min, p.pressure), control,
                     static_cast<int>(config.run.threads));
@@ -57,12 +55,8 @@ PreparationPlan preparation_plan(const Config& config, Protocol protocol) {
   plan.settings = step_settings(config, r_min, p0);
   // The assemblies damp the shape changes of the cell less than the paths do
   // (docs/model_choices.md, stress control of the cell).
-  plan.settings.compression.cell_deviatoric_damping_ratio = config.cell.assembly_deviatoric_damping_ratio;
-  plan.mixing.dilation = config.mixing.dilation;
-  plan.mixing.velocity = config.mixing.velocity;
-  plan.mixing.msd_target = config.mixing.msd_target;
-  plan.mixing.max_steps = config.mixing.max_steps;
-  plan.mixing.plateau_window = config.mixing.plateau_window;
+  plan.settings.compression.cell_law = config.cell.assembly_law();
+  plan.mixing = config.mixing;
   plan.mixing.dt_factor = config.integration.dt_factor;
   plan.mixing.seed = static_cast<std::uint64_t>(config.preparation.seed);
   return plan;
@@ -81,10 +75,7 @@ StepSettings step_settings(const Config& config, double min_radius, double press
 CompressionParams compression_for(const Config& config, double pressure) {
   CompressionParams cp;
   cp.pressure = pressure;
-  cp.max_inertia_number = config.cell.max_inertia_number;
-  cp.cell_mass_factor = config.cell.mass_factor;
-  cp.cell_damping_ratio = config.cell.damping_ratio;
-  cp.cell_deviatoric_damping_ratio = config.cell.deviatoric_damping_ratio;
+  cp.cell_law = config.cell.law;
   cp.tolerances = config.equilibrium;
   cp.max_steps = config.preparation.max_steps;
   cp.check_interval = config.preparation.check_interval;
@@ -113,7 +104,7 @@ Simulation read_packing_unchecked(const std::filesystem::path& path, const Confi
   local.material = material;
   const double r_min = *std::min_element(lp.radius.begin(), lp.radius.end());
   Simulation sim(material, local.contact_law(), lp.cell, grains_from_lammps(lp),
-                 integration_for(local, r_min, config.preparation.pressure), CellControl::fixed(),
+                 integration_for(local, r_min, config.preparation.pressure), CellControl{},
                  threads);
   validate_packing(sim, path.string(), config.validation);
   return sim;
@@ -135,18 +126,13 @@ Simulation read_packing(const std::filesystem::path& path, const Config& config,
 }
 
 StiffnessOptions stiffness_options(const Config& config) {
-  StiffnessOptions o;
-  o.tangential = config.elasticity.tangential;
-  o.geometric = config.elasticity.geometric;
-  o.floppy_tolerance = config.elasticity.floppy_tolerance;
+  StiffnessOptions o = config.elasticity.stiffness;
   o.threads = static_cast<int>(config.run.threads);
   return o;
 }
 
 StrainProbeParams probe_params(const Config& config) {
-  StrainProbeParams p;
-  p.strain = config.elasticity.probe_strain;
-  p.force_tolerance = config.elasticity.probe_tolerance;
+  StrainProbeParams p = config.elasticity.probe;
   p.friction = config.contact.friction;
   return p;
 }

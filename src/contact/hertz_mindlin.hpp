@@ -1,5 +1,5 @@
 // Simplified Hertz-Mindlin contact with Coulomb friction and normal viscous
-// damping (MODEL.md section 2; Agnolin & Roux, Phys. Rev. E 76, 061302 (2007),
+// damping (docs/physics.md, section 2; Agnolin & Roux, Phys. Rev. E 76, 061302 (2007),
 // section II and appendix A).
 //
 // For grains i, j with radii R_i, R_j, branch vector r_ij (from i to j),
@@ -164,6 +164,15 @@ struct LawOutput {
   decltype(T{} < T{}) sliding;
 };
 
+/// The touching predicate: grains at branch vector r [m] with radii summing to
+/// `radius_sum` [m] touch when |r| < R_i + R_j (h > 0), tested on the squares.
+/// It is the one test of contact: the force pass, the law and every consumer of
+/// the contacts (dynamics/contact_view.hpp) use it. sqrt(x^2) = x in IEEE
+/// arithmetic, so a touching pair has h = R_i + R_j - |r| >= 0.
+[[nodiscard, gnu::always_inline]] inline bool touching(const Vec3& r, double radius_sum) {
+  return r.squaredNorm() < radius_sum * radius_sum;
+}
+
 /// R* = R_i R_j / (R_i + R_j), and m* likewise: the one expression of each.
 [[nodiscard, gnu::always_inline]] inline double reduced_radius(double ri, double rj) { return ri * rj / (ri + rj); }
 [[nodiscard, gnu::always_inline]] inline double reduced_mass(double mi, double mj) { return mi * mj / (mi + mj); }
@@ -287,7 +296,7 @@ template <class T>
                                                                      const ContactHistory& previous, double dt) {
   ContactResult out;
   const double rsum = k.radius_i + k.radius_j;
-  if (k.branch.squaredNorm() >= rsum * rsum) return out;  // not touching: history forgotten
+  if (!touching(k.branch, rsum)) return out;  // not touching: history forgotten
   const LawOutput<double> r = hertz_mindlin_touching(law, law_input(k, previous), dt);
   out.touching = true;
   out.overlap = r.overlap;

@@ -1,8 +1,11 @@
-// Control of the periodic cell (MODEL.md section 3).
+// Control of the periodic cell (docs/physics.md, section 3).
 //
-// The cell deforms with a velocity gradient L (dH/dt = L H). Each diagonal
-// component is either strain-controlled (L_aa prescribed) or stress-controlled;
-// off-diagonal components are always prescribed (zero for the isotropic work).
+// The cell deforms with a velocity gradient L (dH/dt = L H). What drives it
+// (CellDrive) is kept apart from how it responds (CellLaw):
+//   - the drive says, per diagonal component, whether it is strain-controlled
+//     (L_aa prescribed) or stress-controlled (sigma_aa driven to a target);
+//     off-diagonal components are always prescribed (zero for isotropic work);
+//   - the law is the damped equation of the stress axes and its parameters.
 //
 // Stress-control law (a *choice*, documented in docs/model_choices.md): a damped
 // Parrinello-Rahman-like equation for the strain rate eps_dot_a = L_aa,
@@ -17,11 +20,12 @@
 // the estimated stiffness of the packing at the reference pressure:
 //     gamma_a = 2 damping_ratio sqrt(B_est / M_a) * clamp(sigma_aa / sigma_target_a, 0, 1),
 //     B_est   = z Phi K_N(<F>) / (3 pi a),  <F> = pi a^2 P / (z Phi),  z = 6, Phi = 0.64
-// (the effective-medium bulk modulus of MODEL.md section 9). The last factor
-// switches the damping off while the sample is loose (a gas has no stiffness to
-// oscillate against, and a damped cell would compress it more slowly the larger
-// the cell, as 1 / l_a); it is full once the stress reaches the target. The strain rate is
-// capped so that the inertia number never exceeds I_max:
+// (the effective-medium bulk modulus of docs/physics.md, section 9). The last
+// factor switches the damping off while the sample is loose (a gas has no
+// stiffness to oscillate against, and a damped cell would compress it more
+// slowly the larger the cell, as 1 / l_a); it is full once the stress reaches
+// the target. The strain rate is capped so that the inertia number never
+// exceeds I_max:
 //     |eps_dot_a| <= I_max sqrt(a P_ref / m).
 // The damping term is integrated implicitly, so the law is stable for any gamma.
 //
@@ -33,37 +37,99 @@
 // so a damping critical for B overdamps the shape changes by ~sqrt(B / G) and the
 // last percent of stress anisotropy relaxes over tens of thousands of steps
 // (docs/model_choices.md). Equal ratios give the per-axis law above exactly.
+//
+// One step of the law is the pure function cell_velocity_gradient(): the
+// stress of the last force pass, the cell and the law in, the new L out.
 #pragma once
 
 #include <array>
 
 #include "core/material.hpp"
+#include "core/parameter.hpp"
 #include "core/types.hpp"
+#include "geometry/periodic_cell.hpp"
 
 namespace packwave {
 
 enum class AxisControl { Strain, Stress };
 
-struct CellControl {
+/// What drives the cell: per axis, strain or stress control, and the targets.
+struct CellDrive {
   std::array<AxisControl, 3> mode{AxisControl::Strain, AxisControl::Strain, AxisControl::Strain};
-  Vec3 target_stress = Vec3::Zero();          ///< sigma_target for stress axes [Pa]
-  Mat3 prescribed_rate = Mat3::Zero();        ///< L for strain axes and off-diagonals [1/s]
-  double max_inertia_number = 1e-3;           ///< I_max [-]
-  double mass_factor = 1.0;                   ///< cell inertia / sample inertia [-]
-  double damping_ratio = 1.0;                 ///< fraction of critical damping of the cell [-]
+  Vec3 target_stress = Vec3::Zero();    ///< sigma_target for stress axes [Pa]
+  Mat3 prescribed_rate = Mat3::Zero();  ///< L for strain axes and off-diagonals [1/s]
+
+  /// Isotropic pressure control at P [Pa].
+  static CellDrive isotropic_pressure(double pressure);
+  /// Fixed cell (all strain rates zero).
+  static CellDrive fixed() { return {}; }
+  [[nodiscard]] bool any_stress_axis() const;
+  /// Largest |target| over the stress axes [Pa] (0 without any).
+  [[nodiscard]] double largest_target() const;
+};
+
+/// How the cell responds to its drive: the parameters of the law of the header.
+struct CellLaw {
+  double max_inertia_number = 1e-3;  ///< I_max [-]
+  double mass_factor = 1.0;          ///< cell inertia / sample inertia [-]
+  double damping_ratio = 1.0;        ///< damping of the volume changes, fraction of critical [-]
   /// Damping of the shape changes (the rates of the stress axes about their
   /// mean), as a fraction of the same critical damping [-]; see the header.
   double deviatoric_damping_ratio = 1.0;
-  double reference_pressure = 0.0;            ///< P_ref for the cap and the tuning [Pa]; 0: max |target|
+  /// P_ref for the rate cap and the stiffness estimate [Pa]; 0: the largest |target|.
+  double reference_pressure = 0.0;
 
-  /// Isotropic pressure control at P [Pa].
-  static CellControl isotropic_pressure(double pressure, double max_inertia_number = 1e-3);
-  /// Fixed cell (all strain rates zero).
-  static CellControl fixed() { return {}; }
+  [[nodiscard]] double reference_pressure_for(const CellDrive& drive) const {
+    return reference_pressure > 0.0 ? reference_pressure : drive.largest_target();
+  }
 
-  [[nodiscard]] bool any_stress_axis() const;
-  [[nodiscard]] double effective_reference_pressure() const;
+  /// The declared parameters (core/parameter.hpp): [cell] of the configuration
+  /// and the cell law of state files.
+  template <class Self, class Visit>
+  static void parameters(Self& law, Visit&& visit) {
+    visit(law.max_inertia_number, ParameterSpec{"max_inertia_number", "-",
+                                                "cap I_max on the strain rate of the cell, eps_dot <= I_max sqrt(a P / m)",
+                                                0.0, 1.0, true, false});
+    visit(law.mass_factor, ParameterSpec{"mass_factor", "-", "inertia of the cell in units of the inertia of the sample",
+                                         0.0, kNoBound, true, false});
+    visit(law.damping_ratio,
+          ParameterSpec{"damping_ratio", "-",
+                        "damping of the cell's changes of volume (the mean strain rate of its stress axes) as a "
+                        "fraction of critical",
+                        0.0, kNoBound, false, false});
+    visit(law.deviatoric_damping_ratio,
+          ParameterSpec{"deviatoric_damping_ratio", "-",
+                        "damping of the changes of shape of the cell (the stress axes' strain rates about their "
+                        "mean), as a fraction of the same critical damping, on compression paths and runs",
+                        0.0, kNoBound, false, false});
+    visit(law.reference_pressure,
+          ParameterSpec{"reference_pressure", "Pa",
+                        "pressure that sets the rate cap and the stiffness estimate of the law; 0: the largest "
+                        "stress target",
+                        0.0, kNoBound, false, false});
+  }
 };
+
+/// The drive and the law together: what a simulation's cell obeys.
+struct CellControl {
+  CellDrive drive;
+  CellLaw law;
+};
+
+/// The scales of the law that depend only on the law, the drive and the
+/// material (computed when one of them changes, not at every step).
+struct CellLawScales {
+  double rate_cap = 0.0;       ///< |L_aa| bound from I_max [1/s]
+  double bulk_estimate = 0.0;  ///< B_est of the damping [Pa]
+};
+[[nodiscard]] CellLawScales cell_law_scales(const CellControl& control, const Material& material);
+
+/// One step of the law of the header: the velocity gradient after a step of
+/// dt [s], from the stress of the last force pass [Pa], the cell, the sample's
+/// mass [kg] and the previous velocity gradient [1/s].
+[[nodiscard]] Mat3 cell_velocity_gradient(const CellControl& control, const CellLawScales& scales,
+                                          const Mat3& stress, const PeriodicCell& cell, double sample_mass,
+                                          const Mat3& previous_rate, double dt);
 
 /// Mean contact force expected at pressure P in a dense packing, pi a^2 P / (z Phi)
 /// with z = 6 and Phi = 0.64 [N].

@@ -21,7 +21,7 @@ EquilibriumResiduals equilibrium_residuals(const Simulation& sim, double pressur
   EquilibriumResiduals r;
   r.force = std::sqrt(f2) / (a * a * pressure);
   r.torque = std::sqrt(t2) / (a * a * a * pressure);
-  const CellControl& c = sim.control();
+  const CellDrive& c = sim.control().drive;
   for (int ax = 0; ax < 3; ++ax)
     if (c.mode[ax] == AxisControl::Stress)
       r.stress = std::max(r.stress, std::abs(sim.stress()(ax, ax) - c.target_stress[ax]) / pressure);

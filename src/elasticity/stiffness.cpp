@@ -12,6 +12,7 @@
 #include <fmt/format.h>
 
 #include "analysis/packing_stats.hpp"
+#include "dynamics/contact_view.hpp"
 
 namespace packwave {
 
@@ -127,30 +128,18 @@ const char* moduli_status_name(ModuliStatus s) {
 
 std::vector<StiffnessContact> stiffness_contacts(const Simulation& sim, const StiffnessOptions& options) {
   std::vector<StiffnessContact> out;
-  const HertzMindlinParams& law = sim.law();
-  const Grains& g = sim.grains();
-  const double kt_ratio = options.tangential ? law.tangential_ratio() : 0.0;
-  for (const NeighborPair& p : sim.neighbors().pairs()) {
-    const Vec3 r = sim.branch(p);
-    const double ri = g.radius[p.i], rj = g.radius[p.j];
-    const double dist = r.norm();
-    const double h = ri + rj - dist;
-    if (!(h > 0.0)) continue;
+  for (const ContactView& v : touching_contacts(sim)) {
+    if (!v.carries_force()) continue;
     StiffnessContact c;
-    c.i = p.i;
-    c.j = p.j;
-    c.branch = r;
-    c.shift = p.shift;
-    const double r_star = ri * rj / (ri + rj);
-    c.normal_stiffness = law.normal_stiffness(r_star, h);
-    c.tangential_stiffness = kt_ratio * c.normal_stiffness;
-    c.normal_force = law.normal_force(r_star, h);
-    c.lever_i = ri;
-    c.lever_j = rj;
-    if (law.lever_arm == LeverArm::ContactPoint) {
-      c.lever_i -= 0.5 * h;
-      c.lever_j -= 0.5 * h;
-    }
+    c.i = v.i;
+    c.j = v.j;
+    c.branch = v.branch;
+    c.shift = v.shift;
+    c.normal_stiffness = v.normal_stiffness;
+    c.tangential_stiffness = options.tangential ? v.tangential_stiffness : 0.0;
+    c.normal_force = v.normal_elastic;
+    c.lever_i = v.lever_i;
+    c.lever_j = v.lever_j;
     out.push_back(c);
   }
   return out;

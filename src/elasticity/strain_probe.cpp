@@ -56,7 +56,7 @@ StrainProbeResult strain_probe_moduli(const Simulation& state, const StrainProbe
   Simulation base = state;
   const double a = base.material().diameter;
   const double p = std::abs(base.pressure());
-  base.set_control(CellControl::fixed());
+  base.set_drive(CellDrive::fixed());
   if (params.friction >= 0.0 && params.friction != base.law().friction) base.set_friction(params.friction, true);
   if (params.global_damping >= 0.0) base.set_global_damping(params.global_damping);
   base.compute_forces();
@@ -77,11 +77,11 @@ StrainProbeResult strain_probe_moduli(const Simulation& state, const StrainProbe
       Simulation sim = base;
       const Mat3 h0 = sim.cell().matrix();
       const double e = side == 0 ? params.strain : -params.strain;
-      CellControl ramp = CellControl::fixed();
+      CellDrive ramp = CellDrive::fixed();
       ramp.prescribed_rate = voigt_tensor(k, e) / (static_cast<double>(params.ramp_steps) * dt);
-      sim.set_control(ramp);
+      sim.set_drive(ramp);
       sim.run(params.ramp_steps);
-      sim.set_control(CellControl::fixed());
+      sim.set_drive(CellDrive::fixed());
       // Applied strain, read back from the cell: sym(H H0^-1) - I.
       const Mat3 f = sim.cell().matrix() * h0.inverse();
       const Mat3 eps = 0.5 * (f + f.transpose()) - Mat3::Identity();

@@ -1,98 +1,219 @@
 #include "io/state_file.hpp"
 
+#include <fmt/format.h>
+
 #include <cmath>
 #include <cstring>
-#include <fmt/format.h>
-#include <type_traits>
 
 #include "core/errors.hpp"
+#include "dynamics/contact_view.hpp"
 #include "io/atomic_file.hpp"
+#include "io/binary.hpp"
 
 namespace packwave {
 
 namespace {
 
+using binary::Reader;
+using binary::Writer;
+
 constexpr char kMagic[8] = {'P', 'K', 'W', 'S', 'T', 'A', 'T', 'E'};
-// Version 3 adds the cell's deviatoric damping ratio (versions 1 and 2: equal
-// to its damping ratio, the law they were written with). Version 2 keeps, per
-// pair, the normal force and the touching flag; version 1 kept the pair's force
-// and torques, from which both follow. All three are read.
-constexpr std::uint32_t kVersion = 3;
+constexpr std::uint32_t kVersion = 4;
 /// Magic, version and payload size.
 constexpr std::size_t kHeader = sizeof(kMagic) + sizeof(std::uint32_t) + sizeof(std::uint64_t);
+constexpr std::uint64_t kMaxCount = 1ULL << 31;
+constexpr const char* kMetaPrefix = "meta.";
 
-class Writer {
- public:
-  template <class T>
-  void put(const T& v) {
-    static_assert(std::is_trivially_copyable_v<T>);
-    buf_.append(reinterpret_cast<const char*>(&v), sizeof(T));
-  }
-  void put(const Vec3& v) {
-    for (int k = 0; k < 3; ++k) put(v[k]);
-  }
-  void put(const Mat3& m) {
-    for (int k = 0; k < 9; ++k) put(m.data()[k]);
-  }
-  template <class T>
-  void put_vector(const std::vector<T>& v) {
-    put(static_cast<std::uint64_t>(v.size()));
-    for (const auto& x : v) put(x);
-  }
-  std::string& str() { return buf_; }
-  void reserve(std::size_t bytes) { buf_.reserve(bytes); }
-
- private:
-  std::string buf_;
+/// Everything of a simulation that is a parameter rather than an array.
+struct Parameters {
+  Material material;
+  HertzMindlinParams law;
+  IntegrationParams integration;
+  CellControl control;
+  std::int64_t step = 0;
+  double time = 0.0;
 };
 
-class Reader {
- public:
-  Reader(std::string_view bytes, const std::string& source) : b_(bytes), source_(source) {}
-  template <class T>
-  T get(const char* field) {
-    static_assert(std::is_trivially_copyable_v<T>);
-    if (pos_ + sizeof(T) > b_.size())
-      throw InputError(fmt::format("{}: state file truncated while reading '{}' (byte {} of {})",
-                                   source_, field, pos_, b_.size()));
-    T v;
-    std::memcpy(&v, b_.data() + pos_, sizeof(T));
-    pos_ += sizeof(T);
-    return v;
-  }
-  double real(const char* field) {
-    const double v = get<double>(field);
-    if (!std::isfinite(v))
-      throw InputError(fmt::format("{}: state file holds a non-finite number in '{}'", source_, field));
-    return v;
-  }
-  Vec3 vec(const char* field) { return {real(field), real(field), real(field)}; }
-  Mat3 mat(const char* field) {
-    Mat3 m;
-    for (int k = 0; k < 9; ++k) m.data()[k] = real(field);
-    return m;
-  }
-  /// A count of elements of at least `bytes_each` bytes: checked against the
-  /// bytes that remain before anything is allocated (a corrupted count must
-  /// not become a huge allocation; found by fuzz/fuzz_state.cpp).
-  std::uint64_t count(const char* field, std::uint64_t max, std::uint64_t bytes_each) {
-    const auto n = get<std::uint64_t>(field);
-    if (n > max)
-      throw InputError(fmt::format("{}: state file field '{}' has count {} (at most {} expected)",
-                                   source_, field, n, max));
-    if (n * bytes_each > b_.size() - pos_)
-      throw InputError(fmt::format("{}: state file truncated: field '{}' counts {} elements, more than the {} "
-                                   "bytes left hold",
-                                   source_, field, n, b_.size() - pos_));
-    return n;
-  }
-  [[nodiscard]] bool at_end() const { return pos_ == b_.size(); }
+/// The one list of the keyed parameters of version 4, for the writer and the
+/// reader: adding a parameter of these structs is one line here (or, for the
+/// cell law, one line of CellLaw::parameters()).
+template <class P, class Visit>
+void visit_parameters(P& p, Visit&& v) {
+  v("material.diameter", p.material.diameter);
+  v("material.young_modulus", p.material.young_modulus);
+  v("material.poisson_ratio", p.material.poisson_ratio);
+  v("material.density", p.material.density);
+  v("contact.plane_strain_modulus", p.law.plane_strain_modulus);
+  v("contact.poisson_ratio", p.law.poisson_ratio);
+  v("contact.friction", p.law.friction);
+  v("contact.damping_ratio", p.law.damping_ratio);
+  v("contact.lever_arm", p.law.lever_arm);
+  v("integration.time_step", p.integration.time_step);
+  v("integration.skin", p.integration.skin);
+  v("integration.max_step_displacement", p.integration.max_step_displacement);
+  v("integration.free_grain_damping", p.integration.free_grain_damping);
+  v("integration.global_damping", p.integration.global_damping);
+  CellLaw::parameters(p.control.law, [&](auto& m, const ParameterSpec& s) { v(std::string("cell.") + s.name, m); });
+  v("drive.mode", p.control.drive.mode);
+  v("drive.target_stress", p.control.drive.target_stress);
+  v("drive.prescribed_rate", p.control.drive.prescribed_rate);
+  v("state.step", p.step);
+  v("state.time", p.time);
+}
 
- private:
-  std::string_view b_;
-  size_t pos_ = 0;
-  const std::string& source_;
+enum Kind : std::uint8_t { kReal = 0, kInteger = 1, kText = 2, kReals = 3 };
+
+struct Entry {
+  Kind kind = kReal;
+  double real = 0.0;
+  std::int64_t integer = 0;
+  std::string text;
+  std::vector<double> reals;
 };
+
+void put_entry(Writer& w, const std::string& key, const Entry& e) {
+  w.put_text(key);
+  w.put(static_cast<std::uint8_t>(e.kind));
+  switch (e.kind) {
+    case kReal: w.put(e.real); break;
+    case kInteger: w.put(e.integer); break;
+    case kText: w.put_text(e.text); break;
+    case kReals:
+      w.put(static_cast<std::uint32_t>(e.reals.size()));
+      for (double x : e.reals) w.put(x);
+      break;
+  }
+}
+
+/// Entry <-> value, for the types of visit_parameters().
+Entry entry_of(double v) { return {kReal, v}; }
+Entry entry_of(std::int64_t v) { return {kInteger, 0.0, v}; }
+Entry entry_of(LeverArm v) { return {kInteger, 0.0, static_cast<std::int64_t>(v)}; }
+Entry entry_of(const std::array<AxisControl, 3>& m) {
+  Entry e{kReals};
+  for (auto a : m) e.reals.push_back(a == AxisControl::Stress ? 1.0 : 0.0);
+  return e;
+}
+Entry entry_of(const Vec3& v) { return {kReals, 0.0, 0, {}, {v.x(), v.y(), v.z()}}; }
+Entry entry_of(const Mat3& m) { return {kReals, 0.0, 0, {}, std::vector<double>(m.data(), m.data() + 9)}; }
+
+[[noreturn]] void bad_entry(const std::string& source, const std::string& key, const char* expected) {
+  throw InputError(fmt::format("{}: state file entry '{}' is not {}", source, key, expected));
+}
+double finite(const Entry& e, const std::string& source, const std::string& key) {
+  if (e.kind != kReal || !std::isfinite(e.real)) bad_entry(source, key, "a finite number");
+  return e.real;
+}
+void take(const Entry& e, const std::string& src, const std::string& key, double& v) { v = finite(e, src, key); }
+void take(const Entry& e, const std::string& src, const std::string& key, std::int64_t& v) {
+  if (e.kind != kInteger) bad_entry(src, key, "an integer");
+  v = e.integer;
+}
+void take(const Entry& e, const std::string& src, const std::string& key, LeverArm& v) {
+  if (e.kind != kInteger || (e.integer != 0 && e.integer != 1)) bad_entry(src, key, "a lever arm (0 or 1)");
+  v = static_cast<LeverArm>(e.integer);
+}
+std::vector<double> finite_reals(const Entry& e, const std::string& src, const std::string& key, size_t n) {
+  if (e.kind != kReals || e.reals.size() != n) bad_entry(src, key, "an array of the right length");
+  for (double x : e.reals)
+    if (!std::isfinite(x)) bad_entry(src, key, "an array of finite numbers");
+  return e.reals;
+}
+void take(const Entry& e, const std::string& src, const std::string& key, std::array<AxisControl, 3>& m) {
+  const auto r = finite_reals(e, src, key, 3);
+  for (int a = 0; a < 3; ++a) {
+    if (r[a] != 0.0 && r[a] != 1.0) bad_entry(src, key, "three cell control modes (0 or 1)");
+    m[a] = r[a] == 1.0 ? AxisControl::Stress : AxisControl::Strain;
+  }
+}
+void take(const Entry& e, const std::string& src, const std::string& key, Vec3& v) {
+  const auto r = finite_reals(e, src, key, 3);
+  v = Vec3(r[0], r[1], r[2]);
+}
+void take(const Entry& e, const std::string& src, const std::string& key, Mat3& m) {
+  const auto r = finite_reals(e, src, key, 9);
+  for (int k = 0; k < 9; ++k) m.data()[k] = r[k];
+}
+
+Entry get_entry(Reader& r) {
+  Entry e;
+  const auto kind = r.get<std::uint8_t>("entry kind");
+  switch (kind) {
+    case kReal: e.real = r.get<double>("entry value"); break;
+    case kInteger: e.integer = r.get<std::int64_t>("entry value"); break;
+    case kText: e.text = r.text("entry value"); break;
+    case kReals: {
+      const auto n = r.get<std::uint32_t>("entry count");
+      if (n > 64) throw InputError(fmt::format("{}: state file entry of {} numbers (at most 64)", r.source(), n));
+      for (std::uint32_t k = 0; k < n; ++k) e.reals.push_back(r.get<double>("entry value"));
+      break;
+    }
+    default: throw InputError(fmt::format("{}: state file entry of unknown kind {}", r.source(), int(kind)));
+  }
+  e.kind = static_cast<Kind>(kind);
+  return e;
+}
+
+/// Versions 1-3: the parameters by position.
+Parameters read_positional(Reader& r, std::uint32_t version) {
+  Parameters p;
+  Material& m = p.material;
+  m.diameter = r.real("material.diameter");
+  m.young_modulus = r.real("material.young_modulus");
+  m.poisson_ratio = r.real("material.poisson_ratio");
+  m.density = r.real("material.density");
+  HertzMindlinParams& law = p.law;
+  law.plane_strain_modulus = r.real("law.plane_strain_modulus");
+  law.poisson_ratio = r.real("law.poisson_ratio");
+  law.friction = r.real("law.friction");
+  law.damping_ratio = r.real("law.damping_ratio");
+  const auto lever = r.get<std::int32_t>("law.lever_arm");
+  if (lever != 0 && lever != 1) throw InputError(r.source() + ": state file has an invalid lever arm");
+  law.lever_arm = static_cast<LeverArm>(lever);
+  IntegrationParams& ip = p.integration;
+  ip.time_step = r.real("integration.time_step");
+  ip.skin = r.real("integration.skin");
+  ip.max_step_displacement = r.real("integration.max_step_displacement");
+  ip.free_grain_damping = r.real("integration.free_grain_damping");
+  ip.global_damping = r.real("integration.global_damping");
+  CellDrive& d = p.control.drive;
+  CellLaw& c = p.control.law;
+  for (auto& mode : d.mode) {
+    const auto v = r.get<std::int32_t>("control.mode");
+    if (v != 0 && v != 1) throw InputError(r.source() + ": state file has an invalid cell control mode");
+    mode = static_cast<AxisControl>(v);
+  }
+  d.target_stress = r.vec("control.target_stress");
+  d.prescribed_rate = r.mat("control.prescribed_rate");
+  c.max_inertia_number = r.real("control.max_inertia_number");
+  c.mass_factor = r.real("control.mass_factor");
+  c.damping_ratio = r.real("control.damping_ratio");
+  // Versions 1 and 2: the shape changes were damped like the volume.
+  c.deviatoric_damping_ratio = version >= 3 ? r.real("control.deviatoric_damping_ratio") : c.damping_ratio;
+  c.reference_pressure = r.real("control.reference_pressure");
+  p.step = r.get<std::int64_t>("step");
+  p.time = r.real("time");
+  return p;
+}
+
+/// Version 4: the keyed section, each known key with the struct's default when missing.
+Parameters read_keyed(Reader& r, StateMetadata* metadata) {
+  std::map<std::string, Entry> entries;
+  const auto n = r.count("keyed entries", 1u << 20, 6);
+  for (std::uint64_t k = 0; k < n; ++k) {
+    std::string key = r.text("entry key");
+    entries[key] = get_entry(r);
+  }
+  Parameters p;
+  visit_parameters(p, [&](const std::string& key, auto& value) {
+    const auto it = entries.find(key);
+    if (it != entries.end()) take(it->second, r.source(), key, value);
+  });
+  if (metadata)
+    for (const auto& [key, e] : entries)
+      if (key.rfind(kMetaPrefix, 0) == 0 && e.kind == kText) (*metadata)[key.substr(5)] = e.text;
+  return p;
+}
 
 }  // namespace
 
@@ -105,47 +226,26 @@ std::uint64_t fnv1a64(std::string_view bytes) {
   return h;
 }
 
-std::string encode_state(const Simulation& sim) {
-  // The file is written into one buffer of its final size (header, payload,
-  // checksum): no doubling of the buffer and no copy of the payload, so that
-  // saving a state costs the engine about its own size once more in memory
-  // (docs/performance.md, memory per grain).
+std::string encode_state(const Simulation& sim, const StateMetadata& metadata) {
+  // The file is written into one buffer of about its final size (header,
+  // payload, checksum): no doubling of the buffer and no copy of the payload,
+  // so that saving a state costs the engine about its own size once more in
+  // memory (docs/performance.md, memory per grain).
   const auto n = static_cast<std::size_t>(sim.grains().size());
   const std::size_t np = sim.neighbors().pairs().size();
-  const std::size_t expected = 2048 + 8 * 8 + n * (3 * 8 + 6 * 24) + np * (11 + 32 + 9);
+  const std::size_t expected = 4096 + 8 * 8 + n * (3 * 8 + 6 * 24) + np * (11 + 32 + 9);
   Writer w;
   w.reserve(expected);
   w.str().append(kMagic, sizeof(kMagic));
   w.put(kVersion);
   w.put(std::uint64_t{0});  // the payload size, written below
-  const Material& m = sim.material();
-  w.put(m.diameter);
-  w.put(m.young_modulus);
-  w.put(m.poisson_ratio);
-  w.put(m.density);
-  const HertzMindlinParams& law = sim.law();
-  w.put(law.plane_strain_modulus);
-  w.put(law.poisson_ratio);
-  w.put(law.friction);
-  w.put(law.damping_ratio);
-  w.put(static_cast<std::int32_t>(law.lever_arm));
-  const IntegrationParams& ip = sim.integration();
-  w.put(ip.time_step);
-  w.put(ip.skin);
-  w.put(ip.max_step_displacement);
-  w.put(ip.free_grain_damping);
-  w.put(ip.global_damping);
-  const CellControl& c = sim.control();
-  for (auto mode : c.mode) w.put(static_cast<std::int32_t>(mode));
-  w.put(c.target_stress);
-  w.put(c.prescribed_rate);
-  w.put(c.max_inertia_number);
-  w.put(c.mass_factor);
-  w.put(c.damping_ratio);
-  w.put(c.deviatoric_damping_ratio);
-  w.put(c.reference_pressure);
-  w.put(static_cast<std::int64_t>(sim.step()));
-  w.put(sim.time());
+  Parameters p{sim.material(), sim.law(), sim.integration(), sim.control(), sim.step(), sim.time()};
+  std::vector<std::pair<std::string, Entry>> entries;
+  visit_parameters(p, [&](const std::string& key, const auto& value) { entries.emplace_back(key, entry_of(value)); });
+  for (const auto& [key, text] : metadata) entries.emplace_back(kMetaPrefix + key, Entry{kText, 0.0, 0, text});
+  w.put(static_cast<std::uint64_t>(entries.size()));
+  for (const auto& [key, e] : entries) put_entry(w, key, e);
+
   w.put(sim.cell().matrix());
   w.put(sim.velocity_gradient());
   w.put(sim.stress());
@@ -161,12 +261,12 @@ std::string encode_state(const Simulation& sim) {
   const NeighborList& list = sim.neighbors();
   const auto pairs = list.pairs();
   w.put(static_cast<std::uint64_t>(pairs.size()));
-  for (const auto& p : pairs) {
-    w.put(p.i);
-    w.put(p.j);
-    w.put(p.shift.x);
-    w.put(p.shift.y);
-    w.put(p.shift.z);
+  for (const auto& pr : pairs) {
+    w.put(pr.i);
+    w.put(pr.j);
+    w.put(pr.shift.x);
+    w.put(pr.shift.y);
+    w.put(pr.shift.z);
   }
   const auto s_ref = list.reference_positions();
   w.put(static_cast<std::uint64_t>(s_ref.size()));
@@ -175,14 +275,14 @@ std::string encode_state(const Simulation& sim) {
   w.put(list.skin());
   w.put(list.max_radius());
   w.put(static_cast<std::int64_t>(list.builds()));
-  for (const auto& h : sim.history()) {
+  const ContactTable& table = sim.contacts();
+  for (const auto& h : table.history) {
     w.put(h.tangential_force);
     w.put(h.tangential_stiffness);
   }
-  const PairForces& pf = sim.pair_forces();
-  for (size_t p = 0; p < pairs.size(); ++p) {
-    w.put(p < pf.normal_force.size() ? pf.normal_force[p] : 0.0);
-    w.put(static_cast<std::uint8_t>(p < pf.touching.size() ? pf.touching[p] : 0));
+  for (size_t k = 0; k < pairs.size(); ++k) {
+    w.put(k < table.normal_force.size() ? table.normal_force[k] : 0.0);
+    w.put(static_cast<std::uint8_t>(k < table.touching.size() ? table.touching[k] : 0));
   }
 
   std::string& out = w.str();
@@ -193,14 +293,14 @@ std::string encode_state(const Simulation& sim) {
 }
 
 Simulation decode_state(std::string_view bytes, const std::string& source, int threads,
-                        const StateValidation& validation) {
+                        const StateValidation& validation, StateMetadata* metadata) {
   if (bytes.size() < kHeader || std::memcmp(bytes.data(), kMagic, sizeof(kMagic)) != 0)
     throw InputError(source + ": not a packwave state file (expected the 'PKWSTATE' header)");
   Reader head(bytes.substr(sizeof(kMagic)), source);
   const auto version = head.get<std::uint32_t>("version");
   if (version < 1 || version > kVersion)
-    throw InputError(fmt::format("{}: state file version {} is not supported (expected {})", source,
-                                 version, kVersion));
+    throw InputError(fmt::format("{}: state file version {} is not supported (expected 1 to {})", source, version,
+                                 kVersion));
   const auto size = head.get<std::uint64_t>("payload size");
   if (bytes.size() != kHeader + size + sizeof(std::uint64_t))
     throw InputError(fmt::format("{}: state file is truncated or has trailing bytes ({} bytes, "
@@ -209,46 +309,14 @@ Simulation decode_state(std::string_view bytes, const std::string& source, int t
   const std::string_view payload = bytes.substr(kHeader, size);
   std::uint64_t stored;
   std::memcpy(&stored, bytes.data() + kHeader + size, sizeof(stored));
-  if (stored != fnv1a64(payload))
-    throw InputError(source + ": state file checksum mismatch: the file is corrupted");
+  if (stored != fnv1a64(payload)) throw InputError(source + ": state file checksum mismatch: the file is corrupted");
 
-  constexpr std::uint64_t kMaxCount = 1ULL << 31;
   Reader r(payload, source);
-  Material m;
-  m.diameter = r.real("material.diameter");
-  m.young_modulus = r.real("material.young_modulus");
-  m.poisson_ratio = r.real("material.poisson_ratio");
-  m.density = r.real("material.density");
-  HertzMindlinParams law;
-  law.plane_strain_modulus = r.real("law.plane_strain_modulus");
-  law.poisson_ratio = r.real("law.poisson_ratio");
-  law.friction = r.real("law.friction");
-  law.damping_ratio = r.real("law.damping_ratio");
-  const auto lever = r.get<std::int32_t>("law.lever_arm");
-  if (lever != 0 && lever != 1) throw InputError(source + ": state file has an invalid lever arm");
-  law.lever_arm = static_cast<LeverArm>(lever);
-  IntegrationParams ip;
-  ip.time_step = r.real("integration.time_step");
-  ip.skin = r.real("integration.skin");
-  ip.max_step_displacement = r.real("integration.max_step_displacement");
-  ip.free_grain_damping = r.real("integration.free_grain_damping");
-  ip.global_damping = r.real("integration.global_damping");
-  CellControl c;
-  for (auto& mode : c.mode) {
-    const auto v = r.get<std::int32_t>("control.mode");
-    if (v != 0 && v != 1) throw InputError(source + ": state file has an invalid cell control mode");
-    mode = static_cast<AxisControl>(v);
-  }
-  c.target_stress = r.vec("control.target_stress");
-  c.prescribed_rate = r.mat("control.prescribed_rate");
-  c.max_inertia_number = r.real("control.max_inertia_number");
-  c.mass_factor = r.real("control.mass_factor");
-  c.damping_ratio = r.real("control.damping_ratio");
-  c.deviatoric_damping_ratio = version >= 3 ? r.real("control.deviatoric_damping_ratio") : c.damping_ratio;
-  c.reference_pressure = r.real("control.reference_pressure");
+  if (metadata) metadata->clear();
+  const Parameters p = version >= 4 ? read_keyed(r, metadata) : read_positional(r, version);
   Simulation::Restore saved;
-  saved.step = static_cast<long>(r.get<std::int64_t>("step"));
-  saved.time = r.real("time");
+  saved.step = static_cast<long>(p.step);
+  saved.time = p.time;
   const Mat3 h = r.mat("cell");
   if (!(h.determinant() > 0.0) || !std::isfinite(h.determinant()))
     throw InputError(source + ": state file cell matrix is not a positive, finite volume");
@@ -284,13 +352,13 @@ Simulation decode_state(std::string_view bytes, const std::string& source, int t
   vecs(g.torque, "grains.torque", n);
   NeighborList::Snapshot snap;
   snap.pairs.resize(r.count("pairs", kMaxCount, 2 * sizeof(Index) + 3));
-  for (auto& p : snap.pairs) {
-    p.i = r.get<Index>("pairs.i");
-    p.j = r.get<Index>("pairs.j");
-    p.shift.x = r.get<std::int8_t>("pairs.shift");
-    p.shift.y = r.get<std::int8_t>("pairs.shift");
-    p.shift.z = r.get<std::int8_t>("pairs.shift");
-    if (p.i < 0 || p.j <= p.i || p.j >= static_cast<Index>(n))
+  for (auto& pr : snap.pairs) {
+    pr.i = r.get<Index>("pairs.i");
+    pr.j = r.get<Index>("pairs.j");
+    pr.shift.x = r.get<std::int8_t>("pairs.shift");
+    pr.shift.y = r.get<std::int8_t>("pairs.shift");
+    pr.shift.z = r.get<std::int8_t>("pairs.shift");
+    if (pr.i < 0 || pr.j <= pr.i || pr.j >= static_cast<Index>(n))
       throw InputError(source + ": state file pair list refers to grains out of range");
   }
   vecs(snap.reduced_at_build, "list.reduced_at_build", n);
@@ -298,43 +366,42 @@ Simulation decode_state(std::string_view bytes, const std::string& source, int t
   snap.skin = r.real("list.skin");
   snap.max_radius = r.real("list.max_radius");
   snap.builds = static_cast<long>(r.get<std::int64_t>("list.builds"));
-  saved.history.resize(snap.pairs.size());
-  for (auto& hist : saved.history) {
+  ContactTable& table = saved.contacts;
+  table.history.resize(snap.pairs.size());
+  for (auto& hist : table.history) {
     hist.tangential_force = r.vec("history.tangential_force");
     hist.tangential_stiffness = r.real("history.tangential_stiffness");
   }
-  saved.pair.normal_force.resize(snap.pairs.size());
-  saved.pair.touching.resize(snap.pairs.size());
-  for (size_t p = 0; p < snap.pairs.size(); ++p) {
+  table.normal_force.resize(snap.pairs.size());
+  table.touching.resize(snap.pairs.size());
+  for (size_t k = 0; k < snap.pairs.size(); ++k) {
     if (version == 1) {
       // F_N = (F_T - f_i) . n, touching when h > 0, from the version-1 force.
       const Vec3 f = r.vec("pair.force_on_i");
       (void)r.vec("pair.torque_i");
       (void)r.vec("pair.torque_j");
-      const NeighborPair& pr = snap.pairs[p];
+      const NeighborPair& pr = snap.pairs[k];
       const Vec3 b = h * (g.reduced[pr.j] + pr.shift.as_vec() - g.reduced[pr.i]);
-      const double rsum = g.radius[pr.i] + g.radius[pr.j];
-      const bool touching = b.squaredNorm() < rsum * rsum;
-      saved.pair.touching[p] = touching ? 1 : 0;
-      saved.pair.normal_force[p] = touching ? (saved.history[p].tangential_force - f).dot(b.normalized()) : 0.0;
+      const bool touches = touching(b, g.radius[pr.i] + g.radius[pr.j]);
+      table.touching[k] = touches ? 1 : 0;
+      table.normal_force[k] = touches ? (table.history[k].tangential_force - f).dot(b.normalized()) : 0.0;
     } else {
-      saved.pair.normal_force[p] = r.real("pair.normal_force");
+      table.normal_force[k] = r.real("pair.normal_force");
       const auto t = r.get<std::uint8_t>("pair.touching");
       if (t > 1) throw InputError(source + ": state file has an invalid touching flag");
-      saved.pair.touching[p] = t;
+      table.touching[k] = t;
     }
   }
   if (!r.at_end()) throw InputError(source + ": state file has unexpected trailing data");
   saved.list = std::move(snap);
 
-  Simulation sim = Simulation::restore(m, law, PeriodicCell(h), std::move(g), ip, c,
+  Simulation sim = Simulation::restore(p.material, p.law, PeriodicCell(h), std::move(g), p.integration, p.control,
                                        std::move(saved), threads);
   validate_packing(sim, source, validation);
   return sim;
 }
 
-void validate_packing(const Simulation& sim, const std::string& source,
-                      const StateValidation& validation) {
+void validate_packing(const Simulation& sim, const std::string& source, const StateValidation& validation) {
   const Grains& g = sim.grains();
   for (Index k = 0; k < g.size(); ++k) {
     if (!(g.radius[k] > 0.0) || !(g.mass[k] > 0.0) || !(g.inertia[k] > 0.0))
@@ -343,35 +410,32 @@ void validate_packing(const Simulation& sim, const std::string& source,
                                    source, k, g.radius[k], g.mass[k]));
   }
   const Material& m = sim.material();
-  if (!(m.young_modulus > 0.0) || !(m.poisson_ratio > -1.0 && m.poisson_ratio < 0.5) ||
-      !(m.density > 0.0) || !(m.diameter > 0.0))
+  if (!(m.young_modulus > 0.0) || !(m.poisson_ratio > -1.0 && m.poisson_ratio < 0.5) || !(m.density > 0.0) ||
+      !(m.diameter > 0.0))
     throw InputError(source + ": material parameters out of range");
   // Overlaps: search all pairs within contact with a fresh list (the stored one
   // might not cover every pair if the file was edited).
   std::vector<Vec3> s(g.reduced.begin(), g.reduced.end());
   NeighborList list;
   list.build(sim.cell(), s, g.radius, 0.0);
-  const Mat3& h = sim.cell().matrix();
-  for (const auto& p : list.pairs()) {
-    const double rsum = g.radius[p.i] + g.radius[p.j];
-    const double d = (h * (s[p.j] + p.shift.as_vec() - s[p.i])).norm();
-    const double rmin = std::min(g.radius[p.i], g.radius[p.j]);
-    if (rsum - d > validation.max_overlap * rmin)
+  for (const ContactView& c : touching_contacts(sim.cell(), s, g.radius, sim.law(), list.pairs(), nullptr)) {
+    const double rmin = std::min(g.radius[c.i], g.radius[c.j]);
+    if (c.overlap > validation.max_overlap * rmin)
       throw InputError(fmt::format(
           "{}: grains {} and {} overlap by {:.3g} of the smaller radius (at most {} allowed): the "
           "packing is not a sane granular state",
-          source, p.i, p.j, (rsum - d) / rmin, validation.max_overlap));
+          source, c.i, c.j, c.overlap / rmin, validation.max_overlap));
   }
 }
 
-void save_state(const std::filesystem::path& path, const Simulation& sim) {
-  write_file_atomically(path, encode_state(sim));
+void save_state(const std::filesystem::path& path, const Simulation& sim, const StateMetadata& metadata) {
+  write_file_atomically(path, encode_state(sim, metadata));
 }
 
-Simulation load_state(const std::filesystem::path& path, int threads,
-                      const StateValidation& validation) {
+Simulation load_state(const std::filesystem::path& path, int threads, const StateValidation& validation,
+                      StateMetadata* metadata) {
   const std::string bytes = read_file(path);
-  return decode_state(bytes, path.string(), threads, validation);
+  return decode_state(bytes, path.string(), threads, validation, metadata);
 }
 
 }  // namespace packwave

@@ -4,6 +4,7 @@
 
 #include <type_traits>
 
+#include "dynamics/contact_view.hpp"
 #include "io/atomic_file.hpp"
 
 namespace packwave {
@@ -47,12 +48,9 @@ std::string format_vtk_grains(const Simulation& sim) {
   const Grains& g = sim.grains();
   const auto n = static_cast<size_t>(g.size());
   std::vector<int> contacts(n, 0);
-  for (const auto& p : sim.neighbors().pairs()) {
-    const double rsum = g.radius[p.i] + g.radius[p.j];
-    if (sim.branch(p).squaredNorm() < rsum * rsum) {
-      ++contacts[p.i];
-      ++contacts[p.j];
-    }
+  for (const ContactView& c : touching_contacts(sim)) {
+    ++contacts[c.i];
+    ++contacts[c.j];
   }
   std::string s = header(n, n);
   s += "<Points>\n" + vector_array("position", n, [&](size_t k) { return sim.cell().to_cartesian(g.reduced[k]); }) +
@@ -73,32 +71,21 @@ std::string format_vtk_grains(const Simulation& sim) {
 
 std::string format_vtk_contacts(const Simulation& sim) {
   const Grains& g = sim.grains();
-  const auto pairs = sim.neighbors().pairs();
-  std::vector<size_t> touching;
-  for (size_t p = 0; p < pairs.size(); ++p) {
-    const double rsum = g.radius[pairs[p].i] + g.radius[pairs[p].j];
-    if (sim.branch(pairs[p]).squaredNorm() < rsum * rsum) touching.push_back(p);
-  }
+  const std::vector<ContactView> touching = touching_contacts(sim);
   const size_t m = touching.size();
   std::string s = header(2 * m, m);
   s += "<Points>\n" + vector_array("position", 2 * m, [&](size_t k) {
-         const auto& p = pairs[touching[k / 2]];
-         const Vec3 xi = sim.cell().to_cartesian(g.reduced[p.i]);
-         return k % 2 == 0 ? xi : Vec3(xi + sim.branch(p));
+         const ContactView& c = touching[k / 2];
+         const Vec3 xi = sim.cell().to_cartesian(g.reduced[c.i]);
+         return k % 2 == 0 ? xi : Vec3(xi + c.branch);
        }) + "</Points>\n";
   s += "<Cells>\n";
   s += scalar_array("connectivity", "Int64", 2 * m, [](size_t k) { return k; });
   s += scalar_array("offsets", "Int64", m, [](size_t k) { return 2 * (k + 1); });
   s += scalar_array("types", "UInt8", m, [](size_t) { return 3; });  // VTK_LINE
   s += "</Cells>\n<CellData Scalars=\"normal_force\">\n";
-  s += scalar_array("normal_force", "Float64", m, [&](size_t k) {
-    const auto& p = pairs[touching[k]];
-    const double ri = g.radius[p.i], rj = g.radius[p.j];
-    return sim.law().normal_force(ri * rj / (ri + rj), ri + rj - sim.branch(p).norm());
-  });
-  s += scalar_array("tangential_force", "Float64", m, [&](size_t k) {
-    return sim.history()[touching[k]].tangential_force.norm();
-  });
+  s += scalar_array("normal_force", "Float64", m, [&](size_t k) { return touching[k].normal_elastic; });
+  s += scalar_array("tangential_force", "Float64", m, [&](size_t k) { return touching[k].tangential_force.norm(); });
   s += "</CellData>\n";
   return s + kFooter;
 }

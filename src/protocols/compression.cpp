@@ -4,11 +4,7 @@ namespace packwave {
 
 CompressionOutcome compress_to_equilibrium(Simulation& sim, const CompressionParams& params,
                                            const CompressionProgress& progress) {
-  CellControl control = CellControl::isotropic_pressure(params.pressure, params.max_inertia_number);
-  control.mass_factor = params.cell_mass_factor;
-  control.damping_ratio = params.cell_damping_ratio;
-  control.deviatoric_damping_ratio = params.cell_deviatoric_damping_ratio;
-  sim.set_control(control);
+  sim.set_control({CellDrive::isotropic_pressure(params.pressure), params.cell_law});
 
   CompressionOutcome out;
   while (true) {

@@ -1,10 +1,10 @@
 // Compression to static equilibrium under an isotropic pressure
-// (MODEL.md sections 4-5).
+// (docs/physics.md, sections 4-5).
 //
 // The cell is put under isotropic stress control at the target pressure P with
 // the strain rate capped by the inertia number I_max; the simulation advances in
 // chunks of `check_interval` steps, and after each chunk the equilibrium
-// residuals of MODEL.md section 4 are evaluated. The run ends when all of them
+// residuals of docs/physics.md, section 4 are evaluated. The run ends when all of them
 // are below their tolerances (equilibrium = true) or when the step budget is
 // spent (equilibrium = false, with the residuals reached): a state is never
 // reported as equilibrated unless the criterion holds.
@@ -20,10 +20,7 @@ namespace packwave {
 
 struct CompressionParams {
   double pressure = 1e4;               ///< target isotropic pressure P [Pa]
-  double max_inertia_number = 1e-3;    ///< I_max [-]
-  double cell_mass_factor = 1.0;       ///< see cell_control.hpp [-]
-  double cell_damping_ratio = 1.0;     ///< see cell_control.hpp [-]
-  double cell_deviatoric_damping_ratio = 1.0;  ///< see cell_control.hpp [-]
+  CellLaw cell_law;                    ///< the cell's response (dynamics/cell_control.hpp)
   EquilibriumTolerances tolerances;
   long max_steps = 2'000'000;          ///< step budget
   long check_interval = 200;           ///< steps between equilibrium checks

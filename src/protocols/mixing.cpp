@@ -8,7 +8,7 @@ namespace packwave {
 
 MixingOutcome dilate_and_mix(Simulation& sim, const MixingParams& params, const MixingProgress& progress) {
   MixingOutcome out;
-  sim.set_control(CellControl::fixed());
+  sim.set_drive(CellDrive::fixed());
   sim.set_cell_matrix(sim.cell().matrix() * params.dilation);
   sim.reset_contacts();  // every contact opened: no history is kept
   HertzMindlinParams elastic = sim.law();
@@ -45,7 +45,7 @@ MixingOutcome dilate_and_mix(Simulation& sim, const MixingParams& params, const 
   out.time_step = std::min(dt, sim.integration().time_step);
   sim.set_time_step(out.time_step);
   sim.compute_forces();  // forces of the dilated state (none, contacts are open)
-  for (auto t : sim.pair_forces().touching) out.contacts_after_dilation += t;
+  for (auto t : sim.contacts().touching) out.contacts_after_dilation += t;
 
   // Mean square displacement from reduced-coordinate increments; the wrap of
   // a rebuild moves s by whole cell vectors, removed by rounding.

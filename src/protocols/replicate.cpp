@@ -71,7 +71,7 @@ Simulation replicate(const Simulation& sim, const std::array<int, 3>& times, int
     double normal_force;
     std::uint8_t touching;
   };
-  const PairForces& pf = sim.pair_forces();
+  const ContactTable& pf = sim.contacts();
   std::vector<Copy> copies;
   copies.reserve(static_cast<size_t>(tiles) * pairs.size());
   for (long t = 0; t < tiles; ++t) {
@@ -92,7 +92,7 @@ Simulation replicate(const Simulation& sim, const std::array<int, 3>& times, int
       cp.pair.j = rank[static_cast<size_t>(tb * n + q.j)];
       cp.pair.shift = {static_cast<std::int8_t>(m[0]), static_cast<std::int8_t>(m[1]),
                        static_cast<std::int8_t>(m[2])};
-      cp.history = sim.history()[p];
+      cp.history = pf.history[p];
       cp.normal_force = p < pf.normal_force.size() ? pf.normal_force[p] : 0.0;
       cp.touching = p < pf.touching.size() ? pf.touching[p] : 0;
       if (cp.pair.i > cp.pair.j) {
@@ -118,12 +118,12 @@ Simulation replicate(const Simulation& sim, const std::array<int, 3>& times, int
   saved.list.max_radius = list.max_radius();
   saved.list.builds = list.builds();
   saved.list.pairs.reserve(copies.size());
-  saved.history.reserve(copies.size());
+  saved.contacts.history.reserve(copies.size());
   for (const Copy& c : copies) {
     saved.list.pairs.push_back(c.pair);
-    saved.history.push_back(c.history);
-    saved.pair.normal_force.push_back(c.normal_force);
-    saved.pair.touching.push_back(c.touching);
+    saved.contacts.history.push_back(c.history);
+    saved.contacts.normal_force.push_back(c.normal_force);
+    saved.contacts.touching.push_back(c.touching);
   }
   return Simulation::restore(sim.material(), sim.law(), PeriodicCell(h), std::move(out), sim.integration(),
                              sim.control(), std::move(saved), threads);

@@ -37,7 +37,7 @@ TEST(Energy, ElasticFrictionlessGasConservesEnergy) {
   for (int chunk = 0; chunk < 200; ++chunk) {
     sim.run(100);
     worst = std::max(worst, std::abs(total_energy(sim) - e0) / e0);
-    for (auto t : sim.pair_forces().touching) contacts_sampled += t;
+    for (auto t : sim.contacts().touching) contacts_sampled += t;
   }
   // ~4 contacts at any instant, each lasting ~50 steps: >1000 collisions in all.
   EXPECT_GT(contacts_sampled, 400);

@@ -56,14 +56,14 @@ Impact simulate(double v0, double zeta, double dt) {
   ip.time_step = dt;
   ip.skin = 0.1 * kA;
   Simulation sim(kGlass, test::law_of(kGlass, 0.0, zeta), PeriodicCell::cubic(edge), std::move(g), ip,
-                 CellControl::fixed());
+                 CellControl{});
   Impact out;
   long touching_steps = 0;
   bool started = false;
   for (int step = 0; step < 1000000; ++step) {
     sim.run(1);
     const double f = sim.grains().force[0].norm();
-    const bool touching = !sim.pair_forces().touching.empty() && sim.pair_forces().touching[0];
+    const bool touching = !sim.contacts().touching.empty() && sim.contacts().touching[0];
     if (touching) {
       started = true;
       ++touching_steps;

@@ -5,6 +5,7 @@
 
 #include <cmath>
 
+#include "dynamics/reference_forces.hpp"
 #include "analysis/packing_stats.hpp"
 #include "config/setup.hpp"
 #include "protocols/mixing.hpp"

@@ -7,6 +7,7 @@
 
 #include <cmath>
 
+#include "dynamics/reference_forces.hpp"
 #include "analysis/packing_stats.hpp"
 #include "config/setup.hpp"
 #include "dynamics/equilibrium.hpp"
@@ -20,7 +21,7 @@ TEST(StressControl, CompressionReachesEquilibriumAtTheTargetPressure) {
   cfg.preparation.seed = 2;
   Simulation sim = make_gas_simulation(cfg, 0.3);
   const double p = cfg.preparation.pressure;
-  const double cap = cfg.material.strain_rate_for_inertia(cfg.cell.max_inertia_number, p);
+  const double cap = cfg.material.strain_rate_for_inertia(cfg.cell.law.max_inertia_number, p);
   double worst_rate = 0.0;
   const CompressionOutcome out = compress_to_equilibrium(sim, compression_for(cfg, p),
                                                          [&](const Simulation& s, const EquilibriumResiduals&) {
@@ -51,8 +52,8 @@ TEST(StressControl, MixedControlHoldsTheStrainAxis) {
   cfg.preparation.grains = 80;
   Simulation sim = make_gas_simulation(cfg, 0.3);
   const double lz = sim.cell().matrix()(2, 2);
-  CellControl c = CellControl::isotropic_pressure(1e4);
-  c.mode[2] = AxisControl::Strain;
+  CellControl c{CellDrive::isotropic_pressure(1e4), {}};
+  c.drive.mode[2] = AxisControl::Strain;
   sim.set_control(c);
   sim.run(300000);
   EXPECT_EQ(sim.cell().matrix()(2, 2), lz);
@@ -79,17 +80,18 @@ TEST(StressControl, ShapeChangesHaveTheirOwnDamping) {
   const double p = 1e4;
   for (double deviatoric : {1.0, 0.1}) {
     Simulation sim = make_gas_simulation(cfg, 0.3);
-    CellControl c = CellControl::isotropic_pressure(p, 1.0);
-    c.target_stress = Vec3(-0.101 * p, -0.1 * p, -0.099 * p);
-    c.reference_pressure = p;
-    c.deviatoric_damping_ratio = deviatoric;
+    CellControl c{CellDrive::isotropic_pressure(p), {}};
+    c.law.max_inertia_number = 1.0;
+    c.drive.target_stress = Vec3(-0.101 * p, -0.1 * p, -0.099 * p);
+    c.law.reference_pressure = p;
+    c.law.deviatoric_damping_ratio = deviatoric;
     sim.set_control(c);
     double mass = 0.0;
     for (double m : sim.grains().mass) mass += m;
     const double dt = sim.integration().time_step;
     auto cell_mass = [&](int a) {
       const double len = sim.cell().matrix().col(a).norm();
-      return c.mass_factor * mass / sim.cell().volume() * len * len;
+      return c.law.mass_factor * mass / sim.cell().volume() * len * len;
     };
     const double b_est = expected_bulk_modulus(cfg.material, p);
     const double gamma_dev = 2.0 * deviatoric * std::sqrt(b_est / cell_mass(0));
@@ -100,11 +102,11 @@ TEST(StressControl, ShapeChangesHaveTheirOwnDamping) {
     Vec3 g;
     Vec3 rate;
     for (int a = 0; a < 3; ++a) {
-      g[a] = -c.target_stress[a] / cell_mass(a);
+      g[a] = -c.drive.target_stress[a] / cell_mass(a);
       rate[a] = sim.velocity_gradient()(a, a);
     }
     const double mean_g = g.mean();
-    const double gamma = 2.0 * c.damping_ratio * std::sqrt(b_est / cell_mass(0));
+    const double gamma = 2.0 * c.law.damping_ratio * std::sqrt(b_est / cell_mass(0));
     EXPECT_NEAR(rate.mean(), mean_g / gamma, 2e-3 * mean_g / gamma) << "deviatoric ratio " << deviatoric;
     const double gamma_dev_now = 2.0 * deviatoric * std::sqrt(b_est / cell_mass(0));
     const double scale = std::abs(g[0] - mean_g) / gamma_dev_now;  // the largest departure

@@ -37,7 +37,7 @@ Simulation fcc_lattice(const Material& m, const HertzMindlinParams& law, int cel
   ip.time_step = dt;
   ip.skin = 0.05 * m.diameter;
   return Simulation(m, law, PeriodicCell::cubic(c * cells), Grains::make(m, radii, s), ip,
-                    CellControl::fixed(), threads);
+                    CellControl{}, threads);
 }
 
 Simulation dense_random(const Material& m, const HertzMindlinParams& law, Index n, double phi,
@@ -59,7 +59,7 @@ Simulation dense_random(const Material& m, const HertzMindlinParams& law, Index 
   IntegrationParams ip;
   ip.time_step = 2e-9;
   ip.skin = 0.1 * m.diameter;
-  return Simulation(m, law, PeriodicCell(h), std::move(g), ip, CellControl::fixed(), threads);
+  return Simulation(m, law, PeriodicCell(h), std::move(g), ip, CellControl{}, threads);
 }
 
 Mat3 sheared_shape() {

@@ -60,9 +60,9 @@ TEST(Replicate, EveryCopyFeelsTheForceOfItsOriginal) {
   const std::vector<Index> of = originals(small, big, k);
   double f_scale = 0.0;  // the mean contact normal force sets the scale of the forces
   Index contacts = 0;
-  for (size_t p = 0; p < small.pair_forces().normal_force.size(); ++p)
-    if (small.pair_forces().touching[p]) {
-      f_scale += small.pair_forces().normal_force[p];
+  for (size_t p = 0; p < small.contacts().normal_force.size(); ++p)
+    if (small.contacts().touching[p]) {
+      f_scale += small.contacts().normal_force[p];
       ++contacts;
     }
   ASSERT_GT(contacts, 300);

@@ -5,6 +5,7 @@
 
 #include <cstring>
 
+#include "dynamics/reference_forces.hpp"
 #include "support/packings.hpp"
 
 using namespace packwave;

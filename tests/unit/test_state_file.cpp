@@ -6,6 +6,7 @@
 #include <filesystem>
 
 #include "core/errors.hpp"
+#include "io/atomic_file.hpp"
 #include "io/state_file.hpp"
 #include "support/packings.hpp"
 
@@ -17,8 +18,8 @@ const Material kGlass = test::glass();
 
 Simulation running_packing() {
   Simulation sim = test::dense_random(kGlass, test::law_of(kGlass, 0.3, 0.98), 300, 0.57, 5, 1e-2, 50.0);
-  CellControl c = CellControl::isotropic_pressure(1e6);
-  c.deviatoric_damping_ratio = 0.25;  // its own damping of the shape changes, which the file must keep
+  CellControl c{CellDrive::isotropic_pressure(1e6), {}};
+  c.law.deviatoric_damping_ratio = 0.25;  // its own damping of the shape changes, which the file must keep
   sim.set_control(c);
   sim.run(200);
   return sim;
@@ -56,11 +57,40 @@ TEST(StateFile, SavedFileLoadsBack) {
   long touching = 0;
   for (Index p = 0; p < static_cast<Index>(sim.neighbors().pairs().size()); ++p) {
     const PairContact a = sim.pair_contact(p), b = back.pair_contact(p);
-    touching += sim.pair_forces().touching[p];
+    touching += sim.contacts().touching[p];
     ASSERT_EQ(std::memcmp(&a, &b, sizeof(PairContact)), 0) << "pair " << p;
   }
   EXPECT_GT(touching, 0);
   std::filesystem::remove(path);
+}
+
+/// The bytes of a state file with a new payload (size and checksum redone).
+std::string with_payload(const std::string& file, std::uint32_t version, const std::string& payload) {
+  constexpr size_t kHeader = 8 + 4 + 8;
+  std::string out = file.substr(0, kHeader);
+  const std::uint64_t size = payload.size();
+  std::memcpy(out.data() + 8, &version, sizeof(version));
+  std::memcpy(out.data() + 12, &size, sizeof(size));
+  const std::uint64_t sum = fnv1a64(payload);
+  out += payload;
+  out.append(reinterpret_cast<const char*>(&sum), sizeof(sum));
+  return out;
+}
+
+const std::string kFixture = std::string(PACKWAVE_TEST_DATA) + "/v3_D60.pwstate";
+
+TEST(StateFile, VersionThreeFileLoadsAndConvertsExactly) {
+  // tests/data/v3_D60.pwstate was written by the version-3 writer (packwave of
+  // December 2026, `packwave prepare --protocol D`, 60 grains, seed 2). It
+  // loads, and its version-4 encoding decodes to the same simulation.
+  const Simulation v3 = load_state(kFixture);
+  EXPECT_EQ(v3.grains().size(), 60);
+  const std::string v4 = encode_state(v3);
+  const Simulation back = decode_state(v4, "v4.pwstate");
+  EXPECT_EQ(encode_state(back), v4);
+  EXPECT_TRUE(same_bits(back.grains().reduced, v3.grains().reduced));
+  EXPECT_TRUE(same_bits(back.contacts().history, v3.contacts().history));
+  EXPECT_EQ(back.control().law.deviatoric_damping_ratio, v3.control().law.deviatoric_damping_ratio);
 }
 
 TEST(StateFile, VersionTwoFileLoadsWithTheDampingItWasWrittenWith) {
@@ -68,27 +98,45 @@ TEST(StateFile, VersionTwoFileLoadsWithTheDampingItWasWrittenWith) {
   // (8 bytes after the cell's damping ratio, at byte 240 of the payload: the
   // material, law, integration and control fields before it). It was written
   // by a build whose cell damped its shape changes with damping_ratio.
-  const Simulation sim = running_packing();
-  const std::string v3 = encode_state(sim);
+  const std::string v3 = read_file(kFixture);
+  const Simulation sim = decode_state(v3, "v3.pwstate");
   constexpr size_t kHeader = 8 + 4 + 8;
-  constexpr size_t kOffset = kHeader + 4 * 8 + (4 * 8 + 4) + 5 * 8 + (3 * 4 + 3 * 8 + 9 * 8) + 3 * 8;
+  constexpr size_t kOffset = 4 * 8 + (4 * 8 + 4) + 5 * 8 + (3 * 4 + 3 * 8 + 9 * 8) + 3 * 8;
   double stored = 0.0;
-  std::memcpy(&stored, v3.data() + kOffset, sizeof(double));
-  ASSERT_EQ(stored, 0.25);  // the layout assumed here is the writer's
+  std::memcpy(&stored, v3.data() + kHeader + kOffset, sizeof(double));
+  ASSERT_EQ(stored, sim.control().law.deviatoric_damping_ratio);  // the layout assumed here is the writer's
+  ASSERT_NE(sim.control().law.deviatoric_damping_ratio, sim.control().law.damping_ratio);
   std::string payload = v3.substr(kHeader, v3.size() - kHeader - 8);
-  payload.erase(kOffset - kHeader, sizeof(double));
-  std::string v2 = v3.substr(0, kHeader);
-  const std::uint32_t version = 2;
-  const std::uint64_t size = payload.size();
-  std::memcpy(v2.data() + 8, &version, sizeof(version));
-  std::memcpy(v2.data() + 12, &size, sizeof(size));
-  const std::uint64_t sum = fnv1a64(payload);
-  v2 += payload;
-  v2.append(reinterpret_cast<const char*>(&sum), sizeof(sum));
-  const Simulation old = decode_state(v2, "v2.pwstate");
-  EXPECT_EQ(old.control().deviatoric_damping_ratio, sim.control().damping_ratio);
-  EXPECT_EQ(old.control().damping_ratio, sim.control().damping_ratio);
+  payload.erase(kOffset, sizeof(double));
+  const Simulation old = decode_state(with_payload(v3, 2, payload), "v2.pwstate");
+  EXPECT_EQ(old.control().law.deviatoric_damping_ratio, sim.control().law.damping_ratio);
+  EXPECT_EQ(old.control().law.damping_ratio, sim.control().law.damping_ratio);
   EXPECT_TRUE(same_bits(old.grains().reduced, sim.grains().reduced));
+}
+
+TEST(StateFile, KeyedParametersAreReadByNameWithDefaults) {
+  // Version 4 holds its parameters by name: remove the entry of one (as a file
+  // written before that parameter existed would lack it) and the reader takes
+  // the struct's default; the metadata round-trips.
+  const Simulation sim = running_packing();
+  const std::string file = encode_state(sim, {{"note", "kept"}});
+  StateMetadata meta;
+  (void)decode_state(file, "meta.pwstate", 1, {}, &meta);
+  EXPECT_EQ(meta.at("note"), "kept");
+  const std::string key = "cell.deviatoric_damping_ratio";
+  constexpr size_t kHeader = 8 + 4 + 8;
+  std::string payload = file.substr(kHeader, file.size() - kHeader - 8);
+  const size_t at = payload.find(key);
+  ASSERT_NE(at, std::string::npos);
+  payload.erase(at - 4, 4 + key.size() + 1 + 8);  // length, key, kind, value
+  std::uint64_t count = 0;
+  std::memcpy(&count, payload.data(), sizeof(count));
+  --count;
+  std::memcpy(payload.data(), &count, sizeof(count));
+  const Simulation back = decode_state(with_payload(file, 4, payload), "older.pwstate");
+  EXPECT_EQ(back.control().law.deviatoric_damping_ratio, CellLaw{}.deviatoric_damping_ratio);
+  EXPECT_EQ(back.control().law.damping_ratio, sim.control().law.damping_ratio);
+  EXPECT_TRUE(same_bits(back.grains().velocity, sim.grains().velocity));
 }
 
 TEST(StateFile, TruncatedFileIsRejected) {

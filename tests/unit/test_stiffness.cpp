@@ -155,7 +155,7 @@ TEST(Stiffness, AMechanismIsReportedAndRegularisedNotANaN) {
   ip.skin = 0.05 * a;
   const HertzMindlinParams law = test::law_of(m, 0.3, 0.98);
   const Simulation sim(m, law, PeriodicCell(h), Grains::make(m, std::vector<double>(s.size(), 0.5 * a), s), ip,
-                       CellControl::fixed());
+                       CellControl{});
   StiffnessOptions opt;
   opt.geometric = false;
   const Moduli mod = compute_moduli(sim, opt);
@@ -184,7 +184,7 @@ TEST(Stiffness, AFiniteClusterIsLeftOutAndAnEmptyNetworkSaysSo) {
   ip.skin = 0.05 * a;
   const std::vector<Vec3> s = {{0.5, 0.5, 0.5}, {0.5 + 0.99 * a / (5 * a), 0.5, 0.5}, {0.1, 0.1, 0.1}};
   const Simulation sim(m, test::law_of(m, 0.3, 0.98), PeriodicCell::cubic(5 * a),
-                       Grains::make(m, std::vector<double>(3, 0.5 * a), s), ip, CellControl::fixed());
+                       Grains::make(m, std::vector<double>(3, 0.5 * a), s), ip, CellControl{});
   const Moduli mod = compute_moduli(sim);
   EXPECT_EQ(mod.status, ModuliStatus::NoNetwork);
   EXPECT_FALSE(mod.message.empty());

@@ -1,0 +1,52 @@
+#include "dynamics/contact_view.hpp"
+
+#include "dynamics/simulation.hpp"
+
+namespace packwave {
+
+std::vector<ContactView> touching_contacts(const PeriodicCell& cell, std::span<const Vec3> reduced,
+                                           std::span<const double> radius, const HertzMindlinParams& law,
+                                           std::span<const NeighborPair> pairs, const ContactTable* table) {
+  std::vector<ContactView> out;
+  const Mat3& h = cell.matrix();
+  const double kt_ratio = law.tangential_ratio();
+  for (std::size_t p = 0; p < pairs.size(); ++p) {
+    const NeighborPair& pr = pairs[p];
+    const Vec3 r = h * (reduced[pr.j] + pr.shift.as_vec() - reduced[pr.i]);
+    const double ri = radius[pr.i], rj = radius[pr.j];
+    if (!touching(r, ri + rj)) continue;
+    ContactView c;
+    c.pair = static_cast<Index>(p);
+    c.i = pr.i;
+    c.j = pr.j;
+    c.shift = pr.shift;
+    c.branch = r;
+    c.distance = r.norm();
+    c.normal = r.normalized();
+    c.overlap = ri + rj - c.distance;
+    c.reduced_radius = ri * rj / (ri + rj);
+    c.normal_elastic = law.normal_force(c.reduced_radius, c.overlap);
+    c.normal_stiffness = law.normal_stiffness(c.reduced_radius, c.overlap);
+    c.tangential_stiffness = kt_ratio * c.normal_stiffness;
+    c.lever_i = ri;
+    c.lever_j = rj;
+    if (law.lever_arm == LeverArm::ContactPoint) {
+      c.lever_i -= 0.5 * c.overlap;
+      c.lever_j -= 0.5 * c.overlap;
+    }
+    if (table) {
+      c.normal_force = p < table->normal_force.size() ? table->normal_force[p] : 0.0;
+      c.tangential_force = table->history[p].tangential_force;
+      c.sliding = law.friction > 0.0 && c.tangential_force.norm() >= law.friction * c.normal_elastic * (1.0 - 1e-9);
+    }
+    out.push_back(c);
+  }
+  return out;
+}
+
+std::vector<ContactView> touching_contacts(const Simulation& sim) {
+  return touching_contacts(sim.cell(), sim.grains().reduced, sim.grains().radius, sim.law(), sim.neighbors().pairs(),
+                           &sim.contacts());
+}
+
+}  // namespace packwave

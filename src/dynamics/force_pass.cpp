@@ -1,0 +1,387 @@
+#include "dynamics/force_pass.hpp"
+
+#include <algorithm>
+#include <type_traits>
+
+#include "dynamics/diagonal_apply.hpp"
+
+namespace packwave {
+
+namespace {
+// Grains per block of the stress sum; fixed so that the sum does not depend on
+// the number of threads (thread ranges are whole blocks).
+constexpr Index kGrainBlock = 256;
+// Pairs ahead whose second grain's position the screening prefetches.
+constexpr Index kPrefetch = 16;
+// Below this many grains the grain data stays in a core's cache (L2) and the
+// prefetches only cost (5 % at 4000 grains); above, they save 15-40 %
+// (docs/performance.md, "Size").
+constexpr Index kPrefetchGrains = 16384;
+
+/// v_j - v_i + L r_ij: the one expression of the relative velocity.
+[[gnu::always_inline]] inline Vec3 relative_velocity(const Grains& g, const NeighborPair& p, const Vec3& r,
+                                                     const Mat3& L, bool diagonal) {
+  return g.velocity[p.j] - g.velocity[p.i] + apply(L, diagonal, r);
+}
+
+/// r_ij = x_j - x_i + H n, with x = H s the Cartesian positions of the pass:
+/// the one expression of the branch vector in the force pass, so that
+/// pair_branch() gets the same bits.
+struct Branches {
+  const Vec3* x;
+  const Vec3* image;
+  const std::uint8_t* code;
+  Mat3 h;
+  [[gnu::always_inline]] Vec3 operator()(const NeighborPair& p, Index k) const {
+    const Vec3 d = x[p.j] - x[p.i];
+    return code[k] != kNoImage ? Vec3(d + image[code[k]]) : Vec3(d + h * p.shift.as_vec());
+  }
+};
+
+/// The law's input for a pair of the force pass: as law_input() of a
+/// PairKinematics, with R* and m* from the contact table instead of two divisions.
+[[gnu::always_inline]] inline LawInput<double> pair_input(const Grains& g, const NeighborPair& p,
+                                                          const Vec3& r, const Mat3& L, bool diagonal,
+                                                          const std::array<double, 2>& reduced,
+                                                          const ContactHistory& h) {
+  return {lanes_of(r),
+          lanes_of(relative_velocity(g, p, r, L, diagonal)),
+          lanes_of(g.omega[p.i]),
+          lanes_of(g.omega[p.j]),
+          g.radius[p.i],
+          g.radius[p.j],
+          reduced[0],
+          reduced[1],
+          lanes_of(h.tangential_force),
+          h.tangential_stiffness};
+}
+
+/// A contact that opened: it forgets its history and its normal force.
+[[gnu::always_inline]] inline void forget(ContactHistory& history, double& normal_force) {
+  history = ContactHistory{};
+  normal_force = 0.0;
+}
+
+}  // namespace
+
+/// The constants of one pass, shared by its phases.
+struct ForcePass::Context {
+  const ForcePassInput& in;
+  Grains& grains;
+  ContactTable& table;
+  bool diagonal;
+  Branches branch;
+};
+
+void ForcePass::partition(std::span<const NeighborPair> pairs, Index n, int threads) {
+  threads_ = threads < 1 ? 1 : threads;
+  grains_ = n;
+  const auto np = static_cast<Index>(pairs.size());
+  pair_begin_by_grain_.assign(static_cast<size_t>(n) + 1, 0);
+  for (const NeighborPair& p : pairs) ++pair_begin_by_grain_[p.i + 1];
+  for (Index k = 0; k < n; ++k) pair_begin_by_grain_[k + 1] += pair_begin_by_grain_[k];
+
+  // Thread ranges: whole grain blocks, each thread starting at the first block
+  // boundary past its share t np / T of the pairs.
+  const int nt = threads_;
+  const Index nblocks = (n + kGrainBlock - 1) / kGrainBlock;
+  thread_grain_begin_.assign(static_cast<size_t>(nt) + 1, n);
+  thread_grain_begin_[0] = 0;
+  Index b = 0;
+  for (int t = 1; t < nt; ++t) {
+    const auto target = static_cast<Index>(std::int64_t(np) * t / nt);
+    while (b < nblocks && pair_begin_by_grain_[std::min(n, b * kGrainBlock)] < target) ++b;
+    thread_grain_begin_[t] = std::min(n, b * kGrainBlock);
+  }
+
+  // Cross pairs (second grain owned by a later thread), by owner of the first
+  // grain; then, for each thread, the cross pairs that reach its grains.
+  cross_.clear();
+  cross_begin_.assign(static_cast<size_t>(nt) + 1, 0);
+  for (int t = 0; t < nt; ++t) {
+    const Index g1 = thread_grain_begin_[t + 1];
+    for (Index p = pair_begin_by_grain_[thread_grain_begin_[t]]; p < pair_begin_by_grain_[g1]; ++p)
+      if (pairs[p].j >= g1) cross_.push_back(p);
+    cross_begin_[t + 1] = static_cast<Index>(cross_.size());
+  }
+  incoming_.clear();
+  incoming_begin_.assign(static_cast<size_t>(nt) + 1, 0);
+  for (int t = 0; t < nt; ++t) {
+    for (Index c = 0; c < static_cast<Index>(cross_.size()); ++c) {
+      const Index j = pairs[cross_[c]].j;
+      if (j >= thread_grain_begin_[t] && j < thread_grain_begin_[t + 1]) incoming_.push_back(c);
+    }
+    incoming_begin_[t + 1] = static_cast<Index>(incoming_.size());
+  }
+  cross_share_.resize(cross_.size());
+  screened_.resize(static_cast<size_t>(nt));
+  block_stress_.resize(static_cast<size_t>(nblocks));
+}
+
+void ForcePass::phase_a(const Context& c, int t) {
+  const auto pairs = c.in.pairs;
+  const HertzMindlinParams law = c.in.law;  // a local copy: no aliasing with the outputs
+  const Mat3 L = c.in.velocity_gradient;
+  const double dt = c.in.dt;
+  const Grains& g = c.grains;
+  ContactTable& table = c.table;
+  for (Index k = cross_begin_[t]; k < cross_begin_[t + 1]; ++k) {
+    const Index p = cross_[k];
+    const NeighborPair& pr = pairs[p];
+    CrossShare& share = cross_share_[k];
+    const Vec3 r = c.branch(pr, p);
+    const double rsum = g.radius[pr.i] + g.radius[pr.j];
+    if (!touching(r, rsum)) {  // no force, history forgotten
+      share.touching = 0;
+      if (table.touching[p]) forget(table.history[p], table.normal_force[p]);
+      table.touching[p] = 0;
+      continue;
+    }
+    PairKinematics kin;
+    kin.branch = r;
+    kin.relative_velocity = relative_velocity(g, pr, r, L, c.diagonal);
+    kin.omega_i = g.omega[pr.i];
+    kin.omega_j = g.omega[pr.j];
+    kin.radius_i = g.radius[pr.i];
+    kin.radius_j = g.radius[pr.j];
+    kin.reduced_mass = reduced_mass(g.mass[pr.i], g.mass[pr.j]);
+    const ContactResult res = hertz_mindlin(law, kin, table.history[p], dt);
+    share = {res.force_on_i, res.torque_i, res.torque_j, r, 1};
+    table.touching[p] = 1;
+    table.normal_force[p] = res.normal_total;
+    table.history[p] = res.history;
+  }
+}
+
+void ForcePass::phase_b(const Context& c, int t) {
+  const auto pairs = c.in.pairs;
+  const HertzMindlinParams law = c.in.law;  // a local copy: no aliasing with the outputs
+  const Mat3 L = c.in.velocity_gradient;
+  const double dt = c.in.dt;
+  const bool diagonal = c.diagonal;
+  Grains& g = c.grains;
+  ContactTable& table = c.table;
+  const Index g0 = thread_grain_begin_[t];
+  const Index g1 = thread_grain_begin_[t + 1];
+  for (Index k = g0; k < g1; ++k) {
+    g.force[k].setZero();
+    g.torque[k].setZero();
+    contact_count_[k] = 0;
+  }
+  // The shares of the cross pairs that reach this thread's grains come first in
+  // pair order (their first grain belongs to an earlier thread).
+  for (Index q = incoming_begin_[t]; q < incoming_begin_[t + 1]; ++q) {
+    const CrossShare& share = cross_share_[incoming_[q]];
+    if (!share.touching) continue;
+    const Index j = pairs[cross_[incoming_[q]]].j;
+    g.force[j] -= share.force_on_i;
+    g.torque[j] += share.torque_j;
+    ++contact_count_[j];
+  }
+
+  std::vector<Screened>& list = screened_[t];
+  const bool prefetch = g.size() > kPrefetchGrains;
+  Index cross_cursor = cross_begin_[t];
+  for (Index b0 = g0; b0 < g1; b0 += kGrainBlock) {
+    const Index b1 = std::min(g1, b0 + kGrainBlock);
+    const Index p0 = pair_begin_by_grain_[b0];
+    const Index p1 = pair_begin_by_grain_[b1];
+    // Screening: every pair is written to the list, and the list advances only
+    // past touching ones (no branch on the outcome).
+    list.resize(static_cast<size_t>(p1 - p0));
+    Index m = 0;
+    for (Index p = p0; p < p1; ++p) {
+      const NeighborPair& pr = pairs[p];
+      // In a large packing some second grains are far along the curve, out of
+      // cache: ask for the position of the pair kPrefetch ahead, and for what
+      // the law and the scatter will read of this pair's second grain.
+      if (prefetch) {
+        if (p + kPrefetch < p1) __builtin_prefetch(&position_[pairs[p + kPrefetch].j]);
+        __builtin_prefetch(&g.velocity[pr.j]);
+        __builtin_prefetch(&g.omega[pr.j]);
+        __builtin_prefetch(&g.force[pr.j], 1);
+        __builtin_prefetch(&g.torque[pr.j], 1);
+      }
+      if (pr.j >= g1) {  // cross pair, evaluated in phase A
+        const Index k = cross_cursor++;
+        list[m] = {p, k, cross_share_[k].branch};
+        m += cross_share_[k].touching;
+        continue;
+      }
+      const Vec3 r = c.branch(pr, p);
+      const bool touches = touching(r, g.radius[pr.i] + g.radius[pr.j]);
+      if (!touches && table.touching[p]) forget(table.history[p], table.normal_force[p]);
+      table.touching[p] = touches ? 1 : 0;
+      list[m] = {p, -1, r};
+      m += touches ? 1 : 0;
+    }
+    // The contact law on the touching pairs, kLanes at a time (a cross pair in a
+    // lane is computed and its result dropped: its share is already known),
+    // then added to the grains in pair order.
+    // The contact stress of the block, -sum f_i (x) r_ij, summed per lane (the
+    // lanes of a block are the same whatever the thread count), then over the
+    // lanes in lane order.
+    std::array<Lanes, 9> lane_stress;
+    lane_stress.fill(Lanes{} * 0.0);
+    // The pairs of a grain i as first grain are consecutive: its force, torque
+    // and count stay in registers while they last (the same additions in the
+    // same order as in memory, without a store and reload between them).
+    Index cur = -1;
+    Vec3 f_cur = Vec3::Zero();
+    Vec3 t_cur = Vec3::Zero();
+    int n_cur = 0;
+    auto flush = [&]() __attribute__((always_inline)) {
+      if (cur < 0) return;
+      g.force[cur] = f_cur;
+      g.torque[cur] = t_cur;
+      contact_count_[cur] = static_cast<std::uint16_t>(n_cur);
+    };
+    auto take = [&](Index i) __attribute__((always_inline)) {
+      if (i == cur) return;
+      flush();
+      cur = i;
+      f_cur = g.force[i];
+      t_cur = g.torque[i];
+      n_cur = contact_count_[i];
+    };
+    for (Index e0 = 0; e0 < m; e0 += kLanes) {
+      const int lanes = static_cast<int>(std::min<Index>(kLanes, m - e0));
+      LawInput<Lanes> in;
+      for (int l = 0; l < kLanes; ++l) {
+        const Screened& s = list[e0 + std::min(l, lanes - 1)];  // spare lanes repeat the last pair
+        set_lane(in, l,
+                 pair_input(g, pairs[s.pair], s.branch, L, diagonal, table.reduced[s.pair], table.history[s.pair]));
+      }
+      const LawOutput<Lanes> res = hertz_mindlin_touching(law, in, dt);
+      Vec3T<Lanes> f_stress = res.force_on_i;  // with the shares of cross pairs, spare lanes 0
+      for (int l = 0; l < kLanes; ++l)
+        if (l >= lanes) f_stress.x[l] = f_stress.y[l] = f_stress.z[l] = 0.0;
+      for (int l = 0; l < lanes; ++l) {
+        const Screened& s = list[e0 + l];
+        const NeighborPair& pr = pairs[s.pair];
+        take(pr.i);
+        if (s.cross >= 0) {
+          const CrossShare& share = cross_share_[s.cross];
+          f_cur += share.force_on_i;
+          t_cur += share.torque_i;
+          ++n_cur;
+          f_stress.x[l] = share.force_on_i.x();
+          f_stress.y[l] = share.force_on_i.y();
+          f_stress.z[l] = share.force_on_i.z();
+          continue;
+        }
+        const Vec3 f(res.force_on_i.x[l], res.force_on_i.y[l], res.force_on_i.z[l]);
+        f_cur += f;
+        t_cur += Vec3(res.torque_i.x[l], res.torque_i.y[l], res.torque_i.z[l]);
+        ++n_cur;
+        g.force[pr.j] -= f;  // j > i: never the grain in registers
+        g.torque[pr.j] += Vec3(res.torque_j.x[l], res.torque_j.y[l], res.torque_j.z[l]);
+        ++contact_count_[pr.j];
+        table.normal_force[s.pair] = res.normal_total[l];
+        ContactHistory& hist = table.history[s.pair];
+        hist.tangential_force = {res.tangential_force.x[l], res.tangential_force.y[l], res.tangential_force.z[l]};
+        hist.tangential_stiffness = res.tangential_stiffness[l];
+      }
+      // f_j (x) r_ij, f_j = -f_i (a cross pair's branch is the one of its share)
+      const Vec3T<Lanes>& r = in.branch;
+      const Lanes* fa[3] = {&f_stress.x, &f_stress.y, &f_stress.z};
+      const Lanes* rb[3] = {&r.x, &r.y, &r.z};
+      for (int a = 0; a < 3; ++a)
+        for (int b = 0; b < 3; ++b) lane_stress[3 * a + b] -= *fa[a] * *rb[b];
+    }
+    flush();  // the last grain of the block
+    Mat3 acc;
+    for (int a = 0; a < 3; ++a)
+      for (int b = 0; b < 3; ++b) {
+        double sum = 0.0;
+        for (int l = 0; l < kLanes; ++l) sum += lane_stress[3 * a + b][l];
+        acc(a, b) = sum;
+      }
+    // Kinetic part of the stress, m v~ (x) v~, for the grains of the block.
+    for (Index k = b0; k < b1; ++k) acc.noalias() += g.mass[k] * g.velocity[k] * g.velocity[k].transpose();
+    block_stress_[static_cast<size_t>(b0 / kGrainBlock)] = acc;
+  }
+
+  if (!c.in.kick) return;
+  // The closing half kick, and the damping of grains that touch nothing: every
+  // contribution to these grains is in.
+  const double half = 0.5 * dt;
+  for (Index k = g0; k < g1; ++k) {
+    g.velocity[k] += (half * c.in.inverse_mass[k]) * g.force[k];
+    g.omega[k] += (half * c.in.inverse_inertia[k]) * g.torque[k];
+    const double f = contact_count_[k] == 0 ? c.in.kick_factor_free : c.in.kick_factor_all;
+    g.velocity[k] *= f;
+    g.omega[k] *= f;
+  }
+}
+
+Mat3 ForcePass::run(const ForcePassInput& in, Grains& grains, ContactTable& table) {
+  const auto np = in.pairs.size();
+  table.touching.resize(np);
+  table.normal_force.resize(np);
+  const Index n = grains.size();
+  contact_count_.resize(static_cast<size_t>(n));
+  if (static_cast<int>(screened_.size()) != threads_ || grains_ != n) partition(in.pairs, n, threads_);
+  // The image table of this pass, and the Cartesian positions x = H s unless
+  // the drift of the integrator has just made them.
+  const Mat3& h = in.cell;
+  const bool hdiag = is_diagonal(h);
+  refresh_images(h);
+  const bool fresh = positions_fresh_ && static_cast<Index>(position_.size()) == n;
+  positions_fresh_ = false;
+  position_.resize(static_cast<size_t>(n));
+  const Context c{in, grains, table, is_diagonal(in.velocity_gradient),
+                  Branches{position_.data(), image_.data(), table.image_code.data(), h}};
+  const int nt = threads_;
+  if (nt == 1) {
+    if (!fresh)
+      for (Index k = 0; k < n; ++k) position_[k] = apply(h, hdiag, grains.reduced[k]);
+    phase_b(c, 0);  // one range: no cross pairs
+  } else {
+    // Work is divided by thread range, not by the threads the runtime grants:
+    // with fewer threads, one thread runs several ranges, in the same phases.
+#pragma omp parallel num_threads(nt)
+    {
+      if (!fresh) {
+#pragma omp for schedule(static)
+        for (Index k = 0; k < n; ++k) position_[k] = apply(h, hdiag, grains.reduced[k]);
+      }
+#pragma omp for schedule(static, 1)
+      for (int t = 0; t < nt; ++t) phase_a(c, t);
+#pragma omp for schedule(static, 1)
+      for (int t = 0; t < nt; ++t) phase_b(c, t);
+    }
+  }
+  Mat3 total = Mat3::Zero();
+  for (const Mat3& m : block_stress_) total += m;
+  return total / in.volume;
+}
+
+void ForcePass::refresh_images(const Mat3& h) {
+  for (int c = 0; c < kImageCount; ++c) image_[c] = h * image_of_code(c);
+}
+
+void ForcePass::refresh_geometry(const Mat3& h, std::span<const Vec3> reduced) {
+  refresh_images(h);
+  const bool hdiag = is_diagonal(h);
+  position_.resize(reduced.size());
+  for (size_t k = 0; k < position_.size(); ++k) position_[k] = apply(h, hdiag, reduced[k]);
+}
+
+Vec3 ForcePass::pair_branch(const NeighborPair& pair, Index p, const ContactTable& table, const Mat3& h) const {
+  const Branches branch{position_.data(), image_.data(), table.image_code.data(), h};
+  return branch(pair, p);
+}
+
+std::size_t ForcePass::memory_bytes() const {
+  auto bytes = [](const auto& v) {
+    return v.capacity() * sizeof(typename std::decay_t<decltype(v)>::value_type);
+  };
+  std::size_t total = bytes(contact_count_) + bytes(thread_grain_begin_) + bytes(pair_begin_by_grain_) +
+                      bytes(cross_) + bytes(cross_begin_) + bytes(incoming_) + bytes(incoming_begin_) +
+                      bytes(cross_share_) + bytes(position_) + bytes(block_stress_);
+  for (const auto& s : screened_) total += bytes(s);
+  return total;
+}
+
+}  // namespace packwave

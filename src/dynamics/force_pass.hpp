@@ -1,0 +1,115 @@
+// The force pass: one traversal of the Verlet list that evaluates the contact
+// law once per pair and adds its force and torques to both grains (Newton's
+// third law), then the closing half kick of the step.
+//
+// The traversal is contact-centric over the pairs (sorted by first grain, then
+// second), so each grain receives its contributions in ascending pair order;
+// the threaded pass keeps that order exactly, and the result is the same bits
+// for any number of threads:
+//   - thread t owns a contiguous range of grains (whole blocks of kGrainBlock
+//     grains, balanced by pair count) and the pairs whose first grain it owns;
+//   - a pair whose second grain belongs to a later thread (a "cross" pair, a few
+//     per cent of the list with grains numbered along a space-filling curve) is
+//     evaluated first, in phase A, by the thread that owns its first grain, and
+//     its share for the second grain is kept;
+//   - after one barrier, phase B: each thread starts its grains from the shares
+//     of the cross pairs that reach them (all earlier in pair order than its own
+//     pairs), then runs its own pairs in order, adding everything directly;
+//   - the stress is summed per grain block, in pair order, and the blocks in
+//     block order, whatever the thread count.
+// Within a block the pairs are first screened (touching or not) and the
+// touching ones compacted, so the contact law runs kLanes contacts at a time
+// (contact/lanes.hpp) in a loop without the unpredictable branch of the
+// screening. The build forbids FMA contraction (-ffp-contract=off), so a pair
+// evaluated in phase A, in phase B, in a lane or alone gives the same bits.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "contact/hertz_mindlin.hpp"
+#include "dynamics/contact_table.hpp"
+#include "dynamics/grains.hpp"
+#include "geometry/neighbor_list.hpp"
+#include "geometry/periodic_cell.hpp"
+
+namespace packwave {
+
+/// What one pass needs besides the grains and the contact table.
+struct ForcePassInput {
+  std::span<const NeighborPair> pairs;
+  Mat3 cell;                 ///< H [m]
+  double volume = 1.0;       ///< det H [m^3]
+  Mat3 velocity_gradient;    ///< L [1/s]
+  HertzMindlinParams law;
+  double dt = 0.0;           ///< [s]
+  /// The closing half kick (step 7 of simulation.hpp), when `kick`: v~ += dt/2
+  /// F/m, omega += dt/2 T/I, then the damping factors of grains that touch
+  /// something (`kick_factor_all`) or nothing (`kick_factor_free`).
+  bool kick = false;
+  double kick_factor_all = 1.0;
+  double kick_factor_free = 1.0;
+  const double* inverse_mass = nullptr;
+  const double* inverse_inertia = nullptr;
+};
+
+class ForcePass {
+ public:
+  /// Thread ranges, cross pairs and their shares (see the header); after each
+  /// rebuild of the list and when the thread count changes.
+  void partition(std::span<const NeighborPair> pairs, Index grains, int threads);
+  /// Forces, torques and, with `in.kick`, the closing half kick; updates the
+  /// contact table; returns the stress (contact and kinetic parts) [Pa].
+  Mat3 run(const ForcePassInput& in, Grains& grains, ContactTable& table);
+
+  /// The Cartesian positions x = H s of the next pass. The drift of the
+  /// integrator writes them and says so (mark_positions_fresh); otherwise the
+  /// pass computes them.
+  [[nodiscard]] std::vector<Vec3>& positions() { return position_; }
+  void mark_positions_fresh(bool fresh) { positions_fresh_ = fresh; }
+  /// x = H s and the image table of the cell, serially (for pair_branch()
+  /// right after a restore, before any pass).
+  void refresh_geometry(const Mat3& h, std::span<const Vec3> reduced);
+  /// r_ij of pair p as the last pass computed it (its positions and images).
+  [[nodiscard]] Vec3 pair_branch(const NeighborPair& pair, Index p, const ContactTable& table,
+                                 const Mat3& h) const;
+  [[nodiscard]] int threads() const { return threads_; }
+  /// Touching contacts per grain at the last pass.
+  [[nodiscard]] std::span<const std::uint16_t> contact_counts() const { return contact_count_; }
+  [[nodiscard]] std::size_t memory_bytes() const;
+
+ private:
+  struct Context;
+  void phase_a(const Context& c, int t);
+  void phase_b(const Context& c, int t);
+  void refresh_images(const Mat3& h);
+
+  struct CrossShare {
+    Vec3 force_on_i, torque_i, torque_j, branch;
+    std::uint8_t touching = 0;
+  };
+  struct Screened {  // a touching pair of a block, after the screening
+    Index pair;
+    Index cross;  // slot in cross_ when the pair is a cross pair, else -1
+    Vec3 branch;
+  };
+  int threads_ = 1;
+  Index grains_ = -1;
+  std::vector<Index> thread_grain_begin_;    // thread t owns [begin[t], begin[t+1])
+  std::vector<Index> pair_begin_by_grain_;   // CSR of pairs by first grain
+  std::vector<Index> cross_;                 // cross pairs, ascending
+  std::vector<Index> cross_begin_;           // per thread (owner of i), into cross_
+  std::vector<Index> incoming_;              // slots of cross_, grouped by owner of j, ascending
+  std::vector<Index> incoming_begin_;        // per thread, into incoming_
+  std::vector<CrossShare> cross_share_;      // per slot of cross_
+  std::array<Vec3, kImageCount> image_;      // H n for n in [-2, 2]^3, this pass
+  std::vector<Vec3> position_;               // x = H s, this pass
+  bool positions_fresh_ = false;             // position_ set by the drift, for this pass
+  std::vector<std::vector<Screened>> screened_;  // per thread
+  std::vector<Mat3> block_stress_;           // per grain block, contact + kinetic parts
+  std::vector<std::uint16_t> contact_count_;  // touching contacts per grain, last pass
+};
+
+}  // namespace packwave
