@@ -23,6 +23,8 @@ packwave_test(test_state_file unit unit/test_state_file.cpp)
 packwave_test(test_lammps_data unit unit/test_lammps_data.cpp)
 packwave_test(test_stiffness unit unit/test_stiffness.cpp)
 packwave_test(test_replicate unit unit/test_replicate.cpp)
+packwave_test(test_path_table unit unit/test_path_table.cpp)
+packwave_test(test_study unit unit/test_study.cpp)
 packwave_test(test_hertz_impact physics physics/test_hertz_impact.cpp)
 packwave_test(test_fcc_stress physics physics/test_fcc_stress.cpp)
 packwave_test(test_energy physics physics/test_energy.cpp)
@@ -41,6 +43,9 @@ set_tests_properties(example_frictional_small PROPERTIES LABELS unit)
 # Interrupted and resumed preparations end bit for bit where uninterrupted ones do.
 add_test(NAME cli_resume COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/resume.sh $<TARGET_FILE:packwave>)
 set_tests_properties(cli_resume PROPERTIES LABELS unit)
+# A version-3 state measured and run as the version-3 program did, bit for bit.
+add_test(NAME cli_golden_v3 COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/golden.sh $<TARGET_FILE:packwave>)
+set_tests_properties(cli_golden_v3 PROPERTIES LABELS cli)
 # The study runner at a tiny size (needs /usr/bin/python3 with matplotlib, from scripts/bootstrap.sh).
 add_test(NAME cli_study COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/study.sh $<TARGET_FILE:packwave>)
 set_tests_properties(cli_study PROPERTIES LABELS unit)

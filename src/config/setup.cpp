@@ -89,7 +89,7 @@ Simulation read_packing_unchecked(const std::filesystem::path& path, const Confi
   const std::string bytes = read_file(path);
   // By content, and by name: a .pwstate file that is not one is a damaged
   // state, not a LAMMPS file.
-  if (bytes.rfind("PKWSTATE", 0) == 0 || path.extension() == kStateExtension) {
+  if (input_format(path, bytes) == PackingFormat::State) {
     if (format) *format = PackingFormat::State;
     return decode_state(bytes, path.string(), threads, config.validation);
   }

@@ -11,6 +11,7 @@
 #include "elasticity/strain_probe.hpp"
 #include "protocols/preparation.hpp"
 #include "protocols/pressure_path.hpp"
+#include "io/packing_file.hpp"
 
 namespace packwave {
 
@@ -34,15 +35,13 @@ namespace packwave {
 /// Settings of a compression-path step at pressure P [Pa] (time step, damping, tolerances).
 [[nodiscard]] StepSettings step_settings(const Config& config, double min_radius, double pressure);
 
-enum class PackingFormat { State, LammpsData };
-
-/// A state file or a LAMMPS data file (recognised by its content). LAMMPS
-/// grains take the configured elastic constants and friction; the reference
-/// diameter becomes their mean diameter. Throws InputError naming the file.
 /// Options of the stiffness matrix and of the strain probes ([elasticity]).
 [[nodiscard]] StiffnessOptions stiffness_options(const Config& config);
 [[nodiscard]] StrainProbeParams probe_params(const Config& config);
 
+/// A state file or a LAMMPS data file (io/packing_file.hpp). LAMMPS grains
+/// take the configured elastic constants and friction; the reference diameter
+/// becomes their mean diameter. Throws InputError naming the file.
 [[nodiscard]] Simulation read_packing(const std::filesystem::path& path, const Config& config,
                                       int threads, PackingFormat* format = nullptr);
 

@@ -5,8 +5,9 @@
 #   expect   line 1: the exit code; line 2: a fragment the message must contain
 #   setup    optional: bash run first (makes damaged inputs from $STATE)
 #   other files: the inputs
-# Each case must exit with its code, print the fragment, and change nothing in
-# $OUT (which holds a sentinel file, and whatever setup put there).
+# Each case must exit with its code, print the fragment in a first line of at
+# most 200 characters, and change nothing in $OUT (which holds a sentinel file,
+# and whatever setup put there).
 set -u
 PW=$(realpath "$1")
 CASES=$(dirname "$0")/../bad_input
@@ -38,6 +39,8 @@ for dir in "$CASES"/*/; do
     echo "FAIL $name: exit $rc, expected $code"; echo "$out" | head -3; fail=1
   elif ! grep -qF -- "$frag" <<< "$out"; then
     echo "FAIL $name: message lacks '$frag'"; echo "$out" | head -3; fail=1
+  elif [ "$(head -1 <<< "$out" | wc -c)" -gt 200 ]; then
+    echo "FAIL $name: message of $(head -1 <<< "$out" | wc -c) characters (at most 200)"; fail=1
   elif [ "$before" != "$after" ]; then
     echo "FAIL $name: files in the output directory changed"; fail=1
   else

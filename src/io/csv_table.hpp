@@ -1,5 +1,6 @@
 // A small CSV table (no quoting: packwave's tables hold numbers, words and
-// file names without commas), read by header names.
+// file names without commas), read by header names: the one reader and writer
+// of the CSV files of the project (path tables, study tables, overlays).
 #pragma once
 
 #include <fmt/format.h>
@@ -10,7 +11,7 @@
 
 #include "core/errors.hpp"
 
-namespace packwave::cli {
+namespace packwave {
 
 struct CsvTable {
   std::vector<std::string> header;
@@ -62,4 +63,4 @@ struct CsvTable {
   std::string source;
 };
 
-}  // namespace packwave::cli
+}  // namespace packwave

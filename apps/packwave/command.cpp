@@ -1,0 +1,189 @@
+#include "packwave/command.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <filesystem>
+
+#include "packwave/commands/commands.hpp"
+
+namespace packwave::cli {
+
+Config load_common(const Common& c) {
+  Config cfg = c.config_path.empty() ? Config{} : load_config(c.config_path);
+  if (c.threads > 0) cfg.run.threads = c.threads;
+  return cfg;
+}
+
+std::vector<std::unique_ptr<Command>> all_commands() {
+  std::vector<std::unique_ptr<Command>> c;
+  c.push_back(make_config_command());
+  c.push_back(make_info_command());
+  c.push_back(make_run_command());
+  c.push_back(make_prepare_command());
+  c.push_back(make_compress_command());
+  c.push_back(make_moduli_command());
+  c.push_back(make_study_command());
+  c.push_back(make_convert_command());
+  return c;
+}
+
+void add_common(CLI::App* app, Common& c, bool with_json) {
+  app->add_option("--config", c.config_path, "TOML configuration file (see 'packwave config --defaults')")
+      ->check(existing_file());
+  app->add_option("--threads", c.threads, "OpenMP threads (default: run.threads of the configuration)")
+      ->check(integer_in(1, 1024));
+  if (with_json) app->add_flag("--json", c.json, "print machine-readable JSON");
+}
+
+namespace {
+
+/// The text as a finite number, or nothing.
+bool parse_real(const std::string& text, double& v) {
+  char* end = nullptr;
+  v = std::strtod(text.c_str(), &end);
+  return !text.empty() && *end == '\0' && std::isfinite(v);
+}
+
+std::string shown(const std::string& text) {
+  return text.size() > 40 ? "'" + text.substr(0, 40) + "...'" : "'" + text + "'";
+}
+
+std::string bound(double x) { return fmt::format("{:g}", x); }
+
+}  // namespace
+
+CLI::Validator integer_in(long min, long max) {
+  const std::string form = fmt::format("an integer in [{}, {}]", min, max);
+  return CLI::Validator(
+      [=](std::string& s) -> std::string {
+        size_t used = 0;
+        long v = 0;
+        try {
+          v = std::stol(s, &used);
+        } catch (const std::exception&) {
+          used = 0;
+        }
+        if (s.empty() || used != s.size() || v < min || v > max) return "expects " + form + ", got " + shown(s);
+        return {};
+      },
+      "INT", "");
+}
+
+CLI::Validator positive_number(const std::string& unit) {
+  const std::string form = "a number > 0" + (unit.empty() ? "" : " [" + unit + "]");
+  return CLI::Validator(
+      [=](std::string& s) -> std::string {
+        double v = 0.0;
+        if (!parse_real(s, v) || !(v > 0.0)) return "expects " + form + ", got " + shown(s);
+        return {};
+      },
+      "NUMBER>0", "");
+}
+
+CLI::Validator number_in(double min, double max, const std::string& unit) {
+  const std::string form =
+      fmt::format("a number in [{}, {}]{}", bound(min), bound(max), unit.empty() ? "" : " [" + unit + "]");
+  return CLI::Validator(
+      [=](std::string& s) -> std::string {
+        double v = 0.0;
+        if (!parse_real(s, v) || v < min || v > max) return "expects " + form + ", got " + shown(s);
+        return {};
+      },
+      "NUMBER", "");
+}
+
+CLI::Validator one_of(const std::vector<std::string>& choices) {
+  std::string form = "one of";
+  for (size_t k = 0; k < choices.size(); ++k) form += (k ? ", " : " ") + choices[k];
+  return CLI::Validator(
+      [=](std::string& s) -> std::string {
+        for (const auto& c : choices)
+          if (s == c) return {};
+        return "expects " + form + ", got " + shown(s);
+      },
+      "CHOICE", "");
+}
+
+CLI::Validator existing_file() {
+  return CLI::Validator(
+      [](std::string& s) -> std::string {
+        if (!std::filesystem::is_regular_file(s)) return "expects an existing file, got " + shown(s);
+        return {};
+      },
+      "FILE", "");
+}
+
+Json stats_json(const PackingStats& s) {
+  Json o;
+  o["grains"] = s.grains;
+  o["phi"] = s.phi;
+  o["pressure"] = s.pressure;
+  o["stress"] = json_matrix(s.stress);
+  o["contacts"] = s.contacts;
+  o["z"] = s.z;
+  o["z_star"] = s.z_star;
+  o["x0"] = s.x0;
+  o["sliding_fraction"] = s.sliding_fraction;
+  o["mean_normal_force"] = s.mean_normal_force;
+  o["contact_numbers"] = s.contact_numbers;
+  o["normal_force_histogram"] = s.normal_force_histogram;
+  o["fabric"] = json_matrix(s.fabric);
+  return o;
+}
+
+void print_stats(const PackingStats& s) {
+  fmt::print("grains              {}\n", s.grains);
+  fmt::print("solid fraction Phi  {:.5f}\n", s.phi);
+  fmt::print("pressure            {:.6g} Pa\n", s.pressure);
+  fmt::print("stress (Pa)         [{:.4g} {:.4g} {:.4g}; {:.4g} {:.4g} {:.4g}; {:.4g} {:.4g} {:.4g}]\n", s.stress(0, 0),
+             s.stress(0, 1), s.stress(0, 2), s.stress(1, 0), s.stress(1, 1), s.stress(1, 2), s.stress(2, 0),
+             s.stress(2, 1), s.stress(2, 2));
+  fmt::print("contacts            {} force-carrying\n", s.contacts);
+  fmt::print("coordination z      {:.4f}  (z* = {:.4f} without rattlers, x0 = {:.4f})\n", s.z, s.z_star, s.x0);
+  fmt::print("sliding contacts    {:.4f}\n", s.sliding_fraction);
+  fmt::print("mean normal force   {:.6g} N\n", s.mean_normal_force);
+}
+
+std::string residual_text(const EquilibriumResiduals& r, const EquilibriumTolerances& t) {
+  return fmt::format("force {:.2e}/{:.0e} torque {:.2e}/{:.0e} stress {:.2e}/{:.0e} kinetic {:.2e}/{:.0e}", r.force,
+                     t.force, r.torque, t.torque, r.stress, t.stress, r.kinetic, t.kinetic);
+}
+
+Json residual_json(const EquilibriumResiduals& r) {
+  return Json{{"force", r.force}, {"torque", r.torque}, {"stress", r.stress}, {"kinetic", r.kinetic}};
+}
+
+Json moduli_json(const Moduli& m) {
+  Json o;
+  o["status"] = moduli_status_name(m.status);
+  o["message"] = m.message;
+  o["B"] = m.bulk;
+  o["G"] = m.shear;
+  o["C"] = json_matrix(m.stiffness);
+  o["V_P"] = m.v_p;
+  o["V_S"] = m.v_s;
+  o["rho"] = m.density;
+  o["B_voigt"] = m.bulk_voigt;
+  o["G_voigt"] = m.shear_voigt;
+  o["C_voigt"] = json_matrix(m.affine_stiffness);
+  o["B_emt"] = m.bulk_emt;
+  o["G_emt"] = m.shear_emt;
+  o["floppy_modes"] = m.floppy_modes;
+  o["grains_in_network"] = m.grains;
+  o["removed_grains"] = m.removed_grains;
+  o["contacts_in_network"] = m.contacts;
+  o["unknowns"] = m.unknowns;
+  o["singular_grains"] = m.singular_grains;
+  o["regularized"] = m.regularized;
+  o["geometric_dropped"] = m.geometric_dropped;
+  o["residual"] = m.residual;
+  o["assembly_seconds"] = m.assembly_seconds;
+  o["factor_seconds"] = m.factor_seconds;
+  o["solve_seconds"] = m.solve_seconds;
+  return o;
+}
+
+void print_json(const Json& j) { fmt::print("{}\n", json_text(j)); }
+
+}  // namespace packwave::cli

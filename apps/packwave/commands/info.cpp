@@ -1,0 +1,56 @@
+// `packwave info FILE`: the measurements of a packing (docs/physics.md, section 6).
+#include <fmt/format.h>
+
+#include "config/setup.hpp"
+#include "io/packing_file.hpp"
+#include "packwave/commands/commands.hpp"
+
+namespace packwave::cli {
+
+namespace {
+
+struct InfoCommand : Command {
+  std::string file;
+
+  void add_to(CLI::App& app, Common& common) override {
+    sub_ = app.add_subcommand("info", "summarise a packing (state file or LAMMPS data file)");
+    sub_->add_option("FILE", file, "packwave state (.pwstate) or LAMMPS data file (atom_style sphere)")
+        ->required()
+        ->check(existing_file());
+    add_common(sub_, common);
+  }
+
+  int run(const Common& common) override {
+    const Config cfg = load_common(common);
+    PackingFormat format;
+    const Simulation sim = read_packing(file, cfg, static_cast<int>(cfg.run.threads), &format);
+    const PackingStats s = packing_stats(sim);
+    if (common.json) {
+      Json o = stats_json(s);
+      o["file"] = file;
+      o["format"] = format_name(format);
+      o["step"] = sim.step();
+      o["cell"] = json_matrix(sim.cell().matrix());
+      o["friction"] = sim.law().friction;
+      o["time_step"] = sim.integration().time_step;
+      o["skin"] = sim.integration().skin;
+      o["list_pairs"] = sim.neighbors().pairs().size();
+      o["damping_ratio"] = sim.law().damping_ratio;
+      o["poisson_ratio"] = sim.law().poisson_ratio;
+      o["young_modulus"] = sim.material().young_modulus;
+      print_json(o);
+    } else {
+      fmt::print("file                {} ({})\n", file,
+                 format == PackingFormat::State ? "packwave state" : "LAMMPS data");
+      fmt::print("step                {}\n", sim.step());
+      print_stats(s);
+    }
+    return 0;
+  }
+};
+
+}  // namespace
+
+std::unique_ptr<Command> make_info_command() { return std::make_unique<InfoCommand>(); }
+
+}  // namespace packwave::cli

@@ -1,0 +1,98 @@
+// `packwave moduli FILE`: elastic moduli and sound velocities from the contact
+// stiffness matrix (elasticity/stiffness.hpp), optionally strain probes.
+#include <fmt/format.h>
+
+#include <cstdio>
+#include <optional>
+
+#include "config/setup.hpp"
+#include "packwave/commands/commands.hpp"
+
+namespace packwave::cli {
+
+namespace {
+
+struct ModuliCommand : Command {
+  std::string file;
+  bool probe = false;
+  bool no_geometric = false;
+  bool no_tangential = false;
+
+  void add_to(CLI::App& app, Common& common) override {
+    sub_ = app.add_subcommand("moduli", "elastic moduli and sound velocities of an equilibrium packing (stiffness matrix)");
+    sub_->add_option("FILE", file, "packwave state (.pwstate) or LAMMPS data file of a packing in equilibrium")
+        ->required()
+        ->check(existing_file());
+    sub_->add_flag("--probe", probe, "also measure the static moduli by strain probes in the dynamics (slow)");
+    sub_->add_flag("--no-geometric", no_geometric, "leave out the geometric term of the pre-existing forces");
+    sub_->add_flag("--no-tangential", no_tangential, "leave out the tangential stiffness K_T");
+    add_common(sub_, common);
+  }
+
+  int run(const Common& common) override {
+    Config cfg = load_common(common);
+    if (no_geometric) cfg.elasticity.stiffness.geometric = false;
+    if (no_tangential) cfg.elasticity.stiffness.tangential = false;
+    const Simulation sim = read_packing(file, cfg, static_cast<int>(cfg.run.threads));
+    const PackingStats s = packing_stats(sim);
+    const Moduli m = compute_moduli(sim, stiffness_options(cfg));
+    std::optional<StrainProbeResult> pr;
+    if (probe && m.status == ModuliStatus::Ok) pr = strain_probe_moduli(sim, probe_params(cfg));
+    if (common.json) {
+      Json j = moduli_json(m);
+      j["file"] = file;
+      j["pressure"] = s.pressure;
+      j["phi"] = s.phi;
+      j["z"] = s.z;
+      j["z_star"] = s.z_star;
+      j["geometric"] = cfg.elasticity.stiffness.geometric;
+      j["tangential"] = cfg.elasticity.stiffness.tangential;
+      if (pr) {
+        j["probe"] = Json{{"converged", pr->converged},
+                          {"message", pr->message},
+                          {"B", bulk_modulus_of(pr->stiffness)},
+                          {"G", shear_modulus_of(pr->stiffness)},
+                          {"C", json_matrix(pr->stiffness)},
+                          {"strain", cfg.elasticity.probe.strain},
+                          {"steps", pr->steps}};
+      }
+      print_json(j);
+    } else {
+      print_text(m, s, pr);
+    }
+    if (m.status != ModuliStatus::Ok) {
+      std::fprintf(stderr, "packwave: no moduli for %s: %s\n", file.c_str(), m.message.c_str());
+      return 1;
+    }
+    return pr && !pr->converged ? 1 : 0;
+  }
+
+  void print_text(const Moduli& m, const PackingStats& s, const std::optional<StrainProbeResult>& pr) const {
+    fmt::print("file                {}\n", file);
+    fmt::print("pressure            {:.6g} Pa   Phi {:.5f}   z* {:.4f}\n", s.pressure, s.phi, s.z_star);
+    fmt::print("status              {}{}\n", moduli_status_name(m.status), m.message.empty() ? "" : ": " + m.message);
+    if (m.status == ModuliStatus::Ok) {
+      fmt::print("bulk modulus B      {:.6g} Pa   (Voigt {:.6g}, EMT {:.6g})\n", m.bulk, m.bulk_voigt, m.bulk_emt);
+      fmt::print("shear modulus G     {:.6g} Pa   (Voigt {:.6g}, EMT {:.6g})\n", m.shear, m.shear_voigt, m.shear_emt);
+      fmt::print("density rho         {:.6g} kg/m^3\n", m.density);
+      fmt::print("V_P, V_S            {:.2f} m/s, {:.2f} m/s\n", m.v_p, m.v_s);
+      fmt::print("C (Pa)\n");
+      for (int r = 0; r < 6; ++r)
+        fmt::print("  {:>12.5g} {:>12.5g} {:>12.5g} {:>12.5g} {:>12.5g} {:>12.5g}\n", m.stiffness(r, 0),
+                   m.stiffness(r, 1), m.stiffness(r, 2), m.stiffness(r, 3), m.stiffness(r, 4), m.stiffness(r, 5));
+    }
+    fmt::print("network             {} grains ({} left out), {} contacts, {} unknowns, {} floppy modes\n", m.grains,
+               m.removed_grains, m.contacts, m.unknowns, m.floppy_modes);
+    fmt::print("solve               {:.3f} s, relative residual {:.2e}\n", m.solve_seconds, m.residual);
+    if (pr)
+      fmt::print("strain probes       B {:.6g} Pa, G {:.6g} Pa ({}, {} steps){}\n", bulk_modulus_of(pr->stiffness),
+                 shear_modulus_of(pr->stiffness), pr->converged ? "converged" : "NOT converged", pr->steps,
+                 pr->message.empty() ? "" : ": " + pr->message);
+  }
+};
+
+}  // namespace
+
+std::unique_ptr<Command> make_moduli_command() { return std::make_unique<ModuliCommand>(); }
+
+}  // namespace packwave::cli

@@ -1,0 +1,188 @@
+// `packwave prepare --protocol A|B|C|D`: a granular gas assembled by one of the
+// procedures of docs/physics.md, section 5 (protocols/preparation.hpp), with
+// checkpoints (io/checkpoint.hpp) and --resume.
+#include <fmt/format.h>
+
+#include <chrono>
+#include <cstdio>
+#include <optional>
+
+#include "config/setup.hpp"
+#include "io/atomic_file.hpp"
+#include "io/checkpoint.hpp"
+#include "io/directory_lock.hpp"
+#include "io/state_file.hpp"
+#include "packwave/commands/commands.hpp"
+#include "packwave/progress.hpp"
+
+namespace packwave::cli {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct PrepareCommand : Command {
+  std::string protocol = "A";
+  std::optional<long> grains;
+  std::optional<long> seed;
+  std::optional<double> pressure;
+  std::string output;
+  std::string from;
+  bool resume = false;
+
+  void add_to(CLI::App& app, Common& common) override {
+    sub_ = app.add_subcommand("prepare", "assemble a packing from a granular gas and compress it to equilibrium");
+    sub_->add_option("--protocol", protocol,
+                     "A (mu = 0), B (mu0 = 0.02), C (A, dilated, mixed, compressed with mu = 0.3) or D (mu = 0.3)")
+        ->check(one_of({"A", "B", "C", "D"}));
+    sub_->add_option("--grains", grains, "number of grains (default: preparation.grains)")
+        ->check(integer_in(2, 100000000));
+    sub_->add_option("--seed", seed, "random seed (default: preparation.seed)")
+        ->check(integer_in(0, 9000000000000000000L));
+    sub_->add_option("--pressure", pressure, "assembly pressure P0 [Pa] (default: preparation.pressure)")
+        ->check(positive_number("Pa"));
+    sub_->add_option("--output", output, "output directory (state.pwstate, summary.json)")->required();
+    sub_->add_option("--from", from, "procedure C only: start from this equilibrated A state")->check(existing_file());
+    sub_->add_flag("--resume", resume,
+                   "continue from DIR/checkpoint.pwstate (written every run.checkpoint_interval steps)");
+    add_common(sub_, common);
+  }
+
+  int run(const Common& common) override {
+    Config cfg = load_common(common);
+    if (grains) cfg.preparation.grains = *grains;
+    if (seed) cfg.preparation.seed = *seed;
+    if (pressure) cfg.preparation.pressure = *pressure;
+    const Protocol proto = parse_protocol(protocol);
+    if (!from.empty() && proto != Protocol::C)
+      throw InputError("--from: only procedure C starts from an existing (A) state");
+    const PreparationPlan plan = preparation_plan(cfg, proto);
+    const fs::path dir(output);
+    fs::create_directories(dir);
+    const DirectoryLock lock(dir);
+    const int threads = static_cast<int>(cfg.run.threads);
+
+    PreparationStart start;
+    std::optional<Simulation> loaded;
+    long first_step = 0;  // step counter when the procedure began (C: that of its A state)
+    const fs::path state_path = dir / (std::string("state") + kStateExtension);
+    if (resume) {
+      if (auto ck = load_checkpoint(dir, threads, cfg.validation)) {
+        if (ck->record.protocol != protocol)
+          throw InputError(fmt::format("{}: the checkpoint is of procedure {}, not {}",
+                                       checkpoint_path(dir).string(), ck->record.protocol, protocol));
+        first_step = ck->record.first_step;
+        start = {static_cast<PreparationStage>(ck->record.stage), true};
+        if (!common.json)
+          fmt::print("resuming procedure {} at step {} ({})\n", protocol, ck->record.step, stage_name(start.stage));
+        loaded.emplace(std::move(ck->sim));
+      } else if (fs::exists(dir / "summary.json") && fs::exists(state_path)) {
+        if (!common.json) fmt::print("{}: already complete (summary.json present)\n", dir.string());
+        return 0;
+      }
+    }
+    if (!loaded && !from.empty()) {
+      loaded.emplace(read_packing(from, cfg, threads));
+      if (loaded->law().friction != 0.0)
+        throw InputError(fmt::format("{}: --from needs a frictionless (procedure A) state, this one has friction {}",
+                                     from, loaded->law().friction));
+      start = {PreparationStage::Mixing, false};
+      first_step = loaded->step();
+    }
+    Simulation sim = loaded ? std::move(*loaded) : make_gas_simulation(cfg, assembly_friction(plan));
+    sim.set_threads(threads);
+
+    const EquilibriumTolerances& tol = plan.settings.compression.tolerances;
+    Progress progress(common.json);
+    long last_step = sim.step();
+    long last_checkpoint = sim.step();
+    auto last_time = std::chrono::steady_clock::now();
+    double rate = 0.0;
+    const PreparationProgress cb = [&](PreparationStage stage, const Simulation& s, const EquilibriumResiduals& r) {
+      const auto now = std::chrono::steady_clock::now();
+      const double dtw = std::chrono::duration<double>(now - last_time).count();
+      if (dtw > 0.5) {
+        rate = (s.step() - last_step) / dtw;
+        last_step = s.step();
+        last_time = now;
+      }
+      // Checkpoints during compressions (the mixing of C restarts from its A state).
+      if (cfg.run.checkpoint_interval > 0 && stage != PreparationStage::Mixing &&
+          s.step() - last_checkpoint >= cfg.run.checkpoint_interval) {
+        save_checkpoint(dir, s, {protocol, static_cast<int>(stage), s.step(), first_step});
+        last_checkpoint = s.step();
+      }
+      progress.update(fmt::format("{} {}  step {}  P {:.4g} Pa  Phi {:.4f}  worst residual/tol {:.3g} "
+                                  "(force {:.2e}/{:.0e})  {:.3g} steps/s",
+                                  protocol, stage_name(stage), s.step(), s.pressure(), s.solid_fraction(),
+                                  r.worst_ratio(tol), r.force, tol.force, rate));
+      return true;
+    };
+    const auto t0 = std::chrono::steady_clock::now();
+    const PreparationOutcome out = prepare_packing(sim, plan, cb, start);
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    progress.finish();
+
+    save_state(state_path, sim);
+    const PackingStats s = packing_stats(sim);
+    Json j = stats_json(s);
+    j["protocol"] = protocol;
+    j["seed"] = cfg.preparation.seed;
+    j["target_pressure"] = cfg.preparation.pressure;
+    j["equilibrium"] = out.equilibrium;
+    j["residuals"] = residual_json(out.residuals);
+    j["steps"] = first_step >= 0 ? sim.step() - first_step : out.steps;
+    j["steps_this_run"] = out.steps;
+    j["resumed"] = start.resumed;
+    j["wall_seconds"] = wall;
+    j["threads"] = sim.threads();
+    j["time_step"] = plan.settings.time_step;
+    j["state"] = state_path.string();
+    if (out.mixing)
+      j["mixing"] = Json{{"contacts_after_dilation", out.mixing->contacts_after_dilation},
+                         {"msd", out.mixing->msd},
+                         {"reached", out.mixing->reached},
+                         {"plateau", out.mixing->plateau},
+                         {"steps", out.mixing->steps},
+                         {"time_step", out.mixing->time_step}};
+    if (!out.equilibrium) j["failed_stage"] = out.failed_stage;
+    write_file_atomically(dir / "summary.json", json_text(j) + "\n");
+    if (out.equilibrium) remove_checkpoint(dir);  // no longer needed
+    if (common.json) {
+      print_json(j);
+    } else {
+      fmt::print("protocol {} (assembly friction {}), {} grains, seed {}, P0 = {:.4g} Pa\n", protocol,
+                 assembly_friction(plan), s.grains, cfg.preparation.seed, cfg.preparation.pressure);
+      if (out.mixing)
+        fmt::print("mixing              {} steps, mean square displacement {:.3g} a^2 (target {}{}), {} "
+                   "contacts after dilation\n",
+                   out.mixing->steps, out.mixing->msd, plan.mixing.msd_target,
+                   out.mixing->reached ? ", reached" : (out.mixing->plateau ? ", levelled off" : ", budget spent"),
+                   out.mixing->contacts_after_dilation);
+      print_stats(s);
+      fmt::print("equilibrium         {}  ({})\n", out.equilibrium ? "yes" : "NO", residual_text(out.residuals, tol));
+      fmt::print("steps               {} in {:.2f} s\n", out.steps, wall);
+      fmt::print("wrote               {} and {}\n", state_path.string(), (dir / "summary.json").string());
+    }
+    if (out.status == RunStatus::NumericalTrouble) {
+      std::fprintf(stderr, "packwave: numerical trouble in %s: %s\n", out.failed_stage.c_str(), out.message.c_str());
+      return 1;
+    }
+    if (!out.equilibrium) {
+      std::fprintf(stderr, "packwave: no equilibrium in %s within the step budget: %s\n", out.failed_stage.c_str(),
+                   residual_text(out.residuals, tol).c_str());
+      return 1;
+    }
+    if (out.mixing && !out.mixing->reached)
+      std::fprintf(stderr, "packwave: note: the mixing ended %s at a mean square displacement of %.3g a^2 (target %.3g)\n",
+                   out.mixing->plateau ? "on a plateau" : "at mixing.max_steps", out.mixing->msd,
+                   plan.mixing.msd_target);
+    return 0;
+  }
+};
+
+}  // namespace
+
+std::unique_ptr<Command> make_prepare_command() { return std::make_unique<PrepareCommand>(); }
+
+}  // namespace packwave::cli

@@ -1,0 +1,151 @@
+// `packwave run FILE --steps N --output OUT`: plain dynamics, under stress,
+// strain or mixed control of the cell (dynamics/cell_control.hpp).
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <optional>
+#include <sstream>
+
+#include "config/setup.hpp"
+#include "io/packing_file.hpp"
+#include "packwave/commands/commands.hpp"
+#include "packwave/progress.hpp"
+
+namespace packwave::cli {
+
+namespace {
+
+/// "stress:VALUE,strain:RATE,..." for x, y, z onto `drive`; the error text, or
+/// empty when the whole specification is valid.
+std::string apply_axis_control(const std::string& spec, CellDrive& drive) {
+  std::stringstream ss(spec);
+  std::string item;
+  int axis = 0;
+  while (std::getline(ss, item, ',')) {
+    if (axis > 2) return "expects three entries kind:value for x,y,z, got more";
+    const auto colon = item.find(':');
+    const std::string kind = item.substr(0, colon);
+    if (colon == std::string::npos || (kind != "stress" && kind != "strain"))
+      return "expects entries stress:PASCALS or strain:RATE_PER_S for x,y,z, got '" + item.substr(0, 40) + "'";
+    const std::string value = item.substr(colon + 1);
+    char* end = nullptr;
+    const double v = std::strtod(value.c_str(), &end);
+    if (value.empty() || *end != '\0' || !std::isfinite(v)) return "expects a number after '" + kind + ":'";
+    if (kind == "stress") {
+      drive.mode[axis] = AxisControl::Stress;
+      drive.target_stress[axis] = v;
+    } else {
+      drive.mode[axis] = AxisControl::Strain;
+      drive.prescribed_rate(axis, axis) = v;
+    }
+    ++axis;
+  }
+  if (axis != 3) return "expects three entries kind:value, for x, y and z";
+  return {};
+}
+
+struct RunCommand : Command {
+  std::string file;
+  long steps = 0;
+  std::string output;
+  std::optional<double> friction, dt, pressure, strain_rate;
+  std::string axis_control;
+  long checkpoint_interval = 0;
+
+  void add_to(CLI::App& app, Common& common) override {
+    sub_ = app.add_subcommand("run", "advance a packing by plain dynamics");
+    sub_->add_option("FILE", file, "input packing (state or LAMMPS data file)")->required()->check(existing_file());
+    sub_->add_option("--steps", steps, "number of time steps")->required()->check(integer_in(0, 1L << 50));
+    sub_->add_option("--output", output, "output packing (.pwstate, .data/.lmp, .vtu)")->required();
+    sub_->add_option("--friction", friction, "set the friction coefficient mu")->check(number_in(0.0, 100.0, ""));
+    sub_->add_option("--dt", dt, "time step [s]")->check(positive_number("s"));
+    auto* p = sub_->add_option("--pressure", pressure, "isotropic stress control at this pressure [Pa]")
+                  ->check(number_in(-1e12, 1e12, "Pa"));
+    auto* s = sub_->add_option("--strain-rate", strain_rate, "isotropic strain control at this rate [1/s]")
+                  ->check(number_in(-1e6, 1e6, "1/s"));
+    auto* a = sub_->add_option("--axis-control", axis_control,
+                               "per-axis control, e.g. stress:1e4,stress:1e4,strain:-0.1 (x,y,z; Pa or 1/s)")
+                  ->check(CLI::Validator(
+                      [](std::string& text) {
+                        CellDrive d;
+                        return apply_axis_control(text, d);
+                      },
+                      "SPEC", ""));
+    p->excludes(s)->excludes(a);
+    s->excludes(a);
+    sub_->add_option("--checkpoint-interval", checkpoint_interval, "also write the output every N steps (atomically)")
+        ->check(integer_in(0, 1L << 50));
+    add_common(sub_, common);
+  }
+
+  int run(const Common& common) override {
+    const Config cfg = load_common(common);
+    check_output_path(output);
+    (void)output_format(output);  // an unknown extension is refused before the run
+    Simulation sim = read_packing(file, cfg, static_cast<int>(cfg.run.threads));
+    if (friction) sim.set_friction(*friction, false);
+    if (dt) sim.set_time_step(*dt);
+    CellControl control = sim.control();
+    control.law = cfg.cell.law;
+    if (pressure) control.drive = CellDrive::isotropic_pressure(*pressure);
+    if (strain_rate) {
+      control.drive.mode = {AxisControl::Strain, AxisControl::Strain, AxisControl::Strain};
+      control.drive.prescribed_rate = Mat3::Identity() * *strain_rate;
+    }
+    if (!axis_control.empty()) (void)apply_axis_control(axis_control, control.drive);
+    sim.set_control(control);
+
+    Progress progress(common.json);
+    const long start_step = sim.step();
+    RunObserver obs;
+    obs.interval = std::max<long>(1, std::min<long>(cfg.run.progress_interval, steps));
+    obs.callback = [&](const Simulation& s) {
+      const long done = s.step() - start_step;
+      const double rate = done / std::max(progress.elapsed_seconds(), 1e-9);
+      progress.update(fmt::format("step {}/{}  P {:.4g} Pa  Phi {:.4f}  {:.3g} steps/s  ETA {:.0f} s", done, steps,
+                                  s.pressure(), s.solid_fraction(), rate, (steps - done) / std::max(rate, 1e-9)));
+      if (checkpoint_interval > 0 && done % checkpoint_interval == 0) write_packing(output, s);
+      return true;
+    };
+    const auto t0 = std::chrono::steady_clock::now();
+    const RunReport rep = sim.run(steps, &obs);
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    progress.finish();
+    write_packing(output, sim);
+    const double pss = double(rep.steps) * sim.grains().size() / std::max(wall, 1e-12);
+    if (common.json) {
+      print_json(Json{{"steps", rep.steps},
+                      {"wall_seconds", wall},
+                      {"particle_steps_per_second", pss},
+                      {"particle_steps_per_second_per_thread", pss / sim.threads()},
+                      {"threads", sim.threads()},
+                      {"grains", sim.grains().size()},
+                      {"engine_bytes_per_grain",
+                       double(sim.memory_bytes()) / double(std::max<Index>(1, sim.grains().size()))},
+                      {"pressure", sim.pressure()},
+                      {"stress", json_matrix(sim.stress())},
+                      {"phi", sim.solid_fraction()},
+                      {"time_step", sim.integration().time_step},
+                      {"status", rep.status == RunStatus::NumericalTrouble ? "numerical_trouble" : "completed"},
+                      {"message", rep.message},
+                      {"output", output}});
+    } else {
+      fmt::print("advanced {} steps in {:.3f} s ({:.3g} particle-steps/s on {} thread(s))\n", rep.steps, wall, pss,
+                 sim.threads());
+      fmt::print("pressure {:.6g} Pa, Phi {:.5f}; wrote {}\n", sim.pressure(), sim.solid_fraction(), output);
+    }
+    if (rep.status == RunStatus::NumericalTrouble) {
+      std::fprintf(stderr, "packwave: numerical trouble: %s\n", rep.message.c_str());
+      return 1;
+    }
+    return 0;
+  }
+};
+
+}  // namespace
+
+std::unique_ptr<Command> make_run_command() { return std::make_unique<RunCommand>(); }
+
+}  // namespace packwave::cli

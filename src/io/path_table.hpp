@@ -1,0 +1,55 @@
+// The path table (DIR/path.csv of `packwave compress`): one row per step of a
+// compression path. This header owns the format: one list of columns, each
+// with its name, how it is written and how it is read back, so the writer and
+// the reader (resume, the study tables) cannot disagree.
+//
+// Columns, in order: index, branch (loading|unloading), target_pressure [Pa],
+// pressure [Pa], phi, z, z_star, x0, sliding_fraction, mean_normal_force [N],
+// fabric_xx, fabric_yy, fabric_zz, equilibrium (true|false), steps,
+// wall_seconds [s], residual_force, residual_torque, residual_stress,
+// residual_kinetic (each over its scale, dynamics/equilibrium.hpp), B, G [Pa],
+// V_P, V_S [m/s], rho [kg/m^3], B_voigt, G_voigt, B_emt, G_emt [Pa],
+// floppy_modes, moduli_status (ok|singular|...|skipped), moduli_seconds [s],
+// contact_numbers (grains with 0, 1, 2, ... contacts, ';'-separated), state
+// (the file name of the state of the step, in the same directory).
+// The moduli columns are empty when moduli_status is "skipped".
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace packwave {
+
+struct PathRow {
+  int index = 0;
+  bool unloading = false;
+  double target_pressure = 0.0, pressure = 0.0;
+  double phi = 0.0, z = 0.0, z_star = 0.0, x0 = 0.0, sliding_fraction = 0.0, mean_normal_force = 0.0;
+  double fabric_xx = 0.0, fabric_yy = 0.0, fabric_zz = 0.0;
+  bool equilibrium = false;
+  long steps = 0;
+  double wall_seconds = 0.0;
+  double residual_force = 0.0, residual_torque = 0.0, residual_stress = 0.0, residual_kinetic = 0.0;
+  bool has_moduli = false;  ///< false: moduli_status "skipped", the moduli columns empty
+  double B = 0.0, G = 0.0, V_P = 0.0, V_S = 0.0, rho = 0.0, B_voigt = 0.0, G_voigt = 0.0, B_emt = 0.0, G_emt = 0.0;
+  long floppy_modes = 0;
+  std::string moduli_status = "skipped";
+  double moduli_seconds = 0.0;
+  std::vector<long> contact_numbers;
+  std::string state;
+};
+
+/// The header line (column names, comma-separated, no newline).
+[[nodiscard]] const std::string& path_table_header();
+/// The names of the columns, in order.
+[[nodiscard]] std::vector<std::string> path_table_columns();
+[[nodiscard]] std::string format_path_row(const PathRow& row);
+/// The whole table: header and rows.
+[[nodiscard]] std::string format_path_table(const std::vector<PathRow>& rows);
+/// Parse a path table; InputError naming `source`, the line and the column
+/// when a field does not have its column's form.
+[[nodiscard]] std::vector<PathRow> parse_path_table(const std::string& text, const std::string& source);
+[[nodiscard]] std::vector<PathRow> read_path_table(const std::filesystem::path& path);
+
+}  // namespace packwave

@@ -1,0 +1,120 @@
+#include "study/plan.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <map>
+
+#include "core/errors.hpp"
+#include "io/json.hpp"
+#include "io/path_table.hpp"
+#include "io/state_file.hpp"
+
+namespace packwave {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+bool wants(const Config& cfg, const std::string& p) {
+  const auto& v = cfg.study.procedures;
+  return std::find(v.begin(), v.end(), p) != v.end();
+}
+
+std::string join_pressures(const std::vector<double>& p) {
+  std::string s;
+  for (size_t k = 0; k < p.size(); ++k) s += fmt::format("{}{:.9g}", k ? "," : "", p[k]);
+  return s;
+}
+
+}  // namespace
+
+StudyPlan plan_study(const Config& cfg, const fs::path& output, const std::string& source) {
+  const std::vector<double>& pressures = cfg.study.pressures;
+  if (!std::is_sorted(pressures.begin(), pressures.end()) ||
+      std::adjacent_find(pressures.begin(), pressures.end()) != pressures.end())
+    throw InputError(fmt::format("{}: study.pressures must increase strictly", source));
+  StudyPlan plan;
+  plan.output = fs::absolute(output);
+  plan.config_copy = plan.output / "study.toml";
+  plan.pressures = pressures;
+  plan.cycle = cfg.study.cycle;
+  plan.points = pressures.size() * (plan.cycle ? 2 : 1) - (plan.cycle ? 1 : 0);
+  std::vector<std::string> procs;
+  for (const char* p : {"A", "D", "B", "C"})
+    if (wants(cfg, p) || (std::string(p) == "A" && wants(cfg, "C"))) procs.push_back(p);
+  for (long k = 0; k < cfg.study.samples; ++k) {
+    long a_index = -1;
+    for (const auto& p : procs) {
+      StudySample s;
+      s.procedure = p;
+      s.seed = cfg.study.first_seed + k;
+      s.dir = plan.output / p / fmt::format("s{}", s.seed);
+      s.reported = wants(cfg, p);
+      if (p == "A") a_index = static_cast<long>(plan.samples.size());
+      if (p == "C") s.depends_on = a_index;
+      plan.samples.push_back(s);
+    }
+  }
+  return plan;
+}
+
+bool sample_prepared(const StudySample& sample) {
+  const fs::path summary = sample.dir / "prepare" / "summary.json";
+  if (!fs::exists(summary) || !fs::exists(sample.dir / "prepare" / (std::string("state") + kStateExtension)))
+    return false;
+  try {
+    const Json j = read_json(summary);
+    return j.contains("equilibrium") && j["equilibrium"].is_boolean() && j["equilibrium"].get<bool>();
+  } catch (const InputError&) {
+    return false;  // a damaged summary is not a finished preparation
+  }
+}
+
+bool sample_path_done(const StudySample& sample, std::size_t points) {
+  const fs::path table = sample.dir / "path" / "path.csv";
+  if (!fs::exists(table)) return false;
+  const std::vector<PathRow> rows = read_path_table(table);
+  return rows.size() == points && std::all_of(rows.begin(), rows.end(), [](const PathRow& r) { return r.equilibrium; });
+}
+
+SampleStage stage_on_disk(const StudySample& sample, std::size_t points) {
+  if (!sample_prepared(sample)) return SampleStage::Prepare;
+  if (!sample.reported) return SampleStage::Done;
+  return sample_path_done(sample, points) ? SampleStage::Done : SampleStage::Path;
+}
+
+std::vector<std::string> stage_arguments(const StudyPlan& plan, std::size_t k, SampleStage stage) {
+  const StudySample& s = plan.samples[k];
+  if (stage == SampleStage::Prepare) {
+    std::vector<std::string> args{"prepare", "--protocol", s.procedure, "--seed", std::to_string(s.seed),
+                                  "--output", (s.dir / "prepare").string(), "--config", plan.config_copy.string(),
+                                  "--threads", "1", "--resume"};
+    if (s.depends_on >= 0)
+      args.insert(args.end(), {"--from", (plan.samples[static_cast<size_t>(s.depends_on)].dir / "prepare" /
+                                          (std::string("state") + kStateExtension))
+                                             .string()});
+    return args;
+  }
+  std::vector<std::string> args{"compress", (s.dir / "prepare" / (std::string("state") + kStateExtension)).string(),
+                                "--pressures", join_pressures(plan.pressures), "--output", (s.dir / "path").string(),
+                                "--config", plan.config_copy.string(), "--threads", "1", "--resume"};
+  if (plan.cycle) args.push_back("--cycle");
+  return args;
+}
+
+fs::path stage_log(const StudySample& sample, SampleStage stage) {
+  return sample.dir / (stage == SampleStage::Prepare ? "prepare.log" : "path.log");
+}
+
+double expected_core_seconds(const Config& cfg) {
+  const std::map<std::string, double> steps{{"A", 2.0e6}, {"B", 4.0e5}, {"C", 5.5e5}, {"D", 1.6e5}};
+  const double n = static_cast<double>(cfg.preparation.grains);
+  const double path_steps = 1.5e4 * static_cast<double>(cfg.study.pressures.size()) * (cfg.study.cycle ? 2 : 1);
+  double total = 0.0;
+  for (const auto& p : cfg.study.procedures) total += steps.at(p) + path_steps;
+  if (!wants(cfg, "A") && wants(cfg, "C")) total += steps.at("A");
+  return total * n * static_cast<double>(cfg.study.samples) / 5e6;
+}
+
+}  // namespace packwave

@@ -1,0 +1,66 @@
+// The plan of a study (`packwave study`): which samples it runs, in which
+// order, with which commands, and what is finished on disk. It runs nothing
+// (the scheduler of apps/packwave/commands does) and prints nothing.
+//
+// Layout of a study directory DIR:
+//   study.toml                  the effective configuration (children read it)
+//   <P>/s<seed>/prepare/        state.pwstate, summary.json (packwave prepare)
+//   <P>/s<seed>/path/           path.csv, one state per pressure (packwave compress)
+//   <P>/s<seed>/{prepare,path}.log
+//   table.csv, summary.csv, failures.csv, lab_data.csv, figures/*.png|svg,
+//   report.md, report.html
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "config/config.hpp"
+
+namespace packwave {
+
+struct StudySample {
+  std::string procedure;         ///< "A" .. "D"
+  long seed = 0;
+  std::filesystem::path dir;     ///< DIR/<P>/s<seed>
+  bool reported = true;          ///< false: an A state prepared only for the C of its seed (no path)
+  long depends_on = -1;          ///< index of the sample whose state it starts from (C: its A), or -1
+};
+
+enum class SampleStage { Prepare, Path, Done, Failed };
+
+struct StudyPlan {
+  std::filesystem::path output;      ///< DIR, absolute
+  std::filesystem::path config_copy;  ///< DIR/study.toml
+  std::vector<double> pressures;     ///< increasing [Pa]
+  bool cycle = false;
+  std::size_t points = 0;            ///< rows of a finished path table
+  std::vector<StudySample> samples;  ///< in the order they are started
+};
+
+/// The plan of `config`'s [study] in `output`: per seed (so that an interrupted
+/// study has whole seeds finished), A first (a C waits for the A state of its
+/// seed), then D, B, C. Throws InputError when study.pressures does not increase.
+[[nodiscard]] StudyPlan plan_study(const Config& config, const std::filesystem::path& output,
+                                   const std::string& source);
+
+/// What is finished of a sample on disk: a preparation whose summary.json says
+/// equilibrium, a path whose table has every point, all in equilibrium.
+[[nodiscard]] bool sample_prepared(const StudySample& sample);
+[[nodiscard]] bool sample_path_done(const StudySample& sample, std::size_t points);
+/// The stage a sample has reached on disk.
+[[nodiscard]] SampleStage stage_on_disk(const StudySample& sample, std::size_t points);
+
+/// The arguments (after the program) of the child that runs `stage` of sample
+/// `k`: `packwave prepare ... --resume` or `packwave compress ... --resume`,
+/// single-threaded, with the study's configuration copy.
+[[nodiscard]] std::vector<std::string> stage_arguments(const StudyPlan& plan, std::size_t k, SampleStage stage);
+/// The log file of that child.
+[[nodiscard]] std::filesystem::path stage_log(const StudySample& sample, SampleStage stage);
+
+/// Rough cost of the study, from the steps measured at N = 4000
+/// (docs/results.md) and a throughput of 5e6 particle-steps per second per
+/// core [core-seconds].
+[[nodiscard]] double expected_core_seconds(const Config& config);
+
+}  // namespace packwave

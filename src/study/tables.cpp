@@ -1,0 +1,115 @@
+#include "study/tables.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <sstream>
+#include <tuple>
+
+#include "core/errors.hpp"
+#include "io/atomic_file.hpp"
+
+namespace packwave {
+
+namespace fs = std::filesystem;
+
+CsvTable gather_table(const StudyPlan& plan) {
+  CsvTable all;
+  for (const StudySample& s : plan.samples) {
+    if (!s.reported) continue;
+    const fs::path table = s.dir / "path" / "path.csv";
+    if (!fs::exists(table)) continue;
+    const CsvTable t = CsvTable::parse(read_file(table), table.string());
+    if (all.header.empty()) {
+      all.header = {"procedure", "seed"};
+      all.header.insert(all.header.end(), t.header.begin(), t.header.end());
+    }
+    const size_t state = t.column("state");
+    for (auto row : t.rows) {
+      row[state] = (fs::relative(s.dir, plan.output) / "path" / row[state]).string();
+      row.insert(row.begin(), {s.procedure, std::to_string(s.seed)});
+      all.rows.push_back(row);
+    }
+  }
+  return all;
+}
+
+const std::vector<std::string>& summary_columns() {
+  static const std::vector<std::string> c{"phi", "z",       "z_star",  "x0",    "sliding_fraction",
+                                          "B",   "G",       "V_P",     "V_S",   "rho",
+                                          "B_voigt", "G_voigt", "B_emt", "G_emt", "pressure"};
+  return c;
+}
+
+CsvTable summarise(const CsvTable& table) {
+  CsvTable sum;
+  sum.header = {"procedure", "index", "branch", "target_pressure", "samples"};
+  for (const auto& c : summary_columns()) {
+    sum.header.push_back(c + "_mean");
+    sum.header.push_back(c + "_std");
+  }
+  if (table.rows.empty()) return sum;
+  const size_t proc = table.column("procedure"), idx = table.column("index"), br = table.column("branch"),
+               target = table.column("target_pressure"), eq = table.column("equilibrium"),
+               status = table.column("moduli_status");
+  static const std::vector<std::string> moduli{"B", "G", "V_P", "V_S", "rho", "B_voigt", "G_voigt", "B_emt", "G_emt"};
+  std::map<std::tuple<std::string, int, std::string>, std::vector<const std::vector<std::string>*>> groups;
+  for (const auto& r : table.rows)
+    if (r[eq] == "true") groups[{r[proc], std::stoi(r[idx]), r[br]}].push_back(&r);
+  for (const auto& [key, rows] : groups) {
+    std::vector<std::string> line{std::get<0>(key), std::to_string(std::get<1>(key)), std::get<2>(key),
+                                  (*rows.front())[target], std::to_string(rows.size())};
+    for (const auto& c : summary_columns()) {
+      const size_t col = table.column(c);
+      const bool modulus = std::find(moduli.begin(), moduli.end(), c) != moduli.end();
+      std::vector<double> v;
+      for (const auto* r : rows)
+        if (!modulus || (*r)[status] == "ok") v.push_back(std::strtod((*r)[col].c_str(), nullptr));
+      double mean = 0.0, var = 0.0;
+      for (double x : v) mean += x;
+      if (!v.empty()) mean /= double(v.size());
+      for (double x : v) var += (x - mean) * (x - mean);
+      const double sd = v.size() > 1 ? std::sqrt(var / double(v.size() - 1)) : 0.0;
+      line.push_back(v.empty() ? "" : fmt::format("{:.9g}", mean));
+      line.push_back(v.empty() ? "" : fmt::format("{:.9g}", sd));
+    }
+    sum.rows.push_back(line);
+  }
+  return sum;
+}
+
+std::string merged_lab_data(const std::vector<std::string>& files) {
+  std::string out = "source,sample,pressure,V_P,V_S\n";
+  for (const auto& f : files) {
+    if (!fs::exists(f)) throw InputError(fmt::format("study.lab_data: {}: no such file", f));
+    // Lines starting with '#' are comments (the citation of the data).
+    std::string body;
+    std::istringstream in(read_file(f));
+    std::string line;
+    while (std::getline(in, line))
+      if (line.empty() || line[0] != '#') body += line + "\n";
+    const CsvTable t = CsvTable::parse(body, f);
+    const std::vector<std::string> want{"source", "sample", "pressure", "V_P", "V_S"};
+    if (t.header != want)
+      throw InputError(fmt::format("{}: expected the columns source,sample,pressure,V_P,V_S (pressure in Pa, "
+                                   "velocities in m/s), got {}",
+                                   f, fmt::join(t.header, ",")));
+    for (size_t r = 0; r < t.rows.size(); ++r) {
+      for (size_t c = 2; c < 5; ++c) {
+        const std::string& v = t.rows[r][c];
+        char* end = nullptr;
+        const double x = std::strtod(v.c_str(), &end);
+        if (c == 4 && v.empty()) continue;  // V_S may be empty (longitudinal data only)
+        if (v.empty() || *end != '\0' || !std::isfinite(x) || !(x > 0.0))
+          throw InputError(fmt::format("{}: data row {}: column {} expects a positive number, got '{}'", f, r + 1,
+                                       want[c], v));
+      }
+      out += fmt::format("{}\n", fmt::join(t.rows[r], ","));
+    }
+  }
+  return out;
+}
+
+}  // namespace packwave

@@ -1,0 +1,94 @@
+// The plan and the tables of a study (study/plan.hpp, study/tables.hpp).
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "core/errors.hpp"
+#include "io/atomic_file.hpp"
+#include "study/plan.hpp"
+#include "study/tables.hpp"
+
+using namespace packwave;
+namespace fs = std::filesystem;
+
+TEST(StudyPlan, SeedBySeedAndCWaitsForItsA) {
+  Config cfg;
+  cfg.study.procedures = {"C", "B"};
+  cfg.study.samples = 2;
+  cfg.study.first_seed = 7;
+  cfg.study.pressures = {1e4, 1e5};
+  cfg.study.cycle = true;
+  const StudyPlan plan = plan_study(cfg, "/tmp/study", "test");
+  ASSERT_EQ(plan.samples.size(), 6u);  // per seed: A (for C, not reported), B, C
+  EXPECT_EQ(plan.points, 3u);          // 1e4, 1e5, back to 1e4
+  const char* order[] = {"A", "B", "C", "A", "B", "C"};
+  for (size_t k = 0; k < 6; ++k) EXPECT_EQ(plan.samples[k].procedure, order[k]);
+  EXPECT_EQ(plan.samples[0].seed, 7);
+  EXPECT_EQ(plan.samples[3].seed, 8);
+  EXPECT_FALSE(plan.samples[0].reported);
+  EXPECT_EQ(plan.samples[2].depends_on, 0);
+  EXPECT_EQ(plan.samples[5].depends_on, 3);
+  const auto prep = stage_arguments(plan, 2, SampleStage::Prepare);
+  EXPECT_EQ(prep[0], "prepare");
+  EXPECT_EQ(prep.back(), "/tmp/study/A/s7/prepare/state.pwstate");  // --from its A
+  const auto path = stage_arguments(plan, 1, SampleStage::Path);
+  EXPECT_EQ(path[0], "compress");
+  EXPECT_EQ(path.back(), "--cycle");
+  EXPECT_NE(std::find(path.begin(), path.end(), "10000,100000"), path.end());
+}
+
+TEST(StudyPlan, PressuresMustIncrease) {
+  Config cfg;
+  cfg.study.pressures = {1e5, 1e4};
+  EXPECT_THROW((void)plan_study(cfg, "/tmp/s", "x.toml"), InputError);
+}
+
+TEST(StudyPlan, FinishedStagesAreReadFromDisk) {
+  const fs::path dir = fs::temp_directory_path() / "packwave_test_study_plan";
+  fs::remove_all(dir);
+  Config cfg;
+  cfg.study.procedures = {"D"};
+  const StudyPlan plan = plan_study(cfg, dir, "test");
+  const StudySample& s = plan.samples[0];
+  EXPECT_EQ(stage_on_disk(s, plan.points), SampleStage::Prepare);
+  fs::create_directories(s.dir / "prepare");
+  write_file_atomically(s.dir / "prepare" / "state.pwstate", "x");
+  write_file_atomically(s.dir / "prepare" / "summary.json", "{\"equilibrium\": false}");
+  EXPECT_EQ(stage_on_disk(s, plan.points), SampleStage::Prepare);  // not in equilibrium
+  write_file_atomically(s.dir / "prepare" / "summary.json", "{\"phi\": 0.6, \"equilibrium\": true}");
+  EXPECT_EQ(stage_on_disk(s, plan.points), SampleStage::Path);
+  fs::remove_all(dir);
+}
+
+TEST(StudyTables, SummaryIsTheMeanAndSampleDeviation) {
+  // Two samples of D at one point: phi 0.58 and 0.60 give mean 0.59 and sample
+  // standard deviation 0.01 sqrt(2); the row out of equilibrium is left out;
+  // moduli only from rows whose moduli are ok.
+  CsvTable t;
+  t.header = {"procedure", "seed", "index", "branch", "target_pressure", "equilibrium", "moduli_status"};
+  for (const auto& c : summary_columns()) t.header.push_back(c);
+  auto row = [&](const char* seed, const char* eq, const char* status, double phi, double b) {
+    std::vector<std::string> r{"D", seed, "0", "loading", "10000", eq, status};
+    for (const auto& c : summary_columns()) r.push_back(c == "phi" ? std::to_string(phi) : c == "B" ? std::to_string(b) : "1");
+    t.rows.push_back(r);
+  };
+  row("1", "true", "ok", 0.58, 100.0);
+  row("2", "true", "singular", 0.60, 300.0);
+  row("3", "false", "ok", 0.90, 900.0);
+  const CsvTable s = summarise(t);
+  ASSERT_EQ(s.rows.size(), 1u);
+  EXPECT_EQ(s.rows[0][s.column("samples")], "2");
+  // The table prints 9 significant digits: 1e-9 relative.
+  EXPECT_NEAR(std::stod(s.rows[0][s.column("phi_mean")]), 0.59, 1e-9 * 0.59);
+  EXPECT_NEAR(std::stod(s.rows[0][s.column("phi_std")]), 0.01 * std::sqrt(2.0), 1e-9 * 0.0142);
+  EXPECT_DOUBLE_EQ(std::stod(s.rows[0][s.column("B_mean")]), 100.0);  // the singular row's B left out
+}
+
+TEST(StudyTables, OverlayFilesAreCheckedAndMerged) {
+  const fs::path f = fs::temp_directory_path() / "packwave_test_lab.csv";
+  write_file_atomically(f, "# a citation\nsource,sample,pressure,V_P,V_S\nlab,E1,1e5,500,\n");
+  EXPECT_EQ(merged_lab_data({f.string()}), "source,sample,pressure,V_P,V_S\nlab,E1,1e5,500,\n");
+  write_file_atomically(f, "source,sample,pressure,V_P,V_S\nlab,E1,-1,500,300\n");
+  EXPECT_THROW((void)merged_lab_data({f.string()}), InputError);
+  fs::remove(f);
+}
