@@ -78,9 +78,9 @@ TEST(StudyTables, SummaryIsTheMeanAndSampleDeviation) {
   const CsvTable s = summarise(t);
   ASSERT_EQ(s.rows.size(), 1u);
   EXPECT_EQ(s.rows[0][s.column("samples")], "2");
-  // The table prints 9 significant digits: 1e-9 relative.
-  EXPECT_NEAR(std::stod(s.rows[0][s.column("phi_mean")]), 0.59, 1e-9 * 0.59);
-  EXPECT_NEAR(std::stod(s.rows[0][s.column("phi_std")]), 0.01 * std::sqrt(2.0), 1e-9 * 0.0142);
+  // The table prints 9 significant digits: half a unit of the 9th is 5e-9 relative at most.
+  EXPECT_NEAR(std::stod(s.rows[0][s.column("phi_mean")]), 0.59, 5e-9 * 0.59);
+  EXPECT_NEAR(std::stod(s.rows[0][s.column("phi_std")]), 0.01 * std::sqrt(2.0), 5e-9 * 0.0142);
   EXPECT_DOUBLE_EQ(std::stod(s.rows[0][s.column("B_mean")]), 100.0);  // the singular row's B left out
 }
 
