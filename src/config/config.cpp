@@ -142,14 +142,7 @@ void add_declared(std::vector<Field>& schema, const std::string& section, Acc ac
 std::vector<Field> make_schema() {
   std::vector<Field> s;
   // [material]
-  s.push_back(real("material.diameter", "m", "reference grain diameter a (0.3-0.4 mm beads in the experiments)",
-                   kPositive, [](auto& c) -> auto& { return c.material.diameter; }));
-  s.push_back(real("material.young_modulus", "Pa", "Young modulus E of the grains (glass: 70 GPa)", kPositive,
-                   [](auto& c) -> auto& { return c.material.young_modulus; }));
-  s.push_back(real("material.poisson_ratio", "-", "Poisson ratio nu of the grains (glass: 0.3)",
-                   Range{-1.0, 0.5, true, true}, [](auto& c) -> auto& { return c.material.poisson_ratio; }));
-  s.push_back(real("material.density", "kg/m^3", "grain density rho_s (choice: not stated in the papers)",
-                   kPositive, [](auto& c) -> auto& { return c.material.density; }));
+  add_declared<Material>(s, "material", [](auto& c) -> auto& { return c.material; });
   // [contact]
   s.push_back(real("contact.friction", "-", "Coulomb friction coefficient mu of loaded states", kNonNegative,
                    [](auto& c) -> auto& { return c.contact.friction; }));
@@ -200,14 +193,7 @@ std::vector<Field> make_schema() {
                    "where the packing is near jamming and far softer in shear than in compression",
                    kNonNegative, [](auto& c) -> auto& { return c.cell.assembly_deviatoric_damping_ratio; }));
   // [equilibrium]
-  s.push_back(real("equilibrium.force", "-", "tolerance on every grain's net force, in units of a^2 P", kPositive,
-                   [](auto& c) -> auto& { return c.equilibrium.force; }));
-  s.push_back(real("equilibrium.torque", "-", "tolerance on every grain's net torque, in units of a^3 P", kPositive,
-                   [](auto& c) -> auto& { return c.equilibrium.torque; }));
-  s.push_back(real("equilibrium.stress", "-", "tolerance on each controlled stress component, in units of P", kPositive,
-                   [](auto& c) -> auto& { return c.equilibrium.stress; }));
-  s.push_back(real("equilibrium.kinetic", "-", "tolerance on the kinetic energy per grain, in units of P a^3", kPositive,
-                   [](auto& c) -> auto& { return c.equilibrium.kinetic; }));
+  add_declared<EquilibriumTolerances>(s, "equilibrium", [](auto& c) -> auto& { return c.equilibrium; });
   // [preparation]
   s.push_back(integer("preparation.grains", "-", "number of grains N", Range{2.0, 1e8},
                       [](auto& c) -> auto& { return c.preparation.grains; }));
@@ -228,19 +214,7 @@ std::vector<Field> make_schema() {
   s.push_back(integer("preparation.check_interval", "-", "steps between equilibrium checks", Range{1.0, 1e9},
                       [](auto& c) -> auto& { return c.preparation.check_interval; }));
   // [mixing]
-  s.push_back(real("mixing.dilation", "-", "procedure C: factor lambda on the cell and the coordinates of the A state",
-                   Range{1.0, 1.5, true, false}, [](auto& c) -> auto& { return c.mixing.dilation; }));
-  s.push_back(real("mixing.velocity", "m/s",
-                   "procedure C: r.m.s. velocity per component of the agitation (elastic frictionless collisions; choice)",
-                   kPositive, [](auto& c) -> auto& { return c.mixing.velocity; }));
-  s.push_back(real("mixing.msd_target", "-", "procedure C: mix until the mean square displacement reaches this, in a^2",
-                   kPositive, [](auto& c) -> auto& { return c.mixing.msd_target; }));
-  s.push_back(integer("mixing.max_steps", "-", "procedure C: step budget of the mixing", Range{1.0, 1e15},
-                      [](auto& c) -> auto& { return c.mixing.max_steps; }));
-  s.push_back(integer("mixing.plateau_window", "-",
-                      "procedure C: the mixing also ends when the MSD grew by less than 2 % over this many steps "
-                      "(0: never)",
-                      Range{0.0, 1e15}, [](auto& c) -> auto& { return c.mixing.plateau_window; }));
+  add_declared<MixingParams>(s, "mixing", [](auto& c) -> auto& { return c.mixing; });
   // [elasticity]
   s.push_back(boolean("elasticity.tangential", "include the tangential stiffness K_T in the stiffness matrix",
                       [](auto& c) -> auto& { return c.elasticity.stiffness.tangential; }));

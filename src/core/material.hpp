@@ -1,4 +1,4 @@
-// Grain material (MODEL.md section 1).
+// Grain material (docs/physics.md, section 1).
 //
 //   E~    = E / (1 - nu^2)                    plane-strain modulus      [Pa]
 //   kappa = (E~ / P)^(2/3)                    stiffness level           [-]
@@ -10,6 +10,8 @@
 
 #include <cmath>
 #include <numbers>
+
+#include "core/parameter.hpp"
 
 namespace packwave {
 
@@ -40,6 +42,19 @@ struct Material {
   [[nodiscard]] double sphere_inertia(double radius) const {
     return 0.4 * sphere_mass(radius) * radius * radius;
   }
+  /// The declared parameters (core/parameter.hpp): [material] of the configuration.
+  template <class Self, class Visit>
+  static void parameters(Self& m, Visit&& visit) {
+    visit(m.diameter, ParameterSpec{"diameter", "m", "reference grain diameter a (0.3-0.4 mm beads in the experiments)",
+                                    0.0, kNoBound, true, false});
+    visit(m.young_modulus,
+          ParameterSpec{"young_modulus", "Pa", "Young modulus E of the grains (glass: 70 GPa)", 0.0, kNoBound, true});
+    visit(m.poisson_ratio,
+          ParameterSpec{"poisson_ratio", "-", "Poisson ratio nu of the grains (glass: 0.3)", -1.0, 0.5, true, true});
+    visit(m.density, ParameterSpec{"density", "kg/m^3", "grain density rho_s (choice: not stated in the papers)", 0.0,
+                                   kNoBound, true});
+  }
+
   /// Strain rate that corresponds to an inertia number I at pressure P for a
   /// grain of the reference diameter: eps_dot = I sqrt(a P / m) [1/s].
   [[nodiscard]] double strain_rate_for_inertia(double inertia_number, double pressure) const {
