@@ -25,10 +25,12 @@ namespace {
 void report(const std::string& name, const Simulation& sim, StiffnessOptions opt) {
   std::vector<Moduli> runs;
   for (int r = 0; r < 3; ++r) runs.push_back(compute_moduli(sim, opt));
-  std::sort(runs.begin(), runs.end(), [](const Moduli& a, const Moduli& b) { return a.solve_seconds < b.solve_seconds; });
+  std::sort(runs.begin(), runs.end(),
+            [](const Moduli& a, const Moduli& b) { return a.solve_seconds < b.solve_seconds; });
   const Moduli& m = runs[1];
-  fmt::print("{:>24} {:>8} {:>9} {:>9} {:>10.3f} {:>10.3f} {:>10.3f}  {}\n", name, sim.grains().size(), m.contacts,
-             m.unknowns, m.assembly_seconds, m.factor_seconds, m.solve_seconds, moduli_status_name(m.status));
+  fmt::print("{:>24} {:>8} {:>9} {:>9} {:>10.3f} {:>10.3f} {:>10.3f}  {}\n", name, sim.grains().size(),
+             m.contacts, m.unknowns, m.assembly_seconds, m.factor_seconds, m.solve_seconds,
+             moduli_status_name(m.status));
 }
 
 }  // namespace
@@ -38,8 +40,10 @@ int main(int argc, char** argv) {
   std::vector<std::string> args;
   for (int k = 1; k < argc; ++k) {
     const std::string a = argv[k];
-    if (a == "--threads" && k + 1 < argc) threads = std::atoi(argv[++k]);
-    else args.push_back(a);
+    if (a == "--threads" && k + 1 < argc)
+      threads = std::atoi(argv[++k]);
+    else
+      args.push_back(a);
   }
   fmt::print("stiffness solve, {} thread(s), median of 3\n", threads);
   fmt::print("{:>24} {:>8} {:>9} {:>9} {:>10} {:>10} {:>10}\n", "packing", "grains", "contacts", "unknowns",

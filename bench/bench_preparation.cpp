@@ -33,8 +33,8 @@ int main(int argc, char** argv) try {
     const PreparationOutcome out = prepare_packing(sim, plan);
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     const PackingStats s = packing_stats(sim);
-    fmt::print("{:>4} {:>7} {:>10} {:>10.1f} {:>12.4g} {:>8.4f} {:>8.3f} {:>6}\n", c, s.grains, out.steps, wall,
-               out.steps / wall, s.phi, s.z_star, out.equilibrium ? "yes" : "NO");
+    fmt::print("{:>4} {:>7} {:>10} {:>10.1f} {:>12.4g} {:>8.4f} {:>8.3f} {:>6}\n", c, s.grains, out.steps,
+               wall, out.steps / wall, s.phi, s.z_star, out.equilibrium ? "yes" : "NO");
     std::fflush(stdout);
   }
   return 0;

@@ -56,10 +56,11 @@ int main(int argc, char** argv) {
         rates.push_back(double(steps) * double(n) / wall / threads);
       }
       std::sort(rates.begin(), rates.end());
-      const double per_build = double(repeats * steps) / double(std::max(1L, sim.neighbors().builds() - builds0));
-      fmt::print("{:>9} {:>7} {:>7} {:>12.3f} {:>16.4g} {:>14.2f} {:>12.0f} {:>14.0f}\n", n, threads, steps, wall,
-                 rates[repeats / 2], double(sim.neighbors().pairs().size()) / double(n), bytes_per_grain,
-                 per_build);
+      const double per_build =
+          double(repeats * steps) / double(std::max(1L, sim.neighbors().builds() - builds0));
+      fmt::print("{:>9} {:>7} {:>7} {:>12.3f} {:>16.4g} {:>14.2f} {:>12.0f} {:>14.0f}\n", n, threads, steps,
+                 wall, rates[repeats / 2], double(sim.neighbors().pairs().size()) / double(n),
+                 bytes_per_grain, per_build);
     }
   }
   return 0;

@@ -14,6 +14,8 @@ packages=(
   libfmt-dev                                    # formatting
   libgtest-dev libgmock-dev                     # tests
   libbenchmark-dev                              # benchmarks
+  nlohmann-json3-dev                            # JSON (summary files, --json)
+  clang-format                                  # the format check of the tests
   lammps                                        # cross-check test (lmp)
   python3-matplotlib                            # figures of the study report (/usr/bin/python3)
 )

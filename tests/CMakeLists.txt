@@ -1,6 +1,8 @@
-# Test tiers (CTest labels): unit (fast, no physics validation), physics
-# (analytic validation), lammps (cross-check with Debian's LAMMPS, skipped when
-# lmp is not installed). Run one tier with `ctest -L unit`.
+# Test tiers (CTest labels), by cost: unit (fast, no physics validation; under
+# a minute in all), cli (the program's commands end to end), physics (analytic
+# validation), slow (procedures that prepare packings), lammps (cross-check with
+# Debian's LAMMPS, skipped when lmp is not installed). Run one tier with
+# `ctest --test-dir build -L unit` or `ctest --preset unit` (CMakePresets.json).
 include(GoogleTest)
 
 add_library(packwave_test_support STATIC support/packings.cpp)
@@ -29,23 +31,25 @@ packwave_test(test_hertz_impact physics physics/test_hertz_impact.cpp)
 packwave_test(test_fcc_stress physics physics/test_fcc_stress.cpp)
 packwave_test(test_energy physics physics/test_energy.cpp)
 packwave_test(test_stress_control physics physics/test_stress_control.cpp)
-packwave_test(test_procedures physics physics/test_procedures.cpp)
+packwave_test(test_procedures slow physics/test_procedures.cpp)
 packwave_test(test_moduli physics physics/test_moduli.cpp)
 
 # Bad input (the case directory tests/bad_input): one clear error, a non-zero exit, no output changed.
 add_test(NAME cli_bad_input COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/bad_input_cases.sh $<TARGET_FILE:packwave>)
-set_tests_properties(cli_bad_input PROPERTIES LABELS unit)
+set_tests_properties(cli_bad_input PROPERTIES LABELS cli)
 # Cross-check of the virial pressure with LAMMPS (pair_style granular hertz/material).
 add_test(NAME lammps_pressure COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/lammps/check_pressure.sh $<TARGET_FILE:packwave>)
 set_tests_properties(lammps_pressure PROPERTIES LABELS "physics;lammps" SKIP_RETURN_CODE 77)
 add_test(NAME example_frictional_small COMMAND $<TARGET_FILE:packwave> prepare --protocol D --config ${PROJECT_SOURCE_DIR}/examples/frictional_small.toml --output ${CMAKE_CURRENT_BINARY_DIR}/example_out)
-set_tests_properties(example_frictional_small PROPERTIES LABELS unit)
+set_tests_properties(example_frictional_small PROPERTIES LABELS cli)
 # Interrupted and resumed preparations end bit for bit where uninterrupted ones do.
 add_test(NAME cli_resume COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/resume.sh $<TARGET_FILE:packwave>)
-set_tests_properties(cli_resume PROPERTIES LABELS unit)
+set_tests_properties(cli_resume PROPERTIES LABELS cli)
 # A version-3 state measured and run as the version-3 program did, bit for bit.
 add_test(NAME cli_golden_v3 COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/golden.sh $<TARGET_FILE:packwave>)
 set_tests_properties(cli_golden_v3 PROPERTIES LABELS cli)
 # The study runner at a tiny size (needs /usr/bin/python3 with matplotlib, from scripts/bootstrap.sh).
 add_test(NAME cli_study COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/study.sh $<TARGET_FILE:packwave>)
-set_tests_properties(cli_study PROPERTIES LABELS unit)
+set_tests_properties(cli_study PROPERTIES LABELS cli)
+
+add_subdirectory(tooling)

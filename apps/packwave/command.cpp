@@ -64,7 +64,8 @@ CLI::Validator integer_in(long min, long max) {
         } catch (const std::exception&) {
           used = 0;
         }
-        if (s.empty() || used != s.size() || v < min || v > max) return "expects " + form + ", got " + shown(s);
+        if (s.empty() || used != s.size() || v < min || v > max)
+          return "expects " + form + ", got " + shown(s);
         return {};
       },
       "INT", "");
@@ -136,18 +137,19 @@ void print_stats(const PackingStats& s) {
   fmt::print("grains              {}\n", s.grains);
   fmt::print("solid fraction Phi  {:.5f}\n", s.phi);
   fmt::print("pressure            {:.6g} Pa\n", s.pressure);
-  fmt::print("stress (Pa)         [{:.4g} {:.4g} {:.4g}; {:.4g} {:.4g} {:.4g}; {:.4g} {:.4g} {:.4g}]\n", s.stress(0, 0),
-             s.stress(0, 1), s.stress(0, 2), s.stress(1, 0), s.stress(1, 1), s.stress(1, 2), s.stress(2, 0),
-             s.stress(2, 1), s.stress(2, 2));
+  fmt::print("stress (Pa)         [{:.4g} {:.4g} {:.4g}; {:.4g} {:.4g} {:.4g}; {:.4g} {:.4g} {:.4g}]\n",
+             s.stress(0, 0), s.stress(0, 1), s.stress(0, 2), s.stress(1, 0), s.stress(1, 1), s.stress(1, 2),
+             s.stress(2, 0), s.stress(2, 1), s.stress(2, 2));
   fmt::print("contacts            {} force-carrying\n", s.contacts);
-  fmt::print("coordination z      {:.4f}  (z* = {:.4f} without rattlers, x0 = {:.4f})\n", s.z, s.z_star, s.x0);
+  fmt::print("coordination z      {:.4f}  (z* = {:.4f} without rattlers, x0 = {:.4f})\n", s.z, s.z_star,
+             s.x0);
   fmt::print("sliding contacts    {:.4f}\n", s.sliding_fraction);
   fmt::print("mean normal force   {:.6g} N\n", s.mean_normal_force);
 }
 
 std::string residual_text(const EquilibriumResiduals& r, const EquilibriumTolerances& t) {
-  return fmt::format("force {:.2e}/{:.0e} torque {:.2e}/{:.0e} stress {:.2e}/{:.0e} kinetic {:.2e}/{:.0e}", r.force,
-                     t.force, r.torque, t.torque, r.stress, t.stress, r.kinetic, t.kinetic);
+  return fmt::format("force {:.2e}/{:.0e} torque {:.2e}/{:.0e} stress {:.2e}/{:.0e} kinetic {:.2e}/{:.0e}",
+                     r.force, t.force, r.torque, t.torque, r.stress, t.stress, r.kinetic, t.kinetic);
 }
 
 Json residual_json(const EquilibriumResiduals& r) {

@@ -5,8 +5,8 @@
 //   trouble (its last state is still written); 2 bad input (a command-line
 //   value, a configuration, an input file); 3 a file could not be written;
 //   4 an internal error (a bug).
-#include <CLI/CLI.hpp>
 #include <fmt/format.h>
+#include <CLI/CLI.hpp>
 
 #include <cstdio>
 #include <filesystem>
@@ -32,8 +32,9 @@ void error(const char* kind, const std::string& message) {
 
 int main(int argc, char** argv) {
   using namespace packwave;
-  CLI::App app{"packwave: model granular packings prepared like laboratory ones, and the sound "
-               "speeds they carry\n(Agnolin, Roux, Massaad, Jia, Mills, Powders & Grains 2005)"};
+  CLI::App app{
+      "packwave: model granular packings prepared like laboratory ones, and the sound "
+      "speeds they carry\n(Agnolin, Roux, Massaad, Jia, Mills, Powders & Grains 2005)"};
   app.require_subcommand(1);
   app.set_version_flag("--version", "packwave " PACKWAVE_VERSION);
   cli::Common common;

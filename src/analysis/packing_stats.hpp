@@ -18,27 +18,27 @@
 namespace packwave {
 
 struct PackingStatsOptions {
-  int min_contacts = 2;              ///< rattler rule (see header)
-  double force_bin_width = 0.25;     ///< bin of the F_N / <F_N> histogram [-]
-  int force_bins = 20;               ///< number of bins of that histogram
+  int min_contacts = 2;           ///< rattler rule (see header)
+  double force_bin_width = 0.25;  ///< bin of the F_N / <F_N> histogram [-]
+  int force_bins = 20;            ///< number of bins of that histogram
 };
 
 struct PackingStats {
   Index grains = 0;
   double phi = 0.0;
-  double pressure = 0.0;             ///< [Pa]
-  Mat3 stress = Mat3::Zero();        ///< [Pa]
-  Index contacts = 0;                ///< force-carrying contacts (all grains)
-  Index backbone_contacts = 0;       ///< force-carrying contacts between non-rattlers
+  double pressure = 0.0;        ///< [Pa]
+  Mat3 stress = Mat3::Zero();   ///< [Pa]
+  Index contacts = 0;           ///< force-carrying contacts (all grains)
+  Index backbone_contacts = 0;  ///< force-carrying contacts between non-rattlers
   double z = 0.0;
   double z_star = 0.0;
-  double x0 = 0.0;                   ///< rattler fraction
-  std::vector<Index> contact_numbers;   ///< [k] = grains with k force-carrying contacts
-  double sliding_fraction = 0.0;     ///< of force-carrying contacts, |F_T| at mu F_N^e
-  double mean_normal_force = 0.0;    ///< <F_N^e> over force-carrying contacts [N]
+  double x0 = 0.0;                            ///< rattler fraction
+  std::vector<Index> contact_numbers;         ///< [k] = grains with k force-carrying contacts
+  double sliding_fraction = 0.0;              ///< of force-carrying contacts, |F_T| at mu F_N^e
+  double mean_normal_force = 0.0;             ///< <F_N^e> over force-carrying contacts [N]
   std::vector<Index> normal_force_histogram;  ///< counts of F_N^e / <F_N^e> per bin
-  Mat3 fabric = Mat3::Zero();        ///< <n (x) n>
-  std::vector<char> rattler;         ///< per grain, 1 = rattler
+  Mat3 fabric = Mat3::Zero();                 ///< <n (x) n>
+  std::vector<char> rattler;                  ///< per grain, 1 = rattler
 };
 
 [[nodiscard]] PackingStats packing_stats(const Simulation& sim, const PackingStatsOptions& options = {});

@@ -59,7 +59,8 @@ Field plain(std::string key, ValueType type, std::string doc, std::vector<std::s
 /// A real-valued field.
 template <class Acc>
 Field real(std::string key, std::string unit, std::string doc, Range r, Acc acc) {
-  return bound(numeric(std::move(key), ValueType::Real, std::move(unit), std::move(doc), r), acc, &ConfigValue::real);
+  return bound(numeric(std::move(key), ValueType::Real, std::move(unit), std::move(doc), r), acc,
+               &ConfigValue::real);
 }
 
 /// An integer field of any integral member type.
@@ -120,18 +121,24 @@ void add_declared(std::vector<Field>& schema, const std::string& section, Acc ac
     f.set = [with_member](Config& c, const ConfigValue& v) {
       with_member(c, [&](auto& m) {
         using M = std::remove_cvref_t<decltype(m)>;
-        if constexpr (std::is_same_v<M, bool>) m = v.boolean;
-        else if constexpr (std::is_integral_v<M>) m = static_cast<M>(v.integer);
-        else m = v.real;
+        if constexpr (std::is_same_v<M, bool>)
+          m = v.boolean;
+        else if constexpr (std::is_integral_v<M>)
+          m = static_cast<M>(v.integer);
+        else
+          m = v.real;
       });
     };
     f.get = [with_member](const Config& c) {
       ConfigValue v;
       with_member(c, [&](const auto& m) {
         using M = std::remove_cvref_t<decltype(m)>;
-        if constexpr (std::is_same_v<M, bool>) v.boolean = m;
-        else if constexpr (std::is_integral_v<M>) v.integer = static_cast<std::int64_t>(m);
-        else v.real = m;
+        if constexpr (std::is_same_v<M, bool>)
+          v.boolean = m;
+        else if constexpr (std::is_integral_v<M>)
+          v.integer = static_cast<std::int64_t>(m);
+        else
+          v.real = m;
       });
       return v;
     };
@@ -142,13 +149,16 @@ void add_declared(std::vector<Field>& schema, const std::string& section, Acc ac
 std::vector<Field> make_schema() {
   std::vector<Field> s;
   // [material]
-  add_declared<Material>(s, "material", [](auto& c) -> auto& { return c.material; });
+  add_declared<Material>(
+      s, "material", [](auto& c) -> auto& { return c.material; });
   // [contact]
-  s.push_back(real("contact.friction", "-", "Coulomb friction coefficient mu of loaded states", kNonNegative,
-                   [](auto& c) -> auto& { return c.contact.friction; }));
-  s.push_back(real("contact.damping_ratio", "-",
-                   "normal viscous damping zeta, as a fraction of the critical damping of the contact (choice)",
-                   Range{0.0, 10.0}, [](auto& c) -> auto& { return c.contact.damping_ratio; }));
+  s.push_back(real(
+      "contact.friction", "-", "Coulomb friction coefficient mu of loaded states", kNonNegative,
+      [](auto& c) -> auto& { return c.contact.friction; }));
+  s.push_back(real(
+      "contact.damping_ratio", "-",
+      "normal viscous damping zeta, as a fraction of the critical damping of the contact (choice)",
+      Range{0.0, 10.0}, [](auto& c) -> auto& { return c.contact.damping_ratio; }));
   {
     Field f;
     f.key = "contact.lever_arm";
@@ -167,97 +177,131 @@ std::vector<Field> make_schema() {
     s.push_back(f);
   }
   // [integration]
-  s.push_back(real("integration.dt_factor", "-",
-                   "time step dt = dt_factor sqrt(m_min / K_N(F_max)); above 0.5 the damped contact is unstable",
-                   Range{0.0, 0.5, true, false}, [](auto& c) -> auto& { return c.integration.dt_factor; }));
-  s.push_back(real("integration.force_factor", "-",
-                   "largest contact force expected, in units of the mean force at the target pressure",
-                   Range{1.0, 1e3}, [](auto& c) -> auto& { return c.integration.force_factor; }));
-  s.push_back(real("integration.skin", "diameters", "Verlet list skin", Range{0.0, 2.0, true, false},
-                   [](auto& c) -> auto& { return c.integration.skin; }));
-  s.push_back(real("integration.max_step_displacement", "radii",
-                   "a grain moving farther than this in one step stops the run as unstable",
-                   Range{0.0, 1.0, true, false}, [](auto& c) -> auto& { return c.integration.max_step_displacement; }));
-  s.push_back(real("integration.free_grain_damping", "-",
-                   "viscous damping of grains with no contact (gas, rattlers), rate in units of 1/t_i, "
-                   "t_i = a sqrt(rho_s/P); 0 disables (choice)",
-                   kNonNegative, [](auto& c) -> auto& { return c.integration.free_grain_damping; }));
-  s.push_back(real("integration.global_damping", "-",
-                   "viscous damping of every grain's fluctuating velocity and spin, rate in units of 1/t_i "
-                   "(numerical accelerator of the approach to rest; choice)",
-                   kNonNegative, [](auto& c) -> auto& { return c.integration.global_damping; }));
+  s.push_back(real(
+      "integration.dt_factor", "-",
+      "time step dt = dt_factor sqrt(m_min / K_N(F_max)); above 0.5 the damped contact is unstable",
+      Range{0.0, 0.5, true, false}, [](auto& c) -> auto& { return c.integration.dt_factor; }));
+  s.push_back(real(
+      "integration.force_factor", "-",
+      "largest contact force expected, in units of the mean force at the target pressure", Range{1.0, 1e3},
+      [](auto& c) -> auto& { return c.integration.force_factor; }));
+  s.push_back(real(
+      "integration.skin", "diameters", "Verlet list skin", Range{0.0, 2.0, true, false},
+      [](auto& c) -> auto& { return c.integration.skin; }));
+  s.push_back(real(
+      "integration.max_step_displacement", "radii",
+      "a grain moving farther than this in one step stops the run as unstable", Range{0.0, 1.0, true, false},
+      [](auto& c) -> auto& { return c.integration.max_step_displacement; }));
+  s.push_back(real(
+      "integration.free_grain_damping", "-",
+      "viscous damping of grains with no contact (gas, rattlers), rate in units of 1/t_i, "
+      "t_i = a sqrt(rho_s/P); 0 disables (choice)",
+      kNonNegative, [](auto& c) -> auto& { return c.integration.free_grain_damping; }));
+  s.push_back(real(
+      "integration.global_damping", "-",
+      "viscous damping of every grain's fluctuating velocity and spin, rate in units of 1/t_i "
+      "(numerical accelerator of the approach to rest; choice)",
+      kNonNegative, [](auto& c) -> auto& { return c.integration.global_damping; }));
   // [cell]
-  add_declared<CellLaw>(s, "cell", [](auto& c) -> auto& { return c.cell.law; });
-  s.push_back(real("cell.assembly_deviatoric_damping_ratio", "-",
-                   "the same during the assemblies of the procedures (from the gas, and the final compression of C), "
-                   "where the packing is near jamming and far softer in shear than in compression",
-                   kNonNegative, [](auto& c) -> auto& { return c.cell.assembly_deviatoric_damping_ratio; }));
+  add_declared<CellLaw>(
+      s, "cell", [](auto& c) -> auto& { return c.cell.law; });
+  s.push_back(real(
+      "cell.assembly_deviatoric_damping_ratio", "-",
+      "the same during the assemblies of the procedures (from the gas, and the final compression of C), "
+      "where the packing is near jamming and far softer in shear than in compression",
+      kNonNegative, [](auto& c) -> auto& { return c.cell.assembly_deviatoric_damping_ratio; }));
   // [equilibrium]
-  add_declared<EquilibriumTolerances>(s, "equilibrium", [](auto& c) -> auto& { return c.equilibrium; });
+  add_declared<EquilibriumTolerances>(
+      s, "equilibrium", [](auto& c) -> auto& { return c.equilibrium; });
   // [preparation]
-  s.push_back(integer("preparation.grains", "-", "number of grains N", Range{2.0, 1e8},
-                      [](auto& c) -> auto& { return c.preparation.grains; }));
-  s.push_back(integer("preparation.seed", "-", "random seed of the initial gas", Range{0.0, 9.2e18},
-                      [](auto& c) -> auto& { return c.preparation.seed; }));
-  s.push_back(real("preparation.initial_solid_fraction", "-", "solid fraction Phi0 of the initial granular gas (choice)",
-                   Range{0.0, 0.55, true, false}, [](auto& c) -> auto& { return c.preparation.initial_solid_fraction; }));
-  s.push_back(real("preparation.polydispersity", "-", "radii uniform in a/2 (1 +- p); 0 for equal beads",
-                   Range{0.0, 1.0, false, true}, [](auto& c) -> auto& { return c.preparation.polydispersity; }));
-  s.push_back(real("preparation.pressure", "Pa", "assembly pressure P0", kPositive,
-                   [](auto& c) -> auto& { return c.preparation.pressure; }));
-  s.push_back(real("preparation.lubricated_friction", "-",
-                   "friction mu0 of the assembly of procedure B (imperfect lubrication); A uses 0, C and D "
-                   "contact.friction",
-                   kNonNegative, [](auto& c) -> auto& { return c.preparation.lubricated_friction; }));
-  s.push_back(integer("preparation.max_steps", "-", "step budget of the compression to equilibrium", Range{1.0, 1e15},
-                      [](auto& c) -> auto& { return c.preparation.max_steps; }));
-  s.push_back(integer("preparation.check_interval", "-", "steps between equilibrium checks", Range{1.0, 1e9},
-                      [](auto& c) -> auto& { return c.preparation.check_interval; }));
+  s.push_back(integer(
+      "preparation.grains", "-", "number of grains N", Range{2.0, 1e8},
+      [](auto& c) -> auto& { return c.preparation.grains; }));
+  s.push_back(integer(
+      "preparation.seed", "-", "random seed of the initial gas", Range{0.0, 9.2e18},
+      [](auto& c) -> auto& { return c.preparation.seed; }));
+  s.push_back(real(
+      "preparation.initial_solid_fraction", "-", "solid fraction Phi0 of the initial granular gas (choice)",
+      Range{0.0, 0.55, true, false}, [](auto& c) -> auto& { return c.preparation.initial_solid_fraction; }));
+  s.push_back(real(
+      "preparation.polydispersity", "-", "radii uniform in a/2 (1 +- p); 0 for equal beads",
+      Range{0.0, 1.0, false, true}, [](auto& c) -> auto& { return c.preparation.polydispersity; }));
+  s.push_back(real(
+      "preparation.pressure", "Pa", "assembly pressure P0", kPositive,
+      [](auto& c) -> auto& { return c.preparation.pressure; }));
+  s.push_back(real(
+      "preparation.lubricated_friction", "-",
+      "friction mu0 of the assembly of procedure B (imperfect lubrication); A uses 0, C and D "
+      "contact.friction",
+      kNonNegative, [](auto& c) -> auto& { return c.preparation.lubricated_friction; }));
+  s.push_back(integer(
+      "preparation.max_steps", "-", "step budget of the compression to equilibrium", Range{1.0, 1e15},
+      [](auto& c) -> auto& { return c.preparation.max_steps; }));
+  s.push_back(integer(
+      "preparation.check_interval", "-", "steps between equilibrium checks", Range{1.0, 1e9},
+      [](auto& c) -> auto& { return c.preparation.check_interval; }));
   // [mixing]
-  add_declared<MixingParams>(s, "mixing", [](auto& c) -> auto& { return c.mixing; });
+  add_declared<MixingParams>(
+      s, "mixing", [](auto& c) -> auto& { return c.mixing; });
   // [elasticity]
-  s.push_back(boolean("elasticity.tangential", "include the tangential stiffness K_T in the stiffness matrix",
-                      [](auto& c) -> auto& { return c.elasticity.stiffness.tangential; }));
-  s.push_back(boolean("elasticity.geometric",
-                      "include the geometric term of the pre-existing normal forces (relative order h/a)",
-                      [](auto& c) -> auto& { return c.elasticity.stiffness.geometric; }));
-  s.push_back(real("elasticity.floppy_tolerance", "-",
-                   "a grain's own stiffness eigenvalue below this fraction of its largest is a floppy mode",
-                   Range{0.0, 1.0, true, true}, [](auto& c) -> auto& { return c.elasticity.stiffness.floppy_tolerance; }));
-  s.push_back(real("elasticity.probe_strain", "-", "amplitude of the strain probes (packwave moduli --probe)",
-                   Range{0.0, 1e-3, true, false}, [](auto& c) -> auto& { return c.elasticity.probe.strain; }));
-  s.push_back(real("elasticity.probe_tolerance", "-",
-                   "the probes relax until every net force is below this times a^2 P", Range{0.0, 1e-2, true, false},
-                   [](auto& c) -> auto& { return c.elasticity.probe.force_tolerance; }));
+  s.push_back(boolean(
+      "elasticity.tangential", "include the tangential stiffness K_T in the stiffness matrix",
+      [](auto& c) -> auto& { return c.elasticity.stiffness.tangential; }));
+  s.push_back(boolean(
+      "elasticity.geometric",
+      "include the geometric term of the pre-existing normal forces (relative order h/a)",
+      [](auto& c) -> auto& { return c.elasticity.stiffness.geometric; }));
+  s.push_back(real(
+      "elasticity.floppy_tolerance", "-",
+      "a grain's own stiffness eigenvalue below this fraction of its largest is a floppy mode",
+      Range{0.0, 1.0, true, true}, [](auto& c) -> auto& { return c.elasticity.stiffness.floppy_tolerance; }));
+  s.push_back(real(
+      "elasticity.probe_strain", "-", "amplitude of the strain probes (packwave moduli --probe)",
+      Range{0.0, 1e-3, true, false}, [](auto& c) -> auto& { return c.elasticity.probe.strain; }));
+  s.push_back(real(
+      "elasticity.probe_tolerance", "-", "the probes relax until every net force is below this times a^2 P",
+      Range{0.0, 1e-2, true, false}, [](auto& c) -> auto& { return c.elasticity.probe.force_tolerance; }));
   // [study]
-  s.push_back(text_list("study.procedures", "procedures of the study (C also prepares the A state of its seed)",
-                        {"A", "B", "C", "D"}, [](auto& c) -> auto& { return c.study.procedures; }));
-  s.push_back(integer("study.samples", "-", "independent samples per procedure", Range{1.0, 1e6},
-                      [](auto& c) -> auto& { return c.study.samples; }));
-  s.push_back(integer("study.first_seed", "-", "seed of the first sample; the others follow", Range{0.0, 1e15},
-                      [](auto& c) -> auto& { return c.study.first_seed; }));
-  s.push_back(real_list("study.pressures", "Pa",
-                        "pressures of the compression path, increasing (from the state prepared at preparation.pressure)",
-                        kPositive, [](auto& c) -> auto& { return c.study.pressures; }));
-  s.push_back(boolean("study.cycle", "also come back down the pressures (a cycle)",
-                      [](auto& c) -> auto& { return c.study.cycle; }));
-  s.push_back(integer("study.parallel", "-", "samples run at once, one core each (0: the number of cores)",
-                      Range{0.0, 1024.0}, [](auto& c) -> auto& { return c.study.parallel; }));
-  s.push_back(text_list("study.lab_data",
-                        "laboratory or literature velocities to overlay: CSV files with columns "
-                        "source,sample,pressure,V_P,V_S (relative paths from the study file)",
-                        {}, [](auto& c) -> auto& { return c.study.lab_data; }));
+  s.push_back(text_list(
+      "study.procedures", "procedures of the study (C also prepares the A state of its seed)",
+      {"A", "B", "C", "D"}, [](auto& c) -> auto& { return c.study.procedures; }));
+  s.push_back(integer(
+      "study.samples", "-", "independent samples per procedure", Range{1.0, 1e6},
+      [](auto& c) -> auto& { return c.study.samples; }));
+  s.push_back(integer(
+      "study.first_seed", "-", "seed of the first sample; the others follow", Range{0.0, 1e15},
+      [](auto& c) -> auto& { return c.study.first_seed; }));
+  s.push_back(real_list(
+      "study.pressures", "Pa",
+      "pressures of the compression path, increasing (from the state prepared at preparation.pressure)",
+      kPositive, [](auto& c) -> auto& { return c.study.pressures; }));
+  s.push_back(boolean(
+      "study.cycle", "also come back down the pressures (a cycle)",
+      [](auto& c) -> auto& { return c.study.cycle; }));
+  s.push_back(integer(
+      "study.parallel", "-", "samples run at once, one core each (0: the number of cores)",
+      Range{0.0, 1024.0}, [](auto& c) -> auto& { return c.study.parallel; }));
+  s.push_back(text_list(
+      "study.lab_data",
+      "laboratory or literature velocities to overlay: CSV files with columns "
+      "source,sample,pressure,V_P,V_S (relative paths from the study file)",
+      {}, [](auto& c) -> auto& { return c.study.lab_data; }));
   // [run]
-  s.push_back(integer("run.threads", "-", "OpenMP threads", Range{1.0, 1024.0},
-                      [](auto& c) -> auto& { return c.run.threads; }));
-  s.push_back(integer("run.progress_interval", "-", "steps between progress reports", Range{1.0, 1e12},
-                      [](auto& c) -> auto& { return c.run.progress_interval; }));
-  s.push_back(integer("run.checkpoint_interval", "-",
-                      "steps between checkpoints of prepare (DIR/checkpoint.pwstate, resumed by --resume); 0: none",
-                      Range{0.0, 1e15}, [](auto& c) -> auto& { return c.run.checkpoint_interval; }));
+  s.push_back(integer(
+      "run.threads", "-", "OpenMP threads", Range{1.0, 1024.0},
+      [](auto& c) -> auto& { return c.run.threads; }));
+  s.push_back(integer(
+      "run.progress_interval", "-", "steps between progress reports", Range{1.0, 1e12},
+      [](auto& c) -> auto& { return c.run.progress_interval; }));
+  s.push_back(integer(
+      "run.checkpoint_interval", "-",
+      "steps between checkpoints of prepare (DIR/checkpoint.pwstate, resumed by --resume); 0: none",
+      Range{0.0, 1e15}, [](auto& c) -> auto& { return c.run.checkpoint_interval; }));
   // [validation]
-  s.push_back(real("validation.max_overlap", "-", "largest overlap accepted in an input packing, as a fraction of the smaller radius",
-                   Range{0.0, 1.0, true, false}, [](auto& c) -> auto& { return c.validation.max_overlap; }));
+  s.push_back(real(
+      "validation.max_overlap", "-",
+      "largest overlap accepted in an input packing, as a fraction of the smaller radius",
+      Range{0.0, 1.0, true, false}, [](auto& c) -> auto& { return c.validation.max_overlap; }));
   return s;
 }
 
@@ -298,9 +342,7 @@ Config parse_config(const std::string& text, const std::string& source) {
   return c;
 }
 
-Config load_config(const std::filesystem::path& path) {
-  return parse_config(read_file(path), path.string());
-}
+Config load_config(const std::filesystem::path& path) { return parse_config(read_file(path), path.string()); }
 
 std::string default_config_toml() { return format_defaults(config_schema(), kSections); }
 

@@ -14,8 +14,8 @@
 #include "dynamics/equilibrium.hpp"
 #include "elasticity/stiffness.hpp"
 #include "elasticity/strain_probe.hpp"
-#include "protocols/mixing.hpp"
 #include "io/state_file.hpp"
+#include "protocols/mixing.hpp"
 
 namespace packwave {
 
@@ -26,9 +26,9 @@ struct ContactConfig {
 };
 
 struct IntegrationConfig {
-  double dt_factor = 0.15;      ///< dt = dt_factor sqrt(m_min / K_N(F_max)) [-]
-  double force_factor = 5.0;    ///< F_max / <F> used for the stiffest contact [-]
-  double skin = 0.1;            ///< Verlet skin [diameters]
+  double dt_factor = 0.15;              ///< dt = dt_factor sqrt(m_min / K_N(F_max)) [-]
+  double force_factor = 5.0;            ///< F_max / <F> used for the stiffest contact [-]
+  double skin = 0.1;                    ///< Verlet skin [diameters]
   double max_step_displacement = 0.05;  ///< blow-up guard [radii per step]
   /// Damping rate of grains that touch nothing, in units of 1 / t_i with the
   /// inertial time t_i = a sqrt(rho_s / P) at the target pressure [-].
@@ -80,18 +80,18 @@ struct ElasticityConfig {
 /// `packwave study` (a configuration file with a [study] section).
 struct StudyConfig {
   std::vector<std::string> procedures{"A", "B", "C", "D"};
-  std::int64_t samples = 1;          ///< independent samples per procedure
-  std::int64_t first_seed = 1;       ///< seeds first_seed, first_seed + 1, ...
-  std::vector<double> pressures{1e4, 3.16227766016838e4, 1e5, 3.16227766016838e5, 1e6,
-                                3.16227766016838e6, 1e7, 3.16227766016838e7, 1e8};  ///< [Pa]
-  bool cycle = false;                ///< come back down the pressures
-  std::int64_t parallel = 0;         ///< samples run at once; 0: the number of cores
-  std::vector<std::string> lab_data; ///< overlay CSV files (columns source,sample,pressure,V_P,V_S)
+  std::int64_t samples = 1;     ///< independent samples per procedure
+  std::int64_t first_seed = 1;  ///< seeds first_seed, first_seed + 1, ...
+  std::vector<double> pressures{1e4, 3.16227766016838e4, 1e5, 3.16227766016838e5, 1e6, 3.16227766016838e6,
+                                1e7, 3.16227766016838e7, 1e8};  ///< [Pa]
+  bool cycle = false;                                           ///< come back down the pressures
+  std::int64_t parallel = 0;          ///< samples run at once; 0: the number of cores
+  std::vector<std::string> lab_data;  ///< overlay CSV files (columns source,sample,pressure,V_P,V_S)
 };
 
 struct RunConfig {
   std::int64_t threads = 1;
-  std::int64_t progress_interval = 2000;  ///< steps between progress reports
+  std::int64_t progress_interval = 2000;      ///< steps between progress reports
   std::int64_t checkpoint_interval = 100000;  ///< steps between checkpoints of long runs; 0: none
 };
 

@@ -21,13 +21,13 @@ struct ConfigValue {
   std::int64_t integer = 0;
   bool boolean = false;
   std::string text;
-  std::vector<double> reals;        ///< RealList: each element within [min, max]
-  std::vector<std::string> texts;   ///< TextList: each element one of `choices` when given
+  std::vector<double> reals;       ///< RealList: each element within [min, max]
+  std::vector<std::string> texts;  ///< TextList: each element one of `choices` when given
 };
 
 template <class Target>
 struct SchemaField {
-  std::string key;   ///< "section.name"
+  std::string key;  ///< "section.name"
   ValueType type = ValueType::Real;
   std::string unit;  ///< SI unit, "-" for dimensionless
   std::string doc;

@@ -3,12 +3,13 @@
 
 #include <fmt/format.h>
 
+#include <toml++/toml.h>
 #include <algorithm>
 #include <cmath>
 #include <map>
 #include <sstream>
-#include <toml++/toml.h>
 
+#include "config/schema.hpp"
 #include "core/errors.hpp"
 
 namespace packwave {
@@ -24,10 +25,14 @@ inline std::string format_number(double v) {
 
 inline std::string format_value(ValueType type, const ConfigValue& v) {
   switch (type) {
-    case ValueType::Real: return format_number(v.real);
-    case ValueType::Integer: return fmt::format("{}", v.integer);
-    case ValueType::Boolean: return v.boolean ? "true" : "false";
-    case ValueType::Choice: return "\"" + v.text + "\"";
+    case ValueType::Real:
+      return format_number(v.real);
+    case ValueType::Integer:
+      return fmt::format("{}", v.integer);
+    case ValueType::Boolean:
+      return v.boolean ? "true" : "false";
+    case ValueType::Choice:
+      return "\"" + v.text + "\"";
     case ValueType::RealList: {
       std::string out = "[";
       for (size_t k = 0; k < v.reals.size(); ++k) out += (k ? ", " : "") + format_number(v.reals[k]);
@@ -73,7 +78,8 @@ std::string SchemaField<Target>::expected() const {
       }
       return what + range + u;
     }
-    case ValueType::Boolean: return "true or false";
+    case ValueType::Boolean:
+      return "true or false";
     case ValueType::Choice: {
       std::string s = "one of";
       for (size_t k = 0; k < choices.size(); ++k) s += (k ? ", \"" : " \"") + choices[k] + "\"";
@@ -104,11 +110,9 @@ void parse_with_schema(const std::vector<SchemaField<Target>>& fields, const std
 
   std::vector<std::string> errors;
   Target result = target;
-  auto where = [&](const toml::node& n) {
-    return fmt::format("{}:{}", source, n.source().begin.line);
-  };
+  auto where = [&](const toml::node& n) { return fmt::format("{}:{}", source, n.source().begin.line); };
   std::function<void(const toml::table&, const std::string&)> walk = [&](const toml::table& t,
-                                                                          const std::string& prefix) {
+                                                                         const std::string& prefix) {
     for (auto&& [k, node] : t) {
       const std::string key = prefix.empty() ? std::string(k.str()) : prefix + "." + std::string(k.str());
       const auto it = by_key.find(key);
@@ -122,9 +126,10 @@ void parse_with_schema(const std::vector<SchemaField<Target>>& fields, const std
             continue;
           }
         }
-        errors.push_back(fmt::format("{}: unknown key '{}' (run 'packwave config --defaults' for "
-                                     "the known keys)",
-                                     where(node), key));
+        errors.push_back(
+            fmt::format("{}: unknown key '{}' (run 'packwave config --defaults' for "
+                        "the known keys)",
+                        where(node), key));
         continue;
       }
       const SchemaField<Target>& f = *it->second;
@@ -132,19 +137,26 @@ void parse_with_schema(const std::vector<SchemaField<Target>>& fields, const std
       bool ok = true;
       switch (f.type) {
         case ValueType::Real:
-          if (auto d = node.as_floating_point()) v.real = d->get();
-          else if (auto i = node.as_integer()) v.real = double(i->get());
-          else ok = false;
+          if (auto d = node.as_floating_point())
+            v.real = d->get();
+          else if (auto i = node.as_integer())
+            v.real = double(i->get());
+          else
+            ok = false;
           if (ok && !std::isfinite(v.real)) ok = false;
           break;
         case ValueType::Integer:
-          if (auto i = node.as_integer()) v.integer = i->get();
-          else ok = false;
+          if (auto i = node.as_integer())
+            v.integer = i->get();
+          else
+            ok = false;
           v.real = double(v.integer);
           break;
         case ValueType::Boolean:
-          if (auto b = node.as_boolean()) v.boolean = b->get();
-          else ok = false;
+          if (auto b = node.as_boolean())
+            v.boolean = b->get();
+          else
+            ok = false;
           break;
         case ValueType::Choice:
           if (auto s = node.as_string()) {
@@ -158,10 +170,14 @@ void parse_with_schema(const std::vector<SchemaField<Target>>& fields, const std
           if (auto a = node.as_array(); a && !a->empty()) {
             for (auto&& e : *a) {
               double x = 0.0;
-              if (auto d = e.as_floating_point()) x = d->get();
-              else if (auto i = e.as_integer()) x = double(i->get());
-              else ok = false;
-              if (!ok || !std::isfinite(x) || !schema_detail::in_range(x, f.min, f.max, f.min_exclusive, f.max_exclusive)) {
+              if (auto d = e.as_floating_point())
+                x = d->get();
+              else if (auto i = e.as_integer())
+                x = double(i->get());
+              else
+                ok = false;
+              if (!ok || !std::isfinite(x) ||
+                  !schema_detail::in_range(x, f.min, f.max, f.min_exclusive, f.max_exclusive)) {
                 ok = false;
                 break;
               }
@@ -192,10 +208,12 @@ void parse_with_schema(const std::vector<SchemaField<Target>>& fields, const std
         ok = false;
       if (!ok) {
         std::ostringstream got;
-        if (auto d = node.as_floating_point()) got << fmt::format("{}", d->get());  // shortest form: 0.7, not 0.69999...
-        else node.visit([&](auto&& v) { got << v; });
-        errors.push_back(fmt::format("{}: key '{}' expects {}, got {}", where(node), key, f.expected(),
-                                     got.str()));
+        if (auto d = node.as_floating_point())
+          got << fmt::format("{}", d->get());  // shortest form: 0.7, not 0.69999...
+        else
+          node.visit([&](auto&& v) { got << v; });
+        errors.push_back(
+            fmt::format("{}: key '{}' expects {}, got {}", where(node), key, f.expected(), got.str()));
         continue;
       }
       f.set(result, v);
@@ -236,7 +254,8 @@ std::string format_values(const std::vector<SchemaField<Target>>& fields, const 
       out += fmt::format("{}[{}]\n", out.empty() ? "" : "\n", section);
       current = section;
     }
-    out += fmt::format("{} = {}\n", f.key.substr(dot + 1), schema_detail::format_value(f.type, f.get(target)));
+    out +=
+        fmt::format("{} = {}\n", f.key.substr(dot + 1), schema_detail::format_value(f.type, f.get(target)));
   }
   return out;
 }

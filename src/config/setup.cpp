@@ -22,7 +22,8 @@ IntegrationParams integration_for(const Config& config, double min_radius, doubl
                                   config.integration.dt_factor, config.integration.force_factor);
   ip.skin = config.integration.skin * config.material.diameter;
   ip.max_step_displacement = config.integration.max_step_displacement;
-  ip.free_grain_damping = config.integration.free_grain_damping / inertial_time(config.material, max_pressure);
+  ip.free_grain_damping =
+      config.integration.free_grain_damping / inertial_time(config.material, max_pressure);
   ip.global_damping = config.integration.global_damping / inertial_time(config.material, max_pressure);
   return ip;
 }
@@ -104,8 +105,7 @@ Simulation read_packing_unchecked(const std::filesystem::path& path, const Confi
   local.material = material;
   const double r_min = *std::min_element(lp.radius.begin(), lp.radius.end());
   Simulation sim(material, local.contact_law(), lp.cell, grains_from_lammps(lp),
-                 integration_for(local, r_min, config.preparation.pressure), CellControl{},
-                 threads);
+                 integration_for(local, r_min, config.preparation.pressure), CellControl{}, threads);
   validate_packing(sim, path.string(), config.validation);
   return sim;
 }

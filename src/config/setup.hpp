@@ -6,12 +6,12 @@
 
 #include "config/config.hpp"
 #include "dynamics/simulation.hpp"
-#include "protocols/compression.hpp"
 #include "elasticity/stiffness.hpp"
 #include "elasticity/strain_probe.hpp"
+#include "io/packing_file.hpp"
+#include "protocols/compression.hpp"
 #include "protocols/preparation.hpp"
 #include "protocols/pressure_path.hpp"
-#include "io/packing_file.hpp"
 
 namespace packwave {
 
@@ -19,8 +19,7 @@ namespace packwave {
 [[nodiscard]] double inertial_time(const Material& material, double pressure);
 
 /// Integration parameters (time step for pressures up to max_pressure [Pa], skin).
-[[nodiscard]] IntegrationParams integration_for(const Config& config, double min_radius,
-                                                double max_pressure);
+[[nodiscard]] IntegrationParams integration_for(const Config& config, double min_radius, double max_pressure);
 
 /// A fresh granular gas of `config.preparation`, at rest, as a simulation with
 /// friction `friction`, under isotropic control at the assembly pressure.
@@ -42,7 +41,7 @@ namespace packwave {
 /// A state file or a LAMMPS data file (io/packing_file.hpp). LAMMPS grains
 /// take the configured elastic constants and friction; the reference diameter
 /// becomes their mean diameter. Throws InputError naming the file.
-[[nodiscard]] Simulation read_packing(const std::filesystem::path& path, const Config& config,
-                                      int threads, PackingFormat* format = nullptr);
+[[nodiscard]] Simulation read_packing(const std::filesystem::path& path, const Config& config, int threads,
+                                      PackingFormat* format = nullptr);
 
 }  // namespace packwave

@@ -85,15 +85,15 @@ struct PairKinematics {
 };
 
 struct ContactResult {
-  bool touching = false;       ///< h > 0
+  bool touching = false;  ///< h > 0
   Vec3 force_on_i = Vec3::Zero();
   Vec3 torque_i = Vec3::Zero();
   Vec3 torque_j = Vec3::Zero();
-  double overlap = 0.0;        ///< h [m]
-  double normal_elastic = 0.0; ///< F_N^e [N]
-  double normal_total = 0.0;   ///< F_N = max(0, F_N^e + F_N^v) [N]
-  bool sliding = false;        ///< Coulomb bound reached at this step
-  ContactHistory history;      ///< history after this step (reset when not touching)
+  double overlap = 0.0;         ///< h [m]
+  double normal_elastic = 0.0;  ///< F_N^e [N]
+  double normal_total = 0.0;    ///< F_N = max(0, F_N^e + F_N^v) [N]
+  bool sliding = false;         ///< Coulomb bound reached at this step
+  ContactHistory history;       ///< history after this step (reset when not touching)
 };
 
 /// Geometry of a contact from its branch vector: distance, normal, overlap and
@@ -110,7 +110,8 @@ struct GeometryT {
 };
 template <class T>
 [[nodiscard, gnu::always_inline]] inline GeometryT<T> geometry_of(const HertzMindlinParams& law,
-                                                                  const Vec3T<T>& branch, T radius_i, T radius_j) {
+                                                                  const Vec3T<T>& branch, T radius_i,
+                                                                  T radius_j) {
   GeometryT<T> c;
   c.distance = lane_sqrt(dot(branch, branch));
   c.normal = (1.0 / c.distance) * branch;
@@ -174,15 +175,20 @@ struct LawOutput {
 }
 
 /// R* = R_i R_j / (R_i + R_j), and m* likewise: the one expression of each.
-[[nodiscard, gnu::always_inline]] inline double reduced_radius(double ri, double rj) { return ri * rj / (ri + rj); }
-[[nodiscard, gnu::always_inline]] inline double reduced_mass(double mi, double mj) { return mi * mj / (mi + mj); }
+[[nodiscard, gnu::always_inline]] inline double reduced_radius(double ri, double rj) {
+  return ri * rj / (ri + rj);
+}
+[[nodiscard, gnu::always_inline]] inline double reduced_mass(double mi, double mj) {
+  return mi * mj / (mi + mj);
+}
 
 /// The law for touching contacts (steps 1-4 of the header, then the normal
 /// force), written once for T = double and T = Lanes. Branches of the scalar
 /// instantiation and selects of the lane one compute the same values.
 template <class T>
 [[nodiscard, gnu::always_inline]] inline LawOutput<T> hertz_mindlin_touching(const HertzMindlinParams& law,
-                                                                             const LawInput<T>& k, double dt) {
+                                                                             const LawInput<T>& k,
+                                                                             double dt) {
   using Mask = decltype(T{} < T{});
   const T zero = T{} * 0.0;
   const Vec3T<T> zero3{zero, zero, zero};
@@ -293,7 +299,8 @@ template <class T>
 /// loop of the force pass (which runs the same template on lanes of contacts).
 [[nodiscard, gnu::always_inline]] inline ContactResult hertz_mindlin(const HertzMindlinParams& law,
                                                                      const PairKinematics& k,
-                                                                     const ContactHistory& previous, double dt) {
+                                                                     const ContactHistory& previous,
+                                                                     double dt) {
   ContactResult out;
   const double rsum = k.radius_i + k.radius_j;
   if (!touching(k.branch, rsum)) return out;  // not touching: history forgotten

@@ -21,10 +21,10 @@ namespace packwave {
 }
 
 struct Material {
-  double diameter = 0.35e-3;     ///< reference grain diameter a [m]
-  double young_modulus = 70e9;   ///< E [Pa]
-  double poisson_ratio = 0.3;    ///< nu [-], in (-1, 0.5)
-  double density = 2500.0;       ///< rho_s [kg/m^3] (choice: not stated in the papers)
+  double diameter = 0.35e-3;    ///< reference grain diameter a [m]
+  double young_modulus = 70e9;  ///< E [Pa]
+  double poisson_ratio = 0.3;   ///< nu [-], in (-1, 0.5)
+  double density = 2500.0;      ///< rho_s [kg/m^3] (choice: not stated in the papers)
 
   /// E~ = E / (1 - nu^2) [Pa].
   [[nodiscard]] double plane_strain_modulus() const {
@@ -35,9 +35,7 @@ struct Material {
     return std::pow(plane_strain_modulus() / pressure, 2.0 / 3.0);
   }
   /// Mass of a sphere of radius r [kg].
-  [[nodiscard]] double sphere_mass(double radius) const {
-    return density * sphere_volume(radius);
-  }
+  [[nodiscard]] double sphere_mass(double radius) const { return density * sphere_volume(radius); }
   /// Moment of inertia of a solid sphere, (2/5) m r^2 [kg m^2].
   [[nodiscard]] double sphere_inertia(double radius) const {
     return 0.4 * sphere_mass(radius) * radius * radius;
@@ -45,14 +43,17 @@ struct Material {
   /// The declared parameters (core/parameter.hpp): [material] of the configuration.
   template <class Self, class Visit>
   static void parameters(Self& m, Visit&& visit) {
-    visit(m.diameter, ParameterSpec{"diameter", "m", "reference grain diameter a (0.3-0.4 mm beads in the experiments)",
-                                    0.0, kNoBound, true, false});
+    visit(m.diameter,
+          ParameterSpec{"diameter", "m", "reference grain diameter a (0.3-0.4 mm beads in the experiments)",
+                        0.0, kNoBound, true, false});
     visit(m.young_modulus,
-          ParameterSpec{"young_modulus", "Pa", "Young modulus E of the grains (glass: 70 GPa)", 0.0, kNoBound, true});
-    visit(m.poisson_ratio,
-          ParameterSpec{"poisson_ratio", "-", "Poisson ratio nu of the grains (glass: 0.3)", -1.0, 0.5, true, true});
-    visit(m.density, ParameterSpec{"density", "kg/m^3", "grain density rho_s (choice: not stated in the papers)", 0.0,
-                                   kNoBound, true});
+          ParameterSpec{"young_modulus", "Pa", "Young modulus E of the grains (glass: 70 GPa)", 0.0, kNoBound,
+                        true});
+    visit(m.poisson_ratio, ParameterSpec{"poisson_ratio", "-", "Poisson ratio nu of the grains (glass: 0.3)",
+                                         -1.0, 0.5, true, true});
+    visit(m.density,
+          ParameterSpec{"density", "kg/m^3", "grain density rho_s (choice: not stated in the papers)", 0.0,
+                        kNoBound, true});
   }
 
   /// Strain rate that corresponds to an inertia number I at pressure P for a

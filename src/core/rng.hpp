@@ -27,8 +27,8 @@ enum class RngStream : std::uint64_t {
 }
 
 /// 64 random bits keyed by (seed, stream, counter, id).
-[[nodiscard]] constexpr std::uint64_t random_bits(std::uint64_t seed, RngStream stream,
-                                                  std::uint64_t counter, std::uint64_t id) {
+[[nodiscard]] constexpr std::uint64_t random_bits(std::uint64_t seed, RngStream stream, std::uint64_t counter,
+                                                  std::uint64_t id) {
   std::uint64_t h = splitmix64(seed);
   h = splitmix64(h ^ static_cast<std::uint64_t>(stream));
   h = splitmix64(h ^ counter);
@@ -36,14 +36,14 @@ enum class RngStream : std::uint64_t {
 }
 
 /// Uniform double in [0, 1) with 53 random bits.
-[[nodiscard]] inline double random_uniform(std::uint64_t seed, RngStream stream,
-                                           std::uint64_t counter, std::uint64_t id) {
+[[nodiscard]] inline double random_uniform(std::uint64_t seed, RngStream stream, std::uint64_t counter,
+                                           std::uint64_t id) {
   return double(random_bits(seed, stream, counter, id) >> 11U) * 0x1.0p-53;
 }
 
 /// Standard normal deviate (Box-Muller on two keyed uniforms).
-[[nodiscard]] inline double random_normal(std::uint64_t seed, RngStream stream,
-                                          std::uint64_t counter, std::uint64_t id) {
+[[nodiscard]] inline double random_normal(std::uint64_t seed, RngStream stream, std::uint64_t counter,
+                                          std::uint64_t id) {
   const double u1 = 1.0 - random_uniform(seed, stream, 2 * counter, id);  // (0,1]
   const double u2 = random_uniform(seed, stream, 2 * counter + 1, id);
   return std::sqrt(-2.0 * std::log(u1)) * std::cos(6.283185307179586 * u2);

@@ -40,7 +40,8 @@ CellLawScales cell_law_scales(const CellControl& control, const Material& materi
 }
 
 Mat3 cell_velocity_gradient(const CellControl& control, const CellLawScales& scales, const Mat3& stress,
-                            const PeriodicCell& cell, double sample_mass, const Mat3& previous_rate, double dt) {
+                            const PeriodicCell& cell, double sample_mass, const Mat3& previous_rate,
+                            double dt) {
   const CellDrive& drive = control.drive;
   const CellLaw& law = control.law;
   Mat3 L = drive.prescribed_rate;

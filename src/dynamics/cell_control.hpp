@@ -87,26 +87,31 @@ struct CellLaw {
   /// and the cell law of state files.
   template <class Self, class Visit>
   static void parameters(Self& law, Visit&& visit) {
-    visit(law.max_inertia_number, ParameterSpec{"max_inertia_number", "-",
-                                                "cap I_max on the strain rate of the cell, eps_dot <= I_max sqrt(a P / m)",
-                                                0.0, 1.0, true, false});
-    visit(law.mass_factor, ParameterSpec{"mass_factor", "-", "inertia of the cell in units of the inertia of the sample",
-                                         0.0, kNoBound, true, false});
+    visit(law.max_inertia_number,
+          ParameterSpec{"max_inertia_number", "-",
+                        "cap I_max on the strain rate of the cell, eps_dot <= I_max sqrt(a P / m)", 0.0, 1.0,
+                        true, false});
+    visit(law.mass_factor,
+          ParameterSpec{"mass_factor", "-", "inertia of the cell in units of the inertia of the sample", 0.0,
+                        kNoBound, true, false});
     visit(law.damping_ratio,
-          ParameterSpec{"damping_ratio", "-",
-                        "damping of the cell's changes of volume (the mean strain rate of its stress axes) as a "
-                        "fraction of critical",
-                        0.0, kNoBound, false, false});
+          ParameterSpec{
+              "damping_ratio", "-",
+              "damping of the cell's changes of volume (the mean strain rate of its stress axes) as a "
+              "fraction of critical",
+              0.0, kNoBound, false, false});
     visit(law.deviatoric_damping_ratio,
-          ParameterSpec{"deviatoric_damping_ratio", "-",
-                        "damping of the changes of shape of the cell (the stress axes' strain rates about their "
-                        "mean), as a fraction of the same critical damping, on compression paths and runs",
-                        0.0, kNoBound, false, false});
-    visit(law.reference_pressure,
-          ParameterSpec{"reference_pressure", "Pa",
-                        "pressure that sets the rate cap and the stiffness estimate of the law; 0: the largest "
-                        "stress target",
-                        0.0, kNoBound, false, false});
+          ParameterSpec{
+              "deviatoric_damping_ratio", "-",
+              "damping of the changes of shape of the cell (the stress axes' strain rates about their "
+              "mean), as a fraction of the same critical damping, on compression paths and runs",
+              0.0, kNoBound, false, false});
+    visit(
+        law.reference_pressure,
+        ParameterSpec{"reference_pressure", "Pa",
+                      "pressure that sets the rate cap and the stiffness estimate of the law; 0: the largest "
+                      "stress target",
+                      0.0, kNoBound, false, false});
   }
 };
 

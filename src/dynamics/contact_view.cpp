@@ -37,7 +37,8 @@ std::vector<ContactView> touching_contacts(const PeriodicCell& cell, std::span<c
     if (table) {
       c.normal_force = p < table->normal_force.size() ? table->normal_force[p] : 0.0;
       c.tangential_force = table->history[p].tangential_force;
-      c.sliding = law.friction > 0.0 && c.tangential_force.norm() >= law.friction * c.normal_elastic * (1.0 - 1e-9);
+      c.sliding =
+          law.friction > 0.0 && c.tangential_force.norm() >= law.friction * c.normal_elastic * (1.0 - 1e-9);
     }
     out.push_back(c);
   }
@@ -45,8 +46,8 @@ std::vector<ContactView> touching_contacts(const PeriodicCell& cell, std::span<c
 }
 
 std::vector<ContactView> touching_contacts(const Simulation& sim) {
-  return touching_contacts(sim.cell(), sim.grains().reduced, sim.grains().radius, sim.law(), sim.neighbors().pairs(),
-                           &sim.contacts());
+  return touching_contacts(sim.cell(), sim.grains().reduced, sim.grains().radius, sim.law(),
+                           sim.neighbors().pairs(), &sim.contacts());
 }
 
 }  // namespace packwave

@@ -28,32 +28,30 @@ namespace packwave {
 class Simulation;
 
 struct ContactView {
-  Index pair = 0;                      ///< index in the neighbour list
-  Index i = 0, j = 0;                  ///< grains, i < j
-  ImageShift shift;                    ///< periodic image of j
-  Vec3 branch = Vec3::Zero();          ///< r_ij [m]
-  double distance = 0.0;               ///< |r_ij| [m]
-  Vec3 normal = Vec3::Zero();          ///< n [-]
-  double overlap = 0.0;                ///< h [m]
-  double lever_i = 0.0, lever_j = 0.0;  ///< [m]
-  double reduced_radius = 0.0;         ///< R* [m]
-  double normal_elastic = 0.0;         ///< F_N^e [N]
-  double normal_stiffness = 0.0;       ///< K_N [N/m]
-  double tangential_stiffness = 0.0;   ///< K_T (Mindlin) [N/m]
-  double normal_force = 0.0;           ///< F_N of the last pass [N] (0 without a table)
+  Index pair = 0;                        ///< index in the neighbour list
+  Index i = 0, j = 0;                    ///< grains, i < j
+  ImageShift shift;                      ///< periodic image of j
+  Vec3 branch = Vec3::Zero();            ///< r_ij [m]
+  double distance = 0.0;                 ///< |r_ij| [m]
+  Vec3 normal = Vec3::Zero();            ///< n [-]
+  double overlap = 0.0;                  ///< h [m]
+  double lever_i = 0.0, lever_j = 0.0;   ///< [m]
+  double reduced_radius = 0.0;           ///< R* [m]
+  double normal_elastic = 0.0;           ///< F_N^e [N]
+  double normal_stiffness = 0.0;         ///< K_N [N/m]
+  double tangential_stiffness = 0.0;     ///< K_T (Mindlin) [N/m]
+  double normal_force = 0.0;             ///< F_N of the last pass [N] (0 without a table)
   Vec3 tangential_force = Vec3::Zero();  ///< F_T, force of j on i [N] (0 without a table)
-  bool sliding = false;                ///< |F_T| at mu F_N^e (false without friction or table)
+  bool sliding = false;                  ///< |F_T| at mu F_N^e (false without friction or table)
 
   [[nodiscard]] bool carries_force() const { return normal_elastic > 0.0; }
 };
 
 /// The touching pairs of `pairs` at reduced positions `reduced` (those the list
 /// was built with); `table` (parallel to `pairs`, or null) gives the forces.
-[[nodiscard]] std::vector<ContactView> touching_contacts(const PeriodicCell& cell, std::span<const Vec3> reduced,
-                                                         std::span<const double> radius,
-                                                         const HertzMindlinParams& law,
-                                                         std::span<const NeighborPair> pairs,
-                                                         const ContactTable* table);
+[[nodiscard]] std::vector<ContactView> touching_contacts(
+    const PeriodicCell& cell, std::span<const Vec3> reduced, std::span<const double> radius,
+    const HertzMindlinParams& law, std::span<const NeighborPair> pairs, const ContactTable* table);
 /// The touching pairs of a simulation's list, at its current positions.
 [[nodiscard]] std::vector<ContactView> touching_contacts(const Simulation& sim);
 

@@ -25,12 +25,14 @@ struct EquilibriumTolerances {
   static void parameters(Self& t, Visit&& visit) {
     visit(t.force, ParameterSpec{"force", "-", "tolerance on every grain's net force, in units of a^2 P", 0.0,
                                  kNoBound, true});
-    visit(t.torque, ParameterSpec{"torque", "-", "tolerance on every grain's net torque, in units of a^3 P", 0.0,
-                                  kNoBound, true});
-    visit(t.stress, ParameterSpec{"stress", "-", "tolerance on each controlled stress component, in units of P",
+    visit(t.torque, ParameterSpec{"torque", "-", "tolerance on every grain's net torque, in units of a^3 P",
                                   0.0, kNoBound, true});
-    visit(t.kinetic, ParameterSpec{"kinetic", "-", "tolerance on the kinetic energy per grain, in units of P a^3",
-                                   0.0, kNoBound, true});
+    visit(t.stress,
+          ParameterSpec{"stress", "-", "tolerance on each controlled stress component, in units of P", 0.0,
+                        kNoBound, true});
+    visit(t.kinetic,
+          ParameterSpec{"kinetic", "-", "tolerance on the kinetic energy per grain, in units of P a^3", 0.0,
+                        kNoBound, true});
   }
 };
 

@@ -250,7 +250,8 @@ void ForcePass::phase_b(const Context& c, int t) {
       for (int l = 0; l < kLanes; ++l) {
         const Screened& s = list[e0 + std::min(l, lanes - 1)];  // spare lanes repeat the last pair
         set_lane(in, l,
-                 pair_input(g, pairs[s.pair], s.branch, L, diagonal, table.reduced[s.pair], table.history[s.pair]));
+                 pair_input(g, pairs[s.pair], s.branch, L, diagonal, table.reduced[s.pair],
+                            table.history[s.pair]));
       }
       const LawOutput<Lanes> res = hertz_mindlin_touching(law, in, dt);
       Vec3T<Lanes> f_stress = res.force_on_i;  // with the shares of cross pairs, spare lanes 0
@@ -279,7 +280,8 @@ void ForcePass::phase_b(const Context& c, int t) {
         ++contact_count_[pr.j];
         table.normal_force[s.pair] = res.normal_total[l];
         ContactHistory& hist = table.history[s.pair];
-        hist.tangential_force = {res.tangential_force.x[l], res.tangential_force.y[l], res.tangential_force.z[l]};
+        hist.tangential_force = {res.tangential_force.x[l], res.tangential_force.y[l],
+                                 res.tangential_force.z[l]};
         hist.tangential_stiffness = res.tangential_stiffness[l];
       }
       // f_j (x) r_ij, f_j = -f_i (a cross pair's branch is the one of its share)
@@ -368,7 +370,8 @@ void ForcePass::refresh_geometry(const Mat3& h, std::span<const Vec3> reduced) {
   for (size_t k = 0; k < position_.size(); ++k) position_[k] = apply(h, hdiag, reduced[k]);
 }
 
-Vec3 ForcePass::pair_branch(const NeighborPair& pair, Index p, const ContactTable& table, const Mat3& h) const {
+Vec3 ForcePass::pair_branch(const NeighborPair& pair, Index p, const ContactTable& table,
+                            const Mat3& h) const {
   const Branches branch{position_.data(), image_.data(), table.image_code.data(), h};
   return branch(pair, p);
 }

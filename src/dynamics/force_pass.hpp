@@ -40,11 +40,11 @@ namespace packwave {
 /// What one pass needs besides the grains and the contact table.
 struct ForcePassInput {
   std::span<const NeighborPair> pairs;
-  Mat3 cell;                 ///< H [m]
-  double volume = 1.0;       ///< det H [m^3]
-  Mat3 velocity_gradient;    ///< L [1/s]
+  Mat3 cell;               ///< H [m]
+  double volume = 1.0;     ///< det H [m^3]
+  Mat3 velocity_gradient;  ///< L [1/s]
   HertzMindlinParams law;
-  double dt = 0.0;           ///< [s]
+  double dt = 0.0;  ///< [s]
   /// The closing half kick (step 7 of simulation.hpp), when `kick`: v~ += dt/2
   /// F/m, omega += dt/2 T/I, then the damping factors of grains that touch
   /// something (`kick_factor_all`) or nothing (`kick_factor_free`).
@@ -97,19 +97,19 @@ class ForcePass {
   };
   int threads_ = 1;
   Index grains_ = -1;
-  std::vector<Index> thread_grain_begin_;    // thread t owns [begin[t], begin[t+1])
-  std::vector<Index> pair_begin_by_grain_;   // CSR of pairs by first grain
-  std::vector<Index> cross_;                 // cross pairs, ascending
-  std::vector<Index> cross_begin_;           // per thread (owner of i), into cross_
-  std::vector<Index> incoming_;              // slots of cross_, grouped by owner of j, ascending
-  std::vector<Index> incoming_begin_;        // per thread, into incoming_
-  std::vector<CrossShare> cross_share_;      // per slot of cross_
-  std::array<Vec3, kImageCount> image_;      // H n for n in [-2, 2]^3, this pass
-  std::vector<Vec3> position_;               // x = H s, this pass
-  bool positions_fresh_ = false;             // position_ set by the drift, for this pass
+  std::vector<Index> thread_grain_begin_;        // thread t owns [begin[t], begin[t+1])
+  std::vector<Index> pair_begin_by_grain_;       // CSR of pairs by first grain
+  std::vector<Index> cross_;                     // cross pairs, ascending
+  std::vector<Index> cross_begin_;               // per thread (owner of i), into cross_
+  std::vector<Index> incoming_;                  // slots of cross_, grouped by owner of j, ascending
+  std::vector<Index> incoming_begin_;            // per thread, into incoming_
+  std::vector<CrossShare> cross_share_;          // per slot of cross_
+  std::array<Vec3, kImageCount> image_;          // H n for n in [-2, 2]^3, this pass
+  std::vector<Vec3> position_;                   // x = H s, this pass
+  bool positions_fresh_ = false;                 // position_ set by the drift, for this pass
   std::vector<std::vector<Screened>> screened_;  // per thread
-  std::vector<Mat3> block_stress_;           // per grain block, contact + kinetic parts
-  std::vector<std::uint16_t> contact_count_;  // touching contacts per grain, last pass
+  std::vector<Mat3> block_stress_;               // per grain block, contact + kinetic parts
+  std::vector<std::uint16_t> contact_count_;     // touching contacts per grain, last pass
 };
 
 }  // namespace packwave

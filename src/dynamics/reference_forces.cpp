@@ -28,7 +28,8 @@ ReferenceForces reference_forces(const Simulation& sim, bool advance_history) {
     const NeighborPair key{p.i, p.j, in_sim};
     ContactHistory hist;
     const auto it = std::lower_bound(listed.begin(), listed.end(), key);
-    if (it != listed.end() && *it == key) hist = sim.contacts().history[static_cast<size_t>(it - listed.begin())];
+    if (it != listed.end() && *it == key)
+      hist = sim.contacts().history[static_cast<size_t>(it - listed.begin())];
     const Vec3 r = h * (wrapped[p.j] + p.shift.as_vec() - wrapped[p.i]);
     PairKinematics k;
     k.branch = r;
@@ -38,7 +39,8 @@ ReferenceForces reference_forces(const Simulation& sim, bool advance_history) {
     k.radius_i = g.radius[p.i];
     k.radius_j = g.radius[p.j];
     k.reduced_mass = reduced_mass(g.mass[p.i], g.mass[p.j]);
-    const ContactResult c = hertz_mindlin(sim.law(), k, hist, advance_history ? sim.integration().time_step : 0.0);
+    const ContactResult c =
+        hertz_mindlin(sim.law(), k, hist, advance_history ? sim.integration().time_step : 0.0);
     out.force[p.i] += c.force_on_i;
     out.force[p.j] -= c.force_on_i;
     out.torque[p.i] += c.torque_i;

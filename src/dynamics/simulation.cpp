@@ -150,8 +150,8 @@ RunReport Simulation::run(long steps, const RunObserver* observer) {
     // same loop (they are recomputed if the rebuild wraps the grains).
     std::vector<Vec3>& position = pass_.positions();
     position.resize(static_cast<size_t>(n));
-    auto drift = [&, h, hinv, hdiag](Index k, double& disp2, int& nonfinite, int& moved)
-                     __attribute__((always_inline)) {
+    auto drift = [&, h, hinv, hdiag ](Index k, double& disp2, int& nonfinite, int& moved)
+        __attribute__((always_inline)) {
       Vec3& v = grains_.velocity[k];
       v += (half * inverse_mass_[k]) * grains_.force[k];
       Vec3& w = grains_.omega[k];

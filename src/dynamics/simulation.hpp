@@ -37,8 +37,8 @@
 namespace packwave {
 
 struct IntegrationParams {
-  double time_step = 0.0;             ///< dt [s]
-  double skin = 0.0;                  ///< Verlet skin [m]
+  double time_step = 0.0;               ///< dt [s]
+  double skin = 0.0;                    ///< Verlet skin [m]
   double max_step_displacement = 0.05;  ///< blow-up guard: largest |v| dt / R_min allowed [-]
   /// Rate [1/s] of a viscous damping of the fluctuating velocity and the spin of
   /// grains that touch nothing (gas grains, rattlers): v~ <- v~ exp(-rate dt).
@@ -55,8 +55,8 @@ enum class RunStatus { Completed, Stopped, NumericalTrouble };
 
 struct RunReport {
   RunStatus status = RunStatus::Completed;
-  long steps = 0;            ///< steps advanced in this call
-  std::string message;       ///< what went wrong, for NumericalTrouble
+  long steps = 0;       ///< steps advanced in this call
+  std::string message;  ///< what went wrong, for NumericalTrouble
 };
 
 /// Called by Simulation::run every `interval` steps; return false to stop the run.
@@ -74,9 +74,8 @@ struct PairContact {
 
 class Simulation {
  public:
-  Simulation(const Material& material, const HertzMindlinParams& law, const PeriodicCell& cell,
-             Grains grains, const IntegrationParams& integration, const CellControl& control,
-             int threads = 1);
+  Simulation(const Material& material, const HertzMindlinParams& law, const PeriodicCell& cell, Grains grains,
+             const IntegrationParams& integration, const CellControl& control, int threads = 1);
 
   /// Advance by `steps` time steps.
   RunReport run(long steps, const RunObserver* observer = nullptr);
@@ -157,16 +156,14 @@ class Simulation {
     ContactTable contacts;  ///< history, normal_force, touching (derived arrays recomputed)
   };
   /// Rebuild a simulation exactly as it was saved (no force evaluation).
-  static Simulation restore(const Material& material, const HertzMindlinParams& law,
-                            const PeriodicCell& cell, Grains grains,
-                            const IntegrationParams& integration, const CellControl& control,
+  static Simulation restore(const Material& material, const HertzMindlinParams& law, const PeriodicCell& cell,
+                            Grains grains, const IntegrationParams& integration, const CellControl& control,
                             Restore saved, int threads = 1);
 
  private:
   struct NoInit {};
-  Simulation(NoInit, const Material& material, const HertzMindlinParams& law,
-             const PeriodicCell& cell, Grains grains, const IntegrationParams& integration,
-             const CellControl& control, int threads);
+  Simulation(NoInit, const Material& material, const HertzMindlinParams& law, const PeriodicCell& cell,
+             Grains grains, const IntegrationParams& integration, const CellControl& control, int threads);
   void rebuild_neighbors();
   void force_pass(bool kick);
 
@@ -188,7 +185,7 @@ class Simulation {
   double time_ = 0.0;
   std::vector<double> inverse_mass_;  // 1/m, 1/I: refreshed by each run()
   std::vector<double> inverse_inertia_;
-  double kick_factor_all_ = 1.0;      // damping factors of the closing half kick
+  double kick_factor_all_ = 1.0;  // damping factors of the closing half kick
   double kick_factor_free_ = 1.0;
   double min_radius_ = 0.0;
   double total_mass_ = 0.0;

@@ -118,10 +118,14 @@ EffectiveMedium effective_medium(const HertzMindlinParams& law, double diameter,
 
 const char* moduli_status_name(ModuliStatus s) {
   switch (s) {
-    case ModuliStatus::Ok: return "ok";
-    case ModuliStatus::Singular: return "singular";
-    case ModuliStatus::IllConditioned: return "ill-conditioned";
-    case ModuliStatus::NoNetwork: return "no-network";
+    case ModuliStatus::Ok:
+      return "ok";
+    case ModuliStatus::Singular:
+      return "singular";
+    case ModuliStatus::IllConditioned:
+      return "ill-conditioned";
+    case ModuliStatus::NoNetwork:
+      return "no-network";
   }
   return "?";
 }
@@ -210,7 +214,8 @@ Moduli compute_moduli_once(const Simulation& sim, const StiffnessOptions& option
       const Index g = queue.back();
       queue.pop_back();
       for (const Edge& e : edges[g]) {
-        const std::array<int, 3> at{image[g][0] + e.shift[0], image[g][1] + e.shift[1], image[g][2] + e.shift[2]};
+        const std::array<int, 3> at{image[g][0] + e.shift[0], image[g][1] + e.shift[1],
+                                    image[g][2] + e.shift[2]};
         if (cluster[e.other] < 0) {
           cluster[e.other] = id;
           image[e.other] = at;
@@ -276,7 +281,8 @@ Moduli compute_moduli_once(const Simulation& sim, const StiffnessOptions& option
     const Index g = pinned[k];
     if (g < 0) {
       out.status = ModuliStatus::Singular;
-      out.message = "a spanning cluster has no grain held against translation by its own contacts: it is a mechanism";
+      out.message =
+          "a spanning cluster has no grain held against translation by its own contacts: it is a mechanism";
       return out;
     }
     out.floppy_modes -= 6 - basis[g].cols();
@@ -346,10 +352,12 @@ Moduli compute_moduli_once(const Simulation& sim, const StiffnessOptions& option
     const Index u = chol.failed_unknown();
     const Index g = u >= 0 ? grain_of(u) : -1;
     if (g >= 0) out.singular_grains.push_back(g);
-    out.message = g >= 0 ? fmt::format("the stiffness matrix is singular: the factorisation failed at unknown {} of {} "
-                                       "(grain {}, {} contacts), a mechanism of several grains or an unstable state",
-                                       u, m, g, count[g])
-                         : std::string("the stiffness matrix could not be factorised");
+    out.message = g >= 0
+                      ? fmt::format(
+                            "the stiffness matrix is singular: the factorisation failed at unknown {} of {} "
+                            "(grain {}, {} contacts), a mechanism of several grains or an unstable state",
+                            u, m, g, count[g])
+                      : std::string("the stiffness matrix could not be factorised");
     chol.setShift(options.regularization * kuu.diagonal().mean());
     chol.factorize(kuu);
     out.factor_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - assembled).count();
@@ -360,12 +368,14 @@ Moduli compute_moduli_once(const Simulation& sim, const StiffnessOptions& option
       return out;
     }
     out.regularized = true;
-    out.message += fmt::format("; solved with a diagonal shift of {:.0e} x the mean diagonal", options.regularization);
+    out.message +=
+        fmt::format("; solved with a diagonal shift of {:.0e} x the mean diagonal", options.regularization);
   }
   const Eigen::MatrixXd x = chol.solve(kue);
   omp_set_num_threads(outer_threads);
   const double norm_b = kue.norm();
-  out.residual = norm_b > 0.0 ? (Eigen::MatrixXd(kuu.selfadjointView<Eigen::Lower>() * x) - kue).norm() / norm_b : 0.0;
+  out.residual =
+      norm_b > 0.0 ? (Eigen::MatrixXd(kuu.selfadjointView<Eigen::Lower>() * x) - kue).norm() / norm_b : 0.0;
   if (chol.info() != Eigen::Success || !x.allFinite() || !(out.residual <= options.residual_tolerance)) {
     out.status = ModuliStatus::IllConditioned;
     out.message += fmt::format("{}the solve is inaccurate: relative residual {:.3g} (bound {:.1g}){}",
@@ -407,7 +417,8 @@ Moduli compute_moduli(const Simulation& sim, const StiffnessOptions& options) {
   again.message = out.message + "; computed again without the geometric term" +
                   (again.message.empty() ? "" : ": " + again.message);
   again.geometric_dropped = true;
-  again.singular_grains.insert(again.singular_grains.begin(), out.singular_grains.begin(), out.singular_grains.end());
+  again.singular_grains.insert(again.singular_grains.begin(), out.singular_grains.begin(),
+                               out.singular_grains.end());
   return again;
 }
 

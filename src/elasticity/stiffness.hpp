@@ -67,16 +67,16 @@ using Mat6 = Eigen::Matrix<double, 6, 6>;
 using Vec6 = Eigen::Matrix<double, 6, 1>;
 
 struct StiffnessOptions {
-  bool tangential = true;          ///< include K_T (Mindlin, no micro-slip)
-  bool geometric = true;           ///< include the geometric term of the normal forces
+  bool tangential = true;  ///< include K_T (Mindlin, no micro-slip)
+  bool geometric = true;   ///< include the geometric term of the normal forces
   /// A grain-block eigenvalue below this fraction of the block's largest one
   /// is a floppy mode [-].
   double floppy_tolerance = 1e-8;
   /// Relative residual |K x - b| / |b| of the solve above which the system is
   /// reported as ill-conditioned [-].
   double residual_tolerance = 1e-8;
-  int threads = 1;                 ///< threads of the factorisation (BLAS)
-  double regularization = 1e-10;   ///< diagonal shift after a failed factorisation, x mean diagonal [-]
+  int threads = 1;                ///< threads of the factorisation (BLAS)
+  double regularization = 1e-10;  ///< diagonal shift after a failed factorisation, x mean diagonal [-]
 };
 
 /// Isotropic projections of a Voigt stiffness (MODEL.md section 7) [Pa].
@@ -91,8 +91,8 @@ struct StiffnessOptions {
 /// contact stiffness of the mean force <F_N> = pi a^2 P / (z Phi):
 ///   B_EMT = z Phi K_N / (3 pi a), G_EMT = z Phi (2 K_N + 3 K_T) / (10 pi a).
 struct EffectiveMedium {
-  double bulk = 0.0;          ///< [Pa]
-  double shear = 0.0;         ///< [Pa]
+  double bulk = 0.0;              ///< [Pa]
+  double shear = 0.0;             ///< [Pa]
   double normal_stiffness = 0.0;  ///< K_N at the mean force [N/m]
 };
 [[nodiscard]] EffectiveMedium effective_medium(const HertzMindlinParams& law, double diameter, double z,
@@ -101,8 +101,8 @@ struct EffectiveMedium {
 /// One contact of the network as the stiffness matrix sees it.
 struct StiffnessContact {
   Index i = 0, j = 0;
-  Vec3 branch = Vec3::Zero();  ///< r_ij [m]
-  ImageShift shift;            ///< periodic image of j in the pair
+  Vec3 branch = Vec3::Zero();           ///< r_ij [m]
+  ImageShift shift;                     ///< periodic image of j in the pair
   double lever_i = 0.0, lever_j = 0.0;  ///< [m]
   double normal_stiffness = 0.0;        ///< K_N [N/m]
   double tangential_stiffness = 0.0;    ///< K_T [N/m] (0 without tangential stiffness)
@@ -124,26 +124,26 @@ enum class ModuliStatus { Ok, Singular, IllConditioned, NoNetwork };
 
 struct Moduli {
   ModuliStatus status = ModuliStatus::NoNetwork;
-  std::string message;               ///< what went wrong, when status != Ok
-  std::vector<Index> singular_grains;  ///< grains where the plain factorisation failed
-  bool regularized = false;          ///< solved with the diagonal shift (see header)
-  bool geometric_dropped = false;    ///< the geometric term made the matrix indefinite and was left out
-  Mat6 stiffness = Mat6::Zero();     ///< relaxed C [Pa]
+  std::string message;                   ///< what went wrong, when status != Ok
+  std::vector<Index> singular_grains;    ///< grains where the plain factorisation failed
+  bool regularized = false;              ///< solved with the diagonal shift (see header)
+  bool geometric_dropped = false;        ///< the geometric term made the matrix indefinite and was left out
+  Mat6 stiffness = Mat6::Zero();         ///< relaxed C [Pa]
   Mat6 affine_stiffness = Mat6::Zero();  ///< Voigt (no relaxation) [Pa]
-  double bulk = 0.0, shear = 0.0;    ///< B, G [Pa]
+  double bulk = 0.0, shear = 0.0;        ///< B, G [Pa]
   double bulk_voigt = 0.0, shear_voigt = 0.0;  ///< [Pa]
   double bulk_emt = 0.0, shear_emt = 0.0;      ///< Digby / Walton [Pa]
-  double density = 0.0;              ///< rho = Phi rho_s [kg/m^3]
-  double v_p = 0.0, v_s = 0.0;       ///< [m/s]
-  Index grains = 0;                  ///< grains in the system (after removals)
-  Index removed_grains = 0;          ///< rattlers and loose clusters left out
-  Index contacts = 0;                ///< contacts in the system
-  Index unknowns = 0;                ///< size of the factorised system
-  Index floppy_modes = 0;            ///< modes projected out (rotations and grain-local modes)
-  double residual = 0.0;             ///< relative residual of the solve [-]
-  double assembly_seconds = 0.0;     ///< contacts, floppy-mode analysis, assembly [s]
-  double factor_seconds = 0.0;       ///< ordering and Cholesky factorisation [s]
-  double solve_seconds = 0.0;        ///< everything: assembly + factorisation + solve [s]
+  double density = 0.0;                        ///< rho = Phi rho_s [kg/m^3]
+  double v_p = 0.0, v_s = 0.0;                 ///< [m/s]
+  Index grains = 0;                            ///< grains in the system (after removals)
+  Index removed_grains = 0;                    ///< rattlers and loose clusters left out
+  Index contacts = 0;                          ///< contacts in the system
+  Index unknowns = 0;                          ///< size of the factorised system
+  Index floppy_modes = 0;                      ///< modes projected out (rotations and grain-local modes)
+  double residual = 0.0;                       ///< relative residual of the solve [-]
+  double assembly_seconds = 0.0;               ///< contacts, floppy-mode analysis, assembly [s]
+  double factor_seconds = 0.0;                 ///< ordering and Cholesky factorisation [s]
+  double solve_seconds = 0.0;                  ///< everything: assembly + factorisation + solve [s]
 };
 
 /// Moduli of the equilibrium state held by `sim` (positions, cell, material).

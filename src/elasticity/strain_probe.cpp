@@ -57,7 +57,8 @@ StrainProbeResult strain_probe_moduli(const Simulation& state, const StrainProbe
   const double a = base.material().diameter;
   const double p = std::abs(base.pressure());
   base.set_drive(CellDrive::fixed());
-  if (params.friction >= 0.0 && params.friction != base.law().friction) base.set_friction(params.friction, true);
+  if (params.friction >= 0.0 && params.friction != base.law().friction)
+    base.set_friction(params.friction, true);
   if (params.global_damping >= 0.0) base.set_global_damping(params.global_damping);
   base.compute_forces();
   double worst = 0.0;

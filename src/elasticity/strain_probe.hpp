@@ -25,23 +25,24 @@
 namespace packwave {
 
 struct StrainProbeParams {
-  double strain = 1e-6;            ///< amplitude of each probe [-]
-  long ramp_steps = 200;           ///< steps over which the strain is applied
-  double force_tolerance = 1e-7;   ///< relaxation bound on |F| / (a^2 P), |T| / (a^3 P) [-]
-  long max_steps = 400000;         ///< step budget of each relaxation
-  long check_interval = 100;       ///< steps between checks
-  double friction = -1.0;          ///< mu during the probes (< 0: keep the state's); F_T reset when changed
-  double global_damping = -1.0;    ///< damping rate during relaxation [1/s] (< 0: keep the state's)
+  double strain = 1e-6;           ///< amplitude of each probe [-]
+  long ramp_steps = 200;          ///< steps over which the strain is applied
+  double force_tolerance = 1e-7;  ///< relaxation bound on |F| / (a^2 P), |T| / (a^3 P) [-]
+  long max_steps = 400000;        ///< step budget of each relaxation
+  long check_interval = 100;      ///< steps between checks
+  double friction = -1.0;         ///< mu during the probes (< 0: keep the state's); F_T reset when changed
+  double global_damping = -1.0;   ///< damping rate during relaxation [1/s] (< 0: keep the state's)
 };
 
 struct StrainProbeResult {
-  bool converged = false;          ///< every relaxation met the bound
-  Mat6 stiffness = Mat6::Zero();   ///< static C [Pa]
-  long steps = 0;                  ///< total steps of all relaxations
-  double worst_force = 0.0;        ///< largest final |F| / (a^2 P) over the probes [-]
+  bool converged = false;         ///< every relaxation met the bound
+  Mat6 stiffness = Mat6::Zero();  ///< static C [Pa]
+  long steps = 0;                 ///< total steps of all relaxations
+  double worst_force = 0.0;       ///< largest final |F| / (a^2 P) over the probes [-]
   std::string message;
 };
 
-[[nodiscard]] StrainProbeResult strain_probe_moduli(const Simulation& state, const StrainProbeParams& params = {});
+[[nodiscard]] StrainProbeResult strain_probe_moduli(const Simulation& state,
+                                                    const StrainProbeParams& params = {});
 
 }  // namespace packwave

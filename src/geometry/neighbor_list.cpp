@@ -21,22 +21,22 @@ struct IntVec {
 
 }  // namespace
 
-void NeighborList::build(const PeriodicCell& cell, std::span<Vec3> reduced,
-                         std::span<const double> radii, double skin) {
+void NeighborList::build(const PeriodicCell& cell, std::span<Vec3> reduced, std::span<const double> radii,
+                         double skin) {
   const auto n = static_cast<Index>(reduced.size());
   double r_max = 0.0;
   for (double r : radii) r_max = std::max(r_max, r);
   const double cutoff = 2.0 * r_max + skin;
 
   if (!(cutoff > 0.0) || !std::isfinite(cutoff))
-    throw InputError("neighbour cutoff " + std::to_string(cutoff) + " m (2 R_max + skin) is not a positive length");
+    throw InputError("neighbour cutoff " + std::to_string(cutoff) +
+                     " m (2 R_max + skin) is not a positive length");
   std::array<int, 3> nb{};
   for (int k = 0; k < 3; ++k) {
     const double w = cell.perpendicular_width(k);
     if (!(w >= cutoff) || !std::isfinite(w)) {  // NaN or inf: a degenerate cell
       throw InputError("periodic cell is " + std::to_string(w) + " m wide along cell vector " +
-                       std::to_string(k) + ", narrower than one neighbour cutoff (" +
-                       std::to_string(cutoff) +
+                       std::to_string(k) + ", narrower than one neighbour cutoff (" + std::to_string(cutoff) +
                        " m = 2 R_max + skin): use more grains or a smaller skin");
     }
     // Clamped as a double: w / cutoff may be huge (a corrupted state, found by fuzz_state).
@@ -111,7 +111,8 @@ void NeighborList::build(const PeriodicCell& cell, std::span<Vec3> reduced,
               const Vec3 d = h * (reduced[j] + shift - si);
               const double c = radii[i] + radii[j] + skin;
               if (d.squaredNorm() < c * c) {
-                local.push_back({i, j,
+                local.push_back({i,
+                                 j,
                                  {static_cast<std::int8_t>(sx), static_cast<std::int8_t>(sy),
                                   static_cast<std::int8_t>(sz)}});
               }
@@ -224,7 +225,8 @@ std::vector<NeighborPair> all_pairs_within(const PeriodicCell& cell, std::span<c
           for (int sx = -2; sx <= 2; ++sx) {
             const Vec3 d = h * (reduced[j] + Vec3(sx, sy, sz) - reduced[i]);
             if (d.squaredNorm() < c * c)
-              out.push_back({i, j,
+              out.push_back({i,
+                             j,
                              {static_cast<std::int8_t>(sx), static_cast<std::int8_t>(sy),
                               static_cast<std::int8_t>(sz)}});
           }

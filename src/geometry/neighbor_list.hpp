@@ -45,8 +45,7 @@ class NeighborList {
   /// pair to the index of the same (i, j, image) pair in the old list, or -1,
   /// so that the caller can carry contact history across rebuilds and wrapping.
   /// Throws InputError when the cell is narrower than one cutoff.
-  void build(const PeriodicCell& cell, std::span<Vec3> reduced, std::span<const double> radii,
-             double skin);
+  void build(const PeriodicCell& cell, std::span<Vec3> reduced, std::span<const double> radii, double skin);
 
   [[nodiscard]] bool needs_rebuild(const PeriodicCell& cell, std::span<const Vec3> reduced) const;
   /// The bound of the rebuild criterion for `grain_count` grains in this cell:
@@ -104,7 +103,6 @@ class NeighborList {
 /// wrapped into [0,1). O(N^2): for tests only.
 [[nodiscard]] std::vector<NeighborPair> all_pairs_within(const PeriodicCell& cell,
                                                          std::span<const Vec3> reduced,
-                                                         std::span<const double> radii,
-                                                         double skin);
+                                                         std::span<const double> radii, double skin);
 
 }  // namespace packwave

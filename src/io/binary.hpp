@@ -54,8 +54,8 @@ class Reader {
   T get(const char* field) {
     static_assert(std::is_trivially_copyable_v<T>);
     if (pos_ + sizeof(T) > b_.size())
-      throw InputError(fmt::format("{}: state file truncated while reading '{}' (byte {} of {})", source_, field,
-                                   pos_, b_.size()));
+      throw InputError(fmt::format("{}: state file truncated while reading '{}' (byte {} of {})", source_,
+                                   field, pos_, b_.size()));
     T v;
     std::memcpy(&v, b_.data() + pos_, sizeof(T));
     pos_ += sizeof(T);
@@ -87,12 +87,13 @@ class Reader {
   std::uint64_t count(const char* field, std::uint64_t max, std::uint64_t bytes_each) {
     const auto n = get<std::uint64_t>(field);
     if (n > max)
-      throw InputError(
-          fmt::format("{}: state file field '{}' has count {} (at most {} expected)", source_, field, n, max));
+      throw InputError(fmt::format("{}: state file field '{}' has count {} (at most {} expected)", source_,
+                                   field, n, max));
     if (n * bytes_each > b_.size() - pos_)
-      throw InputError(fmt::format("{}: state file truncated: field '{}' counts {} elements, more than the {} "
-                                   "bytes left hold",
-                                   source_, field, n, b_.size() - pos_));
+      throw InputError(
+          fmt::format("{}: state file truncated: field '{}' counts {} elements, more than the {} "
+                      "bytes left hold",
+                      source_, field, n, b_.size() - pos_));
     return n;
   }
   [[nodiscard]] bool at_end() const { return pos_ == b_.size(); }

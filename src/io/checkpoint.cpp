@@ -39,7 +39,8 @@ void save_checkpoint(const fs::path& dir, const Simulation& sim, const Preparati
   fs::remove(legacy_record(dir), ignored);
 }
 
-std::optional<LoadedCheckpoint> load_checkpoint(const fs::path& dir, int threads, const StateValidation& validation) {
+std::optional<LoadedCheckpoint> load_checkpoint(const fs::path& dir, int threads,
+                                                const StateValidation& validation) {
   const fs::path state = checkpoint_path(dir);
   if (!fs::exists(state)) return std::nullopt;
   StateMetadata meta;

@@ -16,17 +16,18 @@
 namespace packwave {
 
 struct PreparationCheckpoint {
-  std::string protocol;     ///< "A" .. "D"
-  int stage = 0;            ///< protocols/preparation.hpp PreparationStage, 0-2
-  long step = 0;            ///< step counter of the state
-  long first_step = -1;     ///< step counter when the procedure began (-1: unknown)
+  std::string protocol;  ///< "A" .. "D"
+  int stage = 0;         ///< protocols/preparation.hpp PreparationStage, 0-2
+  long step = 0;         ///< step counter of the state
+  long first_step = -1;  ///< step counter when the procedure began (-1: unknown)
 };
 
 /// DIR/checkpoint.pwstate
 [[nodiscard]] std::filesystem::path checkpoint_path(const std::filesystem::path& dir);
 
 /// Atomic; the record goes into the state's metadata.
-void save_checkpoint(const std::filesystem::path& dir, const Simulation& sim, const PreparationCheckpoint& record);
+void save_checkpoint(const std::filesystem::path& dir, const Simulation& sim,
+                     const PreparationCheckpoint& record);
 
 /// The checkpoint of DIR, or nothing when there is none. Throws InputError
 /// when it is damaged.

@@ -39,8 +39,8 @@ struct CsvTable {
         continue;
       }
       if (fields.size() != t.header.size())
-        throw InputError(fmt::format("{}:{}: {} fields where the header has {}", source, number, fields.size(),
-                                     t.header.size()));
+        throw InputError(fmt::format("{}:{}: {} fields where the header has {}", source, number,
+                                     fields.size(), t.header.size()));
       t.rows.push_back(std::move(fields));
     }
     if (t.header.empty()) throw InputError(fmt::format("{}: empty table (expected a header line)", source));

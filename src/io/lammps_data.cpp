@@ -1,9 +1,9 @@
 #include "io/lammps_data.hpp"
 
+#include <fmt/format.h>
 #include <Eigen/QR>
 #include <charconv>
 #include <cmath>
-#include <fmt/format.h>
 #include <sstream>
 
 #include "core/errors.hpp"
@@ -26,8 +26,7 @@ double number(const std::string& w, const std::string& source, int line, const c
   const auto* end = w.data() + w.size();
   const auto res = std::from_chars(w.data(), end, v);
   if (res.ec != std::errc() || res.ptr != end || !std::isfinite(v))
-    throw InputError(fmt::format("{}:{}: expected a finite number for {}, got '{}'", source, line,
-                                 what, w));
+    throw InputError(fmt::format("{}:{}: expected a finite number for {}, got '{}'", source, line, what, w));
   return v;
 }
 
@@ -72,12 +71,14 @@ LammpsPacking parse_lammps_data(const std::string& text, const std::string& sour
     if (is_section_header) {
       section = w0;
       if (section == "Atoms") {
-        if (natoms < 0) throw InputError(fmt::format("{}:{}: 'Atoms' before the 'atoms' count", source, lineno));
+        if (natoms < 0)
+          throw InputError(fmt::format("{}:{}: 'Atoms' before the 'atoms' count", source, lineno));
         const auto raw = split(line);
         if (raw.size() >= 3 && raw[1] == "#" && raw[2] != "sphere")
-          throw InputError(fmt::format("{}:{}: atom style '{}' is not supported (expected "
-                                       "'sphere')",
-                                       source, lineno, raw[2]));
+          throw InputError(
+              fmt::format("{}:{}: atom style '{}' is not supported (expected "
+                          "'sphere')",
+                          source, lineno, raw[2]));
       } else if (section != "Velocities") {
         // Masses, Pair Coeffs, ...: skipped.
       }
@@ -102,8 +103,7 @@ LammpsPacking parse_lammps_data(const std::string& text, const std::string& sour
         out.omega.assign(natoms, Vec3::Zero());
         seen_atom.assign(natoms, 0);
         seen_vel.assign(natoms, 0);
-      } else if (words.size() == 4 && words[2].size() == 3 && words[2][1] == 'l' &&
-                 words[2][2] == 'o') {
+      } else if (words.size() == 4 && words[2].size() == 3 && words[2][1] == 'l' && words[2][2] == 'o') {
         const int k = words[2][0] - 'x';
         if (k < 0 || k > 2 || words[3] != std::string(1, char('x' + k)) + "hi")
           throw InputError(fmt::format("{}:{}: malformed box line '{}'", source, lineno, line));
@@ -121,18 +121,22 @@ LammpsPacking parse_lammps_data(const std::string& text, const std::string& sour
     }
     if (section == "Atoms") {
       if (words.size() != 7 && words.size() != 10)
-        throw InputError(fmt::format("{}:{}: an 'Atoms # sphere' line has 7 or 10 columns (id type "
-                                     "diameter density x y z [ix iy iz]), got {}",
-                                     source, lineno, words.size()));
+        throw InputError(
+            fmt::format("{}:{}: an 'Atoms # sphere' line has 7 or 10 columns (id type "
+                        "diameter density x y z [ix iy iz]), got {}",
+                        source, lineno, words.size()));
       const long id = integer(words[0], source, lineno, "the atom id");
       if (id < 1 || id > natoms)
         throw InputError(fmt::format("{}:{}: atom id {} out of range 1..{}", source, lineno, id, natoms));
-      if (seen_atom[id - 1]) throw InputError(fmt::format("{}:{}: atom id {} appears twice", source, lineno, id));
+      if (seen_atom[id - 1])
+        throw InputError(fmt::format("{}:{}: atom id {} appears twice", source, lineno, id));
       seen_atom[id - 1] = 1;
       const double d = number(words[2], source, lineno, "the diameter");
       const double rho = number(words[3], source, lineno, "the density");
-      if (!(d > 0.0)) throw InputError(fmt::format("{}:{}: diameter must be positive, got {}", source, lineno, d));
-      if (!(rho > 0.0)) throw InputError(fmt::format("{}:{}: density must be positive, got {}", source, lineno, rho));
+      if (!(d > 0.0))
+        throw InputError(fmt::format("{}:{}: diameter must be positive, got {}", source, lineno, d));
+      if (!(rho > 0.0))
+        throw InputError(fmt::format("{}:{}: density must be positive, got {}", source, lineno, rho));
       out.radius[id - 1] = 0.5 * d;
       out.density[id - 1] = rho;
       Vec3 x(number(words[4], source, lineno, "x"), number(words[5], source, lineno, "y"),
@@ -149,30 +153,30 @@ LammpsPacking parse_lammps_data(const std::string& text, const std::string& sour
       cart[id - 1] = x;
     } else if (section == "Velocities") {
       if (words.size() != 7)
-        throw InputError(fmt::format("{}:{}: a 'Velocities' line of atom style sphere has 7 "
-                                     "columns (id vx vy vz wx wy wz), got {}",
-                                     source, lineno, words.size()));
+        throw InputError(
+            fmt::format("{}:{}: a 'Velocities' line of atom style sphere has 7 "
+                        "columns (id vx vy vz wx wy wz), got {}",
+                        source, lineno, words.size()));
       const long id = integer(words[0], source, lineno, "the atom id");
       if (id < 1 || id > natoms)
         throw InputError(fmt::format("{}:{}: atom id {} out of range 1..{}", source, lineno, id, natoms));
       seen_vel[id - 1] = 1;
-      out.velocity[id - 1] = Vec3(number(words[1], source, lineno, "vx"),
-                                  number(words[2], source, lineno, "vy"),
-                                  number(words[3], source, lineno, "vz"));
-      out.omega[id - 1] = Vec3(number(words[4], source, lineno, "wx"),
-                               number(words[5], source, lineno, "wy"),
+      out.velocity[id - 1] =
+          Vec3(number(words[1], source, lineno, "vx"), number(words[2], source, lineno, "vy"),
+               number(words[3], source, lineno, "vz"));
+      out.omega[id - 1] = Vec3(number(words[4], source, lineno, "wx"), number(words[5], source, lineno, "wy"),
                                number(words[6], source, lineno, "wz"));
     }
   }
   if (natoms < 0) throw InputError(source + ": no 'N atoms' line in the header");
   for (int k = 0; k < 3; ++k)
     if (!have_box[k])
-      throw InputError(fmt::format("{}: no '{}lo {}hi' line in the header", source, char('x' + k),
-                                   char('x' + k)));
+      throw InputError(
+          fmt::format("{}: no '{}lo {}hi' line in the header", source, char('x' + k), char('x' + k)));
   for (long k = 0; k < natoms; ++k)
     if (!seen_atom[k])
-      throw InputError(fmt::format("{}: atom {} is missing from the 'Atoms' section (truncated file?)",
-                                   source, k + 1));
+      throw InputError(
+          fmt::format("{}: atom {} is missing from the 'Atoms' section (truncated file?)", source, k + 1));
   Mat3 h;
   h << hi[0] - lo[0], xy, xz, 0, hi[1] - lo[1], yz, 0, 0, hi[2] - lo[2];
   out.cell = PeriodicCell(h);
@@ -226,8 +230,8 @@ std::string format_lammps_data(const Simulation& sim) {
     }
   const Mat3 rot = q.transpose();
   const Grains& g = sim.grains();
-  std::string out = fmt::format("LAMMPS data file written by packwave (step {})\n\n{} atoms\n1 atom types\n\n",
-                                sim.step(), g.size());
+  std::string out = fmt::format(
+      "LAMMPS data file written by packwave (step {})\n\n{} atoms\n1 atom types\n\n", sim.step(), g.size());
   out += fmt::format("0 {:.17g} xlo xhi\n0 {:.17g} ylo yhi\n0 {:.17g} zlo zhi\n", r(0, 0), r(1, 1), r(2, 2));
   if (r(0, 1) != 0.0 || r(0, 2) != 0.0 || r(1, 2) != 0.0)
     out += fmt::format("{:.17g} {:.17g} {:.17g} xy xz yz\n", r(0, 1), r(0, 2), r(1, 2));
@@ -244,15 +248,15 @@ std::string format_lammps_data(const Simulation& sim) {
     const Vec3 x = r * s;
     const double rad = g.radius[k];
     const double rho = g.mass[k] / sphere_volume(rad);
-    out += fmt::format("{} 1 {:.17g} {:.17g} {:.17g} {:.17g} {:.17g} {} {} {}\n", k + 1, 2.0 * rad,
-                       rho, x[0], x[1], x[2], img[0], img[1], img[2]);
+    out += fmt::format("{} 1 {:.17g} {:.17g} {:.17g} {:.17g} {:.17g} {} {} {}\n", k + 1, 2.0 * rad, rho, x[0],
+                       x[1], x[2], img[0], img[1], img[2]);
   }
   out += "\nVelocities\n\n";
   for (Index k = 0; k < g.size(); ++k) {
     const Vec3 v = rot * g.velocity[k];
     const Vec3 w = rot * g.omega[k];
-    out += fmt::format("{} {:.17g} {:.17g} {:.17g} {:.17g} {:.17g} {:.17g}\n", k + 1, v[0], v[1],
-                       v[2], w[0], w[1], w[2]);
+    out += fmt::format("{} {:.17g} {:.17g} {:.17g} {:.17g} {:.17g} {:.17g}\n", k + 1, v[0], v[1], v[2], w[0],
+                       w[1], w[2]);
   }
   return out;
 }

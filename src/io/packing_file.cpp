@@ -19,30 +19,42 @@ PackingFormat output_format(const std::filesystem::path& path) {
   if (ext == kStateExtension) return PackingFormat::State;
   if (ext == ".data" || ext == ".lmp") return PackingFormat::LammpsData;
   if (ext == ".vtu") return PackingFormat::Vtk;
-  throw InputError(fmt::format("{}: unknown output extension '{}' (expected {}, .data or .lmp for LAMMPS, .vtu for VTK)",
-                               path.string(), ext, kStateExtension));
+  throw InputError(
+      fmt::format("{}: unknown output extension '{}' (expected {}, .data or .lmp for LAMMPS, .vtu for VTK)",
+                  path.string(), ext, kStateExtension));
 }
 
 const char* format_name(PackingFormat format) {
   switch (format) {
-    case PackingFormat::State: return "packwave-state";
-    case PackingFormat::LammpsData: return "lammps-data";
-    case PackingFormat::Vtk: return "vtk";
+    case PackingFormat::State:
+      return "packwave-state";
+    case PackingFormat::LammpsData:
+      return "lammps-data";
+    case PackingFormat::Vtk:
+      return "vtk";
   }
   return "?";
 }
 
 void check_output_path(const std::filesystem::path& path) {
-  const std::filesystem::path parent = path.has_parent_path() ? path.parent_path() : std::filesystem::path(".");
+  const std::filesystem::path parent =
+      path.has_parent_path() ? path.parent_path() : std::filesystem::path(".");
   if (!std::filesystem::is_directory(parent))
-    throw InputError(fmt::format("{}: the output directory {} does not exist", path.string(), parent.string()));
+    throw InputError(
+        fmt::format("{}: the output directory {} does not exist", path.string(), parent.string()));
 }
 
 void write_packing(const std::filesystem::path& path, const Simulation& sim) {
   switch (output_format(path)) {
-    case PackingFormat::State: save_state(path, sim); break;
-    case PackingFormat::LammpsData: write_lammps_data(path, sim); break;
-    case PackingFormat::Vtk: write_vtk(path, sim); break;
+    case PackingFormat::State:
+      save_state(path, sim);
+      break;
+    case PackingFormat::LammpsData:
+      write_lammps_data(path, sim);
+      break;
+    case PackingFormat::Vtk:
+      write_vtk(path, sim);
+      break;
   }
 }
 

@@ -60,9 +60,11 @@ const std::vector<Column>& columns() {
     std::vector<Column> v;
     v.push_back({"index", [](const PathRow& r) { return fmt::format("{}", r.index); },
                  [](PathRow& r, const std::string& s) { r.index = static_cast<int>(to_integer(s)); }});
-    v.push_back({"branch", [](const PathRow& r) { return std::string(r.unloading ? "unloading" : "loading"); },
+    v.push_back({"branch",
+                 [](const PathRow& r) { return std::string(r.unloading ? "unloading" : "loading"); },
                  [](PathRow& r, const std::string& s) {
-                   if (s != "loading" && s != "unloading") throw std::invalid_argument("loading or unloading");
+                   if (s != "loading" && s != "unloading")
+                     throw std::invalid_argument("loading or unloading");
                    r.unloading = s == "unloading";
                  }});
     for (auto [name, m] : {std::pair{"target_pressure", &PathRow::target_pressure},
@@ -77,7 +79,8 @@ const std::vector<Column>& columns() {
                            {"fabric_yy", &PathRow::fabric_yy},
                            {"fabric_zz", &PathRow::fabric_zz}})
       v.push_back(real(name, m, "{:.9g}"));
-    v.push_back({"equilibrium", [](const PathRow& r) { return std::string(r.equilibrium ? "true" : "false"); },
+    v.push_back({"equilibrium",
+                 [](const PathRow& r) { return std::string(r.equilibrium ? "true" : "false"); },
                  [](PathRow& r, const std::string& s) { r.equilibrium = to_bool(s); }});
     v.push_back({"steps", [](const PathRow& r) { return fmt::format("{}", r.steps); },
                  [](PathRow& r, const std::string& s) { r.steps = to_integer(s); }});
@@ -97,9 +100,10 @@ const std::vector<Column>& columns() {
                            {"B_emt", &PathRow::B_emt},
                            {"G_emt", &PathRow::G_emt}})
       v.push_back(modulus(name, m));
-    v.push_back({"floppy_modes",
-                 [](const PathRow& r) { return r.has_moduli ? fmt::format("{}", r.floppy_modes) : std::string(); },
-                 [](PathRow& r, const std::string& s) { r.floppy_modes = s.empty() ? 0 : to_integer(s); }});
+    v.push_back(
+        {"floppy_modes",
+         [](const PathRow& r) { return r.has_moduli ? fmt::format("{}", r.floppy_modes) : std::string(); },
+         [](PathRow& r, const std::string& s) { r.floppy_modes = s.empty() ? 0 : to_integer(s); }});
     v.push_back({"moduli_status", [](const PathRow& r) { return r.has_moduli ? r.moduli_status : "skipped"; },
                  [](PathRow& r, const std::string& s) {
                    if (s.empty()) throw std::invalid_argument("a moduli status");
@@ -107,7 +111,9 @@ const std::vector<Column>& columns() {
                    r.has_moduli = s != "skipped";
                  }});
     v.push_back({"moduli_seconds",
-                 [](const PathRow& r) { return r.has_moduli ? fmt::format("{:.3f}", r.moduli_seconds) : std::string(); },
+                 [](const PathRow& r) {
+                   return r.has_moduli ? fmt::format("{:.3f}", r.moduli_seconds) : std::string();
+                 },
                  [](PathRow& r, const std::string& s) { r.moduli_seconds = s.empty() ? 0.0 : to_real(s); }});
     v.push_back({"contact_numbers",
                  [](const PathRow& r) {

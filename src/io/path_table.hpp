@@ -32,7 +32,8 @@ struct PathRow {
   double wall_seconds = 0.0;
   double residual_force = 0.0, residual_torque = 0.0, residual_stress = 0.0, residual_kinetic = 0.0;
   bool has_moduli = false;  ///< false: moduli_status "skipped", the moduli columns empty
-  double B = 0.0, G = 0.0, V_P = 0.0, V_S = 0.0, rho = 0.0, B_voigt = 0.0, G_voigt = 0.0, B_emt = 0.0, G_emt = 0.0;
+  double B = 0.0, G = 0.0, V_P = 0.0, V_S = 0.0, rho = 0.0, B_voigt = 0.0, G_voigt = 0.0, B_emt = 0.0,
+         G_emt = 0.0;
   long floppy_modes = 0;
   std::string moduli_status = "skipped";
   double moduli_seconds = 0.0;

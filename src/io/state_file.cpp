@@ -53,7 +53,8 @@ void visit_parameters(P& p, Visit&& v) {
   v("integration.max_step_displacement", p.integration.max_step_displacement);
   v("integration.free_grain_damping", p.integration.free_grain_damping);
   v("integration.global_damping", p.integration.global_damping);
-  CellLaw::parameters(p.control.law, [&](auto& m, const ParameterSpec& s) { v(std::string("cell.") + s.name, m); });
+  CellLaw::parameters(p.control.law,
+                      [&](auto& m, const ParameterSpec& s) { v(std::string("cell.") + s.name, m); });
   v("drive.mode", p.control.drive.mode);
   v("drive.target_stress", p.control.drive.target_stress);
   v("drive.prescribed_rate", p.control.drive.prescribed_rate);
@@ -75,9 +76,15 @@ void put_entry(Writer& w, const std::string& key, const Entry& e) {
   w.put_text(key);
   w.put(static_cast<std::uint8_t>(e.kind));
   switch (e.kind) {
-    case kReal: w.put(e.real); break;
-    case kInteger: w.put(e.integer); break;
-    case kText: w.put_text(e.text); break;
+    case kReal:
+      w.put(e.real);
+      break;
+    case kInteger:
+      w.put(e.integer);
+      break;
+    case kText:
+      w.put_text(e.text);
+      break;
     case kReals:
       w.put(static_cast<std::uint32_t>(e.reals.size()));
       for (double x : e.reals) w.put(x);
@@ -86,16 +93,42 @@ void put_entry(Writer& w, const std::string& key, const Entry& e) {
 }
 
 /// Entry <-> value, for the types of visit_parameters().
-Entry entry_of(double v) { return {kReal, v}; }
-Entry entry_of(std::int64_t v) { return {kInteger, 0.0, v}; }
-Entry entry_of(LeverArm v) { return {kInteger, 0.0, static_cast<std::int64_t>(v)}; }
+Entry entry(Kind kind) {
+  Entry e;
+  e.kind = kind;
+  return e;
+}
+Entry entry_of(double v) {
+  Entry e = entry(kReal);
+  e.real = v;
+  return e;
+}
+Entry entry_of(std::int64_t v) {
+  Entry e = entry(kInteger);
+  e.integer = v;
+  return e;
+}
+Entry entry_of(LeverArm v) { return entry_of(static_cast<std::int64_t>(v)); }
 Entry entry_of(const std::array<AxisControl, 3>& m) {
-  Entry e{kReals};
+  Entry e = entry(kReals);
   for (auto a : m) e.reals.push_back(a == AxisControl::Stress ? 1.0 : 0.0);
   return e;
 }
-Entry entry_of(const Vec3& v) { return {kReals, 0.0, 0, {}, {v.x(), v.y(), v.z()}}; }
-Entry entry_of(const Mat3& m) { return {kReals, 0.0, 0, {}, std::vector<double>(m.data(), m.data() + 9)}; }
+Entry entry_of(const Vec3& v) {
+  Entry e = entry(kReals);
+  e.reals = {v.x(), v.y(), v.z()};
+  return e;
+}
+Entry entry_of(const Mat3& m) {
+  Entry e = entry(kReals);
+  e.reals.assign(m.data(), m.data() + 9);
+  return e;
+}
+Entry text_entry(const std::string& text) {
+  Entry e = entry(kText);
+  e.text = text;
+  return e;
+}
 
 [[noreturn]] void bad_entry(const std::string& source, const std::string& key, const char* expected) {
   throw InputError(fmt::format("{}: state file entry '{}' is not {}", source, key, expected));
@@ -104,7 +137,9 @@ double finite(const Entry& e, const std::string& source, const std::string& key)
   if (e.kind != kReal || !std::isfinite(e.real)) bad_entry(source, key, "a finite number");
   return e.real;
 }
-void take(const Entry& e, const std::string& src, const std::string& key, double& v) { v = finite(e, src, key); }
+void take(const Entry& e, const std::string& src, const std::string& key, double& v) {
+  v = finite(e, src, key);
+}
 void take(const Entry& e, const std::string& src, const std::string& key, std::int64_t& v) {
   if (e.kind != kInteger) bad_entry(src, key, "an integer");
   v = e.integer;
@@ -139,16 +174,24 @@ Entry get_entry(Reader& r) {
   Entry e;
   const auto kind = r.get<std::uint8_t>("entry kind");
   switch (kind) {
-    case kReal: e.real = r.get<double>("entry value"); break;
-    case kInteger: e.integer = r.get<std::int64_t>("entry value"); break;
-    case kText: e.text = r.text("entry value"); break;
+    case kReal:
+      e.real = r.get<double>("entry value");
+      break;
+    case kInteger:
+      e.integer = r.get<std::int64_t>("entry value");
+      break;
+    case kText:
+      e.text = r.text("entry value");
+      break;
     case kReals: {
       const auto n = r.get<std::uint32_t>("entry count");
-      if (n > 64) throw InputError(fmt::format("{}: state file entry of {} numbers (at most 64)", r.source(), n));
+      if (n > 64)
+        throw InputError(fmt::format("{}: state file entry of {} numbers (at most 64)", r.source(), n));
       for (std::uint32_t k = 0; k < n; ++k) e.reals.push_back(r.get<double>("entry value"));
       break;
     }
-    default: throw InputError(fmt::format("{}: state file entry of unknown kind {}", r.source(), int(kind)));
+    default:
+      throw InputError(fmt::format("{}: state file entry of unknown kind {}", r.source(), int(kind)));
   }
   e.kind = static_cast<Kind>(kind);
   return e;
@@ -241,8 +284,9 @@ std::string encode_state(const Simulation& sim, const StateMetadata& metadata) {
   w.put(std::uint64_t{0});  // the payload size, written below
   Parameters p{sim.material(), sim.law(), sim.integration(), sim.control(), sim.step(), sim.time()};
   std::vector<std::pair<std::string, Entry>> entries;
-  visit_parameters(p, [&](const std::string& key, const auto& value) { entries.emplace_back(key, entry_of(value)); });
-  for (const auto& [key, text] : metadata) entries.emplace_back(kMetaPrefix + key, Entry{kText, 0.0, 0, text});
+  visit_parameters(
+      p, [&](const std::string& key, const auto& value) { entries.emplace_back(key, entry_of(value)); });
+  for (const auto& [key, text] : metadata) entries.emplace_back(kMetaPrefix + key, text_entry(text));
   w.put(static_cast<std::uint64_t>(entries.size()));
   for (const auto& [key, e] : entries) put_entry(w, key, e);
 
@@ -299,17 +343,19 @@ Simulation decode_state(std::string_view bytes, const std::string& source, int t
   Reader head(bytes.substr(sizeof(kMagic)), source);
   const auto version = head.get<std::uint32_t>("version");
   if (version < 1 || version > kVersion)
-    throw InputError(fmt::format("{}: state file version {} is not supported (expected 1 to {})", source, version,
-                                 kVersion));
+    throw InputError(fmt::format("{}: state file version {} is not supported (expected 1 to {})", source,
+                                 version, kVersion));
   const auto size = head.get<std::uint64_t>("payload size");
   if (bytes.size() != kHeader + size + sizeof(std::uint64_t))
-    throw InputError(fmt::format("{}: state file is truncated or has trailing bytes ({} bytes, "
-                                 "expected {})",
-                                 source, bytes.size(), kHeader + size + sizeof(std::uint64_t)));
+    throw InputError(
+        fmt::format("{}: state file is truncated or has trailing bytes ({} bytes, "
+                    "expected {})",
+                    source, bytes.size(), kHeader + size + sizeof(std::uint64_t)));
   const std::string_view payload = bytes.substr(kHeader, size);
   std::uint64_t stored;
   std::memcpy(&stored, bytes.data() + kHeader + size, sizeof(stored));
-  if (stored != fnv1a64(payload)) throw InputError(source + ": state file checksum mismatch: the file is corrupted");
+  if (stored != fnv1a64(payload))
+    throw InputError(source + ": state file checksum mismatch: the file is corrupted");
 
   Reader r(payload, source);
   if (metadata) metadata->clear();
@@ -345,7 +391,8 @@ Simulation decode_state(std::string_view bytes, const std::string& source, int t
   // than a skin between rebuilds; far outside is corruption (fuzz_state).
   for (size_t k = 0; k < n; ++k)
     if (!(g.reduced[k].minCoeff() > -1.0 && g.reduced[k].maxCoeff() < 2.0))
-      throw InputError(fmt::format("{}: state file grain {} has reduced coordinates outside the cell", source, k));
+      throw InputError(
+          fmt::format("{}: state file grain {} has reduced coordinates outside the cell", source, k));
   vecs(g.velocity, "grains.velocity", n);
   vecs(g.omega, "grains.omega", n);
   vecs(g.force, "grains.force", n);
@@ -395,8 +442,8 @@ Simulation decode_state(std::string_view bytes, const std::string& source, int t
   if (!r.at_end()) throw InputError(source + ": state file has unexpected trailing data");
   saved.list = std::move(snap);
 
-  Simulation sim = Simulation::restore(p.material, p.law, PeriodicCell(h), std::move(g), p.integration, p.control,
-                                       std::move(saved), threads);
+  Simulation sim = Simulation::restore(p.material, p.law, PeriodicCell(h), std::move(g), p.integration,
+                                       p.control, std::move(saved), threads);
   validate_packing(sim, source, validation);
   return sim;
 }
@@ -405,9 +452,10 @@ void validate_packing(const Simulation& sim, const std::string& source, const St
   const Grains& g = sim.grains();
   for (Index k = 0; k < g.size(); ++k) {
     if (!(g.radius[k] > 0.0) || !(g.mass[k] > 0.0) || !(g.inertia[k] > 0.0))
-      throw InputError(fmt::format("{}: grain {} has a non-positive radius, mass or inertia "
-                                   "(radius {} m, mass {} kg)",
-                                   source, k, g.radius[k], g.mass[k]));
+      throw InputError(
+          fmt::format("{}: grain {} has a non-positive radius, mass or inertia "
+                      "(radius {} m, mass {} kg)",
+                      source, k, g.radius[k], g.mass[k]));
   }
   const Material& m = sim.material();
   if (!(m.young_modulus > 0.0) || !(m.poisson_ratio > -1.0 && m.poisson_ratio < 0.5) || !(m.density > 0.0) ||

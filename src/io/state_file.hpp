@@ -53,12 +53,14 @@ using StateMetadata = std::map<std::string, std::string>;
 [[nodiscard]] std::string encode_state(const Simulation& sim, const StateMetadata& metadata = {});
 /// `metadata`, when given, receives the file's metadata (empty for versions 1-3).
 [[nodiscard]] Simulation decode_state(std::string_view bytes, const std::string& source, int threads = 1,
-                                      const StateValidation& validation = {}, StateMetadata* metadata = nullptr);
+                                      const StateValidation& validation = {},
+                                      StateMetadata* metadata = nullptr);
 
 /// Atomic save (see atomic_file.hpp).
 void save_state(const std::filesystem::path& path, const Simulation& sim, const StateMetadata& metadata = {});
 [[nodiscard]] Simulation load_state(const std::filesystem::path& path, int threads = 1,
-                                    const StateValidation& validation = {}, StateMetadata* metadata = nullptr);
+                                    const StateValidation& validation = {},
+                                    StateMetadata* metadata = nullptr);
 
 /// Checks shared by every reader: finite values, positive radii and masses,
 /// no overlap beyond the bound (searched with a neighbour list). Throws

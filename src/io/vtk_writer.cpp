@@ -23,7 +23,8 @@ constexpr const char* kFooter = "</Piece>\n</UnstructuredGrid>\n</VTKFile>\n";
 
 template <class F>
 std::string vector_array(const char* name, size_t n, F&& get) {
-  std::string s = fmt::format("<DataArray type=\"Float64\" Name=\"{}\" NumberOfComponents=\"3\" format=\"ascii\">\n", name);
+  std::string s = fmt::format(
+      "<DataArray type=\"Float64\" Name=\"{}\" NumberOfComponents=\"3\" format=\"ascii\">\n", name);
   for (size_t k = 0; k < n; ++k) {
     const Vec3 v = get(k);
     s += fmt::format("{:.9g} {:.9g} {:.9g}\n", v[0], v[1], v[2]);
@@ -36,8 +37,10 @@ std::string scalar_array(const char* name, const char* type, size_t n, F&& get) 
   std::string s = fmt::format("<DataArray type=\"{}\" Name=\"{}\" format=\"ascii\">\n", type, name);
   for (size_t k = 0; k < n; ++k) {
     const auto v = get(k);
-    if constexpr (std::is_integral_v<decltype(v)>) s += fmt::format("{}\n", v);
-    else s += fmt::format("{:.9g}\n", v);
+    if constexpr (std::is_integral_v<decltype(v)>)
+      s += fmt::format("{}\n", v);
+    else
+      s += fmt::format("{:.9g}\n", v);
   }
   return s + "</DataArray>\n";
 }
@@ -53,7 +56,8 @@ std::string format_vtk_grains(const Simulation& sim) {
     ++contacts[c.j];
   }
   std::string s = header(n, n);
-  s += "<Points>\n" + vector_array("position", n, [&](size_t k) { return sim.cell().to_cartesian(g.reduced[k]); }) +
+  s += "<Points>\n" +
+       vector_array("position", n, [&](size_t k) { return sim.cell().to_cartesian(g.reduced[k]); }) +
        "</Points>\n";
   s += "<Cells>\n";
   s += scalar_array("connectivity", "Int64", n, [](size_t k) { return k; });
@@ -74,18 +78,22 @@ std::string format_vtk_contacts(const Simulation& sim) {
   const std::vector<ContactView> touching = touching_contacts(sim);
   const size_t m = touching.size();
   std::string s = header(2 * m, m);
-  s += "<Points>\n" + vector_array("position", 2 * m, [&](size_t k) {
-         const ContactView& c = touching[k / 2];
-         const Vec3 xi = sim.cell().to_cartesian(g.reduced[c.i]);
-         return k % 2 == 0 ? xi : Vec3(xi + c.branch);
-       }) + "</Points>\n";
+  s += "<Points>\n" +
+       vector_array("position", 2 * m,
+                    [&](size_t k) {
+                      const ContactView& c = touching[k / 2];
+                      const Vec3 xi = sim.cell().to_cartesian(g.reduced[c.i]);
+                      return k % 2 == 0 ? xi : Vec3(xi + c.branch);
+                    }) +
+       "</Points>\n";
   s += "<Cells>\n";
   s += scalar_array("connectivity", "Int64", 2 * m, [](size_t k) { return k; });
   s += scalar_array("offsets", "Int64", m, [](size_t k) { return 2 * (k + 1); });
   s += scalar_array("types", "UInt8", m, [](size_t) { return 3; });  // VTK_LINE
   s += "</Cells>\n<CellData Scalars=\"normal_force\">\n";
   s += scalar_array("normal_force", "Float64", m, [&](size_t k) { return touching[k].normal_elastic; });
-  s += scalar_array("tangential_force", "Float64", m, [&](size_t k) { return touching[k].tangential_force.norm(); });
+  s += scalar_array("tangential_force", "Float64", m,
+                    [&](size_t k) { return touching[k].tangential_force.norm(); });
   s += "</CellData>\n";
   return s + kFooter;
 }

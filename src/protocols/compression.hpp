@@ -19,19 +19,19 @@
 namespace packwave {
 
 struct CompressionParams {
-  double pressure = 1e4;               ///< target isotropic pressure P [Pa]
-  CellLaw cell_law;                    ///< the cell's response (dynamics/cell_control.hpp)
+  double pressure = 1e4;  ///< target isotropic pressure P [Pa]
+  CellLaw cell_law;       ///< the cell's response (dynamics/cell_control.hpp)
   EquilibriumTolerances tolerances;
-  long max_steps = 2'000'000;          ///< step budget
-  long check_interval = 200;           ///< steps between equilibrium checks
+  long max_steps = 2'000'000;  ///< step budget
+  long check_interval = 200;   ///< steps between equilibrium checks
 };
 
 /// What a compression at pressure P needs that depends on P: the time step, the
 /// damping rates (their scales depend on P) and the compression parameters.
 struct StepSettings {
-  double time_step = 0.0;          ///< [s]
-  double free_grain_damping = 0.0; ///< [1/s]
-  double global_damping = 0.0;     ///< [1/s]
+  double time_step = 0.0;           ///< [s]
+  double free_grain_damping = 0.0;  ///< [1/s]
+  double global_damping = 0.0;      ///< [1/s]
   CompressionParams compression;
 };
 

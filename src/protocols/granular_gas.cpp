@@ -90,8 +90,7 @@ GranularGas make_granular_gas(const Material& material, const GasParams& params)
     }
     for (size_t k = 0; k < n; ++k) gas.reduced[k] += hinv * push[k];
   }
-  throw InputError("granular gas: could not remove the overlaps in " +
-                   std::to_string(params.max_sweeps) +
+  throw InputError("granular gas: could not remove the overlaps in " + std::to_string(params.max_sweeps) +
                    " sweeps; lower preparation.initial_solid_fraction");
 }
 

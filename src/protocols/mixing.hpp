@@ -12,8 +12,8 @@
 // monodisperse mixture is caged (the MSD levels off near 0.1-0.25 a^2 for r.m.s.
 // velocities from 1 to 20 m/s, measured on 500 grains), so the mixing also ends
 // when the MSD grew by less than `plateau_growth` over the last
-// `plateau_window` steps; the outcome says which criterion ended it. The time step is set for the hardest collision
-// expected: Hertz impact at 4 times the r.m.s. relative speed.
+// `plateau_window` steps; the outcome says which criterion ended it. The time step is set for the hardest
+// collision expected: Hertz impact at 4 times the r.m.s. relative speed.
 #pragma once
 
 #include <cstdint>
@@ -25,39 +25,42 @@
 namespace packwave {
 
 struct MixingParams {
-  double dilation = 1.005;      ///< lambda [-]
-  double velocity = 1.0;        ///< r.m.s. velocity per component of the agitation [m/s]
-  double msd_target = 1.0;      ///< mean square displacement to reach [a^2]
-  long max_steps = 5'000'000;   ///< step budget of the mixing
-  long check_interval = 500;    ///< steps between displacement updates
-  long plateau_window = 100000; ///< steps over which a levelled-off MSD ends the mixing; 0: never
-  double plateau_growth = 0.02; ///< relative MSD growth below which it has levelled off [-]
-  double dt_factor = 0.15;      ///< as integration.dt_factor, for the collision stiffness [-]
+  double dilation = 1.005;       ///< lambda [-]
+  double velocity = 1.0;         ///< r.m.s. velocity per component of the agitation [m/s]
+  double msd_target = 1.0;       ///< mean square displacement to reach [a^2]
+  long max_steps = 5'000'000;    ///< step budget of the mixing
+  long check_interval = 500;     ///< steps between displacement updates
+  long plateau_window = 100000;  ///< steps over which a levelled-off MSD ends the mixing; 0: never
+  double plateau_growth = 0.02;  ///< relative MSD growth below which it has levelled off [-]
+  double dt_factor = 0.15;       ///< as integration.dt_factor, for the collision stiffness [-]
   std::uint64_t seed = 1;
 
   /// The declared parameters (core/parameter.hpp): [mixing] of the configuration
   /// (dt_factor and seed come from [integration] and [preparation]).
   template <class Self, class Visit>
   static void parameters(Self& m, Visit&& visit) {
-    visit(m.dilation, ParameterSpec{"dilation", "-",
-                                    "procedure C: factor lambda on the cell and the coordinates of the A state", 1.0,
-                                    1.5, true, false});
+    visit(m.dilation,
+          ParameterSpec{"dilation", "-",
+                        "procedure C: factor lambda on the cell and the coordinates of the A state", 1.0, 1.5,
+                        true, false});
     visit(m.velocity, ParameterSpec{"velocity", "m/s",
                                     "procedure C: r.m.s. velocity per component of the agitation (elastic "
                                     "frictionless collisions; choice)",
                                     0.0, kNoBound, true});
-    visit(m.msd_target, ParameterSpec{"msd_target", "-",
-                                      "procedure C: mix until the mean square displacement reaches this, in a^2", 0.0,
-                                      kNoBound, true});
+    visit(m.msd_target,
+          ParameterSpec{"msd_target", "-",
+                        "procedure C: mix until the mean square displacement reaches this, in a^2", 0.0,
+                        kNoBound, true});
     visit(m.max_steps, ParameterSpec{"max_steps", "-", "procedure C: step budget of the mixing", 1.0, 1e15});
     visit(m.plateau_window, ParameterSpec{"plateau_window", "-",
                                           "procedure C: the mixing also ends when the MSD grew by less than "
                                           "plateau_growth over this many steps (0: never)",
                                           0.0, 1e15});
-    visit(m.plateau_growth, ParameterSpec{"plateau_growth", "-",
-                                          "procedure C: relative growth of the MSD over plateau_window below which "
-                                          "it has levelled off",
-                                          0.0, 1.0, true});
+    visit(m.plateau_growth,
+          ParameterSpec{"plateau_growth", "-",
+                        "procedure C: relative growth of the MSD over plateau_window below which "
+                        "it has levelled off",
+                        0.0, 1.0, true});
   }
 };
 
@@ -67,7 +70,7 @@ struct MixingOutcome {
   bool reached = false;               ///< msd >= msd_target
   bool plateau = false;               ///< ended because the MSD levelled off
   long steps = 0;
-  double time_step = 0.0;             ///< dt used for the mixing [s]
+  double time_step = 0.0;  ///< dt used for the mixing [s]
   RunStatus status = RunStatus::Completed;
   std::string message;
 };

@@ -6,10 +6,14 @@ namespace packwave {
 
 const char* protocol_name(Protocol p) {
   switch (p) {
-    case Protocol::A: return "A";
-    case Protocol::B: return "B";
-    case Protocol::C: return "C";
-    case Protocol::D: return "D";
+    case Protocol::A:
+      return "A";
+    case Protocol::B:
+      return "B";
+    case Protocol::C:
+      return "C";
+    case Protocol::D:
+      return "D";
   }
   return "?";
 }
@@ -25,18 +29,24 @@ Protocol parse_protocol(const std::string& name) {
 double assembly_friction(const PreparationPlan& plan) {
   switch (plan.protocol) {
     case Protocol::A:
-    case Protocol::C: return 0.0;
-    case Protocol::B: return plan.lubricated_friction;
-    case Protocol::D: return plan.loading_friction;
+    case Protocol::C:
+      return 0.0;
+    case Protocol::B:
+      return plan.lubricated_friction;
+    case Protocol::D:
+      return plan.loading_friction;
   }
   return 0.0;
 }
 
 const char* stage_name(PreparationStage s) {
   switch (s) {
-    case PreparationStage::Assembly: return "assembly";
-    case PreparationStage::Mixing: return "mixing";
-    case PreparationStage::FinalCompression: return "final compression";
+    case PreparationStage::Assembly:
+      return "assembly";
+    case PreparationStage::Mixing:
+      return "mixing";
+    case PreparationStage::FinalCompression:
+      return "final compression";
   }
   return "?";
 }

@@ -23,21 +23,21 @@ enum class Protocol { A, B, C, D };
 
 struct PreparationPlan {
   Protocol protocol = Protocol::A;
-  double lubricated_friction = 0.02;   ///< mu0 of B [-]
-  double loading_friction = 0.3;       ///< mu of C, D and of every loaded state [-]
-  double damping_ratio = 0.98;         ///< zeta of the compressions [-]
-  StepSettings settings;               ///< time step, damping and compression at P0
+  double lubricated_friction = 0.02;  ///< mu0 of B [-]
+  double loading_friction = 0.3;      ///< mu of C, D and of every loaded state [-]
+  double damping_ratio = 0.98;        ///< zeta of the compressions [-]
+  StepSettings settings;              ///< time step, damping and compression at P0
   MixingParams mixing;
 };
 
 struct PreparationOutcome {
   bool equilibrium = false;
-  long steps = 0;                      ///< all stages
-  EquilibriumResiduals residuals;      ///< of the final stage
+  long steps = 0;                  ///< all stages
+  EquilibriumResiduals residuals;  ///< of the final stage
   RunStatus status = RunStatus::Completed;
   std::string message;
-  std::string failed_stage;            ///< where it stopped, when not in equilibrium
-  std::optional<MixingOutcome> mixing; ///< for C
+  std::string failed_stage;             ///< where it stopped, when not in equilibrium
+  std::optional<MixingOutcome> mixing;  ///< for C
 };
 
 /// Stages of a procedure: A, B, D have only the assembly; C has the assembly of
@@ -65,7 +65,6 @@ using PreparationProgress =
 /// Run the procedure on `sim` (at the start: a granular gas at rest, made with
 /// the assembly friction).
 PreparationOutcome prepare_packing(Simulation& sim, const PreparationPlan& plan,
-                                   const PreparationProgress& progress = {},
-                                   PreparationStart start = {});
+                                   const PreparationProgress& progress = {}, PreparationStart start = {});
 
 }  // namespace packwave

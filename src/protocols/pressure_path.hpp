@@ -21,9 +21,9 @@ namespace packwave {
 [[nodiscard]] std::vector<double> paper_pressures();
 
 struct PathPoint {
-  int index = 0;              ///< position along the path, from 0
-  double pressure = 0.0;      ///< target [Pa]
-  bool unloading = false;     ///< on the way down of a cycle
+  int index = 0;           ///< position along the path, from 0
+  double pressure = 0.0;   ///< target [Pa]
+  bool unloading = false;  ///< on the way down of a cycle
 };
 
 /// The points of a path: `pressures` in the given order, then, with `cycle`,

@@ -75,7 +75,8 @@ bool sample_path_done(const StudySample& sample, std::size_t points) {
   const fs::path table = sample.dir / "path" / "path.csv";
   if (!fs::exists(table)) return false;
   const std::vector<PathRow> rows = read_path_table(table);
-  return rows.size() == points && std::all_of(rows.begin(), rows.end(), [](const PathRow& r) { return r.equilibrium; });
+  return rows.size() == points &&
+         std::all_of(rows.begin(), rows.end(), [](const PathRow& r) { return r.equilibrium; });
 }
 
 SampleStage stage_on_disk(const StudySample& sample, std::size_t points) {
@@ -87,18 +88,31 @@ SampleStage stage_on_disk(const StudySample& sample, std::size_t points) {
 std::vector<std::string> stage_arguments(const StudyPlan& plan, std::size_t k, SampleStage stage) {
   const StudySample& s = plan.samples[k];
   if (stage == SampleStage::Prepare) {
-    std::vector<std::string> args{"prepare", "--protocol", s.procedure, "--seed", std::to_string(s.seed),
-                                  "--output", (s.dir / "prepare").string(), "--config", plan.config_copy.string(),
-                                  "--threads", "1", "--resume"};
+    std::vector<std::string> args{"prepare",
+                                  "--protocol",
+                                  s.procedure,
+                                  "--seed",
+                                  std::to_string(s.seed),
+                                  "--output",
+                                  (s.dir / "prepare").string(),
+                                  "--config",
+                                  plan.config_copy.string(),
+                                  "--threads",
+                                  "1",
+                                  "--resume"};
     if (s.depends_on >= 0)
       args.insert(args.end(), {"--from", (plan.samples[static_cast<size_t>(s.depends_on)].dir / "prepare" /
                                           (std::string("state") + kStateExtension))
                                              .string()});
     return args;
   }
-  std::vector<std::string> args{"compress", (s.dir / "prepare" / (std::string("state") + kStateExtension)).string(),
-                                "--pressures", join_pressures(plan.pressures), "--output", (s.dir / "path").string(),
-                                "--config", plan.config_copy.string(), "--threads", "1", "--resume"};
+  std::vector<std::string> args{
+      "compress",    (s.dir / "prepare" / (std::string("state") + kStateExtension)).string(),
+      "--pressures", join_pressures(plan.pressures),
+      "--output",    (s.dir / "path").string(),
+      "--config",    plan.config_copy.string(),
+      "--threads",   "1",
+      "--resume"};
   if (plan.cycle) args.push_back("--cycle");
   return args;
 }
@@ -110,7 +124,8 @@ fs::path stage_log(const StudySample& sample, SampleStage stage) {
 double expected_core_seconds(const Config& cfg) {
   const std::map<std::string, double> steps{{"A", 2.0e6}, {"B", 4.0e5}, {"C", 5.5e5}, {"D", 1.6e5}};
   const double n = static_cast<double>(cfg.preparation.grains);
-  const double path_steps = 1.5e4 * static_cast<double>(cfg.study.pressures.size()) * (cfg.study.cycle ? 2 : 1);
+  const double path_steps =
+      1.5e4 * static_cast<double>(cfg.study.pressures.size()) * (cfg.study.cycle ? 2 : 1);
   double total = 0.0;
   for (const auto& p : cfg.study.procedures) total += steps.at(p) + path_steps;
   if (!wants(cfg, "A") && wants(cfg, "C")) total += steps.at("A");

@@ -20,19 +20,19 @@
 namespace packwave {
 
 struct StudySample {
-  std::string procedure;         ///< "A" .. "D"
+  std::string procedure;  ///< "A" .. "D"
   long seed = 0;
-  std::filesystem::path dir;     ///< DIR/<P>/s<seed>
-  bool reported = true;          ///< false: an A state prepared only for the C of its seed (no path)
-  long depends_on = -1;          ///< index of the sample whose state it starts from (C: its A), or -1
+  std::filesystem::path dir;  ///< DIR/<P>/s<seed>
+  bool reported = true;       ///< false: an A state prepared only for the C of its seed (no path)
+  long depends_on = -1;       ///< index of the sample whose state it starts from (C: its A), or -1
 };
 
 enum class SampleStage { Prepare, Path, Done, Failed };
 
 struct StudyPlan {
-  std::filesystem::path output;      ///< DIR, absolute
+  std::filesystem::path output;       ///< DIR, absolute
   std::filesystem::path config_copy;  ///< DIR/study.toml
-  std::vector<double> pressures;     ///< increasing [Pa]
+  std::vector<double> pressures;      ///< increasing [Pa]
   bool cycle = false;
   std::size_t points = 0;            ///< rows of a finished path table
   std::vector<StudySample> samples;  ///< in the order they are started
@@ -54,7 +54,8 @@ struct StudyPlan {
 /// The arguments (after the program) of the child that runs `stage` of sample
 /// `k`: `packwave prepare ... --resume` or `packwave compress ... --resume`,
 /// single-threaded, with the study's configuration copy.
-[[nodiscard]] std::vector<std::string> stage_arguments(const StudyPlan& plan, std::size_t k, SampleStage stage);
+[[nodiscard]] std::vector<std::string> stage_arguments(const StudyPlan& plan, std::size_t k,
+                                                       SampleStage stage);
 /// The log file of that child.
 [[nodiscard]] std::filesystem::path stage_log(const StudySample& sample, SampleStage stage);
 

@@ -37,9 +37,9 @@ CsvTable gather_table(const StudyPlan& plan) {
 }
 
 const std::vector<std::string>& summary_columns() {
-  static const std::vector<std::string> c{"phi", "z",       "z_star",  "x0",    "sliding_fraction",
-                                          "B",   "G",       "V_P",     "V_S",   "rho",
-                                          "B_voigt", "G_voigt", "B_emt", "G_emt", "pressure"};
+  static const std::vector<std::string> c{"phi",     "z",       "z_star", "x0",    "sliding_fraction",
+                                          "B",       "G",       "V_P",    "V_S",   "rho",
+                                          "B_voigt", "G_voigt", "B_emt",  "G_emt", "pressure"};
   return c;
 }
 
@@ -54,7 +54,8 @@ CsvTable summarise(const CsvTable& table) {
   const size_t proc = table.column("procedure"), idx = table.column("index"), br = table.column("branch"),
                target = table.column("target_pressure"), eq = table.column("equilibrium"),
                status = table.column("moduli_status");
-  static const std::vector<std::string> moduli{"B", "G", "V_P", "V_S", "rho", "B_voigt", "G_voigt", "B_emt", "G_emt"};
+  static const std::vector<std::string> moduli{"B",       "G",       "V_P",   "V_S",  "rho",
+                                               "B_voigt", "G_voigt", "B_emt", "G_emt"};
   std::map<std::tuple<std::string, int, std::string>, std::vector<const std::vector<std::string>*>> groups;
   for (const auto& r : table.rows)
     if (r[eq] == "true") groups[{r[proc], std::stoi(r[idx]), r[br]}].push_back(&r);
@@ -93,9 +94,10 @@ std::string merged_lab_data(const std::vector<std::string>& files) {
     const CsvTable t = CsvTable::parse(body, f);
     const std::vector<std::string> want{"source", "sample", "pressure", "V_P", "V_S"};
     if (t.header != want)
-      throw InputError(fmt::format("{}: expected the columns source,sample,pressure,V_P,V_S (pressure in Pa, "
-                                   "velocities in m/s), got {}",
-                                   f, fmt::join(t.header, ",")));
+      throw InputError(
+          fmt::format("{}: expected the columns source,sample,pressure,V_P,V_S (pressure in Pa, "
+                      "velocities in m/s), got {}",
+                      f, fmt::join(t.header, ",")));
     for (size_t r = 0; r < t.rows.size(); ++r) {
       for (size_t c = 2; c < 5; ++c) {
         const std::string& v = t.rows[r][c];
@@ -103,8 +105,8 @@ std::string merged_lab_data(const std::vector<std::string>& files) {
         const double x = std::strtod(v.c_str(), &end);
         if (c == 4 && v.empty()) continue;  // V_S may be empty (longitudinal data only)
         if (v.empty() || *end != '\0' || !std::isfinite(x) || !(x > 0.0))
-          throw InputError(fmt::format("{}: data row {}: column {} expects a positive number, got '{}'", f, r + 1,
-                                       want[c], v));
+          throw InputError(fmt::format("{}: data row {}: column {} expects a positive number, got '{}'", f,
+                                       r + 1, want[c], v));
       }
       out += fmt::format("{}\n", fmt::join(t.rows[r], ","));
     }

@@ -113,8 +113,8 @@ TEST(Moduli, StiffnessMatrixAgreesWithStrainProbes) {
   ASSERT_TRUE(st.converged) << st.message;
   std::printf("matrix: B %.6g G %.6g  probes: B %.6g G %.6g  (%ld steps)\n", mod.bulk, mod.shear,
               bulk_modulus_of(st.stiffness), shear_modulus_of(st.stiffness), st.steps);
-  std::printf("C11 %.6g / %.6g, C44 %.6g / %.6g\n", mod.stiffness(0, 0), st.stiffness(0, 0), mod.stiffness(3, 3),
-              st.stiffness(3, 3));
+  std::printf("C11 %.6g / %.6g, C44 %.6g / %.6g\n", mod.stiffness(0, 0), st.stiffness(0, 0),
+              mod.stiffness(3, 3), st.stiffness(3, 3));
   // Budget: pre-stress terms of the Cauchy stress ~ P / C ~ 1e-4; Hertz
   // non-linearity after the central difference ~ (e a / h)^2 ~ 2e-3; residual
   // forces 1e-7 a^2 P against stress increments ~ 1e-2 P. Bound: 1 %.

@@ -5,9 +5,9 @@
 
 #include <cmath>
 
-#include "dynamics/reference_forces.hpp"
 #include "analysis/packing_stats.hpp"
 #include "config/setup.hpp"
+#include "dynamics/reference_forces.hpp"
 #include "protocols/mixing.hpp"
 #include "protocols/preparation.hpp"
 #include "protocols/pressure_path.hpp"
@@ -75,7 +75,8 @@ TEST(Procedures, DilationOpensEveryContactAndMixingKeepsTheVolume) {
   mp.max_steps = 20000;
   const MixingOutcome m = dilate_and_mix(sim, mp);
   EXPECT_EQ(m.contacts_after_dilation, 0);
-  EXPECT_NEAR(sim.cell().volume(), v0 * std::pow(1.005, 3), 1e-12 * v0);  // constant volume after the dilation
+  EXPECT_NEAR(sim.cell().volume(), v0 * std::pow(1.005, 3),
+              1e-12 * v0);  // constant volume after the dilation
   EXPECT_GT(m.msd, 0.0);
   EXPECT_EQ(sim.law().friction, 0.0);
   EXPECT_EQ(sim.law().damping_ratio, 0.0);

@@ -7,10 +7,10 @@
 
 #include <cmath>
 
-#include "dynamics/reference_forces.hpp"
 #include "analysis/packing_stats.hpp"
 #include "config/setup.hpp"
 #include "dynamics/equilibrium.hpp"
+#include "dynamics/reference_forces.hpp"
 #include "protocols/compression.hpp"
 
 using namespace packwave;
@@ -23,11 +23,11 @@ TEST(StressControl, CompressionReachesEquilibriumAtTheTargetPressure) {
   const double p = cfg.preparation.pressure;
   const double cap = cfg.material.strain_rate_for_inertia(cfg.cell.law.max_inertia_number, p);
   double worst_rate = 0.0;
-  const CompressionOutcome out = compress_to_equilibrium(sim, compression_for(cfg, p),
-                                                         [&](const Simulation& s, const EquilibriumResiduals&) {
-                                                           worst_rate = std::max(worst_rate, s.velocity_gradient().cwiseAbs().maxCoeff());
-                                                           return true;
-                                                         });
+  const CompressionOutcome out = compress_to_equilibrium(
+      sim, compression_for(cfg, p), [&](const Simulation& s, const EquilibriumResiduals&) {
+        worst_rate = std::max(worst_rate, s.velocity_gradient().cwiseAbs().maxCoeff());
+        return true;
+      });
   ASSERT_TRUE(out.equilibrium) << "force " << out.residuals.force << " kinetic " << out.residuals.kinetic;
   EXPECT_LE(worst_rate, cap * (1 + 1e-12));
   EXPECT_GT(worst_rate, 0.5 * cap);  // the gas phase is compressed at the cap
@@ -97,7 +97,7 @@ TEST(StressControl, ShapeChangesHaveTheirOwnDamping) {
     const double gamma_dev = 2.0 * deviatoric * std::sqrt(b_est / cell_mass(0));
     const double volume0 = sim.cell().volume();
     sim.run(static_cast<long>(15.0 / (gamma_dev * dt)));  // 15 relaxation times of the slower part
-    ASSERT_EQ(sim.stress().norm(), 0.0);                    // no contact was made
+    ASSERT_EQ(sim.stress().norm(), 0.0);                  // no contact was made
     EXPECT_LT(std::abs(sim.cell().volume() / volume0 - 1.0), 3e-3);
     Vec3 g;
     Vec3 rate;

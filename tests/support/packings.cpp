@@ -22,10 +22,10 @@ HertzMindlinParams law_of(const Material& m, double mu, double zeta) {
   return law;
 }
 
-Simulation fcc_lattice(const Material& m, const HertzMindlinParams& law, int cells, double overlap,
-                       double dt, int threads) {
-  const double d = m.diameter - overlap;          // nearest-neighbour distance
-  const double c = d * std::sqrt(2.0);            // cubic lattice constant
+Simulation fcc_lattice(const Material& m, const HertzMindlinParams& law, int cells, double overlap, double dt,
+                       int threads) {
+  const double d = m.diameter - overlap;  // nearest-neighbour distance
+  const double c = d * std::sqrt(2.0);    // cubic lattice constant
   const Vec3 basis[4] = {{0, 0, 0}, {0.5, 0.5, 0}, {0.5, 0, 0.5}, {0, 0.5, 0.5}};
   std::vector<Vec3> s;
   for (int x = 0; x < cells; ++x)
@@ -36,8 +36,8 @@ Simulation fcc_lattice(const Material& m, const HertzMindlinParams& law, int cel
   IntegrationParams ip;
   ip.time_step = dt;
   ip.skin = 0.05 * m.diameter;
-  return Simulation(m, law, PeriodicCell::cubic(c * cells), Grains::make(m, radii, s), ip,
-                    CellControl{}, threads);
+  return Simulation(m, law, PeriodicCell::cubic(c * cells), Grains::make(m, radii, s), ip, CellControl{},
+                    threads);
 }
 
 Simulation dense_random(const Material& m, const HertzMindlinParams& law, Index n, double phi,

@@ -13,8 +13,8 @@ HertzMindlinParams law_of(const Material& m, double mu, double zeta);
 
 /// Face-centred cubic lattice of `cells`^3 cubic unit cells (4 grains each),
 /// with nearest-neighbour distance a - h (overlap h), fixed cell.
-Simulation fcc_lattice(const Material& m, const HertzMindlinParams& law, int cells, double overlap,
-                       double dt, int threads = 1);
+Simulation fcc_lattice(const Material& m, const HertzMindlinParams& law, int cells, double overlap, double dt,
+                       int threads = 1);
 
 /// A triclinic cell shape (sheared and stretched), for tests of the general-H paths.
 Mat3 sheared_shape();

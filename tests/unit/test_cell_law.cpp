@@ -48,7 +48,8 @@ TEST(CellLaw, LooseSampleIsNotDampedAndTheCapHolds) {
   Mat3 stress = Mat3::Zero();
   stress(2, 2) = 2.5;
   EXPECT_DOUBLE_EQ(cell_velocity_gradient(c, kScales, stress, kCube, kMass, Mat3::Zero(), 0.5)(2, 2), -2.5);
-  EXPECT_DOUBLE_EQ(cell_velocity_gradient(c, {2.0, 4.0}, stress, kCube, kMass, Mat3::Zero(), 0.5)(2, 2), -2.0);
+  EXPECT_DOUBLE_EQ(cell_velocity_gradient(c, {2.0, 4.0}, stress, kCube, kMass, Mat3::Zero(), 0.5)(2, 2),
+                   -2.0);
 }
 
 TEST(CellLaw, ShapeChangesHaveTheirOwnDampingByHand) {

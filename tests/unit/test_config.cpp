@@ -28,13 +28,13 @@ TEST(Config, ValuesAreRead) {
 TEST(Config, EveryErrorIsReportedAtOnceWithFileLineAndKey) {
   const std::string text =
       "[material]\n"
-      "diameter = -1.0\n"          // line 2: out of range
-      "poisson_ratio = 0.5\n"      // line 3: exclusive bound
-      "colour = \"red\"\n"         // line 4: unknown key
+      "diameter = -1.0\n"      // line 2: out of range
+      "poisson_ratio = 0.5\n"  // line 3: exclusive bound
+      "colour = \"red\"\n"     // line 4: unknown key
       "[preparation]\n"
-      "grains = \"many\"\n"        // line 6: wrong type
+      "grains = \"many\"\n"  // line 6: wrong type
       "[nonsense]\n"
-      "x = 1\n";                   // line 8: unknown section
+      "x = 1\n";  // line 8: unknown section
   try {
     (void)parse_config(text, "bad.toml");
     FAIL() << "no error";
@@ -42,8 +42,12 @@ TEST(Config, EveryErrorIsReportedAtOnceWithFileLineAndKey) {
     const auto& m = e.messages();
     ASSERT_EQ(m.size(), 5U) << e.what();
     const std::string all = e.what();
-    EXPECT_NE(all.find("bad.toml:2: key 'material.diameter' expects a number > 0.0 [m], got -1"), std::string::npos) << all;
-    EXPECT_NE(all.find("bad.toml:3: key 'material.poisson_ratio' expects a number in (-1.0, 0.5)"), std::string::npos) << all;
+    EXPECT_NE(all.find("bad.toml:2: key 'material.diameter' expects a number > 0.0 [m], got -1"),
+              std::string::npos)
+        << all;
+    EXPECT_NE(all.find("bad.toml:3: key 'material.poisson_ratio' expects a number in (-1.0, 0.5)"),
+              std::string::npos)
+        << all;
     EXPECT_NE(all.find("bad.toml:4: unknown key 'material.colour'"), std::string::npos) << all;
     EXPECT_NE(all.find("bad.toml:6: key 'preparation.grains' expects an integer"), std::string::npos) << all;
     EXPECT_NE(all.find("unknown key 'nonsense'"), std::string::npos) << all;

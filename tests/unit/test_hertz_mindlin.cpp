@@ -113,8 +113,7 @@ TEST(HertzMindlin, NoEnergyIsCreatedOverALoadingCycle) {
     const ContactResult c = hertz_mindlin(law, pair_along_z(h, Vec3(du / dt, 0, -dh / dt)), hist, dt);
     hist = c.history;
     // The agent moves j by (du, 0, -dh): against -F_T tangentially, against F_N normally.
-    work += 0.5 * (f_before.x() + hist.tangential_force.x()) * du +
-            0.5 * (fn_before + c.normal_elastic) * dh;
+    work += 0.5 * (f_before.x() + hist.tangential_force.x()) * du + 0.5 * (fn_before + c.normal_elastic) * dh;
   };
   for (int s = 0; s < steps; ++s) advance(0.0, u1 / steps);
   const double ft_loaded = hist.tangential_force.x();
@@ -141,7 +140,8 @@ Vec3 rigid_rotation_drift(LeverArm lever, double& ft0_norm) {
   law.lever_arm = lever;
   const double h = 1e-6, dt = 1e-9;
   ContactHistory hist;
-  for (int s = 0; s < 2000; ++s) hist = hertz_mindlin(law, pair_along_z(h, Vec3(1e-3, 0, 0)), hist, dt).history;
+  for (int s = 0; s < 2000; ++s)
+    hist = hertz_mindlin(law, pair_along_z(h, Vec3(1e-3, 0, 0)), hist, dt).history;
   const Vec3 ft0 = hist.tangential_force;
   ft0_norm = ft0.norm();
   const int steps = 20000;
@@ -244,8 +244,9 @@ TEST(HertzMindlin, LanesGiveTheBitsOfTheScalarLaw) {
       Vec3 t = vec(1.0);
       t -= t.dot(n) * n;
       const double kn = law.normal_stiffness(reduced_radius(k.radius_i, k.radius_j), h);
-      hist.tangential_force = (c % 6 == 1 ? 2.0 : 0.1) * law.friction * law.normal_force(reduced_radius(k.radius_i, k.radius_j), h) *
-                                  (t.normalized() + tilt * n);
+      hist.tangential_force = (c % 6 == 1 ? 2.0 : 0.1) * law.friction *
+                              law.normal_force(reduced_radius(k.radius_i, k.radius_j), h) *
+                              (t.normalized() + tilt * n);
       hist.tangential_stiffness = law.tangential_ratio() * kn * (c % 2 == 0 ? 1.3 : 0.8);
     }
     hs.push_back(hist);
@@ -258,16 +259,26 @@ TEST(HertzMindlin, LanesGiveTheBitsOfTheScalarLaw) {
     for (int l = 0; l < kLanes; ++l) {
       const ContactResult one = hertz_mindlin(law, ks[base + l], hs[base + l], dt);
       ASSERT_TRUE(one.touching);
-      const double got[] = {lanes.force_on_i.x[l], lanes.force_on_i.y[l], lanes.force_on_i.z[l],
-                            lanes.torque_i.x[l], lanes.torque_i.y[l], lanes.torque_i.z[l],
-                            lanes.torque_j.x[l], lanes.torque_j.y[l], lanes.torque_j.z[l],
-                            lanes.tangential_force.x[l], lanes.tangential_force.y[l], lanes.tangential_force.z[l],
-                            lanes.tangential_stiffness[l], lanes.normal_total[l]};
-      const double want[] = {one.force_on_i.x(), one.force_on_i.y(), one.force_on_i.z(),
-                             one.torque_i.x(), one.torque_i.y(), one.torque_i.z(),
-                             one.torque_j.x(), one.torque_j.y(), one.torque_j.z(),
-                             one.history.tangential_force.x(), one.history.tangential_force.y(),
-                             one.history.tangential_force.z(), one.history.tangential_stiffness, one.normal_total};
+      const double got[] = {
+          lanes.force_on_i.x[l],         lanes.force_on_i.y[l],       lanes.force_on_i.z[l],
+          lanes.torque_i.x[l],           lanes.torque_i.y[l],         lanes.torque_i.z[l],
+          lanes.torque_j.x[l],           lanes.torque_j.y[l],         lanes.torque_j.z[l],
+          lanes.tangential_force.x[l],   lanes.tangential_force.y[l], lanes.tangential_force.z[l],
+          lanes.tangential_stiffness[l], lanes.normal_total[l]};
+      const double want[] = {one.force_on_i.x(),
+                             one.force_on_i.y(),
+                             one.force_on_i.z(),
+                             one.torque_i.x(),
+                             one.torque_i.y(),
+                             one.torque_i.z(),
+                             one.torque_j.x(),
+                             one.torque_j.y(),
+                             one.torque_j.z(),
+                             one.history.tangential_force.x(),
+                             one.history.tangential_force.y(),
+                             one.history.tangential_force.z(),
+                             one.history.tangential_stiffness,
+                             one.normal_total};
       EXPECT_EQ(std::memcmp(got, want, sizeof(got)), 0) << "contact " << base + l;
       EXPECT_EQ(lanes.sliding[l] != 0, one.sliding) << "contact " << base + l;
     }
@@ -286,7 +297,8 @@ TEST(HertzMindlin, CarriedForceKeepsItsMagnitudeOnRotation) {
     h.tangential_force = Vec3(1e-3, 2e-3, 1e-3 * tilt);
     h.tangential_stiffness = law.tangential_ratio() * law.normal_stiffness(0.5 * kR, 1e-7);
     const ContactResult r = hertz_mindlin(law, k, h, 1e-7);
-    EXPECT_NEAR(r.history.tangential_force.norm(), h.tangential_force.norm(), 1e-15 * h.tangential_force.norm())
+    EXPECT_NEAR(r.history.tangential_force.norm(), h.tangential_force.norm(),
+                1e-15 * h.tangential_force.norm())
         << "tilt " << tilt;
     EXPECT_NEAR(r.history.tangential_force.z(), 0.0, 1e-18) << "tilt " << tilt;  // in the tangent plane
   }

@@ -20,7 +20,8 @@ TEST(LammpsData, RoundTripKeepsGeometryAndVelocities) {
     // Same position modulo the cell (image flags restore the unwrapped one).
     const Vec3 d = back.reduced[k] - sim.grains().reduced[k];
     EXPECT_LT(d.norm(), 1e-12);
-    EXPECT_LT((back.velocity[k] - sim.grains().velocity[k]).norm(), 1e-15 + 1e-12 * sim.grains().velocity[k].norm());
+    EXPECT_LT((back.velocity[k] - sim.grains().velocity[k]).norm(),
+              1e-15 + 1e-12 * sim.grains().velocity[k].norm());
   }
 }
 
@@ -44,7 +45,9 @@ TEST(LammpsData, GeneralCellIsRotatedToLammpsForm) {
 }
 
 TEST(LammpsData, BadFilesNameTheLine) {
-  const std::string head = "comment\n\n2 atoms\n1 atom types\n0 1e-3 xlo xhi\n0 1e-3 ylo yhi\n0 1e-3 zlo zhi\n\nAtoms # sphere\n\n";
+  const std::string head =
+      "comment\n\n2 atoms\n1 atom types\n0 1e-3 xlo xhi\n0 1e-3 ylo yhi\n0 1e-3 zlo zhi\n\nAtoms # "
+      "sphere\n\n";
   auto message = [](const std::string& text) {
     try {
       (void)parse_lammps_data(text, "bad.data");
@@ -53,9 +56,11 @@ TEST(LammpsData, BadFilesNameTheLine) {
     }
     return std::string("no error");
   };
-  EXPECT_NE(message(head + "1 1 -3e-4 2500 0 0 0\n2 1 3e-4 2500 5e-4 5e-4 5e-4\n").find("bad.data:11: diameter must be positive"),
+  EXPECT_NE(message(head + "1 1 -3e-4 2500 0 0 0\n2 1 3e-4 2500 5e-4 5e-4 5e-4\n")
+                .find("bad.data:11: diameter must be positive"),
             std::string::npos);
-  EXPECT_NE(message(head + "1 1 3e-4 2500 0 zero 0\n").find("bad.data:11: expected a finite number for y"), std::string::npos);
+  EXPECT_NE(message(head + "1 1 3e-4 2500 0 zero 0\n").find("bad.data:11: expected a finite number for y"),
+            std::string::npos);
   EXPECT_NE(message(head + "1 1 3e-4 2500 0 0 0\n").find("atom 2 is missing"), std::string::npos);
   EXPECT_NE(message(head + "1 1 3e-4 2500 0 0\n").find("7 or 10 columns"), std::string::npos);
   EXPECT_NE(message("comment\n\n2 atoms\n").find("xlo xhi"), std::string::npos);

@@ -88,7 +88,8 @@ TEST(NeighborList, WrappingKeepsEveryPairAndItsImage) {
   list.build(cell, p.s, p.r, 0.02);
   const auto before = listed(list);
   std::vector<Vec3> branch_before;
-  for (const auto& q : before) branch_before.push_back(cell.matrix() * (p.s[q.j] + q.shift.as_vec() - p.s[q.i]));
+  for (const auto& q : before)
+    branch_before.push_back(cell.matrix() * (p.s[q.j] + q.shift.as_vec() - p.s[q.i]));
   for (auto& s : p.s) s += Vec3(0.31, -0.27, 0.4);
   list.build(cell, p.s, p.r, 0.02);
   const auto after = listed(list);
@@ -117,7 +118,8 @@ TEST(NeighborList, RebuildCriterionIsConservative) {
   int rebuilds = 0;
   for (int step = 0; step < 200; ++step) {
     for (size_t k = 0; k < p.s.size(); ++k)
-      for (int a = 0; a < 3; ++a) p.s[k][a] += 1e-3 * (random_uniform(5, RngStream::Test, step * 3 + a, k) - 0.5);
+      for (int a = 0; a < 3; ++a)
+        p.s[k][a] += 1e-3 * (random_uniform(5, RngStream::Test, step * 3 + a, k) - 0.5);
     Mat3 h = cell.matrix();
     h(0, 1) += 1e-3;  // shear the cell a little every step
     h(2, 2) *= 0.999;
@@ -133,7 +135,8 @@ TEST(NeighborList, RebuildCriterionIsConservative) {
     // Every touching pair (in wrapped coordinates) is in the list (unwrapped):
     // compare by branch vector.
     std::vector<Vec3> in_list;
-    for (const auto& q : list.pairs()) in_list.push_back(cell.matrix() * (p.s[q.j] + q.shift.as_vec() - p.s[q.i]));
+    for (const auto& q : list.pairs())
+      in_list.push_back(cell.matrix() * (p.s[q.j] + q.shift.as_vec() - p.s[q.i]));
     for (const auto& t : touching) {
       const Vec3 r = cell.matrix() * (wrapped[t.j] + t.shift.as_vec() - wrapped[t.i]);
       bool found = false;

@@ -83,7 +83,8 @@ TEST(Stiffness, MatchesFiniteDifferencesOfTheContactLaw) {
     const double step = col < 6 * n && col % 6 < 3 ? 1e-8 * a : 1e-8;
     Eigen::VectorXd q = Eigen::VectorXd::Zero(dofs);
     q(col) = step;
-    const Eigen::VectorXd fd = -(generalised_forces(sim, contacts, q) - generalised_forces(sim, contacts, -q)) / (2 * step);
+    const Eigen::VectorXd fd =
+        -(generalised_forces(sim, contacts, q) - generalised_forces(sim, contacts, -q)) / (2 * step);
     // Compare in consistent units: entries of a column scale with its unknown.
     for (Index row = 0; row < dofs; ++row) {
       const double unit = (row < 6 * n && row % 6 >= 3 ? a : 1.0) * (col < 6 * n && col % 6 >= 3 ? a : 1.0) *
@@ -146,7 +147,8 @@ TEST(Stiffness, AMechanismIsReportedAndRegularisedNotANaN) {
   const int along = 6, across = 2;
   for (int x = 0; x < along; ++x)
     for (int y = 0; y < across; ++y)
-      for (int z = 0; z < across; ++z) s.push_back(Vec3((x + 0.5) / along, (y + 0.5) / across, (z + 0.5) / across));
+      for (int z = 0; z < across; ++z)
+        s.push_back(Vec3((x + 0.5) / along, (y + 0.5) / across, (z + 0.5) / across));
   Mat3 h = Mat3::Zero();
   h(0, 0) = along * d;
   h(1, 1) = h(2, 2) = across * 1.5 * a;
@@ -154,8 +156,8 @@ TEST(Stiffness, AMechanismIsReportedAndRegularisedNotANaN) {
   ip.time_step = 1e-9;
   ip.skin = 0.05 * a;
   const HertzMindlinParams law = test::law_of(m, 0.3, 0.98);
-  const Simulation sim(m, law, PeriodicCell(h), Grains::make(m, std::vector<double>(s.size(), 0.5 * a), s), ip,
-                       CellControl{});
+  const Simulation sim(m, law, PeriodicCell(h), Grains::make(m, std::vector<double>(s.size(), 0.5 * a), s),
+                       ip, CellControl{});
   StiffnessOptions opt;
   opt.geometric = false;
   const Moduli mod = compute_moduli(sim, opt);
@@ -163,7 +165,7 @@ TEST(Stiffness, AMechanismIsReportedAndRegularisedNotANaN) {
   EXPECT_TRUE(mod.regularized);
   EXPECT_FALSE(mod.singular_grains.empty());
   EXPECT_NE(mod.message.find("singular"), std::string::npos) << mod.message;
-  EXPECT_EQ(mod.removed_grains, 0);          // every chain spans the cell
+  EXPECT_EQ(mod.removed_grains, 0);             // every chain spans the cell
   EXPECT_EQ(mod.floppy_modes, long(s.size()));  // one spin per grain
   const double kn = law.normal_stiffness(0.25 * a, a - d);
   const double c11 = kn * d * d * double(s.size()) / sim.cell().volume();

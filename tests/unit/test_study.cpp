@@ -69,7 +69,8 @@ TEST(StudyTables, SummaryIsTheMeanAndSampleDeviation) {
   for (const auto& c : summary_columns()) t.header.push_back(c);
   auto row = [&](const char* seed, const char* eq, const char* status, double phi, double b) {
     std::vector<std::string> r{"D", seed, "0", "loading", "10000", eq, status};
-    for (const auto& c : summary_columns()) r.push_back(c == "phi" ? std::to_string(phi) : c == "B" ? std::to_string(b) : "1");
+    for (const auto& c : summary_columns())
+      r.push_back(c == "phi" ? std::to_string(phi) : c == "B" ? std::to_string(b) : "1");
     t.rows.push_back(r);
   };
   row("1", "true", "ok", 0.58, 100.0);

@@ -77,7 +77,8 @@ struct CompressCommand : Command {
   bool no_moduli = false;
 
   void add_to(CLI::App& app, Common& common) override {
-    sub_ = app.add_subcommand("compress", "follow an isotropic pressure path from a state, each step to equilibrium");
+    sub_ = app.add_subcommand("compress",
+                              "follow an isotropic pressure path from a state, each step to equilibrium");
     sub_->add_option("STATE", file, "starting equilibrium state")->required()->check(existing_file());
     sub_->add_option("--pressures", pressures,
                      "comma-separated pressures [Pa] (default: 1e4,3.16e4,...,1e8, the paper's half-decades)")
@@ -86,14 +87,16 @@ struct CompressCommand : Command {
     sub_->add_flag("--cycle", cycle, "come back down the same pressures after the last one");
     sub_->add_option("--output", output, "output directory (path.csv, one state per pressure)")->required();
     sub_->add_flag("--resume", resume, "continue a path from the last completed step in --output");
-    sub_->add_flag("--no-moduli", no_moduli, "do not compute the elastic moduli of each state (columns B ... left empty)");
+    sub_->add_flag("--no-moduli", no_moduli,
+                   "do not compute the elastic moduli of each state (columns B ... left empty)");
     add_common(sub_, common);
   }
 
   int run(const Common& common) override {
     const Config cfg = load_common(common);
     const int threads = static_cast<int>(cfg.run.threads);
-    const std::vector<PathPoint> points = path_points(pressures.empty() ? paper_pressures() : pressures, cycle);
+    const std::vector<PathPoint> points =
+        path_points(pressures.empty() ? paper_pressures() : pressures, cycle);
     const fs::path dir(output);
     const fs::path table = dir / "path.csv";
     std::vector<PathRow> rows;
@@ -102,13 +105,16 @@ struct CompressCommand : Command {
     if (resume && fs::exists(table)) {
       rows = read_path_table(table);
       for (size_t k = 0; k < rows.size(); ++k) {
-        if (k >= points.size() || std::abs(rows[k].target_pressure - points[k].pressure) > 1e-6 * points[k].pressure)
-          throw InputError(fmt::format("{}: data row {}: the table does not follow the requested pressures; use "
-                                       "another --output",
-                                       table.string(), k + 1));
+        if (k >= points.size() ||
+            std::abs(rows[k].target_pressure - points[k].pressure) > 1e-6 * points[k].pressure)
+          throw InputError(
+              fmt::format("{}: data row {}: the table does not follow the requested pressures; use "
+                          "another --output",
+                          table.string(), k + 1));
         if (!rows[k].equilibrium)
-          throw InputError(fmt::format("{}: data row {}: this step did not reach equilibrium; nothing to resume",
-                                       table.string(), k + 1));
+          throw InputError(
+              fmt::format("{}: data row {}: this step did not reach equilibrium; nothing to resume",
+                          table.string(), k + 1));
       }
       if (!rows.empty()) {
         first = rows.size();
@@ -145,10 +151,13 @@ struct CompressCommand : Command {
           return true;
         });
     progress.finish();
-    if (common.json) print_json(Json{{"table", table.string()}, {"completed", ok}});
-    else fmt::print("wrote {}\n", table.string());
+    if (common.json)
+      print_json(Json{{"table", table.string()}, {"completed", ok}});
+    else
+      fmt::print("wrote {}\n", table.string());
     if (!ok) {
-      std::fprintf(stderr, "packwave: the path stopped at a step without equilibrium (see %s)\n", table.c_str());
+      std::fprintf(stderr, "packwave: the path stopped at a step without equilibrium (see %s)\n",
+                   table.c_str());
       return 1;
     }
     return 0;
@@ -158,12 +167,15 @@ struct CompressCommand : Command {
     std::string mod;
     if (moduli)
       mod = moduli->status == ModuliStatus::Ok
-                ? fmt::format("  B {:.4g} G {:.4g} Pa  V_P {:.1f} V_S {:.1f} m/s", moduli->bulk, moduli->shear,
-                              moduli->v_p, moduli->v_s)
+                ? fmt::format("  B {:.4g} G {:.4g} Pa  V_P {:.1f} V_S {:.1f} m/s", moduli->bulk,
+                              moduli->shear, moduli->v_p, moduli->v_s)
                 : fmt::format("  moduli: {}", moduli->message);
-    fmt::print("{:>2} {:>9} P {:>10.4g} Pa  Phi {:.5f}  z* {:.4f}  x0 {:.4f}  equilibrium {}  {} steps  {:.1f} s{}\n",
-               r.point.index, r.point.unloading ? "unloading" : "loading", r.stats.pressure, r.stats.phi,
-               r.stats.z_star, r.stats.x0, r.outcome.equilibrium ? "yes" : "NO", r.outcome.steps, r.wall_seconds, mod);
+    fmt::print(
+        "{:>2} {:>9} P {:>10.4g} Pa  Phi {:.5f}  z* {:.4f}  x0 {:.4f}  equilibrium {}  {} steps  {:.1f} "
+        "s{}\n",
+        r.point.index, r.point.unloading ? "unloading" : "loading", r.stats.pressure, r.stats.phi,
+        r.stats.z_star, r.stats.x0, r.outcome.equilibrium ? "yes" : "NO", r.outcome.steps, r.wall_seconds,
+        mod);
   }
 };
 

@@ -14,7 +14,8 @@ struct ConfigCommand : Command {
   void add_to(CLI::App& app, Common&) override {
     sub_ = app.add_subcommand("config", "print the configuration (defaults with --defaults) or check a file");
     sub_->add_flag("--defaults", defaults, "print the commented default configuration");
-    sub_->add_option("--check", check, "validate a configuration file and print its values")->check(existing_file());
+    sub_->add_option("--check", check, "validate a configuration file and print its values")
+        ->check(existing_file());
   }
 
   int run(const Common&) override {

@@ -19,10 +19,12 @@ struct ConvertCommand : Command {
   void add_to(CLI::App& app, Common& common) override {
     sub_ = app.add_subcommand("convert", "convert a packing between state, LAMMPS data and VTK files");
     sub_->add_option("INPUT", in, "state or LAMMPS data file")->required()->check(existing_file());
-    sub_->add_option("OUTPUT", out, "output; format from the extension: .pwstate, .data/.lmp, .vtu")->required();
-    sub_->add_option("--replicate", times,
-                     "repeat the periodic packing K or KX,KY,KZ times along the cell vectors (contacts and their "
-                     "history copied; grains renumbered along a Morton curve)")
+    sub_->add_option("OUTPUT", out, "output; format from the extension: .pwstate, .data/.lmp, .vtu")
+        ->required();
+    sub_->add_option(
+            "--replicate", times,
+            "repeat the periodic packing K or KX,KY,KZ times along the cell vectors (contacts and their "
+            "history copied; grains renumbered along a Morton curve)")
         ->delimiter(',')
         ->expected(1, 3)
         ->check(integer_in(1, 1000));

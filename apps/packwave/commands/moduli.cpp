@@ -19,11 +19,14 @@ struct ModuliCommand : Command {
   bool no_tangential = false;
 
   void add_to(CLI::App& app, Common& common) override {
-    sub_ = app.add_subcommand("moduli", "elastic moduli and sound velocities of an equilibrium packing (stiffness matrix)");
-    sub_->add_option("FILE", file, "packwave state (.pwstate) or LAMMPS data file of a packing in equilibrium")
+    sub_ = app.add_subcommand(
+        "moduli", "elastic moduli and sound velocities of an equilibrium packing (stiffness matrix)");
+    sub_->add_option("FILE", file,
+                     "packwave state (.pwstate) or LAMMPS data file of a packing in equilibrium")
         ->required()
         ->check(existing_file());
-    sub_->add_flag("--probe", probe, "also measure the static moduli by strain probes in the dynamics (slow)");
+    sub_->add_flag("--probe", probe,
+                   "also measure the static moduli by strain probes in the dynamics (slow)");
     sub_->add_flag("--no-geometric", no_geometric, "leave out the geometric term of the pre-existing forces");
     sub_->add_flag("--no-tangential", no_tangential, "leave out the tangential stiffness K_T");
     add_common(sub_, common);
@@ -70,23 +73,28 @@ struct ModuliCommand : Command {
   void print_text(const Moduli& m, const PackingStats& s, const std::optional<StrainProbeResult>& pr) const {
     fmt::print("file                {}\n", file);
     fmt::print("pressure            {:.6g} Pa   Phi {:.5f}   z* {:.4f}\n", s.pressure, s.phi, s.z_star);
-    fmt::print("status              {}{}\n", moduli_status_name(m.status), m.message.empty() ? "" : ": " + m.message);
+    fmt::print("status              {}{}\n", moduli_status_name(m.status),
+               m.message.empty() ? "" : ": " + m.message);
     if (m.status == ModuliStatus::Ok) {
-      fmt::print("bulk modulus B      {:.6g} Pa   (Voigt {:.6g}, EMT {:.6g})\n", m.bulk, m.bulk_voigt, m.bulk_emt);
-      fmt::print("shear modulus G     {:.6g} Pa   (Voigt {:.6g}, EMT {:.6g})\n", m.shear, m.shear_voigt, m.shear_emt);
+      fmt::print("bulk modulus B      {:.6g} Pa   (Voigt {:.6g}, EMT {:.6g})\n", m.bulk, m.bulk_voigt,
+                 m.bulk_emt);
+      fmt::print("shear modulus G     {:.6g} Pa   (Voigt {:.6g}, EMT {:.6g})\n", m.shear, m.shear_voigt,
+                 m.shear_emt);
       fmt::print("density rho         {:.6g} kg/m^3\n", m.density);
       fmt::print("V_P, V_S            {:.2f} m/s, {:.2f} m/s\n", m.v_p, m.v_s);
       fmt::print("C (Pa)\n");
       for (int r = 0; r < 6; ++r)
         fmt::print("  {:>12.5g} {:>12.5g} {:>12.5g} {:>12.5g} {:>12.5g} {:>12.5g}\n", m.stiffness(r, 0),
-                   m.stiffness(r, 1), m.stiffness(r, 2), m.stiffness(r, 3), m.stiffness(r, 4), m.stiffness(r, 5));
+                   m.stiffness(r, 1), m.stiffness(r, 2), m.stiffness(r, 3), m.stiffness(r, 4),
+                   m.stiffness(r, 5));
     }
-    fmt::print("network             {} grains ({} left out), {} contacts, {} unknowns, {} floppy modes\n", m.grains,
-               m.removed_grains, m.contacts, m.unknowns, m.floppy_modes);
+    fmt::print("network             {} grains ({} left out), {} contacts, {} unknowns, {} floppy modes\n",
+               m.grains, m.removed_grains, m.contacts, m.unknowns, m.floppy_modes);
     fmt::print("solve               {:.3f} s, relative residual {:.2e}\n", m.solve_seconds, m.residual);
     if (pr)
-      fmt::print("strain probes       B {:.6g} Pa, G {:.6g} Pa ({}, {} steps){}\n", bulk_modulus_of(pr->stiffness),
-                 shear_modulus_of(pr->stiffness), pr->converged ? "converged" : "NOT converged", pr->steps,
+      fmt::print("strain probes       B {:.6g} Pa, G {:.6g} Pa ({}, {} steps){}\n",
+                 bulk_modulus_of(pr->stiffness), shear_modulus_of(pr->stiffness),
+                 pr->converged ? "converged" : "NOT converged", pr->steps,
                  pr->message.empty() ? "" : ": " + pr->message);
   }
 };

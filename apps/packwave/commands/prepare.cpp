@@ -31,9 +31,11 @@ struct PrepareCommand : Command {
   bool resume = false;
 
   void add_to(CLI::App& app, Common& common) override {
-    sub_ = app.add_subcommand("prepare", "assemble a packing from a granular gas and compress it to equilibrium");
-    sub_->add_option("--protocol", protocol,
-                     "A (mu = 0), B (mu0 = 0.02), C (A, dilated, mixed, compressed with mu = 0.3) or D (mu = 0.3)")
+    sub_ = app.add_subcommand("prepare",
+                              "assemble a packing from a granular gas and compress it to equilibrium");
+    sub_->add_option(
+            "--protocol", protocol,
+            "A (mu = 0), B (mu0 = 0.02), C (A, dilated, mixed, compressed with mu = 0.3) or D (mu = 0.3)")
         ->check(one_of({"A", "B", "C", "D"}));
     sub_->add_option("--grains", grains, "number of grains (default: preparation.grains)")
         ->check(integer_in(2, 100000000));
@@ -42,7 +44,8 @@ struct PrepareCommand : Command {
     sub_->add_option("--pressure", pressure, "assembly pressure P0 [Pa] (default: preparation.pressure)")
         ->check(positive_number("Pa"));
     sub_->add_option("--output", output, "output directory (state.pwstate, summary.json)")->required();
-    sub_->add_option("--from", from, "procedure C only: start from this equilibrated A state")->check(existing_file());
+    sub_->add_option("--from", from, "procedure C only: start from this equilibrated A state")
+        ->check(existing_file());
     sub_->add_flag("--resume", resume,
                    "continue from DIR/checkpoint.pwstate (written every run.checkpoint_interval steps)");
     add_common(sub_, common);
@@ -74,7 +77,8 @@ struct PrepareCommand : Command {
         first_step = ck->record.first_step;
         start = {static_cast<PreparationStage>(ck->record.stage), true};
         if (!common.json)
-          fmt::print("resuming procedure {} at step {} ({})\n", protocol, ck->record.step, stage_name(start.stage));
+          fmt::print("resuming procedure {} at step {} ({})\n", protocol, ck->record.step,
+                     stage_name(start.stage));
         loaded.emplace(std::move(ck->sim));
       } else if (fs::exists(dir / "summary.json") && fs::exists(state_path)) {
         if (!common.json) fmt::print("{}: already complete (summary.json present)\n", dir.string());
@@ -84,8 +88,9 @@ struct PrepareCommand : Command {
     if (!loaded && !from.empty()) {
       loaded.emplace(read_packing(from, cfg, threads));
       if (loaded->law().friction != 0.0)
-        throw InputError(fmt::format("{}: --from needs a frictionless (procedure A) state, this one has friction {}",
-                                     from, loaded->law().friction));
+        throw InputError(
+            fmt::format("{}: --from needs a frictionless (procedure A) state, this one has friction {}", from,
+                        loaded->law().friction));
       start = {PreparationStage::Mixing, false};
       first_step = loaded->step();
     }
@@ -98,7 +103,8 @@ struct PrepareCommand : Command {
     long last_checkpoint = sim.step();
     auto last_time = std::chrono::steady_clock::now();
     double rate = 0.0;
-    const PreparationProgress cb = [&](PreparationStage stage, const Simulation& s, const EquilibriumResiduals& r) {
+    const PreparationProgress cb = [&](PreparationStage stage, const Simulation& s,
+                                       const EquilibriumResiduals& r) {
       const auto now = std::chrono::steady_clock::now();
       const double dtw = std::chrono::duration<double>(now - last_time).count();
       if (dtw > 0.5) {
@@ -112,10 +118,11 @@ struct PrepareCommand : Command {
         save_checkpoint(dir, s, {protocol, static_cast<int>(stage), s.step(), first_step});
         last_checkpoint = s.step();
       }
-      progress.update(fmt::format("{} {}  step {}  P {:.4g} Pa  Phi {:.4f}  worst residual/tol {:.3g} "
-                                  "(force {:.2e}/{:.0e})  {:.3g} steps/s",
-                                  protocol, stage_name(stage), s.step(), s.pressure(), s.solid_fraction(),
-                                  r.worst_ratio(tol), r.force, tol.force, rate));
+      progress.update(
+          fmt::format("{} {}  step {}  P {:.4g} Pa  Phi {:.4f}  worst residual/tol {:.3g} "
+                      "(force {:.2e}/{:.0e})  {:.3g} steps/s",
+                      protocol, stage_name(stage), s.step(), s.pressure(), s.solid_fraction(),
+                      r.worst_ratio(tol), r.force, tol.force, rate));
       return true;
     };
     const auto t0 = std::chrono::steady_clock::now();
@@ -154,29 +161,34 @@ struct PrepareCommand : Command {
       fmt::print("protocol {} (assembly friction {}), {} grains, seed {}, P0 = {:.4g} Pa\n", protocol,
                  assembly_friction(plan), s.grains, cfg.preparation.seed, cfg.preparation.pressure);
       if (out.mixing)
-        fmt::print("mixing              {} steps, mean square displacement {:.3g} a^2 (target {}{}), {} "
-                   "contacts after dilation\n",
-                   out.mixing->steps, out.mixing->msd, plan.mixing.msd_target,
-                   out.mixing->reached ? ", reached" : (out.mixing->plateau ? ", levelled off" : ", budget spent"),
-                   out.mixing->contacts_after_dilation);
+        fmt::print(
+            "mixing              {} steps, mean square displacement {:.3g} a^2 (target {}{}), {} "
+            "contacts after dilation\n",
+            out.mixing->steps, out.mixing->msd, plan.mixing.msd_target,
+            out.mixing->reached ? ", reached" : (out.mixing->plateau ? ", levelled off" : ", budget spent"),
+            out.mixing->contacts_after_dilation);
       print_stats(s);
-      fmt::print("equilibrium         {}  ({})\n", out.equilibrium ? "yes" : "NO", residual_text(out.residuals, tol));
+      fmt::print("equilibrium         {}  ({})\n", out.equilibrium ? "yes" : "NO",
+                 residual_text(out.residuals, tol));
       fmt::print("steps               {} in {:.2f} s\n", out.steps, wall);
       fmt::print("wrote               {} and {}\n", state_path.string(), (dir / "summary.json").string());
     }
     if (out.status == RunStatus::NumericalTrouble) {
-      std::fprintf(stderr, "packwave: numerical trouble in %s: %s\n", out.failed_stage.c_str(), out.message.c_str());
+      std::fprintf(stderr, "packwave: numerical trouble in %s: %s\n", out.failed_stage.c_str(),
+                   out.message.c_str());
       return 1;
     }
     if (!out.equilibrium) {
-      std::fprintf(stderr, "packwave: no equilibrium in %s within the step budget: %s\n", out.failed_stage.c_str(),
-                   residual_text(out.residuals, tol).c_str());
+      std::fprintf(stderr, "packwave: no equilibrium in %s within the step budget: %s\n",
+                   out.failed_stage.c_str(), residual_text(out.residuals, tol).c_str());
       return 1;
     }
     if (out.mixing && !out.mixing->reached)
-      std::fprintf(stderr, "packwave: note: the mixing ended %s at a mean square displacement of %.3g a^2 (target %.3g)\n",
-                   out.mixing->plateau ? "on a plateau" : "at mixing.max_steps", out.mixing->msd,
-                   plan.mixing.msd_target);
+      std::fprintf(
+          stderr,
+          "packwave: note: the mixing ended %s at a mean square displacement of %.3g a^2 (target %.3g)\n",
+          out.mixing->plateau ? "on a plateau" : "at mixing.max_steps", out.mixing->msd,
+          plan.mixing.msd_target);
     return 0;
   }
 };

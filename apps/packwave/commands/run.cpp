@@ -28,7 +28,8 @@ std::string apply_axis_control(const std::string& spec, CellDrive& drive) {
     const auto colon = item.find(':');
     const std::string kind = item.substr(0, colon);
     if (colon == std::string::npos || (kind != "stress" && kind != "strain"))
-      return "expects entries stress:PASCALS or strain:RATE_PER_S for x,y,z, got '" + item.substr(0, 40) + "'";
+      return "expects entries stress:PASCALS or strain:RATE_PER_S for x,y,z, got '" + item.substr(0, 40) +
+             "'";
     const std::string value = item.substr(colon + 1);
     char* end = nullptr;
     const double v = std::strtod(value.c_str(), &end);
@@ -56,10 +57,13 @@ struct RunCommand : Command {
 
   void add_to(CLI::App& app, Common& common) override {
     sub_ = app.add_subcommand("run", "advance a packing by plain dynamics");
-    sub_->add_option("FILE", file, "input packing (state or LAMMPS data file)")->required()->check(existing_file());
+    sub_->add_option("FILE", file, "input packing (state or LAMMPS data file)")
+        ->required()
+        ->check(existing_file());
     sub_->add_option("--steps", steps, "number of time steps")->required()->check(integer_in(0, 1L << 50));
     sub_->add_option("--output", output, "output packing (.pwstate, .data/.lmp, .vtu)")->required();
-    sub_->add_option("--friction", friction, "set the friction coefficient mu")->check(number_in(0.0, 100.0, ""));
+    sub_->add_option("--friction", friction, "set the friction coefficient mu")
+        ->check(number_in(0.0, 100.0, ""));
     sub_->add_option("--dt", dt, "time step [s]")->check(positive_number("s"));
     auto* p = sub_->add_option("--pressure", pressure, "isotropic stress control at this pressure [Pa]")
                   ->check(number_in(-1e12, 1e12, "Pa"));
@@ -75,7 +79,8 @@ struct RunCommand : Command {
                       "SPEC", ""));
     p->excludes(s)->excludes(a);
     s->excludes(a);
-    sub_->add_option("--checkpoint-interval", checkpoint_interval, "also write the output every N steps (atomically)")
+    sub_->add_option("--checkpoint-interval", checkpoint_interval,
+                     "also write the output every N steps (atomically)")
         ->check(integer_in(0, 1L << 50));
     add_common(sub_, common);
   }
@@ -104,8 +109,9 @@ struct RunCommand : Command {
     obs.callback = [&](const Simulation& s) {
       const long done = s.step() - start_step;
       const double rate = done / std::max(progress.elapsed_seconds(), 1e-9);
-      progress.update(fmt::format("step {}/{}  P {:.4g} Pa  Phi {:.4f}  {:.3g} steps/s  ETA {:.0f} s", done, steps,
-                                  s.pressure(), s.solid_fraction(), rate, (steps - done) / std::max(rate, 1e-9)));
+      progress.update(fmt::format("step {}/{}  P {:.4g} Pa  Phi {:.4f}  {:.3g} steps/s  ETA {:.0f} s", done,
+                                  steps, s.pressure(), s.solid_fraction(), rate,
+                                  (steps - done) / std::max(rate, 1e-9)));
       if (checkpoint_interval > 0 && done % checkpoint_interval == 0) write_packing(output, s);
       return true;
     };
@@ -116,24 +122,25 @@ struct RunCommand : Command {
     write_packing(output, sim);
     const double pss = double(rep.steps) * sim.grains().size() / std::max(wall, 1e-12);
     if (common.json) {
-      print_json(Json{{"steps", rep.steps},
-                      {"wall_seconds", wall},
-                      {"particle_steps_per_second", pss},
-                      {"particle_steps_per_second_per_thread", pss / sim.threads()},
-                      {"threads", sim.threads()},
-                      {"grains", sim.grains().size()},
-                      {"engine_bytes_per_grain",
-                       double(sim.memory_bytes()) / double(std::max<Index>(1, sim.grains().size()))},
-                      {"pressure", sim.pressure()},
-                      {"stress", json_matrix(sim.stress())},
-                      {"phi", sim.solid_fraction()},
-                      {"time_step", sim.integration().time_step},
-                      {"status", rep.status == RunStatus::NumericalTrouble ? "numerical_trouble" : "completed"},
-                      {"message", rep.message},
-                      {"output", output}});
+      print_json(
+          Json{{"steps", rep.steps},
+               {"wall_seconds", wall},
+               {"particle_steps_per_second", pss},
+               {"particle_steps_per_second_per_thread", pss / sim.threads()},
+               {"threads", sim.threads()},
+               {"grains", sim.grains().size()},
+               {"engine_bytes_per_grain",
+                double(sim.memory_bytes()) / double(std::max<Index>(1, sim.grains().size()))},
+               {"pressure", sim.pressure()},
+               {"stress", json_matrix(sim.stress())},
+               {"phi", sim.solid_fraction()},
+               {"time_step", sim.integration().time_step},
+               {"status", rep.status == RunStatus::NumericalTrouble ? "numerical_trouble" : "completed"},
+               {"message", rep.message},
+               {"output", output}});
     } else {
-      fmt::print("advanced {} steps in {:.3f} s ({:.3g} particle-steps/s on {} thread(s))\n", rep.steps, wall, pss,
-                 sim.threads());
+      fmt::print("advanced {} steps in {:.3f} s ({:.3g} particle-steps/s on {} thread(s))\n", rep.steps, wall,
+                 pss, sim.threads());
       fmt::print("pressure {:.6g} Pa, Phi {:.5f}; wrote {}\n", sim.pressure(), sim.solid_fraction(), output);
     }
     if (rep.status == RunStatus::NumericalTrouble) {

@@ -61,9 +61,10 @@ pid_t spawn(const std::vector<std::string>& args, const fs::path& log) {
 void check_same_study(const fs::path& copy, const std::string& effective) {
   if (!fs::exists(copy)) return;
   if (config_toml(load_config(copy)) != effective)
-    throw InputError(fmt::format("{}: this directory holds a study with another configuration; use another "
-                                 "--output or the same study file",
-                                 copy.string()));
+    throw InputError(
+        fmt::format("{}: this directory holds a study with another configuration; use another "
+                    "--output or the same study file",
+                    copy.string()));
 }
 
 struct StudyCommand : Command {
@@ -72,12 +73,15 @@ struct StudyCommand : Command {
   bool report_only = false;
 
   void add_to(CLI::App& app, Common& common) override {
-    sub_ = app.add_subcommand(
-        "study", "the paper's study: prepare samples, compress them, moduli at every pressure, tables, figures, report");
-    sub_->add_option("STUDY", file,
-                     "study file: a configuration with a [study] section (default: the embedded examples/quick.toml)")
+    sub_ = app.add_subcommand("study",
+                              "the paper's study: prepare samples, compress them, moduli at every pressure, "
+                              "tables, figures, report");
+    sub_->add_option(
+            "STUDY", file,
+            "study file: a configuration with a [study] section (default: the embedded examples/quick.toml)")
         ->check(existing_file());
-    sub_->add_option("--output", output, "output directory (run again with the same one to resume)")->required();
+    sub_->add_option("--output", output, "output directory (run again with the same one to resume)")
+        ->required();
     sub_->add_option("--parallel", parallel, "samples run at once (default: study.parallel)")
         ->check(integer_in(1, 1024));
     sub_->add_flag("--report-only", report_only, "only gather the tables and the report of what is finished");
@@ -85,8 +89,8 @@ struct StudyCommand : Command {
   }
 
   int run(const Common& common) override {
-    Config cfg =
-        file.empty() ? parse_config(embedded_quick_study(), "examples/quick.toml (embedded)") : load_config(file);
+    Config cfg = file.empty() ? parse_config(embedded_quick_study(), "examples/quick.toml (embedded)")
+                              : load_config(file);
     // Overlay files are relative to the study file.
     const fs::path base = file.empty() ? fs::current_path() : fs::absolute(file).parent_path();
     for (auto& f : cfg.study.lab_data)
@@ -100,15 +104,17 @@ struct StudyCommand : Command {
     write_file_atomically(plan.output / "lab_data.csv", lab);
     // How many samples run at once does not change the study.
     if (parallel > 0) cfg.study.parallel = parallel;
-    const int workers = cfg.study.parallel > 0 ? static_cast<int>(cfg.study.parallel)
-                                               : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+    const int workers = cfg.study.parallel > 0
+                            ? static_cast<int>(cfg.study.parallel)
+                            : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
     const double cost = expected_core_seconds(cfg);
     fmt::print("study: procedures {}, {} sample(s) each, {} grains, {} pressures{} -> {}\n",
-               fmt::join(cfg.study.procedures, ","), cfg.study.samples, cfg.preparation.grains, plan.pressures.size(),
-               plan.cycle ? " and back" : "", plan.output.string());
-    fmt::print("study: expected cost about {:.2g} core-hours, {:.2g} h on {} worker(s) (rough: steps measured at "
-               "N = 4000, 5e6 particle-steps/s per core)\n",
-               cost / 3600.0, cost / 3600.0 / workers, workers);
+               fmt::join(cfg.study.procedures, ","), cfg.study.samples, cfg.preparation.grains,
+               plan.pressures.size(), plan.cycle ? " and back" : "", plan.output.string());
+    fmt::print(
+        "study: expected cost about {:.2g} core-hours, {:.2g} h on {} worker(s) (rough: steps measured at "
+        "N = 4000, 5e6 particle-steps/s per core)\n",
+        cost / 3600.0, cost / 3600.0 / workers, workers);
     std::fflush(stdout);
 
     const auto start = std::chrono::steady_clock::now();
@@ -128,7 +134,8 @@ struct StudyCommand : Command {
     for (size_t k = 0; k < n; ++k) {
       stage[k] = stage_on_disk(plan.samples[k], plan.points);
       if (stage[k] == SampleStage::Done && plan.samples[k].reported)
-        fmt::print("[{}] {} s{}: finished before, kept\n", now_text(), plan.samples[k].procedure, plan.samples[k].seed);
+        fmt::print("[{}] {} s{}: finished before, kept\n", now_text(), plan.samples[k].procedure,
+                   plan.samples[k].seed);
     }
     auto busy = [&](size_t k) {
       for (const auto& [pid, r] : running)
@@ -190,12 +197,13 @@ struct StudyCommand : Command {
       } else {
         stage[k] = SampleStage::Failed;
         const fs::path log = stage_log(s, was);
-        failure[k] = rc == 3 ? fmt::format("its directory is in use by another packwave process, or could not be "
-                                           "written (see {})",
-                                           log.string())
+        failure[k] = rc == 3 ? fmt::format(
+                                   "its directory is in use by another packwave process, or could not be "
+                                   "written (see {})",
+                                   log.string())
                              : fmt::format("{} exited with {} (see {})",
-                                           was == SampleStage::Prepare ? "preparation" : "compression path", rc,
-                                           log.string());
+                                           was == SampleStage::Prepare ? "preparation" : "compression path",
+                                           rc, log.string());
         fmt::print("[{}] {} s{}: FAILED: {}\n", now_text(), s.procedure, s.seed, failure[k]);
       }
       std::fflush(stdout);
@@ -222,8 +230,8 @@ struct StudyCommand : Command {
     const std::string python = "/usr/bin/python3";
     int plot_rc = 127;
     if (fs::exists(python)) {
-      const pid_t pid =
-          spawn({python, (plan.output / "study_report.py").string(), plan.output.string()}, plan.output / "report.log");
+      const pid_t pid = spawn({python, (plan.output / "study_report.py").string(), plan.output.string()},
+                              plan.output / "report.log");
       int status = 0;
       waitpid(pid, &status, 0);
       plot_rc = WIFEXITED(status) ? WEXITSTATUS(status) : 128;
@@ -237,17 +245,19 @@ struct StudyCommand : Command {
                       {"wall_seconds", wall}});
     } else {
       fmt::print("study: {} sample(s), {} not finished; {:.0f} s\n", plan.samples.size(), failed, wall);
-      fmt::print("wrote {}, {}{}\n", (plan.output / "table.csv").string(), (plan.output / "summary.csv").string(),
-                 plot_rc == 0 ? fmt::format(", {} and the figures in {}", (plan.output / "report.md").string(),
-                                            (plan.output / "figures").string())
-                              : "");
+      fmt::print(
+          "wrote {}, {}{}\n", (plan.output / "table.csv").string(), (plan.output / "summary.csv").string(),
+          plot_rc == 0 ? fmt::format(", {} and the figures in {}", (plan.output / "report.md").string(),
+                                     (plan.output / "figures").string())
+                       : "");
     }
     if (plot_rc != 0)
-      std::fprintf(stderr,
-                   "packwave: the figures and the report could not be made (%s; see %s): install python3-matplotlib "
-                   "(scripts/bootstrap.sh does)\n",
-                   plot_rc == 127 ? "no /usr/bin/python3" : "the report script failed",
-                   (plan.output / "report.log").c_str());
+      std::fprintf(
+          stderr,
+          "packwave: the figures and the report could not be made (%s; see %s): install python3-matplotlib "
+          "(scripts/bootstrap.sh does)\n",
+          plot_rc == 127 ? "no /usr/bin/python3" : "the report script failed",
+          (plan.output / "report.log").c_str());
     return failed > 0 || plot_rc != 0 ? 1 : 0;
   }
 
