@@ -1,6 +1,6 @@
 // Time to equilibrium of the preparation procedures (a timed run, not a test):
 // for each procedure, from the same granular gas, the steps and the wall time
-// to the equilibrium criterion of MODEL.md section 4, with Phi and z*.
+// to the equilibrium criterion of docs/physics.md, section 4, with Phi and z*.
 //   build/bench/bench_preparation [grains] [seed] [procedures] [config.toml]
 // (default 500 1 ABCD and the default configuration; a configuration file
 // compares settings, e.g. cell.assembly_deviatoric_damping_ratio = 1.0 for the

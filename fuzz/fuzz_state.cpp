@@ -2,9 +2,9 @@
 // taken as a payload and wrapped in a valid header and checksum, so that the
 // fuzzer explores the payload parser and the validation rather than the
 // checksum test; with a first byte of 0 the rest is decoded raw instead, with
-// a first byte of 1 or 2 the rest is wrapped as a file of that older version
-// (still read), any other input is wrapped as the current version (3). Any
-// input must either decode or throw InputError.
+// a first byte of 1, 2 or 3 the rest is wrapped as a file of that older version
+// (still read), any other input is wrapped as the current version (4, its
+// keyed section first). Any input must either decode or throw InputError.
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
@@ -25,10 +25,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   if (size > 0 && data[0] == 0) {
     bytes.assign(reinterpret_cast<const char*>(data) + 1, size - 1);
   } else {
-    const bool older = size > 0 && (data[0] == 1 || data[0] == 2);
+    const bool older = size > 0 && (data[0] >= 1 && data[0] <= 3);
     const std::string payload(reinterpret_cast<const char*>(data) + (older ? 1 : 0), size - (older ? 1 : 0));
     bytes = "PKWSTATE";
-    put_u32(bytes, older ? data[0] : 3);
+    put_u32(bytes, older ? data[0] : 4);
     put_u64(bytes, payload.size());
     bytes += payload;
     put_u64(bytes, packwave::fnv1a64(payload));

@@ -201,7 +201,7 @@ def findings(summary, procs):
         vb, vc = nearest(summary, "B", "V_P", 1e5), nearest(summary, "C", "V_P", 1e5)
         sb, sc = nearest(summary, "B", "V_S", 1e5), nearest(summary, "C", "V_S", 1e5)
         check("laboratory trend: lubricated (B, like E2) less dense but faster than dry vibrated (C, like E1); "
-              "E2 is 10-20 % faster than E1 (MODEL.md section 9)",
+              "E2 is 10-20 % faster than E1 (docs/physics.md, section 9)",
               vb > vc and at(summary, "B", "phi")[0] < at(summary, "C", "phi")[0],
               f"near 100 kPa: V_P(B) / V_P(C) = {vb / vc:.2f}, V_S(B) / V_S(C) = {sb / sc:.2f}")
         x, yb, _ = series(summary, "B", "V_P")
@@ -266,7 +266,7 @@ def main():
     heading("packwave study report", 1)
     para(f"{len(samples)} sample(s) of {grains} grains: " +
          ", ".join(f"{p} ({sum(1 for s in samples if s[0] == p)})" for p in procs) +
-         ". Glass beads, Hertz-Mindlin contacts with Coulomb friction (MODEL.md); every state in static "
+         ". Glass beads, Hertz-Mindlin contacts with Coulomb friction (docs/physics.md); every state in static "
          "equilibrium; moduli from the contact stiffness matrix. Configuration: study.toml; every state: table.csv.")
     if failures:
         para("Samples not finished: " + "; ".join(f"{r['procedure']} s{r['seed']}: {r['reason']}" for r in failures))

@@ -306,14 +306,14 @@ std::vector<Field> make_schema() {
 }
 
 const std::vector<std::pair<std::string, std::string>> kSections = {
-    {"material", "Grain material (MODEL.md section 1)"},
-    {"contact", "Hertz-Mindlin contact law (MODEL.md section 2)"},
+    {"material", "Grain material (docs/physics.md, section 1)"},
+    {"contact", "Hertz-Mindlin contact law (docs/physics.md, section 2)"},
     {"integration", "Time integration and neighbour search"},
-    {"cell", "Stress control of the periodic cell (MODEL.md section 3)"},
-    {"equilibrium", "Static equilibrium criterion (MODEL.md section 4)"},
-    {"preparation", "Initial gas and assembly (MODEL.md section 5)"},
-    {"mixing", "Dilation and mixing of procedure C (MODEL.md section 5)"},
-    {"elasticity", "Stiffness matrix and strain probes (MODEL.md section 7)"},
+    {"cell", "Stress control of the periodic cell (docs/physics.md, section 3)"},
+    {"equilibrium", "Static equilibrium criterion (docs/physics.md, section 4)"},
+    {"preparation", "Initial gas and assembly (docs/physics.md, section 5)"},
+    {"mixing", "Dilation and mixing of procedure C (docs/physics.md, section 5)"},
+    {"elasticity", "Stiffness matrix and strain probes (docs/physics.md, section 7)"},
     {"study", "The study run by 'packwave study' (procedures, samples, pressures)"},
     {"run", "Execution"},
     {"validation", "Checks on input packings"},

@@ -19,11 +19,11 @@
 //      of the contact point v_c = v_j - v_i - (l_i omega_i + l_j omega_j) x n;
 //   4. Coulomb: |F_T| <= mu F_N^e (sliding when the bound is reached).
 //
-// Lever arms l_i, l_j (a *choice*, LeverArm): MODEL.md writes the contact-point
+// Lever arms l_i, l_j (a *choice*, LeverArm): the papers write the contact-point
 // velocity with l = R. We default to the contact point in the middle of the
 // overlap, l_i = R_i - h/2, l_j = R_j - h/2 (so l_i + l_j = |r_ij|): then a
 // rigid rotation of the pair gives v_c = 0 exactly, which the objectivity
-// requirement of MODEL.md asks for. With l = R, a rigid rotation by an angle
+// requirement of docs/physics.md, section 2 asks for. With l = R, a rigid rotation by an angle
 // theta adds K_T h theta ~ 1.2 F_N theta to F_T, an artefact of order one
 // (see tests/unit/test_hertz_mindlin.cpp). The two agree as h/a -> 0.
 //

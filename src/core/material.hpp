@@ -5,7 +5,7 @@
 //   I     = eps_dot * sqrt(m / (a P))         inertia number            [-]
 //
 // Defaults are glass beads as in Agnolin et al. (2005): E = 70 GPa, nu = 0.3;
-// the density 2500 kg/m^3 and the diameter 0.35 mm are *choices* (MODEL.md).
+// the density 2500 kg/m^3 and the diameter 0.35 mm are *choices* (docs/physics.md).
 #pragma once
 
 #include <cmath>

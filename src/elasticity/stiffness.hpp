@@ -1,5 +1,5 @@
 // Elastic moduli of an equilibrium packing from its contact stiffness matrix
-// (MODEL.md sections 7-9; Agnolin & Roux, Phys. Rev. E 76, 061304 (2007),
+// (docs/physics.md, sections 7-9; Agnolin & Roux, Phys. Rev. E 76, 061304 (2007),
 // section II).
 //
 // Unknowns: the displacement u_g and rotation theta_g of every grain and the
@@ -79,15 +79,15 @@ struct StiffnessOptions {
   double regularization = 1e-10;  ///< diagonal shift after a failed factorisation, x mean diagonal [-]
 };
 
-/// Isotropic projections of a Voigt stiffness (MODEL.md section 7) [Pa].
+/// Isotropic projections of a Voigt stiffness (docs/physics.md, section 7) [Pa].
 [[nodiscard]] double bulk_modulus_of(const Mat6& c);
 [[nodiscard]] double shear_modulus_of(const Mat6& c);
 
-/// V_P = sqrt((B + 4G/3) / rho), V_S = sqrt(G / rho) (MODEL.md section 8) [m/s].
+/// V_P = sqrt((B + 4G/3) / rho), V_S = sqrt(G / rho) (docs/physics.md, section 8) [m/s].
 [[nodiscard]] double p_wave_velocity(double bulk, double shear, double density);
 [[nodiscard]] double s_wave_velocity(double shear, double density);
 
-/// Effective-medium (Digby / Walton) moduli of MODEL.md section 9 at the
+/// Effective-medium (Digby / Walton) moduli of docs/physics.md, section 9 at the
 /// contact stiffness of the mean force <F_N> = pi a^2 P / (z Phi):
 ///   B_EMT = z Phi K_N / (3 pi a), G_EMT = z Phi (2 K_N + 3 K_T) / (10 pi a).
 struct EffectiveMedium {

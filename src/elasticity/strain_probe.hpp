@@ -1,4 +1,4 @@
-// Static moduli from strain probes in the dynamic simulation (MODEL.md
+// Static moduli from strain probes in the dynamic simulation (docs/physics.md
 // section 7, last item; Agnolin & Roux, Phys. Rev. E 76, 061304, section III):
 // an independent check of the stiffness-matrix moduli.
 //

@@ -1,4 +1,4 @@
-// Periodic cell with a general cell matrix H (MODEL.md section 3).
+// Periodic cell with a general cell matrix H (docs/physics.md, section 3).
 //
 // The columns of H are the cell vectors; a grain at reduced coordinates s has the
 // Cartesian position r = H s. The cell deforms with a velocity gradient

@@ -1,4 +1,4 @@
-// The initial granular gas (MODEL.md section 5): N grains at random,
+// The initial granular gas (docs/physics.md, section 5): N grains at random,
 // non-overlapping positions at solid fraction Phi0 (default 0.45, a *choice*) in
 // a cubic periodic cell, fixed by a seed.
 //

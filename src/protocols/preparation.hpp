@@ -1,4 +1,4 @@
-// The preparation procedures A, B, C, D of MODEL.md section 5, from a granular
+// The preparation procedures A, B, C, D of docs/physics.md, section 5, from a granular
 // gas to an equilibrium state at P0:
 //   A  compression with mu = 0 (perfect lubrication);
 //   B  compression with mu0 = 0.02 (imperfect lubrication);

@@ -1,4 +1,4 @@
-// Isotropic compression paths (MODEL.md section 5): from an equilibrium state,
+// Isotropic compression paths (docs/physics.md, section 5): from an equilibrium state,
 // loaded with mu = 0.3, through a list of pressures (by default the
 // half-decades 10 kPa ... 100 MPa), each step to equilibrium, and optionally
 // back down the same steps (a pressure cycle).

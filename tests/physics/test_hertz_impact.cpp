@@ -1,4 +1,4 @@
-// Two-grain Hertz collision in a large periodic cell (MODEL.md section 2).
+// Two-grain Hertz collision in a large periodic cell (docs/physics.md, section 2).
 //
 // Elastic (zeta = 0) head-on impact at relative speed v0, reduced mass m*,
 // F = k h^(3/2) with k = (2/3) E~ sqrt(R*): energy conservation gives the

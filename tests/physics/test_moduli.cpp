@@ -1,4 +1,4 @@
-// Elastic moduli of packings against closed forms (MODEL.md section 7).
+// Elastic moduli of packings against closed forms (docs/physics.md, section 7).
 //
 // FCC: a Bravais lattice responds affinely. With nearest neighbours at
 // distance d, contact stiffnesses K_N, K_T and pre-existing normal force F,
@@ -6,7 +6,7 @@
 // over the 6 contacts per grain (volume d^3 / sqrt 2 per grain) gives
 //   C11 = sqrt2 (K_N + K_T') / d,  C12 = (K_N - K_T') / (sqrt2 d),
 //   C44 = (K_N + K_T') / (sqrt2 d),  K_T' = K_T - F / d (geometric term on),
-// so that B = (C11 + 2 C12) / 3 = (2 sqrt2 / 3) K_N / d (MODEL.md).
+// so that B = (C11 + 2 C12) / 3 = (2 sqrt2 / 3) K_N / d (docs/physics.md).
 #include <gtest/gtest.h>
 
 #include <cmath>

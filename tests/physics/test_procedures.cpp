@@ -1,4 +1,4 @@
-// The preparation procedures and compression paths at small N (MODEL.md
+// The preparation procedures and compression paths at small N (docs/physics.md
 // sections 4-6): what each step of a procedure does mechanically. The paper's
 // numbers need N = 4000 and are reported in docs/results.md, not asserted here.
 #include <gtest/gtest.h>

@@ -1,5 +1,5 @@
 // Stress control of the cell: a frictional granular gas compressed to 10 kPa
-// reaches the static equilibrium of MODEL.md section 4, the strain rate never
+// reaches the static equilibrium of docs/physics.md, section 4, the strain rate never
 // exceeds the inertia-number cap, and the equilibrium holds when checked
 // independently with the all-pairs reference forces; the shape changes of the
 // cell relax with their own damping.

@@ -5,7 +5,7 @@
 
 namespace packwave::test {
 
-/// Glass material of MODEL.md section 1 with diameter a.
+/// Glass material of docs/physics.md, section 1 with diameter a.
 Material glass(double diameter = 0.35e-3);
 
 /// Contact law of the material with friction mu and damping ratio zeta.

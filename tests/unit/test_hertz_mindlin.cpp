@@ -1,4 +1,4 @@
-// Unit tests of the contact law alone (MODEL.md section 2), against analytic
+// Unit tests of the contact law alone (docs/physics.md, section 2), against analytic
 // results. The law is driven by imposed kinematics: the branch vector sets the
 // overlap h, the relative velocity sets the tangential displacement increments.
 #include <gtest/gtest.h>
@@ -34,7 +34,7 @@ PairKinematics pair_along_z(double h, const Vec3& rel_velocity) {
 }  // namespace
 
 TEST(HertzMindlin, NormalForceMatchesEqualSphereForm) {
-  // MODEL.md: for equal spheres F_N^e = (E~ sqrt(a) / 3) h^(3/2). Same formula
+  // docs/physics.md: for equal spheres F_N^e = (E~ sqrt(a) / 3) h^(3/2). Same formula
   // written two ways: agreement to rounding (1e-14 relative); through the law,
   // h = 2R - |r| loses about eps a / h of relative precision, so 1e-15 a / h.
   const auto law = test::law_of(kGlass, 0.3, 0.0);
@@ -173,7 +173,7 @@ TEST(HertzMindlin, RigidRotationLeavesTheForceInThePairFrame) {
 }
 
 TEST(HertzMindlin, RadiusLeverArmIsNotObjective) {
-  // Documents the reason for the default: with lever arms R (MODEL.md's formula
+  // Documents the reason for the default: with lever arms R (the papers' formula
   // as written) the same rotation adds K_T h theta ~ 1.2 F_N theta to F_T, far
   // above the 1e-6 of the default (here it saturates at the Coulomb bound).
   double ft0 = 0.0;
