@@ -9,8 +9,20 @@ configure_file(packwave/embedded.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/pa
 add_executable(packwave packwave/main.cpp packwave/command.cpp packwave/progress.cpp
                packwave/commands/config.cpp packwave/commands/info.cpp packwave/commands/run.cpp
                packwave/commands/prepare.cpp packwave/commands/compress.cpp packwave/commands/moduli.cpp
-               packwave/commands/study.cpp packwave/commands/convert.cpp)
+               packwave/commands/study.cpp packwave/commands/study_scheduler.cpp packwave/commands/study_mpi.cpp
+               packwave/commands/convert.cpp)
 target_compile_definitions(packwave PRIVATE PACKWAVE_VERSION="${PROJECT_VERSION}")
 target_link_libraries(packwave PRIVATE packwave::packwave CLI11::CLI11 fmt::fmt)
 set_target_properties(packwave PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 target_include_directories(packwave PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/generated)
+
+# MPI (Debian's OpenMPI, libopenmpi-dev): `packwave study` over ranks when
+# launched by mpirun or srun; without it the study runs as one process.
+find_package(MPI COMPONENTS CXX QUIET)
+if(MPI_CXX_FOUND)
+  target_link_libraries(packwave PRIVATE MPI::MPI_CXX)
+  target_compile_definitions(packwave PRIVATE PACKWAVE_HAVE_MPI)
+  message(STATUS "packwave: MPI found: packwave study runs over ranks under mpirun or srun")
+else()
+  message(STATUS "packwave: no MPI (install libopenmpi-dev): packwave study runs as one process")
+endif()

@@ -16,6 +16,7 @@ packages=(
   libbenchmark-dev                              # benchmarks
   nlohmann-json3-dev                            # JSON (summary files, --json)
   clang-format                                  # the format check of the tests
+  libopenmpi-dev openmpi-bin                    # packwave study over MPI ranks (mpirun)
   lammps                                        # cross-check test (lmp)
   python3-matplotlib                            # figures of the study report (/usr/bin/python3)
 )

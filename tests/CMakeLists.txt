@@ -52,4 +52,8 @@ set_tests_properties(cli_golden_v3 PROPERTIES LABELS cli)
 add_test(NAME cli_study COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/study.sh $<TARGET_FILE:packwave>)
 set_tests_properties(cli_study PROPERTIES LABELS cli)
 
+# The study over MPI ranks (label mpi; skipped without mpirun or MPI in the build).
+add_test(NAME mpi_study COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mpi/study_mpi.sh $<TARGET_FILE:packwave>)
+set_tests_properties(mpi_study PROPERTIES LABELS mpi SKIP_RETURN_CODE 77)
+
 add_subdirectory(tooling)

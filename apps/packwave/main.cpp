@@ -8,7 +8,12 @@
 #include <fmt/format.h>
 #include <CLI/CLI.hpp>
 
+#include <sys/prctl.h>
+#include <unistd.h>
+
+#include <csignal>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <string>
 
@@ -30,8 +35,18 @@ void error(const char* kind, const std::string& message) {
 
 }  // namespace
 
+/// A child of a study (PACKWAVE_PARENT_PID set by its scheduler) dies with the
+/// process that started it: a killed study leaves no orphan writing a sample.
+void die_with_parent() {
+  const char* parent = std::getenv("PACKWAVE_PARENT_PID");
+  if (!parent) return;
+  ::prctl(PR_SET_PDEATHSIG, SIGTERM);
+  if (std::to_string(::getppid()) != parent) std::_Exit(1);  // the parent is gone already
+}
+
 int main(int argc, char** argv) {
   using namespace packwave;
+  die_with_parent();
   CLI::App app{
       "packwave: model granular packings prepared like laboratory ones, and the sound "
       "speeds they carry\n(Agnolin, Roux, Massaad, Jia, Mills, Powders & Grains 2005)"};

@@ -40,19 +40,20 @@ StudyPlan plan_study(const Config& cfg, const fs::path& output, const std::strin
   plan.pressures = pressures;
   plan.cycle = cfg.study.cycle;
   plan.points = pressures.size() * (plan.cycle ? 2 : 1) - (plan.cycle ? 1 : 0);
-  std::vector<std::string> procs;
-  for (const char* p : {"A", "D", "B", "C"})
-    if (wants(cfg, p) || (std::string(p) == "A" && wants(cfg, "C"))) procs.push_back(p);
-  for (long k = 0; k < cfg.study.samples; ++k) {
-    long a_index = -1;
-    for (const auto& p : procs) {
+  // Longest first (measured steps to equilibrium at 4000 grains: A 0.5-1.4
+  // million, C 0.45-0.57 million after its A, B 0.2-0.25, D 0.15-0.19).
+  for (const char* p : {"A", "C", "B", "D"}) {
+    if (!wants(cfg, p) && !(std::string(p) == "A" && wants(cfg, "C"))) continue;
+    for (long k = 0; k < cfg.study.samples; ++k) {
       StudySample s;
       s.procedure = p;
       s.seed = cfg.study.first_seed + k;
       s.dir = plan.output / p / fmt::format("s{}", s.seed);
       s.reported = wants(cfg, p);
-      if (p == "A") a_index = static_cast<long>(plan.samples.size());
-      if (p == "C") s.depends_on = a_index;
+      if (std::string(p) == "C")
+        for (size_t a = 0; a < plan.samples.size(); ++a)
+          if (plan.samples[a].procedure == "A" && plan.samples[a].seed == s.seed)
+            s.depends_on = static_cast<long>(a);
       plan.samples.push_back(s);
     }
   }

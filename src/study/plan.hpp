@@ -38,9 +38,11 @@ struct StudyPlan {
   std::vector<StudySample> samples;  ///< in the order they are started
 };
 
-/// The plan of `config`'s [study] in `output`: per seed (so that an interrupted
-/// study has whole seeds finished), A first (a C waits for the A state of its
-/// seed), then D, B, C. Throws InputError when study.pressures does not increase.
+/// The plan of `config`'s [study] in `output`, longest first, so that the last
+/// samples to start are the short ones and the slots finish together: the A
+/// states (the longest preparations, and each C waits for the A of its seed),
+/// then C, B, D (docs/performance.md, time to equilibrium), seed by seed within
+/// a procedure. Throws InputError when study.pressures does not increase.
 [[nodiscard]] StudyPlan plan_study(const Config& config, const std::filesystem::path& output,
                                    const std::string& source);
 

@@ -11,7 +11,7 @@
 using namespace packwave;
 namespace fs = std::filesystem;
 
-TEST(StudyPlan, SeedBySeedAndCWaitsForItsA) {
+TEST(StudyPlan, LongestFirstAndCWaitsForItsA) {
   Config cfg;
   cfg.study.procedures = {"C", "B"};
   cfg.study.samples = 2;
@@ -19,19 +19,23 @@ TEST(StudyPlan, SeedBySeedAndCWaitsForItsA) {
   cfg.study.pressures = {1e4, 1e5};
   cfg.study.cycle = true;
   const StudyPlan plan = plan_study(cfg, "/tmp/study", "test");
-  ASSERT_EQ(plan.samples.size(), 6u);  // per seed: A (for C, not reported), B, C
+  ASSERT_EQ(plan.samples.size(), 6u);  // A (for C, not reported), then C, then B, each per seed
   EXPECT_EQ(plan.points, 3u);          // 1e4, 1e5, back to 1e4
-  const char* order[] = {"A", "B", "C", "A", "B", "C"};
-  for (size_t k = 0; k < 6; ++k) EXPECT_EQ(plan.samples[k].procedure, order[k]);
-  EXPECT_EQ(plan.samples[0].seed, 7);
-  EXPECT_EQ(plan.samples[3].seed, 8);
+  const char* order[] = {"A", "A", "C", "C", "B", "B"};
+  const long seeds[] = {7, 8, 7, 8, 7, 8};
+  for (size_t k = 0; k < 6; ++k) {
+    EXPECT_EQ(plan.samples[k].procedure, order[k]);
+    EXPECT_EQ(plan.samples[k].seed, seeds[k]);
+  }
   EXPECT_FALSE(plan.samples[0].reported);
-  EXPECT_EQ(plan.samples[2].depends_on, 0);
-  EXPECT_EQ(plan.samples[5].depends_on, 3);
+  EXPECT_TRUE(plan.samples[2].reported);
+  EXPECT_EQ(plan.samples[2].depends_on, 0);  // C s7 after A s7
+  EXPECT_EQ(plan.samples[3].depends_on, 1);  // C s8 after A s8
+  EXPECT_EQ(plan.samples[4].depends_on, -1);
   const auto prep = stage_arguments(plan, 2, SampleStage::Prepare);
   EXPECT_EQ(prep[0], "prepare");
   EXPECT_EQ(prep.back(), "/tmp/study/A/s7/prepare/state.pwstate");  // --from its A
-  const auto path = stage_arguments(plan, 1, SampleStage::Path);
+  const auto path = stage_arguments(plan, 4, SampleStage::Path);
   EXPECT_EQ(path[0], "compress");
   EXPECT_EQ(path.back(), "--cycle");
   EXPECT_NE(std::find(path.begin(), path.end(), "10000,100000"), path.end());

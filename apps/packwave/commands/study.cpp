@@ -6,25 +6,22 @@
 // what is finished. Children write atomically and checkpoint, so an
 // interrupted study run again with the same --output continues where it
 // stopped; one failed sample does not stop the others.
-#include <fcntl.h>
 #include <fmt/format.h>
-#include <spawn.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <chrono>
+#include <csignal>
 #include <cstring>
-#include <ctime>
 #include <map>
 #include <thread>
 
 #include "io/atomic_file.hpp"
 #include "packwave/commands/commands.hpp"
+#include "packwave/commands/study_mpi.hpp"
+#include "packwave/commands/study_scheduler.hpp"
 #include "packwave/embedded.hpp"
 #include "study/plan.hpp"
 #include "study/tables.hpp"
-
-extern char** environ;
 
 namespace packwave::cli {
 
@@ -32,27 +29,41 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string now_text() {
-  const std::time_t t = std::time(nullptr);
-  char buf[16];
-  std::strftime(buf, sizeof buf, "%H:%M:%S", std::localtime(&t));
-  return buf;
+/// Rank 0 of an MPI study tells the other ranks to stop however it leaves
+/// (a bad study file included), so that none waits for ever.
+struct RankRelease {
+  const std::optional<MpiSession>& session;
+  ~RankRelease() {
+    if (!session) return;
+    release_ranks(*session);
+    finish_mpi();
+  }
+};
+
+/// "ranks 1-3 on node7" lines of the hosts of an MPI session.
+std::string describe_ranks(const MpiSession& s) {
+  std::map<std::string, std::vector<int>> by_host;
+  for (int r = 0; r < s.size; ++r) by_host[s.hosts[r]].push_back(r);
+  std::string out;
+  for (const auto& [host, ranks] : by_host) {
+    out += fmt::format(
+        "{}{} {} on {}", out.empty() ? "" : "; ", ranks.size() == 1 ? "rank" : "ranks",
+        ranks.size() == 1 ? std::to_string(ranks[0]) : fmt::format("{}-{}", ranks.front(), ranks.back()),
+        host);
+  }
+  return out;
 }
 
-pid_t spawn(const std::vector<std::string>& args, const fs::path& log) {
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, 1, log.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
-  posix_spawn_file_actions_adddup2(&actions, 1, 2);
-  posix_spawn_file_actions_addopen(&actions, 0, "/dev/null", O_RDONLY, 0);
-  std::vector<char*> argv;
-  for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-  argv.push_back(nullptr);
-  pid_t pid = -1;
-  const int rc = posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&actions);
-  if (rc != 0) throw IoError(fmt::format("cannot start {}: {}", args[0], std::strerror(rc)));
-  return pid;
+/// A study stopped by a signal (under mpirun: a lost rank makes mpirun stop
+/// every other one) says how to go on; its samples' checkpoints stay.
+extern "C" void on_stop_signal(int sig) {
+  const char msg[] =
+      "packwave study: stopped by a signal (under MPI, a rank was lost); run the same command again (with "
+      "any "
+      "number of ranks) to resume from what is finished\n";
+  (void)!::write(2, msg, sizeof(msg) - 1);
+  std::signal(sig, SIG_DFL);
+  std::raise(sig);
 }
 
 /// The effective configuration of a study directory must be the same as the
@@ -89,6 +100,22 @@ struct StudyCommand : Command {
   }
 
   int run(const Common& common) override {
+    const std::optional<MpiSession> mpi = start_mpi();
+    if (mpi && mpi->rank != 0) {  // a worker: run what rank 0 sends
+      serve_commands();
+      finish_mpi();
+      return 0;
+    }
+    if (!mpi && launched_by_mpi()) {
+      // Built without MPI: one rank runs the study, the others leave at once.
+      const char* rank =
+          std::getenv("OMPI_COMM_WORLD_RANK") ? std::getenv("OMPI_COMM_WORLD_RANK") : std::getenv("PMI_RANK");
+      if (rank && std::string(rank) != "0") return 0;
+      std::fprintf(stderr,
+                   "packwave: launched by MPI, but this build has no MPI (install libopenmpi-dev and "
+                   "rebuild): rank 0 runs the whole study\n");
+    }
+    const RankRelease release{mpi};
     Config cfg = file.empty() ? parse_config(embedded_quick_study(), "examples/quick.toml (embedded)")
                               : load_config(file);
     // Overlay files are relative to the study file.
@@ -102,11 +129,22 @@ struct StudyCommand : Command {
     fs::create_directories(plan.output);
     write_file_atomically(plan.config_copy, effective);
     write_file_atomically(plan.output / "lab_data.csv", lab);
-    // How many samples run at once does not change the study.
+    // How many samples run at once does not change the study. Under MPI: one
+    // sample at a time on every rank, rank 0 included.
     if (parallel > 0) cfg.study.parallel = parallel;
-    const int workers = cfg.study.parallel > 0
-                            ? static_cast<int>(cfg.study.parallel)
-                            : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+    std::vector<std::unique_ptr<Slot>> slots;
+    const int local =
+        mpi ? 1
+            : (cfg.study.parallel > 0 ? static_cast<int>(cfg.study.parallel)
+                                      : static_cast<int>(std::max(1u, std::thread::hardware_concurrency())));
+    for (int k = 0; k < local; ++k) slots.push_back(local_slot());
+    if (mpi)
+      for (auto& s : rank_slots(*mpi)) slots.push_back(std::move(s));
+    const int workers = static_cast<int>(slots.size());
+    if (mpi)
+      fmt::print(
+          "study: over {} MPI rank(s): {}; rank 0 plans, runs one sample at a time and writes the tables\n",
+          mpi->size, describe_ranks(*mpi));
     const double cost = expected_core_seconds(cfg);
     fmt::print("study: procedures {}, {} sample(s) each, {} grains, {} pressures{} -> {}\n",
                fmt::join(cfg.study.procedures, ","), cfg.study.samples, cfg.preparation.grains,
@@ -116,100 +154,16 @@ struct StudyCommand : Command {
         "N = 4000, 5e6 particle-steps/s per core)\n",
         cost / 3600.0, cost / 3600.0 / workers, workers);
     std::fflush(stdout);
+    std::signal(SIGTERM, on_stop_signal);
+    std::signal(SIGINT, on_stop_signal);
 
     const auto start = std::chrono::steady_clock::now();
-    const std::vector<SampleStage> stages = schedule(plan, workers);
-    return finish(plan, stages, common.json, start);
-  }
-
-  /// Run every stage of every sample that is not finished on disk; returns the
-  /// stage each sample ended in.
-  std::vector<SampleStage> schedule(const StudyPlan& plan, int workers) const {
-    const size_t n = plan.samples.size();
-    std::vector<SampleStage> stage(n, SampleStage::Prepare);
-    std::vector<std::string> failure(n);
-    std::map<pid_t, size_t> running;
-    const auto start = std::chrono::steady_clock::now();
-    const std::string self = fs::read_symlink("/proc/self/exe").string();
-    for (size_t k = 0; k < n; ++k) {
-      stage[k] = stage_on_disk(plan.samples[k], plan.points);
-      if (stage[k] == SampleStage::Done && plan.samples[k].reported)
-        fmt::print("[{}] {} s{}: finished before, kept\n", now_text(), plan.samples[k].procedure,
-                   plan.samples[k].seed);
-    }
-    auto busy = [&](size_t k) {
-      for (const auto& [pid, r] : running)
-        if (r == k) return true;
-      return false;
-    };
-    auto next_ready = [&]() -> long {
-      for (size_t k = 0; k < n; ++k) {
-        if (stage[k] == SampleStage::Done || stage[k] == SampleStage::Failed || busy(k)) continue;
-        // Look again on disk: another study working on the same directory (two
-        // runners share the samples through the directory locks) may have
-        // finished this stage meanwhile.
-        stage[k] = stage_on_disk(plan.samples[k], plan.points);
-        if (stage[k] == SampleStage::Done) continue;
-        const long dep = plan.samples[k].depends_on;
-        if (dep >= 0 && stage[k] == SampleStage::Prepare) {
-          if (stage[static_cast<size_t>(dep)] == SampleStage::Failed) {
-            stage[k] = SampleStage::Failed;
-            failure[k] = "its A state could not be prepared";
-            continue;
-          }
-          if (!sample_prepared(plan.samples[static_cast<size_t>(dep)])) continue;
-        }
-        return static_cast<long>(k);
-      }
-      return -1;
-    };
-    for (;;) {
-      while (!report_only && static_cast<int>(running.size()) < workers) {
-        const long k = next_ready();
-        if (k < 0) break;
-        const StudySample& s = plan.samples[static_cast<size_t>(k)];
-        fs::create_directories(s.dir);
-        std::vector<std::string> args{self};
-        for (auto& a : stage_arguments(plan, static_cast<size_t>(k), stage[k])) args.push_back(a);
-        const fs::path log = stage_log(s, stage[k]);
-        running[spawn(args, log)] = static_cast<size_t>(k);
-        fmt::print("[{}] {} s{}: {} started (log {})\n", now_text(), s.procedure, s.seed,
-                   stage[k] == SampleStage::Prepare ? "preparation" : "compression path", log.string());
-        std::fflush(stdout);
-      }
-      if (running.empty()) break;
-      int status = 0;
-      const pid_t pid = waitpid(-1, &status, 0);
-      if (pid < 0) throw IoError(fmt::format("waitpid: {}", std::strerror(errno)));
-      const auto it = running.find(pid);
-      if (it == running.end()) continue;
-      const size_t k = it->second;
-      running.erase(it);
-      const StudySample& s = plan.samples[k];
-      const int rc = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-      const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-      const SampleStage was = stage[k];
-      const SampleStage now = stage_on_disk(s, plan.points);
-      if (rc == 0 && now != was) {
-        stage[k] = now;
-        fmt::print("[{}] {} s{}: {} ({:.0f} s into the study)\n", now_text(), s.procedure, s.seed,
-                   was == SampleStage::Prepare ? "prepared" : "compression path done", t);
-      } else {
-        stage[k] = SampleStage::Failed;
-        const fs::path log = stage_log(s, was);
-        failure[k] = rc == 3 ? fmt::format(
-                                   "its directory is in use by another packwave process, or could not be "
-                                   "written (see {})",
-                                   log.string())
-                             : fmt::format("{} exited with {} (see {})",
-                                           was == SampleStage::Prepare ? "preparation" : "compression path",
-                                           rc, log.string());
-        fmt::print("[{}] {} s{}: FAILED: {}\n", now_text(), s.procedure, s.seed, failure[k]);
-      }
+    const ScheduleResult result = run_schedule(plan, slots, report_only, [](const std::string& line) {
+      fmt::print("{}\n", line);
       std::fflush(stdout);
-    }
-    failures_ = failure;
-    return stage;
+    });
+    failures_ = result.failures;
+    return finish(plan, result.stages, common.json, start);
   }
 
   int finish(const StudyPlan& plan, const std::vector<SampleStage>& stage, bool json,
@@ -230,11 +184,10 @@ struct StudyCommand : Command {
     const std::string python = "/usr/bin/python3";
     int plot_rc = 127;
     if (fs::exists(python)) {
-      const pid_t pid = spawn({python, (plan.output / "study_report.py").string(), plan.output.string()},
-                              plan.output / "report.log");
-      int status = 0;
-      waitpid(pid, &status, 0);
-      plot_rc = WIFEXITED(status) ? WEXITSTATUS(status) : 128;
+      plot_rc =
+          *wait_child(spawn_child({python, (plan.output / "study_report.py").string(), plan.output.string()},
+                                  (plan.output / "report.log").string()),
+                      true);
     }
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if (json) {
@@ -261,7 +214,7 @@ struct StudyCommand : Command {
     return failed > 0 || plot_rc != 0 ? 1 : 0;
   }
 
-  mutable std::vector<std::string> failures_;
+  std::vector<std::string> failures_;
 };
 
 }  // namespace
