@@ -35,7 +35,11 @@ inline constexpr std::uint8_t kNoImage = 255;
   return static_cast<std::uint8_t>(((n.x + 2) * 5 + (n.y + 2)) * 5 + (n.z + 2));
 }
 /// The image shift of table slot c.
-[[nodiscard]] inline Vec3 image_of_code(int c) { return Vec3(c / 25 - 2, (c / 5) % 5 - 2, c % 5 - 2); }
+[[nodiscard]] inline Vec3 image_of_code(int c) {
+  const int x = c / 25 - 2, y = (c / 5) % 5 - 2,
+            z = c % 5 - 2;  // integer division: the digits of c in base 5
+  return {double(x), double(y), double(z)};
+}
 
 struct ContactTable {
   std::vector<ContactHistory> history;

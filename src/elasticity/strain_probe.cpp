@@ -12,12 +12,12 @@ namespace {
 /// Symmetric strain tensor of Voigt component k (engineering shears).
 Mat3 voigt_tensor(int k, double e) {
   Mat3 m = Mat3::Zero();
-  static constexpr int a[6] = {0, 1, 2, 1, 0, 0};
-  static constexpr int b[6] = {0, 1, 2, 2, 2, 1};
+  static constexpr int kRow[6] = {0, 1, 2, 1, 0, 0};
+  static constexpr int kColumn[6] = {0, 1, 2, 2, 2, 1};
   if (k < 3) {
-    m(a[k], a[k]) = e;
+    m(kRow[k], kRow[k]) = e;
   } else {
-    m(a[k], b[k]) = m(b[k], a[k]) = 0.5 * e;
+    m(kRow[k], kColumn[k]) = m(kColumn[k], kRow[k]) = 0.5 * e;
   }
   return m;
 }

@@ -162,7 +162,7 @@ struct StudyCommand : Command {
       fmt::print("{}\n", line);
       std::fflush(stdout);
     });
-    failures_ = result.failures;
+    failure_reasons = result.failures;
     return finish(plan, result.stages, common.json, start);
   }
 
@@ -176,8 +176,9 @@ struct StudyCommand : Command {
     for (size_t k = 0; k < plan.samples.size(); ++k)
       if (stage[k] != SampleStage::Done) {
         ++failed;
-        failures += fmt::format("{},{},{}\n", plan.samples[k].procedure, plan.samples[k].seed,
-                                stage[k] == SampleStage::Failed ? failures_[k] : "not run (--report-only)");
+        failures +=
+            fmt::format("{},{},{}\n", plan.samples[k].procedure, plan.samples[k].seed,
+                        stage[k] == SampleStage::Failed ? failure_reasons[k] : "not run (--report-only)");
       }
     write_file_atomically(plan.output / "failures.csv", failures);
     write_file_atomically(plan.output / "study_report.py", embedded_report_script());
@@ -214,7 +215,7 @@ struct StudyCommand : Command {
     return failed > 0 || plot_rc != 0 ? 1 : 0;
   }
 
-  std::vector<std::string> failures_;
+  std::vector<std::string> failure_reasons;
 };
 
 }  // namespace
