@@ -99,7 +99,7 @@ std::vector<std::string> stage_arguments(const StudyPlan& plan, std::size_t k, S
                                   "--config",
                                   plan.config_copy.string(),
                                   "--threads",
-                                  "1",
+                                  std::to_string(plan.threads),
                                   "--resume"};
     if (s.depends_on >= 0)
       args.insert(args.end(), {"--from", (plan.samples[static_cast<size_t>(s.depends_on)].dir / "prepare" /
@@ -112,7 +112,7 @@ std::vector<std::string> stage_arguments(const StudyPlan& plan, std::size_t k, S
       "--pressures", join_pressures(plan.pressures),
       "--output",    (s.dir / "path").string(),
       "--config",    plan.config_copy.string(),
-      "--threads",   "1",
+      "--threads",   std::to_string(plan.threads),
       "--resume"};
   if (plan.cycle) args.push_back("--cycle");
   return args;

@@ -35,6 +35,7 @@ struct StudyPlan {
   std::vector<double> pressures;      ///< increasing [Pa]
   bool cycle = false;
   std::size_t points = 0;            ///< rows of a finished path table
+  int threads = 1;                   ///< threads of each child (packwave study --threads)
   std::vector<StudySample> samples;  ///< in the order they are started
 };
 
@@ -55,7 +56,7 @@ struct StudyPlan {
 
 /// The arguments (after the program) of the child that runs `stage` of sample
 /// `k`: `packwave prepare ... --resume` or `packwave compress ... --resume`,
-/// single-threaded, with the study's configuration copy.
+/// with plan.threads threads (1 by default), with the study's configuration copy.
 [[nodiscard]] std::vector<std::string> stage_arguments(const StudyPlan& plan, std::size_t k,
                                                        SampleStage stage);
 /// The log file of that child.

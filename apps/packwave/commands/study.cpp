@@ -81,6 +81,7 @@ void check_same_study(const fs::path& copy, const std::string& effective) {
 struct StudyCommand : Command {
   std::string file, output;
   int parallel = 0;
+  int threads = 1;
   bool report_only = false;
 
   void add_to(CLI::App& app, Common& common) override {
@@ -96,6 +97,8 @@ struct StudyCommand : Command {
     sub_->add_option("--parallel", parallel, "samples run at once (default: study.parallel)")
         ->check(integer_in(1, 1024));
     sub_->add_flag("--report-only", report_only, "only gather the tables and the report of what is finished");
+    sub_->add_option("--threads", threads, "threads of each sample's run (default 1: one core per sample)")
+        ->check(integer_in(1, 1024));
     sub_->add_flag("--json", common.json, "print a machine-readable summary at the end");
   }
 
@@ -122,7 +125,8 @@ struct StudyCommand : Command {
     const fs::path base = file.empty() ? fs::current_path() : fs::absolute(file).parent_path();
     for (auto& f : cfg.study.lab_data)
       if (fs::path(f).is_relative()) f = (base / f).lexically_normal().string();
-    const StudyPlan plan = plan_study(cfg, output, file.empty() ? "(embedded)" : file);
+    StudyPlan plan = plan_study(cfg, output, file.empty() ? "(embedded)" : file);
+    plan.threads = threads;
     const std::string lab = merged_lab_data(cfg.study.lab_data);  // bad overlays fail before any run
     const std::string effective = config_toml(cfg);
     check_same_study(plan.config_copy, effective);
