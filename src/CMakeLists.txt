@@ -24,7 +24,7 @@ packwave_module(analysis SOURCES analysis/packing_stats.cpp DEPS packwave::dynam
 packwave_module(protocols SOURCES protocols/granular_gas.cpp protocols/compression.cpp protocols/mixing.cpp protocols/preparation.cpp protocols/pressure_path.cpp
                         protocols/replicate.cpp
                 DEPS packwave::dynamics packwave::analysis)
-packwave_module(elasticity SOURCES elasticity/stiffness.cpp elasticity/strain_probe.cpp
+packwave_module(elasticity SOURCES elasticity/stiffness.cpp elasticity/strain_probe.cpp elasticity/christoffel.cpp
                 DEPS packwave::analysis packwave::protocols SuiteSparse::CHOLMOD fmt::fmt OpenMP::OpenMP_CXX)
 find_package(nlohmann_json 3.10 REQUIRED)
 packwave_module(io SOURCES io/atomic_file.cpp io/state_file.cpp io/lammps_data.cpp io/vtk_writer.cpp

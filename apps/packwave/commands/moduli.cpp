@@ -2,21 +2,42 @@
 // stiffness matrix (elasticity/stiffness.hpp), optionally strain probes.
 #include <fmt/format.h>
 
+#include <cmath>
 #include <cstdio>
 #include <optional>
+#include <sstream>
 
 #include "config/setup.hpp"
+#include "elasticity/christoffel.hpp"
 #include "packwave/commands/commands.hpp"
 
 namespace packwave::cli {
 
 namespace {
 
+/// "nx,ny,nz": three finite numbers, not all zero; the error text or empty.
+std::string parse_direction(const std::string& text, Vec3& n) {
+  std::stringstream ss(text);
+  std::string item;
+  int k = 0;
+  while (std::getline(ss, item, ',')) {
+    char* end = nullptr;
+    const double v = std::strtod(item.c_str(), &end);
+    if (k > 2 || item.empty() || *end != '\0' || !std::isfinite(v))
+      return "expects a direction nx,ny,nz (three numbers), got '" + text.substr(0, 40) + "'";
+    n[k++] = v;
+  }
+  if (k != 3 || n.norm() == 0.0)
+    return "expects a direction nx,ny,nz (three numbers, not all 0), got '" + text.substr(0, 40) + "'";
+  return {};
+}
+
 struct ModuliCommand : Command {
   std::string file;
   bool probe = false;
   bool no_geometric = false;
   bool no_tangential = false;
+  std::vector<std::string> directions;
 
   void add_to(CLI::App& app, Common& common) override {
     sub_ = app.add_subcommand(
@@ -29,6 +50,15 @@ struct ModuliCommand : Command {
                    "also measure the static moduli by strain probes in the dynamics (slow)");
     sub_->add_flag("--no-geometric", no_geometric, "leave out the geometric term of the pre-existing forces");
     sub_->add_flag("--no-tangential", no_tangential, "leave out the tangential stiffness K_T");
+    sub_->add_option(
+            "--direction", directions,
+            "also the wave velocities along nx,ny,nz (Christoffel equation of the full C; repeatable)")
+        ->check(CLI::Validator(
+            [](std::string& text) {
+              Vec3 n;
+              return parse_direction(text, n);
+            },
+            "NX,NY,NZ", ""));
     add_common(sub_, common);
   }
 
@@ -41,6 +71,17 @@ struct ModuliCommand : Command {
     const Moduli m = compute_moduli(sim, stiffness_options(cfg));
     std::optional<StrainProbeResult> pr;
     if (probe && m.status == ModuliStatus::Ok) pr = strain_probe_moduli(sim, probe_params(cfg));
+    // Velocities along x, y, z and every --direction (elasticity/christoffel.hpp).
+    std::vector<WaveVelocities> velocities;
+    if (m.status == ModuliStatus::Ok) {
+      std::vector<Vec3> dirs{Vec3::UnitX(), Vec3::UnitY(), Vec3::UnitZ()};
+      for (const auto& d : directions) {
+        Vec3 n;
+        (void)parse_direction(d, n);
+        dirs.push_back(n);
+      }
+      for (const Vec3& n : dirs) velocities.push_back(wave_velocities(m.stiffness, m.density, n));
+    }
     if (common.json) {
       Json j = moduli_json(m);
       j["file"] = file;
@@ -50,6 +91,14 @@ struct ModuliCommand : Command {
       j["z_star"] = s.z_star;
       j["geometric"] = cfg.elasticity.stiffness.geometric;
       j["tangential"] = cfg.elasticity.stiffness.tangential;
+      Json v = Json::array();
+      for (const WaveVelocities& w : velocities)
+        v.push_back(Json{{"direction", {w.direction.x(), w.direction.y(), w.direction.z()}},
+                         {"P", w.p},
+                         {"S1", w.s1},
+                         {"S2", w.s2}});
+      j["velocities"] = v;
+      j["anisotropy_index"] = m.status == ModuliStatus::Ok ? anisotropy_index(m.stiffness) : 0.0;
       if (pr) {
         j["probe"] = Json{{"converged", pr->converged},
                           {"message", pr->message},
@@ -62,6 +111,12 @@ struct ModuliCommand : Command {
       print_json(j);
     } else {
       print_text(m, s, pr);
+      for (const WaveVelocities& w : velocities)
+        fmt::print("along ({:.3f}, {:.3f}, {:.3f})  P {:.2f}  S1 {:.2f}  S2 {:.2f} m/s\n", w.direction.x(),
+                   w.direction.y(), w.direction.z(), w.p, w.s1, w.s2);
+      if (m.status == ModuliStatus::Ok)
+        fmt::print("anisotropy index    {:.4g}  (0 for an isotropic C; docs/physics.md)\n",
+                   anisotropy_index(m.stiffness));
     }
     if (m.status != ModuliStatus::Ok) {
       std::fprintf(stderr, "packwave: no moduli for %s: %s\n", file.c_str(), m.message.c_str());
