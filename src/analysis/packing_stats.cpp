@@ -28,12 +28,14 @@ PackingStats packing_stats(const Simulation& sim, const PackingStatsOptions& opt
     ++count[c.i];
     ++count[c.j];
     s.fabric += c.normal * c.normal.transpose();
+    s.force_fabric += c.normal_elastic * c.normal * c.normal.transpose();
     if (c.sliding) ++sliding;
   }
   s.contacts = static_cast<Index>(touching.size());
   if (s.contacts > 0) {
     s.fabric /= double(s.contacts);
     s.mean_normal_force = fsum / double(s.contacts);
+    if (fsum > 0.0) s.force_fabric /= fsum;
     s.sliding_fraction = double(sliding) / double(s.contacts);
   }
   const int maxc = n > 0 ? *std::max_element(count.begin(), count.end()) : 0;

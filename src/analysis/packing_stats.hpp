@@ -38,7 +38,10 @@ struct PackingStats {
   double mean_normal_force = 0.0;             ///< <F_N^e> over force-carrying contacts [N]
   std::vector<Index> normal_force_histogram;  ///< counts of F_N^e / <F_N^e> per bin
   Mat3 fabric = Mat3::Zero();                 ///< <n (x) n>
-  std::vector<char> rattler;                  ///< per grain, 1 = rattler
+  /// The force-weighted fabric sum F_N^e n (x) n / sum F_N^e (its deviator is
+  /// the anisotropy of the forces; trace 1).
+  Mat3 force_fabric = Mat3::Zero();
+  std::vector<char> rattler;  ///< per grain, 1 = rattler
 };
 
 [[nodiscard]] PackingStats packing_stats(const Simulation& sim, const PackingStatsOptions& options = {});

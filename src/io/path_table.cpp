@@ -115,6 +115,32 @@ const std::vector<Column>& columns() {
                    return r.has_moduli ? fmt::format("{:.3f}", r.moduli_seconds) : std::string();
                  },
                  [](PathRow& r, const std::string& s) { r.moduli_seconds = s.empty() ? 0.0 : to_real(s); }});
+    for (auto [name, m] : {std::pair{"sigma_xx", &PathRow::sigma_xx},
+                           {"sigma_yy", &PathRow::sigma_yy},
+                           {"sigma_zz", &PathRow::sigma_zz},
+                           {"eps_xx", &PathRow::eps_xx},
+                           {"eps_yy", &PathRow::eps_yy},
+                           {"eps_zz", &PathRow::eps_zz},
+                           {"K0", &PathRow::K0},
+                           {"p", &PathRow::p},
+                           {"q", &PathRow::q},
+                           {"fabric_anisotropy", &PathRow::fabric_anisotropy},
+                           {"force_anisotropy", &PathRow::force_anisotropy}})
+      v.push_back(real(name, m, "{:.9g}"));
+    for (auto [name, m] : {std::pair{"C11", &PathRow::C11},
+                           {"C22", &PathRow::C22},
+                           {"C33", &PathRow::C33},
+                           {"C12", &PathRow::C12},
+                           {"C13", &PathRow::C13},
+                           {"C23", &PathRow::C23},
+                           {"C44", &PathRow::C44},
+                           {"C55", &PathRow::C55},
+                           {"C66", &PathRow::C66},
+                           {"V_P_x", &PathRow::V_P_x},
+                           {"V_S_x", &PathRow::V_S_x},
+                           {"V_P_z", &PathRow::V_P_z},
+                           {"V_S_z", &PathRow::V_S_z}})
+      v.push_back(modulus(name, m));
     v.push_back({"contact_numbers",
                  [](const PathRow& r) {
                    std::string out;

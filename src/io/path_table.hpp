@@ -10,6 +10,14 @@
 // residual_kinetic (each over its scale, dynamics/equilibrium.hpp), B, G [Pa],
 // V_P, V_S [m/s], rho [kg/m^3], B_voigt, G_voigt, B_emt, G_emt [Pa],
 // floppy_modes, moduli_status (ok|singular|...|skipped), moduli_seconds [s],
+// sigma_xx, sigma_yy, sigma_zz [Pa], eps_xx, eps_yy, eps_zz (cumulative strain
+// from the path's initial state, compression positive), K0 (mean lateral over
+// axial stress), p (mean stress), q (axial minus mean lateral stress) [Pa],
+// fabric_anisotropy and force_anisotropy (the deviatoric part along the axis of
+// the fabric tensor and of the force-weighted one), C11, C22, C33, C12, C13,
+// C23, C44, C55, C66 [Pa] (the orthotropic entries of the 6 x 6 C), V_P_x,
+// V_S_x, V_P_z, V_S_z [m/s] (Christoffel velocities along x and z, V_S the
+// slower shear wave),
 // contact_numbers (grains with 0, 1, 2, ... contacts, ';'-separated), state
 // (the file name of the state of the step, in the same directory).
 // The moduli columns are empty when moduli_status is "skipped".
@@ -37,6 +45,10 @@ struct PathRow {
   long floppy_modes = 0;
   std::string moduli_status = "skipped";
   double moduli_seconds = 0.0;
+  double sigma_xx = 0.0, sigma_yy = 0.0, sigma_zz = 0.0, eps_xx = 0.0, eps_yy = 0.0, eps_zz = 0.0;
+  double K0 = 0.0, p = 0.0, q = 0.0, fabric_anisotropy = 0.0, force_anisotropy = 0.0;
+  double C11 = 0.0, C22 = 0.0, C33 = 0.0, C12 = 0.0, C13 = 0.0, C23 = 0.0, C44 = 0.0, C55 = 0.0, C66 = 0.0;
+  double V_P_x = 0.0, V_S_x = 0.0, V_P_z = 0.0, V_S_z = 0.0;
   std::vector<long> contact_numbers;
   std::string state;
 };

@@ -4,7 +4,8 @@ namespace packwave {
 
 CompressionOutcome compress_to_equilibrium(Simulation& sim, const CompressionParams& params,
                                            const CompressionProgress& progress) {
-  sim.set_control({CellDrive::isotropic_pressure(params.pressure), params.cell_law});
+  sim.set_control(
+      {params.drive ? *params.drive : CellDrive::isotropic_pressure(params.pressure), params.cell_law});
 
   CompressionOutcome out;
   while (true) {

@@ -11,6 +11,7 @@
 #pragma once
 
 #include <functional>
+#include <optional>
 #include <string>
 
 #include "dynamics/equilibrium.hpp"
@@ -21,6 +22,9 @@ namespace packwave {
 struct CompressionParams {
   double pressure = 1e4;  ///< target isotropic pressure P [Pa]
   CellLaw cell_law;       ///< the cell's response (dynamics/cell_control.hpp)
+  /// What drives the cell; empty: isotropic stress control at `pressure`
+  /// (the stress scale of the equilibrium criterion in any case).
+  std::optional<CellDrive> drive;
   EquilibriumTolerances tolerances;
   long max_steps = 2'000'000;  ///< step budget
   long check_interval = 200;   ///< steps between equilibrium checks

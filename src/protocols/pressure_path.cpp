@@ -11,6 +11,16 @@ std::vector<double> paper_pressures() {
   return p;
 }
 
+const char* loading_name(Loading l) { return l == Loading::Oedometric ? "oedometric" : "isotropic"; }
+
+CellDrive loading_drive(Loading loading, int axis, double target) {
+  if (loading == Loading::Isotropic) return CellDrive::isotropic_pressure(target);
+  CellDrive d;  // strain control at rate 0 on every axis: the lateral lengths fixed
+  d.mode[axis] = AxisControl::Stress;
+  d.target_stress[axis] = target;
+  return d;
+}
+
 std::vector<PathPoint> path_points(const std::vector<double>& pressures, bool cycle) {
   std::vector<PathPoint> out;
   for (double p : pressures) out.push_back({static_cast<int>(out.size()), p, false});
@@ -20,8 +30,8 @@ std::vector<PathPoint> path_points(const std::vector<double>& pressures, bool cy
   return out;
 }
 
-bool follow_pressure_path(Simulation& sim, const std::vector<PathPoint>& points, size_t first,
-                          const std::function<StepSettings(double)>& settings,
+bool follow_pressure_path(Simulation& sim, Loading loading, int axis, const std::vector<PathPoint>& points,
+                          size_t first, const std::function<StepSettings(double)>& settings,
                           const std::function<bool(const Simulation&, const PathResult&)>& done,
                           const CompressionProgress& progress) {
   for (size_t k = first; k < points.size(); ++k) {
@@ -32,7 +42,9 @@ bool follow_pressure_path(Simulation& sim, const std::vector<PathPoint>& points,
     const auto t0 = std::chrono::steady_clock::now();
     PathResult r;
     r.point = points[k];
-    r.outcome = compress_to_equilibrium(sim, st.compression, progress);
+    CompressionParams cp = st.compression;
+    if (loading != Loading::Isotropic) cp.drive = loading_drive(loading, axis, points[k].pressure);
+    r.outcome = compress_to_equilibrium(sim, cp, progress);
     r.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     r.stats = packing_stats(sim);
     if (!done(sim, r)) return false;

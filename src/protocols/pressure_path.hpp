@@ -1,4 +1,4 @@
-// Isotropic compression paths (docs/physics.md, section 5): from an equilibrium state,
+// Compression paths (docs/physics.md, section 5): from an equilibrium state,
 // loaded with mu = 0.3, through a list of pressures (by default the
 // half-decades 10 kPa ... 100 MPa), each step to equilibrium, and optionally
 // back down the same steps (a pressure cycle).
@@ -19,6 +19,20 @@ namespace packwave {
 
 /// The half-decades 1e4, 3.16e4, ..., 1e8 Pa of the paper [Pa].
 [[nodiscard]] std::vector<double> paper_pressures();
+
+/// How the cell is loaded along a path:
+///   Isotropic   every axis under stress control at the target pressure P;
+///   Oedometric  the stress along `axis` driven to the target sigma_aa, the
+///               lateral cell lengths fixed (strain control at rate 0: the
+///               lateral strains stay exactly zero), the lateral stresses free
+///               (the laboratory's oedometer, docs/physics.md, section 9).
+/// The equilibrium criterion is the one of the isotropic paths, on the
+/// stress-controlled axes, with the target as its stress scale.
+enum class Loading { Isotropic, Oedometric };
+[[nodiscard]] const char* loading_name(Loading l);
+
+/// The drive of a step at `target` [Pa] along `axis` (0, 1, 2 for x, y, z).
+[[nodiscard]] CellDrive loading_drive(Loading loading, int axis, double target);
 
 struct PathPoint {
   int index = 0;           ///< position along the path, from 0
@@ -41,8 +55,8 @@ struct PathResult {
 /// `done(sim, result)` is called after each step (to save it) and may return
 /// false to stop. Returns false when a step failed to reach equilibrium (the
 /// path stops there) or was stopped.
-bool follow_pressure_path(Simulation& sim, const std::vector<PathPoint>& points, size_t first,
-                          const std::function<StepSettings(double)>& settings,
+bool follow_pressure_path(Simulation& sim, Loading loading, int axis, const std::vector<PathPoint>& points,
+                          size_t first, const std::function<StepSettings(double)>& settings,
                           const std::function<bool(const Simulation&, const PathResult&)>& done,
                           const CompressionProgress& progress = {});
 
