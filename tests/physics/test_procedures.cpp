@@ -114,7 +114,8 @@ TEST(Procedures, PressureCycleReturnsToItsStartingPressure) {
   ASSERT_EQ(points.size(), 5U);
   std::vector<PathResult> results;
   const bool ok = follow_pressure_path(
-      sim, Loading::Isotropic, 2, points, 0, [&](double p) { return step_settings(cfg, 0.5 * cfg.material.diameter, p); },
+      sim, Loading::Isotropic, 2, points, 0,
+      [&](double p) { return step_settings(cfg, 0.5 * cfg.material.diameter, p); },
       [&](const Simulation&, const PathResult& r) {
         results.push_back(r);
         return true;
