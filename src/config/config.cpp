@@ -256,11 +256,23 @@ std::vector<Field> make_schema() {
       "a grain's own stiffness eigenvalue below this fraction of its largest is a floppy mode",
       Range{0.0, 1.0, true, true}, [](auto& c) -> auto& { return c.elasticity.stiffness.floppy_tolerance; }));
   s.push_back(real(
-      "elasticity.probe_strain", "-", "amplitude of the strain probes (packwave moduli --probe)",
-      Range{0.0, 1e-3, true, false}, [](auto& c) -> auto& { return c.elasticity.probe.strain; }));
+      "elasticity.probe_strain", "-",
+      "amplitude of the strain probes (packwave moduli --probe); 0: probe_strain_factor times the mean "
+      "contact "
+      "deflection h/a of the state",
+      Range{0.0, 1e-3, false, false}, [](auto& c) -> auto& { return c.elasticity.probe.probe.strain; }));
+  s.push_back(real(
+      "elasticity.probe_strain_factor", "-",
+      "probe amplitude in units of the state's mean contact deflection h/a (when probe_strain is 0)",
+      Range{0.0, 1.0, true, false}, [](auto& c) -> auto& { return c.elasticity.probe.strain_factor; }));
+  s.push_back(real(
+      "elasticity.probe_linearity", "-",
+      "the probes at two amplitudes (a factor 4 apart) are linear when their C agree within this",
+      Range{0.0, 1.0, true, false}, [](auto& c) -> auto& { return c.elasticity.probe.linearity; }));
   s.push_back(real(
       "elasticity.probe_tolerance", "-", "the probes relax until every net force is below this times a^2 P",
-      Range{0.0, 1e-2, true, false}, [](auto& c) -> auto& { return c.elasticity.probe.force_tolerance; }));
+      Range{0.0, 1e-2, true, false},
+      [](auto& c) -> auto& { return c.elasticity.probe.probe.force_tolerance; }));
   // [study]
   s.push_back(text_list(
       "study.procedures", "procedures of the study (C also prepares the A state of its seed)",

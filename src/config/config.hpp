@@ -70,11 +70,19 @@ inline MixingParams default_mixing() {
   return m;
 }
 
+/// The probes of `packwave moduli --probe`: the amplitude scaled to the state
+/// (probe.strain 0) unless given.
+inline LinearProbeParams default_probes() {
+  LinearProbeParams p;
+  p.probe.strain = 0.0;
+  return p;
+}
+
 /// [elasticity]: the library's stiffness options (its thread count comes from
 /// [run]) and strain-probe parameters (friction from [contact]).
 struct ElasticityConfig {
   StiffnessOptions stiffness;
-  StrainProbeParams probe;
+  LinearProbeParams probe = default_probes();
 };
 
 /// `packwave study` (a configuration file with a [study] section).

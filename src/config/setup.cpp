@@ -131,9 +131,9 @@ StiffnessOptions stiffness_options(const Config& config) {
   return o;
 }
 
-StrainProbeParams probe_params(const Config& config) {
-  StrainProbeParams p = config.elasticity.probe;
-  p.friction = config.contact.friction;
+LinearProbeParams probe_params(const Config& config) {
+  LinearProbeParams p = config.elasticity.probe;
+  p.probe.friction = config.contact.friction;
   return p;
 }
 

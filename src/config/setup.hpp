@@ -36,7 +36,7 @@ namespace packwave {
 
 /// Options of the stiffness matrix and of the strain probes ([elasticity]).
 [[nodiscard]] StiffnessOptions stiffness_options(const Config& config);
-[[nodiscard]] StrainProbeParams probe_params(const Config& config);
+[[nodiscard]] LinearProbeParams probe_params(const Config& config);
 
 /// A state file or a LAMMPS data file (io/packing_file.hpp). LAMMPS grains
 /// take the configured elastic constants and friction; the reference diameter

@@ -5,6 +5,8 @@
 
 #include <fmt/format.h>
 
+#include "dynamics/contact_view.hpp"
+
 namespace packwave {
 
 namespace {
@@ -100,6 +102,54 @@ StrainProbeResult strain_probe_moduli(const Simulation& state, const StrainProbe
     out.stiffness.col(k) = -(sigma[0] - sigma[1]) / (applied[0] - applied[1]);
   }
   out.converged = true;
+  return out;
+}
+
+LinearProbeResult linear_probe_moduli(const Simulation& state, const LinearProbeParams& params) {
+  LinearProbeResult out;
+  double hsum = 0.0;
+  int n = 0;
+  for (const ContactView& c : touching_contacts(state))
+    if (c.carries_force()) {
+      hsum += c.overlap;
+      ++n;
+    }
+  out.mean_deflection = n > 0 ? hsum / n / state.material().diameter : 0.0;
+  out.strain = params.probe.strain > 0.0 ? params.probe.strain : params.strain_factor * out.mean_deflection;
+  if (!(out.strain > 0.0)) {
+    out.message = "no force-carrying contact: no amplitude to scale the probes to";
+    return out;
+  }
+  StrainProbeParams p = params.probe;
+  auto at = [&](double strain) {
+    p.strain = strain;
+    p.force_tolerance = params.probe.force_tolerance * std::min(1.0, strain / params.reference_strain);
+    return p;
+  };
+  const StrainProbeResult large = strain_probe_moduli(state, at(out.strain));
+  at(out.strain / params.ratio);
+  const StrainProbeResult small = large.converged ? strain_probe_moduli(state, p) : StrainProbeResult{};
+  out.steps = large.steps + small.steps;
+  out.converged = large.converged && small.converged;
+  if (!out.converged) {
+    out.message = large.converged ? small.message : large.message;
+    return out;
+  }
+  out.stiffness_large = large.stiffness;
+  const double scale = small.stiffness.diagonal().cwiseAbs().maxCoeff();
+  out.nonlinearity =
+      scale > 0.0 ? (large.stiffness - small.stiffness).diagonal().cwiseAbs().maxCoeff() / scale : 1.0;
+  out.linear = out.nonlinearity <= params.linearity;
+  if (out.linear) {
+    out.stiffness = small.stiffness;
+    out.elastic_range = out.strain;
+  } else {
+    out.message = fmt::format(
+        "the response is not linear: the moduli at strains {:.3g} and {:.3g} differ by {:.2g} (bound "
+        "{:.2g}); the "
+        "elastic range of this state is below {:.3g}",
+        out.strain, out.strain / params.ratio, out.nonlinearity, params.linearity, out.strain);
+  }
   return out;
 }
 

@@ -45,4 +45,47 @@ struct StrainProbeResult {
 [[nodiscard]] StrainProbeResult strain_probe_moduli(const Simulation& state,
                                                     const StrainProbeParams& params = {});
 
+/// Probes that say whether they measured a modulus. The linear range of a
+/// granular packing is tiny (Agnolin & Roux 2007-III: strains of order the
+/// contact deflection h/a times 1e-3 in poorly coordinated states, where
+/// contacts open and slide), so a fixed amplitude is beyond it in some states
+/// and wastefully small in others:
+///   - the amplitude e is `strain` when given (> 0), else `strain_factor` times
+///     the mean deflection <h>/a of the force-carrying contacts;
+///   - the residual forces of a probe's relaxation make a stress error of about
+///     force_tolerance P against a stress change of about C e: the bound of
+///     each relaxation is probe.force_tolerance times its amplitude over
+///     reference_strain (capped at probe.force_tolerance), so that the error
+///     stays as small a part of the change at any amplitude;
+///   - the probes run at e and at e / ratio; the response is linear when the
+///     two C agree within `linearity` (largest difference of the six diagonal
+///     entries over the largest diagonal entry);
+///   - when linear, the moduli are those of e / ratio, and `elastic_range` is
+///     e (the largest amplitude tested that agreed, a lower bound of the
+///     range); when not, no modulus is reported and `elastic_range` is 0 (the
+///     range is below e, not resolved).
+struct LinearProbeParams {
+  StrainProbeParams probe;      ///< relaxation and friction; probe.strain as above
+  double strain_factor = 1e-3;     ///< e / (<h>/a) when probe.strain is 0 [-]
+  double reference_strain = 1e-6;  ///< amplitude at which probe.force_tolerance holds as given [-]
+  double ratio = 4.0;           ///< the second amplitude is e / ratio [-]
+  double linearity = 1e-2;      ///< bound on the relative difference of the two C [-]
+};
+
+struct LinearProbeResult {
+  bool converged = false;               ///< every relaxation of both amplitudes met its bound
+  bool linear = false;                  ///< the two amplitudes agree (see above)
+  double strain = 0.0;                  ///< e [-]
+  double mean_deflection = 0.0;         ///< <h>/a of the state [-]
+  double nonlinearity = 0.0;            ///< the relative difference of the two C [-]
+  double elastic_range = 0.0;           ///< see above [-]
+  Mat6 stiffness = Mat6::Zero();        ///< C of e / ratio when linear, else zero [Pa]
+  Mat6 stiffness_large = Mat6::Zero();  ///< C of e (whatever its linearity) [Pa]
+  long steps = 0;
+  std::string message;
+};
+
+[[nodiscard]] LinearProbeResult linear_probe_moduli(const Simulation& state,
+                                                    const LinearProbeParams& params = {});
+
 }  // namespace packwave

@@ -126,3 +126,35 @@ TEST(Moduli, StiffnessMatrixAgreesWithStrainProbes) {
   EXPECT_LT(mod.bulk, mod.bulk_voigt);
   EXPECT_LT(mod.shear, mod.shear_voigt);
 }
+
+TEST(Moduli, LinearProbesSayWhetherTheyMeasuredAModulus) {
+  // The amplitude scaled to the state (1e-3 of its mean deflection h/a, about
+  // 5e-8 here) with the relaxation bound scaled with it: the frictionless
+  // assembly given mu = 0.3 responds linearly (the two amplitudes agree within
+  // 1 %), and its probe C agrees with the stiffness matrix within 1 % on all
+  // six diagonal entries (budget of the test above). A strain of 1e-4, far
+  // beyond the elastic range (contacts slide and open), is reported as not
+  // linear, with no modulus.
+  const Simulation& sim = equilibrated_a();
+  const Moduli mod = compute_moduli(sim);
+  ASSERT_EQ(mod.status, ModuliStatus::Ok) << mod.message;
+  LinearProbeParams params;
+  params.probe.strain = 0.0;
+  params.probe.friction = 0.3;
+  const LinearProbeResult lin = linear_probe_moduli(sim, params);
+  ASSERT_TRUE(lin.converged) << lin.message;
+  EXPECT_TRUE(lin.linear) << lin.message;
+  EXPECT_NEAR(lin.strain, 1e-3 * lin.mean_deflection, 1e-12);
+  EXPECT_EQ(lin.elastic_range, lin.strain);
+  const double scale = mod.stiffness.diagonal().maxCoeff();
+  for (int k = 0; k < 6; ++k)
+    EXPECT_NEAR(lin.stiffness(k, k), mod.stiffness(k, k), 1e-2 * scale) << "C" << k + 1 << k + 1;
+  params.probe.strain = 1e-4;
+  const LinearProbeResult far = linear_probe_moduli(sim, params);
+  ASSERT_TRUE(far.converged) << far.message;
+  EXPECT_FALSE(far.linear);
+  EXPECT_GT(far.nonlinearity, 1e-2);
+  EXPECT_EQ(far.elastic_range, 0.0);
+  EXPECT_EQ(far.stiffness, Mat6::Zero());
+  EXPECT_NE(far.message.find("not linear"), std::string::npos);
+}

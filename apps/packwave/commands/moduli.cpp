@@ -69,8 +69,8 @@ struct ModuliCommand : Command {
     const Simulation sim = read_packing(file, cfg, static_cast<int>(cfg.run.threads));
     const PackingStats s = packing_stats(sim);
     const Moduli m = compute_moduli(sim, stiffness_options(cfg));
-    std::optional<StrainProbeResult> pr;
-    if (probe && m.status == ModuliStatus::Ok) pr = strain_probe_moduli(sim, probe_params(cfg));
+    std::optional<LinearProbeResult> pr;
+    if (probe && m.status == ModuliStatus::Ok) pr = linear_probe_moduli(sim, probe_params(cfg));
     // Velocities along x, y, z and every --direction (elasticity/christoffel.hpp).
     std::vector<WaveVelocities> velocities;
     if (m.status == ModuliStatus::Ok) {
@@ -100,12 +100,18 @@ struct ModuliCommand : Command {
       j["velocities"] = v;
       j["anisotropy_index"] = m.status == ModuliStatus::Ok ? anisotropy_index(m.stiffness) : 0.0;
       if (pr) {
-        j["probe"] = Json{{"converged", pr->converged},
+        // A response that is not linear gives no modulus (null), only its amplitude and nonlinearity.
+        const bool ok = pr->converged && pr->linear;
+        j["probe"] = Json{{"strain", pr->strain},
+                          {"linear", pr->linear},
+                          {"elastic_range", pr->elastic_range},
+                          {"B", ok ? Json(bulk_modulus_of(pr->stiffness)) : Json()},
+                          {"G", ok ? Json(shear_modulus_of(pr->stiffness)) : Json()},
+                          {"C", ok ? json_matrix(pr->stiffness) : Json()},
+                          {"nonlinearity", pr->nonlinearity},
+                          {"mean_deflection", pr->mean_deflection},
+                          {"converged", pr->converged},
                           {"message", pr->message},
-                          {"B", bulk_modulus_of(pr->stiffness)},
-                          {"G", shear_modulus_of(pr->stiffness)},
-                          {"C", json_matrix(pr->stiffness)},
-                          {"strain", cfg.elasticity.probe.strain},
                           {"steps", pr->steps}};
       }
       print_json(j);
@@ -125,7 +131,7 @@ struct ModuliCommand : Command {
     return pr && !pr->converged ? 1 : 0;
   }
 
-  void print_text(const Moduli& m, const PackingStats& s, const std::optional<StrainProbeResult>& pr) const {
+  void print_text(const Moduli& m, const PackingStats& s, const std::optional<LinearProbeResult>& pr) const {
     fmt::print("file                {}\n", file);
     fmt::print("pressure            {:.6g} Pa   Phi {:.5f}   z* {:.4f}\n", s.pressure, s.phi, s.z_star);
     fmt::print("status              {}{}\n", moduli_status_name(m.status),
@@ -146,11 +152,14 @@ struct ModuliCommand : Command {
     fmt::print("network             {} grains ({} left out), {} contacts, {} unknowns, {} floppy modes\n",
                m.grains, m.removed_grains, m.contacts, m.unknowns, m.floppy_modes);
     fmt::print("solve               {:.3f} s, relative residual {:.2e}\n", m.solve_seconds, m.residual);
-    if (pr)
-      fmt::print("strain probes       B {:.6g} Pa, G {:.6g} Pa ({}, {} steps){}\n",
-                 bulk_modulus_of(pr->stiffness), shear_modulus_of(pr->stiffness),
-                 pr->converged ? "converged" : "NOT converged", pr->steps,
-                 pr->message.empty() ? "" : ": " + pr->message);
+    if (pr && pr->converged && pr->linear)
+      fmt::print(
+          "strain probes       B {:.6g} Pa, G {:.6g} Pa (strain {:.3g} = {:.3g} h/a, linear within {:.2g}, "
+          "{} steps)\n",
+          bulk_modulus_of(pr->stiffness), shear_modulus_of(pr->stiffness), pr->strain,
+          pr->strain / pr->mean_deflection, pr->nonlinearity, pr->steps);
+    else if (pr)
+      fmt::print("strain probes       no modulus: {}\n", pr->message);
   }
 };
 
