@@ -65,11 +65,11 @@ struct StrainProbeResult {
 ///     range); when not, no modulus is reported and `elastic_range` is 0 (the
 ///     range is below e, not resolved).
 struct LinearProbeParams {
-  StrainProbeParams probe;      ///< relaxation and friction; probe.strain as above
+  StrainProbeParams probe;         ///< relaxation and friction; probe.strain as above
   double strain_factor = 1e-3;     ///< e / (<h>/a) when probe.strain is 0 [-]
   double reference_strain = 1e-6;  ///< amplitude at which probe.force_tolerance holds as given [-]
-  double ratio = 4.0;           ///< the second amplitude is e / ratio [-]
-  double linearity = 1e-2;      ///< bound on the relative difference of the two C [-]
+  double ratio = 4.0;              ///< the second amplitude is e / ratio [-]
+  double linearity = 1e-2;         ///< bound on the relative difference of the two C [-]
 };
 
 struct LinearProbeResult {
