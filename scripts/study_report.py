@@ -143,6 +143,38 @@ def fig_contacts(table, procs, outdir):
     return save(fig, outdir, "contact_numbers")
 
 
+def fig_oedometric(summary, procs, outdir):
+    """K0, the anisotropy of fabric and forces, and V_P along and across the
+    axis against the axial stress, for a study along an oedometric path."""
+    fig, axes = plt.subplots(1, 3, figsize=(14, 4))
+    for p in procs:
+        kw = dict(marker=MARKERS[p], color=COLORS[p], label=p)
+        x, k0, _ = series(summary, p, "K0")
+        axes[0].plot(x, k0, **kw)
+        _, fab, _ = series(summary, p, "fabric_anisotropy")
+        _, force, _ = series(summary, p, "force_anisotropy")
+        axes[1].plot(x, fab, **kw)
+        axes[1].plot(x, force, linestyle="--", marker=MARKERS[p], color=COLORS[p], mfc="none")
+        _, vz, _ = series(summary, p, "V_P_z")
+        _, vx, _ = series(summary, p, "V_P_x")
+        axes[2].plot(x, vz, **kw)
+        axes[2].plot(x, vx, linestyle="--", marker=MARKERS[p], color=COLORS[p], mfc="none")
+    axes[0].set_ylabel("K0")
+    axes[0].set_title("mean lateral / axial stress")
+    axes[1].set_ylabel("deviator along z")
+    axes[1].set_title("fabric (full), forces (dashed)")
+    axes[2].set_ylabel("V_P [m/s]")
+    axes[2].set_title("along z (full), along x (dashed)")
+    for ax in axes:
+        ax.set_xscale("log")
+        ax.set_xlabel("axial stress sigma_zz [Pa]")
+        ax.grid(True, which="both", alpha=0.3)
+    axes[2].set_yscale("log")
+    axes[0].legend()
+    fig.tight_layout()
+    return save(fig, outdir, "oedometric")
+
+
 def at(summary, proc, key, which=0):
     x, y, e = series(summary, proc, key)
     return (y[which], e[which], x[which]) if y else (float("nan"), float("nan"), float("nan"))
@@ -240,6 +272,10 @@ def main():
         ("Elastic moduli and effective-medium estimates", fig_moduli(summary, procs, outdir)),
         ("Contact-number distribution", fig_contacts(table, procs, outdir)),
     ]
+    oedometric = 'path = "oedometric"' in study
+    if oedometric:
+        figures.append(("Oedometric path: K0, anisotropy, velocities along and across the axis",
+                        fig_oedometric(summary, procs, outdir)))
     samples = sorted({(r["procedure"], r["seed"]) for r in table})
     grains = next((line.split("=")[1].strip() for line in study.splitlines() if line.startswith("grains")), "?")
 
@@ -285,6 +321,21 @@ def main():
                          f"{num(r['B_emt_mean']) / 1e6:.4g}", f"{num(r['G_emt_mean']) / 1e6:.4g}"])
     table_out(["proc.", "P [Pa]", "n", "Phi", "z*", "x0", "B [MPa]", "G [MPa]", "V_P [m/s]", "V_S [m/s]",
                "B_EMT [MPa]", "G_EMT [MPa]"], rows)
+    if oedometric:
+        heading("Oedometric path: the axial velocity against the isotropic one")
+        para("Each sample is loaded along z with fixed lateral cell lengths (study.pressures are axial stresses). "
+             "V_P_z and V_P_x are the Christoffel velocities of the full C along and across the axis; V_P is "
+             "the velocity of the isotropic projections B, G of the same C, at the mean stress p of the state.")
+        rows = []
+        for p in procs:
+            for r in sorted((r for r in summary if r["procedure"] == p and r["branch"] == "loading"),
+                            key=lambda r: num(r["target_pressure"])):
+                vz, vp = num(r["V_P_z_mean"]), num(r["V_P_mean"])
+                rows.append([p, f"{num(r['sigma_zz_mean']):.3g}", f"{num(r['p_mean']):.3g}",
+                             fmt_pm(num(r["K0_mean"]), num(r["K0_std"]), 3), f"{vz:.4g}", f"{num(r['V_P_x_mean']):.4g}",
+                             f"{vp:.4g}", f"{vz / vp:.3f}" if vp > 0 else ""])
+        table_out(["proc.", "sigma_zz [Pa]", "p [Pa]", "K0", "V_P_z [m/s]", "V_P_x [m/s]", "V_P iso. [m/s]",
+                   "V_P_z / V_P"], rows)
     heading("Figures")
     for title, path in figures:
         md.append(f"![{title}]({path})\n")

@@ -287,6 +287,12 @@ std::vector<Field> make_schema() {
       "study.pressures", "Pa",
       "pressures of the compression path, increasing (from the state prepared at preparation.pressure)",
       kPositive, [](auto& c) -> auto& { return c.study.pressures; }));
+  s.push_back(bound(
+      plain("study.path", ValueType::Choice,
+            "loading path of every sample: isotropic (every axis at the pressure) or oedometric (the "
+            "axial stress along z at each of study.pressures, the lateral cell lengths fixed)",
+            {"isotropic", "oedometric"}),
+      [](auto& c) -> auto& { return c.study.path; }, &ConfigValue::text));
   s.push_back(boolean(
       "study.cycle", "also come back down the pressures (a cycle)",
       [](auto& c) -> auto& { return c.study.cycle; }));

@@ -93,6 +93,9 @@ struct StudyConfig {
   std::vector<double> pressures{1e4, 3.16227766016838e4, 1e5, 3.16227766016838e5, 1e6, 3.16227766016838e6,
                                 1e7, 3.16227766016838e7, 1e8};  ///< [Pa]
   bool cycle = false;                                           ///< come back down the pressures
+  /// The loading path of every sample: "isotropic" or "oedometric" (along z;
+  /// study.pressures are then the axial stresses).
+  std::string path = "isotropic";
   std::int64_t parallel = 0;          ///< samples run at once; 0: the number of cores
   std::vector<std::string> lab_data;  ///< overlay CSV files (columns source,sample,pressure,V_P,V_S)
 };

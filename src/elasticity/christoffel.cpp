@@ -29,8 +29,8 @@ WaveVelocities wave_velocities(const Mat6& c, double density, const Vec3& direct
   WaveVelocities out;
   out.direction = direction.normalized();
   const Eigen::SelfAdjointEigenSolver<Mat3> eig(christoffel_matrix(c, density, out.direction));
-  const Vec3 lambda = eig.eigenvalues();
-  const Mat3 vectors = eig.eigenvectors();
+  const Vec3& lambda = eig.eigenvalues();
+  const Mat3& vectors = eig.eigenvectors();
   int p = 0;
   for (int k = 1; k < 3; ++k)
     if (std::abs(vectors.col(k).dot(out.direction)) > std::abs(vectors.col(p).dot(out.direction))) p = k;

@@ -62,10 +62,10 @@ void visit_parameters(P& p, Visit&& v) {
   v("state.time", p.time);
 }
 
-enum Kind : std::uint8_t { kReal = 0, kInteger = 1, kText = 2, kReals = 3 };
+enum class Kind : std::uint8_t { Real = 0, Integer = 1, Text = 2, Reals = 3 };
 
 struct Entry {
-  Kind kind = kReal;
+  Kind kind = Kind::Real;
   double real = 0.0;
   std::int64_t integer = 0;
   std::string text;
@@ -76,16 +76,16 @@ void put_entry(Writer& w, const std::string& key, const Entry& e) {
   w.put_text(key);
   w.put(static_cast<std::uint8_t>(e.kind));
   switch (e.kind) {
-    case kReal:
+    case Kind::Real:
       w.put(e.real);
       break;
-    case kInteger:
+    case Kind::Integer:
       w.put(e.integer);
       break;
-    case kText:
+    case Kind::Text:
       w.put_text(e.text);
       break;
-    case kReals:
+    case Kind::Reals:
       w.put(static_cast<std::uint32_t>(e.reals.size()));
       for (double x : e.reals) w.put(x);
       break;
@@ -99,33 +99,33 @@ Entry entry(Kind kind) {
   return e;
 }
 Entry entry_of(double v) {
-  Entry e = entry(kReal);
+  Entry e = entry(Kind::Real);
   e.real = v;
   return e;
 }
 Entry entry_of(std::int64_t v) {
-  Entry e = entry(kInteger);
+  Entry e = entry(Kind::Integer);
   e.integer = v;
   return e;
 }
 Entry entry_of(LeverArm v) { return entry_of(static_cast<std::int64_t>(v)); }
 Entry entry_of(const std::array<AxisControl, 3>& m) {
-  Entry e = entry(kReals);
+  Entry e = entry(Kind::Reals);
   for (auto a : m) e.reals.push_back(a == AxisControl::Stress ? 1.0 : 0.0);
   return e;
 }
 Entry entry_of(const Vec3& v) {
-  Entry e = entry(kReals);
+  Entry e = entry(Kind::Reals);
   e.reals = {v.x(), v.y(), v.z()};
   return e;
 }
 Entry entry_of(const Mat3& m) {
-  Entry e = entry(kReals);
+  Entry e = entry(Kind::Reals);
   e.reals.assign(m.data(), m.data() + 9);
   return e;
 }
 Entry text_entry(const std::string& text) {
-  Entry e = entry(kText);
+  Entry e = entry(Kind::Text);
   e.text = text;
   return e;
 }
@@ -134,22 +134,23 @@ Entry text_entry(const std::string& text) {
   throw InputError(fmt::format("{}: state file entry '{}' is not {}", source, key, expected));
 }
 double finite(const Entry& e, const std::string& source, const std::string& key) {
-  if (e.kind != kReal || !std::isfinite(e.real)) bad_entry(source, key, "a finite number");
+  if (e.kind != Kind::Real || !std::isfinite(e.real)) bad_entry(source, key, "a finite number");
   return e.real;
 }
 void take(const Entry& e, const std::string& src, const std::string& key, double& v) {
   v = finite(e, src, key);
 }
 void take(const Entry& e, const std::string& src, const std::string& key, std::int64_t& v) {
-  if (e.kind != kInteger) bad_entry(src, key, "an integer");
+  if (e.kind != Kind::Integer) bad_entry(src, key, "an integer");
   v = e.integer;
 }
 void take(const Entry& e, const std::string& src, const std::string& key, LeverArm& v) {
-  if (e.kind != kInteger || (e.integer != 0 && e.integer != 1)) bad_entry(src, key, "a lever arm (0 or 1)");
+  if (e.kind != Kind::Integer || (e.integer != 0 && e.integer != 1))
+    bad_entry(src, key, "a lever arm (0 or 1)");
   v = static_cast<LeverArm>(e.integer);
 }
 std::vector<double> finite_reals(const Entry& e, const std::string& src, const std::string& key, size_t n) {
-  if (e.kind != kReals || e.reals.size() != n) bad_entry(src, key, "an array of the right length");
+  if (e.kind != Kind::Reals || e.reals.size() != n) bad_entry(src, key, "an array of the right length");
   for (double x : e.reals)
     if (!std::isfinite(x)) bad_entry(src, key, "an array of finite numbers");
   return e.reals;
@@ -173,17 +174,17 @@ void take(const Entry& e, const std::string& src, const std::string& key, Mat3& 
 Entry get_entry(Reader& r) {
   Entry e;
   const auto kind = r.get<std::uint8_t>("entry kind");
-  switch (kind) {
-    case kReal:
+  switch (static_cast<Kind>(kind)) {
+    case Kind::Real:
       e.real = r.get<double>("entry value");
       break;
-    case kInteger:
+    case Kind::Integer:
       e.integer = r.get<std::int64_t>("entry value");
       break;
-    case kText:
+    case Kind::Text:
       e.text = r.text("entry value");
       break;
-    case kReals: {
+    case Kind::Reals: {
       const auto n = r.get<std::uint32_t>("entry count");
       if (n > 64)
         throw InputError(fmt::format("{}: state file entry of {} numbers (at most 64)", r.source(), n));
@@ -254,7 +255,7 @@ Parameters read_keyed(Reader& r, StateMetadata* metadata) {
   });
   if (metadata)
     for (const auto& [key, e] : entries)
-      if (key.rfind(kMetaPrefix, 0) == 0 && e.kind == kText) (*metadata)[key.substr(5)] = e.text;
+      if (key.rfind(kMetaPrefix, 0) == 0 && e.kind == Kind::Text) (*metadata)[key.substr(5)] = e.text;
   return p;
 }
 

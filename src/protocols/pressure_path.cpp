@@ -23,6 +23,7 @@ CellDrive loading_drive(Loading loading, int axis, double target) {
 
 std::vector<PathPoint> path_points(const std::vector<double>& pressures, bool cycle) {
   std::vector<PathPoint> out;
+  out.reserve(2 * pressures.size());
   for (double p : pressures) out.push_back({static_cast<int>(out.size()), p, false});
   if (cycle)
     for (size_t k = pressures.size(); k-- > 1;)

@@ -39,6 +39,7 @@ StudyPlan plan_study(const Config& cfg, const fs::path& output, const std::strin
   plan.config_copy = plan.output / "study.toml";
   plan.pressures = pressures;
   plan.cycle = cfg.study.cycle;
+  plan.path = cfg.study.path;
   plan.points = pressures.size() * (plan.cycle ? 2 : 1) - (plan.cycle ? 1 : 0);
   // Longest first (measured steps to equilibrium at 4000 grains: A 0.5-1.4
   // million, C 0.45-0.57 million after its A, B 0.2-0.25, D 0.15-0.19).
@@ -115,6 +116,7 @@ std::vector<std::string> stage_arguments(const StudyPlan& plan, std::size_t k, S
       "--threads",   std::to_string(plan.threads),
       "--resume"};
   if (plan.cycle) args.push_back("--cycle");
+  if (plan.path != "isotropic") args.insert(args.end(), {"--path", plan.path, "--axis", "z"});
   return args;
 }
 

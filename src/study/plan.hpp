@@ -36,6 +36,7 @@ struct StudyPlan {
   bool cycle = false;
   std::size_t points = 0;            ///< rows of a finished path table
   int threads = 1;                   ///< threads of each child (packwave study --threads)
+  std::string path = "isotropic";    ///< the loading path (study.path)
   std::vector<StudySample> samples;  ///< in the order they are started
 };
 

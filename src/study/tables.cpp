@@ -37,9 +37,31 @@ CsvTable gather_table(const StudyPlan& plan) {
 }
 
 const std::vector<std::string>& summary_columns() {
-  static const std::vector<std::string> c{"phi",     "z",       "z_star", "x0",    "sliding_fraction",
-                                          "B",       "G",       "V_P",    "V_S",   "rho",
-                                          "B_voigt", "G_voigt", "B_emt",  "G_emt", "pressure"};
+  static const std::vector<std::string> c{"phi",
+                                          "z",
+                                          "z_star",
+                                          "x0",
+                                          "sliding_fraction",
+                                          "B",
+                                          "G",
+                                          "V_P",
+                                          "V_S",
+                                          "rho",
+                                          "B_voigt",
+                                          "G_voigt",
+                                          "B_emt",
+                                          "G_emt",
+                                          "pressure",
+                                          "sigma_zz",
+                                          "p",
+                                          "K0",
+                                          "eps_zz",
+                                          "fabric_anisotropy",
+                                          "force_anisotropy",
+                                          "V_P_x",
+                                          "V_P_z",
+                                          "V_S_x",
+                                          "V_S_z"};
   return c;
 }
 
@@ -54,8 +76,9 @@ CsvTable summarise(const CsvTable& table) {
   const size_t proc = table.column("procedure"), idx = table.column("index"), br = table.column("branch"),
                target = table.column("target_pressure"), eq = table.column("equilibrium"),
                status = table.column("moduli_status");
-  static const std::vector<std::string> moduli{"B",       "G",       "V_P",   "V_S",  "rho",
-                                               "B_voigt", "G_voigt", "B_emt", "G_emt"};
+  static const std::vector<std::string> moduli{"B",       "G",       "V_P",   "V_S",   "rho",
+                                               "B_voigt", "G_voigt", "B_emt", "G_emt", "V_P_x",
+                                               "V_P_z",   "V_S_x",   "V_S_z"};
   std::map<std::tuple<std::string, int, std::string>, std::vector<const std::vector<std::string>*>> groups;
   for (const auto& r : table.rows)
     if (r[eq] == "true") groups[{r[proc], std::stoi(r[idx]), r[br]}].push_back(&r);

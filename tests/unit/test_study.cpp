@@ -97,3 +97,16 @@ TEST(StudyTables, OverlayFilesAreCheckedAndMerged) {
   EXPECT_THROW((void)merged_lab_data({f.string()}), InputError);
   fs::remove(f);
 }
+
+TEST(StudyPlan, OedometricStudiesPassTheirPath) {
+  Config cfg;
+  cfg.study.procedures = {"D"};
+  cfg.study.path = "oedometric";
+  const StudyPlan plan = plan_study(cfg, "/tmp/s", "test");
+  const auto args = stage_arguments(plan, 0, SampleStage::Path);
+  const auto at = std::find(args.begin(), args.end(), "--path");
+  ASSERT_NE(at, args.end());
+  EXPECT_EQ(*(at + 1), "oedometric");
+  const auto prep = stage_arguments(plan, 0, SampleStage::Prepare);
+  EXPECT_EQ(std::find(prep.begin(), prep.end(), "--path"), prep.end());  // the preparation is the same
+}

@@ -141,6 +141,7 @@ struct StudyCommand : Command {
         mpi ? 1
             : (cfg.study.parallel > 0 ? static_cast<int>(cfg.study.parallel)
                                       : static_cast<int>(std::max(1u, std::thread::hardware_concurrency())));
+    slots.reserve(static_cast<size_t>(local + (mpi ? mpi->size : 0)));
     for (int k = 0; k < local; ++k) slots.push_back(local_slot());
     if (mpi)
       for (auto& s : rank_slots(*mpi)) slots.push_back(std::move(s));
@@ -170,8 +171,8 @@ struct StudyCommand : Command {
     return finish(plan, result.stages, common.json, start);
   }
 
-  int finish(const StudyPlan& plan, const std::vector<SampleStage>& stage, bool json,
-             std::chrono::steady_clock::time_point start) const {
+  [[nodiscard]] int finish(const StudyPlan& plan, const std::vector<SampleStage>& stage, bool json,
+                           std::chrono::steady_clock::time_point start) const {
     const CsvTable table = gather_table(plan);
     write_file_atomically(plan.output / "table.csv", table.str());
     write_file_atomically(plan.output / "summary.csv", summarise(table).str());

@@ -28,6 +28,7 @@ int spawn_child(const std::vector<std::string>& args, const std::string& log) {
   posix_spawn_file_actions_adddup2(&actions, 1, 2);
   posix_spawn_file_actions_addopen(&actions, 0, "/dev/null", O_RDONLY, 0);
   std::vector<char*> argv;
+  argv.reserve(args.size() + 1);
   for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
   argv.push_back(nullptr);
   // The environment, with PACKWAVE_PARENT_PID: the child dies with us (main.cpp).
@@ -36,6 +37,7 @@ int spawn_child(const std::vector<std::string>& args, const std::string& log) {
     if (std::strncmp(*e, "PACKWAVE_PARENT_PID=", 20) != 0) env_text.emplace_back(*e);
   env_text.push_back(fmt::format("PACKWAVE_PARENT_PID={}", ::getpid()));
   std::vector<char*> envp;
+  envp.reserve(env_text.size() + 1);
   for (auto& e : env_text) envp.push_back(e.data());
   envp.push_back(nullptr);
   pid_t pid = -1;
