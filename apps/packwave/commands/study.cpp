@@ -141,7 +141,7 @@ struct StudyCommand : Command {
         mpi ? 1
             : (cfg.study.parallel > 0 ? static_cast<int>(cfg.study.parallel)
                                       : static_cast<int>(std::max(1u, std::thread::hardware_concurrency())));
-    slots.reserve(static_cast<size_t>(local + (mpi ? mpi->size : 0)));
+    slots.reserve(static_cast<size_t>(local) + static_cast<size_t>(mpi ? mpi->size : 0));
     for (int k = 0; k < local; ++k) slots.push_back(local_slot());
     if (mpi)
       for (auto& s : rank_slots(*mpi)) slots.push_back(std::move(s));
