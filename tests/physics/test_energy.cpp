@@ -7,6 +7,7 @@
 
 #include <cmath>
 
+#include "dynamics/contact_view.hpp"
 #include "support/packings.hpp"
 
 using namespace packwave;
@@ -15,12 +16,8 @@ namespace {
 
 double total_energy(const Simulation& sim) {
   double e = sim.kinetic_energy();
-  const auto& g = sim.grains();
-  for (const auto& p : sim.neighbors().pairs()) {
-    const double ri = g.radius[p.i], rj = g.radius[p.j];
-    const double h = ri + rj - sim.branch(p).norm();
-    if (h > 0.0) e += sim.law().normal_energy(ri * rj / (ri + rj), h);
-  }
+  for (const ContactView& c : touching_contacts(sim))
+    if (c.carries_force()) e += sim.law().normal_energy(c.reduced_radius, c.overlap);
   return e;
 }
 
