@@ -5,6 +5,7 @@
 #include <cmath>
 #include <filesystem>
 
+#include "core/parse.hpp"
 #include "packwave/commands/commands.hpp"
 
 namespace packwave::cli {
@@ -38,11 +39,12 @@ void add_common(CLI::App* app, Common& c, bool with_json) {
 
 namespace {
 
-/// The text as a finite number, or nothing.
-bool parse_real(const std::string& text, double& v) {
-  char* end = nullptr;
-  v = std::strtod(text.c_str(), &end);
-  return !text.empty() && *end == '\0' && std::isfinite(v);
+/// The text as a finite number (core/parse.hpp), or false.
+bool finite_real(const std::string& text, double& v) {
+  const auto parsed = parse_real(text);
+  if (!parsed || !std::isfinite(*parsed)) return false;
+  v = *parsed;
+  return true;
 }
 
 std::string shown(const std::string& text) {
@@ -57,15 +59,8 @@ CLI::Validator integer_in(long min, long max) {
   const std::string form = fmt::format("an integer in [{}, {}]", min, max);
   return CLI::Validator(
       [=](std::string& s) -> std::string {
-        size_t used = 0;
-        long v = 0;
-        try {
-          v = std::stol(s, &used);
-        } catch (const std::exception&) {
-          used = 0;
-        }
-        if (s.empty() || used != s.size() || v < min || v > max)
-          return "expects " + form + ", got " + shown(s);
+        const auto v = parse_integer(s);
+        if (!v || *v < min || *v > max) return "expects " + form + ", got " + shown(s);
         return {};
       },
       "INT", "");
@@ -76,7 +71,7 @@ CLI::Validator positive_number(const std::string& unit) {
   return CLI::Validator(
       [=](std::string& s) -> std::string {
         double v = 0.0;
-        if (!parse_real(s, v) || !(v > 0.0)) return "expects " + form + ", got " + shown(s);
+        if (!finite_real(s, v) || !(v > 0.0)) return "expects " + form + ", got " + shown(s);
         return {};
       },
       "NUMBER>0", "");
@@ -88,7 +83,7 @@ CLI::Validator number_in(double min, double max, const std::string& unit) {
   return CLI::Validator(
       [=](std::string& s) -> std::string {
         double v = 0.0;
-        if (!parse_real(s, v) || v < min || v > max) return "expects " + form + ", got " + shown(s);
+        if (!finite_real(s, v) || v < min || v > max) return "expects " + form + ", got " + shown(s);
         return {};
       },
       "NUMBER", "");

@@ -17,9 +17,8 @@ PackingStats packing_stats(const Simulation& sim, const PackingStatsOptions& opt
   s.pressure = sim.pressure();
 
   // The force-carrying contacts (docs/physics.md, section 6): touching with F_N^e > 0.
-  std::vector<ContactView> touching;
-  for (const ContactView& c : touching_contacts(sim))
-    if (c.carries_force()) touching.push_back(c);
+  std::vector<ContactView> touching = touching_contacts(sim);
+  std::erase_if(touching, [](const ContactView& c) { return !c.carries_force(); });
   std::vector<int> count(static_cast<size_t>(n), 0);
   double fsum = 0.0;
   Index sliding = 0;

@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "core/errors.hpp"
+#include "core/parse.hpp"
 #include "io/atomic_file.hpp"
 
 namespace packwave {
@@ -16,12 +17,7 @@ namespace fs = std::filesystem;
 fs::path legacy_record(const fs::path& dir) { return dir / "checkpoint.txt"; }
 
 long to_long(const std::string& text, const std::string& source, const char* key) {
-  try {
-    size_t used = 0;
-    const long v = std::stol(text, &used);
-    if (used == text.size()) return v;
-  } catch (const std::exception&) {
-  }
+  if (const auto v = parse_integer(text)) return *v;
   throw InputError(fmt::format("{}: checkpoint entry '{}' is not an integer: '{}'", source, key, text));
 }
 

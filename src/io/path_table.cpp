@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "core/errors.hpp"
+#include "core/parse.hpp"
 #include "io/atomic_file.hpp"
 #include "io/csv_table.hpp"
 
@@ -22,21 +23,12 @@ struct Column {
 };
 
 double to_real(const std::string& s) {
-  char* end = nullptr;
-  const double v = std::strtod(s.c_str(), &end);
-  if (s.empty() || *end != '\0' || std::isnan(v)) throw std::invalid_argument("a number");
-  return v;
+  if (const auto v = parse_real(s)) return *v;
+  throw std::invalid_argument("a number");
 }
 long to_integer(const std::string& s) {
-  size_t used = 0;
-  long v = 0;
-  try {
-    v = std::stol(s, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (s.empty() || used != s.size()) throw std::invalid_argument("an integer");
-  return v;
+  if (const auto v = parse_integer(s)) return *v;
+  throw std::invalid_argument("an integer");
 }
 bool to_bool(const std::string& s) {
   if (s == "true") return true;

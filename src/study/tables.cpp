@@ -9,6 +9,7 @@
 #include <tuple>
 
 #include "core/errors.hpp"
+#include "core/parse.hpp"
 #include "io/atomic_file.hpp"
 
 namespace packwave {
@@ -124,10 +125,9 @@ std::string merged_lab_data(const std::vector<std::string>& files) {
     for (size_t r = 0; r < t.rows.size(); ++r) {
       for (size_t c = 2; c < 5; ++c) {
         const std::string& v = t.rows[r][c];
-        char* end = nullptr;
-        const double x = std::strtod(v.c_str(), &end);
         if (c == 4 && v.empty()) continue;  // V_S may be empty (longitudinal data only)
-        if (v.empty() || *end != '\0' || !std::isfinite(x) || !(x > 0.0))
+        const auto x = parse_real(v);
+        if (!x || !std::isfinite(*x) || !(*x > 0.0))
           throw InputError(fmt::format("{}: data row {}: column {} expects a positive number, got '{}'", f,
                                        r + 1, want[c], v));
       }

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "config/setup.hpp"
+#include "core/parse.hpp"
 #include "elasticity/christoffel.hpp"
 #include "packwave/commands/commands.hpp"
 
@@ -21,11 +22,10 @@ std::string parse_direction(const std::string& text, Vec3& n) {
   std::string item;
   int k = 0;
   while (std::getline(ss, item, ',')) {
-    char* end = nullptr;
-    const double v = std::strtod(item.c_str(), &end);
-    if (k > 2 || item.empty() || *end != '\0' || !std::isfinite(v))
+    const auto v = parse_real(item);
+    if (k > 2 || !v || !std::isfinite(*v))
       return "expects a direction nx,ny,nz (three numbers), got '" + text.substr(0, 40) + "'";
-    n[k++] = v;
+    n[k++] = *v;
   }
   if (k != 3 || n.norm() == 0.0)
     return "expects a direction nx,ny,nz (three numbers, not all 0), got '" + text.substr(0, 40) + "'";

@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "config/setup.hpp"
+#include "core/parse.hpp"
 #include "io/packing_file.hpp"
 #include "packwave/commands/commands.hpp"
 #include "packwave/progress.hpp"
@@ -31,9 +32,9 @@ std::string apply_axis_control(const std::string& spec, CellDrive& drive) {
       return "expects entries stress:PASCALS or strain:RATE_PER_S for x,y,z, got '" + item.substr(0, 40) +
              "'";
     const std::string value = item.substr(colon + 1);
-    char* end = nullptr;
-    const double v = std::strtod(value.c_str(), &end);
-    if (value.empty() || *end != '\0' || !std::isfinite(v)) return "expects a number after '" + kind + ":'";
+    const auto parsed = parse_real(value);
+    if (!parsed || !std::isfinite(*parsed)) return "expects a number after '" + kind + ":'";
+    const double v = *parsed;
     if (kind == "stress") {
       drive.mode[axis] = AxisControl::Stress;
       drive.target_stress[axis] = v;
