@@ -35,6 +35,7 @@ packwave_test(test_stress_control physics physics/test_stress_control.cpp)
 packwave_test(test_procedures slow physics/test_procedures.cpp)
 packwave_test(test_moduli physics physics/test_moduli.cpp)
 packwave_test(test_oedometric physics physics/test_oedometric.cpp)
+packwave_test(test_triaxial slow physics/test_triaxial.cpp)
 
 # Bad input (the case directory tests/bad_input): one clear error, a non-zero exit, no output changed.
 add_test(NAME cli_bad_input COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/bad_input_cases.sh $<TARGET_FILE:packwave>)

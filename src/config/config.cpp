@@ -210,6 +210,11 @@ std::vector<Field> make_schema() {
       "the same during the assemblies of the procedures (from the gas, and the final compression of C), "
       "where the packing is near jamming and far softer in shear than in compression",
       kNonNegative, [](auto& c) -> auto& { return c.cell.assembly_deviatoric_damping_ratio; }));
+  s.push_back(real(
+      "cell.strain_inertia_number", "-",
+      "inertia number of the axial straining of a triaxial test, eps_dot = I sqrt(a P / m) at the lateral "
+      "pressure P; 1e-3 is not quasi-static for loose samples (docs/physics.md, section 9)",
+      Range{0.0, 1.0, true, false}, [](auto& c) -> auto& { return c.cell.strain_inertia_number; }));
   // [equilibrium]
   add_declared<EquilibriumTolerances>(
       s, "equilibrium", [](auto& c) -> auto& { return c.equilibrium; });

@@ -42,6 +42,9 @@ struct IntegrationConfig {
 struct CellConfig {
   CellLaw law;
   double assembly_deviatoric_damping_ratio = 0.1;  ///< [-]
+  /// Inertia number of the prescribed axial straining of a triaxial test [-]
+  /// (eps_dot = I sqrt(a P / m), protocols/pressure_path.hpp).
+  double strain_inertia_number = 1e-4;
   /// The law of the assemblies: `law` with the assembly damping of the shape changes.
   [[nodiscard]] CellLaw assembly_law() const {
     CellLaw l = law;

@@ -70,6 +70,7 @@ StepSettings step_settings(const Config& config, double min_radius, double press
   st.free_grain_damping = ip.free_grain_damping;
   st.global_damping = ip.global_damping;
   st.compression = compression_for(config, pressure);
+  st.strain_rate = config.material.strain_rate_for_inertia(config.cell.strain_inertia_number, pressure);
   return st;
 }
 

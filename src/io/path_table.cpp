@@ -116,6 +116,10 @@ const std::vector<Column>& columns() {
                            {"K0", &PathRow::K0},
                            {"p", &PathRow::p},
                            {"q", &PathRow::q},
+                           {"target_axial_strain", &PathRow::target_axial_strain},
+                           {"eps_v", &PathRow::eps_v},
+                           {"q_over_p", &PathRow::q_over_p},
+                           {"friction_angle", &PathRow::friction_angle},
                            {"fabric_anisotropy", &PathRow::fabric_anisotropy},
                            {"force_anisotropy", &PathRow::force_anisotropy}})
       v.push_back(real(name, m, "{:.9g}"));

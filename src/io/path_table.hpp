@@ -13,6 +13,10 @@
 // sigma_xx, sigma_yy, sigma_zz [Pa], eps_xx, eps_yy, eps_zz (cumulative strain
 // from the path's initial state, compression positive), K0 (mean lateral over
 // axial stress), p (mean stress), q (axial minus mean lateral stress) [Pa],
+// target_axial_strain (a triaxial step's target, 0 on pressure paths), eps_v
+// (volumetric strain eps_xx + eps_yy + eps_zz, compression positive), q_over_p,
+// friction_angle (the mobilised angle, asin((s_a - s_l) / (s_a + s_l)) with s_a
+// the axial and s_l the mean lateral stress, degrees),
 // fabric_anisotropy and force_anisotropy (the deviatoric part along the axis of
 // the fabric tensor and of the force-weighted one), C11, C22, C33, C12, C13,
 // C23, C44, C55, C66 [Pa] (the orthotropic entries of the 6 x 6 C), V_P_x,
@@ -46,7 +50,8 @@ struct PathRow {
   std::string moduli_status = "skipped";
   double moduli_seconds = 0.0;
   double sigma_xx = 0.0, sigma_yy = 0.0, sigma_zz = 0.0, eps_xx = 0.0, eps_yy = 0.0, eps_zz = 0.0;
-  double K0 = 0.0, p = 0.0, q = 0.0, fabric_anisotropy = 0.0, force_anisotropy = 0.0;
+  double K0 = 0.0, p = 0.0, q = 0.0, target_axial_strain = 0.0, eps_v = 0.0, q_over_p = 0.0,
+         friction_angle = 0.0, fabric_anisotropy = 0.0, force_anisotropy = 0.0;
   double C11 = 0.0, C22 = 0.0, C33 = 0.0, C12 = 0.0, C13 = 0.0, C23 = 0.0, C44 = 0.0, C55 = 0.0, C66 = 0.0;
   double V_P_x = 0.0, V_S_x = 0.0, V_P_z = 0.0, V_S_z = 0.0;
   std::vector<long> contact_numbers;

@@ -36,6 +36,9 @@ struct StepSettings {
   double time_step = 0.0;           ///< [s]
   double free_grain_damping = 0.0;  ///< [1/s]
   double global_damping = 0.0;      ///< [1/s]
+  /// Rate of the prescribed straining of a triaxial step [1/s]; 0: the cell
+  /// law's rate cap (protocols/pressure_path.hpp).
+  double strain_rate = 0.0;
   CompressionParams compression;
 };
 

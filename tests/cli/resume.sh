@@ -64,6 +64,22 @@ for t in 0.4 0.7; do
   last=$(ls "$tmp/path_straight" | grep "^state_08")
   cmp -s "$tmp/path_straight/$last" "$tmp/path_kill/$last" && echo "ok: path killed at $t s (after $done_steps steps), resumed bit for bit" || { echo "FAIL: path state after kill at $t s differs"; fail=1; }
 done
+# 4b. A triaxial test killed and resumed: the strains are counted from the
+#     consolidated state of step 0 (in each state's metadata), so the resumed
+#     test ends in the same state and the same table row.
+T="--path triaxial --pressures 3e4 --axial-strain 0.02 --strain-steps 6"
+"$PW" compress "$tmp/straight/state.pwstate" $T --no-moduli --output "$tmp/tx_straight" > /dev/null 2>&1 || { echo "FAIL: triaxial"; fail=1; }
+rm -rf "$tmp/tx_kill"
+( timeout -s KILL 0.6 "$PW" compress "$tmp/straight/state.pwstate" $T --no-moduli --output "$tmp/tx_kill" > /dev/null 2>&1 ) 2> /dev/null
+done_steps=$(($(wc -l < "$tmp/tx_kill/path.csv" 2>/dev/null || echo 1) - 1))
+"$PW" compress "$tmp/straight/state.pwstate" $T --no-moduli --output "$tmp/tx_kill" --resume > /dev/null 2>&1 || { echo "FAIL: triaxial resume"; fail=1; }
+last=$(ls "$tmp/tx_straight" | grep "^state_06")
+if cmp -s "$tmp/tx_straight/$last" "$tmp/tx_kill/$last" &&
+   [ "$(tail -1 "$tmp/tx_straight/path.csv" | cut -d, -f1-15,17-)" = "$(tail -1 "$tmp/tx_kill/path.csv" | cut -d, -f1-15,17-)" ]; then
+  echo "ok: triaxial test killed after $done_steps steps, resumed bit for bit"
+else
+  echo "FAIL: triaxial state or row after the kill differs"; fail=1
+fi
 # 5. Two runs on one directory: the second is refused (exit 3) while the first works.
 rm -rf "$tmp/lock"
 "$PW" prepare --protocol D --config "$tmp/base.toml" --output "$tmp/lock" > /dev/null 2>&1 &

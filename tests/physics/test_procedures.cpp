@@ -113,8 +113,9 @@ TEST(Procedures, PressureCycleReturnsToItsStartingPressure) {
   const auto points = path_points({1e4, 1e5, 1e6}, true);
   ASSERT_EQ(points.size(), 5U);
   std::vector<PathResult> results;
+  Vec3 lengths = cell_lengths(sim.cell());
   const bool ok = follow_pressure_path(
-      sim, Loading::Isotropic, 2, points, 0,
+      sim, Loading::Isotropic, 2, points, 0, lengths,
       [&](double p) { return step_settings(cfg, 0.5 * cfg.material.diameter, p); },
       [&](const Simulation&, const PathResult& r) {
         results.push_back(r);

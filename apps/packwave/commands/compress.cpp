@@ -1,6 +1,7 @@
-// `packwave compress STATE`: an isotropic pressure path (protocols/pressure_path.hpp),
-// each step to equilibrium, its moduli, one row of DIR/path.csv (io/path_table.hpp)
-// and one state per step; --resume continues after the last completed step.
+// `packwave compress STATE`: a loading path (protocols/pressure_path.hpp:
+// isotropic, oedometric or triaxial), each step to equilibrium, its moduli, one
+// row of DIR/path.csv (io/path_table.hpp) and one state per step; --resume
+// continues after the last completed step.
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -24,12 +25,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-/// The cell's lengths |H e_a| [m].
-Vec3 cell_lengths(const Simulation& s) {
-  const Mat3& h = s.cell().matrix();
-  return {h.col(0).norm(), h.col(1).norm(), h.col(2).norm()};
-}
-
 /// The measurements along the loading axis `axis` of a step: stresses,
 /// cumulative strains from the initial lengths `l0`, K0, p, q, the anisotropy
 /// of the fabric and of the forces, the orthotropic entries of C and the
@@ -40,7 +35,7 @@ void add_axial_columns(PathRow& row, const Simulation& s, const PackingStats& st
   row.sigma_xx = sigma(0, 0);
   row.sigma_yy = sigma(1, 1);
   row.sigma_zz = sigma(2, 2);
-  const Vec3 l = cell_lengths(s);
+  const Vec3 l = cell_lengths(s.cell());
   row.eps_xx = (l0[0] - l[0]) / l0[0];
   row.eps_yy = (l0[1] - l[1]) / l0[1];
   row.eps_zz = (l0[2] - l[2]) / l0[2];
@@ -49,6 +44,11 @@ void add_axial_columns(PathRow& row, const Simulation& s, const PackingStats& st
   row.K0 = sigma(axis, axis) != 0.0 ? lateral / sigma(axis, axis) : 0.0;
   row.p = sigma.trace() / 3.0;
   row.q = sigma(axis, axis) - lateral;
+  row.eps_v = row.eps_xx + row.eps_yy + row.eps_zz;
+  row.q_over_p = row.p != 0.0 ? row.q / row.p : 0.0;
+  // Mohr's circle of the axial and the mean lateral stress (docs/physics.md, section 9).
+  const double sum = sigma(axis, axis) + lateral;
+  row.friction_angle = sum > 0.0 ? std::asin(std::clamp(row.q / sum, -1.0, 1.0)) * 180.0 / M_PI : 0.0;
   row.fabric_anisotropy = st.fabric(axis, axis) - st.fabric.trace() / 3.0;
   row.force_anisotropy = st.force_fabric(axis, axis) - st.force_fabric.trace() / 3.0;
   if (!moduli || moduli->status != ModuliStatus::Ok) return;
@@ -69,6 +69,7 @@ PathRow path_row(const PathResult& r, const std::optional<Moduli>& moduli, const
   row.index = r.point.index;
   row.unloading = r.point.unloading;
   row.target_pressure = r.point.pressure;
+  row.target_axial_strain = r.point.axial_strain;
   row.pressure = s.pressure;
   row.phi = s.phi;
   row.z = s.z;
@@ -116,17 +117,26 @@ struct CompressCommand : Command {
   bool no_moduli = false;
   std::string path = "isotropic";
   std::string axis_name = "z";
+  double axial_strain = 0.0;
+  int strain_steps = 20;
 
   void add_to(CLI::App& app, Common& common) override {
     sub_ = app.add_subcommand("compress", "follow a loading path from a state, each step to equilibrium");
     sub_->add_option("STATE", file, "starting equilibrium state")->required()->check(existing_file());
     sub_->add_option(
             "--path", path,
-            "isotropic (every axis at the pressure) or oedometric (the axial stress at the target, the "
-            "lateral cell lengths fixed)")
-        ->check(one_of({"isotropic", "oedometric"}));
-    sub_->add_option("--axis", axis_name, "loading axis of an oedometric path (default z)")
+            "isotropic (every axis at the pressure), oedometric (the axial stress at the target, the "
+            "lateral cell lengths fixed) or triaxial (the lateral stresses at the one pressure, the axial "
+            "strain in steps to --axial-strain)")
+        ->check(one_of({"isotropic", "oedometric", "triaxial"}));
+    sub_->add_option("--axis", axis_name, "loading axis of an oedometric or triaxial path (default z)")
         ->check(one_of({"x", "y", "z"}));
+    sub_->add_option("--axial-strain", axial_strain,
+                     "triaxial: the final axial strain, compression positive (0 < E <= 0.5)")
+        ->check(positive_number(""));
+    sub_->add_option("--strain-steps", strain_steps,
+                     "triaxial: the number of equal strain steps (default 20)")
+        ->check(integer_in(1, 100000));
     sub_->add_option(
             "--pressures", pressures,
             "comma-separated pressures [Pa], isotropic or axial (default: 1e4,3.16e4,...,1e8, the paper's "
@@ -141,14 +151,43 @@ struct CompressCommand : Command {
     add_common(sub_, common);
   }
 
+  /// The options a path needs and the ones it does not take (InputError, exit 2).
+  void check_options() const {
+    const bool triaxial = path == "triaxial";
+    const auto given = [&](const char* name) { return sub_->count(name) > 0; };
+    if (triaxial) {
+      if (pressures.size() != 1)
+        throw InputError(
+            "--path triaxial: expects one --pressures value, the lateral pressure P [Pa], e.g. --pressures "
+            "1e5");
+      if (!given("--axial-strain"))
+        throw InputError("--path triaxial: expects --axial-strain E, the final axial strain (0 < E <= 0.5)");
+      if (axial_strain > 0.5)
+        throw InputError(fmt::format("--axial-strain: expects a number in (0, 0.5], got {}", axial_strain));
+      if (cycle) throw InputError("--cycle: not a triaxial option (the path goes one way, in axial strain)");
+    } else {
+      for (const char* name : {"--axial-strain", "--strain-steps"})
+        if (given(name)) throw InputError(fmt::format("{}: only with --path triaxial", name));
+    }
+    if (path == "isotropic" && given("--axis"))
+      throw InputError("--axis: only with --path oedometric or triaxial");
+  }
+
+  [[nodiscard]] Loading loading() const {
+    if (path == "oedometric") return Loading::Oedometric;
+    return path == "triaxial" ? Loading::Triaxial : Loading::Isotropic;
+  }
+
   int run(const Common& common) override {
+    check_options();
     const Config cfg = load_common(common);
     const int threads = static_cast<int>(cfg.run.threads);
+    const Loading loading = this->loading();
     const std::vector<PathPoint> points =
-        path_points(pressures.empty() ? paper_pressures() : pressures, cycle);
+        loading == Loading::Triaxial ? triaxial_points(pressures.front(), axial_strain, strain_steps)
+                                     : path_points(pressures.empty() ? paper_pressures() : pressures, cycle);
     const fs::path dir(output);
     const fs::path table = dir / "path.csv";
-    const Loading loading = path == "oedometric" ? Loading::Oedometric : Loading::Isotropic;
     const int axis = axis_name[0] - 'x';
     std::vector<PathRow> rows;
     size_t first = 0;
@@ -158,7 +197,8 @@ struct CompressCommand : Command {
       rows = read_path_table(table);
       for (size_t k = 0; k < rows.size(); ++k) {
         if (k >= points.size() ||
-            std::abs(rows[k].target_pressure - points[k].pressure) > 1e-6 * points[k].pressure)
+            std::abs(rows[k].target_pressure - points[k].pressure) > 1e-6 * points[k].pressure ||
+            std::abs(rows[k].target_axial_strain - points[k].axial_strain) > 1e-9)
           throw InputError(
               fmt::format("{}: data row {}: the table does not follow the requested pressures; use "
                           "another --output",
@@ -185,29 +225,42 @@ struct CompressCommand : Command {
       // Loaded states carry mu = 0.3; assemblies with less friction (A, B) start
       // every contact at F_T = 0 (docs/physics.md, sections 2 and 5).
       if (sim->law().friction != cfg.contact.friction) sim->set_friction(cfg.contact.friction, true);
-      l0 = cell_lengths(*sim);
+      l0 = cell_lengths(sim->cell());
     }
-    const StateMetadata path_meta{
-        {"path.loading", loading_name(loading)},
-        {"path.axis", axis_name},
-        {"path.initial_lengths", fmt::format("{:.17g} {:.17g} {:.17g}", l0[0], l0[1], l0[2])}};
+    if (loading == Loading::Triaxial) {
+      const Mat3& h = sim->cell().matrix();
+      if ((h - Mat3(h.diagonal().asDiagonal())).cwiseAbs().maxCoeff() > 1e-12 * h.diagonal().maxCoeff())
+        throw InputError(fmt::format(
+            "{}: --path triaxial: expects a rectangular cell (its off-diagonal entries zero)", file));
+    }
+    // The lengths the strains are counted from: the initial state's, or for a
+    // triaxial test the consolidated state's (step 0), in each state's metadata.
+    const auto path_meta = [&] {
+      return StateMetadata{
+          {"path.loading", loading_name(loading)},
+          {"path.axis", axis_name},
+          {"path.initial_lengths", fmt::format("{:.17g} {:.17g} {:.17g}", l0[0], l0[1], l0[2])}};
+    };
     fs::create_directories(dir);
     const DirectoryLock lock(dir);
     const double r_min = *std::min_element(sim->grains().radius.begin(), sim->grains().radius.end());
     Progress progress(common.json);
     const bool ok = follow_pressure_path(
-        *sim, loading, axis, points, first, [&](double p) { return step_settings(cfg, r_min, p); },
+        *sim, loading, axis, points, first, l0, [&](double p) { return step_settings(cfg, r_min, p); },
         [&](const Simulation& s, const PathResult& r) {
           const std::string name =
-              fmt::format("state_{:02d}_{:.3g}Pa{}", r.point.index, r.point.pressure, kStateExtension);
-          save_state(dir / name, s, path_meta);
+              loading == Loading::Triaxial
+                  ? fmt::format("state_{:02d}_eps{:.4g}{}", r.point.index, r.point.axial_strain,
+                                kStateExtension)
+                  : fmt::format("state_{:02d}_{:.3g}Pa{}", r.point.index, r.point.pressure, kStateExtension);
+          save_state(dir / name, s, path_meta());
           std::optional<Moduli> moduli;
           if (!no_moduli && r.outcome.equilibrium) moduli = compute_moduli(s, stiffness_options(cfg));
           rows.push_back(path_row(r, moduli, name));
           add_axial_columns(rows.back(), s, r.stats, moduli, l0, axis);
           write_file_atomically(table, format_path_table(rows));
           progress.finish();
-          if (!common.json) print_step(r, moduli);
+          if (!common.json) print_step(r, rows.back(), loading, moduli);
           return true;
         },
         [&](const Simulation& s, const EquilibriumResiduals& r) {
@@ -228,13 +281,23 @@ struct CompressCommand : Command {
     return 0;
   }
 
-  static void print_step(const PathResult& r, const std::optional<Moduli>& moduli) {
+  static void print_step(const PathResult& r, const PathRow& row, Loading loading,
+                         const std::optional<Moduli>& moduli) {
     std::string mod;
     if (moduli)
       mod = moduli->status == ModuliStatus::Ok
                 ? fmt::format("  B {:.4g} G {:.4g} Pa  V_P {:.1f} V_S {:.1f} m/s", moduli->bulk,
                               moduli->shear, moduli->v_p, moduli->v_s)
                 : fmt::format("  moduli: {}", moduli->message);
+    if (loading == Loading::Triaxial) {
+      fmt::print(
+          "{:>2} eps_a {:.4f}  p {:>10.4g} Pa  q/p {:.4f}  angle {:.2f} deg  eps_v {:+.5f}  z* {:.4f}  "
+          "sliding {:.3f}  equilibrium {}  {} steps  {:.1f} s{}\n",
+          r.point.index, r.point.axial_strain, row.p, row.q_over_p, row.friction_angle, row.eps_v,
+          r.stats.z_star, r.stats.sliding_fraction, r.outcome.equilibrium ? "yes" : "NO", r.outcome.steps,
+          r.wall_seconds, mod);
+      return;
+    }
     fmt::print(
         "{:>2} {:>9} P {:>10.4g} Pa  Phi {:.5f}  z* {:.4f}  x0 {:.4f}  equilibrium {}  {} steps  {:.1f} "
         "s{}\n",
