@@ -274,6 +274,11 @@ std::vector<Field> make_schema() {
       "elasticity.probe_linearity", "-",
       "the probes at two amplitudes (a factor 4 apart) are linear when their C agree within this",
       Range{0.0, 1.0, true, false}, [](auto& c) -> auto& { return c.elasticity.probe.linearity; }));
+  s.push_back(integer(
+      "elasticity.probe_refinements", "-",
+      "when the scaled amplitude is not linear, the probes go down by the factor 4 this many more times to "
+      "find the elastic range",
+      Range{0.0, 10.0}, [](auto& c) -> auto& { return c.elasticity.probe.refinements; }));
   s.push_back(real(
       "elasticity.probe_tolerance", "-", "the probes relax until every net force is below this times a^2 P",
       Range{0.0, 1e-2, true, false},

@@ -120,36 +120,46 @@ LinearProbeResult linear_probe_moduli(const Simulation& state, const LinearProbe
     out.message = "no force-carrying contact: no amplitude to scale the probes to";
     return out;
   }
+  out.first_strain = out.strain;
   StrainProbeParams p = params.probe;
   auto at = [&](double strain) {
     p.strain = strain;
     p.force_tolerance = params.probe.force_tolerance * std::min(1.0, strain / params.reference_strain);
     return p;
   };
-  const StrainProbeResult large = strain_probe_moduli(state, at(out.strain));
-  at(out.strain / params.ratio);
-  const StrainProbeResult small = large.converged ? strain_probe_moduli(state, p) : StrainProbeResult{};
-  out.steps = large.steps + small.steps;
-  out.converged = large.converged && small.converged;
-  if (!out.converged) {
-    out.message = large.converged ? small.message : large.message;
-    return out;
+  const int pairs = 1 + (params.probe.strain > 0.0 ? 0 : std::max(0, params.refinements));
+  StrainProbeResult large = strain_probe_moduli(state, at(out.strain));
+  out.steps = large.steps;
+  for (int pair = 0; pair < pairs; ++pair) {
+    if (pair > 0) out.strain /= params.ratio;
+    const StrainProbeResult small =
+        large.converged ? strain_probe_moduli(state, at(out.strain / params.ratio)) : StrainProbeResult{};
+    out.steps += small.steps;
+    out.converged = large.converged && small.converged;
+    if (!out.converged) {
+      out.message = large.converged ? small.message : large.message;
+      return out;
+    }
+    if (pair == 0) out.stiffness_large = large.stiffness;
+    const double scale = small.stiffness.diagonal().cwiseAbs().maxCoeff();
+    out.nonlinearity =
+        scale > 0.0 ? (large.stiffness - small.stiffness).diagonal().cwiseAbs().maxCoeff() / scale : 1.0;
+    out.linear = out.nonlinearity <= params.linearity;
+    if (out.linear) {
+      out.stiffness = small.stiffness;
+      out.elastic_range = out.strain;
+      if (pair > 0)
+        out.message =
+            fmt::format("linear at {:.3g} (not at {:.3g}): the elastic range of this state is small",
+                        out.strain, out.first_strain);
+      return out;
+    }
+    large = small;
   }
-  out.stiffness_large = large.stiffness;
-  const double scale = small.stiffness.diagonal().cwiseAbs().maxCoeff();
-  out.nonlinearity =
-      scale > 0.0 ? (large.stiffness - small.stiffness).diagonal().cwiseAbs().maxCoeff() / scale : 1.0;
-  out.linear = out.nonlinearity <= params.linearity;
-  if (out.linear) {
-    out.stiffness = small.stiffness;
-    out.elastic_range = out.strain;
-  } else {
-    out.message = fmt::format(
-        "the response is not linear: the moduli at strains {:.3g} and {:.3g} differ by {:.2g} (bound "
-        "{:.2g}); the "
-        "elastic range of this state is below {:.3g}",
-        out.strain, out.strain / params.ratio, out.nonlinearity, params.linearity, out.strain);
-  }
+  out.message = fmt::format(
+      "the response is not linear: the moduli at strains {:.3g} and {:.3g} differ by {:.2g} (bound {:.2g}); "
+      "the elastic range of this state is below {:.3g}",
+      out.strain, out.strain / params.ratio, out.nonlinearity, params.linearity, out.strain);
   return out;
 }
 

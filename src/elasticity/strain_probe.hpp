@@ -60,22 +60,32 @@ struct StrainProbeResult {
 ///   - the probes run at e and at e / ratio; the response is linear when the
 ///     two C agree within `linearity` (largest difference of the six diagonal
 ///     entries over the largest diagonal entry);
-///   - when linear, the moduli are those of e / ratio, and `elastic_range` is
-///     e (the largest amplitude tested that agreed, a lower bound of the
-///     range); when not, no modulus is reported and `elastic_range` is 0 (the
-///     range is below e, not resolved).
+///   - when the amplitude was scaled (not given) and the pair is not linear,
+///     the amplitudes go down by `ratio` again, up to `refinements` times (one
+///     more probe each: the smaller of a pair is the larger of the next), so
+///     that the elastic range of a poorly coordinated state is found rather
+///     than only said to be smaller: a 4000-grain D state at 10 kPa is not
+///     linear at 1e-3 <h>/a (5.9e-8, the moduli of two amplitudes 3 % apart),
+///     while the issue's own probes agree with the stiffness matrix at 1e-8;
+///   - when linear, the moduli are those of the smaller amplitude of the pair
+///     that agreed, `strain` its larger one and `elastic_range` that strain
+///     (the largest amplitude tested that agreed, a lower bound of the range);
+///     when not, no modulus is reported and `elastic_range` is 0 (the range is
+///     below the smallest `strain` tried, not resolved).
 struct LinearProbeParams {
   StrainProbeParams probe;         ///< relaxation and friction; probe.strain as above
   double strain_factor = 1e-3;     ///< e / (<h>/a) when probe.strain is 0 [-]
   double reference_strain = 1e-6;  ///< amplitude at which probe.force_tolerance holds as given [-]
   double ratio = 4.0;              ///< the second amplitude is e / ratio [-]
   double linearity = 1e-2;         ///< bound on the relative difference of the two C [-]
+  int refinements = 2;             ///< further pairs, each `ratio` smaller, for a scaled amplitude [-]
 };
 
 struct LinearProbeResult {
   bool converged = false;               ///< every relaxation of both amplitudes met its bound
   bool linear = false;                  ///< the two amplitudes agree (see above)
-  double strain = 0.0;                  ///< e [-]
+  double strain = 0.0;                  ///< e of the pair that decided (see above) [-]
+  double first_strain = 0.0;            ///< the first amplitude tried [-]
   double mean_deflection = 0.0;         ///< <h>/a of the state [-]
   double nonlinearity = 0.0;            ///< the relative difference of the two C [-]
   double elastic_range = 0.0;           ///< see above [-]

@@ -158,3 +158,37 @@ TEST(Moduli, LinearProbesSayWhetherTheyMeasuredAModulus) {
   EXPECT_EQ(far.stiffness, Mat6::Zero());
   EXPECT_NE(far.message.find("not linear"), std::string::npos);
 }
+
+TEST(Moduli, LinearProbesFindTheSmallElasticRangeOfAPoorlyCoordinatedState) {
+  // A 200-grain D state (seed 5) at 10 kPa, assembled with mu = 0.3: some
+  // contacts sit at the Coulomb bound and others open under a strain of
+  // order 1e-3 <h>/a (5.8e-8 here), where the two amplitudes differ by 1.2 %.
+  // The probes go down by 4 (one refinement) and are linear at 1.4e-8, where
+  // their C agrees with the stiffness matrix on all six diagonal entries within
+  // 1 % of each entry (measured: 0.5 % at most; the budget of the test above).
+  Config cfg;
+  cfg.preparation.grains = 200;
+  cfg.preparation.seed = 5;
+  const PreparationPlan plan = preparation_plan(cfg, Protocol::D);
+  Simulation sim = make_gas_simulation(cfg, assembly_friction(plan));
+  ASSERT_TRUE(prepare_packing(sim, plan).equilibrium);
+  const Moduli mod = compute_moduli(sim);
+  ASSERT_EQ(mod.status, ModuliStatus::Ok) << mod.message;
+  LinearProbeParams params;
+  params.probe.strain = 0.0;
+  params.probe.friction = 0.3;
+  const LinearProbeResult lin = linear_probe_moduli(sim, params);
+  ASSERT_TRUE(lin.converged) << lin.message;
+  ASSERT_TRUE(lin.linear) << lin.message;
+  EXPECT_LT(lin.strain, lin.first_strain);
+  EXPECT_EQ(lin.elastic_range, lin.strain);
+  for (int k = 0; k < 6; ++k)
+    EXPECT_NEAR(lin.stiffness(k, k), mod.stiffness(k, k), 1e-2 * mod.stiffness(k, k))
+        << "C" << k + 1 << k + 1;
+  // Without refinement the same state says it is not linear, with no modulus.
+  params.refinements = 0;
+  const LinearProbeResult once = linear_probe_moduli(sim, params);
+  ASSERT_TRUE(once.converged) << once.message;
+  EXPECT_FALSE(once.linear);
+  EXPECT_EQ(once.stiffness, Mat6::Zero());
+}

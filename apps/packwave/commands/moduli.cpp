@@ -103,6 +103,7 @@ struct ModuliCommand : Command {
         // A response that is not linear gives no modulus (null), only its amplitude and nonlinearity.
         const bool ok = pr->converged && pr->linear;
         j["probe"] = Json{{"strain", pr->strain},
+                          {"first_strain", pr->first_strain},
                           {"linear", pr->linear},
                           {"elastic_range", pr->elastic_range},
                           {"B", ok ? Json(bulk_modulus_of(pr->stiffness)) : Json()},
