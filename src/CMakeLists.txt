@@ -1,5 +1,6 @@
 # One static library per module; the link lines state the (acyclic) dependencies:
-#   core <- {geometry, contact} <- dynamics <- {analysis, protocols, io} <- elasticity <- config <- study
+#   core <- {geometry, contact} <- dynamics <- {analysis, protocols, io} <- elasticity <- {config, report}
+#   <- study
 function(packwave_module name)
   cmake_parse_arguments(M "" "" "SOURCES;DEPS" ${ARGN})
   add_library(packwave_${name} STATIC ${M_SOURCES})
@@ -33,9 +34,11 @@ packwave_module(io SOURCES io/atomic_file.cpp io/state_file.cpp io/lammps_data.c
 packwave_module(config SOURCES config/config.cpp config/setup.cpp
                 DEPS packwave::protocols packwave::elasticity packwave::io PkgConfig::TOMLPP fmt::fmt)
 
+packwave_module(report SOURCES report/reports.cpp DEPS packwave::elasticity packwave::io)
 packwave_module(study SOURCES study/plan.cpp study/tables.cpp DEPS packwave::config packwave::io fmt::fmt)
 
 add_library(packwave_all INTERFACE)
-target_link_libraries(packwave_all INTERFACE packwave::study packwave::config packwave::io packwave::protocols
+target_link_libraries(packwave_all INTERFACE packwave::study packwave::report packwave::config packwave::io
+                      packwave::protocols
                       packwave::elasticity packwave::analysis)
 add_library(packwave::packwave ALIAS packwave_all)

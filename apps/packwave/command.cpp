@@ -110,24 +110,6 @@ CLI::Validator existing_file() {
       "FILE", "");
 }
 
-Json stats_json(const PackingStats& s) {
-  Json o;
-  o["grains"] = s.grains;
-  o["phi"] = s.phi;
-  o["pressure"] = s.pressure;
-  o["stress"] = json_matrix(s.stress);
-  o["contacts"] = s.contacts;
-  o["z"] = s.z;
-  o["z_star"] = s.z_star;
-  o["x0"] = s.x0;
-  o["sliding_fraction"] = s.sliding_fraction;
-  o["mean_normal_force"] = s.mean_normal_force;
-  o["contact_numbers"] = s.contact_numbers;
-  o["normal_force_histogram"] = s.normal_force_histogram;
-  o["fabric"] = json_matrix(s.fabric);
-  return o;
-}
-
 void print_stats(const PackingStats& s) {
   fmt::print("grains              {}\n", s.grains);
   fmt::print("solid fraction Phi  {:.5f}\n", s.phi);
@@ -145,40 +127,6 @@ void print_stats(const PackingStats& s) {
 std::string residual_text(const EquilibriumResiduals& r, const EquilibriumTolerances& t) {
   return fmt::format("force {:.2e}/{:.0e} torque {:.2e}/{:.0e} stress {:.2e}/{:.0e} kinetic {:.2e}/{:.0e}",
                      r.force, t.force, r.torque, t.torque, r.stress, t.stress, r.kinetic, t.kinetic);
-}
-
-Json residual_json(const EquilibriumResiduals& r) {
-  return Json{{"force", r.force}, {"torque", r.torque}, {"stress", r.stress}, {"kinetic", r.kinetic}};
-}
-
-Json moduli_json(const Moduli& m) {
-  Json o;
-  o["status"] = moduli_status_name(m.status);
-  o["message"] = m.message;
-  o["B"] = m.bulk;
-  o["G"] = m.shear;
-  o["C"] = json_matrix(m.stiffness);
-  o["V_P"] = m.v_p;
-  o["V_S"] = m.v_s;
-  o["rho"] = m.density;
-  o["B_voigt"] = m.bulk_voigt;
-  o["G_voigt"] = m.shear_voigt;
-  o["C_voigt"] = json_matrix(m.affine_stiffness);
-  o["B_emt"] = m.bulk_emt;
-  o["G_emt"] = m.shear_emt;
-  o["floppy_modes"] = m.floppy_modes;
-  o["grains_in_network"] = m.grains;
-  o["removed_grains"] = m.removed_grains;
-  o["contacts_in_network"] = m.contacts;
-  o["unknowns"] = m.unknowns;
-  o["singular_grains"] = m.singular_grains;
-  o["regularized"] = m.regularized;
-  o["geometric_dropped"] = m.geometric_dropped;
-  o["residual"] = m.residual;
-  o["assembly_seconds"] = m.assembly_seconds;
-  o["factor_seconds"] = m.factor_seconds;
-  o["solve_seconds"] = m.solve_seconds;
-  return o;
 }
 
 void print_json(const Json& j) { fmt::print("{}\n", json_text(j)); }

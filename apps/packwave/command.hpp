@@ -16,6 +16,7 @@
 #include "dynamics/equilibrium.hpp"
 #include "elasticity/stiffness.hpp"
 #include "io/json.hpp"
+#include "report/reports.hpp"
 
 namespace packwave::cli {
 
@@ -56,11 +57,8 @@ class Command {
 [[nodiscard]] CLI::Validator existing_file();
 
 // --- output
-[[nodiscard]] Json stats_json(const PackingStats& s);
 void print_stats(const PackingStats& s);
 [[nodiscard]] std::string residual_text(const EquilibriumResiduals& r, const EquilibriumTolerances& t);
-[[nodiscard]] Json residual_json(const EquilibriumResiduals& r);
-[[nodiscard]] Json moduli_json(const Moduli& m);
 /// Print a JSON value on standard output.
 void print_json(const Json& j);
 

@@ -25,89 +25,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-/// The measurements along the loading axis `axis` of a step: stresses,
-/// cumulative strains from the initial lengths `l0`, K0, p, q, the anisotropy
-/// of the fabric and of the forces, the orthotropic entries of C and the
-/// Christoffel velocities along x and z.
-void add_axial_columns(PathRow& row, const Simulation& s, const PackingStats& st,
-                       const std::optional<Moduli>& moduli, const Vec3& l0, int axis) {
-  const Mat3& sigma = s.stress();
-  row.sigma_xx = sigma(0, 0);
-  row.sigma_yy = sigma(1, 1);
-  row.sigma_zz = sigma(2, 2);
-  const Vec3 l = cell_lengths(s.cell());
-  row.eps_xx = (l0[0] - l[0]) / l0[0];
-  row.eps_yy = (l0[1] - l[1]) / l0[1];
-  row.eps_zz = (l0[2] - l[2]) / l0[2];
-  const int b = (axis + 1) % 3, c = (axis + 2) % 3;
-  const double lateral = 0.5 * (sigma(b, b) + sigma(c, c));
-  row.K0 = sigma(axis, axis) != 0.0 ? lateral / sigma(axis, axis) : 0.0;
-  row.p = sigma.trace() / 3.0;
-  row.q = sigma(axis, axis) - lateral;
-  row.eps_v = row.eps_xx + row.eps_yy + row.eps_zz;
-  row.q_over_p = row.p != 0.0 ? row.q / row.p : 0.0;
-  // Mohr's circle of the axial and the mean lateral stress (docs/physics.md, section 9).
-  const double sum = sigma(axis, axis) + lateral;
-  row.friction_angle = sum > 0.0 ? std::asin(std::clamp(row.q / sum, -1.0, 1.0)) * 180.0 / M_PI : 0.0;
-  row.fabric_anisotropy = st.fabric(axis, axis) - st.fabric.trace() / 3.0;
-  row.force_anisotropy = st.force_fabric(axis, axis) - st.force_fabric.trace() / 3.0;
-  if (!moduli || moduli->status != ModuliStatus::Ok) return;
-  const Mat6& m = moduli->stiffness;
-  row.C11 = m(0, 0), row.C22 = m(1, 1), row.C33 = m(2, 2), row.C12 = m(0, 1), row.C13 = m(0, 2),
-  row.C23 = m(1, 2);
-  row.C44 = m(3, 3), row.C55 = m(4, 4), row.C66 = m(5, 5);
-  const WaveVelocities vx = wave_velocities(m, moduli->density, Vec3::UnitX());
-  const WaveVelocities vz = wave_velocities(m, moduli->density, Vec3::UnitZ());
-  row.V_P_x = vx.p, row.V_S_x = vx.s2, row.V_P_z = vz.p, row.V_S_z = vz.s2;
-}
-
-/// The row of a finished step; `moduli` is empty with --no-moduli.
-PathRow path_row(const PathResult& r, const std::optional<Moduli>& moduli, const std::string& state) {
-  const PackingStats& s = r.stats;
-  const EquilibriumResiduals& q = r.outcome.residuals;
-  PathRow row;
-  row.index = r.point.index;
-  row.unloading = r.point.unloading;
-  row.target_pressure = r.point.pressure;
-  row.target_axial_strain = r.point.axial_strain;
-  row.pressure = s.pressure;
-  row.phi = s.phi;
-  row.z = s.z;
-  row.z_star = s.z_star;
-  row.x0 = s.x0;
-  row.sliding_fraction = s.sliding_fraction;
-  row.mean_normal_force = s.mean_normal_force;
-  row.fabric_xx = s.fabric(0, 0);
-  row.fabric_yy = s.fabric(1, 1);
-  row.fabric_zz = s.fabric(2, 2);
-  row.equilibrium = r.outcome.equilibrium;
-  row.steps = r.outcome.steps;
-  row.wall_seconds = r.wall_seconds;
-  row.residual_force = q.force;
-  row.residual_torque = q.torque;
-  row.residual_stress = q.stress;
-  row.residual_kinetic = q.kinetic;
-  if (moduli) {
-    const Moduli& m = *moduli;
-    row.has_moduli = true;
-    row.B = m.bulk;
-    row.G = m.shear;
-    row.V_P = m.v_p;
-    row.V_S = m.v_s;
-    row.rho = m.density;
-    row.B_voigt = m.bulk_voigt;
-    row.G_voigt = m.shear_voigt;
-    row.B_emt = m.bulk_emt;
-    row.G_emt = m.shear_emt;
-    row.floppy_modes = m.floppy_modes;
-    row.moduli_status = moduli_status_name(m.status);
-    row.moduli_seconds = m.solve_seconds;
-  }
-  row.contact_numbers.assign(s.contact_numbers.begin(), s.contact_numbers.end());
-  row.state = state;
-  return row;
-}
-
 struct CompressCommand : Command {
   std::string file;
   std::vector<double> pressures;
@@ -256,8 +173,7 @@ struct CompressCommand : Command {
           save_state(dir / name, s, path_meta());
           std::optional<Moduli> moduli;
           if (!no_moduli && r.outcome.equilibrium) moduli = compute_moduli(s, stiffness_options(cfg));
-          rows.push_back(path_row(r, moduli, name));
-          add_axial_columns(rows.back(), s, r.stats, moduli, l0, axis);
+          rows.push_back(path_row(r, s, moduli, l0, axis, name));
           write_file_atomically(table, format_path_table(rows));
           progress.finish();
           if (!common.json) print_step(r, rows.back(), loading, moduli);

@@ -26,18 +26,9 @@ struct InfoCommand : Command {
     const Simulation sim = read_packing(file, cfg, static_cast<int>(cfg.run.threads), &format);
     const PackingStats s = packing_stats(sim);
     if (common.json) {
-      Json o = stats_json(s);
+      Json o = packing_info_json(sim, s);
       o["file"] = file;
       o["format"] = format_name(format);
-      o["step"] = sim.step();
-      o["cell"] = json_matrix(sim.cell().matrix());
-      o["friction"] = sim.law().friction;
-      o["time_step"] = sim.integration().time_step;
-      o["skin"] = sim.integration().skin;
-      o["list_pairs"] = sim.neighbors().pairs().size();
-      o["damping_ratio"] = sim.law().damping_ratio;
-      o["poisson_ratio"] = sim.law().poisson_ratio;
-      o["young_modulus"] = sim.material().young_modulus;
       print_json(o);
     } else {
       fmt::print("file                {} ({})\n", file,

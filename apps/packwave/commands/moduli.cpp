@@ -72,49 +72,16 @@ struct ModuliCommand : Command {
     std::optional<LinearProbeResult> pr;
     if (probe && m.status == ModuliStatus::Ok) pr = linear_probe_moduli(sim, probe_params(cfg));
     // Velocities along x, y, z and every --direction (elasticity/christoffel.hpp).
-    std::vector<WaveVelocities> velocities;
-    if (m.status == ModuliStatus::Ok) {
-      std::vector<Vec3> dirs{Vec3::UnitX(), Vec3::UnitY(), Vec3::UnitZ()};
-      for (const auto& d : directions) {
-        Vec3 n;
-        (void)parse_direction(d, n);
-        dirs.push_back(n);
-      }
-      for (const Vec3& n : dirs) velocities.push_back(wave_velocities(m.stiffness, m.density, n));
+    std::vector<Vec3> dirs;
+    for (const auto& d : directions) {
+      Vec3 n;
+      (void)parse_direction(d, n);
+      dirs.push_back(n);
     }
+    const std::vector<WaveVelocities> velocities = direction_velocities(m, dirs);
     if (common.json) {
-      Json j = moduli_json(m);
+      Json j = moduli_report_json(m, s, stiffness_options(cfg), velocities, pr);
       j["file"] = file;
-      j["pressure"] = s.pressure;
-      j["phi"] = s.phi;
-      j["z"] = s.z;
-      j["z_star"] = s.z_star;
-      j["geometric"] = cfg.elasticity.stiffness.geometric;
-      j["tangential"] = cfg.elasticity.stiffness.tangential;
-      Json v = Json::array();
-      for (const WaveVelocities& w : velocities)
-        v.push_back(Json{{"direction", {w.direction.x(), w.direction.y(), w.direction.z()}},
-                         {"P", w.p},
-                         {"S1", w.s1},
-                         {"S2", w.s2}});
-      j["velocities"] = v;
-      j["anisotropy_index"] = m.status == ModuliStatus::Ok ? anisotropy_index(m.stiffness) : 0.0;
-      if (pr) {
-        // A response that is not linear gives no modulus (null), only its amplitude and nonlinearity.
-        const bool ok = pr->converged && pr->linear;
-        j["probe"] = Json{{"strain", pr->strain},
-                          {"first_strain", pr->first_strain},
-                          {"linear", pr->linear},
-                          {"elastic_range", pr->elastic_range},
-                          {"B", ok ? Json(bulk_modulus_of(pr->stiffness)) : Json()},
-                          {"G", ok ? Json(shear_modulus_of(pr->stiffness)) : Json()},
-                          {"C", ok ? json_matrix(pr->stiffness) : Json()},
-                          {"nonlinearity", pr->nonlinearity},
-                          {"mean_deflection", pr->mean_deflection},
-                          {"converged", pr->converged},
-                          {"message", pr->message},
-                          {"steps", pr->steps}};
-      }
       print_json(j);
     } else {
       print_text(m, s, pr);

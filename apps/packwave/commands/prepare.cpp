@@ -132,27 +132,12 @@ struct PrepareCommand : Command {
 
     save_state(state_path, sim);
     const PackingStats s = packing_stats(sim);
-    Json j = stats_json(s);
-    j["protocol"] = protocol;
-    j["seed"] = cfg.preparation.seed;
-    j["target_pressure"] = cfg.preparation.pressure;
-    j["equilibrium"] = out.equilibrium;
-    j["residuals"] = residual_json(out.residuals);
-    j["steps"] = first_step >= 0 ? sim.step() - first_step : out.steps;
-    j["steps_this_run"] = out.steps;
-    j["resumed"] = start.resumed;
-    j["wall_seconds"] = wall;
-    j["threads"] = sim.threads();
-    j["time_step"] = plan.settings.time_step;
+    Json j = preparation_summary_json(
+        sim, s, out,
+        {protocol, static_cast<long long>(cfg.preparation.seed), cfg.preparation.pressure,
+         first_step >= 0 ? sim.step() - first_step : out.steps, start.resumed, wall,
+         plan.settings.time_step});
     j["state"] = state_path.string();
-    if (out.mixing)
-      j["mixing"] = Json{{"contacts_after_dilation", out.mixing->contacts_after_dilation},
-                         {"msd", out.mixing->msd},
-                         {"reached", out.mixing->reached},
-                         {"plateau", out.mixing->plateau},
-                         {"steps", out.mixing->steps},
-                         {"time_step", out.mixing->time_step}};
-    if (!out.equilibrium) j["failed_stage"] = out.failed_stage;
     write_file_atomically(dir / "summary.json", json_text(j) + "\n");
     if (out.equilibrium) remove_checkpoint(dir);  // no longer needed
     if (common.json) {

@@ -1,0 +1,231 @@
+#include "report/reports.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace packwave {
+
+Json stats_json(const PackingStats& s) {
+  Json o;
+  o["grains"] = s.grains;
+  o["phi"] = s.phi;
+  o["pressure"] = s.pressure;
+  o["stress"] = json_matrix(s.stress);
+  o["contacts"] = s.contacts;
+  o["z"] = s.z;
+  o["z_star"] = s.z_star;
+  o["x0"] = s.x0;
+  o["sliding_fraction"] = s.sliding_fraction;
+  o["mean_normal_force"] = s.mean_normal_force;
+  o["contact_numbers"] = s.contact_numbers;
+  o["normal_force_histogram"] = s.normal_force_histogram;
+  o["fabric"] = json_matrix(s.fabric);
+  return o;
+}
+
+Json residual_json(const EquilibriumResiduals& r) {
+  return Json{{"force", r.force}, {"torque", r.torque}, {"stress", r.stress}, {"kinetic", r.kinetic}};
+}
+
+Json moduli_json(const Moduli& m) {
+  Json o;
+  o["status"] = moduli_status_name(m.status);
+  o["message"] = m.message;
+  o["B"] = m.bulk;
+  o["G"] = m.shear;
+  o["C"] = json_matrix(m.stiffness);
+  o["V_P"] = m.v_p;
+  o["V_S"] = m.v_s;
+  o["rho"] = m.density;
+  o["B_voigt"] = m.bulk_voigt;
+  o["G_voigt"] = m.shear_voigt;
+  o["C_voigt"] = json_matrix(m.affine_stiffness);
+  o["B_emt"] = m.bulk_emt;
+  o["G_emt"] = m.shear_emt;
+  o["floppy_modes"] = m.floppy_modes;
+  o["grains_in_network"] = m.grains;
+  o["removed_grains"] = m.removed_grains;
+  o["contacts_in_network"] = m.contacts;
+  o["unknowns"] = m.unknowns;
+  o["singular_grains"] = m.singular_grains;
+  o["regularized"] = m.regularized;
+  o["geometric_dropped"] = m.geometric_dropped;
+  o["residual"] = m.residual;
+  o["assembly_seconds"] = m.assembly_seconds;
+  o["factor_seconds"] = m.factor_seconds;
+  o["solve_seconds"] = m.solve_seconds;
+  return o;
+}
+
+Json packing_info_json(const Simulation& sim, const PackingStats& s) {
+  Json o = stats_json(s);
+  o["step"] = sim.step();
+  o["cell"] = json_matrix(sim.cell().matrix());
+  o["friction"] = sim.law().friction;
+  o["time_step"] = sim.integration().time_step;
+  o["skin"] = sim.integration().skin;
+  o["list_pairs"] = sim.neighbors().pairs().size();
+  o["damping_ratio"] = sim.law().damping_ratio;
+  o["poisson_ratio"] = sim.law().poisson_ratio;
+  o["young_modulus"] = sim.material().young_modulus;
+  return o;
+}
+
+std::vector<WaveVelocities> direction_velocities(const Moduli& m, const std::vector<Vec3>& directions) {
+  std::vector<WaveVelocities> out;
+  if (m.status != ModuliStatus::Ok) return out;
+  std::vector<Vec3> dirs{Vec3::UnitX(), Vec3::UnitY(), Vec3::UnitZ()};
+  dirs.insert(dirs.end(), directions.begin(), directions.end());
+  for (const Vec3& n : dirs) out.push_back(wave_velocities(m.stiffness, m.density, n));
+  return out;
+}
+
+Json moduli_report_json(const Moduli& m, const PackingStats& s, const StiffnessOptions& options,
+                        const std::vector<WaveVelocities>& velocities,
+                        const std::optional<LinearProbeResult>& probe) {
+  Json j = moduli_json(m);
+  j["pressure"] = s.pressure;
+  j["phi"] = s.phi;
+  j["z"] = s.z;
+  j["z_star"] = s.z_star;
+  j["geometric"] = options.geometric;
+  j["tangential"] = options.tangential;
+  Json v = Json::array();
+  for (const WaveVelocities& w : velocities)
+    v.push_back(Json{{"direction", {w.direction.x(), w.direction.y(), w.direction.z()}},
+                     {"P", w.p},
+                     {"S1", w.s1},
+                     {"S2", w.s2}});
+  j["velocities"] = v;
+  j["anisotropy_index"] = m.status == ModuliStatus::Ok ? anisotropy_index(m.stiffness) : 0.0;
+  if (probe) {
+    const LinearProbeResult& pr = *probe;
+    // A response that is not linear gives no modulus (null), only its amplitude and nonlinearity.
+    const bool ok = pr.converged && pr.linear;
+    j["probe"] = Json{{"strain", pr.strain},
+                      {"first_strain", pr.first_strain},
+                      {"linear", pr.linear},
+                      {"elastic_range", pr.elastic_range},
+                      {"B", ok ? Json(bulk_modulus_of(pr.stiffness)) : Json()},
+                      {"G", ok ? Json(shear_modulus_of(pr.stiffness)) : Json()},
+                      {"C", ok ? json_matrix(pr.stiffness) : Json()},
+                      {"nonlinearity", pr.nonlinearity},
+                      {"mean_deflection", pr.mean_deflection},
+                      {"converged", pr.converged},
+                      {"message", pr.message},
+                      {"steps", pr.steps}};
+  }
+  return j;
+}
+
+Json preparation_summary_json(const Simulation& sim, const PackingStats& s, const PreparationOutcome& out,
+                              const PreparationRecord& record) {
+  Json j = stats_json(s);
+  j["protocol"] = record.protocol;
+  j["seed"] = record.seed;
+  j["target_pressure"] = record.target_pressure;
+  j["equilibrium"] = out.equilibrium;
+  j["residuals"] = residual_json(out.residuals);
+  j["steps"] = record.steps;
+  j["steps_this_run"] = out.steps;
+  j["resumed"] = record.resumed;
+  j["wall_seconds"] = record.wall_seconds;
+  j["threads"] = sim.threads();
+  j["time_step"] = record.time_step;
+  if (out.mixing)
+    j["mixing"] = Json{{"contacts_after_dilation", out.mixing->contacts_after_dilation},
+                       {"msd", out.mixing->msd},
+                       {"reached", out.mixing->reached},
+                       {"plateau", out.mixing->plateau},
+                       {"steps", out.mixing->steps},
+                       {"time_step", out.mixing->time_step}};
+  if (!out.equilibrium) j["failed_stage"] = out.failed_stage;
+  return j;
+}
+
+namespace {
+
+/// The measurements along the loading axis `axis` (see the header).
+void add_axial_columns(PathRow& row, const Simulation& s, const PackingStats& st,
+                       const std::optional<Moduli>& moduli, const Vec3& l0, int axis) {
+  const Mat3& sigma = s.stress();
+  row.sigma_xx = sigma(0, 0);
+  row.sigma_yy = sigma(1, 1);
+  row.sigma_zz = sigma(2, 2);
+  const Vec3 l = cell_lengths(s.cell());
+  row.eps_xx = (l0[0] - l[0]) / l0[0];
+  row.eps_yy = (l0[1] - l[1]) / l0[1];
+  row.eps_zz = (l0[2] - l[2]) / l0[2];
+  const int b = (axis + 1) % 3, c = (axis + 2) % 3;
+  const double lateral = 0.5 * (sigma(b, b) + sigma(c, c));
+  row.K0 = sigma(axis, axis) != 0.0 ? lateral / sigma(axis, axis) : 0.0;
+  row.p = sigma.trace() / 3.0;
+  row.q = sigma(axis, axis) - lateral;
+  row.eps_v = row.eps_xx + row.eps_yy + row.eps_zz;
+  row.q_over_p = row.p != 0.0 ? row.q / row.p : 0.0;
+  // Mohr's circle of the axial and the mean lateral stress (docs/physics.md, section 10).
+  const double sum = sigma(axis, axis) + lateral;
+  row.friction_angle = sum > 0.0 ? std::asin(std::clamp(row.q / sum, -1.0, 1.0)) * 180.0 / M_PI : 0.0;
+  row.fabric_anisotropy = st.fabric(axis, axis) - st.fabric.trace() / 3.0;
+  row.force_anisotropy = st.force_fabric(axis, axis) - st.force_fabric.trace() / 3.0;
+  if (!moduli || moduli->status != ModuliStatus::Ok) return;
+  const Mat6& m = moduli->stiffness;
+  row.C11 = m(0, 0), row.C22 = m(1, 1), row.C33 = m(2, 2), row.C12 = m(0, 1), row.C13 = m(0, 2),
+  row.C23 = m(1, 2);
+  row.C44 = m(3, 3), row.C55 = m(4, 4), row.C66 = m(5, 5);
+  const WaveVelocities vx = wave_velocities(m, moduli->density, Vec3::UnitX());
+  const WaveVelocities vz = wave_velocities(m, moduli->density, Vec3::UnitZ());
+  row.V_P_x = vx.p, row.V_S_x = vx.s2, row.V_P_z = vz.p, row.V_S_z = vz.s2;
+}
+
+}  // namespace
+
+PathRow path_row(const PathResult& r, const Simulation& sim, const std::optional<Moduli>& moduli,
+                 const Vec3& l0, int axis, const std::string& state) {
+  const PackingStats& s = r.stats;
+  const EquilibriumResiduals& q = r.outcome.residuals;
+  PathRow row;
+  row.index = r.point.index;
+  row.unloading = r.point.unloading;
+  row.target_pressure = r.point.pressure;
+  row.target_axial_strain = r.point.axial_strain;
+  row.pressure = s.pressure;
+  row.phi = s.phi;
+  row.z = s.z;
+  row.z_star = s.z_star;
+  row.x0 = s.x0;
+  row.sliding_fraction = s.sliding_fraction;
+  row.mean_normal_force = s.mean_normal_force;
+  row.fabric_xx = s.fabric(0, 0);
+  row.fabric_yy = s.fabric(1, 1);
+  row.fabric_zz = s.fabric(2, 2);
+  row.equilibrium = r.outcome.equilibrium;
+  row.steps = r.outcome.steps;
+  row.wall_seconds = r.wall_seconds;
+  row.residual_force = q.force;
+  row.residual_torque = q.torque;
+  row.residual_stress = q.stress;
+  row.residual_kinetic = q.kinetic;
+  if (moduli) {
+    const Moduli& m = *moduli;
+    row.has_moduli = true;
+    row.B = m.bulk;
+    row.G = m.shear;
+    row.V_P = m.v_p;
+    row.V_S = m.v_s;
+    row.rho = m.density;
+    row.B_voigt = m.bulk_voigt;
+    row.G_voigt = m.shear_voigt;
+    row.B_emt = m.bulk_emt;
+    row.G_emt = m.shear_emt;
+    row.floppy_modes = m.floppy_modes;
+    row.moduli_status = moduli_status_name(m.status);
+    row.moduli_seconds = m.solve_seconds;
+  }
+  row.contact_numbers.assign(s.contact_numbers.begin(), s.contact_numbers.end());
+  row.state = state;
+  add_axial_columns(row, sim, s, moduli, l0, axis);
+  return row;
+}
+
+}  // namespace packwave

@@ -1,0 +1,68 @@
+// The JSON documents of packwave's measurements: one owner for what
+// `packwave info|moduli|prepare --json` print, summary.json holds and the
+// Python package returns as dicts (python/packwave), so that the two cannot
+// disagree. Keys and units are those of the README's command table.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "analysis/packing_stats.hpp"
+#include "dynamics/equilibrium.hpp"
+#include "elasticity/christoffel.hpp"
+#include "elasticity/stiffness.hpp"
+#include "elasticity/strain_probe.hpp"
+#include "io/json.hpp"
+#include "io/path_table.hpp"
+#include "protocols/preparation.hpp"
+#include "protocols/pressure_path.hpp"
+
+namespace packwave {
+
+/// The measurements of docs/physics.md, section 6 (grains, phi, stress [Pa], z, z*, ...).
+[[nodiscard]] Json stats_json(const PackingStats& s);
+/// Each residual over its scale (dynamics/equilibrium.hpp).
+[[nodiscard]] Json residual_json(const EquilibriumResiduals& r);
+/// The stiffness-matrix moduli (elasticity/stiffness.hpp): C, B, G [Pa], V_P, V_S [m/s], ...
+[[nodiscard]] Json moduli_json(const Moduli& m);
+
+/// `packwave info --json` less the file's name and format: the measurements,
+/// the cell [m], the step, the contact law and the integration.
+[[nodiscard]] Json packing_info_json(const Simulation& sim, const PackingStats& s);
+
+/// The velocities along x, y, z and each of `directions` (Christoffel, full C);
+/// empty unless the moduli are Ok.
+[[nodiscard]] std::vector<WaveVelocities> direction_velocities(const Moduli& m,
+                                                               const std::vector<Vec3>& directions);
+
+/// `packwave moduli --json` less the file's name: moduli_json, the state's
+/// pressure, phi, z, z*, the options, the velocities, the anisotropy index and
+/// the strain probes when run (a probe that is not linear gives null moduli).
+[[nodiscard]] Json moduli_report_json(const Moduli& m, const PackingStats& s, const StiffnessOptions& options,
+                                      const std::vector<WaveVelocities>& velocities,
+                                      const std::optional<LinearProbeResult>& probe);
+
+/// What a preparation was asked for and what it cost (summary.json).
+struct PreparationRecord {
+  std::string protocol;
+  long long seed = 0;
+  double target_pressure = 0.0;  ///< [Pa]
+  long steps = 0;                ///< steps of the whole procedure (over resumptions)
+  bool resumed = false;
+  double wall_seconds = 0.0;
+  double time_step = 0.0;  ///< [s]
+};
+/// summary.json of `packwave prepare` less the state's path.
+[[nodiscard]] Json preparation_summary_json(const Simulation& sim, const PackingStats& s,
+                                            const PreparationOutcome& out, const PreparationRecord& record);
+
+/// The row of path.csv of a finished step of a loading path: the measurements,
+/// the residuals, the moduli (`moduli` empty: skipped), and along `axis` the
+/// stresses, the cumulative strains from the lengths `l0` [m], K0, p, q,
+/// eps_v, q/p, the friction angle, the anisotropy of the fabric and forces,
+/// the orthotropic entries of C and the Christoffel velocities along x and z.
+[[nodiscard]] PathRow path_row(const PathResult& r, const Simulation& s, const std::optional<Moduli>& moduli,
+                               const Vec3& l0, int axis, const std::string& state);
+
+}  // namespace packwave
