@@ -69,8 +69,37 @@ if(PACKWAVE_FUZZ)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+# The Python package (python/): pybind11 and the interpreter's headers, from
+# Debian (pybind11-dev, python3-dev, python3-numpy: scripts/bootstrap.sh) for the
+# build tree (PYTHONPATH=build/python), or from the build environment of
+# `pip install .` (pyproject.toml, scikit-build-core). The static libraries are
+# then compiled position-independent, to link into the extension module.
+option(PACKWAVE_PYTHON "Build the Python package when pybind11 and Python are found" ON)
+set(PACKWAVE_HAVE_PYTHON OFF)
+if(PACKWAVE_PYTHON)
+  if(NOT DEFINED Python_EXECUTABLE AND NOT DEFINED SKBUILD AND EXISTS /usr/bin/python3)
+    set(Python_EXECUTABLE /usr/bin/python3)  # Debian's, with python3-numpy
+  endif()
+  find_package(Python 3.9 COMPONENTS Interpreter Development.Module QUIET)
+  if(Python_FOUND)
+    find_package(pybind11 2.6 CONFIG QUIET)
+  endif()
+  if(Python_FOUND AND pybind11_FOUND)
+    set(PACKWAVE_HAVE_PYTHON ON)
+    set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+    message(STATUS "packwave: Python package for ${Python_EXECUTABLE} (pybind11 ${pybind11_VERSION})")
+  elseif(DEFINED SKBUILD)
+    message(FATAL_ERROR "packwave: pip install needs pybind11 and the Python headers")
+  else()
+    message(STATUS "packwave: no Python package (install pybind11-dev python3-dev python3-numpy)")
+  endif()
+endif()
+
 add_subdirectory(src)
 add_subdirectory(apps)
+if(PACKWAVE_HAVE_PYTHON)
+  add_subdirectory(python)
+endif()
 if(PACKWAVE_FUZZ)
   add_subdirectory(fuzz)
 endif()

@@ -19,6 +19,8 @@ packages=(
   libopenmpi-dev openmpi-bin                    # packwave study over MPI ranks (mpirun)
   lammps                                        # cross-check test (lmp)
   python3-matplotlib                            # figures of the study report (/usr/bin/python3)
+  pybind11-dev python3-dev python3-numpy        # the Python package (build/python/packwave)
+  python3-pytest                                # its tests
 )
 missing=()
 for p in "${packages[@]}"; do

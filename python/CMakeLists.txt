@@ -1,0 +1,31 @@
+# packwave._core (pybind11) and the pure-Python package around it, laid out as
+# build/python/packwave/ so that PYTHONPATH=build/python imports it; under
+# scikit-build-core (pip install .) the same targets are installed into the wheel.
+pybind11_add_module(_core MODULE src/module.cpp)
+target_link_libraries(_core PRIVATE packwave::packwave)
+target_compile_definitions(_core PRIVATE PACKWAVE_VERSION="${PROJECT_VERSION}")
+set_target_properties(_core PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/python/packwave)
+
+set(PACKWAVE_PY_FILES packwave/__init__.py packwave/_table.py packwave/py.typed)
+foreach(f ${PACKWAVE_PY_FILES})
+  configure_file(${f} ${PROJECT_BINARY_DIR}/python/${f} COPYONLY)
+endforeach()
+
+if(DEFINED SKBUILD)
+  install(TARGETS _core LIBRARY DESTINATION packwave)
+  install(TARGETS packwave RUNTIME DESTINATION ${SKBUILD_SCRIPTS_DIR})  # the CLI beside the module
+endif()
+
+# pytest through CTest (label python): the package against the CLI; and the
+# tutorial (labels python, slow), its figure into the build tree.
+if(PACKWAVE_BUILD_TESTS)
+  set(PACKWAVE_PY_ENV "PYTHONPATH=${PROJECT_BINARY_DIR}/python" "PACKWAVE_CLI=$<TARGET_FILE:packwave>"
+                      "PACKWAVE_TEST_DATA=${PROJECT_SOURCE_DIR}/tests/data" "MPLBACKEND=Agg")
+  add_test(NAME python_package COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider
+                                       ${CMAKE_CURRENT_SOURCE_DIR}/tests)
+  set_tests_properties(python_package PROPERTIES LABELS python ENVIRONMENT "${PACKWAVE_PY_ENV}")
+  add_test(NAME python_tutorial
+           COMMAND ${Python_EXECUTABLE} ${PROJECT_SOURCE_DIR}/examples/python/tutorial.py
+                   --output ${PROJECT_BINARY_DIR}/python_tutorial)
+  set_tests_properties(python_tutorial PROPERTIES LABELS "python;slow" ENVIRONMENT "${PACKWAVE_PY_ENV}")
+endif()

@@ -1,0 +1,337 @@
+"""packwave: granular packings made as laboratories make them, and what a sound wave sees in them.
+
+A thin, typed layer over packwave's C++ library (``packwave._core``), the same
+calls as the ``packwave`` command line, so the same numbers::
+
+    import packwave
+    state, summary = packwave.prepare(protocol="D", grains=300, seed=7)
+    table = packwave.compress(state, pressures=[1e5, 1e6])
+    m = packwave.moduli(state)          # m["C"]: 6 x 6 NumPy array [Pa]
+
+Units are SI throughout (m, kg, s, Pa, N). Arrays returned by a State are
+copies: changing them changes nothing in the state. Bad arguments raise
+``packwave.InputError`` (a ValueError) whose message starts with the argument's
+name, as the CLI's errors start with the option's. Long calls release the GIL;
+``progress`` is a callable given a dict after each chunk of steps (return False
+to stop), or True for a tqdm bar; Ctrl-C (KeyboardInterrupt, also when raised
+by the callback) stops the run at the end of its chunk and leaves the state
+whole, at the step reached.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+from typing import Any, Callable, Dict, Iterable, List, Optional, Sequence, Tuple, Union
+
+import numpy as np
+
+from . import _core
+from ._core import InputError, State
+from ._table import Table
+
+__version__: str = _core.__version__
+__all__ = ["InputError", "State", "Table", "load", "prepare", "moduli", "run", "compress", "config"]
+
+ConfigLike = Union[None, str, "os.PathLike[str]", Dict[str, Dict[str, Any]], "_core.Config"]
+Progress = Union[None, bool, Callable[[Dict[str, Any]], Optional[bool]]]
+
+_PROTOCOLS = ("A", "B", "C", "D")
+_PATHS = ("isotropic", "oedometric", "triaxial")
+
+
+def _toml_value(key: str, v: Any) -> str:
+    if isinstance(v, bool):
+        return "true" if v else "false"
+    if isinstance(v, (int, np.integer)):
+        return str(int(v))
+    if isinstance(v, (float, np.floating)):
+        f = float(v)
+        if math.isnan(f):
+            return "nan"
+        if math.isinf(f):
+            return "inf" if f > 0 else "-inf"
+        return repr(f)
+    if isinstance(v, str):
+        return '"' + v.replace("\\", "\\\\").replace('"', '\\"') + '"'
+    if isinstance(v, (list, tuple)):
+        return "[" + ", ".join(_toml_value(key, x) for x in v) + "]"
+    raise InputError(f"config: {key}: expects a number, a string, a boolean or a list, got {type(v).__name__}")
+
+
+def config(value: ConfigLike = None) -> "_core.Config":
+    """The configuration, validated by the CLI's schema (``packwave config --defaults``).
+
+    ``value``: None (the defaults), a TOML file's path, a dict of sections
+    (``{"preparation": {"grains": 500}, "cell": {...}}``) or a Config.
+    Raises InputError naming the key, with the CLI's messages.
+    """
+    if value is None:
+        return _core.Config()
+    if isinstance(value, _core.Config):
+        return value
+    if isinstance(value, (str, os.PathLike)):
+        path = os.fspath(value)
+        if not os.path.isfile(path):
+            raise InputError(f"config: expects an existing TOML file, got '{path}'")
+        return _core.load_config(path)
+    if isinstance(value, dict):
+        lines: List[str] = []
+        for section, keys in value.items():
+            if not isinstance(keys, dict):
+                raise InputError(f"config: {section}: expects a table of keys (a dict), got {type(keys).__name__}")
+            lines.append(f"[{section}]")
+            for k, v in keys.items():
+                lines.append(f"{k} = {_toml_value(section + '.' + k, v)}")
+        return _core.parse_config("\n".join(lines) + "\n", "<config dict>")
+    raise InputError(f"config: expects None, a TOML file's path or a dict, got {type(value).__name__}")
+
+
+def _integer(name: str, v: Any, lo: int, hi: float) -> int:
+    if isinstance(v, bool) or not isinstance(v, (int, np.integer)) or not lo <= int(v) <= hi:
+        raise InputError(f"{name}: expects an integer in [{lo}, {hi:g}], got {v!r}")
+    return int(v)
+
+
+def _positive(name: str, v: Any, unit: str) -> float:
+    try:
+        f = float(v)
+    except (TypeError, ValueError):
+        f = float("nan")
+    if isinstance(v, bool) or not math.isfinite(f) or f <= 0.0:
+        raise InputError(f"{name}: expects a number > 0 [{unit}], got {v!r}")
+    return f
+
+
+def _choice(name: str, v: Any, choices: Sequence[str]) -> str:
+    if v not in choices:
+        raise InputError(f"{name}: expects one of {', '.join(choices)}, got {v!r}")
+    return str(v)
+
+
+def _threads(cfg: "_core.Config", threads: Optional[int]) -> int:
+    return cfg.threads if threads is None else _integer("threads", threads, 1, 4096)
+
+
+def _progress(progress: Progress, total: Optional[int], unit: str) -> Tuple[Any, Any]:
+    """The callback for the C++ call, and a bar to close (or None)."""
+    if progress is None or progress is False:
+        return None, None
+    if progress is True:
+        try:
+            from tqdm import tqdm  # noqa: PLC0415 - optional
+        except ImportError:
+            return None, None
+        bar = tqdm(total=total, unit=unit)
+
+        def update(info: Dict[str, Any]) -> bool:
+            key = "step" if "step" in info and total is not None and unit == "step" else None
+            if key:
+                bar.update(info["step"] - bar.n)
+            elif "index" in info:
+                bar.update(info["index"] + 1 - bar.n)
+            bar.set_postfix(P=f"{info.get('pressure', 0):.4g}", refresh=False)
+            return True
+
+        return update, bar
+    if not callable(progress):
+        raise InputError(f"progress: expects None, True or a callable, got {type(progress).__name__}")
+    return progress, None
+
+
+def load(path: Union[str, "os.PathLike[str]"], config: ConfigLike = None, threads: Optional[int] = None) -> State:
+    """A packing from a packwave state (.pwstate) or a LAMMPS data file (atom_style sphere).
+
+    LAMMPS grains take the configuration's elastic constants and friction, as
+    ``packwave info`` does. Raises InputError naming the file when it is not a
+    valid packing.
+    """
+    cfg = globals()["config"](config)
+    p = os.fspath(path)
+    if not os.path.isfile(p):
+        raise InputError(f"path: expects an existing file, got '{p}'")
+    return _core.load(p, cfg, _threads(cfg, threads))
+
+
+def prepare(
+    protocol: str = "A",
+    grains: Optional[int] = None,
+    seed: Optional[int] = None,
+    pressure: Optional[float] = None,
+    config: ConfigLike = None,
+    threads: Optional[int] = None,
+    progress: Progress = None,
+) -> Tuple[State, Dict[str, Any]]:
+    """Assemble a packing by procedure A, B, C or D (``packwave prepare``).
+
+    ``grains``, ``seed`` and ``pressure`` [Pa] override the configuration's
+    ``preparation`` section. Returns the equilibrated state and the summary
+    (the keys of ``summary.json``: phi, z_star, equilibrium, residuals, steps,
+    wall_seconds, ...). The same seed and threads give the CLI's bits.
+    """
+    _choice("protocol", protocol, _PROTOCOLS)
+    sections: Dict[str, Dict[str, Any]] = {}
+    if isinstance(config, dict):
+        sections = {k: dict(v) for k, v in config.items()}
+    elif config is not None:
+        sections = {}
+    prep = sections.setdefault("preparation", {})
+    if grains is not None:
+        prep["grains"] = _integer("grains", grains, 2, 1e8)
+    if seed is not None:
+        prep["seed"] = _integer("seed", seed, 0, 9e18)
+    if pressure is not None:
+        prep["pressure"] = _positive("pressure", pressure, "Pa")
+    if threads is not None:
+        sections.setdefault("run", {})["threads"] = _integer("threads", threads, 1, 4096)
+    if config is None or isinstance(config, dict):
+        cfg = globals()["config"](sections)
+    else:
+        base = globals()["config"](config)
+        if prep or threads is not None:
+            # Overrides on a file's configuration: its TOML with the keys replaced.
+            cfg = _core.parse_config(_merged_toml(base.to_toml(), sections), "<config with arguments>")
+        else:
+            cfg = base
+    cb, bar = _progress(progress, None, "check")
+    try:
+        state, summary = _core.prepare(protocol, cfg, cb)
+    finally:
+        if bar is not None:
+            bar.close()
+    return state, summary
+
+
+def _merged_toml(text: str, sections: Dict[str, Dict[str, Any]]) -> str:
+    """`text` (the TOML of a whole configuration) with the keys of `sections` replaced."""
+    out: List[str] = []
+    section = ""
+    for line in text.splitlines():
+        s = line.strip()
+        if s.startswith("[") and s.endswith("]"):
+            section = s[1:-1].strip()
+        elif "=" in s and not s.startswith("#"):
+            key = s.split("=", 1)[0].strip()
+            if key in sections.get(section, {}):
+                line = f"{key} = {_toml_value(section + '.' + key, sections[section][key])}"
+        out.append(line)
+    return "\n".join(out) + "\n"
+
+
+def moduli(
+    state: State,
+    directions: Optional[Iterable[Sequence[float]]] = None,
+    probe: bool = False,
+    geometric: Optional[bool] = None,
+    tangential: Optional[bool] = None,
+    config: ConfigLike = None,
+) -> Dict[str, Any]:
+    """Elastic moduli from the contact stiffness matrix (``packwave moduli --json``).
+
+    Returns the CLI's JSON as a dict, with ``C`` and ``C_voigt`` as 6 x 6
+    float64 arrays [Pa] (Voigt order, engineering shears), ``B``, ``G`` [Pa],
+    ``V_P``, ``V_S`` [m/s], ``velocities`` along x, y, z and each of
+    ``directions`` (Christoffel, m/s), ``anisotropy_index``; with
+    ``probe=True`` the strain probes (slow). ``geometric`` and ``tangential``
+    override ``elasticity.geometric`` / ``elasticity.tangential``.
+    """
+    sections: Dict[str, Dict[str, Any]] = {k: dict(v) for k, v in config.items()} if isinstance(config, dict) else {}
+    el = sections.setdefault("elasticity", {})
+    if geometric is not None:
+        el["geometric"] = bool(geometric)
+    if tangential is not None:
+        el["tangential"] = bool(tangential)
+    cfg = globals()["config"](sections if (config is None or isinstance(config, dict)) else config)
+    dirs: List[np.ndarray] = []
+    for d in directions or []:
+        v = np.asarray(d, dtype=np.float64)
+        if v.shape != (3,) or not np.all(np.isfinite(v)) or not np.any(v != 0.0):
+            raise InputError(f"directions: expects directions nx,ny,nz (three numbers, not all 0), got {d!r}")
+        dirs.append(v)
+    out = _core.moduli(state, cfg, dirs, bool(probe))
+    for key in ("C", "C_voigt"):
+        out[key] = np.asarray(out[key], dtype=np.float64)
+    if probe and out.get("probe", {}).get("C") is not None:
+        out["probe"]["C"] = np.asarray(out["probe"]["C"], dtype=np.float64)
+    return out
+
+
+def run(
+    state: State,
+    steps: int,
+    pressure: Optional[float] = None,
+    strain_rate: Optional[float] = None,
+    friction: Optional[float] = None,
+    config: ConfigLike = None,
+    progress: Progress = None,
+) -> Dict[str, Any]:
+    """Advance ``state`` in place by ``steps`` time steps of plain dynamics (``packwave run``).
+
+    ``pressure`` [Pa]: isotropic stress control; ``strain_rate`` [1/s]:
+    isotropic strain control; neither: the state's own cell control.
+    Returns the CLI's report (steps, wall_seconds, particle_steps_per_second,
+    pressure, stress, phi, status).
+    """
+    steps = _integer("steps", steps, 0, 2**50)
+    if pressure is not None and strain_rate is not None:
+        raise InputError("pressure: excludes strain_rate (one control of the cell)")
+    if pressure is not None and not (isinstance(pressure, (int, float)) and math.isfinite(pressure)):
+        raise InputError(f"pressure: expects a number [Pa], got {pressure!r}")
+    if friction is not None and (not isinstance(friction, (int, float)) or not 0.0 <= friction <= 100.0):
+        raise InputError(f"friction: expects a number in [0, 100], got {friction!r}")
+    cfg = globals()["config"](config)
+    cb, bar = _progress(progress, steps, "step")
+    try:
+        return _core.run(state, steps, pressure, strain_rate, friction, cfg, cb)
+    finally:
+        if bar is not None:
+            bar.close()
+
+
+def compress(
+    state: State,
+    pressures: Optional[Sequence[float]] = None,
+    path: str = "isotropic",
+    axis: str = "z",
+    cycle: bool = False,
+    axial_strain: Optional[float] = None,
+    strain_steps: int = 20,
+    moduli: bool = True,
+    config: ConfigLike = None,
+    progress: Progress = None,
+) -> Table:
+    """Follow a loading path from ``state``, each step to equilibrium (``packwave compress``).
+
+    ``path``: "isotropic" (every axis at each pressure [Pa]), "oedometric"
+    (the stress along ``axis`` at each target, the lateral lengths fixed) or
+    "triaxial" (one lateral pressure, the axial strain in ``strain_steps``
+    steps to ``axial_strain``). The state is advanced in place (take
+    ``state.copy()`` first to keep the start). Returns the rows of
+    ``path.csv`` as a Table of NumPy columns.
+    """
+    _choice("path", path, _PATHS)
+    _choice("axis", axis, ("x", "y", "z"))
+    ps = [] if pressures is None else [_positive("pressures", p, "Pa") for p in pressures]
+    if path == "triaxial":
+        if len(ps) != 1:
+            raise InputError("path: triaxial expects one pressure, the lateral pressure P [Pa], e.g. pressures=[1e5]")
+        if axial_strain is None:
+            raise InputError("axial_strain: path 'triaxial' expects the final axial strain E (0 < E <= 0.5)")
+        e = _positive("axial_strain", axial_strain, "-")
+        if e > 0.5:
+            raise InputError(f"axial_strain: expects a number in (0, 0.5], got {axial_strain!r}")
+        if cycle:
+            raise InputError("cycle: not a triaxial option (the path goes one way, in axial strain)")
+    else:
+        if axial_strain is not None:
+            raise InputError("axial_strain: only with path='triaxial'")
+        e = 0.0
+    steps = _integer("strain_steps", strain_steps, 1, 100000)
+    cfg = globals()["config"](config)
+    cb, bar = _progress(progress, None, "point")
+    try:
+        text = _core.compress(state, path, "xyz".index(axis), ps, bool(cycle), e, steps, bool(moduli), cfg, cb)
+    finally:
+        if bar is not None:
+            bar.close()
+    return Table.from_csv(text)

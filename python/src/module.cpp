@@ -1,0 +1,333 @@
+// packwave._core: the Python binding of the C++ library (pybind11). A thin
+// layer: every number comes from the same library calls as the CLI's
+// (apps/packwave/commands/*.cpp), every JSON document from report/reports.hpp;
+// the Python package (python/packwave/__init__.py) adds the argument checks,
+// the dict configuration and the progress bar.
+//
+// Long calls release the GIL; the progress callback takes it back, and a
+// Python exception raised there (KeyboardInterrupt from Ctrl-C included, read
+// with PyErr_CheckSignals) stops the run at the end of its current chunk, the
+// state whole, and is raised again once the C++ call has returned.
+#include <pybind11/eigen.h>
+#include <pybind11/functional.h>
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+#include <pybind11/stl/filesystem.h>
+
+#include <algorithm>
+#include <chrono>
+#include <memory>
+#include <optional>
+
+#include "config/config.hpp"
+#include "config/setup.hpp"
+#include "core/errors.hpp"
+#include "dynamics/contact_view.hpp"
+#include "io/packing_file.hpp"
+#include "io/path_table.hpp"
+#include "report/reports.hpp"
+
+namespace py = pybind11;
+using namespace packwave;
+
+namespace {
+
+/// A packing held by Python: the simulation, and where it came from.
+struct State {
+  std::shared_ptr<Simulation> sim;
+  std::string file;  ///< empty when made in memory
+  std::string format;
+};
+
+/// The Python exception of a callback, kept until the GIL-free call returns.
+struct PendingError {
+  std::optional<py::error_already_set> error;
+  /// Call `cb(info)` with the GIL; false (stop) when it raised or Ctrl-C came.
+  bool call(const py::object& cb, const std::function<py::dict()>& info) {
+    py::gil_scoped_acquire gil;
+    if (PyErr_CheckSignals() != 0) {
+      error.emplace();
+      return false;
+    }
+    if (cb.is_none()) return true;
+    try {
+      const py::object r = cb(info());
+      return r.is_none() || r.cast<bool>();
+    } catch (py::error_already_set& e) {
+      error.emplace(std::move(e));
+      return false;
+    }
+  }
+  void rethrow() {
+    if (error) {
+      py::error_already_set e = std::move(*error);
+      error.reset();
+      throw e;
+    }
+  }
+};
+
+py::object json_object(const Json& j) { return py::module_::import("json").attr("loads")(json_text(j)); }
+
+py::array_t<double> vec3_array(const std::vector<Vec3>& v) {
+  py::array_t<double> a({static_cast<py::ssize_t>(v.size()), py::ssize_t{3}});
+  auto m = a.mutable_unchecked<2>();
+  for (size_t i = 0; i < v.size(); ++i)
+    for (int k = 0; k < 3; ++k) m(static_cast<py::ssize_t>(i), k) = v[i][k];
+  return a;
+}
+
+template <class T>
+py::array_t<T> vector_array(const std::vector<T>& v) {
+  return py::array_t<T>(static_cast<py::ssize_t>(v.size()), v.data());
+}
+
+py::dict contacts_of(const Simulation& sim) {
+  const std::vector<ContactView> c = touching_contacts(sim);
+  const auto n = static_cast<py::ssize_t>(c.size());
+  py::array_t<std::int64_t> i(n), j(n);
+  py::array_t<double> branch({n, py::ssize_t{3}}), normal({n, py::ssize_t{3}}), ft({n, py::ssize_t{3}});
+  py::array_t<double> fn(n), fne(n), h(n), kn(n), kt(n);
+  py::array_t<bool> sliding(n);
+  auto I = i.mutable_unchecked<1>(), J = j.mutable_unchecked<1>();
+  auto B = branch.mutable_unchecked<2>(), N = normal.mutable_unchecked<2>(), FT = ft.mutable_unchecked<2>();
+  auto FN = fn.mutable_unchecked<1>(), FNE = fne.mutable_unchecked<1>(), H = h.mutable_unchecked<1>();
+  auto KN = kn.mutable_unchecked<1>(), KT = kt.mutable_unchecked<1>();
+  auto S = sliding.mutable_unchecked<1>();
+  for (py::ssize_t k = 0; k < n; ++k) {
+    const ContactView& v = c[static_cast<size_t>(k)];
+    I(k) = v.i, J(k) = v.j;
+    for (int d = 0; d < 3; ++d)
+      B(k, d) = v.branch[d], N(k, d) = v.normal[d], FT(k, d) = v.tangential_force[d];
+    FN(k) = v.normal_force, FNE(k) = v.normal_elastic, H(k) = v.overlap;
+    KN(k) = v.normal_stiffness, KT(k) = v.tangential_stiffness;
+    S(k) = v.sliding;
+  }
+  py::dict d;
+  d["i"] = i, d["j"] = j, d["branch"] = branch, d["normal"] = normal, d["normal_force"] = fn;
+  d["elastic_normal_force"] = fne, d["tangential_force"] = ft, d["overlap"] = h;
+  d["normal_stiffness"] = kn, d["tangential_stiffness"] = kt, d["sliding"] = sliding;
+  return d;
+}
+
+State load(const std::string& path, const Config& cfg, int threads) {
+  PackingFormat format;
+  Simulation sim = read_packing(path, cfg, threads, &format);
+  return {std::make_shared<Simulation>(std::move(sim)), path, format_name(format)};
+}
+
+py::tuple prepare(const std::string& protocol, const Config& cfg, const py::object& progress) {
+  const Protocol proto = parse_protocol(protocol);
+  const PreparationPlan plan = preparation_plan(cfg, proto);
+  auto sim = std::make_shared<Simulation>(make_gas_simulation(cfg, assembly_friction(plan)));
+  PendingError pending;
+  PreparationOutcome out;
+  double wall = 0.0;
+  {
+    py::gil_scoped_release release;
+    const PreparationProgress cb = [&](PreparationStage stage, const Simulation& s,
+                                       const EquilibriumResiduals& r) {
+      return pending.call(progress, [&] {
+        py::dict d;
+        d["stage"] = stage_name(stage);
+        d["step"] = s.step();
+        d["pressure"] = s.pressure();
+        d["phi"] = s.solid_fraction();
+        d["worst_residual"] = r.worst_ratio(plan.settings.compression.tolerances);
+        return d;
+      });
+    };
+    const auto t0 = std::chrono::steady_clock::now();
+    out = prepare_packing(*sim, plan, cb);
+    wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  }
+  pending.rethrow();
+  const Json j =
+      preparation_summary_json(*sim, packing_stats(*sim), out,
+                               {protocol, static_cast<long long>(cfg.preparation.seed),
+                                cfg.preparation.pressure, sim->step(), false, wall, plan.settings.time_step});
+  return py::make_tuple(State{sim, "", ""}, json_object(j));
+}
+
+py::object moduli(const State& st, const Config& cfg, const std::vector<Vec3>& directions, bool probe) {
+  const Simulation& sim = *st.sim;
+  const PackingStats s = packing_stats(sim);
+  Moduli m;
+  std::optional<LinearProbeResult> pr;
+  {
+    py::gil_scoped_release release;
+    m = compute_moduli(sim, stiffness_options(cfg));
+    if (probe && m.status == ModuliStatus::Ok) pr = linear_probe_moduli(sim, probe_params(cfg));
+  }
+  Json j = moduli_report_json(m, s, stiffness_options(cfg), direction_velocities(m, directions), pr);
+  if (!st.file.empty()) j["file"] = st.file;
+  return json_object(j);
+}
+
+py::object run(State& st, long steps, const std::optional<double>& pressure,
+               const std::optional<double>& strain_rate, const std::optional<double>& friction,
+               const Config& cfg, const py::object& progress) {
+  Simulation& sim = *st.sim;
+  if (friction) sim.set_friction(*friction, false);
+  CellControl control = sim.control();
+  control.law = cfg.cell.law;
+  if (pressure) control.drive = CellDrive::isotropic_pressure(*pressure);
+  if (strain_rate) {
+    control.drive.mode = {AxisControl::Strain, AxisControl::Strain, AxisControl::Strain};
+    control.drive.prescribed_rate = Mat3::Identity() * *strain_rate;
+  }
+  sim.set_control(control);
+  PendingError pending;
+  RunReport rep;
+  double wall = 0.0;
+  const long start = sim.step();
+  {
+    py::gil_scoped_release release;
+    RunObserver obs;
+    obs.interval = std::max<long>(1, std::min<long>(cfg.run.progress_interval, std::max(steps, 1L)));
+    obs.callback = [&](const Simulation& s) {
+      return pending.call(progress, [&] {
+        py::dict d;
+        d["step"] = s.step() - start;
+        d["steps"] = steps;
+        d["pressure"] = s.pressure();
+        d["phi"] = s.solid_fraction();
+        return d;
+      });
+    };
+    const auto t0 = std::chrono::steady_clock::now();
+    rep = sim.run(steps, &obs);
+    wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  }
+  pending.rethrow();
+  const double pss = double(rep.steps) * double(sim.grains().size()) / std::max(wall, 1e-12);
+  return json_object(
+      Json{{"steps", rep.steps},
+           {"wall_seconds", wall},
+           {"particle_steps_per_second", pss},
+           {"threads", sim.threads()},
+           {"pressure", sim.pressure()},
+           {"stress", json_matrix(sim.stress())},
+           {"phi", sim.solid_fraction()},
+           {"time_step", sim.integration().time_step},
+           {"status", rep.status == RunStatus::NumericalTrouble ? "numerical_trouble" : "completed"},
+           {"message", rep.message}});
+}
+
+/// A loading path as `packwave compress` follows it (apps/packwave/commands/compress.cpp),
+/// the state advanced in place; the path table's text (io/path_table.hpp).
+std::string compress(State& st, const std::string& path, int axis, const std::vector<double>& pressures,
+                     bool cycle, double axial_strain, int strain_steps, bool with_moduli, const Config& cfg,
+                     const py::object& progress) {
+  Simulation& sim = *st.sim;
+  const Loading loading = path == "oedometric" ? Loading::Oedometric
+                          : path == "triaxial" ? Loading::Triaxial
+                                               : Loading::Isotropic;
+  const std::vector<PathPoint> points =
+      loading == Loading::Triaxial ? triaxial_points(pressures.front(), axial_strain, strain_steps)
+                                   : path_points(pressures.empty() ? paper_pressures() : pressures, cycle);
+  if (sim.law().friction != cfg.contact.friction) sim.set_friction(cfg.contact.friction, true);
+  Vec3 l0 = cell_lengths(sim.cell());
+  const double r_min = *std::min_element(sim.grains().radius.begin(), sim.grains().radius.end());
+  std::vector<PathRow> rows;
+  PendingError pending;
+  {
+    py::gil_scoped_release release;
+    (void)follow_pressure_path(
+        sim, loading, axis, points, 0, l0, [&](double p) { return step_settings(cfg, r_min, p); },
+        [&](const Simulation& s, const PathResult& r) {
+          std::optional<Moduli> m;
+          if (with_moduli && r.outcome.equilibrium) m = compute_moduli(s, stiffness_options(cfg));
+          rows.push_back(path_row(r, s, m, l0, axis, ""));
+          return pending.call(progress, [&] {
+            py::dict d;
+            d["index"] = r.point.index;
+            d["points"] = points.size();
+            d["pressure"] = r.stats.pressure;
+            d["equilibrium"] = r.outcome.equilibrium;
+            return d;
+          });
+        },
+        [&](const Simulation&, const EquilibriumResiduals&) { return pending.call(py::none(), {}); });
+  }
+  pending.rethrow();
+  return format_path_table(rows);
+}
+
+}  // namespace
+
+PYBIND11_MODULE(_core, m) {
+  m.doc() = "packwave's C++ library (see the package packwave for the documented API)";
+  m.attr("__version__") = PACKWAVE_VERSION;
+  py::register_exception<InputError>(m, "InputError", PyExc_ValueError);
+
+  py::class_<Config>(m, "Config")
+      .def(py::init<>())
+      .def("to_toml", [](const Config& c) { return config_toml(c); })
+      .def_property_readonly("threads", [](const Config& c) { return c.run.threads; });
+  m.def("parse_config", &parse_config, py::arg("text"), py::arg("source"));
+  m.def(
+      "load_config", [](const std::string& p) { return load_config(p); }, py::arg("path"));
+  m.def("default_config_toml", &default_config_toml);
+
+  py::class_<State>(m, "State")
+      .def_property_readonly("grains", [](const State& s) { return s.sim->grains().size(); })
+      .def_property_readonly("positions",
+                             [](const State& s) {
+                               const Simulation& sim = *s.sim;
+                               std::vector<Vec3> r;
+                               r.reserve(sim.grains().size());
+                               for (const Vec3& red : sim.grains().reduced)
+                                 r.push_back(sim.cell().matrix() * red);
+                               return vec3_array(r);
+                             })
+      .def_property_readonly("reduced_positions",
+                             [](const State& s) { return vec3_array(s.sim->grains().reduced); })
+      .def_property_readonly("radii", [](const State& s) { return vector_array(s.sim->grains().radius); })
+      .def_property_readonly("masses", [](const State& s) { return vector_array(s.sim->grains().mass); })
+      .def_property_readonly("velocities",
+                             [](const State& s) { return vec3_array(s.sim->grains().velocity); })
+      .def_property_readonly("angular_velocities",
+                             [](const State& s) { return vec3_array(s.sim->grains().omega); })
+      .def_property_readonly("forces", [](const State& s) { return vec3_array(s.sim->grains().force); })
+      .def_property_readonly("torques", [](const State& s) { return vec3_array(s.sim->grains().torque); })
+      .def_property_readonly("cell", [](const State& s) { return Eigen::Matrix3d(s.sim->cell().matrix()); })
+      .def_property_readonly("stress", [](const State& s) { return Eigen::Matrix3d(s.sim->stress()); })
+      .def_property_readonly("velocity_gradient",
+                             [](const State& s) { return Eigen::Matrix3d(s.sim->velocity_gradient()); })
+      .def_property_readonly("pressure", [](const State& s) { return s.sim->pressure(); })
+      .def_property_readonly("phi", [](const State& s) { return s.sim->solid_fraction(); })
+      .def_property_readonly("step", [](const State& s) { return s.sim->step(); })
+      .def_property_readonly("time", [](const State& s) { return s.sim->time(); })
+      .def_property_readonly("friction", [](const State& s) { return s.sim->law().friction; })
+      .def_property_readonly("time_step", [](const State& s) { return s.sim->integration().time_step; })
+      .def_property_readonly("threads", [](const State& s) { return s.sim->threads(); })
+      .def_readonly("file", &State::file)
+      .def("set_threads", [](State& s, int t) { s.sim->set_threads(t); })
+      .def("contacts", [](const State& s) { return contacts_of(*s.sim); })
+      .def("info",
+           [](const State& s) {
+             Json o = packing_info_json(*s.sim, packing_stats(*s.sim));
+             if (!s.file.empty()) o["file"] = s.file, o["format"] = s.format;
+             return json_object(o);
+           })
+      .def("save",
+           [](const State& s, const std::string& path) {
+             check_output_path(path);
+             (void)output_format(path);
+             write_packing(path, *s.sim);
+           })
+      .def("copy", [](const State& s) {
+        return State{std::make_shared<Simulation>(*s.sim), s.file, s.format};
+      });
+
+  m.def("load", &load, py::arg("path"), py::arg("config"), py::arg("threads"));
+  m.def("prepare", &prepare, py::arg("protocol"), py::arg("config"), py::arg("progress"));
+  m.def("moduli", &moduli, py::arg("state"), py::arg("config"), py::arg("directions"), py::arg("probe"));
+  m.def("run", &run, py::arg("state"), py::arg("steps"), py::arg("pressure"), py::arg("strain_rate"),
+        py::arg("friction"), py::arg("config"), py::arg("progress"));
+  m.def("compress", &compress, py::arg("state"), py::arg("path"), py::arg("axis"), py::arg("pressures"),
+        py::arg("cycle"), py::arg("axial_strain"), py::arg("strain_steps"), py::arg("moduli"),
+        py::arg("config"), py::arg("progress"));
+}
