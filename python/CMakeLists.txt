@@ -1,7 +1,7 @@
 # packwave._core (pybind11) and the pure-Python package around it, laid out as
 # build/python/packwave/ so that PYTHONPATH=build/python imports it; under
 # scikit-build-core (pip install .) the same targets are installed into the wheel.
-pybind11_add_module(_core MODULE src/module.cpp)
+pybind11_add_module(_core MODULE NO_EXTRAS src/module.cpp)  # no LTO: the static libraries are not built for it
 target_link_libraries(_core PRIVATE packwave::packwave)
 target_compile_definitions(_core PRIVATE PACKWAVE_VERSION="${PROJECT_VERSION}")
 set_target_properties(_core PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/python/packwave)

@@ -324,18 +324,21 @@ def main():
     if oedometric:
         heading("Oedometric path: the axial velocity against the isotropic one")
         para("Each sample is loaded along z with fixed lateral cell lengths (study.pressures are axial stresses). "
-             "V_P_z and V_P_x are the Christoffel velocities of the full C along and across the axis; V_P is "
-             "the velocity of the isotropic projections B, G of the same C, at the mean stress p of the state.")
+             "V_P_z and V_P_x are the Christoffel velocities of the full C along and across the axis. "
+             "V_P iso. is the velocity of the same samples compressed isotropically (their reference path, "
+             "<sample>/isotropic), interpolated log-log at the mean stress p of the oedometric state; "
+             "V_P proj. is the velocity of the isotropic projections B, G of the oedometric state's own C.")
         rows = []
         for p in procs:
             for r in sorted((r for r in summary if r["procedure"] == p and r["branch"] == "loading"),
                             key=lambda r: num(r["target_pressure"])):
-                vz, vp = num(r["V_P_z_mean"]), num(r["V_P_mean"])
+                vz, vp, vi = num(r["V_P_z_mean"]), num(r["V_P_mean"]), num(r.get("V_P_iso_mean", ""))
                 rows.append([p, f"{num(r['sigma_zz_mean']):.3g}", f"{num(r['p_mean']):.3g}",
                              fmt_pm(num(r["K0_mean"]), num(r["K0_std"]), 3), f"{vz:.4g}", f"{num(r['V_P_x_mean']):.4g}",
-                             f"{vp:.4g}", f"{vz / vp:.3f}" if vp > 0 else ""])
+                             f"{vi:.4g}" if vi == vi else "(outside)", f"{vz / vi:.3f}" if vi == vi and vi > 0 else "",
+                             f"{vp:.4g}"])
         table_out(["proc.", "sigma_zz [Pa]", "p [Pa]", "K0", "V_P_z [m/s]", "V_P_x [m/s]", "V_P iso. [m/s]",
-                   "V_P_z / V_P"], rows)
+                   "V_P_z / V_P iso.", "V_P proj. [m/s]"], rows)
     heading("Figures")
     for title, path in figures:
         md.append(f"![{title}]({path})\n")

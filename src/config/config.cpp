@@ -300,7 +300,8 @@ std::vector<Field> make_schema() {
   s.push_back(bound(
       plain("study.path", ValueType::Choice,
             "loading path of every sample: isotropic (every axis at the pressure) or oedometric (the "
-            "axial stress along z at each of study.pressures, the lateral cell lengths fixed)",
+            "axial stress along z at each of study.pressures, the lateral cell lengths fixed; each sample "
+            "also follows the isotropic path, the reference of the report)",
             {"isotropic", "oedometric"}),
       [](auto& c) -> auto& { return c.study.path; }, &ConfigValue::text));
   s.push_back(boolean(

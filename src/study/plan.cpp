@@ -51,6 +51,7 @@ StudyPlan plan_study(const Config& cfg, const fs::path& output, const std::strin
       s.seed = cfg.study.first_seed + k;
       s.dir = plan.output / p / fmt::format("s{}", s.seed);
       s.reported = wants(cfg, p);
+      s.reference = s.reported && plan.path != "isotropic";
       if (std::string(p) == "C")
         for (size_t a = 0; a < plan.samples.size(); ++a)
           if (plan.samples[a].procedure == "A" && plan.samples[a].seed == s.seed)
@@ -73,18 +74,47 @@ bool sample_prepared(const StudySample& sample) {
   }
 }
 
-bool sample_path_done(const StudySample& sample, std::size_t points) {
-  const fs::path table = sample.dir / "path" / "path.csv";
+const char* stage_name(SampleStage stage) {
+  switch (stage) {
+    case SampleStage::Prepare:
+      return "preparation";
+    case SampleStage::Path:
+      return "compression path";
+    case SampleStage::Reference:
+      return "isotropic reference path";
+    case SampleStage::Done:
+      return "done";
+    case SampleStage::Failed:
+      break;
+  }
+  return "failed";
+}
+
+namespace {
+
+bool table_done(const fs::path& table, std::size_t points) {
   if (!fs::exists(table)) return false;
   const std::vector<PathRow> rows = read_path_table(table);
   return rows.size() == points &&
          std::all_of(rows.begin(), rows.end(), [](const PathRow& r) { return r.equilibrium; });
 }
 
+}  // namespace
+
+bool sample_path_done(const StudySample& sample, std::size_t points) {
+  return table_done(sample.dir / "path" / "path.csv", points);
+}
+
+bool sample_reference_done(const StudySample& sample, std::size_t points) {
+  return table_done(sample.dir / "isotropic" / "path.csv", points);
+}
+
 SampleStage stage_on_disk(const StudySample& sample, std::size_t points) {
   if (!sample_prepared(sample)) return SampleStage::Prepare;
   if (!sample.reported) return SampleStage::Done;
-  return sample_path_done(sample, points) ? SampleStage::Done : SampleStage::Path;
+  if (!sample_path_done(sample, points)) return SampleStage::Path;
+  return !sample.reference || sample_reference_done(sample, points) ? SampleStage::Done
+                                                                    : SampleStage::Reference;
 }
 
 std::vector<std::string> stage_arguments(const StudyPlan& plan, std::size_t k, SampleStage stage) {
@@ -108,20 +138,22 @@ std::vector<std::string> stage_arguments(const StudyPlan& plan, std::size_t k, S
                                              .string()});
     return args;
   }
+  const bool reference = stage == SampleStage::Reference;
   std::vector<std::string> args{
       "compress",    (s.dir / "prepare" / (std::string("state") + kStateExtension)).string(),
       "--pressures", join_pressures(plan.pressures),
-      "--output",    (s.dir / "path").string(),
+      "--output",    (s.dir / (reference ? "isotropic" : "path")).string(),
       "--config",    plan.config_copy.string(),
       "--threads",   std::to_string(plan.threads),
       "--resume"};
   if (plan.cycle) args.push_back("--cycle");
-  if (plan.path != "isotropic") args.insert(args.end(), {"--path", plan.path, "--axis", "z"});
+  if (plan.path != "isotropic" && !reference) args.insert(args.end(), {"--path", plan.path, "--axis", "z"});
   return args;
 }
 
 fs::path stage_log(const StudySample& sample, SampleStage stage) {
-  return sample.dir / (stage == SampleStage::Prepare ? "prepare.log" : "path.log");
+  if (stage == SampleStage::Prepare) return sample.dir / "prepare.log";
+  return sample.dir / (stage == SampleStage::Reference ? "isotropic.log" : "path.log");
 }
 
 double expected_core_seconds(const Config& cfg) {

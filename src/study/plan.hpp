@@ -6,7 +6,10 @@
 //   study.toml                  the effective configuration (children read it)
 //   <P>/s<seed>/prepare/        state.pwstate, summary.json (packwave prepare)
 //   <P>/s<seed>/path/           path.csv, one state per pressure (packwave compress)
-//   <P>/s<seed>/{prepare,path}.log
+//   <P>/s<seed>/isotropic/      along a non-isotropic study.path: the isotropic
+//                               path of the same sample at the same pressures,
+//                               the reference of the report's comparison
+//   <P>/s<seed>/{prepare,path,isotropic}.log
 //   table.csv, summary.csv, failures.csv, lab_data.csv, figures/*.png|svg,
 //   report.md, report.html
 #pragma once
@@ -25,9 +28,13 @@ struct StudySample {
   std::filesystem::path dir;  ///< DIR/<P>/s<seed>
   bool reported = true;       ///< false: an A state prepared only for the C of its seed (no path)
   long depends_on = -1;       ///< index of the sample whose state it starts from (C: its A), or -1
+  bool reference = false;     ///< also an isotropic reference path (study.path not isotropic)
 };
 
-enum class SampleStage { Prepare, Path, Done, Failed };
+/// Reference: the isotropic path of a sample of a non-isotropic study.
+enum class SampleStage { Prepare, Path, Reference, Done, Failed };
+/// "preparation", "compression path", "isotropic reference path".
+[[nodiscard]] const char* stage_name(SampleStage stage);
 
 struct StudyPlan {
   std::filesystem::path output;       ///< DIR, absolute
@@ -52,6 +59,8 @@ struct StudyPlan {
 /// equilibrium, a path whose table has every point, all in equilibrium.
 [[nodiscard]] bool sample_prepared(const StudySample& sample);
 [[nodiscard]] bool sample_path_done(const StudySample& sample, std::size_t points);
+/// The same for the isotropic reference path (DIR/<P>/s<seed>/isotropic).
+[[nodiscard]] bool sample_reference_done(const StudySample& sample, std::size_t points);
 /// The stage a sample has reached on disk.
 [[nodiscard]] SampleStage stage_on_disk(const StudySample& sample, std::size_t points);
 

@@ -16,6 +16,28 @@ namespace packwave {
 
 namespace fs = std::filesystem;
 
+namespace {
+double to_number(const std::string& s) { return parse_real(s).value_or(std::nan("")); }
+}  // namespace
+
+double isotropic_velocity_at(const std::vector<PathRow>& reference, double p) {
+  // Log-log interpolation of V_P(P) between the bracketing loading rows with
+  // moduli (V_P ~ P^(1/4 .. 1/3) over the paper's range, docs/physics.md
+  // section 8); NaN outside the reference's pressures.
+  std::vector<std::pair<double, double>> pts;
+  for (const PathRow& r : reference)
+    if (!r.unloading && r.equilibrium && r.has_moduli && r.moduli_status == "ok" && r.V_P > 0.0 &&
+        r.pressure > 0.0)
+      pts.emplace_back(r.pressure, r.V_P);
+  std::sort(pts.begin(), pts.end());
+  for (size_t k = 1; k < pts.size(); ++k)
+    if (p >= pts[k - 1].first && p <= pts[k].first) {
+      const double t = std::log(p / pts[k - 1].first) / std::log(pts[k].first / pts[k - 1].first);
+      return pts[k - 1].second * std::pow(pts[k].second / pts[k - 1].second, t);
+    }
+  return std::nan("");
+}
+
 CsvTable gather_table(const StudyPlan& plan) {
   CsvTable all;
   for (const StudySample& s : plan.samples) {
@@ -26,10 +48,16 @@ CsvTable gather_table(const StudyPlan& plan) {
     if (all.header.empty()) {
       all.header = {"procedure", "seed"};
       all.header.insert(all.header.end(), t.header.begin(), t.header.end());
+      all.header.push_back("V_P_iso");
     }
-    const size_t state = t.column("state");
+    const fs::path ref_table = s.dir / "isotropic" / "path.csv";
+    const std::vector<PathRow> reference =
+        s.reference && fs::exists(ref_table) ? read_path_table(ref_table) : std::vector<PathRow>{};
+    const size_t state = t.column("state"), p = t.column("p");
     for (auto row : t.rows) {
       row[state] = (fs::relative(s.dir, plan.output) / "path" / row[state]).string();
+      const double v = reference.empty() ? std::nan("") : isotropic_velocity_at(reference, to_number(row[p]));
+      row.push_back(std::isnan(v) ? std::string() : fmt::format("{:.9g}", v));
       row.insert(row.begin(), {s.procedure, std::to_string(s.seed)});
       all.rows.push_back(row);
     }
@@ -62,7 +90,8 @@ const std::vector<std::string>& summary_columns() {
                                           "V_P_x",
                                           "V_P_z",
                                           "V_S_x",
-                                          "V_S_z"};
+                                          "V_S_z",
+                                          "V_P_iso"};
   return c;
 }
 
@@ -90,8 +119,9 @@ CsvTable summarise(const CsvTable& table) {
       const size_t col = table.column(c);
       const bool modulus = std::find(moduli.begin(), moduli.end(), c) != moduli.end();
       std::vector<double> v;
-      for (const auto* r : rows)
-        if (!modulus || (*r)[status] == "ok") v.push_back(std::strtod((*r)[col].c_str(), nullptr));
+      for (const auto* r : rows)  // an empty field (a column the path has not) is no value
+        if ((!modulus || (*r)[status] == "ok") && !(*r)[col].empty())
+          v.push_back(std::strtod((*r)[col].c_str(), nullptr));
       double mean = 0.0, var = 0.0;
       for (double x : v) mean += x;
       if (!v.empty()) mean /= double(v.size());

@@ -9,13 +9,21 @@
 #include <vector>
 
 #include "io/csv_table.hpp"
+#include "io/path_table.hpp"
 #include "study/plan.hpp"
 
 namespace packwave {
 
 /// table.csv of the reported samples of `plan` that have a path table; the
-/// state column becomes a path relative to the study directory.
+/// state column becomes a path relative to the study directory. The last
+/// column, V_P_iso [m/s], is the V_P of the sample's isotropic reference path
+/// (a non-isotropic study.path) at the row's mean stress p, interpolated
+/// log-log between its loading rows; empty without a reference or outside it.
 [[nodiscard]] CsvTable gather_table(const StudyPlan& plan);
+
+/// V_P [m/s] of an isotropic path table's loading rows at pressure p [Pa],
+/// log-log interpolated; NaN outside their pressures.
+[[nodiscard]] double isotropic_velocity_at(const std::vector<PathRow>& reference, double p);
 
 /// The columns summarised by summarise() (each gives <name>_mean and <name>_std).
 [[nodiscard]] const std::vector<std::string>& summary_columns();

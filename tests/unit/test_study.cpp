@@ -1,6 +1,7 @@
 // The plan and the tables of a study (study/plan.hpp, study/tables.hpp).
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 
 #include "core/errors.hpp"
@@ -109,4 +110,38 @@ TEST(StudyPlan, OedometricStudiesPassTheirPath) {
   EXPECT_EQ(*(at + 1), "oedometric");
   const auto prep = stage_arguments(plan, 0, SampleStage::Prepare);
   EXPECT_EQ(std::find(prep.begin(), prep.end(), "--path"), prep.end());  // the preparation is the same
+  // The isotropic reference of the same sample: no --path, its own directory and log.
+  ASSERT_TRUE(plan.samples[0].reference);
+  const auto ref = stage_arguments(plan, 0, SampleStage::Reference);
+  EXPECT_EQ(std::find(ref.begin(), ref.end(), "--path"), ref.end());
+  const auto out = std::find(ref.begin(), ref.end(), "--output");
+  ASSERT_NE(out, ref.end());
+  EXPECT_EQ(*(out + 1), (plan.samples[0].dir / "isotropic").string());
+  EXPECT_EQ(stage_log(plan.samples[0], SampleStage::Reference), plan.samples[0].dir / "isotropic.log");
+  Config iso = cfg;
+  iso.study.path = "isotropic";
+  EXPECT_FALSE(plan_study(iso, "/tmp/s", "test").samples[0].reference);
+}
+
+TEST(StudyTables, IsotropicReferenceVelocityIsInterpolatedLogLog) {
+  // V_P = c P^(1/4) at 1e4 and 1e5 Pa: log-log interpolation is exact for a
+  // power law, so at 3e4 Pa it gives c (3e4)^(1/4) to rounding; unloading rows
+  // and rows without moduli are not used; outside the pressures: NaN.
+  const double c = 60.0;
+  auto row = [&](double p, bool unloading, bool moduli) {
+    PathRow r;
+    r.pressure = p;
+    r.unloading = unloading;
+    r.equilibrium = true;
+    r.has_moduli = moduli;
+    r.moduli_status = moduli ? "ok" : "skipped";
+    r.V_P = c * std::pow(p, 0.25) * (unloading ? 2.0 : 1.0);
+    return r;
+  };
+  const std::vector<PathRow> ref{row(1e4, false, true), row(1e5, false, true), row(3e4, true, true),
+                                 row(5e4, false, false)};
+  EXPECT_NEAR(isotropic_velocity_at(ref, 3e4), c * std::pow(3e4, 0.25), 1e-12 * c * std::pow(3e4, 0.25));
+  EXPECT_DOUBLE_EQ(isotropic_velocity_at(ref, 1e4), c * std::pow(1e4, 0.25));
+  EXPECT_TRUE(std::isnan(isotropic_velocity_at(ref, 2e5)));
+  EXPECT_TRUE(std::isnan(isotropic_velocity_at(ref, 5e3)));
 }

@@ -136,8 +136,7 @@ ScheduleResult run_schedule(const StudyPlan& plan, std::vector<std::unique_ptr<S
       slots[s]->start(args, log.string());
       running[s] = k;
       say(fmt::format("[{}] {} s{}: {} started on {} (log {})", now_text(), sm.procedure, sm.seed,
-                      stage[k] == SampleStage::Prepare ? "preparation" : "compression path",
-                      slots[s]->where(), log.string()));
+                      stage_name(stage[k]), slots[s]->where(), log.string()));
     }
     if (std::all_of(running.begin(), running.end(), [](long r) { return r < 0; })) break;
     bool progressed = false;
@@ -154,8 +153,8 @@ ScheduleResult run_schedule(const StudyPlan& plan, std::vector<std::unique_ptr<S
       const SampleStage now = stage_on_disk(sm, plan.points);
       if (*rc == 0 && now != was) {
         stage[k] = now;
-        say(fmt::format("[{}] {} s{}: {} ({:.0f} s into the study)", now_text(), sm.procedure, sm.seed,
-                        was == SampleStage::Prepare ? "prepared" : "compression path done", t));
+        say(fmt::format("[{}] {} s{}: {} done ({:.0f} s into the study)", now_text(), sm.procedure, sm.seed,
+                        stage_name(was), t));
       } else {
         stage[k] = SampleStage::Failed;
         const fs::path log = stage_log(sm, was);
@@ -164,9 +163,7 @@ ScheduleResult run_schedule(const StudyPlan& plan, std::vector<std::unique_ptr<S
                                     "its directory is in use by another packwave process, or could not "
                                     "be written (see {})",
                                     log.string())
-                              : fmt::format("{} exited with {} (see {})",
-                                            was == SampleStage::Prepare ? "preparation" : "compression path",
-                                            *rc, log.string());
+                              : fmt::format("{} exited with {} (see {})", stage_name(was), *rc, log.string());
         say(fmt::format("[{}] {} s{}: FAILED: {}", now_text(), sm.procedure, sm.seed, out.failures[k]));
       }
     }
