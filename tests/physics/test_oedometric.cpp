@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "analysis/packing_stats.hpp"
 #include "config/setup.hpp"
 #include "elasticity/stiffness.hpp"
 #include "protocols/pressure_path.hpp"
@@ -84,4 +85,63 @@ TEST(Oedometric, LatticeStiffnessIsC33) {
   std::printf("oedometric slope %.6g Pa, C33 %.6g Pa (relative difference %.2e)\n", slope,
               mod.stiffness(2, 2), slope / mod.stiffness(2, 2) - 1.0);
   EXPECT_NEAR(slope, mod.stiffness(2, 2), 1e-2 * mod.stiffness(2, 2));
+}
+
+namespace {
+
+/// The FCC lattice with friction `mu`, loaded oedometrically to 1.1 of its
+/// stress and back; the relative change of its axial length over the cycle,
+/// in units of the cycle's strain amplitude, and the stress error.
+struct CycleReturn {
+  double length_error = 0.0;  ///< |l_end - l_start| / (l_start * amplitude)
+  double bound = 0.0;         ///< 2e-4 sigma / C33 in units of the amplitude
+  double stress_error = 0.0;  ///< |sigma_end - sigma_start| / sigma [-]
+};
+
+CycleReturn oedometric_cycle(double mu) {
+  const Material m = test::glass();
+  Simulation sim = test::fcc_lattice(m, test::law_of(m, mu, 0.98), 3, 1e-3 * m.diameter, 1e-9);
+  const double p0 = sim.stress()(2, 2);
+  const Mat3 h0 = sim.cell().matrix();
+  const Moduli mod = compute_moduli(sim, StiffnessOptions{});
+  EXPECT_EQ(mod.status, ModuliStatus::Ok) << mod.message;
+  EXPECT_TRUE(oedometric_step(sim, p0).equilibrium);  // the start, at the tolerance of the path
+  const double lz0 = sim.cell().matrix()(2, 2);
+  const double sigma0 = sim.stress()(2, 2);
+  double top = lz0;
+  for (double target : {1.1 * p0, p0}) {
+    EXPECT_TRUE(oedometric_step(sim, target).equilibrium) << target;
+    EXPECT_EQ(packing_stats(sim).sliding_fraction, 0.0) << target;
+    if (target > p0) top = sim.cell().matrix()(2, 2);
+  }
+  EXPECT_EQ(sim.cell().matrix().col(0), h0.col(0));
+  EXPECT_EQ(sim.cell().matrix().col(1), h0.col(1));
+  const double amplitude = (lz0 - top) / lz0;
+  return {std::abs(sim.cell().matrix()(2, 2) - lz0) / lz0 / amplitude,
+          2e-4 * p0 / mod.stiffness(2, 2) / amplitude, std::abs(sim.stress()(2, 2) - sigma0) / p0};
+}
+
+}  // namespace
+
+TEST(Oedometric, UnloadingReloadingCycleReturnsWhereNoContactSlid) {
+  // No contact reaches the Coulomb bound on this cycle (the tangential
+  // increments stay below 0.1 F_N against mu = 0.3), so the sample returns to
+  // its starting cell. Both ends are within the equilibrium tolerance (1e-4 of
+  // the stress) of the same target, so their strains differ by at most
+  // 2e-4 sigma / C33 (0.11 % of the cycle's amplitude here; measured 0.035 %) when the law is
+  // path-independent: the frictionless lattice (normal Hertz forces only).
+  const CycleReturn normal = oedometric_cycle(0.0);
+  std::printf("mu = 0: returned within %.3g of the amplitude (bound %.3g)\n", normal.length_error,
+              normal.bound);
+  EXPECT_LT(normal.length_error, normal.bound);
+  EXPECT_LT(normal.stress_error, 2e-4);
+  // With friction, the incremental tangential law (dF_T = K_T(F_N) dU_T, its
+  // stiffness following F_N, docs/physics.md section 2) is not exactly
+  // path-independent even without sliding (Elata & Berryman 1996): the cycle
+  // returns to the stress, and to the length within a small hysteresis,
+  // measured 0.41 % of the amplitude; bound 2 %.
+  const CycleReturn frictional = oedometric_cycle(0.3);
+  std::printf("mu = 0.3: returned within %.3g of the amplitude\n", frictional.length_error);
+  EXPECT_LT(frictional.length_error, 2e-2);
+  EXPECT_LT(frictional.stress_error, 2e-4);
 }
