@@ -22,6 +22,8 @@ from __future__ import annotations
 
 import math
 import os
+import shutil
+import subprocess
 from typing import Any, Callable, Dict, Iterable, List, Optional, Sequence, Tuple, Union
 
 import numpy as np
@@ -31,7 +33,7 @@ from ._core import InputError, State
 from ._table import Table
 
 __version__: str = _core.__version__
-__all__ = ["InputError", "State", "Table", "load", "prepare", "moduli", "run", "compress", "config"]
+__all__ = ["InputError", "State", "Table", "load", "prepare", "moduli", "run", "compress", "study", "config"]
 
 ConfigLike = Union[None, str, "os.PathLike[str]", Dict[str, Dict[str, Any]], "_core.Config"]
 Progress = Union[None, bool, Callable[[Dict[str, Any]], Optional[bool]]]
@@ -335,3 +337,71 @@ def compress(
         if bar is not None:
             bar.close()
     return Table.from_csv(text)
+
+
+def _cli() -> str:
+    """The packwave command beside this package: $PACKWAVE_CLI, the build tree's
+    (build/packwave for build/python/packwave), or the one on PATH (pip install)."""
+    env = os.environ.get("PACKWAVE_CLI")
+    if env:
+        return env
+    here = os.path.dirname(os.path.abspath(__file__))
+    tree = os.path.join(os.path.dirname(os.path.dirname(here)), "packwave")
+    if os.path.isfile(tree) and os.access(tree, os.X_OK):
+        return tree
+    found = shutil.which("packwave")
+    if found is None:
+        raise InputError("study: no packwave command found (set PACKWAVE_CLI, or pip install . for the command)")
+    return found
+
+
+def study(
+    config: Union[str, "os.PathLike[str]", Dict[str, Dict[str, Any]]],
+    output: Union[str, "os.PathLike[str]"],
+    parallel: Optional[int] = None,
+    threads: Optional[int] = None,
+    quiet: bool = True,
+) -> Dict[str, Any]:
+    """Run a study (``packwave study CONFIG --output DIR``) and return its tables.
+
+    A study is many independent samples, each a child process of the packwave
+    command (the scheduler runs them ``parallel`` at a time, longest first,
+    resumable: run it again on the same ``output`` to finish an interrupted
+    study), so this runs the command rather than the library in this process.
+    ``config``: a TOML file with a [study] section, or a dict of sections
+    (written to ``output/study_input.toml``). Returns ``{"table": Table of
+    table.csv, "summary": Table of summary.csv, "report": path of report.md
+    or None, "returncode": ...}``; InputError (exit 2) with the CLI's message.
+    """
+    out = os.fspath(output)
+    if isinstance(config, dict):
+        globals()["config"](config)  # validated here, with the key in the message
+        os.makedirs(out, exist_ok=True)
+        path = os.path.join(out, "study_input.toml")
+        with open(path, "w") as f:
+            for section, keys in config.items():
+                f.write(f"[{section}]\n")
+                for k, v in keys.items():
+                    f.write(f"{k} = {_toml_value(section + '.' + k, v)}\n")
+    else:
+        path = os.fspath(config)
+        if not os.path.isfile(path):
+            raise InputError(f"config: expects an existing TOML file, got '{path}'")
+    args = [_cli(), "study", path, "--output", out]
+    if parallel is not None:
+        args += ["--parallel", str(_integer("parallel", parallel, 1, 4096))]
+    if threads is not None:
+        args += ["--threads", str(_integer("threads", threads, 1, 4096))]
+    r = subprocess.run(args, capture_output=quiet, text=True)
+    if r.returncode == 2:
+        raise InputError((r.stderr or "").strip().removeprefix("packwave: ") or "study: bad input")
+    result: Dict[str, Any] = {"returncode": r.returncode, "report": None}
+    for name in ("table", "summary"):
+        f = os.path.join(out, name + ".csv")
+        result[name] = Table.read(f) if os.path.isfile(f) else None
+    md = os.path.join(out, "report.md")
+    if os.path.isfile(md):
+        result["report"] = md
+    if r.returncode not in (0, 1):
+        raise RuntimeError(f"packwave study exited with {r.returncode}: {(r.stderr or '').strip()[-500:]}")
+    return result

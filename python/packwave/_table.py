@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import csv
 import io
-from typing import Any, Dict, Iterator, List
+from typing import Any, Dict, Iterator, List, Sequence
 
 import numpy as np
 
@@ -26,21 +26,32 @@ class Table:
         self.columns = columns
 
     @classmethod
-    def from_csv(cls, text: str) -> "Table":
+    def from_csv(cls, text: str, drop: Sequence[str] = ("state",)) -> "Table":
+        """Columns of a CSV text: float64 where every field is a number (empty: NaN),
+        bool where every field is true or false, str otherwise; `drop` left out."""
         rows = list(csv.reader(io.StringIO(text)))
         header, data = rows[0], rows[1:]
         cols: Dict[str, np.ndarray] = {}
         for k, name in enumerate(header):
+            if name in drop:
+                continue
             values = [r[k] for r in data]
-            if name == "state":
-                continue  # in-memory paths write no state files
-            if name in _TEXT:
-                cols[name] = np.array(values, dtype=str)
-            elif name in _BOOL:
+            if name in _BOOL or (values and all(v in ("true", "false") for v in values)):
                 cols[name] = np.array([v == "true" for v in values], dtype=bool)
+            elif name in _TEXT:
+                cols[name] = np.array(values, dtype=str)
             else:
-                cols[name] = np.array([float(v) if v != "" else np.nan for v in values], dtype=np.float64)
+                try:
+                    cols[name] = np.array([float(v) if v != "" else np.nan for v in values], dtype=np.float64)
+                except ValueError:
+                    cols[name] = np.array(values, dtype=str)
         return cls(cols)
+
+    @classmethod
+    def read(cls, path: str, drop: Sequence[str] = ()) -> "Table":
+        """A CSV file of packwave (path.csv, table.csv, summary.csv) as a Table."""
+        with open(path) as f:
+            return cls.from_csv(f.read(), drop)
 
     def __getitem__(self, name: str) -> np.ndarray:
         return self.columns[name]

@@ -210,3 +210,17 @@ def test_a_run_continues_as_the_cli_run(d300, tmp_path):
     state.save(str(tmp_path / "py.pwstate"))
     cli("run", path, "--steps", "300", "--pressure", "2e4", "--output", str(tmp_path / "cli.pwstate"))
     assert (tmp_path / "py.pwstate").read_bytes() == (tmp_path / "cli.pwstate").read_bytes()
+
+
+def test_study_from_a_dict_gives_the_tables(tmp_path):
+    cfg = {"preparation": {"grains": 60}, "study": {"procedures": ["D"], "samples": 2, "pressures": [1e4, 1e5]}}
+    r = packwave.study(cfg, tmp_path / "s", parallel=2)
+    assert r["returncode"] == 0 and r["report"] is not None
+    summary, table = r["summary"], r["table"]
+    assert list(table["procedure"]) == ["D"] * 4 and sorted(set(table["seed"])) == [1.0, 2.0]
+    # summary.csv's mean is the mean of the samples' rows (study/tables.cpp), 9 digits.
+    for k, p in enumerate([1e4, 1e5]):
+        rows = table["target_pressure"] == p
+        assert summary["V_P_mean"][k] == pytest.approx(table["V_P"][rows].mean(), rel=1e-8)
+    with pytest.raises(packwave.InputError, match="study.pressures"):
+        packwave.study({"study": {"pressures": [1e5, 1e4]}}, tmp_path / "bad")
