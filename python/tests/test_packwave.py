@@ -224,3 +224,35 @@ def test_study_from_a_dict_gives_the_tables(tmp_path):
         assert summary["V_P_mean"][k] == pytest.approx(table["V_P"][rows].mean(), rel=1e-8)
     with pytest.raises(packwave.InputError, match="study.pressures"):
         packwave.study({"study": {"pressures": [1e5, 1e4]}}, tmp_path / "bad")
+
+
+def test_ctrl_c_stops_a_run_cleanly(d300, tmp_path):
+    """A real SIGINT (Ctrl-C) during a long run: KeyboardInterrupt in Python, the state whole."""
+    import signal
+    import sys
+    import time
+
+    _, _, d = d300
+    out = tmp_path / "interrupted.pwstate"
+    script = f"""
+import sys, packwave
+state = packwave.load({str(d / "cli" / "state.pwstate")!r})
+start = state.step
+print("ready", flush=True)
+try:
+    packwave.run(state, steps=10**8, pressure=1e4)
+    print("finished")
+except KeyboardInterrupt:
+    state.save({str(out)!r})
+    print("interrupted", state.step - start, flush=True)
+"""
+    p = subprocess.Popen([sys.executable, "-c", script], stdout=subprocess.PIPE, text=True, env=os.environ)
+    assert p.stdout.readline().strip() == "ready"
+    time.sleep(1.0)
+    p.send_signal(signal.SIGINT)
+    line = p.communicate(timeout=60)[0].strip()
+    assert p.returncode == 0
+    assert line.startswith("interrupted"), line
+    steps = int(line.split()[1])
+    assert 0 < steps < 10**8
+    assert cli_json("info", str(out))["grains"] == 300
