@@ -3,12 +3,16 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <chrono>
+#include <cmath>
 #include <map>
 
+#include "config/setup.hpp"
 #include "core/errors.hpp"
 #include "io/json.hpp"
 #include "io/path_table.hpp"
 #include "io/state_file.hpp"
+#include "protocols/granular_gas.hpp"
 
 namespace packwave {
 
@@ -156,15 +160,77 @@ fs::path stage_log(const StudySample& sample, SampleStage stage) {
   return sample.dir / (stage == SampleStage::Reference ? "isotropic.log" : "path.log");
 }
 
-double expected_core_seconds(const Config& cfg) {
-  const std::map<std::string, double> steps{{"A", 2.0e6}, {"B", 4.0e5}, {"C", 5.5e5}, {"D", 1.6e5}};
+double expected_preparation_steps(const std::string& procedure, double grains) {
+  // Measured (December 2026, seeds 1 and 3, this machine): A 386 600 steps at
+  // 500 grains, 467 200 at 1000, 1 378 600 at 4000 (0.52-1.38 million over
+  // seeds 1-5, the issue 18 log); C after its A 220 000 (500), 450 000 (4000);
+  // B 171 400, 244 000; D 129 600-145 200 from 200 to 4000 grains.
+  static const std::map<std::string, std::pair<double, double>> model{
+      {"A", {9.0e5, 0.45}}, {"C", {5.0e5, 0.34}}, {"B", {2.3e5, 0.17}}, {"D", {1.7e5, 0.05}}};
+  const auto& [s4000, alpha] = model.at(procedure);
+  return s4000 * std::pow(grains / 4000.0, alpha);
+}
+
+namespace {
+
+/// The seconds of one sample of `procedure` (its preparation, then its path
+/// and moduli when `reported`), at `rate`.
+double sample_seconds(const Config& cfg, const std::string& procedure, bool reported, double rate) {
   const double n = static_cast<double>(cfg.preparation.grains);
-  const double path_steps =
-      1.5e4 * static_cast<double>(cfg.study.pressures.size()) * (cfg.study.cycle ? 2 : 1);
+  const double points =
+      static_cast<double>(cfg.study.pressures.size()) * (cfg.study.cycle ? 2.0 : 1.0) *
+      (cfg.study.path == "isotropic" ? 1.0 : 2.0);  // the isotropic reference of an oedometric study
+  double steps = expected_preparation_steps(procedure, n), seconds = 0.0;
+  if (reported) {
+    // Per point: 8e3 steps at 4000 grains, 2e3 at 500 (the path tables of
+    // December 2026); the moduli 1.5 s at 4000, 0.08 s at 500, at 1e7 steps/s.
+    steps += 8e3 * std::pow(n / 4000.0, 0.67) * points;
+    seconds += 1.5 * std::pow(n / 4000.0, 1.4) * (1e7 / rate) * points;
+  }
+  return steps * n / rate + seconds;
+}
+
+}  // namespace
+
+double expected_core_seconds(const Config& cfg, double rate) {
   double total = 0.0;
-  for (const auto& p : cfg.study.procedures) total += steps.at(p) + path_steps;
-  if (!wants(cfg, "A") && wants(cfg, "C")) total += steps.at("A");
-  return total * n * static_cast<double>(cfg.study.samples) / 5e6;
+  for (const auto& p : cfg.study.procedures) total += sample_seconds(cfg, p, true, rate);
+  if (!wants(cfg, "A") && wants(cfg, "C")) total += sample_seconds(cfg, "A", false, rate);
+  return total * static_cast<double>(cfg.study.samples);
+}
+
+double expected_chain_seconds(const Config& cfg, double rate) {
+  double longest = 0.0;
+  for (const auto& p : cfg.study.procedures) longest = std::max(longest, sample_seconds(cfg, p, true, rate));
+  if (wants(cfg, "C"))
+    longest = std::max(
+        longest, sample_seconds(cfg, "A", wants(cfg, "A"), rate) + sample_seconds(cfg, "C", true, rate));
+  return longest;
+}
+
+double measure_rate(const Config& cfg, double seconds) {
+  GasParams gp;
+  gp.grains = static_cast<Index>(std::min<std::int64_t>(cfg.preparation.grains, 4000));
+  gp.seed = static_cast<std::uint64_t>(cfg.preparation.seed);
+  gp.polydispersity = cfg.preparation.polydispersity;
+  GranularGas gas = make_granular_gas(cfg.material, gp);
+  const PeriodicCell cell(gas.cell.matrix() * std::cbrt(gp.solid_fraction / 0.62));
+  HertzMindlinParams law = cfg.contact_law();
+  law.friction = 0.3;
+  const double r_min = *std::min_element(gas.radii.begin(), gas.radii.end());
+  IntegrationParams ip = integration_for(cfg, r_min, 1e5);
+  ip.time_step *= 1e-3;  // the squeezed gas overlaps far more than a packing: keep it still
+  Simulation sim(cfg.material, law, cell, Grains::make(cfg.material, gas.radii, gas.reduced), ip,
+                 CellControl{}, 1);
+  (void)sim.run(20);  // warm-up: the list, the contacts, the caches
+  long steps = 0;
+  const auto t0 = std::chrono::steady_clock::now();
+  double wall = 0.0;
+  while (wall < seconds) {
+    steps += sim.run(50).steps;
+    wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  }
+  return double(steps) * double(gp.grains) / wall;
 }
 
 }  // namespace packwave

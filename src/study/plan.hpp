@@ -72,9 +72,27 @@ struct StudyPlan {
 /// The log file of that child.
 [[nodiscard]] std::filesystem::path stage_log(const StudySample& sample, SampleStage stage);
 
-/// Rough cost of the study, from the steps measured at N = 4000
-/// (docs/results.md) and a throughput of 5e6 particle-steps per second per
-/// core [core-seconds].
-[[nodiscard]] double expected_core_seconds(const Config& config);
+/// The steps a sample of `procedure` takes to equilibrium at N grains
+/// (C: after its A state), s_4000 (N / 4000)^alpha with the values measured on
+/// this project's machine (docs/performance.md, "Cost of a study"):
+/// A 9.0e5, 0.45; C 5.0e5, 0.34; B 2.3e5, 0.17; D 1.7e5, 0.05.
+[[nodiscard]] double expected_preparation_steps(const std::string& procedure, double grains);
+
+/// The cost of the study [core-seconds] at `rate` particle-steps per second
+/// per core (measure_rate): the preparations, 8e3 (N / 4000)^0.67 steps per
+/// point of each path (and of the isotropic reference of an oedometric study),
+/// and the moduli of each point, 1.5 (N / 4000)^1.4 s at 1e7 particle-steps/s,
+/// scaled by the rate.
+[[nodiscard]] double expected_core_seconds(const Config& config, double rate);
+
+/// The longest chain of one seed [seconds]: its A state then its C, with
+/// their paths (C waits for its A), or the longest single sample.
+[[nodiscard]] double expected_chain_seconds(const Config& config, double rate);
+
+/// This machine's speed [particle-steps per second per core] on the dynamics
+/// of a dense random packing of min(N, 4000) grains (a gas of the study's
+/// seed squeezed to Phi = 0.62, mu = 0.3, the time step of 100 kPa), timed over
+/// about `seconds` on one thread after a warm-up.
+[[nodiscard]] double measure_rate(const Config& config, double seconds = 0.3);
 
 }  // namespace packwave

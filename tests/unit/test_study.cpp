@@ -145,3 +145,38 @@ TEST(StudyTables, IsotropicReferenceVelocityIsInterpolatedLogLog) {
   EXPECT_TRUE(std::isnan(isotropic_velocity_at(ref, 2e5)));
   EXPECT_TRUE(std::isnan(isotropic_velocity_at(ref, 5e3)));
 }
+
+TEST(StudyPlan, ExpectedCostFollowsTheStepModel) {
+  // The model of plan.hpp: linear in the samples, inverse in the rate (but
+  // the moduli, also scaled by the rate), the A of a C counted when A is not
+  // studied, twice the path points for an oedometric study.
+  Config cfg;
+  cfg.preparation.grains = 4000;
+  cfg.study.procedures = {"D"};
+  cfg.study.samples = 1;
+  cfg.study.pressures = {1e4, 1e5};
+  EXPECT_DOUBLE_EQ(expected_preparation_steps("A", 4000), 9.0e5);
+  EXPECT_NEAR(expected_preparation_steps("A", 500), 9.0e5 * std::pow(0.125, 0.45), 1e-6);
+  const double rate = 1e7;
+  const double d = expected_core_seconds(cfg, rate);
+  // D at 4000: 1.7e5 steps + 2 points x 8e3, at 4000 grains, over 1e7; moduli 2 x 1.5 s.
+  EXPECT_NEAR(d, (1.7e5 + 1.6e4) * 4000 / rate + 3.0, 1e-9);
+  EXPECT_NEAR(expected_core_seconds(cfg, 2 * rate), d / 2, 1e-9);
+  cfg.study.samples = 3;
+  EXPECT_NEAR(expected_core_seconds(cfg, rate), 3 * d, 1e-9);
+  cfg.study.samples = 1;
+  cfg.study.procedures = {"C"};
+  EXPECT_NEAR(expected_core_seconds(cfg, rate), (5.0e5 + 9.0e5 + 1.6e4) * 4000 / rate + 3.0, 1e-9);
+  EXPECT_NEAR(expected_chain_seconds(cfg, rate), expected_core_seconds(cfg, rate), 1e-9);
+  cfg.study.procedures = {"D"};
+  cfg.study.path = "oedometric";
+  EXPECT_NEAR(expected_core_seconds(cfg, rate), (1.7e5 + 3.2e4) * 4000 / rate + 6.0, 1e-9);
+}
+
+TEST(StudyPlan, MeasuredRateIsPositiveAndFinite) {
+  Config cfg;
+  cfg.preparation.grains = 300;
+  const double r = measure_rate(cfg, 0.05);
+  EXPECT_TRUE(std::isfinite(r));
+  EXPECT_GT(r, 1e4);  // particle-steps/s: any machine that runs the tests is above this
+}

@@ -78,6 +78,13 @@ void check_same_study(const fs::path& copy, const std::string& effective) {
                     copy.string()));
 }
 
+/// "42 s", "3.5 min", "1.2 h" (`prefix` before the unit: "core-").
+std::string duration_text(double seconds, const std::string& prefix) {
+  if (seconds < 120.0) return fmt::format("{:.0f} {}s", seconds, prefix);
+  if (seconds < 7200.0) return fmt::format("{:.1f} {}min", seconds / 60.0, prefix);
+  return fmt::format("{:.1f} {}h", seconds / 3600.0, prefix);
+}
+
 struct StudyCommand : Command {
   std::string file, output;
   int parallel = 0;
@@ -150,14 +157,17 @@ struct StudyCommand : Command {
       fmt::print(
           "study: over {} MPI rank(s): {}; rank 0 plans, runs one sample at a time and writes the tables\n",
           mpi->size, describe_ranks(*mpi));
-    const double cost = expected_core_seconds(cfg);
+    const double rate = measure_rate(cfg);
+    const double cost = expected_core_seconds(cfg, rate);
     fmt::print("study: procedures {}, {} sample(s) each, {} grains, {} pressures{} -> {}\n",
                fmt::join(cfg.study.procedures, ","), cfg.study.samples, cfg.preparation.grains,
                plan.pressures.size(), plan.cycle ? " and back" : "", plan.output.string());
+    // The wall time: the work over the workers, or the longest chain (an A then its C).
+    const double wall = std::max(cost / workers, expected_chain_seconds(cfg, rate));
     fmt::print(
-        "study: expected cost about {:.2g} core-hours, {:.2g} h on {} worker(s) (rough: steps measured at "
-        "N = 4000, 5e6 particle-steps/s per core)\n",
-        cost / 3600.0, cost / 3600.0 / workers, workers);
+        "study: expected cost about {}, {} on {} worker(s) ({:.3g} particle-steps/s per core measured on "
+        "this machine; steps to equilibrium of docs/performance.md)\n",
+        duration_text(cost, "core-"), duration_text(wall, ""), workers, rate);
     std::fflush(stdout);
     std::signal(SIGTERM, on_stop_signal);
     std::signal(SIGINT, on_stop_signal);
