@@ -12,7 +12,7 @@ namespace packwave::cli {
 
 Config load_common(const Common& c) {
   Config cfg = c.config_path.empty() ? Config{} : load_config(c.config_path);
-  if (c.threads > 0) cfg.run.threads = c.threads;
+  if (c.threads >= 0) cfg.run.threads = c.threads;
   return cfg;
 }
 
@@ -27,14 +27,6 @@ std::vector<std::unique_ptr<Command>> all_commands() {
   c.push_back(make_study_command());
   c.push_back(make_convert_command());
   return c;
-}
-
-void add_common(CLI::App* app, Common& c, bool with_json) {
-  app->add_option("--config", c.config_path, "TOML configuration file (see 'packwave config --defaults')")
-      ->check(existing_file());
-  app->add_option("--threads", c.threads, "OpenMP threads (default: run.threads of the configuration)")
-      ->check(integer_in(1, 1024));
-  if (with_json) app->add_flag("--json", c.json, "print machine-readable JSON");
 }
 
 namespace {
@@ -108,6 +100,28 @@ CLI::Validator existing_file() {
         return {};
       },
       "FILE", "");
+}
+
+void add_common(CLI::App* app, Common& c, bool with_json) {
+  app->add_option("--config", c.config_path, "TOML configuration file (see 'packwave config --defaults')")
+      ->check(existing_file());
+  app->add_option(
+         "--threads", c.threads,
+         "OpenMP threads, or auto: one per 2000 grains up to the processors (default: run.threads of "
+         "the configuration, auto)")
+      ->transform(CLI::Validator(
+          [](std::string& s) {
+            if (s == "auto") {
+              s = "0";  // run.threads = 0: auto
+              return std::string();
+            }
+            std::string copy = s;
+            return integer_in(1, 1024)(copy).empty()
+                       ? std::string()
+                       : "expects an integer in [1, 1024] or auto, got " + shown(s);
+          },
+          "N|auto", ""));
+  if (with_json) app->add_flag("--json", c.json, "print machine-readable JSON");
 }
 
 void print_stats(const PackingStats& s) {

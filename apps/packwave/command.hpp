@@ -23,7 +23,7 @@ namespace packwave::cli {
 /// Options every command takes.
 struct Common {
   std::string config_path;
-  int threads = 0;  // 0: from the configuration
+  int threads = -1;  // -1: from the configuration; 0: auto (--threads auto)
   bool json = false;
 };
 

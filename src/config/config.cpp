@@ -317,8 +317,8 @@ std::vector<Field> make_schema() {
       {}, [](auto& c) -> auto& { return c.study.lab_data; }));
   // [run]
   s.push_back(integer(
-      "run.threads", "-", "OpenMP threads", Range{1.0, 1024.0},
-      [](auto& c) -> auto& { return c.run.threads; }));
+      "run.threads", "-", "OpenMP threads; 0: auto, one per 2000 grains up to the processors",
+      Range{0.0, 1024.0}, [](auto& c) -> auto& { return c.run.threads; }));
   s.push_back(integer(
       "run.progress_interval", "-", "steps between progress reports", Range{1.0, 1e12},
       [](auto& c) -> auto& { return c.run.progress_interval; }));

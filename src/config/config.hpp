@@ -104,7 +104,7 @@ struct StudyConfig {
 };
 
 struct RunConfig {
-  std::int64_t threads = 1;
+  std::int64_t threads = 0;                   ///< 0: auto (dynamics/simulation.hpp, auto_threads)
   std::int64_t progress_interval = 2000;      ///< steps between progress reports
   std::int64_t checkpoint_interval = 100000;  ///< steps between checkpoints of long runs; 0: none
 };

@@ -128,7 +128,7 @@ Simulation read_packing(const std::filesystem::path& path, const Config& config,
 
 StiffnessOptions stiffness_options(const Config& config) {
   StiffnessOptions o = config.elasticity.stiffness;
-  o.threads = static_cast<int>(config.run.threads);
+  o.threads = std::max(1, static_cast<int>(config.run.threads));  // auto: one BLAS thread
   return o;
 }
 

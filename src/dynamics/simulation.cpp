@@ -1,6 +1,7 @@
 #include "dynamics/simulation.hpp"
 
 #include <fmt/format.h>
+#include <omp.h>
 
 #include <algorithm>
 #include <cmath>
@@ -20,7 +21,8 @@ Simulation::Simulation(NoInit, const Material& material, const HertzMindlinParam
       integration_(integration),
       control_(control),
       scales_(cell_law_scales(control, material)),
-      threads_(threads < 1 ? 1 : threads) {
+      threads_(threads) {
+  if (threads_ < 1) threads_ = auto_threads(grains_.size());
   list_.set_threads(threads_);
   min_radius_ =
       grains_.radius.empty() ? 0.0 : *std::min_element(grains_.radius.begin(), grains_.radius.end());
@@ -66,8 +68,13 @@ void Simulation::reset_contacts() {
   rebuild_neighbors();
 }
 
+int auto_threads(Index grains) {
+  const Index wanted = std::max<Index>(1, grains / 2000);
+  return static_cast<int>(std::min<Index>(wanted, std::max(1, omp_get_max_threads())));
+}
+
 void Simulation::set_threads(int threads) {
-  threads_ = threads < 1 ? 1 : threads;
+  threads_ = threads < 1 ? auto_threads(grains_.size()) : threads;
   list_.set_threads(threads_);
   pass_.partition(list_.pairs(), grains_.size(), threads_);
 }

@@ -65,6 +65,14 @@ struct RunObserver {
   std::function<bool(const class Simulation&)> callback;
 };
 
+/// The threads a run of N grains uses when none are asked for (`--threads
+/// auto`, run.threads = 0): one per 2000 grains, at least 1, at most the
+/// processors OpenMP offers. Measured on this project's 2-core machine (5
+/// alternating runs of 5000 steps, December 2026): 200 grains 0.40 s on one
+/// thread against 0.53 s on two, 500 and 1000 grains equal within the noise,
+/// 4000 grains 1.63-1.98 s against 1.18-1.38 s. Any count gives the same bits.
+[[nodiscard]] int auto_threads(Index grains);
+
 /// Force and torques of one pair at the last evaluation.
 struct PairContact {
   Vec3 force_on_i = Vec3::Zero();  ///< f_i = -F_N n + F_T; f_j = -f_i [N]
@@ -99,6 +107,7 @@ class Simulation {
   void set_time_step(double dt) { integration_.time_step = dt; }
   void set_free_grain_damping(double rate) { integration_.free_grain_damping = rate; }
   void set_global_damping(double rate) { integration_.global_damping = rate; }
+  /// OpenMP threads of the steps; 0 (or less): auto_threads(N).
   void set_threads(int threads);
   /// Replace the cell matrix, moving grains affinely (reduced coordinates kept).
   void set_cell_matrix(const Mat3& h) { cell_.set_matrix(h); }

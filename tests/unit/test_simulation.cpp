@@ -3,6 +3,9 @@
 // from the thread count and from the neighbour-list skin.
 #include <gtest/gtest.h>
 
+#include <omp.h>
+
+#include <algorithm>
 #include <cstring>
 
 #include "dynamics/reference_forces.hpp"
@@ -92,6 +95,23 @@ TEST(Simulation, SameBitsForAnyThreadCount) {
   EXPECT_EQ(std::memcmp(a.velocity.data(), b.velocity.data(), a.velocity.size() * sizeof(Vec3)), 0);
   EXPECT_EQ(std::memcmp(a.omega.data(), b.omega.data(), a.omega.size() * sizeof(Vec3)), 0);
   EXPECT_EQ(std::memcmp(one.stress().data(), two.stress().data(), sizeof(Mat3)), 0);
+}
+
+TEST(Simulation, AutoThreadsFollowTheGrainCount) {
+  // One thread per 2000 grains, at least one, at most what OpenMP offers; a
+  // simulation asked for 0 threads takes that count, and its bits are those of
+  // any count (the test above).
+  const int cores = std::max(1, omp_get_max_threads());
+  EXPECT_EQ(auto_threads(10), 1);
+  EXPECT_EQ(auto_threads(1999), 1);
+  EXPECT_EQ(auto_threads(4000), std::min(2, cores));
+  EXPECT_EQ(auto_threads(1000000), cores);
+  Simulation s = frictional_packing(0);
+  EXPECT_EQ(s.threads(), auto_threads(s.grains().size()));
+  s.set_threads(3);
+  EXPECT_EQ(s.threads(), 3);
+  s.set_threads(0);
+  EXPECT_EQ(s.threads(), auto_threads(s.grains().size()));
 }
 
 TEST(Simulation, ContactHistorySurvivesNeighbourRebuilds) {
