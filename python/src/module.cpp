@@ -173,10 +173,7 @@ py::object run(State& st, long steps, const std::optional<double>& pressure,
   CellControl control = sim.control();
   control.law = cfg.cell.law;
   if (pressure) control.drive = CellDrive::isotropic_pressure(*pressure);
-  if (strain_rate) {
-    control.drive.mode = {AxisControl::Strain, AxisControl::Strain, AxisControl::Strain};
-    control.drive.prescribed_rate = Mat3::Identity() * *strain_rate;
-  }
+  if (strain_rate) control.drive = CellDrive::isotropic_strain_rate(*strain_rate);
   sim.set_control(control);
   PendingError pending;
   RunReport rep;

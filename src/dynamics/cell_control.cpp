@@ -20,6 +20,12 @@ CellDrive CellDrive::isotropic_pressure(double pressure) {
   return d;
 }
 
+CellDrive CellDrive::isotropic_strain_rate(double rate) {
+  CellDrive d;  // strain control on every axis
+  d.prescribed_rate = Mat3::Identity() * rate;
+  return d;
+}
+
 bool CellDrive::any_stress_axis() const {
   return std::any_of(mode.begin(), mode.end(), [](AxisControl m) { return m == AxisControl::Stress; });
 }

@@ -61,6 +61,8 @@ struct CellDrive {
 
   /// Isotropic pressure control at P [Pa].
   static CellDrive isotropic_pressure(double pressure);
+  /// Isotropic strain control at the rate L_aa = rate [1/s] on every axis.
+  static CellDrive isotropic_strain_rate(double rate);
   /// Fixed cell (all strain rates zero).
   static CellDrive fixed() { return {}; }
   [[nodiscard]] bool any_stress_axis() const;

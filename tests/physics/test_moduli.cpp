@@ -166,12 +166,7 @@ TEST(Moduli, LinearProbesFindTheSmallElasticRangeOfAPoorlyCoordinatedState) {
   // The probes go down by 4 (one refinement) and are linear at 1.4e-8, where
   // their C agrees with the stiffness matrix on all six diagonal entries within
   // 1 % of each entry (measured: 0.5 % at most; the budget of the test above).
-  Config cfg;
-  cfg.preparation.grains = 200;
-  cfg.preparation.seed = 5;
-  const PreparationPlan plan = preparation_plan(cfg, Protocol::D);
-  Simulation sim = make_gas_simulation(cfg, assembly_friction(plan));
-  ASSERT_TRUE(prepare_packing(sim, plan).equilibrium);
+  const Simulation sim = test::prepared_sample(Protocol::D, 200, 5);
   const Moduli mod = compute_moduli(sim);
   ASSERT_EQ(mod.status, ModuliStatus::Ok) << mod.message;
   LinearProbeParams params;

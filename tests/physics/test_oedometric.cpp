@@ -36,12 +36,7 @@ TEST(Oedometric, LateralLengthsStayExactlyAndTheAxialStressIsOnTarget) {
   // and back: the lateral columns of H are those of the start, bit for bit
   // (strain control at rate 0), and sigma_zz is within the equilibrium
   // tolerance 1e-4 of its target at every step.
-  Config cfg;
-  cfg.preparation.grains = 200;
-  cfg.preparation.seed = 5;
-  const PreparationPlan plan = preparation_plan(cfg, Protocol::D);
-  Simulation sim = make_gas_simulation(cfg, assembly_friction(plan));
-  ASSERT_TRUE(prepare_packing(sim, plan).equilibrium);
+  Simulation sim = test::prepared_sample(Protocol::D, 200, 5);
   const Mat3 h0 = sim.cell().matrix();
   for (double target : {3e4, 1e5, 3e4, 1e4}) {
     const CompressionOutcome out = oedometric_step(sim, target);

@@ -11,6 +11,7 @@
 
 #include "config/setup.hpp"
 #include "protocols/pressure_path.hpp"
+#include "support/packings.hpp"
 
 using namespace packwave;
 
@@ -23,12 +24,8 @@ struct Curve {
 /// A 500-grain sample of `protocol` (seed 3), then a triaxial test at
 /// P = 100 kPa to 3 % axial strain along z in 15 steps.
 Curve triaxial_curve(Protocol protocol) {
-  Config cfg;
-  cfg.preparation.grains = 500;
-  cfg.preparation.seed = 3;
-  const PreparationPlan plan = preparation_plan(cfg, protocol);
-  Simulation sim = make_gas_simulation(cfg, assembly_friction(plan));
-  EXPECT_TRUE(prepare_packing(sim, plan).equilibrium);
+  const Config cfg;
+  Simulation sim = test::prepared_sample(protocol, 500, 3);
   sim.set_friction(cfg.contact.friction, sim.law().friction != cfg.contact.friction);
 
   const double p = 1e5;

@@ -2,6 +2,9 @@
 
 #include <cmath>
 
+#include <gtest/gtest.h>
+
+#include "config/setup.hpp"
 #include "core/rng.hpp"
 #include "protocols/granular_gas.hpp"
 
@@ -60,6 +63,16 @@ Simulation dense_random(const Material& m, const HertzMindlinParams& law, Index 
   ip.time_step = 2e-9;
   ip.skin = 0.1 * m.diameter;
   return Simulation(m, law, PeriodicCell(h), std::move(g), ip, CellControl{}, threads);
+}
+
+Simulation prepared_sample(Protocol protocol, Index grains, long seed) {
+  Config cfg;
+  cfg.preparation.grains = grains;
+  cfg.preparation.seed = seed;
+  const PreparationPlan plan = preparation_plan(cfg, protocol);
+  Simulation sim = make_gas_simulation(cfg, assembly_friction(plan));
+  EXPECT_TRUE(prepare_packing(sim, plan).equilibrium);
+  return sim;
 }
 
 Mat3 sheared_shape() {

@@ -2,6 +2,7 @@
 #pragma once
 
 #include "dynamics/simulation.hpp"
+#include "protocols/preparation.hpp"
 
 namespace packwave::test {
 
@@ -15,6 +16,10 @@ HertzMindlinParams law_of(const Material& m, double mu, double zeta);
 /// with nearest-neighbour distance a - h (overlap h), fixed cell.
 Simulation fcc_lattice(const Material& m, const HertzMindlinParams& law, int cells, double overlap, double dt,
                        int threads = 1);
+
+/// A packing prepared by `protocol` (the library's procedure, default
+/// configuration) with `grains` grains and `seed`, asserted in equilibrium.
+Simulation prepared_sample(Protocol protocol, Index grains, long seed);
 
 /// A triclinic cell shape (sheared and stretched), for tests of the general-H paths.
 Mat3 sheared_shape();

@@ -96,10 +96,7 @@ struct RunCommand : Command {
     CellControl control = sim.control();
     control.law = cfg.cell.law;
     if (pressure) control.drive = CellDrive::isotropic_pressure(*pressure);
-    if (strain_rate) {
-      control.drive.mode = {AxisControl::Strain, AxisControl::Strain, AxisControl::Strain};
-      control.drive.prescribed_rate = Mat3::Identity() * *strain_rate;
-    }
+    if (strain_rate) control.drive = CellDrive::isotropic_strain_rate(*strain_rate);
     if (!axis_control.empty()) (void)apply_axis_control(axis_control, control.drive);
     sim.set_control(control);
 
