@@ -213,7 +213,7 @@ std::vector<Field> make_schema() {
   s.push_back(real(
       "cell.strain_inertia_number", "-",
       "inertia number of the axial straining of a triaxial test, eps_dot = I sqrt(a P / m) at the lateral "
-      "pressure P; 1e-3 is not quasi-static for loose samples (docs/physics.md, section 9)",
+      "pressure P; 1e-3 is not quasi-static for loose samples (docs/physics.md, section 10)",
       Range{0.0, 1.0, true, false}, [](auto& c) -> auto& { return c.cell.strain_inertia_number; }));
   // [equilibrium]
   add_declared<EquilibriumTolerances>(

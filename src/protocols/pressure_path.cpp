@@ -61,7 +61,7 @@ std::vector<PathPoint> triaxial_points(double pressure, double axial_strain, int
 
 namespace {
 
-/// One strain step of a triaxial test (docs/physics.md, section 9): the axial
+/// One strain step of a triaxial test (docs/physics.md, section 10): the axial
 /// length taken from where it is to `target_length` [m] at the step's strain
 /// rate (by default 1e-4 in inertia number at the lateral pressure: with the
 /// cell law's cap, 1e-3, a loose D sample at 100 kPa mobilises half the q/p it

@@ -1,4 +1,4 @@
-// Loading paths (docs/physics.md, sections 5 and 9): from an equilibrium state,
+// Loading paths (docs/physics.md, sections 5 and 10): from an equilibrium state,
 // loaded with mu = 0.3, through a list of steps, each to equilibrium:
 //   - pressure paths (isotropic, oedometric): a list of pressures (by default
 //     the half-decades 10 kPa ... 100 MPa), optionally back down the same
@@ -29,11 +29,11 @@ namespace packwave {
 ///   Oedometric  the stress along `axis` driven to the target sigma_aa, the
 ///               lateral cell lengths fixed (strain control at rate 0: the
 ///               lateral strains stay exactly zero), the lateral stresses free
-///               (the laboratory's oedometer, docs/physics.md, section 9).
+///               (the laboratory's oedometer, docs/physics.md, section 10).
 ///   Triaxial    the lateral stresses held at P (stress control), the length
 ///               along `axis` prescribed: strained at the capped rate of the
 ///               cell law to the step's target, then held while the sample
-///               comes to rest (docs/physics.md, section 9).
+///               comes to rest (docs/physics.md, section 10).
 /// The equilibrium criterion is the one of the isotropic paths, on the
 /// stress-controlled axes, with the target as its stress scale.
 enum class Loading { Isotropic, Oedometric, Triaxial };

@@ -1,6 +1,6 @@
 // The triaxial test (protocols/pressure_path.hpp): the lateral stresses stay on
 // target at every step, the axial strain lands on its target, and a dense and a
-// loose sample behave as granular samples do (docs/physics.md, section 9): the
+// loose sample behave as granular samples do (docs/physics.md, section 10): the
 // dense one mobilises its peak stress ratio within a fraction of a percent of
 // strain and dilates, the loose one contracts and mobilises far less.
 #include <gtest/gtest.h>
