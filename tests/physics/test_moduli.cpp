@@ -101,6 +101,14 @@ const Simulation& equilibrated_a() {
   return sim;
 }
 
+/// The linear probes at the amplitude scaled to the state, with mu = 0.3.
+LinearProbeParams scaled_probes() {
+  LinearProbeParams params;
+  params.probe.strain = 0.0;
+  params.probe.friction = 0.3;
+  return params;
+}
+
 }  // namespace
 
 TEST(Moduli, StiffnessMatrixAgreesWithStrainProbes) {
@@ -138,9 +146,7 @@ TEST(Moduli, LinearProbesSayWhetherTheyMeasuredAModulus) {
   const Simulation& sim = equilibrated_a();
   const Moduli mod = compute_moduli(sim);
   ASSERT_EQ(mod.status, ModuliStatus::Ok) << mod.message;
-  LinearProbeParams params;
-  params.probe.strain = 0.0;
-  params.probe.friction = 0.3;
+  LinearProbeParams params = scaled_probes();
   const LinearProbeResult lin = linear_probe_moduli(sim, params);
   ASSERT_TRUE(lin.converged) << lin.message;
   EXPECT_TRUE(lin.linear) << lin.message;
@@ -169,9 +175,7 @@ TEST(Moduli, LinearProbesFindTheSmallElasticRangeOfAPoorlyCoordinatedState) {
   const Simulation sim = test::prepared_sample(Protocol::D, 200, 5);
   const Moduli mod = compute_moduli(sim);
   ASSERT_EQ(mod.status, ModuliStatus::Ok) << mod.message;
-  LinearProbeParams params;
-  params.probe.strain = 0.0;
-  params.probe.friction = 0.3;
+  LinearProbeParams params = scaled_probes();
   const LinearProbeResult lin = linear_probe_moduli(sim, params);
   ASSERT_TRUE(lin.converged) << lin.message;
   ASSERT_TRUE(lin.linear) << lin.message;
