@@ -78,15 +78,30 @@ def config(value: ConfigLike = None) -> "_core.Config":
             raise InputError(f"config: expects an existing TOML file, got '{path}'")
         return _core.load_config(path)
     if isinstance(value, dict):
-        lines: List[str] = []
-        for section, keys in value.items():
-            if not isinstance(keys, dict):
-                raise InputError(f"config: {section}: expects a table of keys (a dict), got {type(keys).__name__}")
-            lines.append(f"[{section}]")
-            for k, v in keys.items():
-                lines.append(f"{k} = {_toml_value(section + '.' + k, v)}")
-        return _core.parse_config("\n".join(lines) + "\n", "<config dict>")
+        return _core.parse_config(_toml_text(value), "<config dict>")
     raise InputError(f"config: expects None, a TOML file's path or a dict, got {type(value).__name__}")
+
+
+_config = config  # the functions below take an argument named config
+
+
+def _toml_text(sections: Dict[str, Dict[str, Any]]) -> str:
+    """A dict of sections as TOML text (the schema checks the values)."""
+    lines: List[str] = []
+    for section, keys in sections.items():
+        if not isinstance(keys, dict):
+            raise InputError(f"config: {section}: expects a table of keys (a dict), got {type(keys).__name__}")
+        lines.append(f"[{section}]")
+        for k, v in keys.items():
+            lines.append(f"{k} = {_toml_value(section + '.' + k, v)}")
+    return "\n".join(lines) + "\n"
+
+
+def _with(value: ConfigLike, overrides: Dict[str, Dict[str, Any]]) -> "_core.Config":
+    """The configuration of `value` with the keys of `overrides` (a function's arguments) on top."""
+    base = _config(value)
+    overrides = {s: keys for s, keys in overrides.items() if keys}
+    return _core.parse_config(_toml_text(overrides), "<arguments>", base) if overrides else base
 
 
 def _integer(name: str, v: Any, lo: int, hi: float) -> int:
@@ -148,7 +163,7 @@ def load(path: Union[str, "os.PathLike[str]"], config: ConfigLike = None, thread
     ``packwave info`` does. Raises InputError naming the file when it is not a
     valid packing.
     """
-    cfg = globals()["config"](config)
+    cfg = _config(config)
     p = os.fspath(path)
     if not os.path.isfile(p):
         raise InputError(f"path: expects an existing file, got '{p}'")
@@ -172,29 +187,15 @@ def prepare(
     wall_seconds, ...). The same seed and threads give the CLI's bits.
     """
     _choice("protocol", protocol, _PROTOCOLS)
-    sections: Dict[str, Dict[str, Any]] = {}
-    if isinstance(config, dict):
-        sections = {k: dict(v) for k, v in config.items()}
-    elif config is not None:
-        sections = {}
-    prep = sections.setdefault("preparation", {})
+    prep: Dict[str, Any] = {}
     if grains is not None:
         prep["grains"] = _integer("grains", grains, 2, 1e8)
     if seed is not None:
         prep["seed"] = _integer("seed", seed, 0, 9e18)
     if pressure is not None:
         prep["pressure"] = _positive("pressure", pressure, "Pa")
-    if threads is not None:
-        sections.setdefault("run", {})["threads"] = _integer("threads", threads, 1, 4096)
-    if config is None or isinstance(config, dict):
-        cfg = globals()["config"](sections)
-    else:
-        base = globals()["config"](config)
-        if prep or threads is not None:
-            # Overrides on a file's configuration: its TOML with the keys replaced.
-            cfg = _core.parse_config(_merged_toml(base.to_toml(), sections), "<config with arguments>")
-        else:
-            cfg = base
+    run = {} if threads is None else {"threads": _integer("threads", threads, 1, 4096)}
+    cfg = _with(config, {"preparation": prep, "run": run})
     cb, bar = _progress(progress, None, "check")
     try:
         state, summary = _core.prepare(protocol, cfg, cb)
@@ -202,22 +203,6 @@ def prepare(
         if bar is not None:
             bar.close()
     return state, summary
-
-
-def _merged_toml(text: str, sections: Dict[str, Dict[str, Any]]) -> str:
-    """`text` (the TOML of a whole configuration) with the keys of `sections` replaced."""
-    out: List[str] = []
-    section = ""
-    for line in text.splitlines():
-        s = line.strip()
-        if s.startswith("[") and s.endswith("]"):
-            section = s[1:-1].strip()
-        elif "=" in s and not s.startswith("#"):
-            key = s.split("=", 1)[0].strip()
-            if key in sections.get(section, {}):
-                line = f"{key} = {_toml_value(section + '.' + key, sections[section][key])}"
-        out.append(line)
-    return "\n".join(out) + "\n"
 
 
 def moduli(
@@ -237,13 +222,12 @@ def moduli(
     ``probe=True`` the strain probes (slow). ``geometric`` and ``tangential``
     override ``elasticity.geometric`` / ``elasticity.tangential``.
     """
-    sections: Dict[str, Dict[str, Any]] = {k: dict(v) for k, v in config.items()} if isinstance(config, dict) else {}
-    el = sections.setdefault("elasticity", {})
+    el: Dict[str, Any] = {}
     if geometric is not None:
         el["geometric"] = bool(geometric)
     if tangential is not None:
         el["tangential"] = bool(tangential)
-    cfg = globals()["config"](sections if (config is None or isinstance(config, dict)) else config)
+    cfg = _with(config, {"elasticity": el})
     dirs: List[np.ndarray] = []
     for d in directions or []:
         v = np.asarray(d, dtype=np.float64)
@@ -281,7 +265,7 @@ def run(
         raise InputError(f"pressure: expects a number [Pa], got {pressure!r}")
     if friction is not None and (not isinstance(friction, (int, float)) or not 0.0 <= friction <= 100.0):
         raise InputError(f"friction: expects a number in [0, 100], got {friction!r}")
-    cfg = globals()["config"](config)
+    cfg = _config(config)
     cb, bar = _progress(progress, steps, "step")
     try:
         return _core.run(state, steps, pressure, strain_rate, friction, cfg, cb)
@@ -329,7 +313,7 @@ def compress(
             raise InputError("axial_strain: only with path='triaxial'")
         e = 0.0
     steps = _integer("strain_steps", strain_steps, 1, 100000)
-    cfg = globals()["config"](config)
+    cfg = _config(config)
     cb, bar = _progress(progress, None, "point")
     try:
         text = _core.compress(state, path, "xyz".index(axis), ps, bool(cycle), e, steps, bool(moduli), cfg, cb)
@@ -375,14 +359,11 @@ def study(
     """
     out = os.fspath(output)
     if isinstance(config, dict):
-        globals()["config"](config)  # validated here, with the key in the message
+        _config(config)  # validated here, with the key in the message
         os.makedirs(out, exist_ok=True)
         path = os.path.join(out, "study_input.toml")
         with open(path, "w") as f:
-            for section, keys in config.items():
-                f.write(f"[{section}]\n")
-                for k, v in keys.items():
-                    f.write(f"{k} = {_toml_value(section + '.' + k, v)}\n")
+            f.write(_toml_text(config))
     else:
         path = os.fspath(config)
         if not os.path.isfile(path):

@@ -198,18 +198,7 @@ py::object run(State& st, long steps, const std::optional<double>& pressure,
     wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   }
   pending.rethrow();
-  const double pss = double(rep.steps) * double(sim.grains().size()) / std::max(wall, 1e-12);
-  return json_object(
-      Json{{"steps", rep.steps},
-           {"wall_seconds", wall},
-           {"particle_steps_per_second", pss},
-           {"threads", sim.threads()},
-           {"pressure", sim.pressure()},
-           {"stress", json_matrix(sim.stress())},
-           {"phi", sim.solid_fraction()},
-           {"time_step", sim.integration().time_step},
-           {"status", rep.status == RunStatus::NumericalTrouble ? "numerical_trouble" : "completed"},
-           {"message", rep.message}});
+  return json_object(run_report_json(sim, rep, wall));
 }
 
 /// A loading path as `packwave compress` follows it (apps/packwave/commands/compress.cpp),
@@ -218,13 +207,13 @@ std::string compress(State& st, const std::string& path, int axis, const std::ve
                      bool cycle, double axial_strain, int strain_steps, bool with_moduli, const Config& cfg,
                      const py::object& progress) {
   Simulation& sim = *st.sim;
-  const Loading loading = path == "oedometric" ? Loading::Oedometric
-                          : path == "triaxial" ? Loading::Triaxial
-                                               : Loading::Isotropic;
+  const std::optional<Loading> loading = parse_loading(path);
+  if (!loading) throw InputError("path: expects one of isotropic, oedometric, triaxial, got '" + path + "'");
+  if (*loading == Loading::Triaxial && !rectangular(sim.cell()))
+    throw InputError("path: triaxial expects a rectangular cell (its off-diagonal entries zero)");
   const std::vector<PathPoint> points =
-      loading == Loading::Triaxial ? triaxial_points(pressures.front(), axial_strain, strain_steps)
-                                   : path_points(pressures.empty() ? paper_pressures() : pressures, cycle);
-  if (sim.law().friction != cfg.contact.friction) sim.set_friction(cfg.contact.friction, true);
+      loading_points(*loading, pressures, cycle, axial_strain, strain_steps);
+  apply_path_friction(sim, cfg);
   Vec3 l0 = cell_lengths(sim.cell());
   const double r_min = *std::min_element(sim.grains().radius.begin(), sim.grains().radius.end());
   std::vector<PathRow> rows;
@@ -232,7 +221,7 @@ std::string compress(State& st, const std::string& path, int axis, const std::ve
   {
     py::gil_scoped_release release;
     (void)follow_pressure_path(
-        sim, loading, axis, points, 0, l0, [&](double p) { return step_settings(cfg, r_min, p); },
+        sim, *loading, axis, points, 0, l0, [&](double p) { return step_settings(cfg, r_min, p); },
         [&](const Simulation& s, const PathResult& r) {
           std::optional<Moduli> m;
           if (with_moduli && r.outcome.equilibrium) m = compute_moduli(s, stiffness_options(cfg));
@@ -263,7 +252,12 @@ PYBIND11_MODULE(_core, m) {
       .def(py::init<>())
       .def("to_toml", [](const Config& c) { return config_toml(c); })
       .def_property_readonly("threads", [](const Config& c) { return c.run.threads; });
-  m.def("parse_config", &parse_config, py::arg("text"), py::arg("source"));
+  m.def(
+      "parse_config",
+      [](const std::string& text, const std::string& source, const std::optional<Config>& base) {
+        return parse_config(text, source, base ? *base : Config{});
+      },
+      py::arg("text"), py::arg("source"), py::arg("base") = py::none());
   m.def(
       "load_config", [](const std::string& p) { return load_config(p); }, py::arg("path"));
   m.def("default_config_toml", &default_config_toml);

@@ -366,7 +366,11 @@ const std::vector<SchemaField<Config>>& config_schema() {
 }
 
 Config parse_config(const std::string& text, const std::string& source) {
-  Config c;
+  return parse_config(text, source, Config{});
+}
+
+Config parse_config(const std::string& text, const std::string& source, const Config& base) {
+  Config c = base;
   parse_with_schema(config_schema(), text, source, c);
   return c;
 }

@@ -129,6 +129,8 @@ struct Config {
 [[nodiscard]] const std::vector<SchemaField<Config>>& config_schema();
 /// Parse a TOML document; throws InputErrors naming `source`.
 [[nodiscard]] Config parse_config(const std::string& text, const std::string& source);
+/// The same, the keys of `text` applied on top of `base` (the others kept).
+[[nodiscard]] Config parse_config(const std::string& text, const std::string& source, const Config& base);
 [[nodiscard]] Config load_config(const std::filesystem::path& path);
 /// The commented default configuration (`packwave config --defaults`).
 [[nodiscard]] std::string default_config_toml();

@@ -126,6 +126,10 @@ Simulation read_packing(const std::filesystem::path& path, const Config& config,
   }
 }
 
+void apply_path_friction(Simulation& sim, const Config& config) {
+  if (sim.law().friction != config.contact.friction) sim.set_friction(config.contact.friction, true);
+}
+
 StiffnessOptions stiffness_options(const Config& config) {
   StiffnessOptions o = config.elasticity.stiffness;
   o.threads = std::max(1, static_cast<int>(config.run.threads));  // auto: one BLAS thread

@@ -38,6 +38,11 @@ namespace packwave {
 [[nodiscard]] StiffnessOptions stiffness_options(const Config& config);
 [[nodiscard]] LinearProbeParams probe_params(const Config& config);
 
+/// Before a loading path: the configured friction (mu = 0.3 by default).
+/// Assemblies with less friction (A, B) then start every contact at F_T = 0
+/// (docs/physics.md, sections 2 and 5); states that carry it are unchanged.
+void apply_path_friction(Simulation& sim, const Config& config);
+
 /// A state file or a LAMMPS data file (io/packing_file.hpp). LAMMPS grains
 /// take the configured elastic constants and friction; the reference diameter
 /// becomes their mean diameter. Throws InputError naming the file.

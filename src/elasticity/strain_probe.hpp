@@ -65,8 +65,9 @@ struct StrainProbeResult {
 ///     more probe each: the smaller of a pair is the larger of the next), so
 ///     that the elastic range of a poorly coordinated state is found rather
 ///     than only said to be smaller: a 4000-grain D state at 10 kPa is not
-///     linear at 1e-3 <h>/a (5.9e-8, the moduli of two amplitudes 3 % apart),
-///     while the issue's own probes agree with the stiffness matrix at 1e-8;
+///     linear at 1e-3 <h>/a (5.9e-8, the moduli of two amplitudes 3 % apart)
+///     and is at 1.47e-8, within 0.31 % of the stiffness matrix
+///     (docs/model_choices.md, "Strain probes");
 ///   - when linear, the moduli are those of the smaller amplitude of the pair
 ///     that agreed, `strain` its larger one and `elastic_range` that strain
 ///     (the largest amplitude tested that agreed, a lower bound of the range);

@@ -24,6 +24,12 @@ const char* loading_name(Loading l) {
   return "isotropic";
 }
 
+std::optional<Loading> parse_loading(const std::string& name) {
+  for (Loading l : {Loading::Isotropic, Loading::Oedometric, Loading::Triaxial})
+    if (name == loading_name(l)) return l;
+  return std::nullopt;
+}
+
 CellDrive loading_drive(Loading loading, int axis, double target) {
   if (loading == Loading::Isotropic) return CellDrive::isotropic_pressure(target);
   CellDrive d;  // strain control at rate 0 on every axis, then the stress axes
@@ -57,6 +63,18 @@ std::vector<PathPoint> triaxial_points(double pressure, double axial_strain, int
   for (int k = 0; k <= steps; ++k)
     out.push_back({k, pressure, false, k == steps ? axial_strain : axial_strain * k / steps});
   return out;
+}
+
+std::vector<PathPoint> loading_points(Loading loading, const std::vector<double>& pressures, bool cycle,
+                                      double axial_strain, int strain_steps) {
+  if (loading == Loading::Triaxial) return triaxial_points(pressures.front(), axial_strain, strain_steps);
+  return path_points(pressures.empty() ? paper_pressures() : pressures, cycle);
+}
+
+bool rectangular(const PeriodicCell& cell) {
+  const Mat3& h = cell.matrix();
+  return (h - Mat3(h.diagonal().asDiagonal())).cwiseAbs().maxCoeff() <=
+         1e-12 * h.diagonal().cwiseAbs().maxCoeff();
 }
 
 namespace {

@@ -13,6 +13,7 @@
 #pragma once
 
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -38,6 +39,8 @@ namespace packwave {
 /// stress-controlled axes, with the target as its stress scale.
 enum class Loading { Isotropic, Oedometric, Triaxial };
 [[nodiscard]] const char* loading_name(Loading l);
+/// The loading of a name of loading_name(); empty for any other text.
+[[nodiscard]] std::optional<Loading> parse_loading(const std::string& name);
 
 /// The drive of a step at `target` [Pa] along `axis` (0, 1, 2 for x, y, z);
 /// for Triaxial, the lateral stresses at `target` and the axial length fixed.
@@ -63,6 +66,15 @@ struct PathPoint {
 /// lateral pressure P [Pa], then `steps` equal increments of axial strain up to
 /// `axial_strain` (> 0, compression).
 [[nodiscard]] std::vector<PathPoint> triaxial_points(double pressure, double axial_strain, int steps);
+
+/// The points of a path of `loading`: triaxial_points(pressures[0], ...) for a
+/// triaxial test, else path_points of `pressures` (empty: paper_pressures()).
+[[nodiscard]] std::vector<PathPoint> loading_points(Loading loading, const std::vector<double>& pressures,
+                                                    bool cycle, double axial_strain, int strain_steps);
+
+/// Whether the cell's vectors are along the axes (its off-diagonal entries
+/// zero to 1e-12 of its size): what the strain steps of a triaxial test need.
+[[nodiscard]] bool rectangular(const PeriodicCell& cell);
 
 struct PathResult {
   PathPoint point;

@@ -118,6 +118,24 @@ Json moduli_report_json(const Moduli& m, const PackingStats& s, const StiffnessO
   return j;
 }
 
+Json run_report_json(const Simulation& sim, const RunReport& rep, double wall) {
+  const double pss = double(rep.steps) * double(sim.grains().size()) / std::max(wall, 1e-12);
+  return Json{{"steps", rep.steps},
+              {"wall_seconds", wall},
+              {"particle_steps_per_second", pss},
+              {"particle_steps_per_second_per_thread", pss / sim.threads()},
+              {"threads", sim.threads()},
+              {"grains", sim.grains().size()},
+              {"engine_bytes_per_grain",
+               double(sim.memory_bytes()) / double(std::max<Index>(1, sim.grains().size()))},
+              {"pressure", sim.pressure()},
+              {"stress", json_matrix(sim.stress())},
+              {"phi", sim.solid_fraction()},
+              {"time_step", sim.integration().time_step},
+              {"status", rep.status == RunStatus::NumericalTrouble ? "numerical_trouble" : "completed"},
+              {"message", rep.message}};
+}
+
 Json preparation_summary_json(const Simulation& sim, const PackingStats& s, const PreparationOutcome& out,
                               const PreparationRecord& record) {
   Json j = stats_json(s);

@@ -43,6 +43,11 @@ namespace packwave {
                                       const std::vector<WaveVelocities>& velocities,
                                       const std::optional<LinearProbeResult>& probe);
 
+/// `packwave run --json` less the output's name: the steps of `report` in
+/// `wall_seconds`, the speed (particle-steps per second, per thread), the
+/// engine's memory per grain, the stress [Pa], phi, the time step, the status.
+[[nodiscard]] Json run_report_json(const Simulation& sim, const RunReport& report, double wall_seconds);
+
 /// What a preparation was asked for and what it cost (summary.json).
 struct PreparationRecord {
   std::string protocol;

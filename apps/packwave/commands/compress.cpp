@@ -90,19 +90,13 @@ struct CompressCommand : Command {
       throw InputError("--axis: only with --path oedometric or triaxial");
   }
 
-  [[nodiscard]] Loading loading() const {
-    if (path == "oedometric") return Loading::Oedometric;
-    return path == "triaxial" ? Loading::Triaxial : Loading::Isotropic;
-  }
-
   int run(const Common& common) override {
     check_options();
     const Config cfg = load_common(common);
     const int threads = static_cast<int>(cfg.run.threads);
-    const Loading loading = this->loading();
+    const Loading loading = *parse_loading(path);  // one of the names, by the option's check
     const std::vector<PathPoint> points =
-        loading == Loading::Triaxial ? triaxial_points(pressures.front(), axial_strain, strain_steps)
-                                     : path_points(pressures.empty() ? paper_pressures() : pressures, cycle);
+        loading_points(loading, pressures, cycle, axial_strain, strain_steps);
     const fs::path dir(output);
     const fs::path table = dir / "path.csv";
     const int axis = axis_name[0] - 'x';
@@ -139,17 +133,12 @@ struct CompressCommand : Command {
     }
     if (!sim) {
       sim.emplace(read_packing(file, cfg, threads));
-      // Loaded states carry mu = 0.3; assemblies with less friction (A, B) start
-      // every contact at F_T = 0 (docs/physics.md, sections 2 and 5).
-      if (sim->law().friction != cfg.contact.friction) sim->set_friction(cfg.contact.friction, true);
+      apply_path_friction(*sim, cfg);
       l0 = cell_lengths(sim->cell());
     }
-    if (loading == Loading::Triaxial) {
-      const Mat3& h = sim->cell().matrix();
-      if ((h - Mat3(h.diagonal().asDiagonal())).cwiseAbs().maxCoeff() > 1e-12 * h.diagonal().maxCoeff())
-        throw InputError(fmt::format(
-            "{}: --path triaxial: expects a rectangular cell (its off-diagonal entries zero)", file));
-    }
+    if (loading == Loading::Triaxial && !rectangular(sim->cell()))
+      throw InputError(fmt::format(
+          "{}: --path triaxial: expects a rectangular cell (its off-diagonal entries zero)", file));
     // The lengths the strains are counted from: the initial state's, or for a
     // triaxial test the consolidated state's (step 0), in each state's metadata.
     const auto path_meta = [&] {

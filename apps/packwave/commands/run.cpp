@@ -120,22 +120,9 @@ struct RunCommand : Command {
     write_packing(output, sim);
     const double pss = double(rep.steps) * sim.grains().size() / std::max(wall, 1e-12);
     if (common.json) {
-      print_json(
-          Json{{"steps", rep.steps},
-               {"wall_seconds", wall},
-               {"particle_steps_per_second", pss},
-               {"particle_steps_per_second_per_thread", pss / sim.threads()},
-               {"threads", sim.threads()},
-               {"grains", sim.grains().size()},
-               {"engine_bytes_per_grain",
-                double(sim.memory_bytes()) / double(std::max<Index>(1, sim.grains().size()))},
-               {"pressure", sim.pressure()},
-               {"stress", json_matrix(sim.stress())},
-               {"phi", sim.solid_fraction()},
-               {"time_step", sim.integration().time_step},
-               {"status", rep.status == RunStatus::NumericalTrouble ? "numerical_trouble" : "completed"},
-               {"message", rep.message},
-               {"output", output}});
+      Json j = run_report_json(sim, rep, wall);
+      j["output"] = output;
+      print_json(j);
     } else {
       fmt::print("advanced {} steps in {:.3f} s ({:.3g} particle-steps/s on {} thread(s))\n", rep.steps, wall,
                  pss, sim.threads());
