@@ -2,15 +2,17 @@
 # `packwave study` works from any directory (README's first command).
 file(READ ${PROJECT_SOURCE_DIR}/examples/quick.toml PACKWAVE_QUICK_STUDY)
 file(READ ${PROJECT_SOURCE_DIR}/scripts/study_report.py PACKWAVE_REPORT_SCRIPT)
+file(READ ${PROJECT_SOURCE_DIR}/scripts/pulse_figures.py PACKWAVE_PULSE_SCRIPT)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
-             ${PROJECT_SOURCE_DIR}/examples/quick.toml ${PROJECT_SOURCE_DIR}/scripts/study_report.py)
+             ${PROJECT_SOURCE_DIR}/examples/quick.toml ${PROJECT_SOURCE_DIR}/scripts/study_report.py
+             ${PROJECT_SOURCE_DIR}/scripts/pulse_figures.py)
 configure_file(packwave/embedded.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/packwave/embedded.hpp @ONLY)
 
 add_executable(packwave packwave/main.cpp packwave/command.cpp packwave/progress.cpp
                packwave/commands/config.cpp packwave/commands/info.cpp packwave/commands/run.cpp
                packwave/commands/prepare.cpp packwave/commands/compress.cpp packwave/commands/moduli.cpp
                packwave/commands/study.cpp packwave/commands/study_scheduler.cpp packwave/commands/study_mpi.cpp
-               packwave/commands/convert.cpp)
+               packwave/commands/convert.cpp packwave/commands/pulse.cpp)
 target_compile_definitions(packwave PRIVATE PACKWAVE_VERSION="${PROJECT_VERSION}")
 target_link_libraries(packwave PRIVATE packwave::packwave CLI11::CLI11 fmt::fmt)
 set_target_properties(packwave PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -1,6 +1,6 @@
 # One static library per module; the link lines state the (acyclic) dependencies:
-#   core <- {geometry, contact} <- dynamics <- {analysis, protocols, io} <- elasticity <- {config, report}
-#   <- study
+#   core <- {geometry, contact} <- dynamics <- {analysis, protocols, io} <- elasticity <- wave
+#   <- {config, report} <- study
 function(packwave_module name)
   cmake_parse_arguments(M "" "" "SOURCES;DEPS" ${ARGN})
   add_library(packwave_${name} STATIC ${M_SOURCES})
@@ -27,18 +27,20 @@ packwave_module(protocols SOURCES protocols/granular_gas.cpp protocols/compressi
                 DEPS packwave::dynamics packwave::analysis)
 packwave_module(elasticity SOURCES elasticity/stiffness.cpp elasticity/strain_probe.cpp elasticity/christoffel.cpp
                 DEPS packwave::analysis packwave::protocols SuiteSparse::CHOLMOD fmt::fmt OpenMP::OpenMP_CXX)
+packwave_module(wave SOURCES wave/source_signal.cpp wave/signal_analysis.cpp wave/pulse.cpp
+                DEPS packwave::elasticity packwave::protocols fmt::fmt)
 find_package(nlohmann_json 3.10 REQUIRED)
 packwave_module(io SOURCES io/atomic_file.cpp io/state_file.cpp io/lammps_data.cpp io/vtk_writer.cpp
                 io/packing_file.cpp io/path_table.cpp io/directory_lock.cpp io/checkpoint.cpp io/json.cpp
                 DEPS packwave::dynamics fmt::fmt nlohmann_json::nlohmann_json)
 packwave_module(config SOURCES config/config.cpp config/setup.cpp
-                DEPS packwave::protocols packwave::elasticity packwave::io PkgConfig::TOMLPP fmt::fmt)
+                DEPS packwave::protocols packwave::elasticity packwave::wave packwave::io PkgConfig::TOMLPP fmt::fmt)
 
-packwave_module(report SOURCES report/reports.cpp DEPS packwave::elasticity packwave::io)
+packwave_module(report SOURCES report/reports.cpp DEPS packwave::elasticity packwave::wave packwave::io)
 packwave_module(study SOURCES study/plan.cpp study/tables.cpp DEPS packwave::config packwave::io fmt::fmt)
 
 add_library(packwave_all INTERFACE)
 target_link_libraries(packwave_all INTERFACE packwave::study packwave::report packwave::config packwave::io
-                      packwave::protocols
+                      packwave::protocols packwave::wave
                       packwave::elasticity packwave::analysis)
 add_library(packwave::packwave ALIAS packwave_all)

@@ -315,6 +315,29 @@ std::vector<Field> make_schema() {
       "laboratory or literature velocities to overlay: CSV files with columns "
       "source,sample,pressure,V_P,V_S (relative paths from the study file)",
       {}, [](auto& c) -> auto& { return c.study.lab_data; }));
+  s.push_back(boolean(
+      "study.pulse",
+      "also send P and S pulses (packwave pulse, along z) through the first sample of each procedure at "
+      "every pressure: time-of-flight speeds beside the stiffness-matrix ones",
+      [](auto& c) -> auto& { return c.study.pulse; }));
+  // [pulse]
+  add_declared<PulseParams>(
+      s, "pulse", [](auto& c) -> auto& { return c.pulse; });
+  {
+    Field f = plain("pulse.signal", ValueType::Choice,
+                    "source wavelet: ricker (peak frequency f) or sine-burst (pulse.sine_cycles cycles at f, "
+                    "Hann window)",
+                    {"ricker", "sine-burst"});
+    f.set = [](Config& c, const ConfigValue& v) {
+      c.pulse.signal = v.text == "sine-burst" ? SourceSignal::SineBurst : SourceSignal::Ricker;
+    };
+    f.get = [](const Config& c) {
+      ConfigValue v;
+      v.text = source_signal_name(c.pulse.signal);
+      return v;
+    };
+    s.push_back(std::move(f));
+  }
   // [run]
   s.push_back(integer(
       "run.threads", "-", "OpenMP threads; 0: auto, one per 2000 grains up to the processors",
@@ -343,6 +366,7 @@ const std::vector<std::pair<std::string, std::string>> kSections = {
     {"preparation", "Initial gas and assembly (docs/physics.md, section 5)"},
     {"mixing", "Dilation and mixing of procedure C (docs/physics.md, section 5)"},
     {"elasticity", "Stiffness matrix and strain probes (docs/physics.md, section 7)"},
+    {"pulse", "Pulses and their time of flight, 'packwave pulse' (docs/physics.md, section 11)"},
     {"study", "The study run by 'packwave study' (procedures, samples, pressures)"},
     {"run", "Execution"},
     {"validation", "Checks on input packings"},

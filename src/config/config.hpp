@@ -16,6 +16,7 @@
 #include "elasticity/strain_probe.hpp"
 #include "io/state_file.hpp"
 #include "protocols/mixing.hpp"
+#include "wave/pulse.hpp"
 
 namespace packwave {
 
@@ -101,6 +102,7 @@ struct StudyConfig {
   std::string path = "isotropic";
   std::int64_t parallel = 0;          ///< samples run at once; 0: the number of cores
   std::vector<std::string> lab_data;  ///< overlay CSV files (columns source,sample,pressure,V_P,V_S)
+  bool pulse = false;                 ///< time-of-flight speeds of the first sample per procedure
 };
 
 struct RunConfig {
@@ -118,6 +120,7 @@ struct Config {
   PreparationConfig preparation;
   MixingParams mixing = default_mixing();
   ElasticityConfig elasticity;
+  PulseParams pulse;
   StudyConfig study;
   RunConfig run;
   StateValidation validation;

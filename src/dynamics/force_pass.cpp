@@ -311,7 +311,8 @@ void ForcePass::phase_b(const Context& c, int t) {
   for (Index k = g0; k < g1; ++k) {
     g.velocity[k] += (half * c.in.inverse_mass[k]) * g.force[k];
     g.omega[k] += (half * c.in.inverse_inertia[k]) * g.torque[k];
-    const double f = contact_count_[k] == 0 ? c.in.kick_factor_free : c.in.kick_factor_all;
+    double f = contact_count_[k] == 0 ? c.in.kick_factor_free : c.in.kick_factor_all;
+    if (c.in.grain_kick_factor) f *= c.in.grain_kick_factor[k];
     g.velocity[k] *= f;
     g.omega[k] *= f;
   }

@@ -51,6 +51,9 @@ struct ForcePassInput {
   bool kick = false;
   double kick_factor_all = 1.0;
   double kick_factor_free = 1.0;
+  /// Per-grain damping factors exp(-gamma_k dt) of an absorbing layer
+  /// (Simulation::set_grain_damping), applied on top of the others; null: none.
+  const double* grain_kick_factor = nullptr;
   const double* inverse_mass = nullptr;
   const double* inverse_inertia = nullptr;
 };

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 #include <type_traits>
 
 #include "dynamics/diagonal_apply.hpp"
@@ -96,12 +97,26 @@ void Simulation::force_pass(bool kick) {
   in.kick = kick;
   in.kick_factor_all = kick_factor_all_;
   in.kick_factor_free = kick_factor_free_;
+  in.grain_kick_factor = grain_kick_factor_.empty() ? nullptr : grain_kick_factor_.data();
   in.inverse_mass = inverse_mass_.data();
   in.inverse_inertia = inverse_inertia_.data();
   stress_ = pass_.run(in, grains_, table_);
 }
 
 void Simulation::compute_forces() { force_pass(false); }
+
+void Simulation::set_imposed_motion(ImposedMotion motion) {
+  for (const Index k : motion.grains)
+    if (k < 0 || k >= grains_.size()) throw std::out_of_range("imposed motion: no such grain");
+  imposed_ = std::move(motion);
+}
+
+void Simulation::set_grain_damping(std::vector<double> rates) {
+  if (!rates.empty() && static_cast<Index>(rates.size()) != grains_.size())
+    throw std::invalid_argument("grain damping: one rate per grain");
+  grain_damping_ = std::move(rates);
+  grain_kick_factor_.clear();
+}
 
 PairContact Simulation::pair_contact(Index p) const {
   PairContact out;
@@ -131,6 +146,14 @@ RunReport Simulation::run(long steps, const RunObserver* observer) {
     inverse_inertia_[k] = 1.0 / grains_.inertia[k];
   }
   const double dt = integration_.time_step;
+  // Imposed grains: no force moves them (1/m = 1/I = 0); their velocity is set
+  // before each drift below.
+  const bool imposed = !imposed_.grains.empty() && imposed_.velocity;
+  if (imposed)
+    for (const Index k : imposed_.grains) inverse_mass_[k] = inverse_inertia_[k] = 0.0;
+  grain_kick_factor_.resize(grain_damping_.size());
+  for (size_t k = 0; k < grain_damping_.size(); ++k)
+    grain_kick_factor_[k] = std::exp(-grain_damping_[k] * dt);
   const double limit = integration_.max_step_displacement * min_radius_;
   for (long s = 0; s < steps; ++s) {
     // 2-3. cell: the rate depends only on the stress of the last evaluation, so
@@ -139,6 +162,13 @@ RunReport Simulation::run(long steps, const RunObserver* observer) {
         cell_velocity_gradient(control_, scales_, stress_, cell_, total_mass_, velocity_gradient_, dt);
     if (!velocity_gradient_.isZero(0.0)) {
       cell_.set_matrix(cell_.matrix() + dt * velocity_gradient_ * cell_.matrix());
+    }
+    if (imposed) {
+      const Vec3 v = imposed_.velocity(time_, dt);
+      for (const Index k : imposed_.grains) {
+        grains_.velocity[k] = v;
+        grains_.omega[k].setZero();
+      }
     }
     // 1 and 4. half kick and drift, with the blow-up guard and the distance
     // each grain has moved since the list was built (the rebuild criterion).

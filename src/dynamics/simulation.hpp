@@ -73,6 +73,16 @@ struct RunObserver {
 /// 4000 grains 1.63-1.98 s against 1.18-1.38 s. Any count gives the same bits.
 [[nodiscard]] int auto_threads(Index grains);
 
+/// Grains whose motion is imposed (the source of a pulse, wave/pulse.hpp): no
+/// force changes their velocity or spin; before each step their velocity is
+/// set to `velocity(t, dt)`, the displacement over [t, t + dt] divided by dt
+/// (so that their positions follow the imposed displacement exactly, and the
+/// contact law sees the velocity of that displacement), and their spin to 0.
+struct ImposedMotion {
+  std::vector<Index> grains;
+  std::function<Vec3(double t, double dt)> velocity;
+};
+
 /// Force and torques of one pair at the last evaluation.
 struct PairContact {
   Vec3 force_on_i = Vec3::Zero();  ///< f_i = -F_N n + F_T; f_j = -f_i [N]
@@ -107,6 +117,12 @@ class Simulation {
   void set_time_step(double dt) { integration_.time_step = dt; }
   void set_free_grain_damping(double rate) { integration_.free_grain_damping = rate; }
   void set_global_damping(double rate) { integration_.global_damping = rate; }
+  /// Impose the motion of some grains (see ImposedMotion); an empty list frees them.
+  void set_imposed_motion(ImposedMotion motion);
+  /// A damping rate [1/s] of the velocity and spin of each grain, on top of the
+  /// others (an absorbing layer, wave/pulse.hpp); empty: none. It has one entry
+  /// per grain and follows the grains' numbering.
+  void set_grain_damping(std::vector<double> rates);
   /// OpenMP threads of the steps; 0 (or less): auto_threads(N).
   void set_threads(int threads);
   /// Replace the cell matrix, moving grains affinely (reduced coordinates kept).
@@ -194,7 +210,10 @@ class Simulation {
   double time_ = 0.0;
   std::vector<double> inverse_mass_;  // 1/m, 1/I: refreshed by each run()
   std::vector<double> inverse_inertia_;
-  double kick_factor_all_ = 1.0;  // damping factors of the closing half kick
+  ImposedMotion imposed_;
+  std::vector<double> grain_damping_;      // rates [1/s], empty or one per grain
+  std::vector<double> grain_kick_factor_;  // exp(-rate dt), refreshed by each run()
+  double kick_factor_all_ = 1.0;           // damping factors of the closing half kick
   double kick_factor_free_ = 1.0;
   double min_radius_ = 0.0;
   double total_mass_ = 0.0;

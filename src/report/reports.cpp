@@ -1,5 +1,7 @@
 #include "report/reports.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 
@@ -244,6 +246,100 @@ PathRow path_row(const PathResult& r, const Simulation& sim, const std::optional
   row.state = state;
   add_axial_columns(row, sim, s, moduli, l0, axis);
   return row;
+}
+
+Json pulse_json(const PulseRecord& r, const PulseAnalysis& a, const PulseParams& p) {
+  auto fit = [](const ArrivalFit& f) {
+    Json times = Json::array();
+    for (double t : f.times) times.push_back(std::isfinite(t) ? Json(t) : Json(nullptr));
+    return Json{{"velocity", f.velocity > 0.0 ? Json(f.velocity) : Json(nullptr)},
+                {"intercept", f.intercept},
+                {"rms_residual", f.rms_residual},
+                {"receivers_used", f.used},
+                {"times", times}};
+  };
+  auto or_null = [](double v) { return v > 0.0 ? Json(v) : Json(nullptr); };
+  Json disp = Json::array();
+  for (const DispersionPoint& d : a.dispersion)
+    disp.push_back(Json{{"frequency", d.frequency},
+                        {"wavenumber", d.wavenumber},
+                        {"phase_velocity", d.phase_velocity},
+                        {"attenuation", d.attenuation}});
+  Json j;
+  j["status"] = pulse_status_name(r.status);
+  j["message"] = r.message;
+  j["axis"] = std::string(1, static_cast<char>('x' + p.axis));
+  j["wave"] = wave_name(p.wave);
+  j["signal"] = source_signal_name(r.wavelet.kind);
+  j["grains"] = r.grains;
+  j["copies"] = r.copies;
+  j["length"] = r.length;
+  j["copy_length"] = r.period_length;
+  j["diameter"] = r.diameter;
+  j["direction"] = {r.direction.x(), r.direction.y(), r.direction.z()};
+  j["polarization"] = {r.polarization.x(), r.polarization.y(), r.polarization.z()};
+  j["frequency"] = r.wavelet.frequency;
+  j["wavelength_over_diameter"] = p.wavelength;
+  j["amplitude_strain"] = p.amplitude;
+  j["source_velocity"] = r.source_velocity;
+  j["damping_ratio"] = r.damping_ratio;
+  j["density"] = r.density;
+  j["source_grains"] = r.source_grains;
+  j["sponge_grains"] = r.sponge_grains;
+  j["sponge_start"] = r.sponge_start;
+  j["receivers"] = r.traces.distance;
+  j["receiver_grains"] = r.receiver_grains;
+  j["time_step"] = r.time_step;
+  j["sample_interval"] = r.traces.interval;
+  j["duration"] = r.duration;
+  j["steps"] = r.steps * (p.inverted_pair ? 2 : 1);
+  j["inverted_pair"] = p.inverted_pair;
+  j["even_over_odd"] = r.even_over_odd;
+  j["velocity_stiffness"] = r.velocity_stiffness;
+  j["velocity_first_arrival"] = or_null(a.first_arrival.velocity);
+  j["velocity_peak"] = or_null(a.envelope_peak.velocity);
+  j["velocity_xcorr"] = or_null(a.cross_correlation.velocity);
+  j["arrivals"] = Json{{"first_arrival", fit(a.first_arrival)},
+                       {"envelope_peak", fit(a.envelope_peak)},
+                       {"cross_correlation", fit(a.cross_correlation)},
+                       {"threshold", p.arrival_threshold}};
+  j["band"] = Json{{"low", a.band_low}, {"high", a.band_high}, {"fraction", p.band_fraction}};
+  j["dispersion"] = disp;
+  j["attenuation"] = Json{{"alpha", a.attenuation.alpha},
+                          {"quality_factor", a.attenuation.q ? Json(*a.attenuation.q) : Json(nullptr)},
+                          {"frequency", a.attenuation.frequency},
+                          {"peak_amplitudes", a.attenuation.amplitude}};
+  if (a.band_gap) {
+    const BandGap& b = *a.band_gap;
+    j["band_gap"] =
+        Json{{"frequency", b.frequency},
+             {"wavelength", b.wavelength},
+             {"wavelength_over_diameter", b.wavelength / r.diameter},
+             {"in_band", b.in_band},
+             {"transmission_dip", b.transmission_dip ? Json(*b.transmission_dip) : Json(nullptr)}};
+  } else {
+    j["band_gap"] = nullptr;
+  }
+  j["energy"] = Json{{"source_work", r.energy.work},
+                     {"initial", r.energy.initial},
+                     {"final", r.energy.final},
+                     {"gained", r.energy.final - r.energy.initial},
+                     {"kinetic_final", r.energy.kinetic_final}};
+  j["warnings"] = a.warnings;
+  return j;
+}
+
+std::string pulse_signals_csv(const Traces& t) {
+  std::string out = "time";
+  for (double d : t.distance) out += fmt::format(",{:.9g}", d);
+  out += '\n';
+  const size_t n = t.value.empty() ? 0 : t.value[0].size();
+  for (size_t k = 0; k < n; ++k) {
+    out += fmt::format("{:.9g}", t.start + double(k) * t.interval);
+    for (const auto& s : t.value) out += fmt::format(",{:.9g}", s[k]);
+    out += '\n';
+  }
+  return out;
 }
 
 }  // namespace packwave

@@ -17,6 +17,7 @@
 #include "io/path_table.hpp"
 #include "protocols/preparation.hpp"
 #include "protocols/pressure_path.hpp"
+#include "wave/pulse.hpp"
 
 namespace packwave {
 
@@ -69,5 +70,15 @@ struct PreparationRecord {
 /// the orthotropic entries of C and the Christoffel velocities along x and z.
 [[nodiscard]] PathRow path_row(const PathResult& r, const Simulation& s, const std::optional<Moduli>& moduli,
                                const Vec3& l0, int axis, const std::string& state);
+
+/// DIR/pulse.json of `packwave pulse`: the sample, the source, the three
+/// time-of-flight speeds beside the stiffness-matrix one, the dispersion, the
+/// attenuation, the band gap of the copies, the energy balance and the warnings
+/// (docs/physics.md, section 11).
+[[nodiscard]] Json pulse_json(const PulseRecord& r, const PulseAnalysis& a, const PulseParams& p);
+
+/// DIR/signals.csv: `time` [s], then one column per receiver, named by its
+/// distance from the source [m], holding its velocity along the polarisation [m/s].
+[[nodiscard]] std::string pulse_signals_csv(const Traces& t);
 
 }  // namespace packwave

@@ -24,7 +24,7 @@ for dir in "$CASES"/*/; do
   OUT="$TMP/out_$name"
   mkdir -p "$OUT"
   cp "$STATE" "$OUT/sentinel.pwstate"
-  export D OUT STATE
+  export D OUT STATE PW
   [ -f "$D/setup" ] && bash "$D/setup"
   before=$(cd "$OUT" && find . -type f | sort | xargs md5sum)
   code=$(sed -n 1p "$D/expect")

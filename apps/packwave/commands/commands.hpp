@@ -15,5 +15,6 @@ std::unique_ptr<Command> make_compress_command();
 std::unique_ptr<Command> make_moduli_command();
 std::unique_ptr<Command> make_study_command();
 std::unique_ptr<Command> make_convert_command();
+std::unique_ptr<Command> make_pulse_command();
 
 }  // namespace packwave::cli

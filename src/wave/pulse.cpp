@@ -1,0 +1,397 @@
+#include "wave/pulse.hpp"
+
+#include <fmt/format.h>
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <numbers>
+
+#include "core/errors.hpp"
+#include "dynamics/contact_view.hpp"
+#include "elasticity/christoffel.hpp"
+#include "elasticity/stiffness.hpp"
+#include "protocols/replicate.hpp"
+
+namespace packwave {
+
+const char* wave_name(WaveType w) { return w == WaveType::P ? "P" : "S"; }
+
+const char* pulse_status_name(PulseStatus s) {
+  switch (s) {
+    case PulseStatus::Ok:
+      return "ok";
+    case PulseStatus::NoStiffness:
+      return "no_stiffness";
+    case PulseStatus::NumericalTrouble:
+      return "numerical_trouble";
+    case PulseStatus::Stopped:
+      return "stopped";
+  }
+  return "?";
+}
+
+double elastic_energy(const Simulation& sim) {
+  double e = 0.0;
+  for (const ContactView& c : touching_contacts(sim)) {
+    if (!c.carries_force()) continue;
+    e += sim.law().normal_energy(c.reduced_radius, c.overlap);
+    if (c.tangential_stiffness > 0.0) e += c.tangential_force.squaredNorm() / (2.0 * c.tangential_stiffness);
+  }
+  return e;
+}
+
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+
+/// D of PulseEnergy: the kinetic energy at the half steps around the current
+/// one, sum m v_n^2/2 - dt^2/8 F_n^2/m (and the same for the spins), for the
+/// grains that are not imposed.
+double verlet_kinetic(const Simulation& sim, const std::vector<char>& imposed) {
+  const Grains& g = sim.grains();
+  const double dt = sim.integration().time_step;
+  double e = 0.0;
+  for (Index k = 0; k < g.size(); ++k) {
+    if (imposed[k]) continue;
+    e += 0.5 * g.mass[k] * g.velocity[k].squaredNorm() + 0.5 * g.inertia[k] * g.omega[k].squaredNorm();
+    e -= dt * dt / 8.0 * (g.force[k].squaredNorm() / g.mass[k] + g.torque[k].squaredNorm() / g.inertia[k]);
+  }
+  return e;
+}
+
+struct Layout {
+  std::vector<char> imposed;  // per grain
+  std::vector<Index> source;
+  std::vector<std::vector<Index>> receivers;
+  std::vector<double> rates;  // sponge damping per grain
+  Index sponge = 0;
+  double source_centroid = 0.0;
+  double path_end = 0.0, sponge_start = 0.0;
+  std::vector<double> distance;
+};
+
+/// One run of the pulse from `sim` (a copy), with source velocity sign `sign`.
+struct RunOutput {
+  RunReport report;
+  std::vector<std::vector<double>> traces;
+  PulseEnergy energy;
+  bool stopped = false;
+};
+
+RunOutput send(Simulation sim, const Layout& lay, const PulseRecord& rec, double sign, long steps,
+               const PulseProgress& progress, double progress_offset, double progress_scale, bool energy) {
+  RunOutput out;
+  const Grains& g0 = sim.grains();
+  std::vector<double> mass_sum(lay.receivers.size(), 0.0);
+  for (size_t r = 0; r < lay.receivers.size(); ++r)
+    for (const Index k : lay.receivers[r]) mass_sum[r] += g0.mass[k];
+  out.traces.assign(lay.receivers.size(), {});
+  const Vec3 e = rec.polarization;
+  auto record = [&](const Simulation& s) {
+    const Grains& g = s.grains();
+    for (size_t r = 0; r < lay.receivers.size(); ++r) {
+      double p = 0.0;
+      for (const Index k : lay.receivers[r]) p += g.mass[k] * g.velocity[k].dot(e);
+      out.traces[r].push_back(p / mass_sum[r]);
+    }
+  };
+  auto source_force = [&](const Simulation& s) {
+    Vec3 f = Vec3::Zero();
+    for (const Index k : lay.source) f += s.grains().force[k];
+    return f;
+  };
+  const Wavelet w = rec.wavelet;
+  const double v0 = sign * rec.source_velocity;
+  const double dt = rec.time_step;
+  auto displacement = [=](double t) { return v0 * w.integral(t); };
+  // The simulation's clock runs on from the state's; the wavelet's starts now.
+  const double t_start = sim.time();
+  sim.set_imposed_motion({lay.source, [=](double t, double h) -> Vec3 {
+                            return e * ((displacement(t - t_start + h) - displacement(t - t_start)) / h);
+                          }});
+  if (energy) {
+    out.energy.elastic_initial = elastic_energy(sim);
+    out.energy.initial = out.energy.elastic_initial + verlet_kinetic(sim, lay.imposed);
+  }
+  record(sim);
+  Vec3 f_prev = source_force(sim);
+  double work = 0.0;
+  const long every = rec.sample_every;
+  const long report_every = std::max<long>(1, steps / 100);
+  RunObserver obs;
+  obs.interval = 1;
+  long done = 0;
+  obs.callback = [&](const Simulation& s) {
+    ++done;
+    const Vec3 f = source_force(s);
+    const double t1 = s.time() - t_start;
+    const double du = displacement(t1) - displacement(t1 - dt);
+    work -= 0.5 * (f_prev + f).dot(e) * du;
+    f_prev = f;
+    if (done % every == 0) record(s);
+    if (progress && done % report_every == 0)
+      return progress(progress_offset + progress_scale * double(done) / double(steps));
+    return true;
+  };
+  sim.set_grain_damping(lay.rates);
+  out.report = sim.run(steps, &obs);
+  if (energy) {
+    out.energy.work = work;
+    out.energy.elastic_final = elastic_energy(sim);
+    out.energy.final = out.energy.elastic_final + verlet_kinetic(sim, lay.imposed);
+    out.energy.kinetic_final = 0.0;
+    const Grains& g = sim.grains();
+    for (Index k = 0; k < g.size(); ++k)
+      if (!lay.imposed[k])
+        out.energy.kinetic_final +=
+            0.5 * g.mass[k] * g.velocity[k].squaredNorm() + 0.5 * g.inertia[k] * g.omega[k].squaredNorm();
+  }
+  return out;
+}
+
+}  // namespace
+
+PulseRecord run_pulse(const Simulation& state, const PulseParams& p, const PulseProgress& progress) {
+  PulseRecord rec;
+  if (p.axis < 0 || p.axis > 2) throw InputError("pulse: the axis must be x, y or z");
+  if (!(p.wavelength >= 2.0))
+    throw InputError(fmt::format("pulse: wavelength {} diameters; expected at least 2", p.wavelength));
+  if (p.copies < 0 || p.copies > 1000)
+    throw InputError(fmt::format("pulse: copies {}; expected 1 to 1000 (0: the default)", p.copies));
+  if (p.receivers < 2) throw InputError("pulse: at least 2 receivers");
+  // The wave's speed along the axis from the stiffness matrix.
+  StiffnessOptions so;
+  so.threads = std::max(1, p.threads);
+  const Moduli m = compute_moduli(state, so);
+  if (m.status != ModuliStatus::Ok) {
+    rec.status = PulseStatus::NoStiffness;
+    rec.message = fmt::format("no stiffness matrix, hence no frequency for the pulse: {}", m.message);
+    return rec;
+  }
+  const Mat3 hinv = state.cell().inverse();
+  const Vec3 row = hinv.row(p.axis).transpose();
+  rec.period_length = 1.0 / row.norm();
+  rec.direction = row / row.norm();
+  if (p.wave == WaveType::P) {
+    rec.polarization = rec.direction;
+  } else {
+    const Vec3 next = Vec3::Unit((p.axis + 1) % 3);
+    rec.polarization = (next - next.dot(rec.direction) * rec.direction).normalized();
+  }
+  rec.density = m.density;
+  {
+    const Mat3 gamma = christoffel_matrix(m.stiffness, m.density, rec.direction);
+    Eigen::SelfAdjointEigenSolver<Mat3> es(gamma);
+    int best = 0;
+    for (int k = 1; k < 3; ++k)
+      if (std::abs(es.eigenvectors().col(k).dot(rec.polarization)) >
+          std::abs(es.eigenvectors().col(best).dot(rec.polarization)))
+        best = k;
+    rec.velocity_stiffness = std::sqrt(std::max(0.0, es.eigenvalues()[best]));
+  }
+  if (!(rec.velocity_stiffness > 0.0)) {
+    rec.status = PulseStatus::NoStiffness;
+    rec.message = "the stiffness matrix gives no speed for this wave along this axis (an unstable C)";
+    return rec;
+  }
+  const Grains& g = state.grains();
+  double rsum = 0.0;
+  for (Index k = 0; k < g.size(); ++k) rsum += g.radius[k];
+  rec.diameter = 2.0 * rsum / double(g.size());
+  const double lambda = p.wavelength * rec.diameter;
+  rec.wavelet = Wavelet{p.signal, rec.velocity_stiffness / lambda, static_cast<int>(p.sine_cycles)};
+  const double slab = p.slab * rec.diameter;
+  const double sponge = p.sponge_wavelengths * lambda;
+  const double margin = p.margin_wavelengths * lambda;
+  // The length the path needs: source, receivers, margin, layer.
+  const double needed = slab + 1.5 * slab + margin + sponge;
+  rec.copies = p.copies > 0
+                   ? p.copies
+                   : static_cast<int>(std::ceil((p.min_path * rec.diameter + needed) / rec.period_length));
+  rec.copies = std::max(rec.copies, 1);
+  rec.length = rec.copies * rec.period_length;
+  if (rec.length - needed < 2.0 * slab)
+    throw InputError(
+        fmt::format("pulse: {} copies make a sample {:.1f} diameters long, too short: the pulse "
+                    "needs {:.1f}; give more --copies or a shorter --wavelength",
+                    rec.copies, rec.length / rec.diameter, (needed + 2.0 * slab) / rec.diameter));
+
+  std::array<int, 3> times{1, 1, 1};
+  times[p.axis] = rec.copies;
+  Simulation sim = replicate(state, times, std::max(1, p.threads));
+  sim.set_threads(p.threads);
+  sim.set_drive(CellDrive::fixed());
+  sim.set_global_damping(0.0);
+  sim.set_free_grain_damping(0.0);
+  HertzMindlinParams law = sim.law();
+  if (p.damping_ratio) law.damping_ratio = *p.damping_ratio;
+  rec.damping_ratio = law.damping_ratio;
+  sim.set_law(law);
+  rec.grains = sim.grains().size();
+  rec.time_step = sim.integration().time_step;
+
+  // The layout along the axis (the header).
+  Layout lay;
+  const Index n = sim.grains().size();
+  lay.imposed.assign(static_cast<size_t>(n), 0);
+  lay.rates.assign(static_cast<size_t>(n), 0.0);
+  const double big_l = rec.length;
+  std::vector<double> x(static_cast<size_t>(n));
+  for (Index k = 0; k < n; ++k) {
+    double s = sim.grains().reduced[k][p.axis];
+    s -= std::floor(s);
+    x[k] = s * big_l;
+  }
+  const double gamma_max = p.sponge_strength * 2.0 * kPi * rec.wavelet.frequency;
+  double xs = 0.0, ms = 0.0;
+  for (Index k = 0; k < n; ++k) {
+    if (x[k] < slab) {
+      lay.imposed[k] = 1;
+      lay.source.push_back(k);
+      xs += sim.grains().mass[k] * x[k];
+      ms += sim.grains().mass[k];
+    } else if (x[k] >= big_l - sponge) {
+      const double xi = (x[k] - (big_l - sponge)) / sponge;
+      const double s = std::sin(kPi * xi);
+      lay.rates[k] = gamma_max * s * s;
+      ++lay.sponge;
+    }
+  }
+  if (lay.source.empty())
+    throw InputError("pulse: no grain in the source slab; give a thicker slab (pulse.slab)");
+  lay.source_centroid = xs / ms;
+  const double first = 1.5 * slab, last = big_l - sponge - margin;
+  lay.receivers.assign(static_cast<size_t>(p.receivers), {});
+  rec.traces.distance.assign(static_cast<size_t>(p.receivers), 0.0);
+  for (long r = 0; r < p.receivers; ++r) {
+    const double c = first + (last - first) * double(r) / double(p.receivers - 1);
+    double xm = 0.0, mm = 0.0;
+    for (Index k = 0; k < n; ++k)
+      if (std::abs(x[k] - c) < 0.5 * slab) {
+        lay.receivers[r].push_back(k);
+        xm += sim.grains().mass[k] * x[k];
+        mm += sim.grains().mass[k];
+      }
+    if (lay.receivers[r].empty())
+      throw InputError(
+          fmt::format("pulse: receiver {} at {:.2f} diameters holds no grain; give a thicker slab "
+                      "(pulse.slab) or fewer receivers",
+                      r, c / rec.diameter));
+    rec.traces.distance[r] = xm / mm - lay.source_centroid;
+    rec.receiver_grains.push_back(static_cast<Index>(lay.receivers[r].size()));
+  }
+  rec.source_grains = static_cast<Index>(lay.source.size());
+  rec.sponge_grains = lay.sponge;
+  rec.path_end = last - lay.source_centroid;
+  rec.sponge_start = big_l - sponge - lay.source_centroid;
+  rec.source_velocity = p.amplitude * rec.velocity_stiffness;
+
+  const double dt = rec.time_step;
+  rec.sample_every =
+      std::max<long>(1, std::lround(1.0 / (rec.wavelet.frequency * double(p.samples_per_period) * dt)));
+  rec.traces.interval = double(rec.sample_every) * dt;
+  rec.traces.start = 0.0;
+  const double duration =
+      p.duration > 0.0
+          ? p.duration
+          : rec.wavelet.length() + p.duration_factor * rec.traces.distance.back() / rec.velocity_stiffness;
+  rec.steps = static_cast<long>(std::ceil(duration / dt));
+  rec.duration = double(rec.steps) * dt;
+
+  const int runs = p.inverted_pair ? 2 : 1;
+  RunOutput plus = send(sim, lay, rec, 1.0, rec.steps, progress, 0.0, 1.0 / runs, true);
+  rec.energy = plus.energy;
+  auto status_of = [&](const RunOutput& o) {
+    if (o.report.status == RunStatus::NumericalTrouble) {
+      rec.status = PulseStatus::NumericalTrouble;
+      rec.message = o.report.message;
+    } else if (o.report.status == RunStatus::Stopped) {
+      rec.status = PulseStatus::Stopped;
+      rec.message = "stopped before the end of the pulse";
+    }
+    return rec.status == PulseStatus::Ok;
+  };
+  if (!status_of(plus)) return rec;
+  if (!p.inverted_pair) {
+    rec.traces.value = std::move(plus.traces);
+    return rec;
+  }
+  RunOutput minus = send(std::move(sim), lay, rec, -1.0, rec.steps, progress, 0.5, 0.5, false);
+  if (!status_of(minus)) return rec;
+  double odd_max = 0.0, even_max = 0.0;
+  rec.traces.value.assign(plus.traces.size(), {});
+  for (size_t r = 0; r < plus.traces.size(); ++r) {
+    auto& out = rec.traces.value[r];
+    out.resize(plus.traces[r].size());
+    for (size_t k = 0; k < out.size(); ++k) {
+      out[k] = 0.5 * (plus.traces[r][k] - minus.traces[r][k]);
+      odd_max = std::max(odd_max, std::abs(out[k]));
+      even_max = std::max(even_max, std::abs(0.5 * (plus.traces[r][k] + minus.traces[r][k])));
+    }
+  }
+  rec.even_over_odd = odd_max > 0.0 ? even_max / odd_max : 0.0;
+  return rec;
+}
+
+PulseAnalysis analyse_pulse(const PulseRecord& rec, const PulseParams& p) {
+  PulseAnalysis a;
+  if (rec.status != PulseStatus::Ok || rec.traces.value.empty()) return a;
+  const Traces& t = rec.traces;
+  a.first_arrival = first_arrival(t, p.arrival_threshold);
+  a.envelope_peak = envelope_peak(t);
+  a.cross_correlation = cross_correlation(t);
+  // The band: where the source spectrum is above band_fraction of its peak
+  // (scanned on a grid of f / 200 up to 10 f).
+  const double f = rec.wavelet.frequency;
+  a.band_low = a.band_high = f;
+  for (double nu = f; nu > 0.0; nu -= f / 200.0)
+    if (rec.wavelet.relative_spectrum(nu) >= p.band_fraction) a.band_low = nu;
+  for (double nu = f; nu < 10.0 * f; nu += f / 200.0)
+    if (rec.wavelet.relative_spectrum(nu) >= p.band_fraction) a.band_high = nu;
+  const double v = a.cross_correlation.velocity > 0.0 ? a.cross_correlation.velocity : rec.velocity_stiffness;
+  a.dispersion = dispersion(t, a.band_low, a.band_high, v);
+  a.attenuation = attenuation(t, v);
+  if (rec.copies > 1) {
+    BandGap b;
+    b.wavelength = 2.0 * rec.period_length;
+    b.frequency = v / b.wavelength;
+    b.in_band = b.frequency <= a.band_high;
+    if (b.frequency < 0.5 / t.interval) {
+      const int last = static_cast<int>(t.value.size()) - 1;
+      auto ratio = [&](double nu) { return amplitude_at(t, last, nu) / amplitude_at(t, 0, nu); };
+      const double around = 0.5 * (ratio(0.8 * b.frequency) + ratio(1.2 * b.frequency));
+      if (around > 0.0) b.transmission_dip = ratio(b.frequency) / around;
+    }
+    if (b.in_band)
+      a.warnings.push_back(fmt::format(
+          "the pulse's band (up to {:.4g} Hz, wavelengths down to {:.1f} diameters) reaches the first band "
+          "gap of "
+          "the replicated sample, at {:.4g} Hz (wavelength 2 L0 = {:.1f} diameters): the copies make the "
+          "medium "
+          "periodic and scatter waves there{}; use a longer wavelength or a sample made long "
+          "(packwave prepare --aspect)",
+          a.band_high, v / a.band_high / rec.diameter, b.frequency, b.wavelength / rec.diameter,
+          b.transmission_dip
+              ? fmt::format(" (transmission there {:.3f} of its neighbours')", *b.transmission_dip)
+              : ""));
+    a.band_gap = b;
+  }
+  if (p.inverted_pair && rec.even_over_odd > 0.05)
+    a.warnings.push_back(fmt::format(
+        "the even part of the response is {:.3g} of the odd one: the residual forces of the state or a "
+        "nonlinear response (contacts opening or sliding) are not small against the pulse; a larger "
+        "amplitude or a state closer to equilibrium would tell which",
+        rec.even_over_odd));
+  auto spread = [&](const ArrivalFit& fit, const char* name) {
+    if (fit.used < 2 || fit.velocity <= 0.0)
+      a.warnings.push_back(fmt::format("the {} picker found no arrival on enough receivers", name));
+  };
+  spread(a.first_arrival, "first-arrival");
+  spread(a.envelope_peak, "envelope-peak");
+  spread(a.cross_correlation, "cross-correlation");
+  return a;
+}
+
+}  // namespace packwave

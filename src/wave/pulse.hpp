@@ -1,0 +1,206 @@
+// The laboratory's measurement in the dynamics: a pulse sent through a packing
+// and recorded at receivers, as a transducer pair does in an oedometer
+// (docs/physics.md, section 11; Agnolin et al., the paper of
+// ../shared/seed, sections on the experiments).
+//
+// The sample: the state repeated `copies` times along one axis
+// (protocols/replicate.hpp, contacts and histories kept), the cell held fixed,
+// periodic across the axis. Along the axis x in [0, L) (L = copies L0, x the
+// reduced coordinate times the distance between the cell's lattice planes):
+//   [0, slab)                     the source: its grains' displacement is
+//                                 imposed, u(t) = e V0 W(t) (wave/source_signal.hpp),
+//                                 e the axis (P) or the next axis (S: x->y,
+//                                 y->z, z->x), spin held at 0;
+//   [slab, path_end]              the receivers: N slabs of one `slab` thickness,
+//                                 centred at equal distances, each recording the
+//                                 mass-weighted mean velocity of its grains along e;
+//   (path_end, L - sponge)        a margin of half a wavelength;
+//   [L - sponge, L)               the far end, an absorbing layer ("sponge") of
+//                                 `sponge_wavelengths` wavelengths: a viscous
+//                                 damping of every grain's velocity and spin at
+//                                 the rate gamma(xi) = gamma_max sin^2(pi xi),
+//                                 xi in [0, 1] across the layer, gamma_max =
+//                                 sponge_strength 2 pi f. It takes the wave the
+//                                 source sends backwards (into the layer behind
+//                                 it, across the periodic boundary) and the one
+//                                 that has passed the receivers, each entering
+//                                 through a ramp smooth on the scale of a
+//                                 wavelength, so neither comes back round the
+//                                 periodic length (measured: tests/physics/test_pulse.cpp).
+// The frequency follows from the wavelength and the stiffness-matrix speed of
+// the same wave along the same axis (Christoffel, elasticity/christoffel.hpp):
+// f = V_C / (wavelength <2R>). During the pulse the contacts keep their
+// damping (pulse.damping, else the state's zeta); the numerical accelerators
+// of the approach to rest (global and free-grain damping) are off.
+// With `inverted_pair` the pulse is sent twice, with V0 and -V0, from the same
+// state, and the traces are the half difference: the motion the residual
+// forces of an equilibrium within tolerance would cause, and every even order
+// of the response, cancel; the half sum is reported as `even_over_odd`.
+#pragma once
+
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/parameter.hpp"
+#include "dynamics/simulation.hpp"
+#include "wave/signal_analysis.hpp"
+#include "wave/source_signal.hpp"
+
+namespace packwave {
+
+enum class WaveType { P, S };
+
+struct PulseParams {
+  // --- of the command (axis, wave, copies, signal, damping, duration, threads)
+  int axis = 0;                 ///< 0, 1, 2: x, y, z
+  WaveType wave = WaveType::P;  ///< P (along the axis) or S (polarised across it)
+  int copies = 0;               ///< replicas along the axis; 0: enough for min_path
+  SourceSignal signal = SourceSignal::Ricker;
+  std::optional<double> damping_ratio;  ///< zeta during the pulse; none: the state's
+  double duration = 0.0;                ///< [s]; 0: until the pulse has passed the last receiver
+  int threads = 1;                      ///< 0: auto_threads
+  // --- declared parameters ([pulse] of the configuration)
+  double wavelength = 20.0;         ///< dominant wavelength [mean diameters]
+  double amplitude = 1e-7;          ///< peak strain V0 / V_C of the emitted wave [-]
+  long receivers = 16;              ///< receiver slabs
+  double min_path = 60.0;           ///< path the default copies make at least [mean diameters]
+  double slab = 1.0;                ///< thickness of the source and receiver slabs [mean diameters]
+  double sponge_wavelengths = 2.0;  ///< length of the absorbing layer [wavelengths]
+  double sponge_strength = 2.0;     ///< gamma_max / (2 pi f) [-]
+  double margin_wavelengths = 0.5;  ///< gap between the last receiver and the layer [wavelengths]
+  double arrival_threshold = 0.1;   ///< first arrival: |v| reaches this fraction of the receiver's peak [-]
+  double band_fraction = 0.1;       ///< the band: source spectrum above this fraction of its peak [-]
+  long sine_cycles = 3;             ///< cycles of the sine burst
+  long samples_per_period = 40;     ///< samples of the traces per period 1/f
+  double duration_factor = 1.5;     ///< default duration: pulse length + this x path / V_C [-]
+  bool inverted_pair = true;        ///< send +V0 and -V0 and keep the half difference
+
+  template <class Self, class Visit>
+  static void parameters(Self& p, Visit&& visit) {
+    visit(p.wavelength, ParameterSpec{"wavelength", "-",
+                                      "dominant wavelength of the source, in mean grain diameters (frequency "
+                                      "from the stiffness-matrix speed along the axis)",
+                                      2.0, kNoBound});
+    visit(p.amplitude, ParameterSpec{"amplitude", "-",
+                                     "peak strain V0 / V of the emitted wave (linear response: "
+                                     "docs/physics.md, section 11)",
+                                     0.0, 1e-3, true});
+    visit(p.receivers, ParameterSpec{"receivers", "-", "receiver slabs, at equal distances", 2.0, 1000.0});
+    visit(p.min_path, ParameterSpec{"min_path", "-",
+                                    "path from the source to the last receiver that the default number of "
+                                    "copies reaches, in mean diameters",
+                                    1.0, kNoBound});
+    visit(p.slab, ParameterSpec{"slab", "-", "thickness of the source and receiver slabs, in mean diameters",
+                                0.2, 10.0});
+    visit(p.sponge_wavelengths,
+          ParameterSpec{"sponge_wavelengths", "-",
+                        "length of the absorbing layer at the far end, in wavelengths", 0.5, 10.0});
+    visit(p.sponge_strength,
+          ParameterSpec{"sponge_strength", "-",
+                        "largest damping rate of the absorbing layer, in units of 2 pi f (choice)", 0.0,
+                        100.0});
+    visit(p.margin_wavelengths,
+          ParameterSpec{"margin_wavelengths", "-",
+                        "gap between the last receiver and the absorbing layer, in wavelengths", 0.0, 10.0});
+    visit(p.arrival_threshold,
+          ParameterSpec{"arrival_threshold", "-",
+                        "first-arrival picker: |v| reaches this fraction of the receiver's largest |v|", 0.0,
+                        1.0, true, true});
+    visit(p.band_fraction,
+          ParameterSpec{"band_fraction", "-",
+                        "the pulse's band: where the source spectrum is above this fraction of its peak", 0.0,
+                        1.0, true, true});
+    visit(p.sine_cycles,
+          ParameterSpec{"sine_cycles", "-", "cycles of the sine burst (Hann window)", 2.0, 100.0});
+    visit(p.samples_per_period,
+          ParameterSpec{"samples_per_period", "-", "samples of the traces per period 1/f", 8.0, 10000.0});
+    visit(p.duration_factor,
+          ParameterSpec{"duration_factor", "-",
+                        "default duration: source length + this x (path / stiffness speed)", 1.0, 100.0});
+    visit(p.inverted_pair, ParameterSpec{"inverted_pair", "-",
+                                         "send the pulse with +V0 and -V0 and keep the half difference "
+                                         "(cancels the residual forces' motion and the even orders)"});
+  }
+};
+
+[[nodiscard]] const char* wave_name(WaveType w);
+
+/// Work and energy of the first (+V0) run [J]: the source's work on the
+/// sample, W = -sum_steps (F_b(n) + F_b(n+1))/2 . (u_b(n+1) - u_b(n)) over the
+/// source grains b, and the sample's energy E = U + D (U the elastic energy
+/// of the contacts, D the kinetic energy of the grains that are not imposed,
+/// in velocity Verlet's form D = sum m v_{n-1/2} . v_{n+1/2} / 2, which makes
+/// E_end - E_start = W exact for linear forces: docs/physics.md, section 11).
+struct PulseEnergy {
+  double work = 0.0;
+  double initial = 0.0;
+  double final = 0.0;
+  double kinetic_final = 0.0;  ///< plain sum m v^2 / 2 at the end
+  double elastic_initial = 0.0, elastic_final = 0.0;
+};
+
+enum class PulseStatus { Ok, NoStiffness, NumericalTrouble, Stopped };
+[[nodiscard]] const char* pulse_status_name(PulseStatus s);
+
+struct PulseRecord {
+  PulseStatus status = PulseStatus::Ok;
+  std::string message;
+  // The sample and the source
+  int copies = 1;
+  Index grains = 0;
+  double length = 0.0;         ///< L [m]
+  double period_length = 0.0;  ///< L0, the length of one copy [m]
+  double diameter = 0.0;       ///< mean grain diameter <2R> [m]
+  Vec3 direction = Vec3::UnitX();
+  Vec3 polarization = Vec3::UnitX();
+  double velocity_stiffness = 0.0;  ///< Christoffel speed of the wave along the axis [m/s]
+  double density = 0.0;             ///< [kg/m^3]
+  Wavelet wavelet;
+  double source_velocity = 0.0;  ///< V0 [m/s]
+  double damping_ratio = 0.0;    ///< zeta during the pulse
+  Index source_grains = 0, sponge_grains = 0;
+  std::vector<Index> receiver_grains;
+  double path_end = 0.0;      ///< [m] from the source's centroid
+  double sponge_start = 0.0;  ///< [m] from the source's centroid
+  // The run
+  double time_step = 0.0;
+  long sample_every = 1;
+  long steps = 0;  ///< per run
+  double duration = 0.0;
+  Traces traces;               ///< receivers' velocity along the polarisation [m/s]
+  double even_over_odd = 0.0;  ///< max |half sum| / max |half difference| (inverted pair)
+  PulseEnergy energy;
+};
+
+/// Called now and then with the fraction done; return false to stop.
+using PulseProgress = std::function<bool(double fraction)>;
+
+/// Send the pulse (the header). Bad parameters (copies too few for the path,
+/// a wavelength under 2 diameters): InputError; the rest is a status.
+[[nodiscard]] PulseRecord run_pulse(const Simulation& state, const PulseParams& params,
+                                    const PulseProgress& progress = {});
+
+/// What the traces say (wave/signal_analysis.hpp), with the warnings of a
+/// measurement outside its range.
+struct BandGap {
+  double frequency = 0.0;   ///< first Bragg frequency of the replicated medium, V / (2 L0) [Hz]
+  double wavelength = 0.0;  ///< 2 L0 [m]
+  bool in_band = false;     ///< the pulse's band reaches it
+  std::optional<double> transmission_dip;  ///< |X_N/X_1| there over its mean at 0.8 and 1.2 times it
+};
+struct PulseAnalysis {
+  ArrivalFit first_arrival, envelope_peak, cross_correlation;
+  std::vector<DispersionPoint> dispersion;
+  Attenuation attenuation;
+  double band_low = 0.0, band_high = 0.0;  ///< [Hz]
+  std::optional<BandGap> band_gap;         ///< none with one copy
+  std::vector<std::string> warnings;
+};
+[[nodiscard]] PulseAnalysis analyse_pulse(const PulseRecord& record, const PulseParams& params);
+
+/// Elastic energy of the touching contacts, sum (2/5) F_N^e h + |F_T|^2 / (2 K_T) [J].
+[[nodiscard]] double elastic_energy(const Simulation& sim);
+
+}  // namespace packwave
