@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <sstream>
 
 #include "core/parse.hpp"
 #include "packwave/commands/commands.hpp"
@@ -92,6 +93,21 @@ CLI::Validator one_of(const std::vector<std::string>& choices) {
         return "expects " + form + ", got " + shown(s);
       },
       "CHOICE", "");
+}
+
+std::string parse_triple(const std::string& text, Vec3& v, bool positive) {
+  const std::string form = positive ? "three positive numbers a,b,c" : "three numbers a,b,c, not all 0";
+  std::stringstream ss(text);
+  std::string item;
+  int k = 0;
+  while (std::getline(ss, item, ',')) {
+    const auto x = parse_real(item);
+    if (k > 2 || !x || !std::isfinite(*x) || (positive && *x <= 0.0))
+      return "expects " + form + ", got " + shown(text);
+    v[k++] = *x;
+  }
+  if (k != 3 || v.norm() == 0.0) return "expects " + form + ", got " + shown(text);
+  return {};
 }
 
 CLI::Validator existing_file() {

@@ -33,7 +33,7 @@ from ._core import InputError, State
 from ._table import Table
 
 __version__: str = _core.__version__
-__all__ = ["InputError", "State", "Table", "load", "prepare", "moduli", "run", "compress", "study", "config"]
+__all__ = ["InputError", "State", "Table", "load", "prepare", "moduli", "run", "compress", "pulse", "study", "config"]
 
 ConfigLike = Union[None, str, "os.PathLike[str]", Dict[str, Dict[str, Any]], "_core.Config"]
 Progress = Union[None, bool, Callable[[Dict[str, Any]], Optional[bool]]]
@@ -269,6 +269,66 @@ def run(
     cb, bar = _progress(progress, steps, "step")
     try:
         return _core.run(state, steps, pressure, strain_rate, friction, cfg, cb)
+    finally:
+        if bar is not None:
+            bar.close()
+
+
+def pulse(
+    state: State,
+    axis: str = "z",
+    wave: str = "P",
+    copies: Optional[int] = None,
+    wavelength: Optional[float] = None,
+    signal: Optional[str] = None,
+    amplitude: Optional[float] = None,
+    damping: Optional[float] = None,
+    receivers: Optional[int] = None,
+    duration: Optional[float] = None,
+    single: bool = False,
+    allow_unrelaxed: bool = False,
+    config: ConfigLike = None,
+    progress: Progress = None,
+) -> Dict[str, Any]:
+    """A pulse through ``state`` and its time of flight (``packwave pulse``, docs/physics.md section 11).
+
+    Returns the CLI's ``pulse.json`` as a dict (``velocity_first_arrival``,
+    ``velocity_peak``, ``velocity_xcorr``, ``velocity_stiffness`` [m/s],
+    ``dispersion``, ``attenuation``, ``band_gap``, ``energy``, ``warnings``,
+    ...) with ``time`` [s] and ``signals`` [m/s] (receivers x samples) as
+    arrays. ``wavelength`` (diameters), ``signal``, ``amplitude`` (peak strain)
+    and ``receivers`` override ``pulse.*`` of the configuration; ``state`` is
+    not changed (the pulse runs on copies). A state not in equilibrium is
+    refused unless ``allow_unrelaxed``.
+    """
+    _choice("axis", axis, ("x", "y", "z"))
+    _choice("wave", wave, ("P", "S"))
+    keys: Dict[str, Any] = {}
+    if wavelength is not None:
+        keys["wavelength"] = float(_positive("wavelength", wavelength, "diameters"))
+    if signal is not None:
+        keys["signal"] = _choice("signal", signal, ("ricker", "sine-burst"))
+    if amplitude is not None:
+        keys["amplitude"] = float(_positive("amplitude", amplitude, ""))
+    if receivers is not None:
+        keys["receivers"] = _integer("receivers", receivers, 2, 1000)
+    cfg = _with(config, {"pulse": keys})
+    p = _core.PulseParams(cfg)
+    p.axis = "xyz".index(axis)
+    p.wave = wave
+    if copies is not None:
+        p.copies = _integer("copies", copies, 1, 1000)
+    if damping is not None:
+        d = float(damping)
+        if not 0.0 <= d <= 10.0:
+            raise InputError(f"damping: expects a number in [0, 10], got {damping!r}")
+        p.damping_ratio = d
+    if duration is not None:
+        p.duration = _positive("duration", duration, "s")
+    p.inverted_pair = not single and p.inverted_pair
+    cb, bar = _progress(progress, None, "run")
+    try:
+        return _core.pulse(state, p, bool(allow_unrelaxed), cfg, cb)
     finally:
         if bar is not None:
             bar.close()

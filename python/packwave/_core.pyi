@@ -71,6 +71,19 @@ ProgressCallback = Optional[Callable[[Dict[str, Any]], Optional[bool]]]
 
 def load(path: str, config: Config, threads: int) -> State: ...
 def prepare(protocol: str, config: Config, progress: ProgressCallback) -> Tuple[State, Dict[str, Any]]: ...
+class PulseParams:
+    axis: int
+    wave: str
+    signal: str
+    copies: int
+    damping_ratio: Optional[float]
+    duration: float
+    inverted_pair: bool
+    def __init__(self, config: Config) -> None: ...
+
+def pulse(
+    state: State, params: PulseParams, allow_unrelaxed: bool, config: Config, progress: ProgressCallback
+) -> Dict[str, Any]: ...
 def moduli(state: State, config: Config, directions: List[npt.NDArray[np.float64]], probe: bool) -> Dict[str, Any]: ...
 def run(
     state: State,

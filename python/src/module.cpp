@@ -15,6 +15,8 @@
 #include <pybind11/stl.h>
 #include <pybind11/stl/filesystem.h>
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <chrono>
 #include <memory>
@@ -163,6 +165,58 @@ py::object moduli(const State& st, const Config& cfg, const std::vector<Vec3>& d
   Json j = moduli_report_json(m, s, stiffness_options(cfg), direction_velocities(m, directions), pr);
   if (!st.file.empty()) j["file"] = st.file;
   return json_object(j);
+}
+
+/// A pulse as `packwave pulse` sends it (apps/packwave/commands/pulse.cpp): the
+/// CLI's pulse.json as a dict, with `time` [s] and `signals` [m/s] (receivers x
+/// samples) as arrays. The equilibrium check is the CLI's.
+py::object pulse(const State& st, const PulseParams& given, bool allow_unrelaxed, const Config& cfg,
+                 const py::object& progress) {
+  const Simulation& sim = *st.sim;
+  if (!allow_unrelaxed) {
+    const double pressure = sim.pressure();
+    const EquilibriumResiduals r = equilibrium_residuals(sim, pressure > 0.0 ? pressure : 1.0);
+    if (!(pressure > 0.0) || !r.satisfied(cfg.equilibrium))
+      throw InputError(
+          fmt::format("state: not in equilibrium (worst residual {:.3g} x its tolerance): relax it "
+                      "(compress) or pass allow_unrelaxed=True",
+                      r.worst_ratio(cfg.equilibrium)));
+  }
+  PulseParams p = given;
+  p.threads = static_cast<int>(cfg.run.threads);
+  PendingError pending;
+  PulseRecord rec;
+  double wall = 0.0;
+  {
+    py::gil_scoped_release release;
+    const auto t0 = std::chrono::steady_clock::now();
+    rec = run_pulse(sim, p, [&](double fraction) {
+      return pending.call(progress, [&] {
+        py::dict d;
+        d["fraction"] = fraction;
+        return d;
+      });
+    });
+    wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  }
+  pending.rethrow();
+  const PulseAnalysis a = analyse_pulse(rec, p);
+  Json j = pulse_json(rec, a, p);
+  j["wall_seconds"] = wall;
+  if (!st.file.empty()) j["state"] = st.file;
+  py::dict out = json_object(j);
+  const Traces& t = rec.traces;
+  const py::ssize_t nr = static_cast<py::ssize_t>(t.value.size());
+  const py::ssize_t ns = nr ? static_cast<py::ssize_t>(t.value[0].size()) : 0;
+  py::array_t<double> time(ns), signals({nr, ns});
+  auto tm = time.mutable_unchecked<1>();
+  auto sg = signals.mutable_unchecked<2>();
+  for (py::ssize_t k = 0; k < ns; ++k) tm(k) = t.start + double(k) * t.interval;
+  for (py::ssize_t r = 0; r < nr; ++r)
+    for (py::ssize_t k = 0; k < ns; ++k) sg(r, k) = t.value[r][k];
+  out["time"] = time;
+  out["signals"] = signals;
+  return out;
 }
 
 py::object run(State& st, long steps, const std::optional<double>& pressure,
@@ -315,6 +369,23 @@ PYBIND11_MODULE(_core, m) {
 
   m.def("load", &load, py::arg("path"), py::arg("config"), py::arg("threads"));
   m.def("prepare", &prepare, py::arg("protocol"), py::arg("config"), py::arg("progress"));
+  py::class_<PulseParams>(m, "PulseParams")
+      .def(py::init([](const Config& cfg) { return cfg.pulse; }))
+      .def_readwrite("axis", &PulseParams::axis)
+      .def_property(
+          "wave", [](const PulseParams& p) { return std::string(wave_name(p.wave)); },
+          [](PulseParams& p, const std::string& w) { p.wave = w == "S" ? WaveType::S : WaveType::P; })
+      .def_property(
+          "signal", [](const PulseParams& p) { return std::string(source_signal_name(p.signal)); },
+          [](PulseParams& p, const std::string& s) {
+            p.signal = s == "sine-burst" ? SourceSignal::SineBurst : SourceSignal::Ricker;
+          })
+      .def_readwrite("copies", &PulseParams::copies)
+      .def_readwrite("damping_ratio", &PulseParams::damping_ratio)
+      .def_readwrite("duration", &PulseParams::duration)
+      .def_readwrite("inverted_pair", &PulseParams::inverted_pair);
+  m.def("pulse", &pulse, py::arg("state"), py::arg("params"), py::arg("allow_unrelaxed"), py::arg("config"),
+        py::arg("progress"));
   m.def("moduli", &moduli, py::arg("state"), py::arg("config"), py::arg("directions"), py::arg("probe"));
   m.def("run", &run, py::arg("state"), py::arg("steps"), py::arg("pressure"), py::arg("strain_rate"),
         py::arg("friction"), py::arg("config"), py::arg("progress"));

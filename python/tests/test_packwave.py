@@ -256,3 +256,25 @@ except KeyboardInterrupt:
     steps = int(line.split()[1])
     assert 0 < steps < 10**8
     assert cli_json("info", str(out))["grains"] == 300
+
+
+def test_pulse_gives_the_cli_pulse(d300, tmp_path):
+    _, _, d = d300
+    path = str(d / "cli" / "state.pwstate")
+    state = packwave.load(path, threads=1)
+    args = dict(axis="x", wave="P", copies=12, wavelength=10, receivers=8)
+    out = packwave.pulse(state, config={"run": {"threads": 1}}, **args)
+    cli("pulse", path, "--axis", "x", "--copies", "12", "--wavelength", "10", "--receivers", "8", "--threads", "1",
+        "--no-figures", "--output", str(tmp_path / "p"))
+    ref = json.load(open(tmp_path / "p" / "pulse.json"))
+    for key in ("velocity_xcorr", "velocity_peak", "velocity_first_arrival", "velocity_stiffness", "receivers"):
+        assert out[key] == ref[key], key
+    table = np.loadtxt(tmp_path / "p" / "signals.csv", delimiter=",", skiprows=1)
+    assert out["signals"].shape == (8, table.shape[0])
+    np.testing.assert_allclose(out["signals"], table[:, 1:].T, rtol=1e-8, atol=0)
+    np.testing.assert_allclose(out["time"], table[:, 0], rtol=1e-8)
+    for bad, name in [(dict(axis="w"), "axis"), (dict(wave="R"), "wave"), (dict(wavelength=1.0), "pulse.wavelength"),
+                      (dict(copies=0), "copies"), (dict(signal="square"), "signal")]:
+        with pytest.raises(packwave.InputError) as e:
+            packwave.pulse(state, **bad)
+        assert name in str(e.value)

@@ -63,6 +63,9 @@ struct PreparationConfig {
   double lubricated_friction = 0.02;     ///< mu0 of procedure B [-]
   std::int64_t max_steps = 3'000'000;
   std::int64_t check_interval = 200;
+  /// Relative edge lengths of the cell of the gas (`packwave prepare --aspect`;
+  /// protocols/granular_gas.hpp); not a key of the configuration file.
+  Vec3 aspect = Vec3::Ones();
 };
 
 /// [mixing]: the library's MixingParams, with the configuration's default step
@@ -102,7 +105,6 @@ struct StudyConfig {
   std::string path = "isotropic";
   std::int64_t parallel = 0;          ///< samples run at once; 0: the number of cores
   std::vector<std::string> lab_data;  ///< overlay CSV files (columns source,sample,pressure,V_P,V_S)
-  bool pulse = false;                 ///< time-of-flight speeds of the first sample per procedure
 };
 
 struct RunConfig {

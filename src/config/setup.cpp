@@ -35,6 +35,7 @@ Simulation make_gas_simulation(const Config& config, double friction) {
   gp.solid_fraction = p.initial_solid_fraction;
   gp.polydispersity = p.polydispersity;
   gp.seed = static_cast<std::uint64_t>(p.seed);
+  gp.aspect = p.aspect;
   GranularGas gas = make_granular_gas(config.material, gp);
   const double r_min = *std::min_element(gas.radii.begin(), gas.radii.end());
   HertzMindlinParams law = config.contact_law();

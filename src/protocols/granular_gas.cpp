@@ -53,7 +53,10 @@ GranularGas make_granular_gas(const Material& material, const GasParams& params)
     solid += sphere_volume(gas.radii[k]);
   }
   const double edge = std::cbrt(solid / params.solid_fraction);
-  gas.cell = PeriodicCell::cubic(edge);
+  if (params.aspect.minCoeff() <= 0.0 || !params.aspect.allFinite())
+    throw InputError("granular gas: the aspect of the cell must be three positive numbers");
+  const Vec3 lengths = edge * params.aspect / std::cbrt(params.aspect.prod());
+  gas.cell = PeriodicCell(Mat3(lengths.asDiagonal()));
   gas.reduced.resize(n);
   for (size_t k = 0; k < n; ++k)
     for (int a = 0; a < 3; ++a)

@@ -28,6 +28,11 @@ struct GasParams {
   double polydispersity = 0.0;   ///< relative half-width of the uniform radius spread [-]
   std::uint64_t seed = 1;
   int max_sweeps = 20000;
+  /// Relative edge lengths of the rectangular cell (1, 1, 1: a cube); the
+  /// volume is the one of the solid fraction whatever the shape. A long cell
+  /// (1, 1, K) makes a sample for pulses at wavelengths near or below twice
+  /// the edge of a cube, without the band gaps of copies (wave/pulse.hpp).
+  Vec3 aspect = Vec3::Ones();
 };
 
 struct GranularGas {

@@ -16,22 +16,6 @@ namespace packwave::cli {
 
 namespace {
 
-/// "nx,ny,nz": three finite numbers, not all zero; the error text or empty.
-std::string parse_direction(const std::string& text, Vec3& n) {
-  std::stringstream ss(text);
-  std::string item;
-  int k = 0;
-  while (std::getline(ss, item, ',')) {
-    const auto v = parse_real(item);
-    if (k > 2 || !v || !std::isfinite(*v))
-      return "expects a direction nx,ny,nz (three numbers), got '" + text.substr(0, 40) + "'";
-    n[k++] = *v;
-  }
-  if (k != 3 || n.norm() == 0.0)
-    return "expects a direction nx,ny,nz (three numbers, not all 0), got '" + text.substr(0, 40) + "'";
-  return {};
-}
-
 struct ModuliCommand : Command {
   std::string file;
   bool probe = false;
@@ -56,7 +40,7 @@ struct ModuliCommand : Command {
         ->check(CLI::Validator(
             [](std::string& text) {
               Vec3 n;
-              return parse_direction(text, n);
+              return parse_triple(text, n, false);
             },
             "NX,NY,NZ", ""));
     add_common(sub_, common);
@@ -75,7 +59,7 @@ struct ModuliCommand : Command {
     std::vector<Vec3> dirs;
     for (const auto& d : directions) {
       Vec3 n;
-      (void)parse_direction(d, n);
+      (void)parse_triple(d, n, false);
       dirs.push_back(n);
     }
     const std::vector<WaveVelocities> velocities = direction_velocities(m, dirs);

@@ -27,6 +27,7 @@ struct PrepareCommand : Command {
   std::optional<long> seed;
   std::optional<double> pressure;
   std::string output;
+  std::string aspect;
   std::string from;
   bool resume = false;
 
@@ -43,6 +44,15 @@ struct PrepareCommand : Command {
         ->check(integer_in(0, 9000000000000000000L));
     sub_->add_option("--pressure", pressure, "assembly pressure P0 [Pa] (default: preparation.pressure)")
         ->check(positive_number("Pa"));
+    sub_->add_option("--aspect", aspect,
+                     "relative edge lengths AX,AY,AZ of the cell (default 1,1,1; 1,1,16: a sample 16 times "
+                     "longer along z, for pulses: packwave pulse)")
+        ->check(CLI::Validator(
+            [](std::string& text) {
+              Vec3 v;
+              return parse_triple(text, v, true);
+            },
+            "AX,AY,AZ", ""));
     sub_->add_option("--output", output, "output directory (state.pwstate, summary.json)")->required();
     sub_->add_option("--from", from, "procedure C only: start from this equilibrated A state")
         ->check(existing_file());
@@ -56,6 +66,7 @@ struct PrepareCommand : Command {
     if (grains) cfg.preparation.grains = *grains;
     if (seed) cfg.preparation.seed = *seed;
     if (pressure) cfg.preparation.pressure = *pressure;
+    if (!aspect.empty()) (void)parse_triple(aspect, cfg.preparation.aspect, true);
     const Protocol proto = parse_protocol(protocol);
     if (!from.empty() && proto != Protocol::C)
       throw InputError("--from: only procedure C starts from an existing (A) state");
