@@ -255,6 +255,32 @@ def fmt_pm(m, s, digits=4):
     return f"{m:.{digits}g} ± {s:.2g}" if s > 0 else f"{m:.{digits}g}"
 
 
+def tof_rows(table, proc):
+    """Rows of one procedure with time-of-flight speeds (study.pulse), by pressure."""
+    rows = [r for r in table if r["procedure"] == proc and r.get("V_P_tof")]
+    return sorted(rows, key=lambda r: num(r["p"]))
+
+
+def fig_time_of_flight(table, procs, outdir):
+    """Time of flight (cross-correlation of the pulse along z) against the
+    stiffness matrix's Christoffel speed along z, per procedure."""
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4.2))
+    for ax, w in ((axes[0], "P"), (axes[1], "S")):
+        for p in procs:
+            rows = tof_rows(table, p)
+            if not rows:
+                continue
+            x = [num(r["p"]) for r in rows]
+            ax.plot(x, [num(r[f"V_{w}_z"]) for r in rows], color=COLORS[p], ls="-", lw=1,
+                    label=f"{p}: stiffness matrix")
+            ax.plot(x, [num(r[f"V_{w}_tof"]) for r in rows], color=COLORS[p], ls="none", marker=MARKERS[p],
+                    label=f"{p}: time of flight")
+        log_axes(ax, f"$V_{w}$ along z [m/s]")
+    axes[0].legend(fontsize=7)
+    fig.suptitle("Time of flight of a pulse against the stiffness-matrix speed (first sample of each procedure)")
+    return save(fig, outdir, "time_of_flight")
+
+
 def main():
     outdir = sys.argv[1] if len(sys.argv) > 1 else "."
     table = read_csv(os.path.join(outdir, "table.csv"))
@@ -272,6 +298,9 @@ def main():
         ("Elastic moduli and effective-medium estimates", fig_moduli(summary, procs, outdir)),
         ("Contact-number distribution", fig_contacts(table, procs, outdir)),
     ]
+    pulses = any(r.get("V_P_tof") for r in table)
+    if pulses:
+        figures.append(("Time of flight against the stiffness matrix", fig_time_of_flight(table, procs, outdir)))
     oedometric = 'path = "oedometric"' in study
     if oedometric:
         figures.append(("Oedometric path: K0, anisotropy, velocities along and across the axis",
@@ -339,6 +368,21 @@ def main():
                              f"{vp:.4g}"])
         table_out(["proc.", "sigma_zz [Pa]", "p [Pa]", "K0", "V_P_z [m/s]", "V_P_x [m/s]", "V_P iso. [m/s]",
                    "V_P_z / V_P iso.", "V_P proj. [m/s]"], rows)
+    if pulses:
+        heading("Time of flight against the stiffness matrix")
+        para("P and S pulses along z through every state of the first sample of each procedure (packwave pulse, "
+             "docs/physics.md section 11, the [pulse] parameters of study.toml): the cross-correlation speed over "
+             "the receivers, against the Christoffel speed of the state's C along z. Each pulse's files: "
+             "<sample>/pulse/.")
+        rows = []
+        for p in procs:
+            for r in tof_rows(table, p):
+                vp, vpz, vs, vsz = (num(r[k]) for k in ("V_P_tof", "V_P_z", "V_S_tof", "V_S_z"))
+                rows.append([p, r["seed"], f"{num(r['p']):.3g}", f"{vp:.4g}", f"{vpz:.4g}",
+                             f"{vp / vpz:.3f}" if vpz > 0 else "", f"{vs:.4g}" if vs == vs else "",
+                             f"{vsz:.4g}", f"{vs / vsz:.3f}" if vsz > 0 and vs == vs else ""])
+        table_out(["proc.", "seed", "p [Pa]", "V_P tof [m/s]", "V_P_z matrix [m/s]", "ratio", "V_S tof [m/s]",
+                   "V_S_z matrix [m/s]", "ratio"], rows)
     heading("Figures")
     for title, path in figures:
         md.append(f"![{title}]({path})\n")

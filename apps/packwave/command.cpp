@@ -95,8 +95,7 @@ CLI::Validator one_of(const std::vector<std::string>& choices) {
       "CHOICE", "");
 }
 
-std::string parse_triple(const std::string& text, Vec3& v, bool positive) {
-  const std::string form = positive ? "three positive numbers a,b,c" : "three numbers a,b,c, not all 0";
+std::string parse_triple(const std::string& text, Vec3& v, bool positive, const std::string& form) {
   std::stringstream ss(text);
   std::string item;
   int k = 0;

@@ -56,8 +56,9 @@ class Command {
 [[nodiscard]] CLI::Validator one_of(const std::vector<std::string>& choices);
 [[nodiscard]] CLI::Validator existing_file();
 /// "a,b,c": three finite numbers, not all zero (all positive when `positive`),
-/// into v; the error text (what was expected) or empty.
-[[nodiscard]] std::string parse_triple(const std::string& text, Vec3& v, bool positive);
+/// into v; the error text ("expects " + form + ", got ...") or empty.
+[[nodiscard]] std::string parse_triple(const std::string& text, Vec3& v, bool positive,
+                                       const std::string& form);
 
 // --- output
 void print_stats(const PackingStats& s);

@@ -172,7 +172,7 @@ py::object moduli(const State& st, const Config& cfg, const std::vector<Vec3>& d
 /// samples) as arrays. The equilibrium check is the CLI's.
 py::object pulse(const State& st, const PulseParams& given, bool allow_unrelaxed, const Config& cfg,
                  const py::object& progress) {
-  const Simulation& sim = *st.sim;
+  Simulation sim = *st.sim;  // the pulse's friction on a copy: the state is not changed
   if (!allow_unrelaxed) {
     const double pressure = sim.pressure();
     const EquilibriumResiduals r = equilibrium_residuals(sim, pressure > 0.0 ? pressure : 1.0);
@@ -182,6 +182,7 @@ py::object pulse(const State& st, const PulseParams& given, bool allow_unrelaxed
                       "(compress) or pass allow_unrelaxed=True",
                       r.worst_ratio(cfg.equilibrium)));
   }
+  apply_path_friction(sim, cfg);  // as packwave pulse does
   PulseParams p = given;
   p.threads = static_cast<int>(cfg.run.threads);
   PendingError pending;

@@ -315,6 +315,11 @@ std::vector<Field> make_schema() {
       "laboratory or literature velocities to overlay: CSV files with columns "
       "source,sample,pressure,V_P,V_S (relative paths from the study file)",
       {}, [](auto& c) -> auto& { return c.study.lab_data; }));
+  s.push_back(boolean(
+      "study.pulse",
+      "also send P and S pulses (packwave pulse along z, the [pulse] parameters) through every state of the "
+      "path of the first sample of each procedure: time-of-flight speeds beside the stiffness-matrix ones",
+      [](auto& c) -> auto& { return c.study.pulse; }));
   // [pulse]
   add_declared<PulseParams>(
       s, "pulse", [](auto& c) -> auto& { return c.pulse; });

@@ -105,6 +105,7 @@ struct StudyConfig {
   std::string path = "isotropic";
   std::int64_t parallel = 0;          ///< samples run at once; 0: the number of cores
   std::vector<std::string> lab_data;  ///< overlay CSV files (columns source,sample,pressure,V_P,V_S)
+  bool pulse = false;                 ///< P and S pulses through the first sample of each procedure
 };
 
 struct RunConfig {

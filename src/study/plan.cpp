@@ -9,6 +9,8 @@
 
 #include "config/setup.hpp"
 #include "core/errors.hpp"
+#include "io/atomic_file.hpp"
+#include "io/csv_table.hpp"
 #include "io/json.hpp"
 #include "io/path_table.hpp"
 #include "io/state_file.hpp"
@@ -56,6 +58,7 @@ StudyPlan plan_study(const Config& cfg, const fs::path& output, const std::strin
       s.dir = plan.output / p / fmt::format("s{}", s.seed);
       s.reported = wants(cfg, p);
       s.reference = s.reported && plan.path != "isotropic";
+      s.pulse = s.reported && cfg.study.pulse && k == 0;
       if (std::string(p) == "C")
         for (size_t a = 0; a < plan.samples.size(); ++a)
           if (plan.samples[a].procedure == "A" && plan.samples[a].seed == s.seed)
@@ -86,6 +89,8 @@ const char* stage_name(SampleStage stage) {
       return "compression path";
     case SampleStage::Reference:
       return "isotropic reference path";
+    case SampleStage::Pulse:
+      return "pulses";
     case SampleStage::Done:
       return "done";
     case SampleStage::Failed:
@@ -113,12 +118,23 @@ bool sample_reference_done(const StudySample& sample, std::size_t points) {
   return table_done(sample.dir / "isotropic" / "path.csv", points);
 }
 
+bool sample_pulses_done(const StudySample& sample, std::size_t points) {
+  const fs::path table = sample.dir / "pulse" / "pulses.csv";
+  if (!fs::exists(table)) return false;
+  try {
+    return CsvTable::parse(read_file(table), table.string()).rows.size() == points;
+  } catch (const InputError&) {
+    return false;
+  }
+}
+
 SampleStage stage_on_disk(const StudySample& sample, std::size_t points) {
   if (!sample_prepared(sample)) return SampleStage::Prepare;
   if (!sample.reported) return SampleStage::Done;
   if (!sample_path_done(sample, points)) return SampleStage::Path;
-  return !sample.reference || sample_reference_done(sample, points) ? SampleStage::Done
-                                                                    : SampleStage::Reference;
+  if (sample.reference && !sample_reference_done(sample, points)) return SampleStage::Reference;
+  if (sample.pulse && !sample_pulses_done(sample, points)) return SampleStage::Pulse;
+  return SampleStage::Done;
 }
 
 std::vector<std::string> stage_arguments(const StudyPlan& plan, std::size_t k, SampleStage stage) {
@@ -142,6 +158,12 @@ std::vector<std::string> stage_arguments(const StudyPlan& plan, std::size_t k, S
                                              .string()});
     return args;
   }
+  if (stage == SampleStage::Pulse)
+    return {"pulse",       (s.dir / "path" / "path.csv").string(),
+            "--output",    (s.dir / "pulse").string(),
+            "--config",    plan.config_copy.string(),
+            "--threads",   std::to_string(plan.threads),
+            "--no-figures"};
   const bool reference = stage == SampleStage::Reference;
   std::vector<std::string> args{
       "compress",    (s.dir / "prepare" / (std::string("state") + kStateExtension)).string(),
@@ -157,6 +179,7 @@ std::vector<std::string> stage_arguments(const StudyPlan& plan, std::size_t k, S
 
 fs::path stage_log(const StudySample& sample, SampleStage stage) {
   if (stage == SampleStage::Prepare) return sample.dir / "prepare.log";
+  if (stage == SampleStage::Pulse) return sample.dir / "pulse.log";
   return sample.dir / (stage == SampleStage::Reference ? "isotropic.log" : "path.log");
 }
 

@@ -29,11 +29,13 @@ struct StudySample {
   bool reported = true;       ///< false: an A state prepared only for the C of its seed (no path)
   long depends_on = -1;       ///< index of the sample whose state it starts from (C: its A), or -1
   bool reference = false;     ///< also an isotropic reference path (study.path not isotropic)
+  bool pulse = false;         ///< also P and S pulses at every point of its path (study.pulse, first seed)
 };
 
-/// Reference: the isotropic path of a sample of a non-isotropic study.
-enum class SampleStage { Prepare, Path, Reference, Done, Failed };
-/// "preparation", "compression path", "isotropic reference path".
+/// Reference: the isotropic path of a sample of a non-isotropic study; Pulse:
+/// the pulses through the states of its path (study.pulse).
+enum class SampleStage { Prepare, Path, Reference, Pulse, Done, Failed };
+/// "preparation", "compression path", "isotropic reference path", "pulses".
 [[nodiscard]] const char* stage_name(SampleStage stage);
 
 struct StudyPlan {
@@ -61,6 +63,8 @@ struct StudyPlan {
 [[nodiscard]] bool sample_path_done(const StudySample& sample, std::size_t points);
 /// The same for the isotropic reference path (DIR/<P>/s<seed>/isotropic).
 [[nodiscard]] bool sample_reference_done(const StudySample& sample, std::size_t points);
+/// The pulses of a sample's path: DIR/<P>/s<seed>/pulse/pulses.csv with a row per point.
+[[nodiscard]] bool sample_pulses_done(const StudySample& sample, std::size_t points);
 /// The stage a sample has reached on disk.
 [[nodiscard]] SampleStage stage_on_disk(const StudySample& sample, std::size_t points);
 

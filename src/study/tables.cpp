@@ -49,15 +49,27 @@ CsvTable gather_table(const StudyPlan& plan) {
       all.header = {"procedure", "seed"};
       all.header.insert(all.header.end(), t.header.begin(), t.header.end());
       all.header.push_back("V_P_iso");
+      all.header.insert(all.header.end(), {"V_P_tof", "V_S_tof"});
+    }
+    // The time-of-flight speeds of the sample's pulses (study.pulse), by state.
+    std::map<std::string, std::pair<std::string, std::string>> tof;
+    const fs::path pulses = s.dir / "pulse" / "pulses.csv";
+    if (s.pulse && fs::exists(pulses)) {
+      const CsvTable pt = CsvTable::parse(read_file(pulses), pulses.string());
+      const size_t st = pt.column("state"), vp = pt.column("V_P_tof"), vs = pt.column("V_S_tof");
+      for (const auto& r : pt.rows) tof[r[st]] = {r[vp], r[vs]};
     }
     const fs::path ref_table = s.dir / "isotropic" / "path.csv";
     const std::vector<PathRow> reference =
         s.reference && fs::exists(ref_table) ? read_path_table(ref_table) : std::vector<PathRow>{};
     const size_t state = t.column("state"), p = t.column("p");
     for (auto row : t.rows) {
+      const auto speeds = tof.find(row[state]);
       row[state] = (fs::relative(s.dir, plan.output) / "path" / row[state]).string();
       const double v = reference.empty() ? std::nan("") : isotropic_velocity_at(reference, to_number(row[p]));
       row.push_back(std::isnan(v) ? std::string() : fmt::format("{:.9g}", v));
+      row.push_back(speeds == tof.end() ? std::string() : speeds->second.first);
+      row.push_back(speeds == tof.end() ? std::string() : speeds->second.second);
       row.insert(row.begin(), {s.procedure, std::to_string(s.seed)});
       all.rows.push_back(row);
     }
@@ -91,7 +103,9 @@ const std::vector<std::string>& summary_columns() {
                                           "V_P_z",
                                           "V_S_x",
                                           "V_S_z",
-                                          "V_P_iso"};
+                                          "V_P_iso",
+                                          "V_P_tof",
+                                          "V_S_tof"};
   return c;
 }
 

@@ -16,6 +16,8 @@ namespace packwave::cli {
 
 namespace {
 
+const std::string kDirectionForm = "a direction nx,ny,nz (three numbers, not all 0)";
+
 struct ModuliCommand : Command {
   std::string file;
   bool probe = false;
@@ -40,7 +42,7 @@ struct ModuliCommand : Command {
         ->check(CLI::Validator(
             [](std::string& text) {
               Vec3 n;
-              return parse_triple(text, n, false);
+              return parse_triple(text, n, false, kDirectionForm);
             },
             "NX,NY,NZ", ""));
     add_common(sub_, common);
@@ -59,7 +61,7 @@ struct ModuliCommand : Command {
     std::vector<Vec3> dirs;
     for (const auto& d : directions) {
       Vec3 n;
-      (void)parse_triple(d, n, false);
+      (void)parse_triple(d, n, false, kDirectionForm);
       dirs.push_back(n);
     }
     const std::vector<WaveVelocities> velocities = direction_velocities(m, dirs);

@@ -21,6 +21,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
+const std::string kAspectForm = "three positive numbers AX,AY,AZ";
+
 struct PrepareCommand : Command {
   std::string protocol = "A";
   std::optional<long> grains;
@@ -50,7 +52,7 @@ struct PrepareCommand : Command {
         ->check(CLI::Validator(
             [](std::string& text) {
               Vec3 v;
-              return parse_triple(text, v, true);
+              return parse_triple(text, v, true, kAspectForm);
             },
             "AX,AY,AZ", ""));
     sub_->add_option("--output", output, "output directory (state.pwstate, summary.json)")->required();
@@ -66,7 +68,7 @@ struct PrepareCommand : Command {
     if (grains) cfg.preparation.grains = *grains;
     if (seed) cfg.preparation.seed = *seed;
     if (pressure) cfg.preparation.pressure = *pressure;
-    if (!aspect.empty()) (void)parse_triple(aspect, cfg.preparation.aspect, true);
+    if (!aspect.empty()) (void)parse_triple(aspect, cfg.preparation.aspect, true, kAspectForm);
     const Protocol proto = parse_protocol(protocol);
     if (!from.empty() && proto != Protocol::C)
       throw InputError("--from: only procedure C starts from an existing (A) state");

@@ -7,10 +7,14 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <optional>
 
 #include "config/setup.hpp"
 #include "io/atomic_file.hpp"
+#include "io/csv_table.hpp"
 #include "io/directory_lock.hpp"
+#include "io/json.hpp"
+#include "io/path_table.hpp"
 #include "packwave/commands/commands.hpp"
 #include "packwave/commands/study_scheduler.hpp"
 #include "packwave/embedded.hpp"
@@ -96,72 +100,162 @@ struct PulseCommand : Command {
     if (single) p.inverted_pair = false;
     p.threads = static_cast<int>(cfg.run.threads);
     check_output_path(output);
-    const Simulation sim = read_packing(file, cfg, std::max(1, p.threads));
+    if (fs::path(file).extension() == ".csv") return run_table(common, cfg, p);
+    const Simulation sim = checked_state(file, cfg, p.threads);
+    const fs::path dir(output);
+    Progress progress(common.json);
+    const Sent r = send(sim, cfg, p, dir, progress, !no_figures);
+    r.json["state"] = file;
+    write_file_atomically(dir / "pulse.json", r.json.dump(2) + "\n");
+    if (common.json)
+      print_json(r.json);
+    else
+      print_text(r.record, r.analysis, p, r.json["wall_seconds"].get<double>(),
+                 r.json["particle_steps"].get<long>(), dir, r.plot_rc == 0 && !no_figures);
+    if (r.record.status != PulseStatus::Ok) {
+      std::fprintf(stderr, "packwave: the pulse did not complete (%s): %s\n",
+                   pulse_status_name(r.record.status), r.record.message.c_str());
+      return 1;
+    }
+    if (r.plot_rc != 0) {
+      std::fprintf(stderr,
+                   "packwave: the figures could not be made (%s; see %s): install python3-matplotlib "
+                   "(scripts/bootstrap.sh does), or pass --no-figures\n",
+                   r.plot_rc == 127 ? "no /usr/bin/python3" : "the figure script failed",
+                   (dir / "figures.log").c_str());
+      return 1;
+    }
+    return 0;
+  }
+
+  /// The state of `path`, refused (InputError) when it is not in equilibrium
+  /// unless --allow-unrelaxed, with the friction of the loading paths and the
+  /// strain probes (A and B states get it with F_T = 0), which the stiffness
+  /// matrix assumes.
+  [[nodiscard]] Simulation checked_state(const std::string& path, const Config& cfg, int threads) const {
+    Simulation sim = read_packing(path, cfg, std::max(1, threads));
     if (!allow_unrelaxed) {
       const double pressure = sim.pressure();
       if (!(pressure > 0.0))
         throw InputError(
             fmt::format("{}: the packing carries no pressure ({:.3g} Pa); a pulse needs a loaded "
                         "sample (or --allow-unrelaxed)",
-                        file, pressure));
+                        path, pressure));
       const EquilibriumResiduals r = equilibrium_residuals(sim, pressure);
       if (!r.satisfied(cfg.equilibrium))
         throw InputError(
             fmt::format("{}: not in equilibrium (worst residual {:.3g} x its tolerance): relax it "
                         "(packwave compress) or pass --allow-unrelaxed",
-                        file, r.worst_ratio(cfg.equilibrium)));
+                        path, r.worst_ratio(cfg.equilibrium)));
     }
-    Progress progress(common.json);
+    apply_path_friction(sim, cfg);
+    return sim;
+  }
+
+  struct Sent {
+    PulseRecord record;
+    PulseAnalysis analysis;
+    mutable Json json;
+    int plot_rc = 0;
+  };
+
+  /// One pulse into `dir`: signals.csv, the figures (when asked); pulse.json is the caller's.
+  static Sent send(const Simulation& sim, const Config& cfg, const PulseParams& p, const fs::path& dir,
+                   Progress& progress, bool figures) {
+    (void)cfg;
+    Sent out;
     const auto start = std::chrono::steady_clock::now();
-    const PulseRecord rec = run_pulse(sim, p, [&](double fraction) {
-      progress.update(fmt::format("pulse {:.0f}%", 100.0 * fraction));
+    out.record = run_pulse(sim, p, [&](double fraction) {
+      progress.update(fmt::format("pulse {} {:.0f}%", wave_name(p.wave), 100.0 * fraction));
       return true;
     });
     progress.finish();
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    const PulseAnalysis a = analyse_pulse(rec, p);
-    Json j = pulse_json(rec, a, p);
-    j["state"] = file;
+    out.analysis = analyse_pulse(out.record, p);
+    Json& j = out.json;
+    j = pulse_json(out.record, out.analysis, p);
     j["wall_seconds"] = wall;
-    const long particle_steps = rec.grains * rec.steps * (p.inverted_pair ? 2 : 1);
+    const long particle_steps = out.record.grains * out.record.steps * (p.inverted_pair ? 2 : 1);
+    j["particle_steps"] = particle_steps;
     j["particle_steps_per_second"] = wall > 0.0 ? double(particle_steps) / wall : 0.0;
     j["threads"] = sim.threads();
-
-    const fs::path dir(output);
     fs::create_directories(dir);
     const DirectoryLock lock(dir);
-    if (rec.status == PulseStatus::Ok)
-      write_file_atomically(dir / "signals.csv", pulse_signals_csv(rec.traces));
-    write_file_atomically(dir / "pulse.json", j.dump(2) + "\n");
-    int plot_rc = 0;
-    if (rec.status == PulseStatus::Ok && !no_figures) {
+    if (out.record.status == PulseStatus::Ok)
+      write_file_atomically(dir / "signals.csv", pulse_signals_csv(out.record.traces));
+    if (out.record.status == PulseStatus::Ok && figures) {
+      write_file_atomically(dir / "pulse.json", j.dump(2) + "\n");  // the script reads it
       write_file_atomically(dir / "pulse_figures.py", embedded_pulse_script());
       const std::string python = "/usr/bin/python3";
-      plot_rc = fs::exists(python)
-                    ? *wait_child(spawn_child({python, (dir / "pulse_figures.py").string(), dir.string()},
-                                              (dir / "figures.log").string()),
-                                  true)
-                    : 127;
+      out.plot_rc = fs::exists(python)
+                        ? *wait_child(spawn_child({python, (dir / "pulse_figures.py").string(), dir.string()},
+                                                  (dir / "figures.log").string()),
+                                      true)
+                        : 127;
     }
-    if (common.json) {
-      print_json(j);
-    } else {
-      print_text(rec, a, p, wall, particle_steps, dir, plot_rc == 0 && !no_figures);
+    return out;
+  }
+
+  /// `packwave pulse DIR/path.csv`: P and S pulses through every state of a
+  /// path table (the study's pulse stage, study.pulse), each into
+  /// OUTPUT/<state>_<wave>/, and OUTPUT/pulses.csv, one row per row of the
+  /// table (speeds empty where the step was not in equilibrium or the pulse
+  /// failed). A pulse whose pulse.json is there and ok is read, not sent again.
+  int run_table(const Common& common, const Config& cfg, PulseParams p) {
+    if (sub_->count("--wave"))
+      throw InputError(fmt::format("{}: --wave: a path table gets both P and S pulses", file));
+    const std::vector<PathRow> rows = read_path_table(file);
+    const fs::path dir(output), base = fs::path(file).parent_path();
+    CsvTable out;
+    out.header = {"state",      "target_pressure", "p",   "V_P_tof", "V_S_tof",
+                  "V_P_matrix", "V_S_matrix",      "Q_P", "Q_S",     "warnings"};
+    Progress progress(common.json);
+    int failed = 0;
+    for (const PathRow& row : rows) {
+      std::vector<std::string> line{row.state, fmt::format("{:.9g}", row.target_pressure),
+                                    fmt::format("{:.9g}", row.p)};
+      std::string speeds[2], matrix[2], q[2];
+      long warnings = 0;
+      if (row.equilibrium) {
+        std::optional<Simulation> sim;
+        for (const WaveType w : {WaveType::P, WaveType::S}) {
+          const int k = w == WaveType::P ? 0 : 1;
+          const fs::path sub = dir / fmt::format("{}_{}", fs::path(row.state).stem().string(), wave_name(w));
+          Json j;
+          if (fs::exists(sub / "pulse.json")) j = read_json(sub / "pulse.json");
+          if (!j.is_object() || j.value("status", "") != "ok") {
+            if (!sim) sim.emplace(checked_state((base / row.state).string(), cfg, p.threads));
+            p.wave = w;
+            const Sent r = send(*sim, cfg, p, sub, progress, !no_figures);
+            r.json["state"] = (base / row.state).string();
+            write_file_atomically(sub / "pulse.json", r.json.dump(2) + "\n");
+            j = r.json;
+            if (!common.json)
+              fmt::print("{} {}: {} m/s by cross-correlation, {} from the stiffness matrix\n", row.state,
+                         wave_name(w), j["velocity_xcorr"].dump(), j["velocity_stiffness"].dump());
+          }
+          if (j.value("status", "") != "ok" || !j["velocity_xcorr"].is_number()) {
+            ++failed;
+            continue;
+          }
+          speeds[k] = fmt::format("{:.9g}", j["velocity_xcorr"].get<double>());
+          matrix[k] = fmt::format("{:.9g}", j["velocity_stiffness"].get<double>());
+          if (j["attenuation"]["quality_factor"].is_number())
+            q[k] = fmt::format("{:.6g}", j["attenuation"]["quality_factor"].get<double>());
+          warnings += static_cast<long>(j["warnings"].size());
+        }
+      }
+      line.insert(line.end(),
+                  {speeds[0], speeds[1], matrix[0], matrix[1], q[0], q[1], std::to_string(warnings)});
+      out.rows.push_back(line);
     }
-    if (rec.status != PulseStatus::Ok) {
-      std::fprintf(stderr, "packwave: the pulse did not complete (%s): %s\n", pulse_status_name(rec.status),
-                   rec.message.c_str());
-      return 1;
-    }
-    if (plot_rc != 0) {
-      std::fprintf(stderr,
-                   "packwave: the figures could not be made (%s; see %s): install python3-matplotlib "
-                   "(scripts/bootstrap.sh does), or pass --no-figures\n",
-                   plot_rc == 127 ? "no /usr/bin/python3" : "the figure script failed",
-                   (dir / "figures.log").c_str());
-      return 1;
-    }
-    return 0;
+    fs::create_directories(dir);
+    write_file_atomically(dir / "pulses.csv", out.str());
+    if (common.json)
+      print_json(Json{{"table", (dir / "pulses.csv").string()}, {"failed", failed}});
+    else
+      fmt::print("wrote {}\n", (dir / "pulses.csv").string());
+    return failed > 0 ? 1 : 0;
   }
 
   static void print_text(const PulseRecord& r, const PulseAnalysis& a, const PulseParams& p, double wall,
