@@ -295,8 +295,9 @@ def pulse(
     Returns the CLI's ``pulse.json`` as a dict (``velocity_first_arrival``,
     ``velocity_peak``, ``velocity_xcorr``, ``velocity_stiffness`` [m/s],
     ``dispersion``, ``attenuation``, ``band_gap``, ``energy``, ``warnings``,
-    ...) with ``time`` [s] and ``signals`` [m/s] (receivers x samples) as
-    arrays. ``wavelength`` (diameters), ``signal``, ``amplitude`` (peak strain)
+    ...) with ``time`` [s], ``signals`` [m/s] (receivers x samples: each
+    receiver's mean velocity along the polarisation) and ``stresses`` [Pa]
+    (its stress sigma_ne, positive in compression) as arrays. ``wavelength`` (diameters), ``signal``, ``amplitude`` (peak strain)
     and ``receivers`` override ``pulse.*`` of the configuration; ``state`` is
     not changed (the pulse runs on copies). A state not in equilibrium is
     refused unless ``allow_unrelaxed``.

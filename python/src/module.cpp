@@ -168,8 +168,8 @@ py::object moduli(const State& st, const Config& cfg, const std::vector<Vec3>& d
 }
 
 /// A pulse as `packwave pulse` sends it (apps/packwave/commands/pulse.cpp): the
-/// CLI's pulse.json as a dict, with `time` [s] and `signals` [m/s] (receivers x
-/// samples) as arrays. The equilibrium check is the CLI's.
+/// CLI's pulse.json as a dict, with `time` [s], `signals` [m/s] and `stresses`
+/// [Pa] (receivers x samples) as arrays. The equilibrium check is the CLI's.
 py::object pulse(const State& st, const PulseParams& given, bool allow_unrelaxed, const Config& cfg,
                  const py::object& progress) {
   Simulation sim = *st.sim;  // the pulse's friction on a copy: the state is not changed
@@ -215,8 +215,13 @@ py::object pulse(const State& st, const PulseParams& given, bool allow_unrelaxed
   for (py::ssize_t k = 0; k < ns; ++k) tm(k) = t.start + double(k) * t.interval;
   for (py::ssize_t r = 0; r < nr; ++r)
     for (py::ssize_t k = 0; k < ns; ++k) sg(r, k) = t.value[r][k];
+  py::array_t<double> stresses({nr, ns});
+  auto st_ = stresses.mutable_unchecked<2>();
+  for (py::ssize_t r = 0; r < nr; ++r)
+    for (py::ssize_t k = 0; k < ns; ++k) st_(r, k) = rec.stress.value[r][k];
   out["time"] = time;
   out["signals"] = signals;
+  out["stresses"] = stresses;
   return out;
 }
 

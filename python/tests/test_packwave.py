@@ -273,6 +273,9 @@ def test_pulse_gives_the_cli_pulse(d300, tmp_path):
     assert out["signals"].shape == (8, table.shape[0])
     np.testing.assert_allclose(out["signals"], table[:, 1:].T, rtol=1e-8, atol=0)
     np.testing.assert_allclose(out["time"], table[:, 0], rtol=1e-8)
+    stresses = np.loadtxt(tmp_path / "p" / "stresses.csv", delimiter=",", skiprows=1)
+    assert out["stresses"].shape == out["signals"].shape
+    np.testing.assert_allclose(out["stresses"], stresses[:, 1:].T, rtol=1e-8, atol=1e-12)
     for bad, name in [(dict(axis="w"), "axis"), (dict(wave="R"), "wave"), (dict(wavelength=1.0), "pulse.wavelength"),
                       (dict(copies=0), "copies"), (dict(signal="square"), "signal")]:
         with pytest.raises(packwave.InputError) as e:

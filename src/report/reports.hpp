@@ -77,8 +77,9 @@ struct PreparationRecord {
 /// (docs/physics.md, section 11).
 [[nodiscard]] Json pulse_json(const PulseRecord& r, const PulseAnalysis& a, const PulseParams& p);
 
-/// DIR/signals.csv: `time` [s], then one column per receiver, named by its
-/// distance from the source [m], holding its velocity along the polarisation [m/s].
+/// DIR/signals.csv (and stresses.csv): `time` [s], then one column per
+/// receiver, named by its distance from the source [m], holding its velocity
+/// along the polarisation [m/s] (its stress sigma_ne [Pa]).
 [[nodiscard]] std::string pulse_signals_csv(const Traces& t);
 
 }  // namespace packwave

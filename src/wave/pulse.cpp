@@ -76,6 +76,7 @@ struct Layout {
 struct RunOutput {
   RunReport report;
   std::vector<std::vector<double>> traces;
+  std::vector<std::vector<double>> stress;
   PulseEnergy energy;
   bool stopped = false;
 };
@@ -88,13 +89,49 @@ RunOutput send(Simulation sim, const Layout& lay, const PulseRecord& rec, double
   for (size_t r = 0; r < lay.receivers.size(); ++r)
     for (const Index k : lay.receivers[r]) mass_sum[r] += g0.mass[k];
   out.traces.assign(lay.receivers.size(), {});
+  out.stress.assign(lay.receivers.size(), {});
   const Vec3 e = rec.polarization;
+  const Vec3 n = rec.direction;
+  // The slab's stress sigma_ne = (1/V_slab) sum_c w_c (f_j . n)(r_ij . e), w_c
+  // the half of each of its grains in the slab (the contact's share of the
+  // grain stresses); the pairs of each slab, found again after a rebuild.
+  std::vector<char> slab_of(static_cast<size_t>(g0.size()), -1);
+  for (size_t r = 0; r < lay.receivers.size(); ++r)
+    for (const Index k : lay.receivers[r]) slab_of[k] = static_cast<char>(r);
+  std::vector<std::vector<std::pair<Index, double>>> slab_pairs(lay.receivers.size());
+  long built = -1;
+  auto find_pairs = [&](const Simulation& s) {
+    for (auto& v : slab_pairs) v.clear();
+    const auto pairs = s.neighbors().pairs();
+    for (size_t q = 0; q < pairs.size(); ++q) {
+      const int a = slab_of[pairs[q].i], b = slab_of[pairs[q].j];
+      if (a >= 0) slab_pairs[a].emplace_back(static_cast<Index>(q), a == b ? 1.0 : 0.5);
+      if (b >= 0 && b != a) slab_pairs[b].emplace_back(static_cast<Index>(q), 0.5);
+    }
+    built = s.neighbors().builds();
+  };
+  // Each slab's volume is its grains' share of the cell, sum V_k / Phi: the
+  // volume its contacts' halves belong to (a slab's thickness would miscount
+  // the lattice planes of an FCC slab, one or two in a diameter).
+  std::vector<double> slab_volume(lay.receivers.size(), 0.0);
+  const double phi = sim.solid_fraction();
+  for (size_t r = 0; r < lay.receivers.size(); ++r)
+    for (const Index k : lay.receivers[r]) slab_volume[r] += sphere_volume(g0.radius[k]) / phi;
   auto record = [&](const Simulation& s) {
     const Grains& g = s.grains();
+    if (s.neighbors().builds() != built) find_pairs(s);
+    const auto pairs = s.neighbors().pairs();
     for (size_t r = 0; r < lay.receivers.size(); ++r) {
       double p = 0.0;
       for (const Index k : lay.receivers[r]) p += g.mass[k] * g.velocity[k].dot(e);
       out.traces[r].push_back(p / mass_sum[r]);
+      double sigma = 0.0;
+      for (const auto& [q, w] : slab_pairs[r]) {
+        if (!s.contacts().touching[q]) continue;
+        const Vec3 f_j = -s.pair_contact(q).force_on_i;
+        sigma += w * f_j.dot(n) * s.branch(pairs[q]).dot(e);
+      }
+      out.stress[r].push_back(sigma / slab_volume[r]);
     }
   };
   auto source_force = [&](const Simulation& s) {
@@ -203,6 +240,7 @@ PulseRecord run_pulse(const Simulation& state, const PulseParams& p, const Pulse
   const double lambda = p.wavelength * rec.diameter;
   rec.wavelet = Wavelet{p.signal, rec.velocity_stiffness / lambda, static_cast<int>(p.sine_cycles)};
   const double slab = p.slab * rec.diameter;
+  rec.slab = slab;
   const double sponge = p.sponge_wavelengths * lambda;
   const double margin = p.margin_wavelengths * lambda;
   // The length the path needs: source, receivers, margin, layer.
@@ -314,14 +352,26 @@ PulseRecord run_pulse(const Simulation& state, const PulseParams& p, const Pulse
     return rec.status == PulseStatus::Ok;
   };
   if (!status_of(plus)) return rec;
+  rec.stress.interval = rec.traces.interval;
+  rec.stress.distance = rec.traces.distance;
   if (!p.inverted_pair) {
     rec.traces.value = std::move(plus.traces);
+    // The pulse's stress: the change from the state's.
+    rec.stress.value = std::move(plus.stress);
+    for (auto& v : rec.stress.value) {
+      const double initial = v.empty() ? 0.0 : v.front();
+      for (double& x : v) x -= initial;
+    }
     return rec;
   }
   RunOutput minus = send(std::move(sim), lay, rec, -1.0, rec.steps, progress, 0.5, 0.5, false);
   if (!status_of(minus)) return rec;
   double odd_max = 0.0, even_max = 0.0;
   rec.traces.value.assign(plus.traces.size(), {});
+  rec.stress.value.assign(plus.stress.size(), {});
+  for (size_t r = 0; r < plus.stress.size(); ++r)
+    for (size_t k = 0; k < plus.stress[r].size(); ++k)
+      rec.stress.value[r].push_back(0.5 * (plus.stress[r][k] - minus.stress[r][k]));
   for (size_t r = 0; r < plus.traces.size(); ++r) {
     auto& out = rec.traces.value[r];
     out.resize(plus.traces[r].size());

@@ -13,7 +13,8 @@
 //                                 y->z, z->x), spin held at 0;
 //   [slab, path_end]              the receivers: N slabs of one `slab` thickness,
 //                                 centred at equal distances, each recording the
-//                                 mass-weighted mean velocity of its grains along e;
+//                                 mass-weighted mean velocity of its grains along e
+//                                 and its stress sigma_ne (the contacts' share);
 //   (path_end, L - sponge)        a margin of half a wavelength;
 //   [L - sponge, L)               the far end, an absorbing layer ("sponge") of
 //                                 `sponge_wavelengths` wavelengths: a viscous
@@ -169,7 +170,12 @@ struct PulseRecord {
   long sample_every = 1;
   long steps = 0;  ///< per run
   double duration = 0.0;
-  Traces traces;               ///< receivers' velocity along the polarisation [m/s]
+  Traces traces;  ///< receivers' velocity along the polarisation [m/s]
+  /// The receivers' stress sigma_ne (n the direction, e the polarisation),
+  /// positive in compression, its change from the state's [Pa]: for a plane
+  /// wave travelling along +n, sigma = rho V v (P and S alike).
+  Traces stress;
+  double slab = 0.0;           ///< slab thickness [m]
   double even_over_odd = 0.0;  ///< max |half sum| / max |half difference| (inverted pair)
   PulseEnergy energy;
 };

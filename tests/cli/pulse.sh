@@ -11,7 +11,7 @@ trap 'rm -rf "$TMP"' EXIT
 "$PW" prepare --protocol D --grains 200 --output "$TMP/D" > /dev/null
 "$PW" pulse "$TMP/D/state.pwstate" --axis x --wave P --copies 12 --wavelength 10 --receivers 8 \
   --output "$TMP/p" --threads 1 > "$TMP/log.txt"
-for f in pulse.json signals.csv pulse_figures.py figures/seismogram.png figures/seismogram.svg \
+for f in pulse.json signals.csv stresses.csv pulse_figures.py figures/seismogram.png figures/seismogram.svg \
          figures/dispersion.png figures/dispersion.svg; do
   [ -s "$TMP/p/$f" ] || { echo "missing $f"; cat "$TMP/log.txt"; exit 1; }
 done

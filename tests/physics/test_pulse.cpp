@@ -77,6 +77,18 @@ TEST(Pulse, FccTimeOfFlightIsTheLongWaveSpeed) {
   EXPECT_NEAR(a.envelope_peak.velocity, v, 0.02 * v);
   EXPECT_NEAR(a.cross_correlation.velocity, v, 0.02 * v);
   EXPECT_TRUE(a.warnings.empty()) << a.warnings.front();
+  // The receivers' stress against their velocity: sigma = rho V v for a plane
+  // wave (the impedance), at the peak of the middle receiver, to 2 %.
+  {
+    const size_t mid = r.traces.value.size() / 2;
+    double vmax = 0.0, smax = 0.0;
+    for (size_t k = 0; k < r.traces.value[mid].size(); ++k) {
+      vmax = std::max(vmax, std::abs(r.traces.value[mid][k]));
+      smax = std::max(smax, std::abs(r.stress.value[mid][k]));
+    }
+    std::printf("impedance: sigma / v = %.4g against rho V = %.4g Pa s/m\n", smax / vmax, r.density * v);
+    EXPECT_NEAR(smax / vmax, r.density * v, 0.02 * r.density * v);
+  }
   // The absorbing layer: nothing reaches the last receiver before the direct
   // pulse (the backward wave crosses the layer first): under 1 % of its peak
   // before t = x / V - 1.2 / f (the Ricker's leading edge is 1e-3 of its peak there).

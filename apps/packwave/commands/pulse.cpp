@@ -53,7 +53,8 @@ struct PulseCommand : Command {
         ->check(one_of({"x", "y", "z"}));
     sub_->add_option("--wave", wave, "P (polarised along the axis) or S (across it: x->y, y->z, z->x)")
         ->check(one_of({"P", "S"}));
-    sub_->add_option("--output", output, "output directory (signals.csv, pulse.json, figures/)")->required();
+    sub_->add_option("--output", output, "output directory (signals.csv, stresses.csv, pulse.json, figures/)")
+        ->required();
     sub_->add_option("--copies", copies,
                      "the sample repeated K times along the axis (default: a path of at least pulse.min_path "
                      "diameters)")
@@ -181,8 +182,10 @@ struct PulseCommand : Command {
     j["threads"] = sim.threads();
     fs::create_directories(dir);
     const DirectoryLock lock(dir);
-    if (out.record.status == PulseStatus::Ok)
+    if (out.record.status == PulseStatus::Ok) {
       write_file_atomically(dir / "signals.csv", pulse_signals_csv(out.record.traces));
+      write_file_atomically(dir / "stresses.csv", pulse_signals_csv(out.record.stress));
+    }
     if (out.record.status == PulseStatus::Ok && figures) {
       write_file_atomically(dir / "pulse.json", j.dump(2) + "\n");  // the script reads it
       write_file_atomically(dir / "pulse_figures.py", embedded_pulse_script());
