@@ -174,7 +174,7 @@ py::object pulse(const State& st, const PulseParams& given, bool allow_unrelaxed
                  const py::object& progress) {
   Simulation sim = *st.sim;  // the pulse's friction on a copy: the state is not changed
   if (!allow_unrelaxed) {
-    const double pressure = sim.pressure();
+    const double pressure = equilibrium_scale(sim);
     const EquilibriumResiduals r = equilibrium_residuals(sim, pressure > 0.0 ? pressure : 1.0);
     if (!(pressure > 0.0) || !r.satisfied(cfg.equilibrium))
       throw InputError(

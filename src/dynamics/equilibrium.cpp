@@ -9,6 +9,11 @@ double EquilibriumResiduals::worst_ratio(const EquilibriumTolerances& t) const {
   return std::max({force / t.force, torque / t.torque, stress / t.stress, kinetic / t.kinetic});
 }
 
+double equilibrium_scale(const Simulation& sim) {
+  const double target = sim.control().drive.largest_target();
+  return target > 0.0 ? target : sim.pressure();
+}
+
 EquilibriumResiduals equilibrium_residuals(const Simulation& sim, double pressure) {
   const Grains& g = sim.grains();
   const double a = sim.material().diameter;

@@ -48,6 +48,11 @@ struct EquilibriumResiduals {
   [[nodiscard]] double worst_ratio(const EquilibriumTolerances& t) const;
 };
 
+/// The pressure scale P of the criterion for a saved state: the largest
+/// target of its stress-controlled axes (the one the procedure or path that
+/// made it used: the axial stress of an oedometric state), else its pressure [Pa].
+[[nodiscard]] double equilibrium_scale(const Simulation& sim);
+
 /// Residuals of the current state, normalised with pressure scale P [Pa].
 [[nodiscard]] EquilibriumResiduals equilibrium_residuals(const Simulation& sim, double pressure);
 

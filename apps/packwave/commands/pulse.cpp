@@ -136,7 +136,7 @@ struct PulseCommand : Command {
   [[nodiscard]] Simulation checked_state(const std::string& path, const Config& cfg, int threads) const {
     Simulation sim = read_packing(path, cfg, std::max(1, threads));
     if (!allow_unrelaxed) {
-      const double pressure = sim.pressure();
+      const double pressure = equilibrium_scale(sim);
       if (!(pressure > 0.0))
         throw InputError(
             fmt::format("{}: the packing carries no pressure ({:.3g} Pa); a pulse needs a loaded "
