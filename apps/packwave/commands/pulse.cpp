@@ -105,7 +105,7 @@ struct PulseCommand : Command {
     const Simulation sim = checked_state(file, cfg, p.threads);
     const fs::path dir(output);
     Progress progress(common.json);
-    const Sent r = send(sim, cfg, p, dir, progress, !no_figures);
+    const Sent r = send(sim, p, dir, progress, !no_figures);
     r.json["state"] = file;
     write_file_atomically(dir / "pulse.json", r.json.dump(2) + "\n");
     if (common.json)
@@ -161,9 +161,8 @@ struct PulseCommand : Command {
   };
 
   /// One pulse into `dir`: signals.csv, the figures (when asked); pulse.json is the caller's.
-  static Sent send(const Simulation& sim, const Config& cfg, const PulseParams& p, const fs::path& dir,
-                   Progress& progress, bool figures) {
-    (void)cfg;
+  static Sent send(const Simulation& sim, const PulseParams& p, const fs::path& dir, Progress& progress,
+                   bool figures) {
     Sent out;
     const auto start = std::chrono::steady_clock::now();
     out.record = run_pulse(sim, p, [&](double fraction) {
@@ -229,7 +228,7 @@ struct PulseCommand : Command {
           if (!j.is_object() || j.value("status", "") != "ok") {
             if (!sim) sim.emplace(checked_state((base / row.state).string(), cfg, p.threads));
             p.wave = w;
-            const Sent r = send(*sim, cfg, p, sub, progress, !no_figures);
+            const Sent r = send(*sim, p, sub, progress, !no_figures);
             r.json["state"] = (base / row.state).string();
             write_file_atomically(sub / "pulse.json", r.json.dump(2) + "\n");
             j = r.json;
