@@ -15,8 +15,6 @@
 #include <pybind11/stl.h>
 #include <pybind11/stl/filesystem.h>
 
-#include <fmt/format.h>
-
 #include <algorithm>
 #include <chrono>
 #include <memory>
@@ -173,16 +171,7 @@ py::object moduli(const State& st, const Config& cfg, const std::vector<Vec3>& d
 py::object pulse(const State& st, const PulseParams& given, bool allow_unrelaxed, const Config& cfg,
                  const py::object& progress) {
   Simulation sim = *st.sim;  // the pulse's friction on a copy: the state is not changed
-  if (!allow_unrelaxed) {
-    const double pressure = equilibrium_scale(sim);
-    const EquilibriumResiduals r = equilibrium_residuals(sim, pressure > 0.0 ? pressure : 1.0);
-    if (!(pressure > 0.0) || !r.satisfied(cfg.equilibrium))
-      throw InputError(
-          fmt::format("state: not in equilibrium (worst residual {:.3g} x its tolerance): relax it "
-                      "(compress) or pass allow_unrelaxed=True",
-                      r.worst_ratio(cfg.equilibrium)));
-  }
-  apply_path_friction(sim, cfg);  // as packwave pulse does
+  prepare_pulse_state(sim, cfg, allow_unrelaxed, "state", "relax it (compress) or pass allow_unrelaxed=True");
   PulseParams p = given;
   p.threads = static_cast<int>(cfg.run.threads);
   PendingError pending;
@@ -207,18 +196,20 @@ py::object pulse(const State& st, const PulseParams& given, bool allow_unrelaxed
   if (!st.file.empty()) j["state"] = st.file;
   py::dict out = json_object(j);
   const Traces& t = rec.traces;
-  const py::ssize_t nr = static_cast<py::ssize_t>(t.value.size());
-  const py::ssize_t ns = nr ? static_cast<py::ssize_t>(t.value[0].size()) : 0;
-  py::array_t<double> time(ns), signals({nr, ns});
+  py::array_t<double> time(static_cast<py::ssize_t>(t.value.empty() ? 0 : t.value[0].size()));
   auto tm = time.mutable_unchecked<1>();
-  auto sg = signals.mutable_unchecked<2>();
-  for (py::ssize_t k = 0; k < ns; ++k) tm(k) = t.start + double(k) * t.interval;
-  for (py::ssize_t r = 0; r < nr; ++r)
-    for (py::ssize_t k = 0; k < ns; ++k) sg(r, k) = t.value[r][k];
-  py::array_t<double> stresses({nr, ns});
-  auto st_ = stresses.mutable_unchecked<2>();
-  for (py::ssize_t r = 0; r < nr; ++r)
-    for (py::ssize_t k = 0; k < ns; ++k) st_(r, k) = rec.stress.value[r][k];
+  for (py::ssize_t k = 0; k < tm.shape(0); ++k) tm(k) = t.start + double(k) * t.interval;
+  // receivers x samples
+  auto traces_array = [](const Traces& tr) {
+    const py::ssize_t nr = static_cast<py::ssize_t>(tr.value.size());
+    const py::ssize_t ns = nr ? static_cast<py::ssize_t>(tr.value[0].size()) : 0;
+    py::array_t<double> a({nr, ns});
+    auto v = a.mutable_unchecked<2>();
+    for (py::ssize_t r = 0; r < nr; ++r)
+      for (py::ssize_t k = 0; k < ns; ++k) v(r, k) = tr.value[r][k];
+    return a;
+  };
+  const py::array_t<double> signals = traces_array(t), stresses = traces_array(rec.stress);
   out["time"] = time;
   out["signals"] = signals;
   out["stresses"] = stresses;

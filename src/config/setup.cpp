@@ -1,5 +1,7 @@
 #include "config/setup.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 
@@ -129,6 +131,23 @@ Simulation read_packing(const std::filesystem::path& path, const Config& config,
 
 void apply_path_friction(Simulation& sim, const Config& config) {
   if (sim.law().friction != config.contact.friction) sim.set_friction(config.contact.friction, true);
+}
+
+void prepare_pulse_state(Simulation& sim, const Config& config, bool allow_unrelaxed, const std::string& name,
+                         const std::string& hint) {
+  if (!allow_unrelaxed) {
+    const double pressure = equilibrium_scale(sim);
+    if (!(pressure > 0.0))
+      throw InputError(
+          fmt::format("{}: the packing carries no pressure ({:.3g} Pa); a pulse needs a loaded "
+                      "sample ({})",
+                      name, pressure, hint));
+    const EquilibriumResiduals r = equilibrium_residuals(sim, pressure);
+    if (!r.satisfied(config.equilibrium))
+      throw InputError(fmt::format("{}: not in equilibrium (worst residual {:.3g} x its tolerance): {}", name,
+                                   r.worst_ratio(config.equilibrium), hint));
+  }
+  apply_path_friction(sim, config);
 }
 
 StiffnessOptions stiffness_options(const Config& config) {

@@ -43,6 +43,14 @@ namespace packwave {
 /// (docs/physics.md, sections 2 and 5); states that carry it are unchanged.
 void apply_path_friction(Simulation& sim, const Config& config);
 
+/// Before a pulse (wave/pulse.hpp): InputError naming `name` unless the state
+/// carries a pressure and is in equilibrium at the scale its own procedure
+/// used (equilibrium_scale), or `allow_unrelaxed`; then the friction of the
+/// loading paths (apply_path_friction), which the stiffness matrix assumes.
+/// `hint` ends the message (how to relax it, or to allow it).
+void prepare_pulse_state(Simulation& sim, const Config& config, bool allow_unrelaxed, const std::string& name,
+                         const std::string& hint);
+
 /// A state file or a LAMMPS data file (io/packing_file.hpp). LAMMPS grains
 /// take the configured elastic constants and friction; the reference diameter
 /// becomes their mean diameter. Throws InputError naming the file.

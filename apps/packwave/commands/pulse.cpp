@@ -130,26 +130,12 @@ struct PulseCommand : Command {
   }
 
   /// The state of `path`, refused (InputError) when it is not in equilibrium
-  /// unless --allow-unrelaxed, with the friction of the loading paths and the
-  /// strain probes (A and B states get it with F_T = 0), which the stiffness
-  /// matrix assumes.
+  /// unless --allow-unrelaxed, with the friction of the loading paths
+  /// (config/setup.hpp, prepare_pulse_state).
   [[nodiscard]] Simulation checked_state(const std::string& path, const Config& cfg, int threads) const {
     Simulation sim = read_packing(path, cfg, std::max(1, threads));
-    if (!allow_unrelaxed) {
-      const double pressure = equilibrium_scale(sim);
-      if (!(pressure > 0.0))
-        throw InputError(
-            fmt::format("{}: the packing carries no pressure ({:.3g} Pa); a pulse needs a loaded "
-                        "sample (or --allow-unrelaxed)",
-                        path, pressure));
-      const EquilibriumResiduals r = equilibrium_residuals(sim, pressure);
-      if (!r.satisfied(cfg.equilibrium))
-        throw InputError(
-            fmt::format("{}: not in equilibrium (worst residual {:.3g} x its tolerance): relax it "
-                        "(packwave compress) or pass --allow-unrelaxed",
-                        path, r.worst_ratio(cfg.equilibrium)));
-    }
-    apply_path_friction(sim, cfg);
+    prepare_pulse_state(sim, cfg, allow_unrelaxed, path,
+                        "relax it (packwave compress) or pass --allow-unrelaxed");
     return sim;
   }
 
