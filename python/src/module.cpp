@@ -127,11 +127,12 @@ py::tuple prepare(const std::string& protocol, const Config& cfg, const py::obje
   {
     py::gil_scoped_release release;
     const PreparationProgress cb = [&](PreparationStage stage, const Simulation& s,
-                                       const EquilibriumResiduals& r) {
+                                       const EquilibriumResiduals& r, long evaluations) {
       return pending.call(progress, [&] {
         py::dict d;
         d["stage"] = stage_name(stage);
         d["step"] = s.step();
+        d["force_evaluations"] = evaluations;
         d["pressure"] = s.pressure();
         d["phi"] = s.solid_fraction();
         d["worst_residual"] = r.worst_ratio(plan.settings.compression.tolerances);
@@ -143,10 +144,10 @@ py::tuple prepare(const std::string& protocol, const Config& cfg, const py::obje
     wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   }
   pending.rethrow();
-  const Json j =
-      preparation_summary_json(*sim, packing_stats(*sim), out,
-                               {protocol, static_cast<long long>(cfg.preparation.seed),
-                                cfg.preparation.pressure, sim->step(), false, wall, plan.settings.time_step});
+  const Json j = preparation_summary_json(
+      *sim, packing_stats(*sim), out,
+      {protocol, static_cast<long long>(cfg.preparation.seed), cfg.preparation.pressure, sim->step(),
+       out.force_evaluations, false, wall, plan.settings.time_step});
   return py::make_tuple(State{sim, "", ""}, json_object(j));
 }
 

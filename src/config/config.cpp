@@ -245,6 +245,28 @@ std::vector<Field> make_schema() {
   s.push_back(integer(
       "preparation.check_interval", "-", "steps between equilibrium checks", Range{1.0, 1e9},
       [](auto& c) -> auto& { return c.preparation.check_interval; }));
+  {
+    Field f;
+    f.key = "preparation.end_game";
+    f.type = ValueType::Choice;
+    f.unit = "-";
+    f.doc =
+        "how a frictionless assembly (A, the A state of C) comes to rest once at the pressure: dynamics "
+        "(the damped dynamics alone) or minimise (the enthalpy minimiser of [minimiser], then the "
+        "dynamics from rest confirms the criterion); at 4000 grains both cost the same "
+        "(docs/performance.md, why the A assembly is slow; choice)";
+    f.choices = {"minimise", "dynamics"};
+    f.set = [](Config& c, const ConfigValue& v) { c.preparation.end_game = parse_end_game(v.text); };
+    f.get = [](const Config& c) {
+      ConfigValue v;
+      v.text = end_game_name(c.preparation.end_game);
+      return v;
+    };
+    s.push_back(f);
+  }
+  // [minimiser]
+  add_declared<MinimiserParams>(
+      s, "minimiser", [](auto& c) -> auto& { return c.minimiser; });
   // [mixing]
   add_declared<MixingParams>(
       s, "mixing", [](auto& c) -> auto& { return c.mixing; });
@@ -365,6 +387,7 @@ const std::vector<std::pair<std::string, std::string>> kSections = {
     {"equilibrium", "Static equilibrium criterion (docs/physics.md, section 4)"},
     {"preparation", "Initial gas and assembly (docs/physics.md, section 5)"},
     {"mixing", "Dilation and mixing of procedure C (docs/physics.md, section 5)"},
+    {"minimiser", "The enthalpy minimiser of the frictionless end game (docs/physics.md, section 5)"},
     {"elasticity", "Stiffness matrix and strain probes (docs/physics.md, section 7)"},
     {"pulse", "Pulses and their time of flight, 'packwave pulse' (docs/physics.md, section 11)"},
     {"study", "The study run by 'packwave study' (procedures, samples, pressures)"},

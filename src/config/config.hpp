@@ -16,6 +16,7 @@
 #include "elasticity/strain_probe.hpp"
 #include "io/state_file.hpp"
 #include "protocols/mixing.hpp"
+#include "protocols/preparation.hpp"
 #include "wave/pulse.hpp"
 
 namespace packwave {
@@ -63,6 +64,8 @@ struct PreparationConfig {
   double lubricated_friction = 0.02;     ///< mu0 of procedure B [-]
   std::int64_t max_steps = 3'000'000;
   std::int64_t check_interval = 200;
+  /// How the frictionless assemblies end (protocols/preparation.hpp).
+  EndGame end_game = EndGame::Dynamics;
   /// Relative edge lengths of the cell of the gas (`packwave prepare --aspect`;
   /// protocols/granular_gas.hpp); not a key of the configuration file.
   Vec3 aspect = Vec3::Ones();
@@ -122,6 +125,7 @@ struct Config {
   EquilibriumTolerances equilibrium;
   PreparationConfig preparation;
   MixingParams mixing = default_mixing();
+  MinimiserParams minimiser;
   ElasticityConfig elasticity;
   PulseParams pulse;
   StudyConfig study;

@@ -63,6 +63,8 @@ PreparationPlan preparation_plan(const Config& config, Protocol protocol) {
   plan.mixing = config.mixing;
   plan.mixing.dt_factor = config.integration.dt_factor;
   plan.mixing.seed = static_cast<std::uint64_t>(config.preparation.seed);
+  plan.end_game = config.preparation.end_game;
+  plan.minimiser = config.minimiser;
   return plan;
 }
 

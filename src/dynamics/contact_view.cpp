@@ -50,4 +50,14 @@ std::vector<ContactView> touching_contacts(const Simulation& sim) {
                            sim.neighbors().pairs(), &sim.contacts());
 }
 
+double elastic_energy(const Simulation& sim) {
+  double e = 0.0;
+  for (const ContactView& c : touching_contacts(sim)) {
+    if (!c.carries_force()) continue;
+    e += sim.law().normal_energy(c.reduced_radius, c.overlap);
+    if (c.tangential_stiffness > 0.0) e += c.tangential_force.squaredNorm() / (2.0 * c.tangential_stiffness);
+  }
+  return e;
+}
+
 }  // namespace packwave

@@ -55,4 +55,9 @@ struct ContactView {
 /// The touching pairs of a simulation's list, at its current positions.
 [[nodiscard]] std::vector<ContactView> touching_contacts(const Simulation& sim);
 
+/// Elastic energy of the touching contacts, sum (2/5) F_N^e h + |F_T|^2 / (2 K_T)
+/// [J] (docs/physics.md, section 2: (2/5) F_N^e h = (4/15) E~ sqrt(R*) h^(5/2) is
+/// the potential of the Hertz force; the tangential spring's energy with it).
+[[nodiscard]] double elastic_energy(const Simulation& sim);
+
 }  // namespace packwave

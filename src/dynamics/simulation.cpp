@@ -105,6 +105,20 @@ void Simulation::force_pass(bool kick) {
 
 void Simulation::compute_forces() { force_pass(false); }
 
+void Simulation::evaluate_forces() {
+  if (list_.needs_rebuild(cell_, grains_.reduced)) rebuild_neighbors();
+  pass_.mark_positions_fresh(false);
+  force_pass(false);
+}
+
+void Simulation::come_to_rest() {
+  for (Index k = 0; k < grains_.size(); ++k) {
+    grains_.velocity[k].setZero();
+    grains_.omega[k].setZero();
+  }
+  velocity_gradient_.setZero();
+}
+
 void Simulation::set_imposed_motion(ImposedMotion motion) {
   for (const Index k : motion.grains)
     if (k < 0 || k >= grains_.size()) throw std::out_of_range("imposed motion: no such grain");

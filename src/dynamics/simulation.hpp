@@ -101,6 +101,13 @@ class Simulation {
   /// Recompute forces, torques and stress at the current positions and velocities,
   /// updating the contact history by one step (this *is* step 6 above).
   void compute_forces();
+  /// The same after a procedure moved the grains (mutable_grains().reduced) or
+  /// the cell (set_cell_matrix) outside a time step, as a minimiser does: the
+  /// neighbour list is rebuilt first when its bound says so.
+  void evaluate_forces();
+  /// Stop every motion: fluctuating velocities, spins and the cell's rate
+  /// (the next force evaluation then sees no damping force).
+  void come_to_rest();
 
   // --- changes of the procedure -------------------------------------------------
   /// Change mu. Existing tangential forces are reset to zero when `reset` is

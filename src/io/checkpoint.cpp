@@ -29,7 +29,8 @@ void save_checkpoint(const fs::path& dir, const Simulation& sim, const Preparati
   const StateMetadata meta{{"checkpoint.protocol", record.protocol},
                            {"checkpoint.stage", std::to_string(record.stage)},
                            {"checkpoint.step", std::to_string(record.step)},
-                           {"checkpoint.first_step", std::to_string(record.first_step)}};
+                           {"checkpoint.first_step", std::to_string(record.first_step)},
+                           {"checkpoint.evaluations", std::to_string(record.evaluations)}};
   save_state(checkpoint_path(dir), sim, meta);
   std::error_code ignored;
   fs::remove(legacy_record(dir), ignored);
@@ -48,6 +49,8 @@ std::optional<LoadedCheckpoint> load_checkpoint(const fs::path& dir, int threads
     r.stage = static_cast<int>(to_long(meta["checkpoint.stage"], source, "checkpoint.stage"));
     r.step = to_long(meta["checkpoint.step"], source, "checkpoint.step");
     r.first_step = to_long(meta["checkpoint.first_step"], source, "checkpoint.first_step");
+    if (meta.count("checkpoint.evaluations"))  // since the minimising end game (December 2026)
+      r.evaluations = to_long(meta["checkpoint.evaluations"], source, "checkpoint.evaluations");
   } else if (fs::exists(legacy_record(dir))) {
     // Written by packwave before state files had metadata.
     std::istringstream in(read_file(legacy_record(dir)));
@@ -58,8 +61,9 @@ std::optional<LoadedCheckpoint> load_checkpoint(const fs::path& dir, int threads
   } else {
     return std::nullopt;  // a state without a record is not a checkpoint
   }
-  if (r.stage < 0 || r.stage > 2)
-    throw InputError(fmt::format("{}: checkpoint stage {} is not one of 0, 1, 2", source, r.stage));
+  // Stage 3 (the minimisation) is never checkpointed.
+  if (r.stage < 0 || r.stage > 4 || r.stage == 3)
+    throw InputError(fmt::format("{}: checkpoint stage {} is not one of 0, 1, 2, 4", source, r.stage));
   return LoadedCheckpoint{std::move(sim), r};
 }
 

@@ -8,6 +8,16 @@ CompressionOutcome compress_to_equilibrium(Simulation& sim, const CompressionPar
       {params.drive ? *params.drive : CellDrive::isotropic_pressure(params.pressure), params.cell_law});
 
   CompressionOutcome out;
+  if (params.settle_steps > 0) {
+    const RunReport r = sim.run(std::min(params.settle_steps, params.max_steps));
+    out.steps += r.steps;
+    if (r.status == RunStatus::NumericalTrouble) {
+      out.status = r.status;
+      out.message = r.message;
+      out.residuals = equilibrium_residuals(sim, params.pressure);
+      return out;
+    }
+  }
   while (true) {
     out.residuals = equilibrium_residuals(sim, params.pressure);
     if (out.residuals.satisfied(params.tolerances)) {

@@ -28,6 +28,9 @@ struct CompressionParams {
   EquilibriumTolerances tolerances;
   long max_steps = 2'000'000;  ///< step budget
   long check_interval = 200;   ///< steps between equilibrium checks
+  /// Steps run before the first check: the settling of a minimised state
+  /// (protocols/preparation.hpp), which must stay at rest to be in equilibrium.
+  long settle_steps = 0;
 };
 
 /// What a compression at pressure P needs that depends on P: the time step, the

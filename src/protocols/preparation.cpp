@@ -1,5 +1,7 @@
 #include "protocols/preparation.hpp"
 
+#include <chrono>
+
 #include "core/errors.hpp"
 
 namespace packwave {
@@ -39,6 +41,14 @@ double assembly_friction(const PreparationPlan& plan) {
   return 0.0;
 }
 
+const char* end_game_name(EndGame e) { return e == EndGame::Dynamics ? "dynamics" : "minimise"; }
+
+EndGame parse_end_game(const std::string& name) {
+  if (name == "dynamics") return EndGame::Dynamics;
+  if (name == "minimise") return EndGame::Minimise;
+  throw InputError("end game '" + name + "' is not one of dynamics, minimise");
+}
+
 const char* stage_name(PreparationStage s) {
   switch (s) {
     case PreparationStage::Assembly:
@@ -47,25 +57,89 @@ const char* stage_name(PreparationStage s) {
       return "mixing";
     case PreparationStage::FinalCompression:
       return "final compression";
+    case PreparationStage::Minimisation:
+      return "minimisation";
+    case PreparationStage::Settling:
+      return "settling";
   }
   return "?";
 }
 
 PreparationOutcome prepare_packing(Simulation& sim, const PreparationPlan& plan,
                                    const PreparationProgress& progress, PreparationStart start) {
+  using Clock = std::chrono::steady_clock;
   PreparationOutcome out;
-  auto compress = [&](PreparationStage stage) {
-    const CompressionOutcome c = compress_to_equilibrium(
-        sim, plan.settings.compression, [&](const Simulation& s, const EquilibriumResiduals& r) {
-          return !progress || progress(stage, s, r);
+  auto cost = [&](PreparationStage stage, long steps, long evaluations, Clock::time_point t0) {
+    out.stages.push_back(
+        {stage_name(stage), steps, evaluations, std::chrono::duration<double>(Clock::now() - t0).count()});
+    out.force_evaluations += evaluations;
+  };
+  // A compression to equilibrium at P0. With `hand_over`, it stops early (and
+  // says so) once every controlled stress is within minimiser.handover_stress
+  // of P0: the gas has jammed, the minimiser takes over. That test comes before
+  // the caller's progress, so no checkpoint is taken at the check that hands over.
+  struct Compressed {
+    bool equilibrium = false;
+    bool handed_over = false;
+  };
+  auto compress = [&](PreparationStage stage, bool hand_over, long settle_steps) {
+    const auto t0 = Clock::now();
+    Compressed res;
+    CompressionParams params = plan.settings.compression;
+    params.settle_steps = settle_steps;
+    const long step0 = sim.step();
+    const CompressionOutcome c =
+        compress_to_equilibrium(sim, params, [&](const Simulation& s, const EquilibriumResiduals& r) {
+          if (stage == PreparationStage::Assembly && out.steps_to_pressure < 0 &&
+              r.stress < plan.minimiser.handover_stress)
+            out.steps_to_pressure = s.step() - step0;
+          if (hand_over && r.stress < plan.minimiser.handover_stress) {
+            res.handed_over = true;
+            return false;
+          }
+          return !progress || progress(stage, s, r, out.force_evaluations + (s.step() - step0));
         });
     out.steps += c.steps;
+    cost(stage, c.steps, c.steps, t0);
     out.residuals = c.residuals;
     out.equilibrium = c.equilibrium;
     out.status = c.status;
     out.message = c.message;
-    if (!c.equilibrium) out.failed_stage = stage_name(stage);
-    return c.equilibrium;
+    if (!c.equilibrium && !res.handed_over) out.failed_stage = stage_name(stage);
+    res.equilibrium = c.equilibrium;
+    return res;
+  };
+  // The assembly: the dynamics until the gas has jammed, then for a
+  // frictionless law the minimiser and the settling from rest, which confirms
+  // the criterion (or, when the minimiser did not converge, finishes the end
+  // game by the dynamics).
+  auto assemble = [&] {
+    if (start.stage == PreparationStage::Settling)
+      return compress(PreparationStage::Settling, false, 0).equilibrium;  // resumed there
+    const bool minimise = plan.end_game == EndGame::Minimise && sim.law().friction == 0.0;
+    const Compressed dyn = compress(PreparationStage::Assembly, minimise, 0);
+    if (!dyn.handed_over) return dyn.equilibrium;
+    const auto t0 = Clock::now();
+    const MinimiserOutcome m = minimise_enthalpy(
+        sim, plan.settings.compression.pressure, plan.settings.compression.tolerances, plan.minimiser,
+        [&](const Simulation& s, long evaluations, const EquilibriumResiduals& r) {
+          return !progress ||
+                 progress(PreparationStage::Minimisation, s, r, out.force_evaluations + evaluations);
+        },
+        plan.settings.compression.check_interval);
+    cost(PreparationStage::Minimisation, 0, m.evaluations, t0);
+    out.minimiser = m;
+    out.residuals = m.residuals;
+    if (m.status == MinimiserStatus::Stopped || m.status == MinimiserStatus::NumericalTrouble) {
+      out.equilibrium = false;
+      out.failed_stage = stage_name(PreparationStage::Minimisation);
+      if (m.status == MinimiserStatus::NumericalTrouble) {
+        out.status = RunStatus::NumericalTrouble;
+        out.message = m.message;
+      }
+      return false;
+    }
+    return compress(PreparationStage::Settling, false, plan.minimiser.confirm_steps).equilibrium;
   };
   // Loading law of C after its mixing: friction (every contact at F_T = 0), damping.
   auto restore_loading = [&] {
@@ -79,18 +153,22 @@ PreparationOutcome prepare_packing(Simulation& sim, const PreparationPlan& plan,
     sim.set_time_step(plan.settings.time_step);
   };
 
-  if (start.stage == PreparationStage::Assembly) {
-    if (!start.resumed) {
+  if (start.stage == PreparationStage::Assembly || start.stage == PreparationStage::Settling) {
+    if (start.stage == PreparationStage::Assembly && !start.resumed) {
       sim.set_time_step(plan.settings.time_step);
       sim.set_friction(assembly_friction(plan), true);
     }
-    if (!compress(PreparationStage::Assembly) || plan.protocol != Protocol::C) return out;
+    if (!assemble() || plan.protocol != Protocol::C) return out;
   }
   if (plan.protocol != Protocol::C) return out;
   if (start.stage != PreparationStage::FinalCompression) {
+    const auto t0 = Clock::now();
+    const long step0 = sim.step();
     const MixingOutcome mix = dilate_and_mix(sim, plan.mixing, [&](const Simulation& s, double) {
-      return !progress || progress(PreparationStage::Mixing, s, EquilibriumResiduals{});
+      return !progress || progress(PreparationStage::Mixing, s, EquilibriumResiduals{},
+                                   out.force_evaluations + (s.step() - step0));
     });
+    cost(PreparationStage::Mixing, mix.steps, mix.steps, t0);
     out.mixing = mix;
     out.steps += mix.steps;
     if (mix.status == RunStatus::NumericalTrouble) {
@@ -103,7 +181,7 @@ PreparationOutcome prepare_packing(Simulation& sim, const PreparationPlan& plan,
     restore_loading();
   }
   if (start.stage == PreparationStage::FinalCompression && !start.resumed) restore_loading();
-  compress(PreparationStage::FinalCompression);
+  compress(PreparationStage::FinalCompression, false, 0);
   return out;
 }
 

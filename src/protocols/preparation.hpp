@@ -9,13 +9,24 @@
 
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "protocols/compression.hpp"
+#include "protocols/enthalpy_minimiser.hpp"
 #include "protocols/mixing.hpp"
 
 namespace packwave {
 
 enum class Protocol { A, B, C, D };
+
+/// How a frictionless assembly (A, and the A state of C) comes to rest once the
+/// gas has jammed (docs/physics.md, section 5; docs/model_choices.md "End game"):
+/// the damped dynamics alone, or the enthalpy minimiser (enthalpy_minimiser.hpp)
+/// and then the dynamics from rest, which confirms the criterion.
+enum class EndGame { Dynamics, Minimise };
+[[nodiscard]] const char* end_game_name(EndGame e);
+/// "dynamics" | "minimise"; throws InputError otherwise.
+[[nodiscard]] EndGame parse_end_game(const std::string& name);
 
 [[nodiscard]] const char* protocol_name(Protocol p);
 /// "A".."D"; throws InputError otherwise.
@@ -28,6 +39,16 @@ struct PreparationPlan {
   double damping_ratio = 0.98;        ///< zeta of the compressions [-]
   StepSettings settings;              ///< time step, damping and compression at P0
   MixingParams mixing;
+  EndGame end_game = EndGame::Dynamics;  ///< of the frictionless assemblies
+  MinimiserParams minimiser;
+};
+
+/// What one stage cost: force evaluations (a time step is one) and wall time.
+struct StageCost {
+  std::string stage;     ///< stage_name()
+  long steps = 0;        ///< time steps of the dynamics
+  long evaluations = 0;  ///< force evaluations, steps included
+  double seconds = 0.0;  ///< wall time [s]
 };
 
 struct PreparationOutcome {
@@ -38,11 +59,29 @@ struct PreparationOutcome {
   std::string message;
   std::string failed_stage;             ///< where it stopped, when not in equilibrium
   std::optional<MixingOutcome> mixing;  ///< for C
+  /// Force evaluations of all stages of this call: one per time step, and the
+  /// minimiser's.
+  long force_evaluations = 0;
+  std::optional<MinimiserOutcome> minimiser;  ///< when the end game minimised
+  std::vector<StageCost> stages;              ///< in the order they ran
+  /// Steps of this call's assembly until its controlled stresses first came
+  /// within minimiser.handover_stress of P0 (the gas compressed to the target;
+  /// what follows is the end game); -1: not reached in this call.
+  long steps_to_pressure = -1;
 };
 
 /// Stages of a procedure: A, B, D have only the assembly; C has the assembly of
 /// its A state, the dilation and mixing, and the final frictional compression.
-enum class PreparationStage { Assembly = 0, Mixing = 1, FinalCompression = 2 };
+/// A frictionless assembly with the minimising end game has two more: the
+/// minimisation (never checkpointed: it takes a minute) and the settling, the
+/// dynamics from rest that confirms the criterion (resumed without minimising).
+enum class PreparationStage {
+  Assembly = 0,
+  Mixing = 1,
+  FinalCompression = 2,
+  Minimisation = 3,
+  Settling = 4
+};
 [[nodiscard]] const char* stage_name(PreparationStage s);
 
 /// Where prepare_packing starts. `resumed`: `sim` is a checkpoint taken during
@@ -56,11 +95,13 @@ struct PreparationStart {
 /// The assembly friction of a procedure (A: 0, B: mu0, C: 0 for its A stage, D: mu).
 [[nodiscard]] double assembly_friction(const PreparationPlan& plan);
 
-/// Progress of a preparation: the stage, the simulation and its residuals
-/// (called at every equilibrium check, so a checkpoint taken here resumes on
-/// the same chunking); return false to stop.
+/// Progress of a preparation: the stage, the simulation, its residuals and the
+/// force evaluations of this call so far (time steps and the minimiser's),
+/// called at every equilibrium check (so a checkpoint taken here resumes on the
+/// same chunking) and every check_interval evaluations of the minimiser; return
+/// false to stop.
 using PreparationProgress =
-    std::function<bool(PreparationStage, const Simulation&, const EquilibriumResiduals&)>;
+    std::function<bool(PreparationStage, const Simulation&, const EquilibriumResiduals&, long evaluations)>;
 
 /// Run the procedure on `sim` (at the start: a granular gas at rest, made with
 /// the assembly friction).

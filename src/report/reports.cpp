@@ -148,6 +148,23 @@ Json preparation_summary_json(const Simulation& sim, const PackingStats& s, cons
   j["residuals"] = residual_json(out.residuals);
   j["steps"] = record.steps;
   j["steps_this_run"] = out.steps;
+  j["force_evaluations"] = record.force_evaluations;
+  j["force_evaluations_this_run"] = out.force_evaluations;
+  Json stages = Json::array();
+  for (const StageCost& c : out.stages)
+    stages.push_back(Json{{"stage", c.stage},
+                          {"steps", c.steps},
+                          {"force_evaluations", c.evaluations},
+                          {"wall_seconds", c.seconds}});
+  j["stages"] = stages;
+  if (out.steps_to_pressure >= 0) j["steps_to_pressure"] = out.steps_to_pressure;
+  if (out.minimiser)
+    j["minimiser"] = Json{{"status", minimiser_status_name(out.minimiser->status)},
+                          {"force_evaluations", out.minimiser->evaluations},
+                          {"residuals", residual_json(out.minimiser->residuals)},
+                          {"enthalpy_start", out.minimiser->enthalpy_start},
+                          {"enthalpy_end", out.minimiser->enthalpy_end},
+                          {"message", out.minimiser->message}};
   j["resumed"] = record.resumed;
   j["wall_seconds"] = record.wall_seconds;
   j["threads"] = sim.threads();

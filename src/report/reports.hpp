@@ -55,6 +55,9 @@ struct PreparationRecord {
   long long seed = 0;
   double target_pressure = 0.0;  ///< [Pa]
   long steps = 0;                ///< steps of the whole procedure (over resumptions)
+  /// Force evaluations of the whole procedure (over resumptions): its steps and
+  /// the minimiser's evaluations.
+  long force_evaluations = 0;
   bool resumed = false;
   double wall_seconds = 0.0;
   double time_step = 0.0;  ///< [s]

@@ -206,7 +206,4 @@ struct PulseAnalysis {
 };
 [[nodiscard]] PulseAnalysis analyse_pulse(const PulseRecord& record, const PulseParams& params);
 
-/// Elastic energy of the touching contacts, sum (2/5) F_N^e h + |F_T|^2 / (2 K_T) [J].
-[[nodiscard]] double elastic_energy(const Simulation& sim);
-
 }  // namespace packwave

@@ -53,6 +53,28 @@ done
 "$PW" prepare --protocol D --config "$tmp/base.toml" --output "$tmp/chain" --resume > /dev/null 2>&1 || { echo "FAIL: resume after $kills kills"; fail=1; }
 cmp -s "$tmp/straight/state.pwstate" "$tmp/chain/state.pwstate" && echo "ok: killed $kills times in a row, resumed bit for bit" || { echo "FAIL: state after $kills kills differs"; fail=1; }
 
+# 3b. Procedure A with the minimising end game (protocols/enthalpy_minimiser.hpp),
+#     out of budget before the hand-over and resumed: the resumed run hands over
+#     at the same check and ends in the same state.
+cat > "$tmp/amin.toml" <<'TOML'
+[preparation]
+grains = 80
+seed = 5
+end_game = "minimise"
+[run]
+checkpoint_interval = 4000
+TOML
+sed 's/^seed = 5$/seed = 5\nmax_steps = 60000/' "$tmp/amin.toml" > "$tmp/amin_short.toml"
+"$PW" prepare --protocol A --config "$tmp/amin.toml" --output "$tmp/amin_straight" > /dev/null 2>&1 || { echo "FAIL: A, minimising end game"; fail=1; }
+"$PW" prepare --protocol A --config "$tmp/amin_short.toml" --output "$tmp/amin" > /dev/null 2>&1
+"$PW" prepare --protocol A --config "$tmp/amin.toml" --output "$tmp/amin" --resume > /dev/null 2>&1 || { echo "FAIL: A resume"; fail=1; }
+if cmp -s "$tmp/amin_straight/state.pwstate" "$tmp/amin/state.pwstate" &&
+   grep -q '"minimiser"' "$tmp/amin/summary.json"; then
+  echo "ok: A with the minimiser, out of budget and resumed, bit for bit"
+else
+  echo "FAIL: A with the minimiser resumed differs"; fail=1
+fi
+
 # 4. A compression path killed during a step and resumed: the same final state.
 P=1e4,3.16e4,1e5,3.16e5,1e6,3.16e6,1e7,3.16e7,1e8
 "$PW" compress "$tmp/straight/state.pwstate" --pressures $P --output "$tmp/path_straight" > /dev/null 2>&1 || { echo "FAIL: path"; fail=1; }

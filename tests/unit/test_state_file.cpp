@@ -7,6 +7,7 @@
 
 #include "core/errors.hpp"
 #include "io/atomic_file.hpp"
+#include "io/checkpoint.hpp"
 #include "io/state_file.hpp"
 #include "support/packings.hpp"
 
@@ -165,4 +166,22 @@ TEST(StateFile, CorruptedFileIsRejectedByTheChecksum) {
 TEST(StateFile, OtherFilesAreRejected) {
   EXPECT_THROW((void)decode_state("LAMMPS data file\n", "x.data"), InputError);
   EXPECT_THROW((void)load_state("/nonexistent/dir/state.pwstate"), InputError);
+}
+
+TEST(Checkpoint, KeepsTheSettlingStageAndTheMinimisersEvaluations) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "packwave_test_checkpoint";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  const Simulation sim = running_packing();
+  save_checkpoint(dir, sim, {"A", 4, sim.step(), 0, 23829});
+  const auto ck = load_checkpoint(dir, 1, StateValidation{});
+  ASSERT_TRUE(ck.has_value());
+  EXPECT_EQ(ck->record.protocol, "A");
+  EXPECT_EQ(ck->record.stage, 4);  // settling (protocols/preparation.hpp)
+  EXPECT_EQ(ck->record.evaluations, 23829);
+  EXPECT_EQ(encode_state(ck->sim), encode_state(sim));
+  // Stage 3, the minimisation, is never checkpointed: such a record is damaged.
+  save_checkpoint(dir, sim, {"A", 3, sim.step(), 0, 0});
+  EXPECT_THROW((void)load_checkpoint(dir, 1, StateValidation{}), InputError);
+  std::filesystem::remove_all(dir);
 }

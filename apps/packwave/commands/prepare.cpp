@@ -80,7 +80,8 @@ struct PrepareCommand : Command {
 
     PreparationStart start;
     std::optional<Simulation> loaded;
-    long first_step = 0;  // step counter when the procedure began (C: that of its A state)
+    long first_step = 0;         // step counter when the procedure began (C: that of its A state)
+    long prior_evaluations = 0;  // the minimiser's evaluations before the checkpoint
     const fs::path state_path = dir / (std::string("state") + kStateExtension);
     if (resume) {
       if (auto ck = load_checkpoint(dir, threads, cfg.validation)) {
@@ -88,6 +89,7 @@ struct PrepareCommand : Command {
           throw InputError(fmt::format("{}: the checkpoint is of procedure {}, not {}",
                                        checkpoint_path(dir).string(), ck->record.protocol, protocol));
         first_step = ck->record.first_step;
+        prior_evaluations = ck->record.evaluations;
         start = {static_cast<PreparationStage>(ck->record.stage), true};
         if (!common.json)
           fmt::print("resuming procedure {} at step {} ({})\n", protocol, ck->record.step,
@@ -116,8 +118,9 @@ struct PrepareCommand : Command {
     long last_checkpoint = sim.step();
     auto last_time = std::chrono::steady_clock::now();
     double rate = 0.0;
+    const long step_at_start = sim.step();
     const PreparationProgress cb = [&](PreparationStage stage, const Simulation& s,
-                                       const EquilibriumResiduals& r) {
+                                       const EquilibriumResiduals& r, long evaluations) {
       const auto now = std::chrono::steady_clock::now();
       const double dtw = std::chrono::duration<double>(now - last_time).count();
       if (dtw > 0.5) {
@@ -125,17 +128,29 @@ struct PrepareCommand : Command {
         last_step = s.step();
         last_time = now;
       }
-      // Checkpoints during compressions (the mixing of C restarts from its A state).
-      if (cfg.run.checkpoint_interval > 0 && stage != PreparationStage::Mixing &&
+      // Checkpoints during compressions (the mixing of C restarts from its A
+      // state; the minimisation, a minute long, from the assembly's last one).
+      const bool compressing = stage != PreparationStage::Mixing && stage != PreparationStage::Minimisation;
+      const long minimiser_evaluations = evaluations - (s.step() - step_at_start);
+      if (cfg.run.checkpoint_interval > 0 && compressing &&
           s.step() - last_checkpoint >= cfg.run.checkpoint_interval) {
-        save_checkpoint(dir, s, {protocol, static_cast<int>(stage), s.step(), first_step});
+        save_checkpoint(dir, s,
+                        {protocol, static_cast<int>(stage), s.step(), first_step,
+                         prior_evaluations + minimiser_evaluations});
         last_checkpoint = s.step();
       }
-      progress.update(
-          fmt::format("{} {}  step {}  P {:.4g} Pa  Phi {:.4f}  worst residual/tol {:.3g} "
-                      "(force {:.2e}/{:.0e})  {:.3g} steps/s",
-                      protocol, stage_name(stage), s.step(), s.pressure(), s.solid_fraction(),
-                      r.worst_ratio(tol), r.force, tol.force, rate));
+      if (stage == PreparationStage::Minimisation)
+        progress.update(
+            fmt::format("{} minimisation  evaluation {}  P {:.4g} Pa  Phi {:.4f}  worst residual/tol "
+                        "{:.3g} (force {:.2e}/{:.0e})",
+                        protocol, minimiser_evaluations, s.pressure(), s.solid_fraction(), r.worst_ratio(tol),
+                        r.force, tol.force));
+      else
+        progress.update(
+            fmt::format("{} {}  step {}  P {:.4g} Pa  Phi {:.4f}  worst residual/tol {:.3g} "
+                        "(force {:.2e}/{:.0e})  {:.3g} steps/s",
+                        protocol, stage_name(stage), s.step(), s.pressure(), s.solid_fraction(),
+                        r.worst_ratio(tol), r.force, tol.force, rate));
       return true;
     };
     const auto t0 = std::chrono::steady_clock::now();
@@ -145,11 +160,12 @@ struct PrepareCommand : Command {
 
     save_state(state_path, sim);
     const PackingStats s = packing_stats(sim);
+    const long steps = first_step >= 0 ? sim.step() - first_step : out.steps;
+    const long evaluations = steps + prior_evaluations + (out.force_evaluations - out.steps);
     Json j = preparation_summary_json(
         sim, s, out,
-        {protocol, static_cast<long long>(cfg.preparation.seed), cfg.preparation.pressure,
-         first_step >= 0 ? sim.step() - first_step : out.steps, start.resumed, wall,
-         plan.settings.time_step});
+        {protocol, static_cast<long long>(cfg.preparation.seed), cfg.preparation.pressure, steps, evaluations,
+         start.resumed, wall, plan.settings.time_step});
     j["state"] = state_path.string();
     write_file_atomically(dir / "summary.json", json_text(j) + "\n");
     if (out.equilibrium) remove_checkpoint(dir);  // no longer needed
@@ -168,7 +184,15 @@ struct PrepareCommand : Command {
       print_stats(s);
       fmt::print("equilibrium         {}  ({})\n", out.equilibrium ? "yes" : "NO",
                  residual_text(out.residuals, tol));
-      fmt::print("steps               {} in {:.2f} s\n", out.steps, wall);
+      if (out.minimiser)
+        fmt::print("minimiser           {} after {} force evaluations (enthalpy {:.6g} -> {:.6g} J){}\n",
+                   minimiser_status_name(out.minimiser->status), out.minimiser->evaluations,
+                   out.minimiser->enthalpy_start, out.minimiser->enthalpy_end,
+                   out.minimiser->converged() ? "" : ": the dynamics finished the end game");
+      fmt::print("steps               {} in {:.2f} s ({} force evaluations)\n", out.steps, wall,
+                 out.force_evaluations);
+      for (const StageCost& c : out.stages)
+        fmt::print("  {:<17} {:>9} force evaluations  {:8.2f} s\n", c.stage, c.evaluations, c.seconds);
       fmt::print("wrote               {} and {}\n", state_path.string(), (dir / "summary.json").string());
     }
     if (out.status == RunStatus::NumericalTrouble) {

@@ -1,0 +1,198 @@
+#include "protocols/enthalpy_minimiser.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <vector>
+
+#include "dynamics/contact_view.hpp"
+
+namespace packwave {
+
+const char* minimiser_status_name(MinimiserStatus s) {
+  switch (s) {
+    case MinimiserStatus::Converged:
+      return "converged";
+    case MinimiserStatus::Budget:
+      return "budget";
+    case MinimiserStatus::Uphill:
+      return "uphill";
+    case MinimiserStatus::Stopped:
+      return "stopped";
+    case MinimiserStatus::NumericalTrouble:
+      return "numerical_trouble";
+  }
+  return "?";
+}
+
+double enthalpy(const Simulation& sim, double pressure) {
+  return elastic_energy(sim) + pressure * sim.cell().volume();
+}
+
+namespace {
+
+/// The residuals of the criterion (dynamics/equilibrium.hpp) with every axis
+/// held at P, as the minimiser holds them; no kinetic energy (at rest).
+EquilibriumResiduals static_residuals(const Simulation& sim, double pressure) {
+  const Grains& g = sim.grains();
+  const double a = sim.material().diameter;
+  double f2 = 0.0, t2 = 0.0;
+  for (Index k = 0; k < g.size(); ++k) {
+    f2 = std::max(f2, g.force[k].squaredNorm());
+    t2 = std::max(t2, g.torque[k].squaredNorm());
+  }
+  EquilibriumResiduals r;
+  r.force = std::sqrt(f2) / (a * a * pressure);
+  r.torque = std::sqrt(t2) / (a * a * a * pressure);
+  for (int ax = 0; ax < 3; ++ax)
+    r.stress = std::max(r.stress, std::abs(sim.stress()(ax, ax) - pressure) / pressure);
+  return r;
+}
+
+}  // namespace
+
+MinimiserOutcome minimise_enthalpy(Simulation& sim, double pressure, const EquilibriumTolerances& tolerances,
+                                   const MinimiserParams& params, const MinimiserProgress& progress,
+                                   long report_interval) {
+  if (sim.law().friction != 0.0)
+    throw std::invalid_argument(
+        fmt::format("the enthalpy minimiser needs a frictionless law (mu = {} here)", sim.law().friction));
+  MinimiserOutcome out;
+  sim.come_to_rest();
+  sim.evaluate_forces();
+  out.evaluations = 1;
+  out.enthalpy_start = enthalpy(sim, pressure);
+
+  const Index n = sim.grains().size();
+  const double a = sim.material().diameter;
+  const double mass = sim.grains().total_mass() / static_cast<double>(std::max<Index>(n, 1));
+  const double dt_md = sim.integration().time_step;
+  const double dt_max = params.max_step * dt_md;
+  const double dt_min = params.min_step * dt_md;
+  const double c = params.cell_factor * std::sqrt(sim.cell().volume() / a);
+  const double r_min = *std::min_element(sim.grains().radius.begin(), sim.grains().radius.end());
+  // The largest move of one step (FIRE's "maxmove"): the blow-up guard of the dynamics.
+  const double max_move = sim.integration().max_step_displacement * r_min;
+  double dt = dt_md;
+  double alpha = params.mixing_start;
+  long downhill = 0, uphill = 0;
+  std::vector<Vec3> v(static_cast<size_t>(n), Vec3::Zero());
+  Vec3 w = Vec3::Zero();  // the cell's stretch velocities du_a/dt
+
+  // The generalised force on u_a: -dH/du_a = V (sigma_aa - P) / c.
+  auto cell_force = [&] {
+    const double vol = sim.cell().volume();
+    Vec3 gf;
+    for (int ax = 0; ax < 3; ++ax) gf[ax] = vol * (sim.stress()(ax, ax) - pressure) / c;
+    return gf;
+  };
+  // x_k += h v_k, u += h w: the cell stretched by exp(h w_a / c) first (the
+  // grains follow it affinely), then the grains displaced in Cartesian space.
+  auto move = [&](double h) {
+    Mat3 stretch = Mat3::Identity();
+    for (int ax = 0; ax < 3; ++ax) stretch(ax, ax) = std::exp(h * w[ax] / c);
+    sim.set_cell_matrix(stretch * sim.cell().matrix());
+    const Mat3 hinv = sim.cell().inverse();
+    Grains& g = sim.mutable_grains();
+    for (Index k = 0; k < n; ++k) g.reduced[k] += hinv * (h * v[k]);
+  };
+
+  long iteration = 0;
+  bool cell_free = !params.fixed_cell_first;
+  while (true) {
+    out.residuals = static_residuals(sim, pressure);
+    if (!cell_free && out.residuals.force < params.margin * tolerances.force) {
+      cell_free = true;  // the grains at rest in the fixed cell: now the cell with them
+      iteration = 0;
+      downhill = 0;
+      dt = dt_md;
+      alpha = params.mixing_start;
+    }
+    if (!sim.stress().allFinite() || !std::isfinite(out.residuals.force)) {
+      out.status = MinimiserStatus::NumericalTrouble;
+      out.message = fmt::format("non-finite forces or stress after {} evaluations", out.evaluations);
+      break;
+    }
+    if (out.residuals.force < params.margin * tolerances.force &&
+        out.residuals.torque < params.margin * tolerances.torque &&
+        out.residuals.stress < params.margin * tolerances.stress) {
+      out.status = MinimiserStatus::Converged;
+      break;
+    }
+    if (out.evaluations >= params.max_evaluations) {
+      out.status = MinimiserStatus::Budget;
+      out.message = fmt::format("no minimum within {} force evaluations", params.max_evaluations);
+      break;
+    }
+    if (progress && report_interval > 0 && out.evaluations % report_interval == 0 &&
+        !progress(sim, out.evaluations, out.residuals)) {
+      out.status = MinimiserStatus::Stopped;
+      break;
+    }
+    const std::vector<Vec3>& f = sim.grains().force;
+    const Vec3 gf = cell_free ? cell_force() : Vec3::Zero();
+    double power = gf.dot(w);
+    for (Index k = 0; k < n; ++k) power += f[k].dot(v[k]);
+    if (power > 0.0) {
+      ++downhill;
+      uphill = 0;
+      if (downhill > params.delay) {
+        dt = std::min(dt * params.step_growth, dt_max);
+        alpha *= params.mixing_decay;
+      }
+    } else {
+      downhill = 0;
+      ++out.restarts;
+      if (++uphill > params.uphill_limit) {
+        out.status = MinimiserStatus::Uphill;
+        out.message = fmt::format("{} uphill steps in a row", uphill - 1);
+        break;
+      }
+      if (iteration >= params.delay) {  // FIRE 2.0's initial delay
+        dt = std::max(dt * params.step_shrink, dt_min);
+        alpha = params.mixing_start;
+      }
+      move(-0.5 * dt);  // back by half a step: the power turned negative in between
+      std::fill(v.begin(), v.end(), Vec3::Zero());
+      w.setZero();
+    }
+    // Semi-implicit Euler with the mixing of the velocity towards the force.
+    double v2 = 0.0, f2 = gf.squaredNorm();
+    w += (dt / mass) * gf;
+    v2 += w.squaredNorm();
+    for (Index k = 0; k < n; ++k) {
+      v[k] += (dt / mass) * f[k];
+      v2 += v[k].squaredNorm();
+      f2 += f[k].squaredNorm();
+    }
+    if (f2 > 0.0) {
+      const double mix = alpha * std::sqrt(v2 / f2);
+      w = (1.0 - alpha) * w + mix * gf;
+      for (Index k = 0; k < n; ++k) v[k] = (1.0 - alpha) * v[k] + mix * f[k];
+    }
+    // No grain (nor a cell edge) moves farther than max_move in one step.
+    const Vec3 lengths(sim.cell().matrix().col(0).norm(), sim.cell().matrix().col(1).norm(),
+                       sim.cell().matrix().col(2).norm());
+    double largest2 = 0.0;
+    for (Index k = 0; k < n; ++k) largest2 = std::max(largest2, v[k].squaredNorm());
+    double largest = dt * std::sqrt(largest2);
+    for (int ax = 0; ax < 3; ++ax) largest = std::max(largest, dt * std::abs(w[ax]) * lengths[ax] / c);
+    if (largest > max_move) {
+      const double scale = max_move / largest;
+      w *= scale;
+      for (Vec3& x : v) x *= scale;
+    }
+    move(dt);
+    sim.evaluate_forces();
+    ++out.evaluations;
+    ++iteration;
+  }
+  sim.come_to_rest();
+  out.enthalpy_end = enthalpy(sim, pressure);
+  out.last_step = dt / dt_md;
+  return out;
+}
+
+}  // namespace packwave
