@@ -1,5 +1,7 @@
 #include "dynamics/force_pass.hpp"
 
+#include <omp.h>
+
 #include <algorithm>
 #include <type_traits>
 
@@ -82,17 +84,39 @@ void ForcePass::partition(std::span<const NeighborPair> pairs, Index n, int thre
   for (Index k = 0; k < n; ++k) pair_begin_by_grain_[k + 1] += pair_begin_by_grain_[k];
 
   // Thread ranges: whole grain blocks, each thread starting at the first block
-  // boundary past its share t np / T of the pairs.
+  // boundary past its share of the pairs. The cross pairs (below) are shared
+  // by all threads in phase A, so a range's own work in phase B is its pairs
+  // less its cross pairs: a first split at t np / T counts the cross pairs
+  // C_t of each range, and the ranges are then drawn again at
+  // t (np - C) / T + C_0 + ... + C_(t-1) (with two threads: (np + C) / 2), which
+  // evens out phase B. Any split gives the same bits.
   const int nt = threads_;
   const Index nblocks = (n + kGrainBlock - 1) / kGrainBlock;
-  thread_grain_begin_.assign(static_cast<size_t>(nt) + 1, n);
-  thread_grain_begin_[0] = 0;
-  Index b = 0;
-  for (int t = 1; t < nt; ++t) {
-    const auto target = static_cast<Index>(std::int64_t(np) * t / nt);
-    while (b < nblocks && pair_begin_by_grain_[std::min(n, b * kGrainBlock)] < target) ++b;
-    thread_grain_begin_[t] = std::min(n, b * kGrainBlock);
-  }
+  auto split = [&](const std::vector<Index>& cross_before) {
+    thread_grain_begin_.assign(static_cast<size_t>(nt) + 1, n);
+    thread_grain_begin_[0] = 0;
+    Index b = 0;
+    const Index total_cross = cross_before[static_cast<size_t>(nt)];
+    for (int t = 1; t < nt; ++t) {
+      const auto target =
+          static_cast<Index>(std::int64_t(np - total_cross) * t / nt) + cross_before[static_cast<size_t>(t)];
+      while (b < nblocks && pair_begin_by_grain_[std::min(n, b * kGrainBlock)] < target) ++b;
+      thread_grain_begin_[t] = std::min(n, b * kGrainBlock);
+    }
+  };
+  auto count_cross = [&] {  // cumulative cross pairs of the ranges before each one
+    std::vector<Index> before(static_cast<size_t>(nt) + 1, 0);
+    for (int t = 0; t < nt; ++t) {
+      const Index g1 = thread_grain_begin_[t + 1];
+      Index c = 0;
+      for (Index p = pair_begin_by_grain_[thread_grain_begin_[t]]; p < pair_begin_by_grain_[g1]; ++p)
+        if (pairs[p].j >= g1) ++c;
+      before[static_cast<size_t>(t) + 1] = before[static_cast<size_t>(t)] + c;
+    }
+    return before;
+  };
+  split(std::vector<Index>(static_cast<size_t>(nt) + 1, 0));
+  if (nt > 1) split(count_cross());
 
   // Cross pairs (second grain owned by a later thread), by owner of the first
   // grain; then, for each thread, the cross pairs that reach its grains.
@@ -118,14 +142,14 @@ void ForcePass::partition(std::span<const NeighborPair> pairs, Index n, int thre
   block_stress_.resize(static_cast<size_t>(nblocks));
 }
 
-void ForcePass::phase_a(const Context& c, int t) {
+void ForcePass::phase_a(const Context& c, Index begin, Index end) {
   const auto pairs = c.in.pairs;
   const HertzMindlinParams law = c.in.law;  // a local copy: no aliasing with the outputs
   const Mat3 L = c.in.velocity_gradient;
   const double dt = c.in.dt;
   const Grains& g = c.grains;
   ContactTable& table = c.table;
-  for (Index k = cross_begin_[t]; k < cross_begin_[t + 1]; ++k) {
+  for (Index k = begin; k < end; ++k) {
     const Index p = cross_[k];
     const NeighborPair& pr = pairs[p];
     CrossShare& share = cross_share_[k];
@@ -349,8 +373,18 @@ Mat3 ForcePass::run(const ForcePassInput& in, Grains& grains, ContactTable& tabl
 #pragma omp for schedule(static)
         for (Index k = 0; k < n; ++k) position_[k] = apply(h, hdiag, grains.reduced[k]);
       }
-#pragma omp for schedule(static, 1)
-      for (int t = 0; t < nt; ++t) phase_a(c, t);
+      // Phase A: the cross pairs, each independent of the others (its share
+      // and its own entry of the table), split evenly over the threads that
+      // run. By range they would be unbalanced (the last range has none, and
+      // with two threads the first has them all: its partner idled until the
+      // barrier, 16 % of the pass at 4000 grains).
+      {
+        const auto ncross = static_cast<Index>(cross_.size());
+        const auto nth = static_cast<Index>(omp_get_num_threads());
+        const auto tid = static_cast<Index>(omp_get_thread_num());
+        phase_a(c, ncross * tid / nth, ncross * (tid + 1) / nth);
+      }
+#pragma omp barrier
 #pragma omp for schedule(static, 1)
       for (int t = 0; t < nt; ++t) phase_b(c, t);
     }

@@ -85,7 +85,7 @@ class ForcePass {
 
  private:
   struct Context;
-  void phase_a(const Context& c, int t);
+  void phase_a(const Context& c, Index begin, Index end);
   void phase_b(const Context& c, int t);
   void refresh_images(const Mat3& h);
 
