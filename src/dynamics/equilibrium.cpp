@@ -14,7 +14,7 @@ double equilibrium_scale(const Simulation& sim) {
   return target > 0.0 ? target : sim.pressure();
 }
 
-EquilibriumResiduals equilibrium_residuals(const Simulation& sim, double pressure) {
+EquilibriumResiduals grain_residuals(const Simulation& sim, double pressure) {
   const Grains& g = sim.grains();
   const double a = sim.material().diameter;
   double f2 = 0.0;
@@ -26,6 +26,13 @@ EquilibriumResiduals equilibrium_residuals(const Simulation& sim, double pressur
   EquilibriumResiduals r;
   r.force = std::sqrt(f2) / (a * a * pressure);
   r.torque = std::sqrt(t2) / (a * a * a * pressure);
+  return r;
+}
+
+EquilibriumResiduals equilibrium_residuals(const Simulation& sim, double pressure) {
+  const Grains& g = sim.grains();
+  const double a = sim.material().diameter;
+  EquilibriumResiduals r = grain_residuals(sim, pressure);
   const CellDrive& c = sim.control().drive;
   for (int ax = 0; ax < 3; ++ax)
     if (c.mode[ax] == AxisControl::Stress)

@@ -56,4 +56,8 @@ struct EquilibriumResiduals {
 /// Residuals of the current state, normalised with pressure scale P [Pa].
 [[nodiscard]] EquilibriumResiduals equilibrium_residuals(const Simulation& sim, double pressure);
 
+/// Its grains' part alone (force and torque; stress and kinetic left 0), for
+/// callers that hold the cell otherwise (protocols/enthalpy_minimiser.hpp).
+[[nodiscard]] EquilibriumResiduals grain_residuals(const Simulation& sim, double pressure);
+
 }  // namespace packwave

@@ -8,16 +8,17 @@ CompressionOutcome compress_to_equilibrium(Simulation& sim, const CompressionPar
       {params.drive ? *params.drive : CellDrive::isotropic_pressure(params.pressure), params.cell_law});
 
   CompressionOutcome out;
-  if (params.settle_steps > 0) {
-    const RunReport r = sim.run(std::min(params.settle_steps, params.max_steps));
+  // Advance `steps`; false (and the outcome says why) on numerical trouble.
+  auto advance = [&](long steps) {
+    const RunReport r = sim.run(steps);
     out.steps += r.steps;
-    if (r.status == RunStatus::NumericalTrouble) {
-      out.status = r.status;
-      out.message = r.message;
-      out.residuals = equilibrium_residuals(sim, params.pressure);
-      return out;
-    }
-  }
+    if (r.status != RunStatus::NumericalTrouble) return true;
+    out.status = r.status;
+    out.message = r.message;
+    out.residuals = equilibrium_residuals(sim, params.pressure);
+    return false;
+  };
+  if (params.settle_steps > 0 && !advance(std::min(params.settle_steps, params.max_steps))) return out;
   while (true) {
     out.residuals = equilibrium_residuals(sim, params.pressure);
     if (out.residuals.satisfied(params.tolerances)) {
@@ -26,15 +27,7 @@ CompressionOutcome compress_to_equilibrium(Simulation& sim, const CompressionPar
     }
     if (progress && !progress(sim, out.residuals)) return out;
     if (out.steps >= params.max_steps) return out;
-    const long chunk = std::min(params.check_interval, params.max_steps - out.steps);
-    const RunReport r = sim.run(chunk);
-    out.steps += r.steps;
-    if (r.status == RunStatus::NumericalTrouble) {
-      out.status = r.status;
-      out.message = r.message;
-      out.residuals = equilibrium_residuals(sim, params.pressure);
-      return out;
-    }
+    if (!advance(std::min(params.check_interval, params.max_steps - out.steps))) return out;
   }
 }
 

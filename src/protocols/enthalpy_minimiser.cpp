@@ -36,16 +36,7 @@ namespace {
 /// The residuals of the criterion (dynamics/equilibrium.hpp) with every axis
 /// held at P, as the minimiser holds them; no kinetic energy (at rest).
 EquilibriumResiduals static_residuals(const Simulation& sim, double pressure) {
-  const Grains& g = sim.grains();
-  const double a = sim.material().diameter;
-  double f2 = 0.0, t2 = 0.0;
-  for (Index k = 0; k < g.size(); ++k) {
-    f2 = std::max(f2, g.force[k].squaredNorm());
-    t2 = std::max(t2, g.torque[k].squaredNorm());
-  }
-  EquilibriumResiduals r;
-  r.force = std::sqrt(f2) / (a * a * pressure);
-  r.torque = std::sqrt(t2) / (a * a * a * pressure);
+  EquilibriumResiduals r = grain_residuals(sim, pressure);
   for (int ax = 0; ax < 3; ++ax)
     r.stress = std::max(r.stress, std::abs(sim.stress()(ax, ax) - pressure) / pressure);
   return r;

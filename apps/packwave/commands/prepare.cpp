@@ -139,18 +139,13 @@ struct PrepareCommand : Command {
                          prior_evaluations + minimiser_evaluations});
         last_checkpoint = s.step();
       }
-      if (stage == PreparationStage::Minimisation)
-        progress.update(
-            fmt::format("{} minimisation  evaluation {}  P {:.4g} Pa  Phi {:.4f}  worst residual/tol "
-                        "{:.3g} (force {:.2e}/{:.0e})",
-                        protocol, minimiser_evaluations, s.pressure(), s.solid_fraction(), r.worst_ratio(tol),
-                        r.force, tol.force));
-      else
-        progress.update(
-            fmt::format("{} {}  step {}  P {:.4g} Pa  Phi {:.4f}  worst residual/tol {:.3g} "
-                        "(force {:.2e}/{:.0e})  {:.3g} steps/s",
-                        protocol, stage_name(stage), s.step(), s.pressure(), s.solid_fraction(),
-                        r.worst_ratio(tol), r.force, tol.force, rate));
+      const bool minimising = stage == PreparationStage::Minimisation;
+      progress.update(fmt::format(
+          "{} {}  {}  P {:.4g} Pa  Phi {:.4f}  worst residual/tol {:.3g} (force {:.2e}/{:.0e}){}", protocol,
+          stage_name(stage),
+          minimising ? fmt::format("evaluation {}", minimiser_evaluations) : fmt::format("step {}", s.step()),
+          s.pressure(), s.solid_fraction(), r.worst_ratio(tol), r.force, tol.force,
+          minimising ? std::string() : fmt::format("  {:.3g} steps/s", rate)));
       return true;
     };
     const auto t0 = std::chrono::steady_clock::now();
