@@ -362,7 +362,9 @@ std::vector<Field> make_schema() {
   }
   // [run]
   s.push_back(integer(
-      "run.threads", "-", "OpenMP threads; 0: auto, one per 2000 grains up to the processors",
+      "run.threads", "-",
+      "OpenMP threads; 0: auto, one per 2000 grains up to the processors (prepare and run keep them only "
+      "when a trial at the start finds them faster than one thread)",
       Range{0.0, 1024.0}, [](auto& c) -> auto& { return c.run.threads; }));
   s.push_back(integer(
       "run.progress_interval", "-", "steps between progress reports", Range{1.0, 1e12},

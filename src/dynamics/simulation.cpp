@@ -4,6 +4,7 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <stdexcept>
 #include <type_traits>
@@ -72,6 +73,22 @@ void Simulation::reset_contacts() {
 int auto_threads(Index grains) {
   const Index wanted = std::max<Index>(1, grains / 2000);
   return static_cast<int>(std::min<Index>(wanted, std::max(1, omp_get_max_threads())));
+}
+
+int measured_auto_threads(const Simulation& sim, long steps) {
+  const int many = auto_threads(sim.grains().size());
+  if (many <= 1) return 1;
+  double best[2] = {1e300, 1e300};
+  for (int round = 0; round < 2; ++round)
+    for (int k = 0; k < 2; ++k) {
+      Simulation trial = sim;
+      trial.set_threads(k == 0 ? 1 : many);
+      const auto t0 = std::chrono::steady_clock::now();
+      (void)trial.run(steps);
+      best[k] =
+          std::min(best[k], std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    }
+  return best[1] < 0.95 * best[0] ? many : 1;
 }
 
 void Simulation::set_threads(int threads) {

@@ -73,6 +73,16 @@ struct RunObserver {
 /// 4000 grains 1.63-1.98 s against 1.18-1.38 s. Any count gives the same bits.
 [[nodiscard]] int auto_threads(Index grains);
 
+class Simulation;
+/// `--threads auto` measured at the start of a run: when auto_threads() offers
+/// more than one thread, `steps` trial steps on copies of `sim` (the
+/// simulation itself does not move) with one thread and with that count, twice
+/// each, alternately; the larger count only if its faster trial is at least 5 %
+/// faster than one thread's (on a noisy 2-core VM two threads at 4000 grains
+/// went from 1.4x one thread to none over a few days). Any count gives the same
+/// bits, so the choice changes the wall time only.
+[[nodiscard]] int measured_auto_threads(const Simulation& sim, long steps = 300);
+
 /// Grains whose motion is imposed (the source of a pulse, wave/pulse.hpp): no
 /// force changes their velocity or spin; before each step their velocity is
 /// set to `velocity(t, dt)`, the displacement over [t, t + dt] divided by dt

@@ -7,8 +7,10 @@
 
 #include <algorithm>
 #include <cstring>
+#include <string>
 
 #include "dynamics/reference_forces.hpp"
+#include "io/state_file.hpp"
 #include "support/packings.hpp"
 
 using namespace packwave;
@@ -112,6 +114,21 @@ TEST(Simulation, AutoThreadsFollowTheGrainCount) {
   EXPECT_EQ(s.threads(), 3);
   s.set_threads(0);
   EXPECT_EQ(s.threads(), auto_threads(s.grains().size()));
+}
+
+TEST(Simulation, MeasuredAutoThreadsChoosesWithoutMovingTheSimulation) {
+  // Below 4000 grains auto offers one thread, and nothing is tried; above, the
+  // trials run on copies: the simulation keeps its step, time and state, and
+  // the choice is one thread or auto's count (which is faster is the machine's
+  // business, not a test's).
+  Simulation s = frictional_packing(0);
+  EXPECT_EQ(measured_auto_threads(s, 20), 1);
+  const Simulation dense =
+      test::dense_random(kGlass, test::law_of(kGlass, 0.3, 0.98), 4000, 0.6, 3, 0.0, 0.0);
+  const std::string before = encode_state(dense);
+  const int chosen = measured_auto_threads(dense, 5);
+  EXPECT_TRUE(chosen == 1 || chosen == auto_threads(4000)) << chosen;
+  EXPECT_EQ(encode_state(dense), before);
 }
 
 TEST(Simulation, ContactHistorySurvivesNeighbourRebuilds) {

@@ -111,6 +111,7 @@ struct PrepareCommand : Command {
     }
     Simulation sim = loaded ? std::move(*loaded) : make_gas_simulation(cfg, assembly_friction(plan));
     sim.set_threads(threads);
+    if (threads == 0) sim.set_threads(measured_auto_threads(sim));  // auto: measured on the start
 
     const EquilibriumTolerances& tol = plan.settings.compression.tolerances;
     Progress progress(common.json);

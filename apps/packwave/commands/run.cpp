@@ -99,6 +99,8 @@ struct RunCommand : Command {
     if (strain_rate) control.drive = CellDrive::isotropic_strain_rate(*strain_rate);
     if (!axis_control.empty()) (void)apply_axis_control(axis_control, control.drive);
     sim.set_control(control);
+    // auto: measured here, on trials of at most 1/25 of the run (4 of 1/100)
+    if (cfg.run.threads == 0) sim.set_threads(measured_auto_threads(sim, std::clamp(steps / 100, 10L, 300L)));
 
     Progress progress(common.json);
     const long start_step = sim.step();
