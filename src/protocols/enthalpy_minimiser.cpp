@@ -158,16 +158,18 @@ MinimiserOutcome minimise_enthalpy(Simulation& sim, double pressure, const Equil
       v2 += v[k].squaredNorm();
       f2 += f[k].squaredNorm();
     }
-    if (f2 > 0.0) {
-      const double mix = alpha * std::sqrt(v2 / f2);
-      w = (1.0 - alpha) * w + mix * gf;
-      for (Index k = 0; k < n; ++k) v[k] = (1.0 - alpha) * v[k] + mix * f[k];
+    // (f2 = 0 only at a converged state, which the loop has left already.)
+    const double keep = f2 > 0.0 ? 1.0 - alpha : 1.0;
+    const double mix = f2 > 0.0 ? alpha * std::sqrt(v2 / f2) : 0.0;
+    w = keep * w + mix * gf;
+    double largest2 = 0.0;  // and the largest speed, for the cap below
+    for (Index k = 0; k < n; ++k) {
+      v[k] = keep * v[k] + mix * f[k];
+      largest2 = std::max(largest2, v[k].squaredNorm());
     }
     // No grain (nor a cell edge) moves farther than max_move in one step.
     const Vec3 lengths(sim.cell().matrix().col(0).norm(), sim.cell().matrix().col(1).norm(),
                        sim.cell().matrix().col(2).norm());
-    double largest2 = 0.0;
-    for (Index k = 0; k < n; ++k) largest2 = std::max(largest2, v[k].squaredNorm());
     double largest = dt * std::sqrt(largest2);
     for (int ax = 0; ax < 3; ++ax) largest = std::max(largest, dt * std::abs(w[ax]) * lengths[ax] / c);
     if (largest > max_move) {

@@ -90,10 +90,10 @@ PreparationOutcome prepare_packing(Simulation& sim, const PreparationPlan& plan,
     const long step0 = sim.step();
     const CompressionOutcome c =
         compress_to_equilibrium(sim, params, [&](const Simulation& s, const EquilibriumResiduals& r) {
-          if (stage == PreparationStage::Assembly && out.steps_to_pressure < 0 &&
-              r.stress < plan.minimiser.handover_stress)
+          const bool at_pressure = r.stress < plan.minimiser.handover_stress;
+          if (at_pressure && stage == PreparationStage::Assembly && out.steps_to_pressure < 0)
             out.steps_to_pressure = s.step() - step0;
-          if (hand_over && r.stress < plan.minimiser.handover_stress) {
+          if (at_pressure && hand_over) {
             res.handed_over = true;
             return false;
           }
