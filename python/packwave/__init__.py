@@ -294,7 +294,8 @@ def pulse(
 
     Returns the CLI's ``pulse.json`` as a dict (``velocity_first_arrival``,
     ``velocity_peak``, ``velocity_xcorr``, ``velocity_stiffness`` [m/s],
-    ``dispersion``, ``attenuation``, ``band_gap``, ``energy``, ``warnings``,
+    ``sliding_fraction`` and ``velocity_stiffness_sliding`` (the speed with the
+    contacts at the Coulomb bound given no K_T: the lower bound), ``dispersion``, ``attenuation``, ``band_gap``, ``energy``, ``warnings``,
     ...) with ``time`` [s], ``signals`` [m/s] (receivers x samples: each
     receiver's mean velocity along the polarisation) and ``stresses`` [Pa]
     (its stress sigma_ne, positive in compression) as arrays. ``wavelength`` (diameters), ``signal``, ``amplitude`` (peak strain)

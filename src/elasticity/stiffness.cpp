@@ -140,7 +140,8 @@ std::vector<StiffnessContact> stiffness_contacts(const Simulation& sim, const St
     c.branch = v.branch;
     c.shift = v.shift;
     c.normal_stiffness = v.normal_stiffness;
-    c.tangential_stiffness = options.tangential ? v.tangential_stiffness : 0.0;
+    c.tangential_stiffness =
+        options.tangential ? v.tangential_stiffness * (v.sliding ? options.sliding_tangential : 1.0) : 0.0;
     c.normal_force = v.normal_elastic;
     c.lever_i = v.lever_i;
     c.lever_j = v.lever_j;

@@ -68,7 +68,13 @@ using Vec6 = Eigen::Matrix<double, 6, 1>;
 
 struct StiffnessOptions {
   bool tangential = true;  ///< include K_T (Mindlin, no micro-slip)
-  bool geometric = true;   ///< include the geometric term of the normal forces
+  /// K_T of the contacts at the Coulomb bound (ContactView::sliding), as a
+  /// fraction of theirs [-]. 1 (the paper's matrix): no contact slides in the
+  /// infinitesimal response; 0: the sliding contacts give no tangential
+  /// resistance at all, the softest response they allow (the lower bound of
+  /// the pulse's speed, wave/pulse.hpp).
+  double sliding_tangential = 1.0;
+  bool geometric = true;  ///< include the geometric term of the normal forces
   /// A grain-block eigenvalue below this fraction of the block's largest one
   /// is a floppy mode [-].
   double floppy_tolerance = 1e-8;

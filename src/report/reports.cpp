@@ -313,6 +313,8 @@ Json pulse_json(const PulseRecord& r, const PulseAnalysis& a, const PulseParams&
   j["inverted_pair"] = p.inverted_pair;
   j["even_over_odd"] = r.even_over_odd;
   j["velocity_stiffness"] = r.velocity_stiffness;
+  j["sliding_fraction"] = r.sliding_fraction;
+  j["velocity_stiffness_sliding"] = r.velocity_stiffness_sliding;
   j["velocity_first_arrival"] = or_null(a.first_arrival.velocity);
   j["velocity_peak"] = or_null(a.envelope_peak.velocity);
   j["velocity_xcorr"] = or_null(a.cross_correlation.velocity);

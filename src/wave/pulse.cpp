@@ -208,15 +208,37 @@ PulseRecord run_pulse(const Simulation& state, const PulseParams& p, const Pulse
     rec.polarization = (next - next.dot(rec.direction) * rec.direction).normalized();
   }
   rec.density = m.density;
-  {
-    const Mat3 gamma = christoffel_matrix(m.stiffness, m.density, rec.direction);
+  // The Christoffel speed of the wave polarised nearest to rec.polarization.
+  auto christoffel_speed = [&](const Moduli& mod) {
+    const Mat3 gamma = christoffel_matrix(mod.stiffness, mod.density, rec.direction);
     Eigen::SelfAdjointEigenSolver<Mat3> es(gamma);
     int best = 0;
     for (int k = 1; k < 3; ++k)
       if (std::abs(es.eigenvectors().col(k).dot(rec.polarization)) >
           std::abs(es.eigenvectors().col(best).dot(rec.polarization)))
         best = k;
-    rec.velocity_stiffness = std::sqrt(std::max(0.0, es.eigenvalues()[best]));
+    return std::sqrt(std::max(0.0, es.eigenvalues()[best]));
+  };
+  rec.velocity_stiffness = christoffel_speed(m);
+  // Contacts at the Coulomb bound: the matrix holds them stuck, the pulse
+  // makes them slide in the half of its cycle that pushes them further along
+  // the bound. The same matrix with their K_T set to zero bounds the speed
+  // from below (docs/physics.md, section 11, "Sliding contacts").
+  {
+    Index carrying = 0, sliding = 0;
+    for (const ContactView& c : touching_contacts(state))
+      if (c.carries_force()) {
+        ++carrying;
+        sliding += c.sliding ? 1 : 0;
+      }
+    rec.sliding_fraction = carrying > 0 ? double(sliding) / double(carrying) : 0.0;
+    rec.velocity_stiffness_sliding = rec.velocity_stiffness;
+    if (sliding > 0) {
+      StiffnessOptions free = so;
+      free.sliding_tangential = 0.0;
+      const Moduli ms = compute_moduli(state, free);
+      rec.velocity_stiffness_sliding = ms.status == ModuliStatus::Ok ? christoffel_speed(ms) : 0.0;
+    }
   }
   if (!(rec.velocity_stiffness > 0.0)) {
     rec.status = PulseStatus::NoStiffness;
@@ -424,6 +446,15 @@ PulseAnalysis analyse_pulse(const PulseRecord& rec, const PulseParams& p) {
         "nonlinear response (contacts opening or sliding) are not small against the pulse; a larger "
         "amplitude or a state closer to equilibrium would tell which",
         rec.even_over_odd));
+  if (rec.velocity_stiffness_sliding < (1.0 - p.sliding_tolerance) * rec.velocity_stiffness)
+    a.warnings.push_back(fmt::format(
+        "{:.1f} % of the contacts are at the Coulomb bound: the stiffness matrix holds them stuck, the pulse "
+        "can make them slide; the matrix's {:.4g} m/s is then an upper bound of the time of flight, {} "
+        "(docs/physics.md, section 11)",
+        100.0 * rec.sliding_fraction, rec.velocity_stiffness,
+        rec.velocity_stiffness_sliding > 0.01 * rec.velocity_stiffness
+            ? fmt::format("and {:.4g} m/s (their K_T at zero) a lower one", rec.velocity_stiffness_sliding)
+            : std::string("and with their K_T at zero the network would have no stiffness for this wave")));
   auto spread = [&](const ArrivalFit& fit, const char* name) {
     if (fit.used < 2 || fit.velocity <= 0.0)
       a.warnings.push_back(fmt::format("the {} picker found no arrival on enough receivers", name));

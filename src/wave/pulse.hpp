@@ -77,6 +77,7 @@ struct PulseParams {
   long samples_per_period = 40;     ///< samples of the traces per period 1/f
   double duration_factor = 1.5;     ///< default duration: pulse length + this x path / V_C [-]
   bool inverted_pair = true;        ///< send +V0 and -V0 and keep the half difference
+  double sliding_tolerance = 0.01;  ///< warn when the sliding bound is this far below V_C [-]
 
   template <class Self, class Visit>
   static void parameters(Self& p, Visit&& visit) {
@@ -123,6 +124,11 @@ struct PulseParams {
     visit(p.inverted_pair, ParameterSpec{"inverted_pair", "-",
                                          "send the pulse with +V0 and -V0 and keep the half difference "
                                          "(cancels the residual forces' motion and the even orders)"});
+    visit(p.sliding_tolerance,
+          ParameterSpec{"sliding_tolerance", "-",
+                        "warn when the stiffness-matrix speed with the sliding contacts' K_T at zero is more "
+                        "than this fraction below the plain one (docs/physics.md, section 11)",
+                        0.0, 1.0});
   }
 };
 
@@ -157,7 +163,13 @@ struct PulseRecord {
   Vec3 direction = Vec3::UnitX();
   Vec3 polarization = Vec3::UnitX();
   double velocity_stiffness = 0.0;  ///< Christoffel speed of the wave along the axis [m/s]
-  double density = 0.0;             ///< [kg/m^3]
+  /// Force-carrying contacts of the state at the Coulomb bound, as a fraction [-].
+  double sliding_fraction = 0.0;
+  /// The same speed with the sliding contacts' K_T set to zero
+  /// (StiffnessOptions::sliding_tangential = 0): the lower bound the sliding
+  /// allows; 0 when that matrix has no moduli [m/s].
+  double velocity_stiffness_sliding = 0.0;
+  double density = 0.0;  ///< [kg/m^3]
   Wavelet wavelet;
   double source_velocity = 0.0;  ///< V0 [m/s]
   double damping_ratio = 0.0;    ///< zeta during the pulse

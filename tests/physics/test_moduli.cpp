@@ -9,10 +9,12 @@
 // so that B = (C11 + 2 C12) / 3 = (2 sqrt2 / 3) K_N / d (docs/physics.md).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
 #include "config/setup.hpp"
+#include "dynamics/contact_view.hpp"
 #include "elasticity/stiffness.hpp"
 #include "elasticity/strain_probe.hpp"
 #include "protocols/preparation.hpp"
@@ -190,4 +192,69 @@ TEST(Moduli, LinearProbesFindTheSmallElasticRangeOfAPoorlyCoordinatedState) {
   ASSERT_TRUE(once.converged) << once.message;
   EXPECT_FALSE(once.linear);
   EXPECT_EQ(once.stiffness, Mat6::Zero());
+}
+
+TEST(Moduli, SlidingContactsCanBeGivenNoTangentialStiffness) {
+  // StiffnessOptions::sliding_tangential scales K_T of the contacts at the
+  // Coulomb bound (the lower bound of the pulse's speed, wave/pulse.hpp). A D
+  // state (500 grains) with its friction lowered, F_T kept, to the median of
+  // |F_T| / F_N^e over its force-carrying contacts: about half of them are then
+  // at or past the bound (ContactView::sliding), and nothing the matrix reads
+  // (positions, F_N^e, K_N, K_T) has changed. Independent reference: the
+  // affine (Voigt) C44 summed over the contacts, with delta = E r for the
+  // engineering shear e4 (E_yz = E_zy = e4 / 2, r = d n), no geometric term:
+  //   C44 = (1/V) sum d^2 [K_N n_y^2 n_z^2 + K_T ((n_y^2 + n_z^2) / 4 - n_y^2 n_z^2)],
+  // K_T taken as 0 on the sliding contacts. Rounding only: 1e-10 relative.
+  Simulation sim = test::prepared_sample(Protocol::D, 500, 1);
+  std::vector<double> ratio;
+  for (const ContactView& c : touching_contacts(sim))
+    if (c.carries_force()) ratio.push_back(c.tangential_force.norm() / c.normal_elastic);
+  ASSERT_GT(ratio.size(), 1000u);
+  std::nth_element(ratio.begin(), ratio.begin() + ratio.size() / 2, ratio.end());
+  sim.set_friction(ratio[ratio.size() / 2], false);
+  // The matrix leaves out rattlers (fewer than 2 force-carrying contacts,
+  // recursively: elasticity/stiffness.hpp), so the sum does too.
+  std::vector<ContactView> network;
+  for (const ContactView& c : touching_contacts(sim))
+    if (c.carries_force()) network.push_back(c);
+  for (bool removed = true; removed;) {
+    std::vector<int> count(static_cast<size_t>(sim.grains().size()), 0);
+    for (const ContactView& c : network) ++count[c.i], ++count[c.j];
+    const auto before = network.size();
+    std::erase_if(network, [&](const ContactView& c) { return count[c.i] < 2 || count[c.j] < 2; });
+    removed = network.size() != before;
+  }
+  Index sliding = 0, carrying = 0;
+  double c44_stuck = 0.0, c44_free = 0.0;
+  for (const ContactView& c : network) {
+    ++carrying;
+    sliding += c.sliding ? 1 : 0;
+    const Vec3 n = c.normal;
+    const double d2 = c.distance * c.distance, yz = n.y() * n.y() * n.z() * n.z();
+    const double normal = c.normal_stiffness * d2 * yz;
+    const double tangential = c.tangential_stiffness * d2 * ((n.y() * n.y() + n.z() * n.z()) / 4.0 - yz);
+    c44_stuck += normal + tangential;
+    c44_free += normal + (c.sliding ? 0.0 : tangential);
+  }
+  const double volume = sim.cell().volume();
+  c44_stuck /= volume;
+  c44_free /= volume;
+  EXPECT_GT(sliding, carrying * 4 / 10);
+  EXPECT_LT(sliding, carrying * 6 / 10);
+  StiffnessOptions o;
+  o.geometric = false;
+  const Moduli stuck = compute_moduli(sim, o);
+  o.sliding_tangential = 0.0;
+  const Moduli free = compute_moduli(sim, o);
+  ASSERT_EQ(stuck.status, ModuliStatus::Ok) << stuck.message;
+  ASSERT_EQ(free.status, ModuliStatus::Ok) << free.message;
+  std::printf("sliding %ld of %ld contacts; C44 affine %.6g -> %.6g, relaxed %.6g -> %.6g Pa\n",
+              static_cast<long>(sliding), static_cast<long>(carrying), stuck.affine_stiffness(3, 3),
+              free.affine_stiffness(3, 3), stuck.stiffness(3, 3), free.stiffness(3, 3));
+  EXPECT_NEAR(stuck.affine_stiffness(3, 3), c44_stuck, 1e-10 * c44_stuck);
+  EXPECT_NEAR(free.affine_stiffness(3, 3), c44_free, 1e-10 * c44_free);
+  // Less stiffness in the network cannot stiffen the relaxed response.
+  EXPECT_LT(free.stiffness(3, 3), stuck.stiffness(3, 3));
+  EXPECT_LT(free.shear, stuck.shear);
+  EXPECT_LE(free.bulk, stuck.bulk * (1.0 + 1e-12));
 }

@@ -17,7 +17,10 @@
 
 #include <cmath>
 #include <cstdio>
+#include <string>
+#include <vector>
 
+#include "io/state_file.hpp"
 #include "support/packings.hpp"
 #include "wave/pulse.hpp"
 
@@ -229,4 +232,60 @@ TEST(Pulse, RandomPackingTimeOfFlightAndLinearity) {
       EXPECT_LT(diff, 0.01 * peak);
     }
   }
+}
+
+TEST(Pulse, PhaseVelocityOfADisorderedPackingDropsAtShorterWavelengths) {
+  // tests/data/D4000_long_z.pwstate: `packwave prepare --protocol D --grains
+  // 4000 --aspect 1,1,4 --seed 1` (December 2026; 9.2 x 9.1 x 42.4 diameters,
+  // Phi 0.591, 1.49 million steps, 12 minutes: stored, not remade). Four
+  // copies along z (170 diameters, 16 000 grains) put the copies' first band
+  // gap at a wavelength of 2 L0 = 85 diameters, far from the band studied here,
+  // wavelengths of 15 to 35 diameters (a 1000-grain cube's copies have theirs
+  // at 19.5: docs/physics.md, section 11). An S pulse at a wavelength of 25.
+  // The phase velocity of a disordered packing falls as the wavelength nears
+  // the grains' scale (the FCC lattice's closed form, by contrast, is flat to
+  // 0.3 % at these wavelengths). Measured: a least-squares line of the phase
+  // velocity against 1 / wavelength falls by 9.1 % from 35 to 15 diameters, the
+  // points scattered about it by 0.8 % rms (1.4 % at most). Asserted: a fall of
+  // at least 4 % and at least 4 times the scatter, the scatter under 2 %.
+  // (20 % of this state's contacts are at the Coulomb bound: they set the
+  // level 6.5 % below V_C, not the trend; with a friction no contact reaches,
+  // the fall is the same, 154.2 to 141.7 m/s: docs/physics.md, section 11.)
+  const Simulation sim = load_state(std::string(PACKWAVE_TEST_DATA) + "/D4000_long_z.pwstate");
+  PulseParams p;
+  p.axis = 2;
+  p.wave = WaveType::S;
+  p.copies = 4;
+  p.wavelength = 25.0;
+  const PulseRecord r = run_pulse(sim, p);
+  ASSERT_EQ(r.status, PulseStatus::Ok) << r.message;
+  const PulseAnalysis a = analyse_pulse(r, p);
+  const double v = a.cross_correlation.velocity;
+  ASSERT_GT(v, 0.0);
+  // The points of the band at wavelengths (v / f) of 15 to 35 diameters.
+  std::vector<double> x, y;  // 1 / wavelength [1/diameter], phase velocity [m/s]
+  for (const DispersionPoint& d : a.dispersion) {
+    const double lambda = v / d.frequency / r.diameter;
+    if (lambda >= 15.0 && lambda <= 35.0) {
+      x.push_back(1.0 / lambda);
+      y.push_back(d.phase_velocity);
+    }
+  }
+  ASSERT_GE(x.size(), 10u);
+  const auto n = static_cast<double>(x.size());
+  double sx = 0.0, sy = 0.0, sxx = 0.0, sxy = 0.0;
+  for (size_t k = 0; k < x.size(); ++k) sx += x[k], sy += y[k], sxx += x[k] * x[k], sxy += x[k] * y[k];
+  const double slope = (n * sxy - sx * sy) / (n * sxx - sx * sx), intercept = (sy - slope * sx) / n;
+  double ss = 0.0;
+  for (size_t k = 0; k < x.size(); ++k) ss += std::pow(y[k] - (intercept + slope * x[k]), 2);
+  const double scatter = std::sqrt(ss / n) / (sy / n);
+  const double long_end = intercept + slope / 35.0, short_end = intercept + slope / 15.0;
+  const double fall = (long_end - short_end) / long_end;
+  std::printf(
+      "S phase velocity %.2f m/s at 35 diameters, %.2f at 15: fall %.3f, scatter %.4f (%zu points; "
+      "xcorr %.2f, V_C %.2f m/s, sliding contacts %.3f)\n",
+      long_end, short_end, fall, scatter, x.size(), v, r.velocity_stiffness, r.sliding_fraction);
+  EXPECT_GT(fall, 0.04);
+  EXPECT_GT(fall, 4.0 * scatter);
+  EXPECT_LT(scatter, 0.02);
 }
