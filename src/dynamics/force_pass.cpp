@@ -19,6 +19,11 @@ constexpr Index kPrefetch = 16;
 // prefetches only cost (5 % at 4000 grains); above, they save 15-40 %
 // (docs/performance.md, "Size").
 constexpr Index kPrefetchGrains = 16384;
+// Cost of a touching pair in phase B over a screened one, less one: the law's
+// inputs gathered into lanes, the law and the scatter of its results against
+// the screening alone (docs/performance.md, "Where the time goes": 59 % of
+// the pass over 8365 touching pairs, 21 % over 14 902 screened ones).
+constexpr std::int64_t kTouchingCost = 5;
 
 /// v_j - v_i + L r_ij: the one expression of the relative velocity.
 [[gnu::always_inline]] inline Vec3 relative_velocity(const Grains& g, const NeighborPair& p, const Vec3& r,
@@ -75,48 +80,59 @@ struct ForcePass::Context {
   Branches branch;
 };
 
-void ForcePass::partition(std::span<const NeighborPair> pairs, Index n, int threads) {
+void ForcePass::partition(std::span<const NeighborPair> pairs, Index n, int threads,
+                          std::span<const std::uint8_t> touching) {
   threads_ = threads < 1 ? 1 : threads;
   grains_ = n;
   const auto np = static_cast<Index>(pairs.size());
   pair_begin_by_grain_.assign(static_cast<size_t>(n) + 1, 0);
   for (const NeighborPair& p : pairs) ++pair_begin_by_grain_[p.i + 1];
   for (Index k = 0; k < n; ++k) pair_begin_by_grain_[k + 1] += pair_begin_by_grain_[k];
-
-  // Thread ranges: whole grain blocks, each thread starting at the first block
-  // boundary past its share of the pairs. The cross pairs (below) are shared
-  // by all threads in phase A, so a range's own work in phase B is its pairs
-  // less its cross pairs: a first split at t np / T counts the cross pairs
-  // C_t of each range, and the ranges are then drawn again at
-  // t (np - C) / T + C_0 + ... + C_(t-1) (with two threads: (np + C) / 2), which
-  // evens out phase B. Any split gives the same bits.
   const int nt = threads_;
   const Index nblocks = (n + kGrainBlock - 1) / kGrainBlock;
-  auto split = [&](const std::vector<Index>& cross_before) {
-    thread_grain_begin_.assign(static_cast<size_t>(nt) + 1, n);
-    thread_grain_begin_[0] = 0;
-    Index b = 0;
-    const Index total_cross = cross_before[static_cast<size_t>(nt)];
-    for (int t = 1; t < nt; ++t) {
-      const auto target =
-          static_cast<Index>(std::int64_t(np - total_cross) * t / nt) + cross_before[static_cast<size_t>(t)];
-      while (b < nblocks && pair_begin_by_grain_[std::min(n, b * kGrainBlock)] < target) ++b;
-      thread_grain_begin_[t] = std::min(n, b * kGrainBlock);
-    }
-  };
-  auto count_cross = [&] {  // cumulative cross pairs of the ranges before each one
-    std::vector<Index> before(static_cast<size_t>(nt) + 1, 0);
-    for (int t = 0; t < nt; ++t) {
-      const Index g1 = thread_grain_begin_[t + 1];
-      Index c = 0;
-      for (Index p = pair_begin_by_grain_[thread_grain_begin_[t]]; p < pair_begin_by_grain_[g1]; ++p)
-        if (pairs[p].j >= g1) ++c;
-      before[static_cast<size_t>(t) + 1] = before[static_cast<size_t>(t)] + c;
-    }
-    return before;
-  };
-  split(std::vector<Index>(static_cast<size_t>(nt) + 1, 0));
-  if (nt > 1) split(count_cross());
+  if (nt == 1) {
+    thread_grain_begin_ = {0, n};
+  } else {
+    // The cost of a range in phase B: its pairs, a touching one (the law, the
+    // gather and the scatter) kTouchingCost times a screened one.
+    const bool weighted = touching.size() == pairs.size();
+    auto cost = [&](Index p) -> std::int64_t { return 1 + (weighted && touching[p] ? kTouchingCost : 0); };
+    std::vector<std::int64_t> cost_before(static_cast<size_t>(n) + 1, 0);  // of the pairs of grains < k
+    for (Index p = 0; p < np; ++p) cost_before[pairs[p].i + 1] += cost(p);
+    for (Index k = 0; k < n; ++k) cost_before[k + 1] += cost_before[k];
+    // Thread ranges: whole grain blocks, each thread starting at the first
+    // block boundary past its share of the cost. The cross pairs (below) are
+    // shared by all threads in phase A, so a range's own work in phase B is
+    // its cost less its cross pairs': a first split at t W / T counts the cross
+    // cost C_t of each range, and the ranges are then drawn again at
+    // t (W - C) / T + C_0 + ... + C_(t-1) (with two threads: (W + C) / 2), which
+    // evens out phase B. Any split gives the same bits.
+    const std::int64_t total = cost_before[static_cast<size_t>(n)];
+    auto split = [&](const std::vector<std::int64_t>& cross_before) {
+      thread_grain_begin_.assign(static_cast<size_t>(nt) + 1, n);
+      thread_grain_begin_[0] = 0;
+      Index b = 0;
+      const std::int64_t total_cross = cross_before[static_cast<size_t>(nt)];
+      for (int t = 1; t < nt; ++t) {
+        const std::int64_t target = (total - total_cross) * t / nt + cross_before[static_cast<size_t>(t)];
+        while (b < nblocks && cost_before[static_cast<size_t>(std::min(n, b * kGrainBlock))] < target) ++b;
+        thread_grain_begin_[t] = std::min(n, b * kGrainBlock);
+      }
+    };
+    auto count_cross = [&] {  // cumulative cross cost of the ranges before each one
+      std::vector<std::int64_t> before(static_cast<size_t>(nt) + 1, 0);
+      for (int t = 0; t < nt; ++t) {
+        const Index g1 = thread_grain_begin_[t + 1];
+        std::int64_t c = 0;
+        for (Index p = pair_begin_by_grain_[thread_grain_begin_[t]]; p < pair_begin_by_grain_[g1]; ++p)
+          if (pairs[p].j >= g1) c += cost(p);
+        before[static_cast<size_t>(t) + 1] = before[static_cast<size_t>(t)] + c;
+      }
+      return before;
+    };
+    split(std::vector<std::int64_t>(static_cast<size_t>(nt) + 1, 0));
+    split(count_cross());
+  }
 
   // Cross pairs (second grain owned by a later thread), by owner of the first
   // grain; then, for each thread, the cross pairs that reach its grains.
@@ -342,56 +358,100 @@ void ForcePass::phase_b(const Context& c, int t) {
   }
 }
 
-Mat3 ForcePass::run(const ForcePassInput& in, Grains& grains, ContactTable& table) {
+void ForcePass::prepare(const ForcePassInput& in, Grains& grains, ContactTable& table) {
   const auto np = in.pairs.size();
   table.touching.resize(np);
   table.normal_force.resize(np);
   const Index n = grains.size();
   contact_count_.resize(static_cast<size_t>(n));
-  if (static_cast<int>(screened_.size()) != threads_ || grains_ != n) partition(in.pairs, n, threads_);
-  // The image table of this pass, and the Cartesian positions x = H s unless
-  // the drift of the integrator has just made them.
-  const Mat3& h = in.cell;
-  const bool hdiag = is_diagonal(h);
-  refresh_images(h);
+  if (static_cast<int>(screened_.size()) != threads_ || grains_ != n)
+    partition(in.pairs, n, threads_, table.touching);
+  refresh_images(in.cell);  // the image table of this pass
+  position_.resize(static_cast<size_t>(n));
+}
+
+void ForcePass::phases(const Context& c, int tid, int nth) {
+  // Phase A: the cross pairs, each independent of the others (its share and
+  // its own entry of the table), split evenly over the threads that run. By
+  // range they would be unbalanced (the last range has none, and with two
+  // threads the first has them all: its partner idled until the barrier, 16 %
+  // of the pass at 4000 grains).
+  const auto ncross = static_cast<Index>(cross_.size());
+  phase_a(c, ncross * tid / nth, ncross * (tid + 1) / nth);
+#pragma omp barrier
+  // Phase B by thread range; with fewer threads than ranges, one thread runs
+  // several (as schedule(static, 1) would).
+  for (int t = tid; t < threads_; t += nth) phase_b(c, t);
+}
+
+Mat3 ForcePass::stress(double volume) const {
+  Mat3 total = Mat3::Zero();
+  for (const Mat3& m : block_stress_) total += m;
+  return total / volume;
+}
+
+Mat3 ForcePass::run(const ForcePassInput& in, Grains& grains, ContactTable& table) {
+  const Index n = grains.size();
+  // The Cartesian positions x = H s, unless the drift of the integrator has
+  // just made them.
   const bool fresh = positions_fresh_ && static_cast<Index>(position_.size()) == n;
   positions_fresh_ = false;
-  position_.resize(static_cast<size_t>(n));
+  prepare(in, grains, table);
+  const Mat3& h = in.cell;
+  const bool hdiag = is_diagonal(h);
   const Context c{in, grains, table, is_diagonal(in.velocity_gradient),
                   Branches{position_.data(), image_.data(), table.image_code.data(), h}};
-  const int nt = threads_;
-  if (nt == 1) {
+  if (threads_ == 1) {
     if (!fresh)
       for (Index k = 0; k < n; ++k) position_[k] = apply(h, hdiag, grains.reduced[k]);
     phase_b(c, 0);  // one range: no cross pairs
   } else {
     // Work is divided by thread range, not by the threads the runtime grants:
     // with fewer threads, one thread runs several ranges, in the same phases.
-#pragma omp parallel num_threads(nt)
+#pragma omp parallel num_threads(threads_)
     {
       if (!fresh) {
 #pragma omp for schedule(static)
         for (Index k = 0; k < n; ++k) position_[k] = apply(h, hdiag, grains.reduced[k]);
       }
-      // Phase A: the cross pairs, each independent of the others (its share
-      // and its own entry of the table), split evenly over the threads that
-      // run. By range they would be unbalanced (the last range has none, and
-      // with two threads the first has them all: its partner idled until the
-      // barrier, 16 % of the pass at 4000 grains).
-      {
-        const auto ncross = static_cast<Index>(cross_.size());
-        const auto nth = static_cast<Index>(omp_get_num_threads());
-        const auto tid = static_cast<Index>(omp_get_thread_num());
-        phase_a(c, ncross * tid / nth, ncross * (tid + 1) / nth);
-      }
-#pragma omp barrier
-#pragma omp for schedule(static, 1)
-      for (int t = 0; t < nt; ++t) phase_b(c, t);
+      phases(c, omp_get_thread_num(), omp_get_num_threads());
     }
   }
-  Mat3 total = Mat3::Zero();
-  for (const Mat3& m : block_stress_) total += m;
-  return total / in.volume;
+  return stress(in.volume);
+}
+
+DriftFlags ForcePass::drift_and_run(const ForcePassInput& in, Grains& grains, ContactTable& table,
+                                    const DriftRange& drift, const RebuildTest& rebuild, Mat3& stress_out) {
+  prepare(in, grains, table);
+  positions_fresh_ = false;
+  const Context c{in, grains, table, is_diagonal(in.velocity_gradient),
+                  Branches{position_.data(), image_.data(), table.image_code.data(), in.cell}};
+  drift_flags_.resize(static_cast<size_t>(threads_));
+  DriftFlags all;
+  bool forces = false;
+#pragma omp parallel num_threads(threads_)
+  {
+    const int tid = omp_get_thread_num(), nth = omp_get_num_threads();
+    // The drift of the grains this thread runs in phase B: what it writes
+    // (velocity, spin, s, x = H s) is read again by the same core, but for the
+    // few grains of the cross pairs.
+    DriftFlags mine;
+    for (int t = tid; t < threads_; t += nth) drift(thread_grain_begin_[t], thread_grain_begin_[t + 1], mine);
+    drift_flags_[static_cast<size_t>(tid)].flags = mine;
+#pragma omp barrier
+    DriftFlags seen;  // the same on every thread: max and or are exact
+    for (int k = 0; k < nth; ++k) seen.combine(drift_flags_[static_cast<size_t>(k)].flags);
+    const bool go = !rebuild(seen);
+    if (go) phases(c, tid, nth);
+#pragma omp master
+    {
+      all = seen;
+      forces = go;
+    }
+  }
+  if (forces) stress_out = stress(in.volume);
+  all.forces = forces;
+  return all;
 }
 
 void ForcePass::refresh_images(const Mat3& h) {

@@ -7,7 +7,9 @@
 // the threaded pass keeps that order exactly, and the result is the same bits
 // for any number of threads:
 //   - thread t owns a contiguous range of grains (whole blocks of kGrainBlock
-//     grains, balanced by pair count) and the pairs whose first grain it owns;
+//     grains, balanced by the cost of their pairs, a touching pair
+//     1 + kTouchingCost times a screened one) and the pairs whose first grain
+//     it owns;
 //   - a pair whose second grain belongs to a later thread (a "cross" pair, a few
 //     per cent of the list with grains numbered along a space-filling curve) is
 //     evaluated first, in phase A, by the thread that owns its first grain, and
@@ -17,6 +19,12 @@
 //     pairs), then runs its own pairs in order, adding everything directly;
 //   - the stress is summed per grain block, in pair order, and the blocks in
 //     block order, whatever the thread count.
+// In a time step the integrator's drift and the pass share one parallel
+// region (drift_and_run): each thread drifts the grains of its own range, so
+// that what it writes is read again by the same core but for the grains of
+// the cross pairs; one barrier, then phase A, one barrier, phase B. A step
+// whose drift calls for a rebuild of the list leaves the region after the
+// drift, and the pass runs after the rebuild (run()).
 // Within a block the pairs are first screened (touching or not) and the
 // touching ones compacted, so the contact law runs kLanes contacts at a time
 // (contact/lanes.hpp) in a loop without the unpredictable branch of the
@@ -24,8 +32,10 @@
 // evaluated in phase A, in phase B, in a lane or alone gives the same bits.
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <cstdint>
+#include <functional>
 #include <span>
 #include <vector>
 
@@ -36,6 +46,25 @@
 #include "geometry/periodic_cell.hpp"
 
 namespace packwave {
+
+/// What the drift of a step says (dynamics/simulation.cpp): the largest
+/// displacement of a grain, whether a value was not finite, whether a grain
+/// moved far enough for a rebuild of the list.
+struct DriftFlags {
+  double max_displacement2 = 0.0;  ///< [m^2]
+  int nonfinite = 0;
+  int moved = 0;
+  bool forces = false;  ///< drift_and_run(): the pass ran
+  void combine(const DriftFlags& o) {
+    max_displacement2 = std::max(max_displacement2, o.max_displacement2);
+    nonfinite |= o.nonfinite;
+    moved |= o.moved;
+  }
+};
+/// The drift of grains [begin, end), adding to the flags.
+using DriftRange = std::function<void(Index begin, Index end, DriftFlags& flags)>;
+/// Whether the drift's flags call for a rebuild before the forces.
+using RebuildTest = std::function<bool(const DriftFlags& flags)>;
 
 /// What one pass needs besides the grains and the contact table.
 struct ForcePassInput {
@@ -61,11 +90,23 @@ struct ForcePassInput {
 class ForcePass {
  public:
   /// Thread ranges, cross pairs and their shares (see the header); after each
-  /// rebuild of the list and when the thread count changes.
-  void partition(std::span<const NeighborPair> pairs, Index grains, int threads);
+  /// rebuild of the list and when the thread count changes. `touching` (the
+  /// contact table's flags, parallel to `pairs`; empty: unknown) weighs the
+  /// ranges by the cost of their pairs.
+  void partition(std::span<const NeighborPair> pairs, Index grains, int threads,
+                 std::span<const std::uint8_t> touching = {});
   /// Forces, torques and, with `in.kick`, the closing half kick; updates the
   /// contact table; returns the stress (contact and kinetic parts) [Pa].
   Mat3 run(const ForcePassInput& in, Grains& grains, ContactTable& table);
+  /// A step's drift and pass in one parallel region (more than one thread):
+  /// each thread drifts the grains of the ranges it runs in phase B (`drift`,
+  /// which must write the positions x = H s of positions()); after one
+  /// barrier every thread combines the flags, and unless `rebuild` says the
+  /// list must be rebuilt first, the pass runs as run() does, its stress in
+  /// `stress`. The flags say whether it ran (`forces`); if not, the caller
+  /// rebuilds and calls run(). The same bits as the drift, then run().
+  DriftFlags drift_and_run(const ForcePassInput& in, Grains& grains, ContactTable& table,
+                           const DriftRange& drift, const RebuildTest& rebuild, Mat3& stress);
 
   /// The Cartesian positions x = H s of the next pass. The drift of the
   /// integrator writes them and says so (mark_positions_fresh); otherwise the
@@ -88,6 +129,10 @@ class ForcePass {
   void phase_a(const Context& c, Index begin, Index end);
   void phase_b(const Context& c, int t);
   void refresh_images(const Mat3& h);
+  void prepare(const ForcePassInput& in, Grains& grains, ContactTable& table);
+  /// Phase A, the barrier, phase B: the body of a pass on thread tid of nth.
+  void phases(const Context& c, int tid, int nth);
+  [[nodiscard]] Mat3 stress(double volume) const;
 
   struct CrossShare {
     Vec3 force_on_i, torque_i, torque_j, branch;
@@ -113,6 +158,10 @@ class ForcePass {
   std::vector<std::vector<Screened>> screened_;  // per thread
   std::vector<Mat3> block_stress_;               // per grain block, contact + kinetic parts
   std::vector<std::uint16_t> contact_count_;     // touching contacts per grain, last pass
+  struct alignas(64) PaddedFlags {               // one cache line per thread
+    DriftFlags flags;
+  };
+  std::vector<PaddedFlags> drift_flags_;
 };
 
 }  // namespace packwave

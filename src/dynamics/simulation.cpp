@@ -47,7 +47,7 @@ Simulation Simulation::restore(const Material& material, const HertzMindlinParam
   sim.table_ = std::move(saved.contacts);
   sim.table_.mark_pairs_with_history();
   sim.table_.refresh_derived(sim.list_.pairs(), sim.grains_);
-  sim.pass_.partition(sim.list_.pairs(), sim.grains_.size(), sim.threads_);
+  sim.pass_.partition(sim.list_.pairs(), sim.grains_.size(), sim.threads_, sim.table_.touching);
   // The positions and images of the pass that produced the saved forces, for
   // pair_contact() before the next pass.
   sim.pass_.refresh_geometry(sim.cell_.matrix(), sim.grains_.reduced);
@@ -62,7 +62,7 @@ void Simulation::rebuild_neighbors() {
   list_.build(cell_, grains_.reduced, grains_.radius, integration_.skin);
   table_.carry(list_.previous_index(), list_.pairs().size());
   table_.refresh_derived(list_.pairs(), grains_);
-  pass_.partition(list_.pairs(), grains_.size(), threads_);
+  pass_.partition(list_.pairs(), grains_.size(), threads_, table_.touching);
 }
 
 void Simulation::reset_contacts() {
@@ -94,7 +94,7 @@ int measured_auto_threads(const Simulation& sim, long steps) {
 void Simulation::set_threads(int threads) {
   threads_ = threads < 1 ? auto_threads(grains_.size()) : threads;
   list_.set_threads(threads_);
-  pass_.partition(list_.pairs(), grains_.size(), threads_);
+  pass_.partition(list_.pairs(), grains_.size(), threads_, table_.touching);
 }
 
 void Simulation::set_friction(double mu, bool reset_tangential) {
@@ -103,7 +103,7 @@ void Simulation::set_friction(double mu, bool reset_tangential) {
     for (auto& h : table_.history) h.tangential_force.setZero();
 }
 
-void Simulation::force_pass(bool kick) {
+ForcePassInput Simulation::pass_input(bool kick) const {
   ForcePassInput in;
   in.pairs = list_.pairs();
   in.cell = cell_.matrix();
@@ -117,8 +117,10 @@ void Simulation::force_pass(bool kick) {
   in.grain_kick_factor = grain_kick_factor_.empty() ? nullptr : grain_kick_factor_.data();
   in.inverse_mass = inverse_mass_.data();
   in.inverse_inertia = inverse_inertia_.data();
-  stress_ = pass_.run(in, grains_, table_);
+  return in;
 }
+
+void Simulation::force_pass(bool kick) { stress_ = pass_.run(pass_input(kick), grains_, table_); }
 
 void Simulation::compute_forces() { force_pass(false); }
 
@@ -232,8 +234,25 @@ RunReport Simulation::run(long steps, const RunObserver* observer) {
       disp2 = std::max(disp2, d2);
       if (!list_stale && apply(h, hdiag, sk - s_ref[k]).squaredNorm() >= list_limit2) moved = 1;
     };
+    kick_factor_all_ = std::exp(-integration_.global_damping * dt);
+    kick_factor_free_ = kick_factor_all_ * std::exp(-integration_.free_grain_damping * dt);
+    bool forces_done = false;
     if (threads_ == 1) {
       for (Index k = 0; k < n; ++k) drift(k, max_disp2, bad, rebuild);
+    } else if (!list_stale) {
+      // 4-7 in one parallel region: each thread drifts the grains whose forces
+      // it then computes (force_pass.hpp, drift_and_run), one barrier between;
+      // the forces wait for the rebuild when a grain has moved far enough.
+      const DriftFlags f = pass_.drift_and_run(
+          pass_input(true), grains_, table_,
+          [&](Index begin, Index end, DriftFlags& out) {
+            for (Index k = begin; k < end; ++k) drift(k, out.max_displacement2, out.nonfinite, out.moved);
+          },
+          [](const DriftFlags& seen) { return seen.moved != 0; }, stress_);
+      max_disp2 = f.max_displacement2;
+      bad = f.nonfinite;
+      rebuild = f.moved;
+      forces_done = f.forces;
     } else {
       // One line: clang-format would split the reduction clauses mid-word.
       // clang-format off
@@ -241,16 +260,16 @@ RunReport Simulation::run(long steps, const RunObserver* observer) {
       // clang-format on
       for (Index k = 0; k < n; ++k) drift(k, max_disp2, bad, rebuild);
     }
-    // 5. neighbours
-    pass_.mark_positions_fresh(true);
-    if (list_stale || rebuild) {
-      rebuild_neighbors();
-      pass_.mark_positions_fresh(false);  // the build wrapped s into [0, 1)
+    if (!forces_done) {
+      // 5. neighbours
+      pass_.mark_positions_fresh(true);
+      if (list_stale || rebuild) {
+        rebuild_neighbors();
+        pass_.mark_positions_fresh(false);  // the build wrapped s into [0, 1)
+      }
+      // 6-7. forces, then the closing half kick in the same pass
+      force_pass(true);
     }
-    // 6-7. forces, then the closing half kick in the same pass
-    kick_factor_all_ = std::exp(-integration_.global_damping * dt);
-    kick_factor_free_ = kick_factor_all_ * std::exp(-integration_.free_grain_damping * dt);
-    force_pass(true);
     ++step_;
     time_ += dt;
     ++report.steps;

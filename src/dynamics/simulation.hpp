@@ -208,6 +208,7 @@ class Simulation {
              Grains grains, const IntegrationParams& integration, const CellControl& control, int threads);
   void rebuild_neighbors();
   void force_pass(bool kick);
+  [[nodiscard]] ForcePassInput pass_input(bool kick) const;
 
   Material material_;
   HertzMindlinParams law_;

@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <map>
+#include <numbers>
 
 #include "config/setup.hpp"
 #include "core/errors.hpp"
@@ -215,20 +216,52 @@ double sample_seconds(const Config& cfg, const std::string& procedure, bool repo
 
 }  // namespace
 
+double expected_pulse_seconds(const Config& cfg, double rate) {
+  if (!cfg.study.pulse) return 0.0;
+  const PulseParams& pp = cfg.pulse;
+  const double n = static_cast<double>(cfg.preparation.grains);
+  // Copies for the path (wave/pulse.cpp): min_path + source, receivers'
+  // margin and absorbing layer, over the cube's side at Phi about 0.6.
+  const double side = std::cbrt(n * std::numbers::pi / 6.0 / 0.6);  // [diameters]
+  const double needed =
+      pp.min_path + 2.5 * pp.slab + (pp.margin_wavelengths + pp.sponge_wavelengths) * pp.wavelength;
+  const double copies = std::ceil(needed / side);
+  // Steps of a P and an S pulse together, both runs of the inverted pair, at
+  // the defaults (the 4000-grain study of December 2026, mean over 1e4-1e8
+  // Pa: A 8.2e3, B 8.4e3, C 10.9e3, D 11.0e3; the slower waves of C and D take
+  // more), in proportion to the duration, about the path plus two wavelengths.
+  static const std::map<std::string, double> per_point{
+      {"A", 8.2e3}, {"B", 8.4e3}, {"C", 10.9e3}, {"D", 11.0e3}};
+  double steps = 0.0;
+  for (const auto& p : cfg.study.procedures) steps += per_point.at(p);
+  steps *= (pp.min_path + 2.0 * pp.wavelength) / 100.0 * (pp.inverted_pair ? 1.0 : 0.5);
+  // The replicated sample runs at about 0.58 of the rate of measure_rate
+  // (7.2e6 against 1.24e7 particle-steps/s at 32 000 grains, the same study:
+  // out of cache); two stiffness matrices per point (P and S).
+  const double points = static_cast<double>(cfg.study.pressures.size()) * (cfg.study.cycle ? 2.0 : 1.0) -
+                        (cfg.study.cycle ? 1.0 : 0.0);
+  const double procedures = static_cast<double>(cfg.study.procedures.size());
+  return points * (steps * n * copies / (0.58 * rate) +
+                   procedures * 2.0 * 1.5 * std::pow(n / 4000.0, 1.4) * (1e7 / rate));
+}
+
 double expected_core_seconds(const Config& cfg, double rate) {
   double total = 0.0;
   for (const auto& p : cfg.study.procedures) total += sample_seconds(cfg, p, true, rate);
   if (!wants(cfg, "A") && wants(cfg, "C")) total += sample_seconds(cfg, "A", false, rate);
-  return total * static_cast<double>(cfg.study.samples);
+  return total * static_cast<double>(cfg.study.samples) + expected_pulse_seconds(cfg, rate);
 }
 
 double expected_chain_seconds(const Config& cfg, double rate) {
+  // The pulses of one procedure's first sample follow its path.
+  const double pulses =
+      expected_pulse_seconds(cfg, rate) / std::max<double>(1.0, cfg.study.procedures.size());
   double longest = 0.0;
   for (const auto& p : cfg.study.procedures) longest = std::max(longest, sample_seconds(cfg, p, true, rate));
   if (wants(cfg, "C"))
     longest = std::max(
         longest, sample_seconds(cfg, "A", wants(cfg, "A"), rate) + sample_seconds(cfg, "C", true, rate));
-  return longest;
+  return longest + pulses;
 }
 
 double measure_rate(const Config& cfg, double seconds) {

@@ -88,6 +88,12 @@ struct StudyPlan {
 /// and the moduli of each point, 1.5 (N / 4000)^1.4 s at 1e7 particle-steps/s,
 /// scaled by the rate.
 [[nodiscard]] double expected_core_seconds(const Config& config, double rate);
+/// Its share for the pulses of `study.pulse` (one sample per procedure, P and
+/// S at every point): per point 8.2e3 (A), 8.4e3 (B), 10.9e3 (C), 11.0e3 (D)
+/// times (min_path + 2 wavelength) / 100 steps (both waves, both runs of the
+/// inverted pair) of N K grains, K the copies
+/// the path needs, at 0.58 of `rate`, and two stiffness matrices per point.
+[[nodiscard]] double expected_pulse_seconds(const Config& config, double rate);
 
 /// The longest chain of one seed [seconds]: its A state then its C, with
 /// their paths (C waits for its A), or the longest single sample.

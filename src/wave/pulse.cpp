@@ -271,7 +271,9 @@ PulseRecord run_pulse(const Simulation& state, const PulseParams& p, const Pulse
   std::array<int, 3> times{1, 1, 1};
   times[p.axis] = rec.copies;
   Simulation sim = replicate(state, times, std::max(1, p.threads));
-  sim.set_threads(p.threads);
+  // auto (0): more than one thread only where trial steps on copies of the
+  // replicated sample find it faster (dynamics/simulation.hpp).
+  sim.set_threads(p.threads == 0 ? measured_auto_threads(sim, 100) : p.threads);
   sim.set_drive(CellDrive::fixed());
   sim.set_global_damping(0.0);
   sim.set_free_grain_damping(0.0);

@@ -136,6 +136,8 @@ struct CompressCommand : Command {
       apply_path_friction(*sim, cfg);
       l0 = cell_lengths(sim->cell());
     }
+    // auto: more than one thread only where trial steps at the start find it faster
+    if (threads == 0) sim->set_threads(measured_auto_threads(*sim));
     if (loading == Loading::Triaxial && !rectangular(sim->cell()))
       throw InputError(fmt::format(
           "{}: --path triaxial: expects a rectangular cell (its off-diagonal entries zero)", file));
