@@ -187,19 +187,21 @@ TEST(Pulse, SourceWorkIsTheEnergyTheSampleGained) {
   }
 }
 
-TEST(Pulse, RandomPackingTimeOfFlightAndLinearity) {
-  // A D packing of 500 grains at 10 kPa made 16 times longer (123 diameters),
-  // a wavelength of 25 diameters, the state's damping (zeta 0.98). Measured
-  // against the stiffness-matrix speeds (P 273.2, S 154.0 m/s): cross-
-  // correlation +0.8 %, -0.3 %; envelope peak -2.0 %, -4.2 %; first arrival
-  // +26 %, +13 %. The strong damping (Q about 7) broadens the pulse as it
-  // goes, which moves the envelope's peak back and a threshold at a fixed
-  // fraction of each receiver's own peak forward: the cross-correlation, which
-  // compares whole waveforms, is the picker to use; the tolerances are 3 %
-  // and 6 % (the measured scatter over the states of docs/physics.md,
-  // section 11, is up to 1.5 % and 4.2 %); the first arrival only bounds the
-  // speed from above.
-  const Simulation sim = test::prepared_sample(Protocol::D, 500, 1);
+TEST(Pulse, RandomPackingTimeOfFlightIsTheStiffnessMatrixSpeed) {
+  // The D packing of `packwave prepare --protocol D --grains 1000 --seed 1` at
+  // 10 kPa made 16 times longer (155 diameters), a wavelength of 25
+  // diameters, the state's damping (zeta 0.98). Measured against the
+  // stiffness-matrix speeds (P 281.1, S 161.5 m/s): cross-correlation +1.4 %,
+  // -1.5 %; envelope peak +0.2 %, -3.3 %; first arrival +25 %, +14 % (and on
+  // the 500-grain state +0.8 %, -0.3 %; -2.0 %, -4.2 %; +26 %, +13 %). The
+  // strong damping (Q about 7-9) broadens the pulse as it goes, which moves
+  // the envelope's peak back and a threshold at a fixed fraction of each
+  // receiver's own peak forward: the cross-correlation, which compares whole
+  // waveforms, is the picker to use; the tolerances are 3 % and 6 % (the
+  // measured scatter over the states of docs/physics.md, section 11, is up to
+  // 2.6 % and 4.2 % at 10 kPa); the first arrival only bounds the speed from
+  // above.
+  const Simulation sim = test::prepared_sample(Protocol::D, 1000, 1);
   for (WaveType w : {WaveType::P, WaveType::S}) {
     PulseParams p;
     p.axis = 2;
@@ -216,22 +218,37 @@ TEST(Pulse, RandomPackingTimeOfFlightAndLinearity) {
     EXPECT_NEAR(a.cross_correlation.velocity, v, 0.03 * v);
     EXPECT_NEAR(a.envelope_peak.velocity, v, 0.06 * v);
     EXPECT_GT(a.first_arrival.velocity, 0.97 * v);
-    if (w == WaveType::P) {
-      // Linearity: half the amplitude, half the signal (the inverted pair has
-      // taken out the residual forces' motion and the even orders).
-      PulseParams half = p;
-      half.amplitude = 0.5 * p.amplitude;
-      const PulseRecord h = run_pulse(sim, half);
-      double peak = 0.0, diff = 0.0;
-      for (size_t q = 0; q < r.traces.value.size(); ++q)
-        for (size_t k = 0; k < r.traces.value[q].size(); ++k) {
-          peak = std::max(peak, std::abs(r.traces.value[q][k]));
-          diff = std::max(diff, std::abs(r.traces.value[q][k] - 2.0 * h.traces.value[q][k]));
-        }
-      std::printf("linearity: max |s(A) - 2 s(A/2)| / max |s(A)| = %.2e\n", diff / peak);
-      EXPECT_LT(diff, 0.01 * peak);
-    }
   }
+}
+
+TEST(Pulse, HalfTheAmplitudeGivesHalfTheSignal) {
+  // Linearity on the 500-grain D state at 10 kPa, 16 copies, a wavelength of
+  // 25 diameters, P: max |s(A) - 2 s(A/2)| / max |s(A)| measured 2.7e-3 at
+  // the default peak strain A = 1e-7 (the inverted pair has taken out the
+  // residual forces' motion and the even orders; what is left is the cubic
+  // order, 3/4 of it in the difference). Test: 1 %. On the 1000-grain state
+  // the same measure is 9.6e-3 (docs/physics.md, section 11): that state is
+  // nearer the edge of its linear range at 1e-7.
+  const Simulation sim = test::prepared_sample(Protocol::D, 500, 1);
+  PulseParams p;
+  p.axis = 2;
+  p.copies = 16;
+  p.wavelength = 25.0;
+  const PulseRecord r = run_pulse(sim, p);
+  PulseParams half = p;
+  half.amplitude = 0.5 * p.amplitude;
+  const PulseRecord h = run_pulse(sim, half);
+  ASSERT_EQ(r.status, PulseStatus::Ok) << r.message;
+  ASSERT_EQ(h.status, PulseStatus::Ok) << h.message;
+  double peak = 0.0, diff = 0.0;
+  for (size_t q = 0; q < r.traces.value.size(); ++q)
+    for (size_t k = 0; k < r.traces.value[q].size(); ++k) {
+      peak = std::max(peak, std::abs(r.traces.value[q][k]));
+      diff = std::max(diff, std::abs(r.traces.value[q][k] - 2.0 * h.traces.value[q][k]));
+    }
+  std::printf("linearity: max |s(A) - 2 s(A/2)| / max |s(A)| = %.2e\n", diff / peak);
+  EXPECT_GT(peak, 0.0);
+  EXPECT_LT(diff, 0.01 * peak);
 }
 
 TEST(Pulse, PhaseVelocityOfADisorderedPackingDropsAtShorterWavelengths) {
