@@ -102,11 +102,15 @@ void ForcePass::partition(std::span<const NeighborPair> pairs, Index n, int thre
     for (Index k = 0; k < n; ++k) cost_before[k + 1] += cost_before[k];
     // Thread ranges: whole grain blocks, each thread starting at the first
     // block boundary past its share of the cost. The cross pairs (below) are
-    // shared by all threads in phase A, so a range's own work in phase B is
-    // its cost less its cross pairs': a first split at t W / T counts the cross
-    // cost C_t of each range, and the ranges are then drawn again at
-    // t (W - C) / T + C_0 + ... + C_(t-1) (with two threads: (W + C) / 2), which
-    // evens out phase B. Any split gives the same bits.
+    // shared by all threads in phase A; in phase B their owner only screens
+    // them and adds their shares (their lanes of the law are computed and
+    // dropped), so a first split at t W / T counts the cross cost C_t of each
+    // range, and the ranges are then drawn again at
+    // t (W - C) / T + C_0 + ... + C_(t-1) (with two threads: (W + C) / 2).
+    // Measured 7-10 % faster than the single split on two threads (by pair
+    // count, December 2026, docs/performance.md "Two threads"); whether the
+    // dropped lanes make it too much for the first range is below what this
+    // machine's noise can tell. Any split gives the same bits.
     const std::int64_t total = cost_before[static_cast<size_t>(n)];
     auto split = [&](const std::vector<std::int64_t>& cross_before) {
       thread_grain_begin_.assign(static_cast<size_t>(nt) + 1, n);
