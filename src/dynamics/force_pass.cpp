@@ -425,7 +425,7 @@ Mat3 ForcePass::run(const ForcePassInput& in, Grains& grains, ContactTable& tabl
 }
 
 DriftFlags ForcePass::drift_and_run(const ForcePassInput& in, Grains& grains, ContactTable& table,
-                                    const DriftRange& drift, const RebuildTest& rebuild, Mat3& stress_out) {
+                                    const DriftRange& drift, bool stale_list, Mat3& stress_out) {
   prepare(in, grains, table);
   positions_fresh_ = false;
   const Context c{in, grains, table, is_diagonal(in.velocity_gradient),
@@ -445,7 +445,7 @@ DriftFlags ForcePass::drift_and_run(const ForcePassInput& in, Grains& grains, Co
 #pragma omp barrier
     DriftFlags seen;  // the same on every thread: max and or are exact
     for (int k = 0; k < nth; ++k) seen.combine(drift_flags_[static_cast<size_t>(k)].flags);
-    const bool go = !rebuild(seen);
+    const bool go = !stale_list && !seen.moved;
     if (go) phases(c, tid, nth);
 #pragma omp master
     {

@@ -63,8 +63,6 @@ struct DriftFlags {
 };
 /// The drift of grains [begin, end), adding to the flags.
 using DriftRange = std::function<void(Index begin, Index end, DriftFlags& flags)>;
-/// Whether the drift's flags call for a rebuild before the forces.
-using RebuildTest = std::function<bool(const DriftFlags& flags)>;
 
 /// What one pass needs besides the grains and the contact table.
 struct ForcePassInput {
@@ -101,12 +99,13 @@ class ForcePass {
   /// A step's drift and pass in one parallel region (more than one thread):
   /// each thread drifts the grains of the ranges it runs in phase B (`drift`,
   /// which must write the positions x = H s of positions()); after one
-  /// barrier every thread combines the flags, and unless `rebuild` says the
-  /// list must be rebuilt first, the pass runs as run() does, its stress in
-  /// `stress`. The flags say whether it ran (`forces`); if not, the caller
-  /// rebuilds and calls run(). The same bits as the drift, then run().
+  /// barrier every thread combines the flags, and unless the list must be
+  /// rebuilt first (`stale_list`, or a grain `moved`), the pass runs as run()
+  /// does, its stress in `stress`. The flags say whether it ran (`forces`); if
+  /// not, the caller rebuilds and calls run(). The same bits as the drift,
+  /// then run().
   DriftFlags drift_and_run(const ForcePassInput& in, Grains& grains, ContactTable& table,
-                           const DriftRange& drift, const RebuildTest& rebuild, Mat3& stress);
+                           const DriftRange& drift, bool stale_list, Mat3& stress);
 
   /// The Cartesian positions x = H s of the next pass. The drift of the
   /// integrator writes them and says so (mark_positions_fresh); otherwise the

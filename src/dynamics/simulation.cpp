@@ -239,26 +239,21 @@ RunReport Simulation::run(long steps, const RunObserver* observer) {
     bool forces_done = false;
     if (threads_ == 1) {
       for (Index k = 0; k < n; ++k) drift(k, max_disp2, bad, rebuild);
-    } else if (!list_stale) {
+    } else {
       // 4-7 in one parallel region: each thread drifts the grains whose forces
       // it then computes (force_pass.hpp, drift_and_run), one barrier between;
-      // the forces wait for the rebuild when a grain has moved far enough.
+      // the forces wait for the rebuild when the list is stale or a grain has
+      // moved far enough.
       const DriftFlags f = pass_.drift_and_run(
           pass_input(true), grains_, table_,
           [&](Index begin, Index end, DriftFlags& out) {
             for (Index k = begin; k < end; ++k) drift(k, out.max_displacement2, out.nonfinite, out.moved);
           },
-          [](const DriftFlags& seen) { return seen.moved != 0; }, stress_);
+          list_stale, stress_);
       max_disp2 = f.max_displacement2;
       bad = f.nonfinite;
       rebuild = f.moved;
       forces_done = f.forces;
-    } else {
-      // One line: clang-format would split the reduction clauses mid-word.
-      // clang-format off
-#pragma omp parallel for schedule(static) num_threads(threads_) reduction(max : max_disp2) reduction(| : bad, rebuild)
-      // clang-format on
-      for (Index k = 0; k < n; ++k) drift(k, max_disp2, bad, rebuild);
     }
     if (!forces_done) {
       // 5. neighbours

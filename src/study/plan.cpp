@@ -28,6 +28,18 @@ bool wants(const Config& cfg, const std::string& p) {
   return std::find(v.begin(), v.end(), p) != v.end();
 }
 
+/// The states of a path: the pressures, and back down with study.cycle.
+std::size_t path_points(const Config& cfg) {
+  const std::size_t n = cfg.study.pressures.size();
+  return cfg.study.cycle ? 2 * n - 1 : n;
+}
+
+/// One stiffness matrix of N grains [s]: 1.5 (N / 4000)^1.4 s at 1e7
+/// particle-steps/s, scaled by the rate.
+double moduli_seconds(double grains, double rate) {
+  return 1.5 * std::pow(grains / 4000.0, 1.4) * (1e7 / rate);
+}
+
 std::string join_pressures(const std::vector<double>& p) {
   std::string s;
   for (size_t k = 0; k < p.size(); ++k) s += fmt::format("{}{:.9g}", k ? "," : "", p[k]);
@@ -47,7 +59,7 @@ StudyPlan plan_study(const Config& cfg, const fs::path& output, const std::strin
   plan.pressures = pressures;
   plan.cycle = cfg.study.cycle;
   plan.path = cfg.study.path;
-  plan.points = pressures.size() * (plan.cycle ? 2 : 1) - (plan.cycle ? 1 : 0);
+  plan.points = path_points(cfg);
   // Longest first (measured steps to equilibrium at 4000 grains: A 0.5-1.4
   // million, C 0.45-0.57 million after its A, B 0.2-0.25, D 0.15-0.19).
   for (const char* p : {"A", "C", "B", "D"}) {
@@ -209,7 +221,7 @@ double sample_seconds(const Config& cfg, const std::string& procedure, bool repo
     // Per point: 8e3 steps at 4000 grains, 2e3 at 500 (the path tables of
     // December 2026); the moduli 1.5 s at 4000, 0.08 s at 500, at 1e7 steps/s.
     steps += 8e3 * std::pow(n / 4000.0, 0.67) * points;
-    seconds += 1.5 * std::pow(n / 4000.0, 1.4) * (1e7 / rate) * points;
+    seconds += moduli_seconds(n, rate) * points;
   }
   return steps * n / rate + seconds;
 }
@@ -220,12 +232,8 @@ double expected_pulse_seconds(const Config& cfg, double rate) {
   if (!cfg.study.pulse) return 0.0;
   const PulseParams& pp = cfg.pulse;
   const double n = static_cast<double>(cfg.preparation.grains);
-  // Copies for the path (wave/pulse.cpp): min_path + source, receivers'
-  // margin and absorbing layer, over the cube's side at Phi about 0.6.
-  const double side = std::cbrt(n * std::numbers::pi / 6.0 / 0.6);  // [diameters]
-  const double needed =
-      pp.min_path + 2.5 * pp.slab + (pp.margin_wavelengths + pp.sponge_wavelengths) * pp.wavelength;
-  const double copies = std::ceil(needed / side);
+  // The copies the path needs (wave/pulse.hpp) of a cube at Phi about 0.6.
+  const double copies = pulse_copies(pp, std::cbrt(n * std::numbers::pi / 6.0 / 0.6));
   // Steps of a P and an S pulse together, both runs of the inverted pair, at
   // the defaults (the 4000-grain study of December 2026, mean over 1e4-1e8
   // Pa: A 8.2e3, B 8.4e3, C 10.9e3, D 11.0e3; the slower waves of C and D take
@@ -238,11 +246,9 @@ double expected_pulse_seconds(const Config& cfg, double rate) {
   // The replicated sample runs at about 0.58 of the rate of measure_rate
   // (7.2e6 against 1.24e7 particle-steps/s at 32 000 grains, the same study:
   // out of cache); two stiffness matrices per point (P and S).
-  const double points = static_cast<double>(cfg.study.pressures.size()) * (cfg.study.cycle ? 2.0 : 1.0) -
-                        (cfg.study.cycle ? 1.0 : 0.0);
+  const auto points = static_cast<double>(path_points(cfg));
   const double procedures = static_cast<double>(cfg.study.procedures.size());
-  return points * (steps * n * copies / (0.58 * rate) +
-                   procedures * 2.0 * 1.5 * std::pow(n / 4000.0, 1.4) * (1e7 / rate));
+  return points * (steps * n * copies / (0.58 * rate) + procedures * 2.0 * moduli_seconds(n, rate));
 }
 
 double expected_core_seconds(const Config& cfg, double rate) {

@@ -180,6 +180,15 @@ RunOutput send(Simulation sim, const Layout& lay, const PulseRecord& rec, double
 
 }  // namespace
 
+double pulse_overhead(const PulseParams& p) {
+  return 2.5 * p.slab + (p.margin_wavelengths + p.sponge_wavelengths) * p.wavelength;
+}
+
+int pulse_copies(const PulseParams& p, double period) {
+  if (p.copies > 0) return p.copies;
+  return std::max(1, static_cast<int>(std::ceil((p.min_path + pulse_overhead(p)) / period)));
+}
+
 PulseRecord run_pulse(const Simulation& state, const PulseParams& p, const PulseProgress& progress) {
   PulseRecord rec;
   if (p.axis < 0 || p.axis > 2) throw InputError("pulse: the axis must be x, y or z");
@@ -255,12 +264,8 @@ PulseRecord run_pulse(const Simulation& state, const PulseParams& p, const Pulse
   rec.slab = slab;
   const double sponge = p.sponge_wavelengths * lambda;
   const double margin = p.margin_wavelengths * lambda;
-  // The length the path needs: source, receivers, margin, layer.
-  const double needed = slab + 1.5 * slab + margin + sponge;
-  rec.copies = p.copies > 0
-                   ? p.copies
-                   : static_cast<int>(std::ceil((p.min_path * rec.diameter + needed) / rec.period_length));
-  rec.copies = std::max(rec.copies, 1);
+  const double needed = pulse_overhead(p) * rec.diameter;  // source, receivers, margin, layer
+  rec.copies = pulse_copies(p, rec.period_length / rec.diameter);
   rec.length = rec.copies * rec.period_length;
   if (rec.length - needed < 2.0 * slab)
     throw InputError(

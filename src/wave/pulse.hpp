@@ -192,6 +192,14 @@ struct PulseRecord {
   PulseEnergy energy;
 };
 
+/// The length besides the path that a pulse needs, in mean diameters: the
+/// source slab, the first receiver's offset (1.5 slabs), the margin and the
+/// absorbing layer (the header).
+[[nodiscard]] double pulse_overhead(const PulseParams& params);
+/// The copies of a sample `period` mean diameters long along the axis:
+/// params.copies, or by default enough for params.min_path plus the overhead.
+[[nodiscard]] int pulse_copies(const PulseParams& params, double period);
+
 /// Called now and then with the fraction done; return false to stop.
 using PulseProgress = std::function<bool(double fraction)>;
 
