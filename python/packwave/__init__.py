@@ -160,8 +160,11 @@ def load(path: Union[str, "os.PathLike[str]"], config: ConfigLike = None, thread
     """A packing from a packwave state (.pwstate) or a LAMMPS data file (atom_style sphere).
 
     LAMMPS grains take the configuration's elastic constants and friction, as
-    ``packwave info`` does. Raises InputError naming the file when it is not a
-    valid packing.
+    ``packwave info`` does. ``threads`` None: the configuration's
+    ``run.threads``, whose default 0 (auto) is measured, as the CLI does, at the
+    state's first ``run`` or ``compress`` (trial steps on copies: one thread
+    against one per 2000 grains, the faster kept; the state is not advanced).
+    Raises InputError naming the file when it is not a valid packing.
     """
     cfg = _config(config)
     p = os.fspath(path)

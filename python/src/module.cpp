@@ -38,7 +38,17 @@ struct State {
   std::shared_ptr<Simulation> sim;
   std::string file;  ///< empty when made in memory
   std::string format;
+  /// Threads "auto" not yet measured: the first run or path of this state times
+  /// one thread against auto_threads() on copies and keeps the faster, as the
+  /// CLI does (dynamics/simulation.hpp, measured_auto_threads).
+  bool threads_unmeasured = false;
 };
+
+void measure_threads(State& st, long steps) {
+  if (!st.threads_unmeasured) return;
+  st.sim->set_threads(measured_auto_threads(*st.sim, steps));
+  st.threads_unmeasured = false;
+}
 
 /// The Python exception of a callback, kept until the GIL-free call returns.
 struct PendingError {
@@ -114,13 +124,14 @@ py::dict contacts_of(const Simulation& sim) {
 State load(const std::string& path, const Config& cfg, int threads) {
   PackingFormat format;
   Simulation sim = read_packing(path, cfg, threads, &format);
-  return {std::make_shared<Simulation>(std::move(sim)), path, format_name(format)};
+  return {std::make_shared<Simulation>(std::move(sim)), path, format_name(format), threads < 1};
 }
 
 py::tuple prepare(const std::string& protocol, const Config& cfg, const py::object& progress) {
   const Protocol proto = parse_protocol(protocol);
   const PreparationPlan plan = preparation_plan(cfg, proto);
   auto sim = std::make_shared<Simulation>(make_gas_simulation(cfg, assembly_friction(plan)));
+  if (cfg.run.threads == 0) sim->set_threads(measured_auto_threads(*sim));  // as the CLI's prepare
   PendingError pending;
   PreparationOutcome out;
   double wall = 0.0;
@@ -220,6 +231,7 @@ py::object pulse(const State& st, const PulseParams& given, bool allow_unrelaxed
 py::object run(State& st, long steps, const std::optional<double>& pressure,
                const std::optional<double>& strain_rate, const std::optional<double>& friction,
                const Config& cfg, const py::object& progress) {
+  measure_threads(st, std::clamp(steps / 100, 10L, 300L));  // as the CLI's run
   Simulation& sim = *st.sim;
   if (friction) sim.set_friction(*friction, false);
   CellControl control = sim.control();
@@ -260,6 +272,7 @@ std::string compress(State& st, const std::string& path, int axis, const std::ve
                      const py::object& progress) {
   Simulation& sim = *st.sim;
   const std::optional<Loading> loading = parse_loading(path);
+  measure_threads(st, 300);  // as the CLI's compress
   if (!loading) throw InputError("path: expects one of isotropic, oedometric, triaxial, got '" + path + "'");
   if (*loading == Loading::Triaxial && !rectangular(sim.cell()))
     throw InputError("path: triaxial expects a rectangular cell (its off-diagonal entries zero)");
@@ -347,7 +360,11 @@ PYBIND11_MODULE(_core, m) {
       .def_property_readonly("time_step", [](const State& s) { return s.sim->integration().time_step; })
       .def_property_readonly("threads", [](const State& s) { return s.sim->threads(); })
       .def_readonly("file", &State::file)
-      .def("set_threads", [](State& s, int t) { s.sim->set_threads(t); })
+      .def("set_threads",
+           [](State& s, int t) {
+             s.sim->set_threads(t);
+             s.threads_unmeasured = false;
+           })
       .def("contacts", [](const State& s) { return contacts_of(*s.sim); })
       .def("info",
            [](const State& s) {
@@ -362,7 +379,7 @@ PYBIND11_MODULE(_core, m) {
              write_packing(path, *s.sim);
            })
       .def("copy", [](const State& s) {
-        return State{std::make_shared<Simulation>(*s.sim), s.file, s.format};
+        return State{std::make_shared<Simulation>(*s.sim), s.file, s.format, s.threads_unmeasured};
       });
 
   m.def("load", &load, py::arg("path"), py::arg("config"), py::arg("threads"));

@@ -281,3 +281,19 @@ def test_pulse_gives_the_cli_pulse(d300, tmp_path):
         with pytest.raises(packwave.InputError) as e:
             packwave.pulse(state, **bad)
         assert name in str(e.value)
+
+
+def test_auto_threads_are_measured_on_copies_and_keep_the_bits():
+    # threads "auto" (the configuration's default): the first run times one thread
+    # against auto_threads() on copies of the state, as the CLI does, and keeps the
+    # faster; the trial must not advance or change the state itself, so the run
+    # gives the bits of an explicit run with the thread count it chose.
+    path = os.path.join(DATA, "D4000_long_z.pwstate")
+    auto = packwave.load(path)
+    packwave.run(auto, steps=200)
+    chosen = auto.threads
+    assert chosen >= 1
+    explicit = packwave.load(path, threads=chosen)
+    packwave.run(explicit, steps=200)
+    assert auto.step == explicit.step
+    assert np.array_equal(auto.positions, explicit.positions)

@@ -252,9 +252,10 @@ std::vector<Field> make_schema() {
     f.unit = "-";
     f.doc =
         "how a frictionless assembly (A, the A state of C) comes to rest once at the pressure: dynamics "
-        "(the damped dynamics alone) or minimise (the enthalpy minimiser of [minimiser], then the "
-        "dynamics from rest confirms the criterion); at 4000 grains both cost the same "
-        "(docs/performance.md, why the A assembly is slow; choice)";
+        "(the damped dynamics alone) or minimise (the enthalpy minimiser of [minimiser], by default "
+        "L-BFGS from the gas, then the dynamics from rest confirms the criterion); at 4000 grains "
+        "the minimiser usually takes 2-5 times fewer force evaluations, not always, and ends within "
+        "the scatter of the dynamics' states (docs/performance.md, L-BFGS from the gas; choice)";
     f.choices = {"minimise", "dynamics"};
     f.set = [](Config& c, const ConfigValue& v) { c.preparation.end_game = parse_end_game(v.text); };
     f.get = [](const Config& c) {
@@ -265,6 +266,23 @@ std::vector<Field> make_schema() {
     s.push_back(f);
   }
   // [minimiser]
+  {
+    Field f;
+    f.key = "minimiser.method";
+    f.type = ValueType::Choice;
+    f.unit = "-";
+    f.doc =
+        "the enthalpy minimiser of the frictionless end game: lbfgs (limited-memory BFGS with a "
+        "backtracking line search) or fire (FIRE 2.0 with the cell's stretches; choice)";
+    f.choices = {"lbfgs", "fire"};
+    f.set = [](Config& c, const ConfigValue& v) { c.minimiser.method = parse_minimiser_method(v.text); };
+    f.get = [](const Config& c) {
+      ConfigValue v;
+      v.text = minimiser_method_name(c.minimiser.method);
+      return v;
+    };
+    s.push_back(f);
+  }
   add_declared<MinimiserParams>(
       s, "minimiser", [](auto& c) -> auto& { return c.minimiser; });
   // [mixing]

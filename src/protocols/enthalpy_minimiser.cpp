@@ -7,6 +7,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "core/errors.hpp"
 #include "dynamics/contact_view.hpp"
 
 namespace packwave {
@@ -27,6 +28,14 @@ const char* minimiser_status_name(MinimiserStatus s) {
   return "?";
 }
 
+const char* minimiser_method_name(MinimiserMethod m) { return m == MinimiserMethod::Fire ? "fire" : "lbfgs"; }
+
+MinimiserMethod parse_minimiser_method(const std::string& name) {
+  if (name == "fire") return MinimiserMethod::Fire;
+  if (name == "lbfgs") return MinimiserMethod::Lbfgs;
+  throw InputError("minimiser method '" + name + "' is not one of lbfgs, fire");
+}
+
 double enthalpy(const Simulation& sim, double pressure) {
   return elastic_energy(sim) + pressure * sim.cell().volume();
 }
@@ -42,6 +51,155 @@ EquilibriumResiduals static_residuals(const Simulation& sim, double pressure) {
   return r;
 }
 
+/// L-BFGS (Nocedal & Wright, Numerical Optimization, 2nd ed. 2006, algorithm
+/// 7.4, the two-loop recursion, within algorithm 7.5) on the generalised
+/// coordinates of the header: q = (the grains' Cartesian displacements, the
+/// cell's stretches u_a), the gradient g = (-F_k, -V (sigma_aa - P) / c).
+/// The step is cut so that no grain (nor a cell edge) moves farther than the
+/// dynamics' blow-up guard, then halved until the Armijo condition holds on
+/// the change of H, which is taken by the trapezoidal rule on the slope
+/// g . d at both ends (exact for a quadratic H). No energy is computed: at
+/// 10 kPa the elastic energy is below 1e-4 of P V, and H itself would lose
+/// the change of a converging step to rounding.
+MinimiserOutcome minimise_lbfgs(Simulation& sim, double pressure, const EquilibriumTolerances& tolerances,
+                                const MinimiserParams& params, const MinimiserProgress& progress,
+                                long report_interval, MinimiserOutcome out) {
+  using Vector = Eigen::VectorXd;
+  const Index n = sim.grains().size();
+  const Eigen::Index dim = 3 * n + 3;
+  const double a = sim.material().diameter;
+  const double c = params.cell_factor * std::sqrt(sim.cell().volume() / a);
+  const double r_min = *std::min_element(sim.grains().radius.begin(), sim.grains().radius.end());
+  const double max_move = sim.integration().max_step_displacement * r_min;
+  const int memory = static_cast<int>(params.lbfgs_memory);
+  constexpr double kArmijo = 1e-4;  // c_1 of the sufficient decrease (Nocedal & Wright, 3.4)
+  constexpr int kHalvings = 20;     // of a step before the line search gives up
+
+  auto gradient = [&](Vector& g) {
+    const std::vector<Vec3>& f = sim.grains().force;
+    for (Index k = 0; k < n; ++k) g.segment<3>(3 * k) = -f[k];
+    const double vol = sim.cell().volume();
+    for (int ax = 0; ax < 3; ++ax) g[3 * n + ax] = -vol * (sim.stress()(ax, ax) - pressure) / c;
+  };
+  std::vector<Vec3> reduced0;
+  Mat3 cell0;
+  // q = q0 + alpha d from the saved state: the cell stretched first (the
+  // grains follow it affinely), then the grains displaced, as FIRE's move.
+  auto place = [&](double alpha, const Vector& d) {
+    Mat3 stretch = Mat3::Identity();
+    for (int ax = 0; ax < 3; ++ax) stretch(ax, ax) = std::exp(alpha * d[3 * n + ax] / c);
+    sim.set_cell_matrix(stretch * cell0);
+    const Mat3 hinv = sim.cell().inverse();
+    Grains& gr = sim.mutable_grains();
+    for (Index k = 0; k < n; ++k) gr.reduced[k] = reduced0[k] + hinv * (alpha * Vec3(d.segment<3>(3 * k)));
+    sim.evaluate_forces();
+    ++out.evaluations;
+  };
+
+  // The last `memory` pairs (s, y) in a ring: pair i of `count` is at (first + i) % memory.
+  std::vector<Vector> s_hist(static_cast<size_t>(memory), Vector(dim)), y_hist = s_hist;
+  std::vector<double> rho(static_cast<size_t>(memory)), alpha_i(static_cast<size_t>(memory));
+  int first = 0, count = 0;
+  Vector g(dim), g_new(dim), d(dim);
+  gradient(g);
+  long failures = 0;
+  long next_report = report_interval;
+  while (true) {
+    out.residuals = static_residuals(sim, pressure);
+    if (!sim.stress().allFinite() || !std::isfinite(out.residuals.force)) {
+      out.status = MinimiserStatus::NumericalTrouble;
+      out.message = fmt::format("non-finite forces or stress after {} evaluations", out.evaluations);
+      break;
+    }
+    if (out.residuals.force < params.margin * tolerances.force &&
+        out.residuals.torque < params.margin * tolerances.torque &&
+        out.residuals.stress < params.margin * tolerances.stress) {
+      out.status = MinimiserStatus::Converged;
+      break;
+    }
+    if (out.evaluations >= params.max_evaluations) {
+      out.status = MinimiserStatus::Budget;
+      out.message = fmt::format("no minimum within {} force evaluations", params.max_evaluations);
+      break;
+    }
+    if (progress && report_interval > 0 && out.evaluations >= next_report) {
+      next_report = (out.evaluations / report_interval + 1) * report_interval;
+      if (!progress(sim, out.evaluations, out.residuals)) {
+        out.status = MinimiserStatus::Stopped;
+        break;
+      }
+    }
+    // d = -H g by the two-loop recursion, H_0 = (s.y / y.y) I from the last pair.
+    d = -g;
+    for (int i = count - 1; i >= 0; --i) {
+      const size_t j = static_cast<size_t>((first + i) % memory);
+      alpha_i[j] = rho[j] * s_hist[j].dot(d);
+      d -= alpha_i[j] * y_hist[j];
+    }
+    if (count > 0) {
+      const size_t last = static_cast<size_t>((first + count - 1) % memory);
+      d *= s_hist[last].dot(y_hist[last]) / y_hist[last].squaredNorm();
+    }
+    for (int i = 0; i < count; ++i) {
+      const size_t j = static_cast<size_t>((first + i) % memory);
+      d += (alpha_i[j] - rho[j] * y_hist[j].dot(d)) * s_hist[j];
+    }
+    double slope = g.dot(d);
+    if (!(slope < 0.0)) {  // not downhill: steepest descent, the memory cleared
+      count = 0;
+      d = -g;
+      slope = -g.squaredNorm();
+    }
+    double largest = 0.0;
+    for (Index k = 0; k < n; ++k) largest = std::max(largest, d.segment<3>(3 * k).norm());
+    for (int ax = 0; ax < 3; ++ax)
+      largest = std::max(largest, std::abs(d[3 * n + ax]) * sim.cell().matrix().col(ax).norm() / c);
+    double alpha = largest > max_move ? max_move / largest : 1.0;
+    ++out.iterations;
+    if (largest > max_move) ++out.capped;
+    // Without curvature pairs (the start, a restart) the steepest-descent step
+    // has no scale: at most a hundredth of the guard.
+    if (count == 0 && largest > 0.0) alpha = std::min(alpha, 0.01 * max_move / largest);
+    reduced0 = sim.grains().reduced;
+    cell0 = sim.cell().matrix();
+    bool accepted = false;
+    for (int trial = 0; trial < kHalvings && !accepted; ++trial) {
+      place(alpha, d);
+      gradient(g_new);
+      accepted = 0.5 * alpha * (slope + g_new.dot(d)) <= kArmijo * alpha * slope;
+      if (!accepted) alpha *= 0.5;
+    }
+    if (!accepted) {  // the last (smallest) step is kept; the memory restarts
+      ++out.restarts;
+      count = 0;
+      if (++failures > params.uphill_limit) {
+        out.status = MinimiserStatus::Uphill;
+        out.message = fmt::format("{} line searches in a row found no descent", failures);
+        break;
+      }
+    } else {
+      failures = 0;
+      // The new pair, kept when its curvature s.y is positive (the update
+      // then stays positive definite, Nocedal & Wright 6.7).
+      const size_t j = static_cast<size_t>(count < memory ? (first + count) % memory : first);
+      s_hist[j] = alpha * d;
+      y_hist[j] = g_new - g;
+      const double sy = s_hist[j].dot(y_hist[j]);
+      if (sy > 1e-12 * s_hist[j].norm() * y_hist[j].norm()) {
+        rho[j] = 1.0 / sy;
+        if (count < memory)
+          ++count;
+        else
+          first = (first + 1) % memory;
+      }
+    }
+    g.swap(g_new);
+  }
+  sim.come_to_rest();
+  out.enthalpy_end = enthalpy(sim, pressure);
+  return out;
+}
+
 }  // namespace
 
 MinimiserOutcome minimise_enthalpy(Simulation& sim, double pressure, const EquilibriumTolerances& tolerances,
@@ -51,10 +209,13 @@ MinimiserOutcome minimise_enthalpy(Simulation& sim, double pressure, const Equil
     throw std::invalid_argument(
         fmt::format("the enthalpy minimiser needs a frictionless law (mu = {} here)", sim.law().friction));
   MinimiserOutcome out;
+  out.method = params.method;
   sim.come_to_rest();
   sim.evaluate_forces();
   out.evaluations = 1;
   out.enthalpy_start = enthalpy(sim, pressure);
+  if (params.method == MinimiserMethod::Lbfgs)
+    return minimise_lbfgs(sim, pressure, tolerances, params, progress, report_interval, out);
 
   const Index n = sim.grains().size();
   const double a = sim.material().diameter;
@@ -181,6 +342,7 @@ MinimiserOutcome minimise_enthalpy(Simulation& sim, double pressure, const Equil
     sim.evaluate_forces();
     ++out.evaluations;
     ++iteration;
+    ++out.iterations;
   }
   sim.come_to_rest();
   out.enthalpy_end = enthalpy(sim, pressure);

@@ -9,7 +9,14 @@
 // stretch lambda_a of the cell edge a, at fixed reduced coordinates (affinely),
 //   dH/d ln(lambda_a) = V (P - sigma_aa),
 // sigma the contact stress of docs/physics.md, section 3 (positive in compression).
-// The minimiser is FIRE 2.0 (Guenole et al., Comput. Mater. Sci. 175 (2020)
+// Two minimisers work on the same coordinates (below), `minimiser.method`:
+// L-BFGS (the default; Nocedal & Wright, Numerical Optimization, 2nd ed. 2006,
+// algorithms 7.4-7.5, a backtracking line search on the Armijo condition, the
+// step cut by the dynamics' blow-up guard), and FIRE 2.0. On the 4000-grain A
+// assemblies L-BFGS, started from the gas, usually reaches the strict
+// equilibrium in 2-5 times fewer force evaluations than the damped dynamics
+// (docs/performance.md, "L-BFGS from the gas").
+// FIRE 2.0 (Guenole et al., Comput. Mater. Sci. 175 (2020)
 // 109584, algorithm 2: semi-implicit Euler, the velocity mixed towards the force,
 // the step raised after N_delay downhill steps, halved and the velocity zeroed
 // when the power turns negative, with the half-step correction) on the grains'
@@ -34,7 +41,16 @@
 
 namespace packwave {
 
+/// FIRE 2.0 or L-BFGS (see the header).
+enum class MinimiserMethod { Fire, Lbfgs };
+[[nodiscard]] const char* minimiser_method_name(MinimiserMethod m);
+/// "fire" | "lbfgs"; throws InputError otherwise.
+[[nodiscard]] MinimiserMethod parse_minimiser_method(const std::string& name);
+
 struct MinimiserParams {
+  /// The method: declared with the configuration's keys (config/config.cpp,
+  /// minimiser.method), not in parameters() below (a choice, not a number).
+  MinimiserMethod method = MinimiserMethod::Lbfgs;
   /// Largest FIRE step, in units of the dynamics' time step [-].
   double max_step = 2.0;
   /// Smallest FIRE step, same units [-].
@@ -52,14 +68,19 @@ struct MinimiserParams {
   double margin = 0.5;
   long max_evaluations = 500'000;  ///< force evaluations budget
   /// The dynamical assembly hands over once the controlled stresses are within
-  /// this of P (the gas has jammed) [-].
-  double handover_stress = 0.02;
+  /// this of P (the gas has jammed) [-]. 1 (the default): at the first check,
+  /// so that the minimiser compresses the gas itself: the dynamics' compression
+  /// of the gas to 2 % of P0 alone costs 300 000 steps at 4000 grains
+  /// (docs/performance.md, "L-BFGS from the gas").
+  double handover_stress = 1.0;
   /// Steps of the dynamics after the minimisation, from rest, before the
   /// criterion is checked again (the state must stay at rest) [-].
   long confirm_steps = 1000;
   /// First relax the grains in the fixed cell (the energy, not the enthalpy),
   /// then the grains and the cell together (see the header) [-].
   bool fixed_cell_first = false;
+  /// Correction pairs (s, y) that L-BFGS keeps [-].
+  long lbfgs_memory = 10;
 
   /// The declared parameters (core/parameter.hpp): [minimiser] of the configuration.
   template <class Self, class Visit>
@@ -96,7 +117,7 @@ struct MinimiserParams {
     visit(t.handover_stress,
           ParameterSpec{"handover_stress", "-",
                         "the dynamics hands over to the minimiser once each controlled stress is within "
-                        "this of P (the gas has jammed)",
+                        "this of P (the gas has jammed; 1: at the first check, from the gas)",
                         0.0, 1.0, true, false});
     visit(t.confirm_steps,
           ParameterSpec{"confirm_steps", "-",
@@ -106,6 +127,8 @@ struct MinimiserParams {
     visit(t.fixed_cell_first,
           ParameterSpec{"fixed_cell_first", "-",
                         "first relax the grains in the fixed cell, then the grains and the cell together"});
+    visit(t.lbfgs_memory,
+          ParameterSpec{"lbfgs_memory", "-", "correction pairs that L-BFGS keeps", 1.0, 1000.0});
   }
 };
 
@@ -114,12 +137,16 @@ enum class MinimiserStatus { Converged, Budget, Uphill, Stopped, NumericalTroubl
 
 struct MinimiserOutcome {
   MinimiserStatus status = MinimiserStatus::Budget;
+  MinimiserMethod method = MinimiserMethod::Lbfgs;
   long evaluations = 0;            ///< force evaluations
   EquilibriumResiduals residuals;  ///< at the end (kinetic 0: the grains are at rest)
   double enthalpy_start = 0.0;     ///< H at the start [J]
   double enthalpy_end = 0.0;       ///< H at the end [J]
-  long restarts = 0;               ///< uphill steps (power F.v <= 0: velocities zeroed)
-  double last_step = 0.0;          ///< the FIRE step at the end, in units of the dynamics' one [-]
+  long restarts =
+      0;  ///< FIRE: uphill steps (power F.v <= 0, velocities zeroed); L-BFGS: failed line searches
+  long iterations = 0;     ///< FIRE steps or L-BFGS directions
+  long capped = 0;         ///< L-BFGS directions whose step the blow-up guard cut
+  double last_step = 0.0;  ///< the FIRE step at the end, in units of the dynamics' one [-]
   std::string message;
   [[nodiscard]] bool converged() const { return status == MinimiserStatus::Converged; }
 };

@@ -160,7 +160,11 @@ Json preparation_summary_json(const Simulation& sim, const PackingStats& s, cons
   if (out.steps_to_pressure >= 0) j["steps_to_pressure"] = out.steps_to_pressure;
   if (out.minimiser)
     j["minimiser"] = Json{{"status", minimiser_status_name(out.minimiser->status)},
+                          {"method", minimiser_method_name(out.minimiser->method)},
                           {"force_evaluations", out.minimiser->evaluations},
+                          {"iterations", out.minimiser->iterations},
+                          {"capped_steps", out.minimiser->capped},
+                          {"restarts", out.minimiser->restarts},
                           {"residuals", residual_json(out.minimiser->residuals)},
                           {"enthalpy_start", out.minimiser->enthalpy_start},
                           {"enthalpy_end", out.minimiser->enthalpy_end},

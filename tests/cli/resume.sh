@@ -54,13 +54,16 @@ done
 cmp -s "$tmp/straight/state.pwstate" "$tmp/chain/state.pwstate" && echo "ok: killed $kills times in a row, resumed bit for bit" || { echo "FAIL: state after $kills kills differs"; fail=1; }
 
 # 3b. Procedure A with the minimising end game (protocols/enthalpy_minimiser.hpp),
-#     out of budget before the hand-over and resumed: the resumed run hands over
-#     at the same check and ends in the same state.
+#     handing over once the gas is within 2 % of P0 (not the default, from the
+#     gas), out of budget before the hand-over and resumed: the resumed run hands
+#     over at the same check and ends in the same state.
 cat > "$tmp/amin.toml" <<'TOML'
 [preparation]
 grains = 80
 seed = 5
 end_game = "minimise"
+[minimiser]
+handover_stress = 0.02
 [run]
 checkpoint_interval = 4000
 TOML

@@ -32,7 +32,9 @@ double fcc_overlap(const HertzMindlinParams& law, double a, double p) {
   return 0.5 * (lo + hi);
 }
 
-TEST(EnthalpyMinimiser, FindsTheAnalyticEquilibriumOfTheFccLattice) {
+class EachMethod : public ::testing::TestWithParam<MinimiserMethod> {};
+
+TEST_P(EachMethod, FindsTheAnalyticEquilibriumOfTheFccLattice) {
   const Material m = test::glass();
   const HertzMindlinParams law = test::law_of(m, 0.0, 0.98);
   const double p = 1e5;
@@ -57,7 +59,8 @@ TEST(EnthalpyMinimiser, FindsTheAnalyticEquilibriumOfTheFccLattice) {
   }
   sim.evaluate_forces();
   const EquilibriumTolerances tol;
-  const MinimiserParams params;
+  MinimiserParams params;
+  params.method = GetParam();
   const MinimiserOutcome out = minimise_enthalpy(sim, p, tol, params);
   ASSERT_TRUE(out.converged()) << out.message;
   EXPECT_LT(out.residuals.force, params.margin * tol.force);
@@ -88,6 +91,10 @@ TEST(EnthalpyMinimiser, FindsTheAnalyticEquilibriumOfTheFccLattice) {
   for (Index k = 0; k < sim.grains().size(); ++k)
     EXPECT_LT(ref.force[k].norm(), params.margin * tol.force * m.diameter * m.diameter * p * (1 + 1e-6));
 }
+
+INSTANTIATE_TEST_SUITE_P(EnthalpyMinimiser, EachMethod,
+                         ::testing::Values(MinimiserMethod::Lbfgs, MinimiserMethod::Fire),
+                         [](const auto& info) { return std::string(minimiser_method_name(info.param)); });
 
 TEST(EnthalpyMinimiser, RefusesAFrictionalLaw) {
   const Material m = test::glass();
