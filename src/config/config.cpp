@@ -93,6 +93,20 @@ Field text_list(std::string key, std::string doc, std::vector<std::string> choic
                &ConfigValue::texts);
 }
 
+/// A choice among names, held as an enum: `parse` reads a name, `name` writes it.
+template <class Acc, class Parse, class Name>
+Field enumerated(std::string key, std::string doc, std::vector<std::string> choices, Acc acc, Parse parse,
+                 Name name) {
+  Field f = plain(std::move(key), ValueType::Choice, std::move(doc), std::move(choices));
+  f.set = [acc, parse](Config& c, const ConfigValue& v) { acc(c) = parse(v.text); };
+  f.get = [acc, name](const Config& c) {
+    ConfigValue v;
+    v.text = name(acc(c));
+    return v;
+  };
+  return f;
+}
+
 /// A boolean field.
 template <class Acc>
 Field boolean(std::string key, std::string doc, Acc acc) {
@@ -245,44 +259,22 @@ std::vector<Field> make_schema() {
   s.push_back(integer(
       "preparation.check_interval", "-", "steps between equilibrium checks", Range{1.0, 1e9},
       [](auto& c) -> auto& { return c.preparation.check_interval; }));
-  {
-    Field f;
-    f.key = "preparation.end_game";
-    f.type = ValueType::Choice;
-    f.unit = "-";
-    f.doc =
-        "how a frictionless assembly (A, the A state of C) comes to rest once at the pressure: dynamics "
-        "(the damped dynamics alone) or minimise (the enthalpy minimiser of [minimiser], by default "
-        "L-BFGS from the gas, then the dynamics from rest confirms the criterion); at 4000 grains "
-        "the minimiser usually takes 2-5 times fewer force evaluations, not always, and ends within "
-        "the scatter of the dynamics' states (docs/performance.md, L-BFGS from the gas; choice)";
-    f.choices = {"minimise", "dynamics"};
-    f.set = [](Config& c, const ConfigValue& v) { c.preparation.end_game = parse_end_game(v.text); };
-    f.get = [](const Config& c) {
-      ConfigValue v;
-      v.text = end_game_name(c.preparation.end_game);
-      return v;
-    };
-    s.push_back(f);
-  }
+  s.push_back(enumerated(
+      "preparation.end_game",
+      "how a frictionless assembly (A, the A state of C) comes to rest once at the pressure: dynamics "
+      "(the damped dynamics alone) or minimise (the enthalpy minimiser of [minimiser], by default "
+      "L-BFGS from the gas, then the dynamics from rest confirms the criterion); at 4000 grains "
+      "the minimiser usually takes 2-5 times fewer force evaluations, not always, and ends within "
+      "the scatter of the dynamics' states (docs/performance.md, L-BFGS from the gas; choice)",
+      {"minimise", "dynamics"}, [](auto& c) -> auto& { return c.preparation.end_game; }, parse_end_game,
+      end_game_name));
   // [minimiser]
-  {
-    Field f;
-    f.key = "minimiser.method";
-    f.type = ValueType::Choice;
-    f.unit = "-";
-    f.doc =
-        "the enthalpy minimiser of the frictionless end game: lbfgs (limited-memory BFGS with a "
-        "backtracking line search) or fire (FIRE 2.0 with the cell's stretches; choice)";
-    f.choices = {"lbfgs", "fire"};
-    f.set = [](Config& c, const ConfigValue& v) { c.minimiser.method = parse_minimiser_method(v.text); };
-    f.get = [](const Config& c) {
-      ConfigValue v;
-      v.text = minimiser_method_name(c.minimiser.method);
-      return v;
-    };
-    s.push_back(f);
-  }
+  s.push_back(enumerated(
+      "minimiser.method",
+      "the enthalpy minimiser of the frictionless end game: lbfgs (limited-memory BFGS with a "
+      "backtracking line search) or fire (FIRE 2.0 with the cell's stretches; choice)",
+      {"lbfgs", "fire"}, [](auto& c) -> auto& { return c.minimiser.method; }, parse_minimiser_method,
+      minimiser_method_name));
   add_declared<MinimiserParams>(
       s, "minimiser", [](auto& c) -> auto& { return c.minimiser; });
   // [mixing]

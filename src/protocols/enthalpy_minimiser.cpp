@@ -51,6 +51,30 @@ EquilibriumResiduals static_residuals(const Simulation& sim, double pressure) {
   return r;
 }
 
+/// The stops both minimisers share, on the state's residuals (out.residuals,
+/// computed): non-finite forces or stress, every residual within the margin,
+/// the budget spent. Sets the status and message; true when it must stop.
+bool reached_a_stop(const Simulation& sim, const EquilibriumTolerances& tolerances,
+                    const MinimiserParams& params, MinimiserOutcome& out) {
+  if (!sim.stress().allFinite() || !std::isfinite(out.residuals.force)) {
+    out.status = MinimiserStatus::NumericalTrouble;
+    out.message = fmt::format("non-finite forces or stress after {} evaluations", out.evaluations);
+    return true;
+  }
+  if (out.residuals.force < params.margin * tolerances.force &&
+      out.residuals.torque < params.margin * tolerances.torque &&
+      out.residuals.stress < params.margin * tolerances.stress) {
+    out.status = MinimiserStatus::Converged;
+    return true;
+  }
+  if (out.evaluations >= params.max_evaluations) {
+    out.status = MinimiserStatus::Budget;
+    out.message = fmt::format("no minimum within {} force evaluations", params.max_evaluations);
+    return true;
+  }
+  return false;
+}
+
 /// L-BFGS (Nocedal & Wright, Numerical Optimization, 2nd ed. 2006, algorithm
 /// 7.4, the two-loop recursion, within algorithm 7.5) on the generalised
 /// coordinates of the header: q = (the grains' Cartesian displacements, the
@@ -106,22 +130,7 @@ MinimiserOutcome minimise_lbfgs(Simulation& sim, double pressure, const Equilibr
   long next_report = report_interval;
   while (true) {
     out.residuals = static_residuals(sim, pressure);
-    if (!sim.stress().allFinite() || !std::isfinite(out.residuals.force)) {
-      out.status = MinimiserStatus::NumericalTrouble;
-      out.message = fmt::format("non-finite forces or stress after {} evaluations", out.evaluations);
-      break;
-    }
-    if (out.residuals.force < params.margin * tolerances.force &&
-        out.residuals.torque < params.margin * tolerances.torque &&
-        out.residuals.stress < params.margin * tolerances.stress) {
-      out.status = MinimiserStatus::Converged;
-      break;
-    }
-    if (out.evaluations >= params.max_evaluations) {
-      out.status = MinimiserStatus::Budget;
-      out.message = fmt::format("no minimum within {} force evaluations", params.max_evaluations);
-      break;
-    }
+    if (reached_a_stop(sim, tolerances, params, out)) break;
     if (progress && report_interval > 0 && out.evaluations >= next_report) {
       next_report = (out.evaluations / report_interval + 1) * report_interval;
       if (!progress(sim, out.evaluations, out.residuals)) {
@@ -262,22 +271,7 @@ MinimiserOutcome minimise_enthalpy(Simulation& sim, double pressure, const Equil
       dt = dt_md;
       alpha = params.mixing_start;
     }
-    if (!sim.stress().allFinite() || !std::isfinite(out.residuals.force)) {
-      out.status = MinimiserStatus::NumericalTrouble;
-      out.message = fmt::format("non-finite forces or stress after {} evaluations", out.evaluations);
-      break;
-    }
-    if (out.residuals.force < params.margin * tolerances.force &&
-        out.residuals.torque < params.margin * tolerances.torque &&
-        out.residuals.stress < params.margin * tolerances.stress) {
-      out.status = MinimiserStatus::Converged;
-      break;
-    }
-    if (out.evaluations >= params.max_evaluations) {
-      out.status = MinimiserStatus::Budget;
-      out.message = fmt::format("no minimum within {} force evaluations", params.max_evaluations);
-      break;
-    }
+    if (reached_a_stop(sim, tolerances, params, out)) break;
     if (progress && report_interval > 0 && out.evaluations % report_interval == 0 &&
         !progress(sim, out.evaluations, out.residuals)) {
       out.status = MinimiserStatus::Stopped;
