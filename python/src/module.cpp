@@ -272,12 +272,12 @@ std::string compress(State& st, const std::string& path, int axis, const std::ve
                      const py::object& progress) {
   Simulation& sim = *st.sim;
   const std::optional<Loading> loading = parse_loading(path);
-  measure_threads(st, 300);  // as the CLI's compress
   if (!loading) throw InputError("path: expects one of isotropic, oedometric, triaxial, got '" + path + "'");
   if (*loading == Loading::Triaxial && !rectangular(sim.cell()))
     throw InputError("path: triaxial expects a rectangular cell (its off-diagonal entries zero)");
   const std::vector<PathPoint> points =
       loading_points(*loading, pressures, cycle, axial_strain, strain_steps);
+  measure_threads(st, 300);  // as the CLI's compress, once the arguments are valid
   apply_path_friction(sim, cfg);
   Vec3 l0 = cell_lengths(sim.cell());
   const double r_min = *std::min_element(sim.grains().radius.begin(), sim.grains().radius.end());
