@@ -51,6 +51,19 @@ EquilibriumResiduals static_residuals(const Simulation& sim, double pressure) {
   return r;
 }
 
+/// q += h dq on the generalised coordinates of the header, as both minimisers
+/// move: the cell stretched by exp(h du_a / c) first (the grains follow it
+/// affinely), then grain k displaced by h dx(k) in Cartesian space.
+template <class Displacement>
+void advance(Simulation& sim, double h, const Vec3& du, double c, Displacement dx) {
+  Mat3 stretch = Mat3::Identity();
+  for (int ax = 0; ax < 3; ++ax) stretch(ax, ax) = std::exp(h * du[ax] / c);
+  sim.set_cell_matrix(stretch * sim.cell().matrix());
+  const Mat3 hinv = sim.cell().inverse();
+  Grains& g = sim.mutable_grains();
+  for (Index k = 0; k < g.size(); ++k) g.reduced[k] += hinv * (h * dx(k));
+}
+
 /// The stops both minimisers share, on the state's residuals (out.residuals,
 /// computed): non-finite forces or stress, every residual within the margin,
 /// the budget spent. Sets the status and message; true when it must stop.
@@ -107,15 +120,11 @@ MinimiserOutcome minimise_lbfgs(Simulation& sim, double pressure, const Equilibr
   };
   std::vector<Vec3> reduced0;
   Mat3 cell0;
-  // q = q0 + alpha d from the saved state: the cell stretched first (the
-  // grains follow it affinely), then the grains displaced, as FIRE's move.
+  // q = q0 + alpha d from the saved state.
   auto place = [&](double alpha, const Vector& d) {
-    Mat3 stretch = Mat3::Identity();
-    for (int ax = 0; ax < 3; ++ax) stretch(ax, ax) = std::exp(alpha * d[3 * n + ax] / c);
-    sim.set_cell_matrix(stretch * cell0);
-    const Mat3 hinv = sim.cell().inverse();
-    Grains& gr = sim.mutable_grains();
-    for (Index k = 0; k < n; ++k) gr.reduced[k] = reduced0[k] + hinv * (alpha * Vec3(d.segment<3>(3 * k)));
+    sim.set_cell_matrix(cell0);
+    sim.mutable_grains().reduced = reduced0;
+    advance(sim, alpha, Vec3(d.tail<3>()), c, [&](Index k) { return Vec3(d.segment<3>(3 * k)); });
     sim.evaluate_forces();
     ++out.evaluations;
   };
@@ -249,16 +258,8 @@ MinimiserOutcome minimise_enthalpy(Simulation& sim, double pressure, const Equil
     for (int ax = 0; ax < 3; ++ax) gf[ax] = vol * (sim.stress()(ax, ax) - pressure) / c;
     return gf;
   };
-  // x_k += h v_k, u += h w: the cell stretched by exp(h w_a / c) first (the
-  // grains follow it affinely), then the grains displaced in Cartesian space.
-  auto move = [&](double h) {
-    Mat3 stretch = Mat3::Identity();
-    for (int ax = 0; ax < 3; ++ax) stretch(ax, ax) = std::exp(h * w[ax] / c);
-    sim.set_cell_matrix(stretch * sim.cell().matrix());
-    const Mat3 hinv = sim.cell().inverse();
-    Grains& g = sim.mutable_grains();
-    for (Index k = 0; k < n; ++k) g.reduced[k] += hinv * (h * v[k]);
-  };
+  // x_k += h v_k, u += h w.
+  auto move = [&](double h) { advance(sim, h, w, c, [&](Index k) { return v[k]; }); };
 
   long iteration = 0;
   bool cell_free = !params.fixed_cell_first;
