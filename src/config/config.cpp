@@ -261,11 +261,12 @@ std::vector<Field> make_schema() {
       [](auto& c) -> auto& { return c.preparation.check_interval; }));
   s.push_back(enumerated(
       "preparation.end_game",
-      "how a frictionless assembly (A, the A state of C) comes to rest once at the pressure: dynamics "
-      "(the damped dynamics alone) or minimise (the enthalpy minimiser of [minimiser], by default "
-      "L-BFGS from the gas, then the dynamics from rest confirms the criterion); at 4000 grains "
-      "the minimiser usually takes 2-5 times fewer force evaluations, not always, and ends within "
-      "the scatter of the dynamics' states (docs/performance.md, L-BFGS from the gas; choice)",
+      "how a frictionless assembly (A, the A state of C) comes to rest once at the pressure: minimise "
+      "(the enthalpy minimiser of [minimiser], by default L-BFGS from the gas at a preload of 10 P0, "
+      "then unloading to P0; the dynamics from rest confirms the criterion) or dynamics (the damped "
+      "dynamics alone, the default before December 2026); at 4000 grains the minimiser takes 4-11 "
+      "times fewer force evaluations and ends within the scatter of the dynamics' states "
+      "(docs/performance.md, The preload; choice)",
       {"minimise", "dynamics"}, [](auto& c) -> auto& { return c.preparation.end_game; }, parse_end_game,
       end_game_name));
   // [minimiser]

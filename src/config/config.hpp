@@ -64,8 +64,9 @@ struct PreparationConfig {
   double lubricated_friction = 0.02;     ///< mu0 of procedure B [-]
   std::int64_t max_steps = 3'000'000;
   std::int64_t check_interval = 200;
-  /// How the frictionless assemblies end (protocols/preparation.hpp).
-  EndGame end_game = EndGame::Dynamics;
+  /// How the frictionless assemblies end (protocols/preparation.hpp): by the
+  /// minimiser at a preload of 10 P0 (issue 18; docs/performance.md, "The preload").
+  EndGame end_game = EndGame::Minimise;
   /// Relative edge lengths of the cell of the gas (`packwave prepare --aspect`;
   /// protocols/granular_gas.hpp); not a key of the configuration file.
   Vec3 aspect = Vec3::Ones();

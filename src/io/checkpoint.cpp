@@ -61,9 +61,9 @@ std::optional<LoadedCheckpoint> load_checkpoint(const fs::path& dir, int threads
   } else {
     return std::nullopt;  // a state without a record is not a checkpoint
   }
-  // Stage 3 (the minimisation) is never checkpointed.
-  if (r.stage < 0 || r.stage > 4 || r.stage == 3)
-    throw InputError(fmt::format("{}: checkpoint stage {} is not one of 0, 1, 2, 4", source, r.stage));
+  // Stage 3 (the minimisation) is never checkpointed; 5, the unloading, at its start.
+  if (r.stage < 0 || r.stage > 5 || r.stage == 3)
+    throw InputError(fmt::format("{}: checkpoint stage {} is not one of 0, 1, 2, 4, 5", source, r.stage));
   return LoadedCheckpoint{std::move(sim), r};
 }
 

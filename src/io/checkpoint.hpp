@@ -17,7 +17,7 @@ namespace packwave {
 
 struct PreparationCheckpoint {
   std::string protocol;  ///< "A" .. "D"
-  int stage = 0;         ///< protocols/preparation.hpp PreparationStage: 0, 1, 2 or 4
+  int stage = 0;         ///< protocols/preparation.hpp PreparationStage: 0, 1, 2, 4 or 5
   long step = 0;         ///< step counter of the state
   long first_step = -1;  ///< step counter when the procedure began (-1: unknown)
   /// Force evaluations of the procedure that were not time steps (the

@@ -13,9 +13,10 @@
 // L-BFGS (the default; Nocedal & Wright, Numerical Optimization, 2nd ed. 2006,
 // algorithms 7.4-7.5, a backtracking line search on the Armijo condition, the
 // step cut by the dynamics' blow-up guard), and FIRE 2.0. On the 4000-grain A
-// assemblies L-BFGS, started from the gas, usually reaches the strict
-// equilibrium in 2-5 times fewer force evaluations than the damped dynamics
-// (docs/performance.md, "L-BFGS from the gas").
+// assemblies L-BFGS, started from the gas at a preload of 10 P0 and then
+// unloaded to P0 (protocols/preparation.cpp, MinimiserParams::preload), reaches
+// the strict equilibrium in 4-11 times fewer force evaluations than the damped
+// dynamics (docs/performance.md, "The preload").
 // FIRE 2.0 (Guenole et al., Comput. Mater. Sci. 175 (2020)
 // 109584, algorithm 2: semi-implicit Euler, the velocity mixed towards the force,
 // the step raised after N_delay downhill steps, halved and the velocity zeroed
@@ -81,6 +82,14 @@ struct MinimiserParams {
   bool fixed_cell_first = false;
   /// Correction pairs (s, y) that L-BFGS keeps [-].
   long lbfgs_memory = 10;
+  /// The preload: the minimiser first finds the equilibrium at preload x P0,
+  /// then unloads to P0 (protocols/preparation.hpp; 1: at P0 directly). Near
+  /// jamming the frictionless packing creeps towards its jammed density, and the
+  /// creep is shorter where the packing is stiffer: at 10 P0 the 4000-grain A
+  /// assemblies reach the strict equilibrium in 120 000-190 000 force
+  /// evaluations in all, within the dynamics' scatter of Phi, z* and moduli
+  /// (docs/performance.md, "The preload") [-].
+  double preload = 10.0;
 
   /// The declared parameters (core/parameter.hpp): [minimiser] of the configuration.
   template <class Self, class Visit>
@@ -129,6 +138,10 @@ struct MinimiserParams {
                         "first relax the grains in the fixed cell, then the grains and the cell together"});
     visit(t.lbfgs_memory,
           ParameterSpec{"lbfgs_memory", "-", "correction pairs that L-BFGS keeps", 1.0, 1000.0});
+    visit(t.preload, ParameterSpec{"preload", "-",
+                                   "the minimiser first finds the equilibrium at preload x P0, then unloads "
+                                   "to P0 (1: at P0 directly; choice)",
+                                   1.0, 1e4});
   }
 };
 

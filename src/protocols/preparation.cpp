@@ -61,6 +61,8 @@ const char* stage_name(PreparationStage s) {
       return "minimisation";
     case PreparationStage::Settling:
       return "settling";
+    case PreparationStage::Unloading:
+      return "unloading";
   }
   return "?";
 }
@@ -109,35 +111,58 @@ PreparationOutcome prepare_packing(Simulation& sim, const PreparationPlan& plan,
     res.equilibrium = c.equilibrium;
     return res;
   };
-  // The assembly: the dynamics until the gas has jammed, then for a
-  // frictionless law the minimiser and the settling from rest, which confirms
-  // the criterion (or, when the minimiser did not converge, finishes the end
-  // game by the dynamics).
-  auto assemble = [&] {
-    if (start.stage == PreparationStage::Settling)
-      return compress(PreparationStage::Settling, false, 0).equilibrium;  // resumed there
-    const bool minimise = plan.end_game == EndGame::Minimise && sim.law().friction == 0.0;
-    const Compressed dyn = compress(PreparationStage::Assembly, minimise, 0);
-    if (!dyn.handed_over) return dyn.equilibrium;
+  // A minimisation of the end game at pressure p, as `stage`; false when it
+  // stopped or failed (a spent budget goes on: the dynamics finishes the end game).
+  auto minimise = [&](PreparationStage stage, double p, std::optional<MinimiserOutcome>& slot) {
     const auto t0 = Clock::now();
     const MinimiserOutcome m = minimise_enthalpy(
-        sim, plan.settings.compression.pressure, plan.settings.compression.tolerances, plan.minimiser,
+        sim, p, plan.settings.compression.tolerances, plan.minimiser,
         [&](const Simulation& s, long evaluations, const EquilibriumResiduals& r) {
-          return !progress ||
-                 progress(PreparationStage::Minimisation, s, r, out.force_evaluations + evaluations);
+          return !progress || progress(stage, s, r, out.force_evaluations + evaluations);
         },
         plan.settings.compression.check_interval);
-    cost(PreparationStage::Minimisation, 0, m.evaluations, t0);
-    out.minimiser = m;
+    cost(stage, 0, m.evaluations, t0);
+    slot = m;
     out.residuals = m.residuals;
     if (m.status == MinimiserStatus::Stopped || m.status == MinimiserStatus::NumericalTrouble) {
       out.equilibrium = false;
-      out.failed_stage = stage_name(PreparationStage::Minimisation);
+      out.failed_stage = stage_name(stage);
       if (m.status == MinimiserStatus::NumericalTrouble) {
         out.status = RunStatus::NumericalTrouble;
         out.message = m.message;
       }
       return false;
+    }
+    return true;
+  };
+  // The assembly: the dynamics until the gas has jammed, then for a
+  // frictionless law the minimiser (at the preload, then unloading to P0) and
+  // the settling from rest, which confirms the criterion (or, when the
+  // minimiser did not converge, finishes the end game by the dynamics).
+  auto assemble = [&] {
+    if (start.stage == PreparationStage::Settling)
+      return compress(PreparationStage::Settling, false, 0).equilibrium;  // resumed there
+    const double p0 = plan.settings.compression.pressure;
+    const bool preloaded = plan.minimiser.preload > 1.0;
+    if (start.stage != PreparationStage::Unloading) {
+      const bool minimising = plan.end_game == EndGame::Minimise && sim.law().friction == 0.0;
+      const Compressed dyn = compress(PreparationStage::Assembly, minimising, 0);
+      if (!dyn.handed_over) return dyn.equilibrium;
+      // The packing is stiffer at the preload and its creep towards the jammed
+      // density shorter (enthalpy_minimiser.hpp, MinimiserParams::preload).
+      if (preloaded) out.preload_pressure = plan.minimiser.preload * p0;
+      if (!minimise(PreparationStage::Minimisation, preloaded ? out.preload_pressure : p0,
+                    preloaded ? out.preload : out.minimiser))
+        return false;
+    }
+    if (preloaded || start.stage == PreparationStage::Unloading) {
+      // At rest at the preload (or resumed there): the caller's checkpoint.
+      if (progress && !progress(PreparationStage::Unloading, sim, out.residuals, out.force_evaluations)) {
+        out.equilibrium = false;
+        out.failed_stage = stage_name(PreparationStage::Unloading);
+        return false;
+      }
+      if (!minimise(PreparationStage::Unloading, p0, out.minimiser)) return false;
     }
     return compress(PreparationStage::Settling, false, plan.minimiser.confirm_steps).equilibrium;
   };
@@ -153,7 +178,8 @@ PreparationOutcome prepare_packing(Simulation& sim, const PreparationPlan& plan,
     sim.set_time_step(plan.settings.time_step);
   };
 
-  if (start.stage == PreparationStage::Assembly || start.stage == PreparationStage::Settling) {
+  if (start.stage == PreparationStage::Assembly || start.stage == PreparationStage::Settling ||
+      start.stage == PreparationStage::Unloading) {
     if (start.stage == PreparationStage::Assembly && !start.resumed) {
       sim.set_time_step(plan.settings.time_step);
       sim.set_friction(assembly_friction(plan), true);

@@ -21,8 +21,9 @@ enum class Protocol { A, B, C, D };
 
 /// How a frictionless assembly (A, and the A state of C) comes to rest once the
 /// gas has jammed (docs/physics.md, section 5; docs/model_choices.md "End game"):
-/// the damped dynamics alone, or the enthalpy minimiser (enthalpy_minimiser.hpp)
-/// and then the dynamics from rest, which confirms the criterion.
+/// the damped dynamics alone, or (the default) the enthalpy minimiser
+/// (enthalpy_minimiser.hpp) at minimiser.preload x P0, then at P0, and then the
+/// dynamics from rest, which confirms the criterion.
 enum class EndGame { Dynamics, Minimise };
 [[nodiscard]] const char* end_game_name(EndGame e);
 /// "dynamics" | "minimise"; throws InputError otherwise.
@@ -39,7 +40,7 @@ struct PreparationPlan {
   double damping_ratio = 0.98;        ///< zeta of the compressions [-]
   StepSettings settings;              ///< time step, damping and compression at P0
   MixingParams mixing;
-  EndGame end_game = EndGame::Dynamics;  ///< of the frictionless assemblies
+  EndGame end_game = EndGame::Minimise;  ///< of the frictionless assemblies
   MinimiserParams minimiser;
 };
 
@@ -62,8 +63,12 @@ struct PreparationOutcome {
   /// Force evaluations of all stages of this call: one per time step, and the
   /// minimiser's.
   long force_evaluations = 0;
-  std::optional<MinimiserOutcome> minimiser;  ///< when the end game minimised
-  std::vector<StageCost> stages;              ///< in the order they ran
+  std::optional<MinimiserOutcome> minimiser;  ///< when the end game minimised: at P0
+  /// The minimisation at minimiser.preload x P0 before the one at P0 (when the
+  /// preload is above 1 and this call ran it).
+  std::optional<MinimiserOutcome> preload;
+  double preload_pressure = 0.0;  ///< of `preload` [Pa]
+  std::vector<StageCost> stages;  ///< in the order they ran
   /// Steps of this call's assembly until its controlled stresses first came
   /// within minimiser.handover_stress of P0 (the gas compressed to the target;
   /// what follows is the end game); -1: not reached in this call.
@@ -72,15 +77,18 @@ struct PreparationOutcome {
 
 /// Stages of a procedure: A, B, D have only the assembly; C has the assembly of
 /// its A state, the dilation and mixing, and the final frictional compression.
-/// A frictionless assembly with the minimising end game has two more: the
-/// minimisation (never checkpointed: it takes a minute) and the settling, the
+/// A frictionless assembly with the minimising end game has more: the
+/// minimisation (at minimiser.preload x P0; never checkpointed), the unloading
+/// (the minimisation at P0 from the preloaded state at rest, which is
+/// checkpointed as it starts, when the preload is above 1) and the settling, the
 /// dynamics from rest that confirms the criterion (resumed without minimising).
 enum class PreparationStage {
   Assembly = 0,
   Mixing = 1,
   FinalCompression = 2,
   Minimisation = 3,
-  Settling = 4
+  Settling = 4,
+  Unloading = 5
 };
 [[nodiscard]] const char* stage_name(PreparationStage s);
 

@@ -158,17 +158,23 @@ Json preparation_summary_json(const Simulation& sim, const PackingStats& s, cons
                           {"wall_seconds", c.seconds}});
   j["stages"] = stages;
   if (out.steps_to_pressure >= 0) j["steps_to_pressure"] = out.steps_to_pressure;
-  if (out.minimiser)
-    j["minimiser"] = Json{{"status", minimiser_status_name(out.minimiser->status)},
-                          {"method", minimiser_method_name(out.minimiser->method)},
-                          {"force_evaluations", out.minimiser->evaluations},
-                          {"iterations", out.minimiser->iterations},
-                          {"capped_steps", out.minimiser->capped},
-                          {"restarts", out.minimiser->restarts},
-                          {"residuals", residual_json(out.minimiser->residuals)},
-                          {"enthalpy_start", out.minimiser->enthalpy_start},
-                          {"enthalpy_end", out.minimiser->enthalpy_end},
-                          {"message", out.minimiser->message}};
+  auto minimiser_json = [](const MinimiserOutcome& m) {
+    return Json{{"status", minimiser_status_name(m.status)},
+                {"method", minimiser_method_name(m.method)},
+                {"force_evaluations", m.evaluations},
+                {"iterations", m.iterations},
+                {"capped_steps", m.capped},
+                {"restarts", m.restarts},
+                {"residuals", residual_json(m.residuals)},
+                {"enthalpy_start", m.enthalpy_start},
+                {"enthalpy_end", m.enthalpy_end},
+                {"message", m.message}};
+  };
+  if (out.minimiser) j["minimiser"] = minimiser_json(*out.minimiser);  // at P0
+  if (out.preload) {
+    j["preload"] = minimiser_json(*out.preload);
+    j["preload"]["pressure"] = out.preload_pressure;
+  }
   j["resumed"] = record.resumed;
   j["wall_seconds"] = record.wall_seconds;
   j["threads"] = sim.threads();

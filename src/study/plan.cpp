@@ -60,8 +60,10 @@ StudyPlan plan_study(const Config& cfg, const fs::path& output, const std::strin
   plan.cycle = cfg.study.cycle;
   plan.path = cfg.study.path;
   plan.points = path_points(cfg);
-  // Longest first (measured steps to equilibrium at 4000 grains: A 0.5-1.4
-  // million, C 0.45-0.57 million after its A, B 0.2-0.25, D 0.15-0.19).
+  // Longest first: C (0.45-0.57 million steps to equilibrium at 4000 grains
+  // after its A) waits for its A, which comes first (0.5-1.4 million steps with
+  // the dynamical end game, 0.14-0.23 million with the minimiser's), then B
+  // (0.2-0.25 million), then D (0.15-0.19).
   for (const char* p : {"A", "C", "B", "D"}) {
     if (!wants(cfg, p) && !(std::string(p) == "A" && wants(cfg, "C"))) continue;
     for (long k = 0; k < cfg.study.samples; ++k) {
@@ -196,14 +198,20 @@ fs::path stage_log(const StudySample& sample, SampleStage stage) {
   return sample.dir / (stage == SampleStage::Reference ? "isotropic.log" : "path.log");
 }
 
-double expected_preparation_steps(const std::string& procedure, double grains) {
+double expected_preparation_steps(const std::string& procedure, double grains, EndGame end_game) {
   // Measured (December 2026, seeds 1 and 3, this machine): A 386 600 steps at
   // 500 grains, 467 200 at 1000, 1 378 600 at 4000 (0.52-1.38 million over
   // seeds 1-5, the issue 18 log); C after its A 220 000 (500), 450 000 (4000);
   // B 171 400, 244 000; D 129 600-145 200 from 200 to 4000 grains.
+  // With the minimising end game (the default since December 2026, a preload
+  // of 10 P0): A 120 000-189 000 force evaluations at 4000 grains (seeds 1-5),
+  // 35 000-36 000 at 1000 (seeds 1, 2), an evaluation about 1.2 steps in wall
+  // time (docs/performance.md, "The preload").
   static const std::map<std::string, std::pair<double, double>> model{
       {"A", {9.0e5, 0.45}}, {"C", {5.0e5, 0.34}}, {"B", {2.3e5, 0.17}}, {"D", {1.7e5, 0.05}}};
-  const auto& [s4000, alpha] = model.at(procedure);
+  const auto& [s4000, alpha] = procedure == "A" && end_game == EndGame::Minimise
+                                   ? std::pair<double, double>{1.9e5, 1.07}
+                                   : model.at(procedure);
   return s4000 * std::pow(grains / 4000.0, alpha);
 }
 
@@ -216,7 +224,7 @@ double sample_seconds(const Config& cfg, const std::string& procedure, bool repo
   const double points =
       static_cast<double>(cfg.study.pressures.size()) * (cfg.study.cycle ? 2.0 : 1.0) *
       (cfg.study.path == "isotropic" ? 1.0 : 2.0);  // the isotropic reference of an oedometric study
-  double steps = expected_preparation_steps(procedure, n), seconds = 0.0;
+  double steps = expected_preparation_steps(procedure, n, cfg.preparation.end_game), seconds = 0.0;
   if (reported) {
     // Per point: 8e3 steps at 4000 grains, 2e3 at 500 (the path tables of
     // December 2026); the moduli 1.5 s at 4000, 0.08 s at 500, at 1e7 steps/s.

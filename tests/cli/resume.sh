@@ -78,6 +78,42 @@ else
   echo "FAIL: A with the minimiser resumed differs"; fail=1
 fi
 
+# 3c. Procedure A with the default end game (the minimiser from the gas at a
+#     preload of 10 P0, then the unloading to P0), 1000 grains: killed as soon
+#     as the checkpoint taken at the start of the unloading (stage 5) appears
+#     (the unloading and settling take about a second more here), then
+#     resumed: it unloads from the checkpoint and ends in the state of an
+#     uninterrupted run.
+cat > "$tmp/apre.toml" <<'TOML'
+[preparation]
+grains = 1000
+seed = 5
+[run]
+checkpoint_interval = 4000
+TOML
+"$PW" prepare --protocol A --config "$tmp/apre.toml" --output "$tmp/apre_straight" > /dev/null 2>&1 || { echo "FAIL: A, default end game"; fail=1; }
+"$PW" prepare --protocol A --config "$tmp/apre.toml" --output "$tmp/apre" > /dev/null 2>&1 &
+pid=$!
+for _ in $(seq 1 20000); do
+  [ -f "$tmp/apre/checkpoint.pwstate" ] && break
+  kill -0 "$pid" 2> /dev/null || break
+  sleep 0.005
+done
+kill -KILL "$pid" 2> /dev/null
+wait "$pid" 2> /dev/null
+if [ -f "$tmp/apre/state.pwstate" ]; then
+  echo "FAIL: A finished before it could be killed at the start of its unloading"; fail=1
+else
+  "$PW" prepare --protocol A --config "$tmp/apre.toml" --output "$tmp/apre" --resume > "$tmp/apre_resume.log" 2>&1 || { echo "FAIL: A resume at the unloading"; fail=1; }
+  if grep -q 'resuming procedure A at step .* (unloading)' "$tmp/apre_resume.log" &&
+     cmp -s "$tmp/apre_straight/state.pwstate" "$tmp/apre/state.pwstate" &&
+     grep -q '"preload"' "$tmp/apre_straight/summary.json"; then
+    echo "ok: A killed at the start of its unloading, resumed bit for bit"
+  else
+    echo "FAIL: A resumed at the unloading differs ($(head -1 "$tmp/apre_resume.log"))"; fail=1
+  fi
+fi
+
 # 4. A compression path killed during a step and resumed: the same final state.
 P=1e4,3.16e4,1e5,3.16e5,1e6,3.16e6,1e7,3.16e7,1e8
 "$PW" compress "$tmp/straight/state.pwstate" --pressures $P --output "$tmp/path_straight" > /dev/null 2>&1 || { echo "FAIL: path"; fail=1; }

@@ -124,14 +124,20 @@ TEST(EnthalpyMinimiser, EndsProcedureAInTheStrictEquilibrium) {
   ASSERT_TRUE(min.out.equilibrium) << min.out.failed_stage;
   ASSERT_TRUE(min.out.minimiser.has_value());
   EXPECT_TRUE(min.out.minimiser->converged()) << min.out.minimiser->message;
-  // Stages: the dynamics up to the jam, the minimiser, the settling from rest.
-  ASSERT_EQ(min.out.stages.size(), 3u);
+  // Stages: the dynamics up to the jam, the minimiser at the preload (10 P0 by
+  // default), its unloading to P0, the settling from rest.
+  ASSERT_TRUE(min.out.preload.has_value());
+  EXPECT_TRUE(min.out.preload->converged()) << min.out.preload->message;
+  EXPECT_EQ(min.out.preload_pressure, MinimiserParams{}.preload * Config{}.preparation.pressure);
+  ASSERT_EQ(min.out.stages.size(), 4u);
   EXPECT_EQ(min.out.stages[1].stage, "minimisation");
-  EXPECT_EQ(min.out.stages[2].stage, "settling");
+  EXPECT_EQ(min.out.stages[2].stage, "unloading");
+  EXPECT_EQ(min.out.stages[3].stage, "settling");
   long evaluations = 0;
   for (const StageCost& c : min.out.stages) evaluations += c.evaluations;
   EXPECT_EQ(min.out.force_evaluations, evaluations);
-  EXPECT_EQ(min.out.force_evaluations, min.out.steps + min.out.minimiser->evaluations);
+  EXPECT_EQ(min.out.force_evaluations,
+            min.out.steps + min.out.preload->evaluations + min.out.minimiser->evaluations);
   // The criterion, checked here from the state, and the all-pairs forces.
   const Config cfg;
   const double p = cfg.preparation.pressure, a = cfg.material.diameter;

@@ -36,14 +36,15 @@ Simulation prepared(Protocol protocol, PreparationOutcome* outcome = nullptr, st
   EXPECT_TRUE(r.satisfied(cfg.equilibrium));
   // The all-pairs path at the reported state (the tangential forces the last
   // pass left, dt = 0). It takes the damping with the full-step velocities, the
-  // pass with the half-step ones: measured, this moves a net force by about
-  // 1e-3 of the tolerance (the next evaluation, with one more tangential
-  // increment, would move it by up to 0.8 of it), hence 1e-2 of it here.
+  // pass with the half-step ones: measured, this moves a net force by 1e-3 to
+  // 1.2e-2 of the tolerance (the latter: grain 156 of the C sample, seed 4,
+  // since its A state is minimised; the next evaluation, with one more
+  // tangential increment, would move it by up to 0.8 of it), hence 3e-2 of it here.
   const ReferenceForces ref = reference_forces(sim, false);
   const double a = cfg.material.diameter, p = cfg.preparation.pressure;
   const double tol = cfg.equilibrium.force * a * a * p;
   for (Index k = 0; k < sim.grains().size(); ++k) {
-    EXPECT_LT((ref.force[k] - sim.grains().force[k]).norm(), 1e-2 * tol) << "grain " << k;
+    EXPECT_LT((ref.force[k] - sim.grains().force[k]).norm(), 3e-2 * tol) << "grain " << k;
     EXPECT_LT(ref.force[k].norm(), (1.0 + 1e-2) * tol) << "grain " << k;
   }
   for (int k = 0; k < 3; ++k) EXPECT_NEAR(sim.stress()(k, k), p, cfg.equilibrium.stress * p);

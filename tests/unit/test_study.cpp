@@ -155,8 +155,13 @@ TEST(StudyPlan, ExpectedCostFollowsTheStepModel) {
   cfg.study.procedures = {"D"};
   cfg.study.samples = 1;
   cfg.study.pressures = {1e4, 1e5};
-  EXPECT_DOUBLE_EQ(expected_preparation_steps("A", 4000), 9.0e5);
-  EXPECT_NEAR(expected_preparation_steps("A", 500), 9.0e5 * std::pow(0.125, 0.45), 1e-6);
+  EXPECT_DOUBLE_EQ(expected_preparation_steps("A", 4000, EndGame::Dynamics), 9.0e5);
+  EXPECT_NEAR(expected_preparation_steps("A", 500, EndGame::Dynamics), 9.0e5 * std::pow(0.125, 0.45), 1e-6);
+  // The end game changes A's cost only (the default minimises).
+  EXPECT_DOUBLE_EQ(expected_preparation_steps("A", 4000), 1.9e5);
+  EXPECT_NEAR(expected_preparation_steps("A", 1000), 1.9e5 * std::pow(0.25, 1.07), 1e-6);
+  EXPECT_DOUBLE_EQ(expected_preparation_steps("C", 4000, EndGame::Dynamics),
+                   expected_preparation_steps("C", 4000));
   const double rate = 1e7;
   const double d = expected_core_seconds(cfg, rate);
   // D at 4000: 1.7e5 steps + 2 points x 8e3, at 4000 grains, over 1e7; moduli 2 x 1.5 s.
@@ -166,8 +171,11 @@ TEST(StudyPlan, ExpectedCostFollowsTheStepModel) {
   EXPECT_NEAR(expected_core_seconds(cfg, rate), 3 * d, 1e-9);
   cfg.study.samples = 1;
   cfg.study.procedures = {"C"};
-  EXPECT_NEAR(expected_core_seconds(cfg, rate), (5.0e5 + 9.0e5 + 1.6e4) * 4000 / rate + 3.0, 1e-9);
+  // C counts its A, minimised (1.9e5) or by the dynamics (9.0e5).
+  EXPECT_NEAR(expected_core_seconds(cfg, rate), (5.0e5 + 1.9e5 + 1.6e4) * 4000 / rate + 3.0, 1e-9);
   EXPECT_NEAR(expected_chain_seconds(cfg, rate), expected_core_seconds(cfg, rate), 1e-9);
+  cfg.preparation.end_game = EndGame::Dynamics;
+  EXPECT_NEAR(expected_core_seconds(cfg, rate), (5.0e5 + 9.0e5 + 1.6e4) * 4000 / rate + 3.0, 1e-9);
   cfg.study.procedures = {"D"};
   cfg.study.path = "oedometric";
   EXPECT_NEAR(expected_core_seconds(cfg, rate), (1.7e5 + 3.2e4) * 4000 / rate + 6.0, 1e-9);

@@ -120,6 +120,7 @@ struct PrepareCommand : Command {
     auto last_time = std::chrono::steady_clock::now();
     double rate = 0.0;
     const long step_at_start = sim.step();
+    bool unloading_saved = false;  // the checkpoint at the start of the unloading
     const PreparationProgress cb = [&](PreparationStage stage, const Simulation& s,
                                        const EquilibriumResiduals& r, long evaluations) {
       const auto now = std::chrono::steady_clock::now();
@@ -130,17 +131,21 @@ struct PrepareCommand : Command {
         last_time = now;
       }
       // Checkpoints during compressions (the mixing of C restarts from its A
-      // state; the minimisation, a minute long, from the assembly's last one).
-      const bool compressing = stage != PreparationStage::Mixing && stage != PreparationStage::Minimisation;
+      // state; the minimisation from the assembly's last one), and once at the
+      // start of the unloading, the state at rest at the preload.
+      const bool compressing = stage != PreparationStage::Mixing && stage != PreparationStage::Minimisation &&
+                               stage != PreparationStage::Unloading;
       const long minimiser_evaluations = evaluations - (s.step() - step_at_start);
-      if (cfg.run.checkpoint_interval > 0 && compressing &&
-          s.step() - last_checkpoint >= cfg.run.checkpoint_interval) {
+      const bool preloaded_now = stage == PreparationStage::Unloading && !unloading_saved;
+      if (cfg.run.checkpoint_interval > 0 &&
+          (preloaded_now || (compressing && s.step() - last_checkpoint >= cfg.run.checkpoint_interval))) {
         save_checkpoint(dir, s,
                         {protocol, static_cast<int>(stage), s.step(), first_step,
                          prior_evaluations + minimiser_evaluations});
         last_checkpoint = s.step();
+        unloading_saved = unloading_saved || stage == PreparationStage::Unloading;
       }
-      const bool minimising = stage == PreparationStage::Minimisation;
+      const bool minimising = stage == PreparationStage::Minimisation || stage == PreparationStage::Unloading;
       progress.update(fmt::format(
           "{} {}  {}  P {:.4g} Pa  Phi {:.4f}  worst residual/tol {:.3g} (force {:.2e}/{:.0e}){}", protocol,
           stage_name(stage),
@@ -180,6 +185,9 @@ struct PrepareCommand : Command {
       print_stats(s);
       fmt::print("equilibrium         {}  ({})\n", out.equilibrium ? "yes" : "NO",
                  residual_text(out.residuals, tol));
+      if (out.preload)
+        fmt::print("preload             {:.4g} Pa: {} after {} force evaluations\n", out.preload_pressure,
+                   minimiser_status_name(out.preload->status), out.preload->evaluations);
       if (out.minimiser)
         fmt::print("minimiser           {} after {} force evaluations (enthalpy {:.6g} -> {:.6g} J){}\n",
                    minimiser_status_name(out.minimiser->status), out.minimiser->evaluations,
