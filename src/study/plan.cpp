@@ -204,13 +204,14 @@ double expected_preparation_steps(const std::string& procedure, double grains, E
   // seeds 1-5, the issue 18 log); C after its A 220 000 (500), 450 000 (4000);
   // B 171 400, 244 000; D 129 600-145 200 from 200 to 4000 grains.
   // With the minimising end game (the default since December 2026, a preload
-  // of 10 P0): A 120 000-189 000 force evaluations at 4000 grains (seeds 1-5),
-  // 35 000-36 000 at 1000 (seeds 1, 2), an evaluation about 1.2 steps in wall
-  // time (docs/performance.md, "The preload").
+  // of 10 P0): A 120 000-189 000 force evaluations at 4000 grains (seeds 1-5,
+  // mean 157 000), 35 000-101 000 at 1000 (seeds 1, 2, 5), 31 600 at 500 (seed
+  // 1), an evaluation about 1.2 steps in wall time (docs/performance.md, "The
+  // preload").
   static const std::map<std::string, std::pair<double, double>> model{
       {"A", {9.0e5, 0.45}}, {"C", {5.0e5, 0.34}}, {"B", {2.3e5, 0.17}}, {"D", {1.7e5, 0.05}}};
   const auto& [s4000, alpha] = procedure == "A" && end_game == EndGame::Minimise
-                                   ? std::pair<double, double>{1.9e5, 1.07}
+                                   ? std::pair<double, double>{1.9e5, 0.77}
                                    : model.at(procedure);
   return s4000 * std::pow(grains / 4000.0, alpha);
 }

@@ -159,7 +159,7 @@ TEST(StudyPlan, ExpectedCostFollowsTheStepModel) {
   EXPECT_NEAR(expected_preparation_steps("A", 500, EndGame::Dynamics), 9.0e5 * std::pow(0.125, 0.45), 1e-6);
   // The end game changes A's cost only (the default minimises).
   EXPECT_DOUBLE_EQ(expected_preparation_steps("A", 4000), 1.9e5);
-  EXPECT_NEAR(expected_preparation_steps("A", 1000), 1.9e5 * std::pow(0.25, 1.07), 1e-6);
+  EXPECT_NEAR(expected_preparation_steps("A", 1000), 1.9e5 * std::pow(0.25, 0.77), 1e-6);
   EXPECT_DOUBLE_EQ(expected_preparation_steps("C", 4000, EndGame::Dynamics),
                    expected_preparation_steps("C", 4000));
   const double rate = 1e7;
