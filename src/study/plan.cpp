@@ -210,9 +210,9 @@ double expected_preparation_steps(const std::string& procedure, double grains, E
   // preload").
   static const std::map<std::string, std::pair<double, double>> model{
       {"A", {9.0e5, 0.45}}, {"C", {5.0e5, 0.34}}, {"B", {2.3e5, 0.17}}, {"D", {1.7e5, 0.05}}};
-  const auto& [s4000, alpha] = procedure == "A" && end_game == EndGame::Minimise
-                                   ? std::pair<double, double>{1.9e5, 0.77}
-                                   : model.at(procedure);
+  const std::pair<double, double> a_minimised{1.9e5, 0.77};
+  const auto& [s4000, alpha] =
+      procedure == "A" && end_game == EndGame::Minimise ? a_minimised : model.at(procedure);
   return s4000 * std::pow(grains / 4000.0, alpha);
 }
 
