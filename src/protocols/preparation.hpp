@@ -106,8 +106,10 @@ struct PreparationStart {
 /// Progress of a preparation: the stage, the simulation, its residuals and the
 /// force evaluations of this call so far (time steps and the minimiser's),
 /// called at every equilibrium check (so a checkpoint taken here resumes on the
-/// same chunking) and every check_interval evaluations of the minimiser; return
-/// false to stop.
+/// same chunking), every check_interval evaluations of the minimiser, and once
+/// as the unloading starts, with the state at rest at the preload (the one
+/// checkpoint of the minimising end game; the residuals those of the preload);
+/// return false to stop.
 using PreparationProgress =
     std::function<bool(PreparationStage, const Simulation&, const EquilibriumResiduals&, long evaluations)>;
 

@@ -136,14 +136,14 @@ struct PrepareCommand : Command {
       const bool compressing = stage != PreparationStage::Mixing && stage != PreparationStage::Minimisation &&
                                stage != PreparationStage::Unloading;
       const long minimiser_evaluations = evaluations - (s.step() - step_at_start);
-      const bool preloaded_now = stage == PreparationStage::Unloading && !unloading_saved;
+      const bool unloading_starts = stage == PreparationStage::Unloading && !unloading_saved;
       if (cfg.run.checkpoint_interval > 0 &&
-          (preloaded_now || (compressing && s.step() - last_checkpoint >= cfg.run.checkpoint_interval))) {
+          (unloading_starts || (compressing && s.step() - last_checkpoint >= cfg.run.checkpoint_interval))) {
         save_checkpoint(dir, s,
                         {protocol, static_cast<int>(stage), s.step(), first_step,
                          prior_evaluations + minimiser_evaluations});
         last_checkpoint = s.step();
-        unloading_saved = unloading_saved || stage == PreparationStage::Unloading;
+        if (unloading_starts) unloading_saved = true;
       }
       const bool minimising = stage == PreparationStage::Minimisation || stage == PreparationStage::Unloading;
       progress.update(fmt::format(
