@@ -19,16 +19,17 @@ constexpr Index kPrefetch = 16;
 // prefetches only cost (5 % at 4000 grains); above, they save 15-40 %
 // (docs/performance.md, "Size").
 constexpr Index kPrefetchGrains = 16384;
-// Cost of a touching pair in phase B over a screened one, less one: the law's
+// Cost of a touching pair in a range's pass over a screened one, less one: the law's
 // inputs gathered into lanes, the law and the scatter of its results against
 // the screening alone (docs/performance.md, "Where the time goes": 59 % of
 // the pass over 8365 touching pairs, 21 % over 14 902 screened ones).
 constexpr std::int64_t kTouchingCost = 5;
 
-/// v_j - v_i + L r_ij: the one expression of the relative velocity.
-[[gnu::always_inline]] inline Vec3 relative_velocity(const Grains& g, const NeighborPair& p, const Vec3& r,
+/// v_j - v_i + L r_ij: the one expression of the relative velocity (v: the
+/// grains' velocities of the pass, Velocities below).
+[[gnu::always_inline]] inline Vec3 relative_velocity(const Vec3* v, const NeighborPair& p, const Vec3& r,
                                                      const Mat3& L, bool diagonal) {
-  return g.velocity[p.j] - g.velocity[p.i] + apply(L, diagonal, r);
+  return v[p.j] - v[p.i] + apply(L, diagonal, r);
 }
 
 /// r_ij = x_j - x_i + H n, with x = H s the Cartesian positions of the pass:
@@ -47,14 +48,29 @@ struct Branches {
 
 /// The law's input for a pair of the force pass: as law_input() of a
 /// PairKinematics, with R* and m* from the contact table instead of two divisions.
-[[gnu::always_inline]] inline LawInput<double> pair_input(const Grains& g, const NeighborPair& p,
-                                                          const Vec3& r, const Mat3& L, bool diagonal,
-                                                          const std::array<double, 2>& reduced,
+/// The grains' velocities and spins of a pass: the grains' own (one range) or
+/// the copies of share_boundary() (several).
+struct OwnVelocities {
+  const Grains& g;
+  [[gnu::always_inline]] const Vec3& v(Index k) const { return g.velocity[k]; }
+  [[gnu::always_inline]] const Vec3& w(Index k) const { return g.omega[k]; }
+};
+struct CopiedVelocities {
+  const Vec3* velocity;
+  const Vec3* omega;
+  [[gnu::always_inline]] const Vec3& v(Index k) const { return velocity[k]; }
+  [[gnu::always_inline]] const Vec3& w(Index k) const { return omega[k]; }
+};
+
+template <class Velocities>
+[[gnu::always_inline]] inline LawInput<double> pair_input(const Grains& g, const Velocities& vel,
+                                                          const NeighborPair& p, const Vec3& r, const Mat3& L,
+                                                          bool diagonal, const std::array<double, 2>& reduced,
                                                           const ContactHistory& h) {
   return {lanes_of(r),
-          lanes_of(relative_velocity(g, p, r, L, diagonal)),
-          lanes_of(g.omega[p.i]),
-          lanes_of(g.omega[p.j]),
+          lanes_of(Vec3(vel.v(p.j) - vel.v(p.i) + apply(L, diagonal, r))),
+          lanes_of(vel.w(p.i)),
+          lanes_of(vel.w(p.j)),
           g.radius[p.i],
           g.radius[p.j],
           reduced[0],
@@ -71,7 +87,7 @@ struct Branches {
 
 }  // namespace
 
-/// The constants of one pass, shared by its phases.
+/// The constants of one pass, shared by its ranges.
 struct ForcePass::Context {
   const ForcePassInput& in;
   Grains& grains;
@@ -93,7 +109,7 @@ void ForcePass::partition(std::span<const NeighborPair> pairs, Index n, int thre
   if (nt == 1) {
     thread_grain_begin_ = {0, n};
   } else {
-    // The cost of a range in phase B: its pairs, a touching one (the law, the
+    // The cost of a range's pass: its pairs, a touching one (the law, the
     // gather and the scatter) kTouchingCost times a screened one.
     const bool weighted = touching.size() == pairs.size();
     auto cost = [&](Index p) -> std::int64_t { return 1 + (weighted && touching[p] ? kTouchingCost : 0); };
@@ -101,16 +117,13 @@ void ForcePass::partition(std::span<const NeighborPair> pairs, Index n, int thre
     for (Index p = 0; p < np; ++p) cost_before[pairs[p].i + 1] += cost(p);
     for (Index k = 0; k < n; ++k) cost_before[k + 1] += cost_before[k];
     // Thread ranges: whole grain blocks, each thread starting at the first
-    // block boundary past its share of the cost. The cross pairs (below) are
-    // shared by all threads in phase A; in phase B their owner only screens
-    // them and adds their shares (their lanes of the law are computed and
-    // dropped), so a first split at t W / T counts the cross cost C_t of each
-    // range, and the ranges are then drawn again at
-    // t (W - C) / T + C_0 + ... + C_(t-1) (with two threads: (W + C) / 2).
-    // Measured 7-10 % faster than the single split on two threads (by pair
-    // count, December 2026, docs/performance.md "Two threads"); whether the
-    // dropped lanes make it too much for the first range is below what this
-    // machine's noise can tell. Any split gives the same bits.
+    // block boundary past its share of the cost. A cross pair (below) is
+    // evaluated twice, by the owner of its first grain among its own pairs and
+    // by the owner of its second grain for that grain's share, so a first split
+    // at t W / T counts the incoming cross cost I_t of each range, and the
+    // ranges are then drawn again at t (W + I) / T - I_0 - ... - I_(t-1) (with
+    // two threads: (W + I) / 2, the second range the lighter in its own pairs).
+    // Any split gives the same bits.
     const std::int64_t total = cost_before[static_cast<size_t>(n)];
     auto split = [&](const std::vector<std::int64_t>& cross_before) {
       thread_grain_begin_.assign(static_cast<size_t>(nt) + 1, n);
@@ -118,20 +131,26 @@ void ForcePass::partition(std::span<const NeighborPair> pairs, Index n, int thre
       Index b = 0;
       const std::int64_t total_cross = cross_before[static_cast<size_t>(nt)];
       for (int t = 1; t < nt; ++t) {
-        const std::int64_t target = (total - total_cross) * t / nt + cross_before[static_cast<size_t>(t)];
+        const std::int64_t target = (total + total_cross) * t / nt - cross_before[static_cast<size_t>(t)];
         while (b < nblocks && cost_before[static_cast<size_t>(std::min(n, b * kGrainBlock))] < target) ++b;
         thread_grain_begin_[t] = std::min(n, b * kGrainBlock);
       }
     };
-    auto count_cross = [&] {  // cumulative cross cost of the ranges before each one
-      std::vector<std::int64_t> before(static_cast<size_t>(nt) + 1, 0);
+    auto count_cross = [&] {  // cumulative incoming cross cost of the ranges before each one
+      std::vector<std::int64_t> incoming(static_cast<size_t>(nt), 0);
       for (int t = 0; t < nt; ++t) {
         const Index g1 = thread_grain_begin_[t + 1];
-        std::int64_t c = 0;
         for (Index p = pair_begin_by_grain_[thread_grain_begin_[t]]; p < pair_begin_by_grain_[g1]; ++p)
-          if (pairs[p].j >= g1) c += cost(p);
-        before[static_cast<size_t>(t) + 1] = before[static_cast<size_t>(t)] + c;
+          if (pairs[p].j >= g1) {
+            int u = t + 1;  // the owner of j
+            while (u + 1 < nt && thread_grain_begin_[u + 1] <= pairs[p].j) ++u;
+            incoming[static_cast<size_t>(u)] += cost(p);
+          }
       }
+      std::vector<std::int64_t> before(static_cast<size_t>(nt) + 1, 0);
+      for (int t = 0; t < nt; ++t)
+        before[static_cast<size_t>(t) + 1] =
+            before[static_cast<size_t>(t)] + incoming[static_cast<size_t>(t)];
       return before;
     };
     split(std::vector<std::int64_t>(static_cast<size_t>(nt) + 1, 0));
@@ -157,47 +176,65 @@ void ForcePass::partition(std::span<const NeighborPair> pairs, Index n, int thre
     }
     incoming_begin_[t + 1] = static_cast<Index>(incoming_.size());
   }
-  cross_share_.resize(cross_.size());
+  cross_history_.resize(cross_.size());
   screened_.resize(static_cast<size_t>(nt));
   block_stress_.resize(static_cast<size_t>(nblocks));
 }
 
-void ForcePass::phase_a(const Context& c, Index begin, Index end) {
+void ForcePass::share_boundary(const Context& c, int t) {
+  // What the other threads read of this range while it runs its pairs: the
+  // velocities and spins of the pass (the closing kick then overwrites the
+  // grains'), and the history of its cross pairs before this pass updates it.
+  const Grains& g = c.grains;
+  for (Index k = thread_grain_begin_[t]; k < thread_grain_begin_[t + 1]; ++k) {
+    pass_velocity_[k] = g.velocity[k];
+    pass_omega_[k] = g.omega[k];
+  }
+  for (Index k = cross_begin_[t]; k < cross_begin_[t + 1]; ++k)
+    cross_history_[k] = c.table.history[cross_[k]];
+}
+
+void ForcePass::incoming(const Context& c, int t, const Vec3* v, const Vec3* w) {
   const auto pairs = c.in.pairs;
-  const HertzMindlinParams law = c.in.law;  // a local copy: no aliasing with the outputs
+  const HertzMindlinParams law = c.in.law;
   const Mat3 L = c.in.velocity_gradient;
   const double dt = c.in.dt;
-  const Grains& g = c.grains;
-  ContactTable& table = c.table;
-  for (Index k = begin; k < end; ++k) {
-    const Index p = cross_[k];
+  const bool diagonal = c.diagonal;
+  Grains& g = c.grains;
+  // The cross pairs that reach this thread's grains come first in pair order
+  // (their first grain belongs to an earlier thread): evaluated here again, from
+  // the history before the pass (their owner updates the table), for the share
+  // of their second grain; the same bits as the owner's lane (header).
+  for (Index q = incoming_begin_[t]; q < incoming_begin_[t + 1]; ++q) {
+    const Index slot = incoming_[q];
+    const Index p = cross_[slot];
     const NeighborPair& pr = pairs[p];
-    CrossShare& share = cross_share_[k];
     const Vec3 r = c.branch(pr, p);
-    const double rsum = g.radius[pr.i] + g.radius[pr.j];
-    if (!touching(r, rsum)) {  // no force, history forgotten
-      share.touching = 0;
-      if (table.touching[p]) forget(table.history[p], table.normal_force[p]);
-      table.touching[p] = 0;
-      continue;
-    }
+    if (!touching(r, g.radius[pr.i] + g.radius[pr.j])) continue;
     PairKinematics kin;
     kin.branch = r;
-    kin.relative_velocity = relative_velocity(g, pr, r, L, c.diagonal);
-    kin.omega_i = g.omega[pr.i];
-    kin.omega_j = g.omega[pr.j];
+    kin.relative_velocity = relative_velocity(v, pr, r, L, diagonal);
+    kin.omega_i = w[pr.i];
+    kin.omega_j = w[pr.j];
     kin.radius_i = g.radius[pr.i];
     kin.radius_j = g.radius[pr.j];
     kin.reduced_mass = reduced_mass(g.mass[pr.i], g.mass[pr.j]);
-    const ContactResult res = hertz_mindlin(law, kin, table.history[p], dt);
-    share = {res.force_on_i, res.torque_i, res.torque_j, r, 1};
-    table.touching[p] = 1;
-    table.normal_force[p] = res.normal_total;
-    table.history[p] = res.history;
+    const ContactResult res = hertz_mindlin(law, kin, cross_history_[slot], dt);
+    g.force[pr.j] -= res.force_on_i;
+    g.torque[pr.j] += res.torque_j;
+    ++contact_count_[pr.j];
   }
 }
 
-void ForcePass::phase_b(const Context& c, int t) {
+void ForcePass::range_pass(const Context& c, int t) {
+  if (threads_ > 1)
+    range_pass_with<true>(c, t, CopiedVelocities{pass_velocity_.data(), pass_omega_.data()});
+  else
+    range_pass_with<false>(c, t, OwnVelocities{c.grains});
+}
+
+template <bool kSeveral, class Velocities>
+void ForcePass::range_pass_with(const Context& c, int t, const Velocities& vel) {
   const auto pairs = c.in.pairs;
   const HertzMindlinParams law = c.in.law;  // a local copy: no aliasing with the outputs
   const Mat3 L = c.in.velocity_gradient;
@@ -207,25 +244,17 @@ void ForcePass::phase_b(const Context& c, int t) {
   ContactTable& table = c.table;
   const Index g0 = thread_grain_begin_[t];
   const Index g1 = thread_grain_begin_[t + 1];
+  // One range: the grains' own velocities; several: the copies share_boundary()
+  // made before the barrier (the same values), which no closing kick changes.
   for (Index k = g0; k < g1; ++k) {
     g.force[k].setZero();
     g.torque[k].setZero();
     contact_count_[k] = 0;
   }
-  // The shares of the cross pairs that reach this thread's grains come first in
-  // pair order (their first grain belongs to an earlier thread).
-  for (Index q = incoming_begin_[t]; q < incoming_begin_[t + 1]; ++q) {
-    const CrossShare& share = cross_share_[incoming_[q]];
-    if (!share.touching) continue;
-    const Index j = pairs[cross_[incoming_[q]]].j;
-    g.force[j] -= share.force_on_i;
-    g.torque[j] += share.torque_j;
-    ++contact_count_[j];
-  }
+  if constexpr (kSeveral) incoming(c, t, pass_velocity_.data(), pass_omega_.data());
 
   std::vector<Screened>& list = screened_[t];
   const bool prefetch = g.size() > kPrefetchGrains;
-  Index cross_cursor = cross_begin_[t];
   for (Index b0 = g0; b0 < g1; b0 += kGrainBlock) {
     const Index b1 = std::min(g1, b0 + kGrainBlock);
     const Index p0 = pair_begin_by_grain_[b0];
@@ -241,27 +270,23 @@ void ForcePass::phase_b(const Context& c, int t) {
       // the law and the scatter will read of this pair's second grain.
       if (prefetch) {
         if (p + kPrefetch < p1) __builtin_prefetch(&position_[pairs[p + kPrefetch].j]);
-        __builtin_prefetch(&g.velocity[pr.j]);
-        __builtin_prefetch(&g.omega[pr.j]);
+        __builtin_prefetch(&vel.v(pr.j));
+        __builtin_prefetch(&vel.w(pr.j));
         __builtin_prefetch(&g.force[pr.j], 1);
         __builtin_prefetch(&g.torque[pr.j], 1);
-      }
-      if (pr.j >= g1) {  // cross pair, evaluated in phase A
-        const Index k = cross_cursor++;
-        list[m] = {p, k, cross_share_[k].branch};
-        m += cross_share_[k].touching;
-        continue;
       }
       const Vec3 r = c.branch(pr, p);
       const bool touches = touching(r, g.radius[pr.i] + g.radius[pr.j]);
       if (!touches && table.touching[p]) forget(table.history[p], table.normal_force[p]);
       table.touching[p] = touches ? 1 : 0;
-      list[m] = {p, -1, r};
+      if constexpr (kSeveral)
+        list[m] = {p, pr.j >= g1 ? 1 : 0, r};  // a cross pair: its second grain is a later range's
+      else
+        list[m] = {p, 0, r};
       m += touches ? 1 : 0;
     }
-    // The contact law on the touching pairs, kLanes at a time (a cross pair in a
-    // lane is computed and its result dropped: its share is already known),
-    // then added to the grains in pair order.
+    // The contact law on the touching pairs, kLanes at a time, then added to
+    // the grains in pair order (to the first grain only for a cross pair).
     // The contact stress of the block, -sum f_i (x) r_ij, summed per lane (the
     // lanes of a block are the same whatever the thread count), then over the
     // lanes in lane order.
@@ -270,6 +295,8 @@ void ForcePass::phase_b(const Context& c, int t) {
     // The pairs of a grain i as first grain are consecutive: its force, torque
     // and count stay in registers while they last (the same additions in the
     // same order as in memory, without a store and reload between them).
+    Vec3 sink_force = Vec3::Zero(), sink_torque = Vec3::Zero();
+    std::uint16_t sink_count = 0;
     Index cur = -1;
     Vec3 f_cur = Vec3::Zero();
     Vec3 t_cur = Vec3::Zero();
@@ -294,41 +321,40 @@ void ForcePass::phase_b(const Context& c, int t) {
       for (int l = 0; l < kLanes; ++l) {
         const Screened& s = list[e0 + std::min(l, lanes - 1)];  // spare lanes repeat the last pair
         set_lane(in, l,
-                 pair_input(g, pairs[s.pair], s.branch, L, diagonal, table.reduced[s.pair],
+                 pair_input(g, vel, pairs[s.pair], s.branch, L, diagonal, table.reduced[s.pair],
                             table.history[s.pair]));
       }
       const LawOutput<Lanes> res = hertz_mindlin_touching(law, in, dt);
-      Vec3T<Lanes> f_stress = res.force_on_i;  // with the shares of cross pairs, spare lanes 0
+      Vec3T<Lanes> f_stress = res.force_on_i;  // spare lanes 0
       for (int l = 0; l < kLanes; ++l)
         if (l >= lanes) f_stress.x[l] = f_stress.y[l] = f_stress.z[l] = 0.0;
       for (int l = 0; l < lanes; ++l) {
         const Screened& s = list[e0 + l];
         const NeighborPair& pr = pairs[s.pair];
         take(pr.i);
-        if (s.cross >= 0) {
-          const CrossShare& share = cross_share_[s.cross];
-          f_cur += share.force_on_i;
-          t_cur += share.torque_i;
-          ++n_cur;
-          f_stress.x[l] = share.force_on_i.x();
-          f_stress.y[l] = share.force_on_i.y();
-          f_stress.z[l] = share.force_on_i.z();
-          continue;
-        }
         const Vec3 f(res.force_on_i.x[l], res.force_on_i.y[l], res.force_on_i.z[l]);
         f_cur += f;
         t_cur += Vec3(res.torque_i.x[l], res.torque_i.y[l], res.torque_i.z[l]);
         ++n_cur;
-        g.force[pr.j] -= f;  // j > i: never the grain in registers
-        g.torque[pr.j] += Vec3(res.torque_j.x[l], res.torque_j.y[l], res.torque_j.z[l]);
-        ++contact_count_[pr.j];
+        // j > i: never the grain in registers; a cross pair's j is a later
+        // range's (its owner adds the share), and its contribution goes to a
+        // sink, so that the loop has no branch.
+        // One range has no cross pairs, and its loop no sink (measured: the
+        // sink's selects slowed the one-thread pass by 8 %).
+        const bool mine = !kSeveral || !s.cross;
+        Vec3& f_j = mine ? g.force[pr.j] : sink_force;
+        Vec3& t_j = mine ? g.torque[pr.j] : sink_torque;
+        std::uint16_t& n_j = mine ? contact_count_[pr.j] : sink_count;
+        f_j -= f;
+        t_j += Vec3(res.torque_j.x[l], res.torque_j.y[l], res.torque_j.z[l]);
+        ++n_j;
         table.normal_force[s.pair] = res.normal_total[l];
         ContactHistory& hist = table.history[s.pair];
         hist.tangential_force = {res.tangential_force.x[l], res.tangential_force.y[l],
                                  res.tangential_force.z[l]};
         hist.tangential_stiffness = res.tangential_stiffness[l];
       }
-      // f_j (x) r_ij, f_j = -f_i (a cross pair's branch is the one of its share)
+      // f_j (x) r_ij, f_j = -f_i
       const Vec3T<Lanes>& r = in.branch;
       const Lanes* fa[3] = {&f_stress.x, &f_stress.y, &f_stress.z};
       const Lanes* rb[3] = {&r.x, &r.y, &r.z};
@@ -372,20 +398,17 @@ void ForcePass::prepare(const ForcePassInput& in, Grains& grains, ContactTable& 
     partition(in.pairs, n, threads_, table.touching);
   refresh_images(in.cell);  // the image table of this pass
   position_.resize(static_cast<size_t>(n));
+  if (threads_ > 1) {
+    pass_velocity_.resize(static_cast<size_t>(n));
+    pass_omega_.resize(static_cast<size_t>(n));
+  }
 }
 
-void ForcePass::phases(const Context& c, int tid, int nth) {
-  // Phase A: the cross pairs, each independent of the others (its share and
-  // its own entry of the table), split evenly over the threads that run. By
-  // range they would be unbalanced (the last range has none, and with two
-  // threads the first has them all: its partner idled until the barrier, 16 %
-  // of the pass at 4000 grains).
-  const auto ncross = static_cast<Index>(cross_.size());
-  phase_a(c, ncross * tid / nth, ncross * (tid + 1) / nth);
-#pragma omp barrier
-  // Phase B by thread range; with fewer threads than ranges, one thread runs
-  // several (as schedule(static, 1) would).
-  for (int t = tid; t < threads_; t += nth) phase_b(c, t);
+void ForcePass::ranges(const Context& c, int tid, int nth) {
+  // By thread range, after share_boundary() of every range and a barrier; with
+  // fewer threads than ranges, one thread runs several (as schedule(static, 1)
+  // would).
+  for (int t = tid; t < threads_; t += nth) range_pass(c, t);
 }
 
 Mat3 ForcePass::stress(double volume) const {
@@ -408,17 +431,20 @@ Mat3 ForcePass::run(const ForcePassInput& in, Grains& grains, ContactTable& tabl
   if (threads_ == 1) {
     if (!fresh)
       for (Index k = 0; k < n; ++k) position_[k] = apply(h, hdiag, grains.reduced[k]);
-    phase_b(c, 0);  // one range: no cross pairs
+    range_pass(c, 0);  // one range: no cross pairs
   } else {
     // Work is divided by thread range, not by the threads the runtime grants:
-    // with fewer threads, one thread runs several ranges, in the same phases.
+    // with fewer threads, one thread runs several ranges.
 #pragma omp parallel num_threads(threads_)
     {
+      const int tid = omp_get_thread_num(), nth = omp_get_num_threads();
       if (!fresh) {
 #pragma omp for schedule(static)
         for (Index k = 0; k < n; ++k) position_[k] = apply(h, hdiag, grains.reduced[k]);
       }
-      phases(c, omp_get_thread_num(), omp_get_num_threads());
+      for (int t = tid; t < threads_; t += nth) share_boundary(c, t);
+#pragma omp barrier
+      ranges(c, tid, nth);
     }
   }
   return stress(in.volume);
@@ -436,17 +462,21 @@ DriftFlags ForcePass::drift_and_run(const ForcePassInput& in, Grains& grains, Co
 #pragma omp parallel num_threads(threads_)
   {
     const int tid = omp_get_thread_num(), nth = omp_get_num_threads();
-    // The drift of the grains this thread runs in phase B: what it writes
+    // The drift of the grains whose pairs this thread runs: what it writes
     // (velocity, spin, s, x = H s) is read again by the same core, but for the
     // few grains of the cross pairs.
     DriftFlags mine;
-    for (int t = tid; t < threads_; t += nth) drift(thread_grain_begin_[t], thread_grain_begin_[t + 1], mine);
+    for (int t = tid; t < threads_; t += nth) {
+      drift(thread_grain_begin_[t], thread_grain_begin_[t + 1], mine);
+      share_boundary(c, t);
+    }
     drift_flags_[static_cast<size_t>(tid)].flags = mine;
+    // The step's one barrier: every grain drifted, every range's copies made.
 #pragma omp barrier
     DriftFlags seen;  // the same on every thread: max and or are exact
     for (int k = 0; k < nth; ++k) seen.combine(drift_flags_[static_cast<size_t>(k)].flags);
     const bool go = !stale_list && !seen.moved;
-    if (go) phases(c, tid, nth);
+    if (go) ranges(c, tid, nth);
 #pragma omp master
     {
       all = seen;
@@ -481,7 +511,8 @@ std::size_t ForcePass::memory_bytes() const {
   };
   std::size_t total = bytes(contact_count_) + bytes(thread_grain_begin_) + bytes(pair_begin_by_grain_) +
                       bytes(cross_) + bytes(cross_begin_) + bytes(incoming_) + bytes(incoming_begin_) +
-                      bytes(cross_share_) + bytes(position_) + bytes(block_stress_);
+                      bytes(cross_history_) + bytes(pass_velocity_) + bytes(pass_omega_) + bytes(position_) +
+                      bytes(block_stress_);
   for (const auto& s : screened_) total += bytes(s);
   return total;
 }

@@ -12,24 +12,30 @@
 //     it owns;
 //   - a pair whose second grain belongs to a later thread (a "cross" pair, a few
 //     per cent of the list with grains numbered along a space-filling curve) is
-//     evaluated first, in phase A, by the thread that owns its first grain, and
-//     its share for the second grain is kept;
-//   - after one barrier, phase B: each thread starts its grains from the shares
-//     of the cross pairs that reach them (all earlier in pair order than its own
-//     pairs), then runs its own pairs in order, adding everything directly;
+//     evaluated twice: by the owner of its first grain, among its own pairs
+//     (it updates the pair's entry of the contact table and adds the force to
+//     the first grain only), and by the owner of its second grain, first of
+//     all its pairs (they are all earlier in pair order than its own), for that
+//     grain's share, from copies made before the barrier (share_boundary: the
+//     grains' velocities and spins of the pass, the pair's history before the
+//     pass), since the owner of the other grain overwrites both as it runs;
 //   - the stress is summed per grain block, in pair order, and the blocks in
 //     block order, whatever the thread count.
 // In a time step the integrator's drift and the pass share one parallel
-// region (drift_and_run): each thread drifts the grains of its own range, so
-// that what it writes is read again by the same core but for the grains of
-// the cross pairs; one barrier, then phase A, one barrier, phase B. A step
-// whose drift calls for a rebuild of the list leaves the region after the
-// drift, and the pass runs after the rebuild (run()).
+// region (drift_and_run) with one barrier: each thread drifts the grains of
+// its own range and makes its copies, then, after the barrier, runs its
+// pairs; what it writes is read again by the same core but for the grains of
+// the cross pairs. A step whose drift calls for a rebuild of the list leaves
+// the region after the drift, and the pass runs after the rebuild (run()).
 // Within a block the pairs are first screened (touching or not) and the
 // touching ones compacted, so the contact law runs kLanes contacts at a time
 // (contact/lanes.hpp) in a loop without the unpredictable branch of the
 // screening. The build forbids FMA contraction (-ffp-contract=off), so a pair
-// evaluated in phase A, in phase B, in a lane or alone gives the same bits.
+// evaluated in a lane or alone gives the same bits. With one range there are
+// no cross pairs, and its pass is compiled without them (range_pass_with<false>:
+// no copies, no sink in the scatter), so one thread pays nothing for the others.
+// (docs/performance.md, "Two threads": one barrier per step since December 18,
+// 2026, the same bits as the two-barrier pass before it.)
 #pragma once
 
 #include <algorithm>
@@ -87,7 +93,7 @@ struct ForcePassInput {
 
 class ForcePass {
  public:
-  /// Thread ranges, cross pairs and their shares (see the header); after each
+  /// Thread ranges and cross pairs (see the header); after each
   /// rebuild of the list and when the thread count changes. `touching` (the
   /// contact table's flags, parallel to `pairs`; empty: unknown) weighs the
   /// ranges by the cost of their pairs.
@@ -97,7 +103,7 @@ class ForcePass {
   /// contact table; returns the stress (contact and kinetic parts) [Pa].
   Mat3 run(const ForcePassInput& in, Grains& grains, ContactTable& table);
   /// A step's drift and pass in one parallel region (more than one thread):
-  /// each thread drifts the grains of the ranges it runs in phase B (`drift`,
+  /// each thread drifts the grains of the ranges it runs (`drift`,
   /// which must write the positions x = H s of positions()); after one
   /// barrier every thread combines the flags, and unless the list must be
   /// rebuilt first (`stale_list`, or a grain `moved`), the pass runs as run()
@@ -125,39 +131,44 @@ class ForcePass {
 
  private:
   struct Context;
-  void phase_a(const Context& c, Index begin, Index end);
-  void phase_b(const Context& c, int t);
+  /// The copies the other ranges read while range t runs (pass_velocity_,
+  /// pass_omega_ of its grains, cross_history_ of its cross pairs).
+  void share_boundary(const Context& c, int t);
+  /// The shares of the cross pairs that reach range t's grains (a function of
+  /// its own: inlined into range_pass it slowed the single-range pass by 8 %).
+  [[gnu::noinline]] void incoming(const Context& c, int t, const Vec3* v, const Vec3* w);
+  void range_pass(const Context& c, int t);
+  template <bool kSeveral, class Velocities>
+  void range_pass_with(const Context& c, int t, const Velocities& vel);
   void refresh_images(const Mat3& h);
   void prepare(const ForcePassInput& in, Grains& grains, ContactTable& table);
-  /// Phase A, the barrier, phase B: the body of a pass on thread tid of nth.
-  void phases(const Context& c, int tid, int nth);
+  /// range_pass() of the ranges thread tid of nth runs (after share_boundary() of
+  /// every range and a barrier).
+  void ranges(const Context& c, int tid, int nth);
   [[nodiscard]] Mat3 stress(double volume) const;
 
-  struct CrossShare {
-    Vec3 force_on_i, torque_i, torque_j, branch;
-    std::uint8_t touching = 0;
-  };
   struct Screened {  // a touching pair of a block, after the screening
     Index pair;
-    Index cross;  // slot in cross_ when the pair is a cross pair, else -1
+    Index cross;  // 1: its second grain belongs to a later range, else 0
     Vec3 branch;
   };
   int threads_ = 1;
   Index grains_ = -1;
-  std::vector<Index> thread_grain_begin_;        // thread t owns [begin[t], begin[t+1])
-  std::vector<Index> pair_begin_by_grain_;       // CSR of pairs by first grain
-  std::vector<Index> cross_;                     // cross pairs, ascending
-  std::vector<Index> cross_begin_;               // per thread (owner of i), into cross_
-  std::vector<Index> incoming_;                  // slots of cross_, grouped by owner of j, ascending
-  std::vector<Index> incoming_begin_;            // per thread, into incoming_
-  std::vector<CrossShare> cross_share_;          // per slot of cross_
-  std::array<Vec3, kImageCount> image_;          // H n for n in [-2, 2]^3, this pass
-  std::vector<Vec3> position_;                   // x = H s, this pass
-  bool positions_fresh_ = false;                 // position_ set by the drift, for this pass
-  std::vector<std::vector<Screened>> screened_;  // per thread
-  std::vector<Mat3> block_stress_;               // per grain block, contact + kinetic parts
-  std::vector<std::uint16_t> contact_count_;     // touching contacts per grain, last pass
-  struct alignas(64) PaddedFlags {               // one cache line per thread
+  std::vector<Index> thread_grain_begin_;         // thread t owns [begin[t], begin[t+1])
+  std::vector<Index> pair_begin_by_grain_;        // CSR of pairs by first grain
+  std::vector<Index> cross_;                      // cross pairs, ascending
+  std::vector<Index> cross_begin_;                // per thread (owner of i), into cross_
+  std::vector<Index> incoming_;                   // slots of cross_, grouped by owner of j, ascending
+  std::vector<Index> incoming_begin_;             // per thread, into incoming_
+  std::vector<ContactHistory> cross_history_;     // per slot of cross_: before this pass
+  std::vector<Vec3> pass_velocity_, pass_omega_;  // v~, omega of the pass (more than one range)
+  std::array<Vec3, kImageCount> image_;           // H n for n in [-2, 2]^3, this pass
+  std::vector<Vec3> position_;                    // x = H s, this pass
+  bool positions_fresh_ = false;                  // position_ set by the drift, for this pass
+  std::vector<std::vector<Screened>> screened_;   // per thread
+  std::vector<Mat3> block_stress_;                // per grain block, contact + kinetic parts
+  std::vector<std::uint16_t> contact_count_;      // touching contacts per grain, last pass
+  struct alignas(64) PaddedFlags {                // one cache line per thread
     DriftFlags flags;
   };
   std::vector<PaddedFlags> drift_flags_;

@@ -241,9 +241,9 @@ RunReport Simulation::run(long steps, const RunObserver* observer) {
       for (Index k = 0; k < n; ++k) drift(k, max_disp2, bad, rebuild);
     } else {
       // 4-7 in one parallel region: each thread drifts the grains whose forces
-      // it then computes (force_pass.hpp, drift_and_run), one barrier between;
-      // the forces wait for the rebuild when the list is stale or a grain has
-      // moved far enough.
+      // it then computes (force_pass.hpp, drift_and_run), the step's one
+      // barrier between; the forces wait for the rebuild when the list is
+      // stale or a grain has moved far enough.
       const DriftFlags f = pass_.drift_and_run(
           pass_input(true), grains_, table_,
           [&](Index begin, Index end, DriftFlags& out) {

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "core/rng.hpp"
+#include "dynamics/contact_view.hpp"
 
 namespace packwave {
 
@@ -46,6 +47,14 @@ MixingOutcome dilate_and_mix(Simulation& sim, const MixingParams& params, const 
   sim.set_time_step(out.time_step);
   sim.compute_forces();  // forces of the dilated state (none, contacts are open)
   for (auto t : sim.contacts().touching) out.contacts_after_dilation += t;
+  // Total energy at the start and at every return: nothing dissipates, so its
+  // change is the integration error of the time step (mixing.hpp).
+  auto energy = [&] { return sim.kinetic_energy() + elastic_energy(sim); };
+  out.energy_start = energy();
+  auto finish = [&]() -> MixingOutcome {
+    out.energy_end = energy();
+    return out;
+  };
 
   // Mean square displacement from reduced-coordinate increments; the wrap of
   // a rebuild moves s by whole cell vectors, removed by rounding.
@@ -69,11 +78,11 @@ MixingOutcome dilate_and_mix(Simulation& sim, const MixingParams& params, const 
     if (r.status == RunStatus::NumericalTrouble) {
       out.status = r.status;
       out.message = r.message;
-      return out;
+      return finish();
     }
     if (out.msd >= params.msd_target) {
       out.reached = true;
-      return out;
+      return finish();
     }
     history.emplace_back(out.steps, out.msd);
     if (params.plateau_window > 0 && out.steps >= 2 * params.plateau_window) {
@@ -83,12 +92,12 @@ MixingOutcome dilate_and_mix(Simulation& sim, const MixingParams& params, const 
         if (s <= out.steps - params.plateau_window) earlier = m;
       if (earlier > 0.0 && out.msd < earlier * (1.0 + params.plateau_growth)) {
         out.plateau = true;
-        return out;
+        return finish();
       }
     }
-    if (progress && !progress(sim, out.msd)) return out;
+    if (progress && !progress(sim, out.msd)) return finish();
   }
-  return out;
+  return finish();
 }
 
 }  // namespace packwave

@@ -14,6 +14,9 @@
 // when the MSD grew by less than `plateau_growth` over the last
 // `plateau_window` steps; the outcome says which criterion ended it. The time step is set for the hardest
 // collision expected: Hertz impact at 4 times the r.m.s. relative speed.
+// Nothing dissipates, so the outcome's total energy at the start and the end
+// measures the integration error of that step (docs/model_choices.md, "Mixing
+// of procedure C": +1e-4 at the default, percents at twice the step).
 #pragma once
 
 #include <cstdint>
@@ -71,6 +74,10 @@ struct MixingOutcome {
   bool plateau = false;               ///< ended because the MSD levelled off
   long steps = 0;
   double time_step = 0.0;  ///< dt used for the mixing [s]
+  /// Total energy (kinetic + elastic) at the start and at the end [J]: the
+  /// collisions are elastic and nothing dissipates, so their relative change
+  /// measures the integration error of the time step.
+  double energy_start = 0.0, energy_end = 0.0;
   RunStatus status = RunStatus::Completed;
   std::string message;
 };

@@ -185,7 +185,9 @@ Json preparation_summary_json(const Simulation& sim, const PackingStats& s, cons
                        {"reached", out.mixing->reached},
                        {"plateau", out.mixing->plateau},
                        {"steps", out.mixing->steps},
-                       {"time_step", out.mixing->time_step}};
+                       {"time_step", out.mixing->time_step},
+                       {"energy_start", out.mixing->energy_start},
+                       {"energy_end", out.mixing->energy_end}};
   if (!out.equilibrium) j["failed_stage"] = out.failed_stage;
   return j;
 }

@@ -81,6 +81,13 @@ TEST(Procedures, DilationOpensEveryContactAndMixingKeepsTheVolume) {
   EXPECT_GT(m.msd, 0.0);
   EXPECT_EQ(sim.law().friction, 0.0);
   EXPECT_EQ(sim.law().damping_ratio, 0.0);
+  // Elastic frictionless collisions and no damping: the total energy is kept
+  // but for the integration error of the time step. Measured here (200 grains,
+  // 20 000 steps): a relative change of +1.1e-4 with the default dt_factor
+  // 0.15, +2.4e-3 with 0.3 (at 1000 grains over 40 000 steps: -1.1e-4 and
+  // +7.5e-3); the bound 1e-3 tells the two apart.
+  ASSERT_GT(m.energy_start, 0.0);
+  EXPECT_NEAR(m.energy_end / m.energy_start, 1.0, 1e-3);
 }
 
 TEST(Procedures, VibratedAssemblyIsDenseButPoorlyCoordinated) {
