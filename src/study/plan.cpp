@@ -201,15 +201,18 @@ fs::path stage_log(const StudySample& sample, SampleStage stage) {
 double expected_preparation_steps(const std::string& procedure, double grains, EndGame end_game) {
   // Measured (December 2026, seeds 1 and 3, this machine): A 386 600 steps at
   // 500 grains, 467 200 at 1000, 1 378 600 at 4000 (0.52-1.38 million over
-  // seeds 1-5, the issue 18 log); C after its A 220 000 (500), 450 000 (4000);
-  // B 171 400, 244 000; D 129 600-145 200 from 200 to 4000 grains.
+  // seeds 1-5, the issue 18 log); B 171 400, 244 000; D 129 600-145 200 from
+  // 200 to 4000 grains. C after its A, its mixing ending on a plateau of the
+  // MSD whose detection scatters: 272 000-472 000 at 500 grains (seeds 1-8,
+  // mean 376 000, December 18), 339 000-771 000 at 4000 (the paper study's
+  // seeds 1-5, mean 493 000).
   // With the minimising end game (the default since December 2026, a preload
   // of 10 P0): A 120 000-189 000 force evaluations at 4000 grains (seeds 1-5,
   // mean 157 000), 35 000-101 000 at 1000 (seeds 1, 2, 5), 31 600 at 500 (seed
   // 1), an evaluation about 1.2 steps in wall time (docs/performance.md, "The
   // preload").
   static const std::map<std::string, std::pair<double, double>> model{
-      {"A", {9.0e5, 0.45}}, {"C", {5.0e5, 0.34}}, {"B", {2.3e5, 0.17}}, {"D", {1.7e5, 0.05}}};
+      {"A", {9.0e5, 0.45}}, {"C", {4.9e5, 0.13}}, {"B", {2.3e5, 0.17}}, {"D", {1.7e5, 0.05}}};
   const std::pair<double, double> a_minimised{1.9e5, 0.77};
   const auto& [s4000, alpha] =
       procedure == "A" && end_game == EndGame::Minimise ? a_minimised : model.at(procedure);

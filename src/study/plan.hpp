@@ -80,7 +80,7 @@ struct StudyPlan {
 /// (C: after its A state), s_4000 (N / 4000)^alpha with the values measured on
 /// this project's machine (docs/performance.md, "Cost of a study"):
 /// A 9.0e5, 0.45 with the dynamical end game, 1.9e5, 0.77 with the minimiser
-/// (its force evaluations at 1.2 steps each); C 5.0e5, 0.34; B 2.3e5, 0.17;
+/// (its force evaluations at 1.2 steps each); C 4.9e5, 0.13; B 2.3e5, 0.17;
 /// D 1.7e5, 0.05.
 [[nodiscard]] double expected_preparation_steps(const std::string& procedure, double grains,
                                                 EndGame end_game = EndGame::Minimise);

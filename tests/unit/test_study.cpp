@@ -172,10 +172,10 @@ TEST(StudyPlan, ExpectedCostFollowsTheStepModel) {
   cfg.study.samples = 1;
   cfg.study.procedures = {"C"};
   // C counts its A, minimised (1.9e5) or by the dynamics (9.0e5).
-  EXPECT_NEAR(expected_core_seconds(cfg, rate), (5.0e5 + 1.9e5 + 1.6e4) * 4000 / rate + 3.0, 1e-9);
+  EXPECT_NEAR(expected_core_seconds(cfg, rate), (4.9e5 + 1.9e5 + 1.6e4) * 4000 / rate + 3.0, 1e-9);
   EXPECT_NEAR(expected_chain_seconds(cfg, rate), expected_core_seconds(cfg, rate), 1e-9);
   cfg.preparation.end_game = EndGame::Dynamics;
-  EXPECT_NEAR(expected_core_seconds(cfg, rate), (5.0e5 + 9.0e5 + 1.6e4) * 4000 / rate + 3.0, 1e-9);
+  EXPECT_NEAR(expected_core_seconds(cfg, rate), (4.9e5 + 9.0e5 + 1.6e4) * 4000 / rate + 3.0, 1e-9);
   cfg.study.procedures = {"D"};
   cfg.study.path = "oedometric";
   EXPECT_NEAR(expected_core_seconds(cfg, rate), (1.7e5 + 3.2e4) * 4000 / rate + 6.0, 1e-9);
