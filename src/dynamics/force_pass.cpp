@@ -25,13 +25,6 @@ constexpr Index kPrefetchGrains = 16384;
 // the pass over 8365 touching pairs, 21 % over 14 902 screened ones).
 constexpr std::int64_t kTouchingCost = 5;
 
-/// v_j - v_i + L r_ij: the one expression of the relative velocity (v: the
-/// grains' velocities of the pass, Velocities below).
-[[gnu::always_inline]] inline Vec3 relative_velocity(const Vec3* v, const NeighborPair& p, const Vec3& r,
-                                                     const Mat3& L, bool diagonal) {
-  return v[p.j] - v[p.i] + apply(L, diagonal, r);
-}
-
 /// r_ij = x_j - x_i + H n, with x = H s the Cartesian positions of the pass:
 /// the one expression of the branch vector in the force pass, so that
 /// pair_branch() gets the same bits.
@@ -62,13 +55,21 @@ struct CopiedVelocities {
   [[gnu::always_inline]] const Vec3& w(Index k) const { return omega[k]; }
 };
 
+/// v_j - v_i + L r_ij: the one expression of the relative velocity, from the
+/// velocities of the pass (`vel`, one of the two above).
+template <class Velocities>
+[[gnu::always_inline]] inline Vec3 relative_velocity(const Velocities& vel, const NeighborPair& p,
+                                                     const Vec3& r, const Mat3& L, bool diagonal) {
+  return vel.v(p.j) - vel.v(p.i) + apply(L, diagonal, r);
+}
+
 template <class Velocities>
 [[gnu::always_inline]] inline LawInput<double> pair_input(const Grains& g, const Velocities& vel,
                                                           const NeighborPair& p, const Vec3& r, const Mat3& L,
                                                           bool diagonal, const std::array<double, 2>& reduced,
                                                           const ContactHistory& h) {
   return {lanes_of(r),
-          lanes_of(Vec3(vel.v(p.j) - vel.v(p.i) + apply(L, diagonal, r))),
+          lanes_of(relative_velocity(vel, p, r, L, diagonal)),
           lanes_of(vel.w(p.i)),
           lanes_of(vel.w(p.j)),
           g.radius[p.i],
@@ -213,7 +214,7 @@ void ForcePass::incoming(const Context& c, int t, const Vec3* v, const Vec3* w) 
     if (!touching(r, g.radius[pr.i] + g.radius[pr.j])) continue;
     PairKinematics kin;
     kin.branch = r;
-    kin.relative_velocity = relative_velocity(v, pr, r, L, diagonal);
+    kin.relative_velocity = relative_velocity(CopiedVelocities{v, w}, pr, r, L, diagonal);
     kin.omega_i = w[pr.i];
     kin.omega_j = w[pr.j];
     kin.radius_i = g.radius[pr.i];
@@ -338,9 +339,10 @@ void ForcePass::range_pass_with(const Context& c, int t, const Velocities& vel) 
         ++n_cur;
         // j > i: never the grain in registers; a cross pair's j is a later
         // range's (its owner adds the share), and its contribution goes to a
-        // sink, so that the loop has no branch.
-        // One range has no cross pairs, and its loop no sink (measured: the
-        // sink's selects slowed the one-thread pass by 8 %).
+        // sink, so that the loop has no branch. One range has no cross pairs,
+        // and its loop no sink (the one-barrier pass without this split was
+        // 8-9 % slower on one thread, with it 3 % faster than the two-barrier
+        // pass before: docs/performance.md, "Two threads").
         const bool mine = !kSeveral || !s.cross;
         Vec3& f_j = mine ? g.force[pr.j] : sink_force;
         Vec3& t_j = mine ? g.torque[pr.j] : sink_torque;

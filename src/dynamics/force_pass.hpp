@@ -134,8 +134,8 @@ class ForcePass {
   /// The copies the other ranges read while range t runs (pass_velocity_,
   /// pass_omega_ of its grains, cross_history_ of its cross pairs).
   void share_boundary(const Context& c, int t);
-  /// The shares of the cross pairs that reach range t's grains (a function of
-  /// its own: inlined into range_pass it slowed the single-range pass by 8 %).
+  /// The shares of the cross pairs that reach range t's grains, from the
+  /// copies (v, w: velocities and spins of the pass); several ranges only.
   [[gnu::noinline]] void incoming(const Context& c, int t, const Vec3* v, const Vec3* w);
   void range_pass(const Context& c, int t);
   template <bool kSeveral, class Velocities>
