@@ -10,20 +10,12 @@
 namespace packwave {
 
 namespace {
-// Grains per block of the stress sum; fixed so that the sum does not depend on
-// the number of threads (thread ranges are whole blocks).
-constexpr Index kGrainBlock = 256;
 // Pairs ahead whose second grain's position the screening prefetches.
 constexpr Index kPrefetch = 16;
 // Below this many grains the grain data stays in a core's cache (L2) and the
 // prefetches only cost (5 % at 4000 grains); above, they save 15-40 %
 // (docs/performance.md, "Size").
 constexpr Index kPrefetchGrains = 16384;
-// Cost of a touching pair in a range's pass over a screened one, less one: the law's
-// inputs gathered into lanes, the law and the scatter of its results against
-// the screening alone (docs/performance.md, "Where the time goes": 59 % of
-// the pass over 8365 touching pairs, 21 % over 14 902 screened ones).
-constexpr std::int64_t kTouchingCost = 5;
 
 /// r_ij = x_j - x_i + H n, with x = H s the Cartesian positions of the pass:
 /// the one expression of the branch vector in the force pass, so that
@@ -96,91 +88,6 @@ struct ForcePass::Context {
   bool diagonal;
   Branches branch;
 };
-
-void ForcePass::partition(std::span<const NeighborPair> pairs, Index n, int threads,
-                          std::span<const std::uint8_t> touching) {
-  threads_ = threads < 1 ? 1 : threads;
-  grains_ = n;
-  const auto np = static_cast<Index>(pairs.size());
-  pair_begin_by_grain_.assign(static_cast<size_t>(n) + 1, 0);
-  for (const NeighborPair& p : pairs) ++pair_begin_by_grain_[p.i + 1];
-  for (Index k = 0; k < n; ++k) pair_begin_by_grain_[k + 1] += pair_begin_by_grain_[k];
-  const int nt = threads_;
-  const Index nblocks = (n + kGrainBlock - 1) / kGrainBlock;
-  if (nt == 1) {
-    thread_grain_begin_ = {0, n};
-  } else {
-    // The cost of a range's pass: its pairs, a touching one (the law, the
-    // gather and the scatter) kTouchingCost times a screened one.
-    const bool weighted = touching.size() == pairs.size();
-    auto cost = [&](Index p) -> std::int64_t { return 1 + (weighted && touching[p] ? kTouchingCost : 0); };
-    std::vector<std::int64_t> cost_before(static_cast<size_t>(n) + 1, 0);  // of the pairs of grains < k
-    for (Index p = 0; p < np; ++p) cost_before[pairs[p].i + 1] += cost(p);
-    for (Index k = 0; k < n; ++k) cost_before[k + 1] += cost_before[k];
-    // Thread ranges: whole grain blocks, each thread starting at the first
-    // block boundary past its share of the cost. A cross pair (below) is
-    // evaluated twice, by the owner of its first grain among its own pairs and
-    // by the owner of its second grain for that grain's share, so a first split
-    // at t W / T counts the incoming cross cost I_t of each range, and the
-    // ranges are then drawn again at t (W + I) / T - I_0 - ... - I_(t-1) (with
-    // two threads: (W + I) / 2, the second range the lighter in its own pairs).
-    // Any split gives the same bits.
-    const std::int64_t total = cost_before[static_cast<size_t>(n)];
-    auto split = [&](const std::vector<std::int64_t>& cross_before) {
-      thread_grain_begin_.assign(static_cast<size_t>(nt) + 1, n);
-      thread_grain_begin_[0] = 0;
-      Index b = 0;
-      const std::int64_t total_cross = cross_before[static_cast<size_t>(nt)];
-      for (int t = 1; t < nt; ++t) {
-        const std::int64_t target = (total + total_cross) * t / nt - cross_before[static_cast<size_t>(t)];
-        while (b < nblocks && cost_before[static_cast<size_t>(std::min(n, b * kGrainBlock))] < target) ++b;
-        thread_grain_begin_[t] = std::min(n, b * kGrainBlock);
-      }
-    };
-    auto count_cross = [&] {  // cumulative incoming cross cost of the ranges before each one
-      std::vector<std::int64_t> incoming(static_cast<size_t>(nt), 0);
-      for (int t = 0; t < nt; ++t) {
-        const Index g1 = thread_grain_begin_[t + 1];
-        for (Index p = pair_begin_by_grain_[thread_grain_begin_[t]]; p < pair_begin_by_grain_[g1]; ++p)
-          if (pairs[p].j >= g1) {
-            int u = t + 1;  // the owner of j
-            while (u + 1 < nt && thread_grain_begin_[u + 1] <= pairs[p].j) ++u;
-            incoming[static_cast<size_t>(u)] += cost(p);
-          }
-      }
-      std::vector<std::int64_t> before(static_cast<size_t>(nt) + 1, 0);
-      for (int t = 0; t < nt; ++t)
-        before[static_cast<size_t>(t) + 1] =
-            before[static_cast<size_t>(t)] + incoming[static_cast<size_t>(t)];
-      return before;
-    };
-    split(std::vector<std::int64_t>(static_cast<size_t>(nt) + 1, 0));
-    split(count_cross());
-  }
-
-  // Cross pairs (second grain owned by a later thread), by owner of the first
-  // grain; then, for each thread, the cross pairs that reach its grains.
-  cross_.clear();
-  cross_begin_.assign(static_cast<size_t>(nt) + 1, 0);
-  for (int t = 0; t < nt; ++t) {
-    const Index g1 = thread_grain_begin_[t + 1];
-    for (Index p = pair_begin_by_grain_[thread_grain_begin_[t]]; p < pair_begin_by_grain_[g1]; ++p)
-      if (pairs[p].j >= g1) cross_.push_back(p);
-    cross_begin_[t + 1] = static_cast<Index>(cross_.size());
-  }
-  incoming_.clear();
-  incoming_begin_.assign(static_cast<size_t>(nt) + 1, 0);
-  for (int t = 0; t < nt; ++t) {
-    for (Index c = 0; c < static_cast<Index>(cross_.size()); ++c) {
-      const Index j = pairs[cross_[c]].j;
-      if (j >= thread_grain_begin_[t] && j < thread_grain_begin_[t + 1]) incoming_.push_back(c);
-    }
-    incoming_begin_[t + 1] = static_cast<Index>(incoming_.size());
-  }
-  cross_history_.resize(cross_.size());
-  screened_.resize(static_cast<size_t>(nt));
-  block_stress_.resize(static_cast<size_t>(nblocks));
-}
 
 void ForcePass::share_boundary(const Context& c, int t) {
   // What the other threads read of this range while it runs its pairs: the

@@ -130,6 +130,9 @@ class ForcePass {
   [[nodiscard]] std::size_t memory_bytes() const;
 
  private:
+  // Grains per block of the stress sum; fixed so that the sum does not depend
+  // on the number of threads (thread ranges are whole blocks).
+  static constexpr Index kGrainBlock = 256;
   struct Context;
   /// The copies the other ranges read while range t runs (pass_velocity_,
   /// pass_omega_ of its grains, cross_history_ of its cross pairs).

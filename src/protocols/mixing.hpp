@@ -16,7 +16,7 @@
 // collision expected: Hertz impact at 4 times the r.m.s. relative speed.
 // Nothing dissipates, so the outcome's total energy at the start and the end
 // measures the integration error of that step (docs/model_choices.md, "Mixing
-// of procedure C": +1e-4 at the default, percents at twice the step).
+// of procedure C": +1e-4 at the default, +2e-3 to +8e-3 at twice the step).
 #pragma once
 
 #include <cstdint>
