@@ -102,8 +102,9 @@ void ForcePass::share_boundary(const Context& c, int t) {
     cross_history_[k] = c.table.history[cross_[k]];
 }
 
-void ForcePass::incoming(const Context& c, int t, const Vec3* v, const Vec3* w) {
+void ForcePass::incoming(const Context& c, int t) {
   const auto pairs = c.in.pairs;
+  const CopiedVelocities vel{pass_velocity_.data(), pass_omega_.data()};
   const HertzMindlinParams law = c.in.law;
   const Mat3 L = c.in.velocity_gradient;
   const double dt = c.in.dt;
@@ -121,9 +122,9 @@ void ForcePass::incoming(const Context& c, int t, const Vec3* v, const Vec3* w) 
     if (!touching(r, g.radius[pr.i] + g.radius[pr.j])) continue;
     PairKinematics kin;
     kin.branch = r;
-    kin.relative_velocity = relative_velocity(CopiedVelocities{v, w}, pr, r, L, diagonal);
-    kin.omega_i = w[pr.i];
-    kin.omega_j = w[pr.j];
+    kin.relative_velocity = relative_velocity(vel, pr, r, L, diagonal);
+    kin.omega_i = vel.w(pr.i);
+    kin.omega_j = vel.w(pr.j);
     kin.radius_i = g.radius[pr.i];
     kin.radius_j = g.radius[pr.j];
     kin.reduced_mass = reduced_mass(g.mass[pr.i], g.mass[pr.j]);
@@ -159,7 +160,7 @@ void ForcePass::range_pass_with(const Context& c, int t, const Velocities& vel) 
     g.torque[k].setZero();
     contact_count_[k] = 0;
   }
-  if constexpr (kSeveral) incoming(c, t, pass_velocity_.data(), pass_omega_.data());
+  if constexpr (kSeveral) incoming(c, t);
 
   std::vector<Screened>& list = screened_[t];
   const bool prefetch = g.size() > kPrefetchGrains;

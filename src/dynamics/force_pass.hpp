@@ -138,8 +138,8 @@ class ForcePass {
   /// pass_omega_ of its grains, cross_history_ of its cross pairs).
   void share_boundary(const Context& c, int t);
   /// The shares of the cross pairs that reach range t's grains, from the
-  /// copies (v, w: velocities and spins of the pass); several ranges only.
-  [[gnu::noinline]] void incoming(const Context& c, int t, const Vec3* v, const Vec3* w);
+  /// copies of share_boundary(); several ranges only.
+  void incoming(const Context& c, int t);
   void range_pass(const Context& c, int t);
   template <bool kSeveral, class Velocities>
   void range_pass_with(const Context& c, int t, const Velocities& vel);
