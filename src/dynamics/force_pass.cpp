@@ -26,44 +26,40 @@ struct Branches {
   const std::uint8_t* code;
   Mat3 h;
   [[gnu::always_inline]] Vec3 operator()(const NeighborPair& p, Index k) const {
-    const Vec3 d = x[p.j] - x[p.i];
+    return between(x[p.i], x[p.j], p, k);
+  }
+  /// The same from the two positions (one of them a ghost's, force_pass.hpp).
+  [[gnu::always_inline]] Vec3 between(const Vec3& xi, const Vec3& xj, const NeighborPair& p, Index k) const {
+    const Vec3 d = xj - xi;
     return code[k] != kNoImage ? Vec3(d + image[code[k]]) : Vec3(d + h * p.shift.as_vec());
   }
 };
 
-/// The law's input for a pair of the force pass: as law_input() of a
-/// PairKinematics, with R* and m* from the contact table instead of two divisions.
-/// The grains' velocities and spins of a pass: the grains' own (one range) or
-/// the copies of share_boundary() (several).
-struct OwnVelocities {
-  const Grains& g;
-  [[gnu::always_inline]] const Vec3& v(Index k) const { return g.velocity[k]; }
-  [[gnu::always_inline]] const Vec3& w(Index k) const { return g.omega[k]; }
-};
-struct CopiedVelocities {
-  const Vec3* velocity;
-  const Vec3* omega;
-  [[gnu::always_inline]] const Vec3& v(Index k) const { return velocity[k]; }
-  [[gnu::always_inline]] const Vec3& w(Index k) const { return omega[k]; }
-};
-
-/// v_j - v_i + L r_ij: the one expression of the relative velocity, from the
-/// velocities of the pass (`vel`, one of the two above).
-template <class Velocities>
-[[gnu::always_inline]] inline Vec3 relative_velocity(const Velocities& vel, const NeighborPair& p,
-                                                     const Vec3& r, const Mat3& L, bool diagonal) {
-  return vel.v(p.j) - vel.v(p.i) + apply(L, diagonal, r);
+/// v_j - v_i + L r_ij: the one expression of the relative velocity. Written per
+/// component: as an Eigen expression the compiler stored the diagonal product
+/// L r in two halves and read it back as one 16-byte load, which the store
+/// forwarding cannot serve; in the pass of several ranges that stall held a
+/// fifth of its samples (perf, December 18, 2026: docs/performance.md, "Two
+/// threads"). The same operations in the same order: the same bits.
+[[gnu::always_inline]] inline Vec3 relative_velocity(const Vec3& vi, const Vec3& vj, const Vec3& r,
+                                                     const Mat3& L, bool diagonal) {
+  const Vec3 lr = apply(L, diagonal, r);
+  return {(vj.x() - vi.x()) + lr.x(), (vj.y() - vi.y()) + lr.y(), (vj.z() - vi.z()) + lr.z()};
 }
 
-template <class Velocities>
-[[gnu::always_inline]] inline LawInput<double> pair_input(const Grains& g, const Velocities& vel,
-                                                          const NeighborPair& p, const Vec3& r, const Mat3& L,
+/// The law's input for a pair of the force pass: as law_input() of a
+/// PairKinematics, with R* and m* from the contact table instead of two
+/// divisions; the velocities and spins of the pass, each grain's own or, for a
+/// grain of another range, its ghost's.
+[[gnu::always_inline]] inline LawInput<double> pair_input(const Grains& g, const NeighborPair& p,
+                                                          const Vec3& vi, const Vec3& wi, const Vec3& vj,
+                                                          const Vec3& wj, const Vec3& r, const Mat3& L,
                                                           bool diagonal, const std::array<double, 2>& reduced,
                                                           const ContactHistory& h) {
   return {lanes_of(r),
-          lanes_of(relative_velocity(vel, p, r, L, diagonal)),
-          lanes_of(vel.w(p.i)),
-          lanes_of(vel.w(p.j)),
+          lanes_of(relative_velocity(vi, vj, r, L, diagonal)),
+          lanes_of(wi),
+          lanes_of(wj),
           g.radius[p.i],
           g.radius[p.j],
           reduced[0],
@@ -90,13 +86,16 @@ struct ForcePass::Context {
 };
 
 void ForcePass::share_boundary(const Context& c, int t) {
-  // What the other threads read of this range while it runs its pairs: the
-  // velocities and spins of the pass (the closing kick then overwrites the
-  // grains'), and the history of its cross pairs before this pass updates it.
+  // What the other ranges read of this one while they run their pairs: the
+  // ghosts of its grains of cross pairs (position, velocity and spin of the
+  // pass: the closing kick then overwrites the grains'), and the history of its
+  // cross pairs before this pass updates it; both contiguous, so that they
+  // cross to the other cores as whole lines and the grains' own arrays stay
+  // with this core (force_pass.hpp).
   const Grains& g = c.grains;
-  for (Index k = thread_grain_begin_[t]; k < thread_grain_begin_[t + 1]; ++k) {
-    pass_velocity_[k] = g.velocity[k];
-    pass_omega_[k] = g.omega[k];
+  for (Index s = ghost_begin_[t]; s < ghost_begin_[t + 1]; ++s) {
+    const Index k = ghost_grain_[s];
+    ghosts_[s] = {position_[k], g.velocity[k], g.omega[k]};
   }
   for (Index k = cross_begin_[t]; k < cross_begin_[t + 1]; ++k)
     cross_history_[k] = c.table.history[cross_[k]];
@@ -104,7 +103,6 @@ void ForcePass::share_boundary(const Context& c, int t) {
 
 void ForcePass::incoming(const Context& c, int t) {
   const auto pairs = c.in.pairs;
-  const CopiedVelocities vel{pass_velocity_.data(), pass_omega_.data()};
   const HertzMindlinParams law = c.in.law;
   const Mat3 L = c.in.velocity_gradient;
   const double dt = c.in.dt;
@@ -112,38 +110,52 @@ void ForcePass::incoming(const Context& c, int t) {
   Grains& g = c.grains;
   // The cross pairs that reach this thread's grains come first in pair order
   // (their first grain belongs to an earlier thread): evaluated here again, from
-  // the history before the pass (their owner updates the table), for the share
-  // of their second grain; the same bits as the owner's lane (header).
+  // the history before the pass (their owner updates the table) and the ghost
+  // of their first grain, for the share of their second grain. Screened, then
+  // kLanes at a time by the law of the owner's lanes (the same bits: header),
+  // added in pair order.
+  std::vector<Screened>& list = screened_[t];
+  list.resize(static_cast<size_t>(incoming_begin_[t + 1] - incoming_begin_[t]));
+  Index m = 0;
   for (Index q = incoming_begin_[t]; q < incoming_begin_[t + 1]; ++q) {
     const Index slot = incoming_[q];
-    const Index p = cross_[slot];
-    const NeighborPair& pr = pairs[p];
-    const Vec3 r = c.branch(pr, p);
-    if (!touching(r, g.radius[pr.i] + g.radius[pr.j])) continue;
-    PairKinematics kin;
-    kin.branch = r;
-    kin.relative_velocity = relative_velocity(vel, pr, r, L, diagonal);
-    kin.omega_i = vel.w(pr.i);
-    kin.omega_j = vel.w(pr.j);
-    kin.radius_i = g.radius[pr.i];
-    kin.radius_j = g.radius[pr.j];
-    kin.reduced_mass = reduced_mass(g.mass[pr.i], g.mass[pr.j]);
-    const ContactResult res = hertz_mindlin(law, kin, cross_history_[slot], dt);
-    g.force[pr.j] -= res.force_on_i;
-    g.torque[pr.j] += res.torque_j;
-    ++contact_count_[pr.j];
+    const NeighborPair& pr = pairs[cross_[slot]];
+    const Index ghost = ghost_of_[pr.i];
+    const Vec3 r = c.branch.between(ghosts_[ghost].x, position_[pr.j], pr, cross_[slot]);
+    list[m] = {slot, ghost, r};  // here `pair` holds the slot of cross_, `ghost` the first grain's
+    m += touching(r, g.radius[pr.i] + g.radius[pr.j]) ? 1 : 0;
+  }
+  for (Index e0 = 0; e0 < m; e0 += kLanes) {
+    const int lanes = static_cast<int>(std::min<Index>(kLanes, m - e0));
+    LawInput<Lanes> in;
+    for (int l = 0; l < kLanes; ++l) {
+      const Screened& s = list[e0 + std::min(l, lanes - 1)];  // spare lanes repeat the last pair
+      const Index p = cross_[s.pair];
+      const NeighborPair& pr = pairs[p];
+      const Ghost& gi = ghosts_[s.ghost];
+      set_lane(in, l,
+               pair_input(g, pr, gi.v, gi.w, g.velocity[pr.j], g.omega[pr.j], s.branch, L, diagonal,
+                          c.table.reduced[p], cross_history_[s.pair]));
+    }
+    const LawOutput<Lanes> res = hertz_mindlin_touching(law, in, dt);
+    for (int l = 0; l < lanes; ++l) {
+      const Index j = pairs[cross_[list[e0 + l].pair]].j;
+      g.force[j] -= Vec3(res.force_on_i.x[l], res.force_on_i.y[l], res.force_on_i.z[l]);
+      g.torque[j] += Vec3(res.torque_j.x[l], res.torque_j.y[l], res.torque_j.z[l]);
+      ++contact_count_[j];
+    }
   }
 }
 
 void ForcePass::range_pass(const Context& c, int t) {
   if (threads_ > 1)
-    range_pass_with<true>(c, t, CopiedVelocities{pass_velocity_.data(), pass_omega_.data()});
+    range_pass_with<true>(c, t);
   else
-    range_pass_with<false>(c, t, OwnVelocities{c.grains});
+    range_pass_with<false>(c, t);
 }
 
-template <bool kSeveral, class Velocities>
-void ForcePass::range_pass_with(const Context& c, int t, const Velocities& vel) {
+template <bool kSeveral>
+void ForcePass::range_pass_with(const Context& c, int t) {
   const auto pairs = c.in.pairs;
   const HertzMindlinParams law = c.in.law;  // a local copy: no aliasing with the outputs
   const Mat3 L = c.in.velocity_gradient;
@@ -153,8 +165,8 @@ void ForcePass::range_pass_with(const Context& c, int t, const Velocities& vel) 
   ContactTable& table = c.table;
   const Index g0 = thread_grain_begin_[t];
   const Index g1 = thread_grain_begin_[t + 1];
-  // One range: the grains' own velocities; several: the copies share_boundary()
-  // made before the barrier (the same values), which no closing kick changes.
+  // The grains' own velocities and spins (the closing kick comes after the
+  // pairs), but for the second grain of a cross pair: its ghost's.
   for (Index k = g0; k < g1; ++k) {
     g.force[k].setZero();
     g.torque[k].setZero();
@@ -179,19 +191,31 @@ void ForcePass::range_pass_with(const Context& c, int t, const Velocities& vel) 
       // the law and the scatter will read of this pair's second grain.
       if (prefetch) {
         if (p + kPrefetch < p1) __builtin_prefetch(&position_[pairs[p + kPrefetch].j]);
-        __builtin_prefetch(&vel.v(pr.j));
-        __builtin_prefetch(&vel.w(pr.j));
+        __builtin_prefetch(&g.velocity[pr.j]);
+        __builtin_prefetch(&g.omega[pr.j]);
         __builtin_prefetch(&g.force[pr.j], 1);
         __builtin_prefetch(&g.torque[pr.j], 1);
       }
-      const Vec3 r = c.branch(pr, p);
+      // A cross pair: its second grain belongs to a later range, and is read
+      // from its ghost (ghost_of_ is 0 for a grain that none has).
+      Index ghost = 0;
+      Vec3 r;
+      if constexpr (kSeveral) {
+        ghost = pr.j >= g1 ? ghost_of_[pr.j] : 0;
+        r = c.branch.between(position_[pr.i], ghost != 0 ? ghosts_[ghost].x : position_[pr.j], pr, p);
+      } else {
+        r = c.branch(pr, p);
+      }
       const bool touches = touching(r, g.radius[pr.i] + g.radius[pr.j]);
-      if (!touches && table.touching[p]) forget(table.history[p], table.normal_force[p]);
+      // One comparison, and one branch, on a contact that opened (touching
+      // before, 1 > 0 now; rare): written as `!touches && table.touching[p]`
+      // (or with `&`) the compiler branched on one of the two first, a coin
+      // toss in a packing, and which one changed with unrelated edits (a
+      // tenth of the pass's samples on it, December 18, 2026).
+      if (table.touching[p] > static_cast<std::uint8_t>(touches ? 1 : 0))
+        forget(table.history[p], table.normal_force[p]);
       table.touching[p] = touches ? 1 : 0;
-      if constexpr (kSeveral)
-        list[m] = {p, pr.j >= g1 ? 1 : 0, r};  // a cross pair: its second grain is a later range's
-      else
-        list[m] = {p, 0, r};
+      list[m] = {p, ghost, r};
       m += touches ? 1 : 0;
     }
     // The contact law on the touching pairs, kLanes at a time, then added to
@@ -229,9 +253,18 @@ void ForcePass::range_pass_with(const Context& c, int t, const Velocities& vel) 
       LawInput<Lanes> in;
       for (int l = 0; l < kLanes; ++l) {
         const Screened& s = list[e0 + std::min(l, lanes - 1)];  // spare lanes repeat the last pair
+        const NeighborPair& pr = pairs[s.pair];
+        const Vec3* vj = &g.velocity[pr.j];
+        const Vec3* wj = &g.omega[pr.j];
+        if constexpr (kSeveral) {
+          if (s.ghost != 0) {
+            vj = &ghosts_[s.ghost].v;
+            wj = &ghosts_[s.ghost].w;
+          }
+        }
         set_lane(in, l,
-                 pair_input(g, vel, pairs[s.pair], s.branch, L, diagonal, table.reduced[s.pair],
-                            table.history[s.pair]));
+                 pair_input(g, pr, g.velocity[pr.i], g.omega[pr.i], *vj, *wj, s.branch, L, diagonal,
+                            table.reduced[s.pair], table.history[s.pair]));
       }
       const LawOutput<Lanes> res = hertz_mindlin_touching(law, in, dt);
       Vec3T<Lanes> f_stress = res.force_on_i;  // spare lanes 0
@@ -251,7 +284,7 @@ void ForcePass::range_pass_with(const Context& c, int t, const Velocities& vel) 
         // and its loop no sink (the one-barrier pass without this split was
         // 8-9 % slower on one thread, with it 3 % faster than the two-barrier
         // pass before: docs/performance.md, "Two threads").
-        const bool mine = !kSeveral || !s.cross;
+        const bool mine = !kSeveral || s.ghost == 0;
         Vec3& f_j = mine ? g.force[pr.j] : sink_force;
         Vec3& t_j = mine ? g.torque[pr.j] : sink_torque;
         std::uint16_t& n_j = mine ? contact_count_[pr.j] : sink_count;
@@ -308,10 +341,6 @@ void ForcePass::prepare(const ForcePassInput& in, Grains& grains, ContactTable& 
     partition(in.pairs, n, threads_, table.touching);
   refresh_images(in.cell);  // the image table of this pass
   position_.resize(static_cast<size_t>(n));
-  if (threads_ > 1) {
-    pass_velocity_.resize(static_cast<size_t>(n));
-    pass_omega_.resize(static_cast<size_t>(n));
-  }
 }
 
 void ForcePass::ranges(const Context& c, int tid, int nth) {
@@ -348,11 +377,14 @@ Mat3 ForcePass::run(const ForcePassInput& in, Grains& grains, ContactTable& tabl
 #pragma omp parallel num_threads(threads_)
     {
       const int tid = omp_get_thread_num(), nth = omp_get_num_threads();
-      if (!fresh) {
-#pragma omp for schedule(static)
-        for (Index k = 0; k < n; ++k) position_[k] = apply(h, hdiag, grains.reduced[k]);
+      // Each range's positions by the thread that runs it (no grain's lines
+      // written by two cores), then its ghosts.
+      for (int t = tid; t < threads_; t += nth) {
+        if (!fresh)
+          for (Index k = thread_grain_begin_[t]; k < thread_grain_begin_[t + 1]; ++k)
+            position_[k] = apply(h, hdiag, grains.reduced[k]);
+        share_boundary(c, t);
       }
-      for (int t = tid; t < threads_; t += nth) share_boundary(c, t);
 #pragma omp barrier
       ranges(c, tid, nth);
     }
@@ -421,8 +453,8 @@ std::size_t ForcePass::memory_bytes() const {
   };
   std::size_t total = bytes(contact_count_) + bytes(thread_grain_begin_) + bytes(pair_begin_by_grain_) +
                       bytes(cross_) + bytes(cross_begin_) + bytes(incoming_) + bytes(incoming_begin_) +
-                      bytes(cross_history_) + bytes(pass_velocity_) + bytes(pass_omega_) + bytes(position_) +
-                      bytes(block_stress_);
+                      bytes(cross_history_) + bytes(ghosts_) + bytes(ghost_of_) + bytes(ghost_grain_) +
+                      bytes(ghost_begin_) + bytes(position_) + bytes(block_stress_);
   for (const auto& s : screened_) total += bytes(s);
   return total;
 }

@@ -16,9 +16,17 @@
 //     (it updates the pair's entry of the contact table and adds the force to
 //     the first grain only), and by the owner of its second grain, first of
 //     all its pairs (they are all earlier in pair order than its own), for that
-//     grain's share, from copies made before the barrier (share_boundary: the
-//     grains' velocities and spins of the pass, the pair's history before the
-//     pass), since the owner of the other grain overwrites both as it runs;
+//     grain's share, from copies made before the barrier (share_boundary), since
+//     the owner of the other grain overwrites them as it runs: the pair's
+//     history before the pass, and the "ghost" of the first grain;
+//   - a grain of a cross pair has a ghost, its position, velocity and spin of
+//     the pass, which its owner writes before the barrier into a contiguous
+//     block of its range; the other ranges read a grain of another range only
+//     from its ghost, and the grains' own arrays stay with their core. On this
+//     project's 2-core machine (AMD EPYC, a VM) two threads that write
+//     disjoint chunks of 512 B-8 KiB of one array ran 2-5 times slower than
+//     one, and a third of each half of a 4000-grain packing is in cross
+//     pairs (docs/performance.md, "Two threads": 1.37x one thread since);
 //   - the stress is summed per grain block, in pair order, and the blocks in
 //     block order, whatever the thread count.
 // In a time step the integrator's drift and the pass share one parallel
@@ -33,7 +41,7 @@
 // screening. The build forbids FMA contraction (-ffp-contract=off), so a pair
 // evaluated in a lane or alone gives the same bits. With one range there are
 // no cross pairs, and its pass is compiled without them (range_pass_with<false>:
-// no copies, no sink in the scatter), so one thread pays nothing for the others.
+// no ghosts, no sink in the scatter), so one thread pays nothing for the others.
 // (docs/performance.md, "Two threads": one barrier per step since December 18,
 // 2026, the same bits as the two-barrier pass before it.)
 #pragma once
@@ -134,15 +142,15 @@ class ForcePass {
   // on the number of threads (thread ranges are whole blocks).
   static constexpr Index kGrainBlock = 256;
   struct Context;
-  /// The copies the other ranges read while range t runs (pass_velocity_,
-  /// pass_omega_ of its grains, cross_history_ of its cross pairs).
+  /// The copies the other ranges read while range t runs (the ghosts of its
+  /// grains of cross pairs, cross_history_ of its cross pairs).
   void share_boundary(const Context& c, int t);
   /// The shares of the cross pairs that reach range t's grains, from the
   /// copies of share_boundary(); several ranges only.
   void incoming(const Context& c, int t);
   void range_pass(const Context& c, int t);
-  template <bool kSeveral, class Velocities>
-  void range_pass_with(const Context& c, int t, const Velocities& vel);
+  template <bool kSeveral>
+  void range_pass_with(const Context& c, int t);
   void refresh_images(const Mat3& h);
   void prepare(const ForcePassInput& in, Grains& grains, ContactTable& table);
   /// range_pass() of the ranges thread tid of nth runs (after share_boundary() of
@@ -152,26 +160,32 @@ class ForcePass {
 
   struct Screened {  // a touching pair of a block, after the screening
     Index pair;
-    Index cross;  // 1: its second grain belongs to a later range, else 0
+    Index ghost;  // the ghost of its second grain when that belongs to a later range, else 0
     Vec3 branch;
+  };
+  struct Ghost {   // a grain of a cross pair as the other ranges read it
+    Vec3 x, v, w;  // position, velocity v~ and spin of the pass
   };
   int threads_ = 1;
   Index grains_ = -1;
-  std::vector<Index> thread_grain_begin_;         // thread t owns [begin[t], begin[t+1])
-  std::vector<Index> pair_begin_by_grain_;        // CSR of pairs by first grain
-  std::vector<Index> cross_;                      // cross pairs, ascending
-  std::vector<Index> cross_begin_;                // per thread (owner of i), into cross_
-  std::vector<Index> incoming_;                   // slots of cross_, grouped by owner of j, ascending
-  std::vector<Index> incoming_begin_;             // per thread, into incoming_
-  std::vector<ContactHistory> cross_history_;     // per slot of cross_: before this pass
-  std::vector<Vec3> pass_velocity_, pass_omega_;  // v~, omega of the pass (more than one range)
-  std::array<Vec3, kImageCount> image_;           // H n for n in [-2, 2]^3, this pass
-  std::vector<Vec3> position_;                    // x = H s, this pass
-  bool positions_fresh_ = false;                  // position_ set by the drift, for this pass
-  std::vector<std::vector<Screened>> screened_;   // per thread
-  std::vector<Mat3> block_stress_;                // per grain block, contact + kinetic parts
-  std::vector<std::uint16_t> contact_count_;      // touching contacts per grain, last pass
-  struct alignas(64) PaddedFlags {                // one cache line per thread
+  std::vector<Index> thread_grain_begin_;        // thread t owns [begin[t], begin[t+1])
+  std::vector<Index> pair_begin_by_grain_;       // CSR of pairs by first grain
+  std::vector<Index> cross_;                     // cross pairs, ascending
+  std::vector<Index> cross_begin_;               // per thread (owner of i), into cross_
+  std::vector<Index> incoming_;                  // slots of cross_, grouped by owner of j, ascending
+  std::vector<Index> incoming_begin_;            // per thread, into incoming_
+  std::vector<ContactHistory> cross_history_;    // per slot of cross_: before this pass
+  std::vector<Ghost> ghosts_;                    // per slot (slot 0 unused), this pass
+  std::vector<Index> ghost_of_;                  // per grain: its ghost's slot, 0 if none
+  std::vector<Index> ghost_grain_;               // per slot: the grain
+  std::vector<Index> ghost_begin_;               // per range, into the slots (contiguous by range)
+  std::array<Vec3, kImageCount> image_;          // H n for n in [-2, 2]^3, this pass
+  std::vector<Vec3> position_;                   // x = H s, this pass
+  bool positions_fresh_ = false;                 // position_ set by the drift, for this pass
+  std::vector<std::vector<Screened>> screened_;  // per thread
+  std::vector<Mat3> block_stress_;               // per grain block, contact + kinetic parts
+  std::vector<std::uint16_t> contact_count_;     // touching contacts per grain, last pass
+  struct alignas(64) PaddedFlags {               // one cache line per thread
     DriftFlags flags;
   };
   std::vector<PaddedFlags> drift_flags_;

@@ -247,7 +247,11 @@ RunReport Simulation::run(long steps, const RunObserver* observer) {
       const DriftFlags f = pass_.drift_and_run(
           pass_input(true), grains_, table_,
           [&](Index begin, Index end, DriftFlags& out) {
-            for (Index k = begin; k < end; ++k) drift(k, out.max_displacement2, out.nonfinite, out.moved);
+            // Local flags: through `out` (a reference the compiler cannot
+            // keep in registers) the loop stored them at every grain.
+            DriftFlags f;
+            for (Index k = begin; k < end; ++k) drift(k, f.max_displacement2, f.nonfinite, f.moved);
+            out.combine(f);
           },
           list_stale, stress_);
       max_disp2 = f.max_displacement2;
