@@ -99,6 +99,31 @@ TEST(Simulation, SameBitsForAnyThreadCount) {
   EXPECT_EQ(std::memcmp(one.stress().data(), two.stress().data(), sizeof(Mat3)), 0);
 }
 
+TEST(Simulation, SameBitsWithMiddleRanges) {
+  // 1200 grains are five blocks of the force pass (kGrainBlock 256): with 3 or 4
+  // ranges, a middle range has cross pairs both ways, so its grains' ghosts
+  // are read by the ranges before it (as second grains) and after it (as first
+  // grains, the incoming pairs); the bits must still be those of one thread.
+  auto packing = [](int threads) {
+    return test::dense_random(kGlass, test::law_of(kGlass, 0.3, 0.98), 1200, 0.62, 23, 1e-2, 50.0,
+                              test::sheared_shape(), threads);
+  };
+  Simulation one = packing(1);
+  one.run(150);
+  for (const int threads : {3, 4}) {
+    Simulation many = packing(threads);
+    many.run(150);
+    const auto& a = one.grains();
+    const auto& b = many.grains();
+    ASSERT_EQ(a.size(), b.size());
+    EXPECT_EQ(std::memcmp(a.reduced.data(), b.reduced.data(), a.reduced.size() * sizeof(Vec3)), 0) << threads;
+    EXPECT_EQ(std::memcmp(a.velocity.data(), b.velocity.data(), a.velocity.size() * sizeof(Vec3)), 0)
+        << threads;
+    EXPECT_EQ(std::memcmp(a.omega.data(), b.omega.data(), a.omega.size() * sizeof(Vec3)), 0) << threads;
+    EXPECT_EQ(std::memcmp(one.stress().data(), many.stress().data(), sizeof(Mat3)), 0) << threads;
+  }
+}
+
 TEST(Simulation, AutoThreadsFollowTheGrainCount) {
   // One thread per 2000 grains, at least one, at most what OpenMP offers; a
   // simulation asked for 0 threads takes that count, and its bits are those of
