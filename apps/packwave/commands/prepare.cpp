@@ -111,7 +111,13 @@ struct PrepareCommand : Command {
     }
     Simulation sim = loaded ? std::move(*loaded) : make_gas_simulation(cfg, assembly_friction(plan));
     sim.set_threads(threads);
-    if (threads == 0) sim.set_threads(measured_auto_threads(sim));  // auto: measured on the start
+    // auto: measured on the start when that is a packing (--from, --resume);
+    // from the gas, the grain count's (set_threads(0)): the dilute gas of step 0
+    // is not the run, whose steps (or the minimiser's evaluations) are on a
+    // denser and denser packing. At 4000 grains the trial on the gas kept one
+    // thread for procedure A, whose preparation two threads run 1.32x faster,
+    // and D 1.44x (docs/performance.md, "Two threads", December 18, 2026).
+    if (threads == 0 && loaded) sim.set_threads(measured_auto_threads(sim));
 
     const EquilibriumTolerances& tol = plan.settings.compression.tolerances;
     Progress progress(common.json);
