@@ -96,25 +96,29 @@ void ForcePass::partition(std::span<const NeighborPair> pairs, Index n, int thre
     incoming_begin_[t + 1] = static_cast<Index>(incoming_.size());
   }
   cross_history_.resize(cross_.size());
-  // Ghosts: a slot for each grain of a cross pair (read by another range),
-  // contiguous by range, in grain order; slot 0 is no grain's.
-  std::vector<std::uint8_t> shared(static_cast<size_t>(n), 0);
-  for (const Index p : cross_) shared[pairs[p].i] = shared[pairs[p].j] = 1;
-  ghost_of_.assign(static_cast<size_t>(n), 0);
-  ghost_grain_.assign(1, -1);
-  ghost_begin_.assign(static_cast<size_t>(nt) + 1, 1);
-  for (int t = 0; t < nt; ++t) {
-    ghost_begin_[t] = static_cast<Index>(ghost_grain_.size());
-    for (Index k = thread_grain_begin_[t]; k < thread_grain_begin_[t + 1]; ++k)
-      if (shared[k]) {
-        ghost_of_[k] = static_cast<Index>(ghost_grain_.size());
-        ghost_grain_.push_back(k);
-      }
-  }
-  ghost_begin_[nt] = static_cast<Index>(ghost_grain_.size());
-  ghosts_.resize(ghost_grain_.size());
   screened_.resize(static_cast<size_t>(nt));
   block_stress_.resize(static_cast<size_t>(nblocks));
+  // Ghosts: a slot for each grain of a cross pair (read by another range),
+  // contiguous by range, in grain order; slot 0 is no grain's. One range has
+  // no cross pairs, and its pass reads no ghost.
+  ghost_grain_.assign(1, -1);
+  ghost_begin_.assign(static_cast<size_t>(nt) + 1, 1);
+  ghost_of_.clear();
+  if (nt > 1) {
+    std::vector<std::uint8_t> shared(static_cast<size_t>(n), 0);
+    for (const Index p : cross_) shared[pairs[p].i] = shared[pairs[p].j] = 1;
+    ghost_of_.assign(static_cast<size_t>(n), 0);
+    for (int t = 0; t < nt; ++t) {
+      ghost_begin_[t] = static_cast<Index>(ghost_grain_.size());
+      for (Index k = thread_grain_begin_[t]; k < thread_grain_begin_[t + 1]; ++k)
+        if (shared[k]) {
+          ghost_of_[k] = static_cast<Index>(ghost_grain_.size());
+          ghost_grain_.push_back(k);
+        }
+    }
+    ghost_begin_[nt] = static_cast<Index>(ghost_grain_.size());
+  }
+  ghosts_.resize(ghost_grain_.size());
 }
 
 }  // namespace packwave
