@@ -8,7 +8,6 @@
 #include <fmt/format.h>
 #include <CLI/CLI.hpp>
 
-#include <malloc.h>
 #include <sys/prctl.h>
 #include <unistd.h>
 
@@ -45,21 +44,9 @@ void die_with_parent() {
   if (std::to_string(::getppid()) != parent) std::_Exit(1);  // the parent is gone already
 }
 
-/// Freed memory stays with the process, for its next allocations: the
-/// stiffness solve of each point of a path allocates and frees a few hundred
-/// MB (CHOLMOD's factor, OpenBLAS's buffers), which glibc otherwise maps
-/// afresh each time (mmap above 32 MiB) and the kernel faults in page by page:
-/// on this project's VM those faults were a third of a 4000-grain solve's time
-/// (docs/performance.md, "Stiffness solve"). The peak memory is unchanged.
-void keep_freed_memory() {
-  mallopt(M_MMAP_MAX, 0);
-  mallopt(M_TRIM_THRESHOLD, 1 << 30);
-}
-
 int main(int argc, char** argv) {
   using namespace packwave;
   die_with_parent();
-  keep_freed_memory();
   CLI::App app{
       "packwave: model granular packings prepared like laboratory ones, and the sound "
       "speeds they carry\n(Agnolin, Roux, Massaad, Jia, Mills, Powders & Grains 2005)"};

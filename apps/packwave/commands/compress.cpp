@@ -91,6 +91,7 @@ struct CompressCommand : Command {
   }
 
   int run(const Common& common) override {
+    keep_freed_memory();  // a stiffness solve per point (command.hpp)
     check_options();
     const Config cfg = load_common(common);
     const int threads = static_cast<int>(cfg.run.threads);

@@ -87,6 +87,7 @@ struct PulseCommand : Command {
   }
 
   int run(const Common& common) override {
+    keep_freed_memory();  // a stiffness solve per point (command.hpp)
     const Config cfg = load_common(common);
     PulseParams p = cfg.pulse;
     p.axis = axis[0] - 'x';
