@@ -49,7 +49,7 @@ struct ModuliCommand : Command {
   }
 
   int run(const Common& common) override {
-    keep_freed_memory();  // a stiffness solve per point (command.hpp)
+    keep_freed_memory();  // its stiffness solves (command.hpp)
     Config cfg = load_common(common);
     if (no_geometric) cfg.elasticity.stiffness.geometric = false;
     if (no_tangential) cfg.elasticity.stiffness.tangential = false;
