@@ -257,6 +257,45 @@ template <class T>
   return out;
 }
 
+/// The law when only the elastic normal force is left: mu = 0, and no damping
+/// force, either because zeta = 0 (the elastic gas of procedure C's mixing:
+/// protocols/mixing.hpp) or because the contact is at rest (relative velocity
+/// and both spins zero, as in an energy minimiser's evaluations:
+/// protocols/enthalpy_minimiser.hpp). What is left of hertz_mindlin_touching
+/// once its zero terms are dropped, in the same operations: Coulomb's bound
+/// mu F_N^e = 0 cuts F_T to a zero, and alpha_N v_N is a zero, so F_T = 0 and
+/// F_N = max(0, F_N^e). The same values; at rest and without a carried F_T the
+/// same bits; otherwise a zero of F_T, and of what is made from it, may differ
+/// in sign, which no sum that starts from +0 keeps (x + (-0) = x, +0 + (-0) =
+/// +0): the force pass's forces, torques and stress are the same bits
+/// (tests/unit/test_hertz_mindlin.cpp, "ElasticLawGivesTheValuesOfTheLaw").
+/// Reads only the branch, the radii and R* of `k`: the pass gathers nothing
+/// else for it (dynamics/force_pass.cpp).
+template <class T>
+[[nodiscard, gnu::always_inline]] inline LawOutput<T> hertz_mindlin_elastic(const HertzMindlinParams& law,
+                                                                            const LawInput<T>& k) {
+  using Mask = decltype(T{} < T{});
+  const T zero = T{} * 0.0;
+  const Vec3T<T> zero3{zero, zero, zero};
+  const GeometryT<T> geo = geometry_of(law, k.branch, k.radius_i, k.radius_j);
+  const T h = geo.overlap;
+  const T kn = law.plane_strain_modulus * lane_sqrt(k.reduced_radius * h);
+  const T fne = (2.0 / 3.0) * kn * h;
+  const T fn = select(0.0 < fne, fne, zero);
+  LawOutput<T> out;
+  out.force_on_i = zero3 - fn * geo.normal;  // F_T - F_N n with F_T = +0
+  const Vec3T<T> nxft = cross(geo.normal, zero3);
+  out.torque_i = geo.lever_i * nxft;
+  out.torque_j = geo.lever_j * nxft;
+  out.tangential_force = zero3;
+  out.tangential_stiffness = law.tangential_ratio() * kn;
+  out.overlap = h;
+  out.normal_elastic = fne;
+  out.normal_total = fn;
+  out.sliding = Mask{};
+  return out;
+}
+
 [[gnu::always_inline]] inline Vec3T<double> lanes_of(const Vec3& v) { return {v.x(), v.y(), v.z()}; }
 [[gnu::always_inline]] inline Vec3 vec_of(const Vec3T<double>& v) { return {v.x, v.y, v.z}; }
 

@@ -68,6 +68,19 @@ struct Branches {
           h.tangential_stiffness};
 }
 
+/// What hertz_mindlin_elastic reads of a pair, into lane l: the branch, the
+/// radii, R*.
+[[gnu::always_inline]] inline void set_geometry_lane(LawInput<Lanes>& in, int l, const Grains& g,
+                                                     const NeighborPair& p, const Vec3& r,
+                                                     const std::array<double, 2>& reduced) {
+  in.branch.x[l] = r.x();
+  in.branch.y[l] = r.y();
+  in.branch.z[l] = r.z();
+  in.radius_i[l] = g.radius[p.i];
+  in.radius_j[l] = g.radius[p.j];
+  in.reduced_radius[l] = reduced[0];
+}
+
 /// A contact that opened: it forgets its history and its normal force.
 [[gnu::always_inline]] inline void forget(ContactHistory& history, double& normal_force) {
   history = ContactHistory{};
@@ -101,6 +114,7 @@ void ForcePass::share_boundary(const Context& c, int t) {
     cross_history_[k] = c.table.history[cross_[k]];
 }
 
+template <bool kElastic>
 void ForcePass::incoming(const Context& c, int t) {
   const auto pairs = c.in.pairs;
   const HertzMindlinParams law = c.in.law;
@@ -132,12 +146,17 @@ void ForcePass::incoming(const Context& c, int t) {
       const Screened& s = list[e0 + std::min(l, lanes - 1)];  // spare lanes repeat the last pair
       const Index p = cross_[s.pair];
       const NeighborPair& pr = pairs[p];
-      const Ghost& gi = ghosts_[s.ghost];
-      set_lane(in, l,
-               pair_input(g, pr, gi.v, gi.w, g.velocity[pr.j], g.omega[pr.j], s.branch, L, diagonal,
-                          c.table.reduced[p], cross_history_[s.pair]));
+      if constexpr (kElastic) {
+        set_geometry_lane(in, l, g, pr, s.branch, c.table.reduced[p]);
+      } else {
+        const Ghost& gi = ghosts_[s.ghost];
+        set_lane(in, l,
+                 pair_input(g, pr, gi.v, gi.w, g.velocity[pr.j], g.omega[pr.j], s.branch, L, diagonal,
+                            c.table.reduced[p], cross_history_[s.pair]));
+      }
     }
-    const LawOutput<Lanes> res = hertz_mindlin_touching(law, in, dt);
+    const LawOutput<Lanes> res =
+        kElastic ? hertz_mindlin_elastic(law, in) : hertz_mindlin_touching(law, in, dt);
     for (int l = 0; l < lanes; ++l) {
       const Index j = pairs[cross_[list[e0 + l].pair]].j;
       g.force[j] -= Vec3(res.force_on_i.x[l], res.force_on_i.y[l], res.force_on_i.z[l]);
@@ -148,13 +167,23 @@ void ForcePass::incoming(const Context& c, int t) {
 }
 
 void ForcePass::range_pass(const Context& c, int t) {
-  if (threads_ > 1)
-    range_pass_with<true>(c, t);
-  else
-    range_pass_with<false>(c, t);
+  // Only the elastic normal force is left (hertz_mindlin.hpp,
+  // hertz_mindlin_elastic): the short law, without the velocities.
+  const bool elastic = c.in.law.friction == 0.0 && (c.in.law.damping_ratio == 0.0 || c.in.at_rest);
+  if (threads_ > 1) {
+    if (elastic)
+      range_pass_with<true, true>(c, t);
+    else
+      range_pass_with<true, false>(c, t);
+  } else {
+    if (elastic)
+      range_pass_with<false, true>(c, t);
+    else
+      range_pass_with<false, false>(c, t);
+  }
 }
 
-template <bool kSeveral>
+template <bool kSeveral, bool kElastic>
 void ForcePass::range_pass_with(const Context& c, int t) {
   const auto pairs = c.in.pairs;
   const HertzMindlinParams law = c.in.law;  // a local copy: no aliasing with the outputs
@@ -172,7 +201,7 @@ void ForcePass::range_pass_with(const Context& c, int t) {
     g.torque[k].setZero();
     contact_count_[k] = 0;
   }
-  if constexpr (kSeveral) incoming(c, t);
+  if constexpr (kSeveral) incoming<kElastic>(c, t);
 
   std::vector<Screened>& list = screened_[t];
   const bool prefetch = g.size() > kPrefetchGrains;
@@ -254,6 +283,10 @@ void ForcePass::range_pass_with(const Context& c, int t) {
       for (int l = 0; l < kLanes; ++l) {
         const Screened& s = list[e0 + std::min(l, lanes - 1)];  // spare lanes repeat the last pair
         const NeighborPair& pr = pairs[s.pair];
+        if constexpr (kElastic) {
+          set_geometry_lane(in, l, g, pr, s.branch, table.reduced[s.pair]);
+          continue;
+        }
         const Vec3* vj = &g.velocity[pr.j];
         const Vec3* wj = &g.omega[pr.j];
         if constexpr (kSeveral) {
@@ -266,7 +299,8 @@ void ForcePass::range_pass_with(const Context& c, int t) {
                  pair_input(g, pr, g.velocity[pr.i], g.omega[pr.i], *vj, *wj, s.branch, L, diagonal,
                             table.reduced[s.pair], table.history[s.pair]));
       }
-      const LawOutput<Lanes> res = hertz_mindlin_touching(law, in, dt);
+      const LawOutput<Lanes> res =
+          kElastic ? hertz_mindlin_elastic(law, in) : hertz_mindlin_touching(law, in, dt);
       Vec3T<Lanes> f_stress = res.force_on_i;  // spare lanes 0
       for (int l = 0; l < kLanes; ++l)
         if (l >= lanes) f_stress.x[l] = f_stress.y[l] = f_stress.z[l] = 0.0;

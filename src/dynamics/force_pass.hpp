@@ -97,6 +97,13 @@ struct ForcePassInput {
   const double* grain_kick_factor = nullptr;
   const double* inverse_mass = nullptr;
   const double* inverse_inertia = nullptr;
+  /// Every grain at rest (velocity, spin and L zero), as in an energy
+  /// minimiser's evaluations: with mu = 0 the law has no damping force to
+  /// compute, and the pass runs hertz_mindlin_elastic (the same forces) without
+  /// gathering velocities, as it does whenever mu = 0 and zeta = 0 (procedure
+  /// C's mixing). Simulation::evaluate_forces sets it (docs/performance.md, "The
+  /// elastic law").
+  bool at_rest = false;
 };
 
 class ForcePass {
@@ -147,9 +154,10 @@ class ForcePass {
   void share_boundary(const Context& c, int t);
   /// The shares of the cross pairs that reach range t's grains, from the
   /// copies of share_boundary(); several ranges only.
+  template <bool kElastic>
   void incoming(const Context& c, int t);
   void range_pass(const Context& c, int t);
-  template <bool kSeveral>
+  template <bool kSeveral, bool kElastic>
   void range_pass_with(const Context& c, int t);
   void refresh_images(const Mat3& h);
   void prepare(const ForcePassInput& in, Grains& grains, ContactTable& table);

@@ -127,7 +127,13 @@ void Simulation::compute_forces() { force_pass(false); }
 void Simulation::evaluate_forces() {
   if (list_.needs_rebuild(cell_, grains_.reduced)) rebuild_neighbors();
   pass_.mark_positions_fresh(false);
-  force_pass(false);
+  ForcePassInput in = pass_input(false);
+  // A minimiser's evaluation is at rest: with mu = 0, the pass's short law
+  // (force_pass.hpp, ForcePassInput::at_rest; the same forces).
+  in.at_rest = law_.friction == 0.0 && velocity_gradient_.isZero(0.0);
+  for (Index k = 0; k < grains_.size() && in.at_rest; ++k)
+    in.at_rest = grains_.velocity[k].isZero(0.0) && grains_.omega[k].isZero(0.0);
+  stress_ = pass_.run(in, grains_, table_);
 }
 
 void Simulation::come_to_rest() {

@@ -285,6 +285,84 @@ TEST(HertzMindlin, LanesGiveTheBitsOfTheScalarLaw) {
   }
 }
 
+TEST(HertzMindlin, ElasticLawGivesTheValuesOfTheLaw) {
+  // Where only the elastic normal force is left (mu = 0, and zeta = 0 or the
+  // contact at rest), the force pass runs hertz_mindlin_elastic instead of the
+  // full law. It must give the full law's values (==) for every output the
+  // pass keeps, in lanes and alone: for an energy minimiser's contacts (at
+  // rest, normal damping on), for the elastic gas of procedure C's mixing
+  // (moving and spinning, zeta = 0), with and without a tangential force
+  // carried from an earlier frictional step (cut to a zero by mu = 0). At rest
+  // without a carried force, the same bits (memcmp): elsewhere the sign of a
+  // zero may differ (hertz_mindlin.hpp).
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  auto vec = [&](double s) { return Vec3(s * u(rng), s * u(rng), s * u(rng)); };
+  struct Case {
+    double zeta;
+    bool moving, carried;
+  };
+  for (const Case cs : {Case{0.98, false, false}, Case{0.98, false, true}, Case{0.0, false, false},
+                        Case{0.0, true, false}, Case{0.0, true, true}}) {
+    const auto law = test::law_of(kGlass, 0.0, cs.zeta);
+    std::vector<LawInput<double>> ks;
+    for (int c = 0; c < 64; ++c) {
+      PairKinematics k;
+      // Overlaps from 1e-9 to 1e-6 m, and one contact barely touching.
+      const double h = c == 3 ? 1e-15 : std::pow(10.0, -9.0 + 3.0 * (u(rng) + 1.0) / 2.0);
+      k.radius_i = kR * (1.0 + 0.2 * u(rng));
+      k.radius_j = kR * (1.0 + 0.2 * u(rng));
+      // Some branches along an axis: normals with zero components.
+      const Vec3 dir = c % 8 == 1 ? Vec3(0, 0, -1) : vec(1.0).normalized();
+      k.branch = (k.radius_i + k.radius_j - h) * dir;
+      if (!touching(k.branch, k.radius_i + k.radius_j)) continue;  // the pass's domain
+      k.relative_velocity = cs.moving ? vec(1.0) : Vec3::Zero();
+      k.omega_i = cs.moving ? vec(1e3) : Vec3::Zero();
+      k.omega_j = cs.moving ? vec(1e3) : Vec3::Zero();
+      k.reduced_mass = 0.5 * kGlass.sphere_mass(kR);
+      ContactHistory hist;
+      if (c % 4 != 0) hist.tangential_stiffness = law.tangential_ratio() * 1e5 * (1.0 + u(rng) * 0.5);
+      if (cs.carried && c % 4 != 0) hist.tangential_force = 1e-4 * vec(1.0);
+      ks.push_back(law_input(k, hist));
+    }
+    ASSERT_GE(ks.size(), size_t(60));
+    const double dt = 1e-7;
+    auto outputs = [](const LawOutput<double>& o) {
+      return std::vector<double>{
+          o.force_on_i.x,         o.force_on_i.y,       o.force_on_i.z,       o.torque_i.x,
+          o.torque_i.y,           o.torque_i.z,         o.torque_j.x,         o.torque_j.y,
+          o.torque_j.z,           o.tangential_force.x, o.tangential_force.y, o.tangential_force.z,
+          o.tangential_stiffness, o.normal_total,       o.normal_elastic,     o.overlap};
+    };
+    const bool bits = !cs.moving && !cs.carried;
+    for (size_t base = 0; base + kLanes <= ks.size(); base += kLanes) {
+      LawInput<Lanes> in{};
+      for (int l = 0; l < kLanes; ++l) set_lane(in, l, ks[base + l]);
+      const LawOutput<Lanes> lanes = hertz_mindlin_elastic(law, in);
+      for (int l = 0; l < kLanes; ++l) {
+        LawOutput<double> lane;
+        lane.force_on_i = {lanes.force_on_i.x[l], lanes.force_on_i.y[l], lanes.force_on_i.z[l]};
+        lane.torque_i = {lanes.torque_i.x[l], lanes.torque_i.y[l], lanes.torque_i.z[l]};
+        lane.torque_j = {lanes.torque_j.x[l], lanes.torque_j.y[l], lanes.torque_j.z[l]};
+        lane.tangential_force = {lanes.tangential_force.x[l], lanes.tangential_force.y[l],
+                                 lanes.tangential_force.z[l]};
+        lane.tangential_stiffness = lanes.tangential_stiffness[l];
+        lane.normal_total = lanes.normal_total[l];
+        lane.normal_elastic = lanes.normal_elastic[l];
+        lane.overlap = lanes.overlap[l];
+        EXPECT_EQ(lanes.sliding[l], 0);
+        const std::vector<double> want = outputs(hertz_mindlin_touching(law, ks[base + l], dt));
+        for (const auto& got : {outputs(lane), outputs(hertz_mindlin_elastic(law, ks[base + l]))}) {
+          EXPECT_EQ(got, want) << "contact " << base + l << ", zeta " << cs.zeta;
+          if (bits)
+            EXPECT_EQ(std::memcmp(got.data(), want.data(), want.size() * sizeof(double)), 0)
+                << "contact " << base + l << ", zeta " << cs.zeta;
+        }
+      }
+    }
+  }
+}
+
 TEST(HertzMindlin, CarriedForceKeepsItsMagnitudeOnRotation) {
   // Step 1 rescales F_T to its old magnitude after the projection; for small
   // rotations by the series 1 + x/2 + 3x^2/8, for large ones by the square
