@@ -160,7 +160,7 @@ void ForcePass::incoming(const Context& c, int t) {
     for (int l = 0; l < lanes; ++l) {
       const Index j = pairs[cross_[list[e0 + l].pair]].j;
       g.force[j] -= Vec3(res.force_on_i.x[l], res.force_on_i.y[l], res.force_on_i.z[l]);
-      g.torque[j] += Vec3(res.torque_j.x[l], res.torque_j.y[l], res.torque_j.z[l]);
+      if constexpr (!kElastic) g.torque[j] += Vec3(res.torque_j.x[l], res.torque_j.y[l], res.torque_j.z[l]);
       ++contact_count_[j];
     }
   }
@@ -310,7 +310,9 @@ void ForcePass::range_pass_with(const Context& c, int t) {
         take(pr.i);
         const Vec3 f(res.force_on_i.x[l], res.force_on_i.y[l], res.force_on_i.z[l]);
         f_cur += f;
-        t_cur += Vec3(res.torque_i.x[l], res.torque_i.y[l], res.torque_i.z[l]);
+        // The elastic law's torques are zeros, which a sum from +0 never
+        // keeps (hertz_mindlin.hpp): the grains' torques stay +0 unadded.
+        if constexpr (!kElastic) t_cur += Vec3(res.torque_i.x[l], res.torque_i.y[l], res.torque_i.z[l]);
         ++n_cur;
         // j > i: never the grain in registers; a cross pair's j is a later
         // range's (its owner adds the share), and its contribution goes to a
@@ -323,7 +325,7 @@ void ForcePass::range_pass_with(const Context& c, int t) {
         Vec3& t_j = mine ? g.torque[pr.j] : sink_torque;
         std::uint16_t& n_j = mine ? contact_count_[pr.j] : sink_count;
         f_j -= f;
-        t_j += Vec3(res.torque_j.x[l], res.torque_j.y[l], res.torque_j.z[l]);
+        if constexpr (!kElastic) t_j += Vec3(res.torque_j.x[l], res.torque_j.y[l], res.torque_j.z[l]);
         ++n_j;
         table.normal_force[s.pair] = res.normal_total[l];
         ContactHistory& hist = table.history[s.pair];

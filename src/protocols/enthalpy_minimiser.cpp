@@ -168,8 +168,11 @@ MinimiserOutcome minimise_lbfgs(Simulation& sim, double pressure, const Equilibr
       d = -g;
       slope = -g.squaredNorm();
     }
-    double largest = 0.0;
-    for (Index k = 0; k < n; ++k) largest = std::max(largest, d.segment<3>(3 * k).norm());
+    // The largest grain move, one square root for all (sqrt is monotonic and
+    // correctly rounded: the root of the largest square is the largest root).
+    double largest2 = 0.0;
+    for (Index k = 0; k < n; ++k) largest2 = std::max(largest2, d.segment<3>(3 * k).squaredNorm());
+    double largest = std::sqrt(largest2);
     for (int ax = 0; ax < 3; ++ax)
       largest = std::max(largest, std::abs(d[3 * n + ax]) * sim.cell().matrix().col(ax).norm() / c);
     double alpha = largest > max_move ? max_move / largest : 1.0;

@@ -34,10 +34,11 @@ std::size_t path_points(const Config& cfg) {
   return cfg.study.cycle ? 2 * n - 1 : n;
 }
 
-/// One stiffness matrix of N grains [s]: 1.5 (N / 4000)^1.4 s at 1e7
-/// particle-steps/s, scaled by the rate.
+/// One stiffness matrix of N grains [s]: 1.3 (N / 4000)^1.4 s at 1e7
+/// particle-steps/s, scaled by the rate (the paper study of December 18,
+/// 2026: 1.02 s per point at 1.28e7, with the freed memory kept).
 double moduli_seconds(double grains, double rate) {
-  return 1.5 * std::pow(grains / 4000.0, 1.4) * (1e7 / rate);
+  return 1.3 * std::pow(grains / 4000.0, 1.4) * (1e7 / rate);
 }
 
 std::string join_pressures(const std::vector<double>& p) {
@@ -112,6 +113,11 @@ const char* stage_name(SampleStage stage) {
       break;
   }
   return "failed";
+}
+
+int stage_tier(const StudySample& sample, SampleStage stage) {
+  const bool short_path = (stage == SampleStage::Path || stage == SampleStage::Reference) && !sample.pulse;
+  return short_path ? 1 : 0;
 }
 
 namespace {
@@ -205,14 +211,17 @@ double expected_preparation_steps(const std::string& procedure, double grains, E
   // 200 to 4000 grains. C after its A, its mixing ending on a plateau of the
   // MSD whose detection scatters: 272 000-472 000 at 500 grains (seeds 1-8,
   // mean 376 000, December 18), 339 000-771 000 at 4000 (the paper study's
-  // seeds 1-5, mean 493 000).
+  // seeds 1-5, mean 493 000), whose steps, in the elastic gas, cost about 0.7
+  // of the measured rate's since the elastic law (docs/performance.md, "The
+  // elastic law"): 3.4e5 steps of that rate (the paper study of December 18,
+  // 10:38 UTC: C 106 s per sample at 1.28e7 particle-steps/s).
   // With the minimising end game (the default since December 2026, a preload
   // of 10 P0): A 120 000-189 000 force evaluations at 4000 grains (seeds 1-5,
   // mean 157 000), 35 000-101 000 at 1000 (seeds 1, 2, 5), 31 600 at 500 (seed
-  // 1), an evaluation about 1.2 steps in wall time (docs/performance.md, "The
-  // preload").
+  // 1), an evaluation about 1.2 steps of the measured rate (the same study: A
+  // 58 s per sample, 185 000 steps; docs/performance.md, "The preload").
   static const std::map<std::string, std::pair<double, double>> model{
-      {"A", {9.0e5, 0.45}}, {"C", {4.9e5, 0.13}}, {"B", {2.3e5, 0.17}}, {"D", {1.7e5, 0.05}}};
+      {"A", {9.0e5, 0.45}}, {"C", {3.4e5, 0.13}}, {"B", {2.3e5, 0.17}}, {"D", {1.7e5, 0.05}}};
   const std::pair<double, double> a_minimised{1.9e5, 0.77};
   const auto& [s4000, alpha] =
       procedure == "A" && end_game == EndGame::Minimise ? a_minimised : model.at(procedure);
@@ -230,9 +239,11 @@ double sample_seconds(const Config& cfg, const std::string& procedure, bool repo
       (cfg.study.path == "isotropic" ? 1.0 : 2.0);  // the isotropic reference of an oedometric study
   double steps = expected_preparation_steps(procedure, n, cfg.preparation.end_game), seconds = 0.0;
   if (reported) {
-    // Per point: 8e3 steps at 4000 grains, 2e3 at 500 (the path tables of
-    // December 2026); the moduli 1.5 s at 4000, 0.08 s at 500, at 1e7 steps/s.
-    steps += 8e3 * std::pow(n / 4000.0, 0.67) * points;
+    // Per point: 3.5e3 steps at 4000 grains (the paper study of December 18,
+    // 2026: 3 190 steps per point, A 1 790, B 1 840, C 4 960, D 4 180, 1.09 s
+    // at 1.28e7 particle-steps/s), 2e3 at 500 (the path tables of December
+    // 2026); the moduli 1.3 s at 4000, 0.07 s at 500, at 1e7 steps/s.
+    steps += 3.5e3 * std::pow(n / 4000.0, 0.27) * points;
     seconds += moduli_seconds(n, rate) * points;
   }
   return steps * n / rate + seconds;

@@ -37,6 +37,14 @@ struct StudySample {
 enum class SampleStage { Prepare, Path, Reference, Pulse, Done, Failed };
 /// "preparation", "compression path", "isotropic reference path", "pulses".
 [[nodiscard]] const char* stage_name(SampleStage stage);
+/// The order in which the runner starts the stages that are ready, longest
+/// first as the plan's: tier 0, the preparations (40-170 s each at 4000
+/// grains), the pulses, and the paths whose pulses follow; tier 1, the other
+/// paths and references (10-25 s), which then fill the end of the study, where
+/// a slot would otherwise wait for the last preparation (docs/performance.md,
+/// "Cost of a study": the paper study's last 31 s on one core). Within a tier,
+/// plan order.
+[[nodiscard]] int stage_tier(const StudySample& sample, SampleStage stage);
 
 struct StudyPlan {
   std::filesystem::path output;       ///< DIR, absolute
@@ -77,18 +85,19 @@ struct StudyPlan {
 [[nodiscard]] std::filesystem::path stage_log(const StudySample& sample, SampleStage stage);
 
 /// The steps a sample of `procedure` takes to equilibrium at N grains
-/// (C: after its A state), s_4000 (N / 4000)^alpha with the values measured on
-/// this project's machine (docs/performance.md, "Cost of a study"):
-/// A 9.0e5, 0.45 with the dynamical end game, 1.9e5, 0.77 with the minimiser
-/// (its force evaluations at 1.2 steps each); C 4.9e5, 0.13; B 2.3e5, 0.17;
-/// D 1.7e5, 0.05.
+/// (C: after its A state), in steps of the measured rate (measure_rate),
+/// s_4000 (N / 4000)^alpha with the values measured on this project's machine
+/// (docs/performance.md, "Cost of a study"): A 9.0e5, 0.45 with the
+/// dynamical end game, 1.9e5, 0.77 with the minimiser (its force evaluations
+/// at 1.2 steps each); C 3.4e5, 0.13 (its mixing's steps at 0.7 each); B
+/// 2.3e5, 0.17; D 1.7e5, 0.05.
 [[nodiscard]] double expected_preparation_steps(const std::string& procedure, double grains,
                                                 EndGame end_game = EndGame::Minimise);
 
 /// The cost of the study [core-seconds] at `rate` particle-steps per second
-/// per core (measure_rate): the preparations, 8e3 (N / 4000)^0.67 steps per
+/// per core (measure_rate): the preparations, 3.5e3 (N / 4000)^0.27 steps per
 /// point of each path (and of the isotropic reference of an oedometric study),
-/// and the moduli of each point, 1.5 (N / 4000)^1.4 s at 1e7 particle-steps/s,
+/// and the moduli of each point, 1.3 (N / 4000)^1.4 s at 1e7 particle-steps/s,
 /// scaled by the rate.
 [[nodiscard]] double expected_core_seconds(const Config& config, double rate);
 /// Its share for the pulses of `study.pulse` (one sample per procedure, P and

@@ -68,4 +68,13 @@ set -e
 [ $rc -eq 2 ] || { echo "bad overlay: exit $rc, expected 2"; cat "$TMP/log3.txt"; exit 1; }
 grep -q "lab.csv: expected the columns source,sample,pressure,V_P,V_S" "$TMP/log3.txt"
 [ "$before" = "$(md5sum "$TMP/out/table.csv")" ]
+# One slot: the preparations first (C's once its A is ready), then the paths
+# (plan.hpp, stage_tier), whatever the plan's sample order (A, C, D).
+sed -e 's/^parallel = 2/parallel = 1/' -e 's/^pressures = .*/pressures = [1e4]/' -e '/^lab_data/d' \
+  "$TMP/tiny.toml" > "$TMP/one.toml"
+"$PW" study "$TMP/one.toml" --output "$TMP/one" > "$TMP/log4.txt"
+grep -o "[ACD] s1: [a-z ]* started" "$TMP/log4.txt" > "$TMP/order.txt"
+printf '%s\n' "A s1: preparation started" "C s1: preparation started" "D s1: preparation started" \
+  "C s1: compression path started" "D s1: compression path started" | diff - "$TMP/order.txt" \
+  || { echo "one slot: the stages did not start in tier order"; exit 1; }
 echo "study: all checks passed"

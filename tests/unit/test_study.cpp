@@ -42,6 +42,19 @@ TEST(StudyPlan, LongestFirstAndCWaitsForItsA) {
   EXPECT_NE(std::find(path.begin(), path.end(), "10000,100000"), path.end());
 }
 
+TEST(StudyPlan, PreparationsStartBeforeTheShortPaths) {
+  // The runner's order among ready stages (plan.hpp, stage_tier): a
+  // preparation, pulses, or a path whose pulses follow, before any other path.
+  StudySample plain, pulsed;
+  pulsed.pulse = true;
+  EXPECT_EQ(stage_tier(plain, SampleStage::Prepare), 0);
+  EXPECT_EQ(stage_tier(plain, SampleStage::Path), 1);
+  EXPECT_EQ(stage_tier(plain, SampleStage::Reference), 1);
+  EXPECT_EQ(stage_tier(pulsed, SampleStage::Path), 0);
+  EXPECT_EQ(stage_tier(pulsed, SampleStage::Reference), 0);
+  EXPECT_EQ(stage_tier(pulsed, SampleStage::Pulse), 0);
+}
+
 TEST(StudyPlan, PressuresMustIncrease) {
   Config cfg;
   cfg.study.pressures = {1e5, 1e4};
@@ -164,21 +177,21 @@ TEST(StudyPlan, ExpectedCostFollowsTheStepModel) {
                    expected_preparation_steps("C", 4000));
   const double rate = 1e7;
   const double d = expected_core_seconds(cfg, rate);
-  // D at 4000: 1.7e5 steps + 2 points x 8e3, at 4000 grains, over 1e7; moduli 2 x 1.5 s.
-  EXPECT_NEAR(d, (1.7e5 + 1.6e4) * 4000 / rate + 3.0, 1e-9);
+  // D at 4000: 1.7e5 steps + 2 points x 3.5e3, at 4000 grains, over 1e7; moduli 2 x 1.3 s.
+  EXPECT_NEAR(d, (1.7e5 + 7e3) * 4000 / rate + 2.6, 1e-9);
   EXPECT_NEAR(expected_core_seconds(cfg, 2 * rate), d / 2, 1e-9);
   cfg.study.samples = 3;
   EXPECT_NEAR(expected_core_seconds(cfg, rate), 3 * d, 1e-9);
   cfg.study.samples = 1;
   cfg.study.procedures = {"C"};
   // C counts its A, minimised (1.9e5) or by the dynamics (9.0e5).
-  EXPECT_NEAR(expected_core_seconds(cfg, rate), (4.9e5 + 1.9e5 + 1.6e4) * 4000 / rate + 3.0, 1e-9);
+  EXPECT_NEAR(expected_core_seconds(cfg, rate), (3.4e5 + 1.9e5 + 7e3) * 4000 / rate + 2.6, 1e-9);
   EXPECT_NEAR(expected_chain_seconds(cfg, rate), expected_core_seconds(cfg, rate), 1e-9);
   cfg.preparation.end_game = EndGame::Dynamics;
-  EXPECT_NEAR(expected_core_seconds(cfg, rate), (4.9e5 + 9.0e5 + 1.6e4) * 4000 / rate + 3.0, 1e-9);
+  EXPECT_NEAR(expected_core_seconds(cfg, rate), (3.4e5 + 9.0e5 + 7e3) * 4000 / rate + 2.6, 1e-9);
   cfg.study.procedures = {"D"};
   cfg.study.path = "oedometric";
-  EXPECT_NEAR(expected_core_seconds(cfg, rate), (1.7e5 + 3.2e4) * 4000 / rate + 6.0, 1e-9);
+  EXPECT_NEAR(expected_core_seconds(cfg, rate), (1.7e5 + 1.4e4) * 4000 / rate + 5.2, 1e-9);
 }
 
 TEST(StudyPlan, MeasuredRateIsPositiveAndFinite) {

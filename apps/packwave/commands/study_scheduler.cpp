@@ -102,7 +102,10 @@ ScheduleResult run_schedule(const StudyPlan& plan, std::vector<std::unique_ptr<S
                       plan.samples[k].seed));
   }
   auto busy = [&](size_t k) { return std::find(running.begin(), running.end(), long(k)) != running.end(); };
+  // The first ready stage of the lowest tier (plan.hpp, stage_tier: the
+  // preparations before the short paths), in plan order within a tier.
   auto next_ready = [&]() -> long {
+    long later = -1;
     for (size_t k = 0; k < n; ++k) {
       if (stage[k] == SampleStage::Done || stage[k] == SampleStage::Failed || busy(k)) continue;
       // Look again on disk: another study working on the same directory (two
@@ -119,9 +122,10 @@ ScheduleResult run_schedule(const StudyPlan& plan, std::vector<std::unique_ptr<S
         }
         if (!sample_prepared(plan.samples[static_cast<size_t>(dep)])) continue;
       }
-      return static_cast<long>(k);
+      if (stage_tier(plan.samples[k], stage[k]) == 0) return static_cast<long>(k);
+      if (later < 0) later = static_cast<long>(k);
     }
-    return -1;
+    return later;
   };
   for (;;) {
     for (size_t s = 0; s < slots.size() && !report_only; ++s) {
