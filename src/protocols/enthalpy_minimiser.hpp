@@ -28,7 +28,9 @@
 // grain mass (a minimiser's mass, not a dynamics).
 //
 // The grains' velocities stay zero and the cell's rate too: the force pass then
-// computes the elastic forces only (no damping), and the stress has no kinetic part.
+// computes the elastic forces only (no damping), by its short elastic law
+// (Simulation::evaluate_forces; contact/hertz_mindlin.hpp,
+// hertz_mindlin_elastic), and the stress has no kinetic part.
 // A frictionless law is required (mu = 0: F_T = 0, no torques, no history): a
 // frictional packing has no energy to minimise.
 #pragma once
