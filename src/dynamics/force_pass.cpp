@@ -285,19 +285,19 @@ void ForcePass::range_pass_with(const Context& c, int t) {
         const NeighborPair& pr = pairs[s.pair];
         if constexpr (kElastic) {
           set_geometry_lane(in, l, g, pr, s.branch, table.reduced[s.pair]);
-          continue;
-        }
-        const Vec3* vj = &g.velocity[pr.j];
-        const Vec3* wj = &g.omega[pr.j];
-        if constexpr (kSeveral) {
-          if (s.ghost != 0) {
-            vj = &ghosts_[s.ghost].v;
-            wj = &ghosts_[s.ghost].w;
+        } else {
+          const Vec3* vj = &g.velocity[pr.j];
+          const Vec3* wj = &g.omega[pr.j];
+          if constexpr (kSeveral) {
+            if (s.ghost != 0) {
+              vj = &ghosts_[s.ghost].v;
+              wj = &ghosts_[s.ghost].w;
+            }
           }
+          set_lane(in, l,
+                   pair_input(g, pr, g.velocity[pr.i], g.omega[pr.i], *vj, *wj, s.branch, L, diagonal,
+                              table.reduced[s.pair], table.history[s.pair]));
         }
-        set_lane(in, l,
-                 pair_input(g, pr, g.velocity[pr.i], g.omega[pr.i], *vj, *wj, s.branch, L, diagonal,
-                            table.reduced[s.pair], table.history[s.pair]));
       }
       const LawOutput<Lanes> res =
           kElastic ? hertz_mindlin_elastic(law, in) : hertz_mindlin_touching(law, in, dt);

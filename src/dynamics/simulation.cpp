@@ -120,20 +120,24 @@ ForcePassInput Simulation::pass_input(bool kick) const {
   return in;
 }
 
-void Simulation::force_pass(bool kick) { stress_ = pass_.run(pass_input(kick), grains_, table_); }
+void Simulation::force_pass(bool kick, bool at_rest) {
+  ForcePassInput in = pass_input(kick);
+  in.at_rest = at_rest;
+  stress_ = pass_.run(in, grains_, table_);
+}
 
 void Simulation::compute_forces() { force_pass(false); }
 
 void Simulation::evaluate_forces() {
   if (list_.needs_rebuild(cell_, grains_.reduced)) rebuild_neighbors();
   pass_.mark_positions_fresh(false);
-  ForcePassInput in = pass_input(false);
   // A minimiser's evaluation is at rest: with mu = 0, the pass's short law
-  // (force_pass.hpp, ForcePassInput::at_rest; the same forces).
-  in.at_rest = law_.friction == 0.0 && velocity_gradient_.isZero(0.0);
-  for (Index k = 0; k < grains_.size() && in.at_rest; ++k)
-    in.at_rest = grains_.velocity[k].isZero(0.0) && grains_.omega[k].isZero(0.0);
-  stress_ = pass_.run(in, grains_, table_);
+  // (force_pass.hpp, ForcePassInput::at_rest; the same forces). The grains
+  // are looked at only when mu = 0, the one case where the pass uses it.
+  bool at_rest = law_.friction == 0.0 && velocity_gradient_.isZero(0.0);
+  for (Index k = 0; k < grains_.size() && at_rest; ++k)
+    at_rest = grains_.velocity[k].isZero(0.0) && grains_.omega[k].isZero(0.0);
+  force_pass(false, at_rest);
 }
 
 void Simulation::come_to_rest() {

@@ -207,7 +207,8 @@ class Simulation {
   Simulation(NoInit, const Material& material, const HertzMindlinParams& law, const PeriodicCell& cell,
              Grains grains, const IntegrationParams& integration, const CellControl& control, int threads);
   void rebuild_neighbors();
-  void force_pass(bool kick);
+  /// The pass with `kick`; `at_rest`: ForcePassInput::at_rest (evaluate_forces).
+  void force_pass(bool kick, bool at_rest = false);
   [[nodiscard]] ForcePassInput pass_input(bool kick) const;
 
   Material material_;

@@ -354,9 +354,10 @@ TEST(HertzMindlin, ElasticLawGivesTheValuesOfTheLaw) {
         const std::vector<double> want = outputs(hertz_mindlin_touching(law, ks[base + l], dt));
         for (const auto& got : {outputs(lane), outputs(hertz_mindlin_elastic(law, ks[base + l]))}) {
           EXPECT_EQ(got, want) << "contact " << base + l << ", zeta " << cs.zeta;
-          if (bits)
+          if (bits) {
             EXPECT_EQ(std::memcmp(got.data(), want.data(), want.size() * sizeof(double)), 0)
                 << "contact " << base + l << ", zeta " << cs.zeta;
+          }
         }
       }
     }
