@@ -29,6 +29,12 @@ packwave_test(test_stiffness unit unit/test_stiffness.cpp)
 packwave_test(test_replicate unit unit/test_replicate.cpp)
 packwave_test(test_path_table unit unit/test_path_table.cpp)
 packwave_test(test_study unit unit/test_study.cpp)
+# The study's child processes: the scheduler's source compiled in (it belongs
+# to the program, not the library).
+packwave_test(test_study_scheduler unit unit/test_study_scheduler.cpp
+              ${PROJECT_SOURCE_DIR}/apps/packwave/commands/study_scheduler.cpp)
+target_include_directories(test_study_scheduler PRIVATE ${PROJECT_SOURCE_DIR}/apps)
+target_link_libraries(test_study_scheduler PRIVATE fmt::fmt)
 packwave_test(test_hertz_impact physics physics/test_hertz_impact.cpp)
 packwave_test(test_fcc_stress physics physics/test_fcc_stress.cpp)
 packwave_test(test_energy physics physics/test_energy.cpp)

@@ -210,16 +210,25 @@ void ForcePass::range_pass_with(const Context& c, int t) {
     const Index p0 = pair_begin_by_grain_[b0];
     const Index p1 = pair_begin_by_grain_[b1];
     // Screening: every pair is written to the list, and the list advances only
-    // past touching ones (no branch on the outcome).
+    // past touching ones (no branch on the outcome). What the loop reads and
+    // writes goes through local pointers: its byte stores (`touching`) may alias
+    // any object, and through the members the compiler read every pointer again
+    // after each of them (a quarter of the loop's instructions, December 2026).
     list.resize(static_cast<size_t>(p1 - p0));
+    const NeighborPair* const pair_at = pairs.data();
+    const double* const radius = g.radius.data();
+    const Vec3* const position = position_.data();
+    std::uint8_t* const touched = table.touching.data();
+    Screened* const out = list.data();
+    const Branches branch = c.branch;
     Index m = 0;
     for (Index p = p0; p < p1; ++p) {
-      const NeighborPair& pr = pairs[p];
+      const NeighborPair& pr = pair_at[p];
       // In a large packing some second grains are far along the curve, out of
       // cache: ask for the position of the pair kPrefetch ahead, and for what
       // the law and the scatter will read of this pair's second grain.
       if (prefetch) {
-        if (p + kPrefetch < p1) __builtin_prefetch(&position_[pairs[p + kPrefetch].j]);
+        if (p + kPrefetch < p1) __builtin_prefetch(&position[pair_at[p + kPrefetch].j]);
         __builtin_prefetch(&g.velocity[pr.j]);
         __builtin_prefetch(&g.omega[pr.j]);
         __builtin_prefetch(&g.force[pr.j], 1);
@@ -231,20 +240,20 @@ void ForcePass::range_pass_with(const Context& c, int t) {
       Vec3 r;
       if constexpr (kSeveral) {
         ghost = pr.j >= g1 ? ghost_of_[pr.j] : 0;
-        r = c.branch.between(position_[pr.i], ghost != 0 ? ghosts_[ghost].x : position_[pr.j], pr, p);
+        r = branch.between(position[pr.i], ghost != 0 ? ghosts_[ghost].x : position[pr.j], pr, p);
       } else {
-        r = c.branch(pr, p);
+        r = branch(pr, p);
       }
-      const bool touches = touching(r, g.radius[pr.i] + g.radius[pr.j]);
+      const bool touches = touching(r, radius[pr.i] + radius[pr.j]);
       // One comparison, and one branch, on a contact that opened (touching
       // before, 1 > 0 now; rare): written as `!touches && table.touching[p]`
       // (or with `&`) the compiler branched on one of the two first, a coin
       // toss in a packing, and which one changed with unrelated edits (a
       // tenth of the pass's samples on it, December 18, 2026).
-      if (table.touching[p] > static_cast<std::uint8_t>(touches ? 1 : 0))
+      if (touched[p] > static_cast<std::uint8_t>(touches ? 1 : 0))
         forget(table.history[p], table.normal_force[p]);
-      table.touching[p] = touches ? 1 : 0;
-      list[m] = {p, ghost, r};
+      touched[p] = touches ? 1 : 0;
+      out[m] = {p, ghost, r};
       m += touches ? 1 : 0;
     }
     // The contact law on the touching pairs, kLanes at a time, then added to
@@ -355,15 +364,27 @@ void ForcePass::range_pass_with(const Context& c, int t) {
 
   if (!c.in.kick) return;
   // The closing half kick, and the damping of grains that touch nothing: every
-  // contribution to these grains is in.
+  // contribution to these grains is in. The factor is picked without a branch
+  // (whether a grain of a gas touches something is a coin toss: a fifth of the
+  // elastic gas's pass went to that branch's misses), through local pointers
+  // as in the screening.
   const double half = 0.5 * dt;
+  const double factor_of[2] = {c.in.kick_factor_all, c.in.kick_factor_free};
+  const double* const grain_factor = c.in.grain_kick_factor;
+  const double* const inverse_mass = c.in.inverse_mass;
+  const double* const inverse_inertia = c.in.inverse_inertia;
+  const std::uint16_t* const count = contact_count_.data();
+  Vec3* const velocity = g.velocity.data();
+  Vec3* const omega = g.omega.data();
+  const Vec3* const force = g.force.data();
+  const Vec3* const torque = g.torque.data();
   for (Index k = g0; k < g1; ++k) {
-    g.velocity[k] += (half * c.in.inverse_mass[k]) * g.force[k];
-    g.omega[k] += (half * c.in.inverse_inertia[k]) * g.torque[k];
-    double f = contact_count_[k] == 0 ? c.in.kick_factor_free : c.in.kick_factor_all;
-    if (c.in.grain_kick_factor) f *= c.in.grain_kick_factor[k];
-    g.velocity[k] *= f;
-    g.omega[k] *= f;
+    velocity[k] += (half * inverse_mass[k]) * force[k];
+    omega[k] += (half * inverse_inertia[k]) * torque[k];
+    double f = factor_of[count[k] == 0 ? 1 : 0];
+    if (grain_factor) f *= grain_factor[k];
+    velocity[k] *= f;
+    omega[k] *= f;
   }
 }
 

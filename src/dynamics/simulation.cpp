@@ -230,19 +230,29 @@ RunReport Simulation::run(long steps, const RunObserver* observer) {
     // same loop (they are recomputed if the rebuild wraps the grains).
     std::vector<Vec3>& position = pass_.positions();
     position.resize(static_cast<size_t>(n));
-    auto drift = [&, h, hinv, hdiag ](Index k, double& disp2, int& nonfinite, int& moved)
-        __attribute__((always_inline)) {
-      Vec3& v = grains_.velocity[k];
-      v += (half * inverse_mass_[k]) * grains_.force[k];
-      Vec3& w = grains_.omega[k];
-      w += (half * inverse_inertia_[k]) * grains_.torque[k];
-      Vec3& sk = grains_.reduced[k];
+    // Through local pointers: through the members the compiler kept reading
+    // the arrays' addresses from memory in the loop (December 2026).
+    Vec3* const velocity = grains_.velocity.data();
+    Vec3* const omega = grains_.omega.data();
+    Vec3* const reduced = grains_.reduced.data();
+    const Vec3* const force = grains_.force.data();
+    const Vec3* const torque = grains_.torque.data();
+    const double* const inverse_mass = inverse_mass_.data();
+    const double* const inverse_inertia = inverse_inertia_.data();
+    const Vec3* const reference = s_ref.data();
+    Vec3* const x = position.data();
+    auto drift = [=](Index k, double& disp2, int& nonfinite, int& moved) __attribute__((always_inline)) {
+      Vec3& v = velocity[k];
+      v += (half * inverse_mass[k]) * force[k];
+      Vec3& w = omega[k];
+      w += (half * inverse_inertia[k]) * torque[k];
+      Vec3& sk = reduced[k];
       sk += dt * apply(hinv, hdiag, v);
-      position[k] = apply(h, hdiag, sk);
+      x[k] = apply(h, hdiag, sk);
       const double d2 = dt * dt * v.squaredNorm();
       if (!std::isfinite(d2)) nonfinite = 1;
       disp2 = std::max(disp2, d2);
-      if (!list_stale && apply(h, hdiag, sk - s_ref[k]).squaredNorm() >= list_limit2) moved = 1;
+      if (!list_stale && apply(h, hdiag, sk - reference[k]).squaredNorm() >= list_limit2) moved = 1;
     };
     kick_factor_all_ = std::exp(-integration_.global_damping * dt);
     kick_factor_free_ = kick_factor_all_ * std::exp(-integration_.free_grain_damping * dt);

@@ -21,6 +21,18 @@ namespace packwave::cli {
 
 namespace fs = std::filesystem;
 
+int requested_threads(const std::vector<std::string>& args) {
+  for (size_t k = 0; k + 1 < args.size(); ++k) {
+    if (args[k] != "--threads") continue;
+    const std::string& v = args[k + 1];
+    if (v.empty() || v.size() > 6 ||
+        !std::all_of(v.begin(), v.end(), [](char ch) { return ch >= '0' && ch <= '9'; }))
+      return 0;
+    return std::stoi(v);
+  }
+  return 0;
+}
+
 int spawn_child(const std::vector<std::string>& args, const std::string& log) {
   posix_spawn_file_actions_t actions;
   posix_spawn_file_actions_init(&actions);
@@ -33,9 +45,25 @@ int spawn_child(const std::vector<std::string>& args, const std::string& log) {
   argv.push_back(nullptr);
   // The environment, with PACKWAVE_PARENT_PID: the child dies with us (main.cpp).
   std::vector<std::string> env_text;
-  for (char** e = environ; *e; ++e)
-    if (std::strncmp(*e, "PACKWAVE_PARENT_PID=", 20) != 0) env_text.emplace_back(*e);
+  bool limited = false;
+  for (char** e = environ; *e; ++e) {
+    if (std::strncmp(*e, "PACKWAVE_PARENT_PID=", 20) == 0) continue;
+    limited = limited || std::strncmp(*e, "OMP_THREAD_LIMIT=", 17) == 0;
+    env_text.emplace_back(*e);
+  }
   env_text.push_back(fmt::format("PACKWAVE_PARENT_PID={}", ::getpid()));
+  // A stage told `--threads N` runs at most N OpenMP threads. CHOLMOD 3 (Debian
+  // 12) runs the zeroing and assembly of its supernodes in teams of a
+  // compiled-in 4 threads (CHOLMOD_OMP_NUM_THREADS, cholmod_core.h) whatever
+  // omp_set_num_threads() says; with the samples side by side on every core
+  // those threads wait for each other's time slices: futex waits and wake-ups
+  // were 8 % of a 4000-grain compression path's samples, and two such paths
+  // side by side spent 26.5 s in their moduli instead of 23.3 s with the limit,
+  // the same bits (docs/performance.md, "Stiffness solve"). OMP_THREAD_LIMIT is
+  // read when the OpenMP runtime starts, hence here, for the child; a limit
+  // already in the environment is kept.
+  const int threads = requested_threads(args);
+  if (!limited && threads > 0) env_text.push_back(fmt::format("OMP_THREAD_LIMIT={}", threads));
   std::vector<char*> envp;
   envp.reserve(env_text.size() + 1);
   for (auto& e : env_text) envp.push_back(e.data());

@@ -35,8 +35,12 @@ class Slot {
 /// A slot of this process: a child process started with posix_spawn.
 [[nodiscard]] std::unique_ptr<Slot> local_slot();
 
+/// The N of `--threads N` in a child's arguments; 0 where there is none, or it
+/// is not a count ("auto").
+[[nodiscard]] int requested_threads(const std::vector<std::string>& args);
 /// Start a child process of `args` (its stdout and stderr appended to `log`,
-/// stdin /dev/null) that dies with this process; returns its pid.
+/// stdin /dev/null) that dies with this process, its OpenMP threads limited to
+/// requested_threads(args) unless OMP_THREAD_LIMIT is set; returns its pid.
 int spawn_child(const std::vector<std::string>& args, const std::string& log);
 /// Wait for a child: its exit code (128 + signal when killed); blocking or not.
 [[nodiscard]] std::optional<int> wait_child(int pid, bool block);
