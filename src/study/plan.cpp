@@ -211,17 +211,18 @@ double expected_preparation_steps(const std::string& procedure, double grains, E
   // 200 to 4000 grains. C after its A, its mixing ending on a plateau of the
   // MSD whose detection scatters: 272 000-472 000 at 500 grains (seeds 1-8,
   // mean 376 000, December 18), 339 000-771 000 at 4000 (the paper study's
-  // seeds 1-5, mean 493 000), whose steps, in the elastic gas, cost about 0.7
-  // of the measured rate's since the elastic law (docs/performance.md, "The
-  // elastic law"): 3.4e5 steps of that rate (the paper study of December 18,
-  // 10:38 UTC: C 106 s per sample at 1.28e7 particle-steps/s).
+  // seeds 1-5, mean 493 000), whose steps, in the elastic gas, cost about 0.55
+  // of the measured rate's since the elastic law and the pass's local pointers
+  // (docs/performance.md, "The elastic law", "Local pointers in the pass"):
+  // 2.6e5 steps of that rate (the paper study of December 18, 13:14 UTC: C 82 s
+  // per sample at 1.28e7 particle-steps/s; 106 s at 10:38 UTC, 3.4e5).
   // With the minimising end game (the default since December 2026, a preload
   // of 10 P0): A 120 000-189 000 force evaluations at 4000 grains (seeds 1-5,
   // mean 157 000), 35 000-101 000 at 1000 (seeds 1, 2, 5), 31 600 at 500 (seed
   // 1), an evaluation about 1.2 steps of the measured rate (the same study: A
   // 58 s per sample, 185 000 steps; docs/performance.md, "The preload").
   static const std::map<std::string, std::pair<double, double>> model{
-      {"A", {9.0e5, 0.45}}, {"C", {3.4e5, 0.13}}, {"B", {2.3e5, 0.17}}, {"D", {1.7e5, 0.05}}};
+      {"A", {9.0e5, 0.45}}, {"C", {2.6e5, 0.13}}, {"B", {2.3e5, 0.17}}, {"D", {1.7e5, 0.05}}};
   const std::pair<double, double> a_minimised{1.9e5, 0.77};
   const auto& [s4000, alpha] =
       procedure == "A" && end_game == EndGame::Minimise ? a_minimised : model.at(procedure);

@@ -89,7 +89,7 @@ struct StudyPlan {
 /// s_4000 (N / 4000)^alpha with the values measured on this project's machine
 /// (docs/performance.md, "Cost of a study"): A 9.0e5, 0.45 with the
 /// dynamical end game, 1.9e5, 0.77 with the minimiser (its force evaluations
-/// at 1.2 steps each); C 3.4e5, 0.13 (its mixing's steps at 0.7 each); B
+/// at 1.2 steps each); C 2.6e5, 0.13 (its mixing's steps at 0.55 each); B
 /// 2.3e5, 0.17; D 1.7e5, 0.05.
 [[nodiscard]] double expected_preparation_steps(const std::string& procedure, double grains,
                                                 EndGame end_game = EndGame::Minimise);

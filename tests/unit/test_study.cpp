@@ -185,10 +185,10 @@ TEST(StudyPlan, ExpectedCostFollowsTheStepModel) {
   cfg.study.samples = 1;
   cfg.study.procedures = {"C"};
   // C counts its A, minimised (1.9e5) or by the dynamics (9.0e5).
-  EXPECT_NEAR(expected_core_seconds(cfg, rate), (3.4e5 + 1.9e5 + 7e3) * 4000 / rate + 2.6, 1e-9);
+  EXPECT_NEAR(expected_core_seconds(cfg, rate), (2.6e5 + 1.9e5 + 7e3) * 4000 / rate + 2.6, 1e-9);
   EXPECT_NEAR(expected_chain_seconds(cfg, rate), expected_core_seconds(cfg, rate), 1e-9);
   cfg.preparation.end_game = EndGame::Dynamics;
-  EXPECT_NEAR(expected_core_seconds(cfg, rate), (3.4e5 + 9.0e5 + 7e3) * 4000 / rate + 2.6, 1e-9);
+  EXPECT_NEAR(expected_core_seconds(cfg, rate), (2.6e5 + 9.0e5 + 7e3) * 4000 / rate + 2.6, 1e-9);
   cfg.study.procedures = {"D"};
   cfg.study.path = "oedometric";
   EXPECT_NEAR(expected_core_seconds(cfg, rate), (1.7e5 + 1.4e4) * 4000 / rate + 5.2, 1e-9);
