@@ -5,7 +5,7 @@
 #include <algorithm>
 #include <type_traits>
 
-#include "dynamics/diagonal_apply.hpp"
+#include "core/diagonal_apply.hpp"
 
 namespace packwave {
 
@@ -378,9 +378,13 @@ void ForcePass::range_pass_with(const Context& c, int t) {
   Vec3* const omega = g.omega.data();
   const Vec3* const force = g.force.data();
   const Vec3* const torque = g.torque.data();
+  // Without damping (the elastic gas of the mixing) every factor is 1, and a
+  // product by 1 is the value itself: left out.
+  const bool undamped = factor_of[0] == 1.0 && factor_of[1] == 1.0 && !grain_factor;
   for (Index k = g0; k < g1; ++k) {
     velocity[k] += (half * inverse_mass[k]) * force[k];
     omega[k] += (half * inverse_inertia[k]) * torque[k];
+    if (undamped) continue;
     double f = factor_of[count[k] == 0 ? 1 : 0];
     if (grain_factor) f *= grain_factor[k];
     velocity[k] *= f;

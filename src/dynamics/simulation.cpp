@@ -9,7 +9,7 @@
 #include <stdexcept>
 #include <type_traits>
 
-#include "dynamics/diagonal_apply.hpp"
+#include "core/diagonal_apply.hpp"
 
 namespace packwave {
 

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <string>
 
+#include "core/diagonal_apply.hpp"
 #include "core/errors.hpp"
 
 #ifdef _OPENMP
@@ -78,6 +79,7 @@ void NeighborList::build(const PeriodicCell& cell, std::span<Vec3> reduced, std:
   }
 
   const Mat3& h = cell.matrix();
+  const bool hdiag = is_diagonal(h);  // the distances' bits either way (core/diagonal_apply.hpp)
   const int threads = threads_;
   std::vector<std::vector<NeighborPair>> parts(static_cast<size_t>(threads));
 
@@ -108,7 +110,7 @@ void NeighborList::build(const PeriodicCell& cell, std::span<Vec3> reduced, std:
             for (Index q = bin_begin[b]; q < bin_begin[b + 1]; ++q) {
               const Index j = bin_grains[q];
               if (j <= i) continue;
-              const Vec3 d = h * (reduced[j] + shift - si);
+              const Vec3 d = apply(h, hdiag, reduced[j] + shift - si);
               const double c = radii[i] + radii[j] + skin;
               if (d.squaredNorm() < c * c) {
                 local.push_back({i,

@@ -1,6 +1,7 @@
 // A x for a matrix A known to be diagonal or not: the one expression of the
 // affine velocity L r_ij, of x = H s, of H^-1 v and of H (s - s_ref) in the
-// integrator and the force pass. Under isotropic or per-axis control L is
+// integrator and the force pass, and of the neighbour search's H (s_j - s_i).
+// Under isotropic or per-axis control L is
 // diagonal (or zero), and so are H and H^-1 of an orthorhombic cell: then A x
 // is the three products of the diagonal, the same values as the full product
 // (whose other terms add exact zeros), for a third of the work.
