@@ -6,6 +6,7 @@
 #include <type_traits>
 
 #include "core/diagonal_apply.hpp"
+#include "dynamics/pair_inputs.hpp"
 
 namespace packwave {
 
@@ -17,77 +18,12 @@ constexpr Index kPrefetch = 16;
 // (docs/performance.md, "Size").
 constexpr Index kPrefetchGrains = 16384;
 
-/// r_ij = x_j - x_i + H n, with x = H s the Cartesian positions of the pass:
-/// the one expression of the branch vector in the force pass, so that
-/// pair_branch() gets the same bits.
-struct Branches {
-  const Vec3* x;
-  const Vec3* image;
-  const std::uint8_t* code;
-  Mat3 h;
-  [[gnu::always_inline]] Vec3 operator()(const NeighborPair& p, Index k) const {
-    return between(x[p.i], x[p.j], p, k);
-  }
-  /// The same from the two positions (one of them a ghost's, force_pass.hpp).
-  [[gnu::always_inline]] Vec3 between(const Vec3& xi, const Vec3& xj, const NeighborPair& p, Index k) const {
-    const Vec3 d = xj - xi;
-    return code[k] != kNoImage ? Vec3(d + image[code[k]]) : Vec3(d + h * p.shift.as_vec());
-  }
-};
-
-/// v_j - v_i + L r_ij: the one expression of the relative velocity. Written per
-/// component: as an Eigen expression the compiler stored the diagonal product
-/// L r in two halves and read it back as one 16-byte load, which the store
-/// forwarding cannot serve; in the pass of several ranges that stall held a
-/// fifth of its samples (perf, December 18, 2026: docs/performance.md, "Two
-/// threads"). The same operations in the same order: the same bits.
-[[gnu::always_inline]] inline Vec3 relative_velocity(const Vec3& vi, const Vec3& vj, const Vec3& r,
-                                                     const Mat3& L, bool diagonal) {
-  const Vec3 lr = apply(L, diagonal, r);
-  return {(vj.x() - vi.x()) + lr.x(), (vj.y() - vi.y()) + lr.y(), (vj.z() - vi.z()) + lr.z()};
-}
-
-/// The law's input for a pair of the force pass: as law_input() of a
-/// PairKinematics, with R* and m* from the contact table instead of two
-/// divisions; the velocities and spins of the pass, each grain's own or, for a
-/// grain of another range, its ghost's.
-[[gnu::always_inline]] inline LawInput<double> pair_input(const Grains& g, const NeighborPair& p,
-                                                          const Vec3& vi, const Vec3& wi, const Vec3& vj,
-                                                          const Vec3& wj, const Vec3& r, const Mat3& L,
-                                                          bool diagonal, const std::array<double, 2>& reduced,
-                                                          const ContactHistory& h) {
-  return {lanes_of(r),
-          lanes_of(relative_velocity(vi, vj, r, L, diagonal)),
-          lanes_of(wi),
-          lanes_of(wj),
-          g.radius[p.i],
-          g.radius[p.j],
-          reduced[0],
-          reduced[1],
-          lanes_of(h.tangential_force),
-          h.tangential_stiffness};
-}
-
-/// What hertz_mindlin_elastic reads of a pair, into lane l: the branch, the
-/// radii, R*.
-[[gnu::always_inline]] inline void set_geometry_lane(LawInput<Lanes>& in, int l, const Grains& g,
-                                                     const NeighborPair& p, const Vec3& r,
-                                                     const std::array<double, 2>& reduced) {
-  in.branch.x[l] = r.x();
-  in.branch.y[l] = r.y();
-  in.branch.z[l] = r.z();
-  in.radius_i[l] = g.radius[p.i];
-  in.radius_j[l] = g.radius[p.j];
-  in.reduced_radius[l] = reduced[0];
-}
-
-/// A contact that opened: it forgets its history and its normal force.
-[[gnu::always_inline]] inline void forget(ContactHistory& history, double& normal_force) {
-  history = ContactHistory{};
-  normal_force = 0.0;
-}
-
 }  // namespace
+
+using pass_detail::Branches;
+using pass_detail::forget;
+using pass_detail::pair_input;
+using pass_detail::set_geometry_lane;
 
 /// The constants of one pass, shared by its ranges.
 struct ForcePass::Context {
@@ -365,9 +301,9 @@ void ForcePass::range_pass_with(const Context& c, int t) {
   if (!c.in.kick) return;
   // The closing half kick, and the damping of grains that touch nothing: every
   // contribution to these grains is in. The factor is picked without a branch
-  // (whether a grain of a gas touches something is a coin toss: a fifth of the
-  // elastic gas's pass went to that branch's misses), through local pointers
-  // as in the screening.
+  // (whether a grain of a gas touches something is a coin toss: this loop held
+  // a quarter of the elastic gas's pass, its samples at that branch's targets),
+  // through local pointers as in the screening.
   const double half = 0.5 * dt;
   const double factor_of[2] = {c.in.kick_factor_all, c.in.kick_factor_free};
   const double* const grain_factor = c.in.grain_kick_factor;
