@@ -165,10 +165,12 @@ void ForcePass::range_pass_with(const Context& c, int t) {
       // the law and the scatter will read of this pair's second grain.
       if (prefetch) {
         if (p + kPrefetch < p1) __builtin_prefetch(&position[pair_at[p + kPrefetch].j]);
-        __builtin_prefetch(&g.velocity[pr.j]);
-        __builtin_prefetch(&g.omega[pr.j]);
+        if constexpr (!kElastic) {  // the elastic law reads no velocity, adds no torque
+          __builtin_prefetch(&g.velocity[pr.j]);
+          __builtin_prefetch(&g.omega[pr.j]);
+          __builtin_prefetch(&g.torque[pr.j], 1);
+        }
         __builtin_prefetch(&g.force[pr.j], 1);
-        __builtin_prefetch(&g.torque[pr.j], 1);
       }
       // A cross pair: its second grain belongs to a later range, and is read
       // from its ghost (ghost_of_ is 0 for a grain that none has).
