@@ -14,9 +14,9 @@
 #include <vector>
 
 #include "config/config.hpp"
-#include "config/setup.hpp"
 #include "dense_packing.hpp"
 #include "elasticity/stiffness.hpp"
+#include "session/setup.hpp"
 
 using namespace packwave;
 

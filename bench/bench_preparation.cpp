@@ -13,8 +13,8 @@
 
 #include "analysis/packing_stats.hpp"
 #include "config/config.hpp"
-#include "config/setup.hpp"
 #include "protocols/preparation.hpp"
+#include "session/setup.hpp"
 
 using namespace packwave;
 

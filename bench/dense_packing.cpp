@@ -2,9 +2,9 @@
 
 #include <cmath>
 
-#include "config/setup.hpp"
 #include "core/rng.hpp"
 #include "protocols/granular_gas.hpp"
+#include "session/setup.hpp"
 
 namespace packwave::bench {
 

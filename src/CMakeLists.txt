@@ -34,14 +34,18 @@ find_package(nlohmann_json 3.10 REQUIRED)
 packwave_module(io SOURCES io/atomic_file.cpp io/state_file.cpp io/lammps_data.cpp io/vtk_writer.cpp
                 io/packing_file.cpp io/path_table.cpp io/directory_lock.cpp io/checkpoint.cpp io/json.cpp
                 DEPS packwave::dynamics fmt::fmt nlohmann_json::nlohmann_json)
-packwave_module(config SOURCES config/config.cpp config/setup.cpp
+packwave_module(config SOURCES config/config.cpp
                 DEPS packwave::protocols packwave::elasticity packwave::wave packwave::io PkgConfig::TOMLPP fmt::fmt)
 
 packwave_module(report SOURCES report/reports.cpp DEPS packwave::elasticity packwave::wave packwave::io)
-packwave_module(study SOURCES study/plan.cpp study/tables.cpp DEPS packwave::config packwave::io fmt::fmt)
+# The use cases, once for both front doors (apps/packwave and python/).
+packwave_module(session SOURCES session/setup.cpp session/resources.cpp session/prepare.cpp session/run.cpp
+                session/compress.cpp session/moduli.cpp session/pulse.cpp
+                DEPS packwave::config packwave::report packwave::io fmt::fmt)
+packwave_module(study SOURCES study/plan.cpp study/tables.cpp DEPS packwave::session packwave::io fmt::fmt)
 
 add_library(packwave_all INTERFACE)
-target_link_libraries(packwave_all INTERFACE packwave::study packwave::report packwave::config packwave::io
+target_link_libraries(packwave_all INTERFACE packwave::study packwave::session packwave::report packwave::config packwave::io
                       packwave::protocols packwave::wave
                       packwave::elasticity packwave::analysis)
 add_library(packwave::packwave ALIAS packwave_all)

@@ -1,7 +1,6 @@
 #include "packwave/command.hpp"
 
 #include <fmt/format.h>
-#include <malloc.h>
 
 #include <cmath>
 #include <filesystem>
@@ -117,11 +116,6 @@ CLI::Validator existing_file() {
         return {};
       },
       "FILE", "");
-}
-
-void keep_freed_memory() {
-  mallopt(M_MMAP_MAX, 0);
-  mallopt(M_TRIM_THRESHOLD, 1 << 30);
 }
 
 void add_common(CLI::App* app, Common& c, bool with_json) {

@@ -31,15 +31,6 @@ struct Common {
 [[nodiscard]] Config load_common(const Common& c);
 /// --config, --threads (and --json) on a subcommand.
 void add_common(CLI::App* app, Common& c, bool with_json = true);
-/// Freed memory stays with the process, for its next allocations, in the
-/// commands that solve the stiffness matrix (compress, moduli, pulse): each
-/// solve allocates and frees a few hundred MB (CHOLMOD's factor, OpenBLAS's
-/// buffers), which glibc otherwise maps afresh (mmap above 32 MiB) and the
-/// kernel faults in page by page; on this project's VM those faults were a
-/// third of a 4000-grain solve's time (docs/performance.md, "Stiffness
-/// solve"). Not for the others: it raised the peak memory of a 108 000-grain
-/// `run` by 10 %, against the 1 KiB per grain of a million-grain run.
-void keep_freed_memory();
 
 class Command {
  public:

@@ -126,6 +126,20 @@ def _choice(name: str, v: Any, choices: Sequence[str]) -> str:
     return str(v)
 
 
+def _dir(output: Optional[Union[str, "os.PathLike[str]"]]) -> str:
+    """An output directory as the C++ call takes it ("" for none)."""
+    return "" if output is None else os.fspath(output)
+
+
+def _file(name: str, path: Optional[Union[str, "os.PathLike[str]"]]) -> str:
+    if path is None:
+        return ""
+    p = os.fspath(path)
+    if not os.path.isfile(p):
+        raise InputError(f"{name}: expects an existing file, got '{p}'")
+    return p
+
+
 def _threads(cfg: "_core.Config", threads: Optional[int]) -> int:
     return cfg.threads if threads is None else _integer("threads", threads, 1, 4096)
 
@@ -181,6 +195,9 @@ def prepare(
     config: ConfigLike = None,
     threads: Optional[int] = None,
     progress: Progress = None,
+    output: Optional[Union[str, "os.PathLike[str]"]] = None,
+    resume: bool = False,
+    from_state: Optional[Union[str, "os.PathLike[str]"]] = None,
 ) -> Tuple[State, Dict[str, Any]]:
     """Assemble a packing by procedure A, B, C or D (``packwave prepare``).
 
@@ -188,6 +205,10 @@ def prepare(
     ``preparation`` section. Returns the equilibrated state and the summary
     (the keys of ``summary.json``: phi, z_star, equilibrium, residuals, steps,
     wall_seconds, ...). The same seed and threads give the CLI's bits.
+    ``output``: a directory that receives ``state.pwstate``, ``summary.json``
+    and the checkpoints, as the CLI's ``--output``; ``resume`` continues from
+    its checkpoint (``--resume``); ``from_state``: procedure C from an
+    equilibrated A state (``--from``).
     """
     _choice("protocol", protocol, _PROTOCOLS)
     prep: Dict[str, Any] = {}
@@ -201,7 +222,7 @@ def prepare(
     cfg = _with(config, {"preparation": prep, "run": run})
     cb, bar = _progress(progress, None, "check")
     try:
-        state, summary = _core.prepare(protocol, cfg, cb)
+        state, summary = _core.prepare(protocol, cfg, cb, _dir(output), bool(resume), _file("from_state", from_state))
     finally:
         if bar is not None:
             bar.close()
@@ -253,13 +274,15 @@ def run(
     friction: Optional[float] = None,
     config: ConfigLike = None,
     progress: Progress = None,
+    output: Optional[Union[str, "os.PathLike[str]"]] = None,
 ) -> Dict[str, Any]:
     """Advance ``state`` in place by ``steps`` time steps of plain dynamics (``packwave run``).
 
     ``pressure`` [Pa]: isotropic stress control; ``strain_rate`` [1/s]:
     isotropic strain control; neither: the state's own cell control.
     Returns the CLI's report (steps, wall_seconds, particle_steps_per_second,
-    pressure, stress, phi, status).
+    pressure, stress, phi, status). ``output``: a packing file written at the
+    end, in the format of its extension, as the CLI's ``--output``.
     """
     steps = _integer("steps", steps, 0, 2**50)
     if pressure is not None and strain_rate is not None:
@@ -271,7 +294,7 @@ def run(
     cfg = _config(config)
     cb, bar = _progress(progress, steps, "step")
     try:
-        return _core.run(state, steps, pressure, strain_rate, friction, cfg, cb)
+        return _core.run(state, steps, pressure, strain_rate, friction, cfg, cb, _dir(output))
     finally:
         if bar is not None:
             bar.close()
@@ -292,6 +315,7 @@ def pulse(
     allow_unrelaxed: bool = False,
     config: ConfigLike = None,
     progress: Progress = None,
+    output: Optional[Union[str, "os.PathLike[str]"]] = None,
 ) -> Dict[str, Any]:
     """A pulse through ``state`` and its time of flight (``packwave pulse``, docs/physics.md section 11).
 
@@ -304,7 +328,8 @@ def pulse(
     (its stress sigma_ne, positive in compression) as arrays. ``wavelength`` (diameters), ``signal``, ``amplitude`` (peak strain)
     and ``receivers`` override ``pulse.*`` of the configuration; ``state`` is
     not changed (the pulse runs on copies). A state not in equilibrium is
-    refused unless ``allow_unrelaxed``.
+    refused unless ``allow_unrelaxed``. ``output``: a directory that receives
+    ``pulse.json``, ``signals.csv`` and ``stresses.csv``, as the CLI's.
     """
     _choice("axis", axis, ("x", "y", "z"))
     _choice("wave", wave, ("P", "S"))
@@ -333,7 +358,7 @@ def pulse(
     p.inverted_pair = not single and p.inverted_pair
     cb, bar = _progress(progress, None, "run")
     try:
-        return _core.pulse(state, p, bool(allow_unrelaxed), cfg, cb)
+        return _core.pulse(state, p, bool(allow_unrelaxed), cfg, cb, _dir(output))
     finally:
         if bar is not None:
             bar.close()
@@ -350,6 +375,8 @@ def compress(
     moduli: bool = True,
     config: ConfigLike = None,
     progress: Progress = None,
+    output: Optional[Union[str, "os.PathLike[str]"]] = None,
+    resume: bool = False,
 ) -> Table:
     """Follow a loading path from ``state``, each step to equilibrium (``packwave compress``).
 
@@ -358,30 +385,25 @@ def compress(
     "triaxial" (one lateral pressure, the axial strain in ``strain_steps``
     steps to ``axial_strain``). The state is advanced in place (take
     ``state.copy()`` first to keep the start). Returns the rows of
-    ``path.csv`` as a Table of NumPy columns.
+    ``path.csv`` as a Table of NumPy columns. ``output``: a directory that
+    receives ``path.csv`` and one state per step, as the CLI's; ``resume``
+    continues after its last completed step.
     """
     _choice("path", path, _PATHS)
     _choice("axis", axis, ("x", "y", "z"))
     ps = [] if pressures is None else [_positive("pressures", p, "Pa") for p in pressures]
-    if path == "triaxial":
-        if len(ps) != 1:
-            raise InputError("path: triaxial expects one pressure, the lateral pressure P [Pa], e.g. pressures=[1e5]")
-        if axial_strain is None:
-            raise InputError("axial_strain: path 'triaxial' expects the final axial strain E (0 < E <= 0.5)")
-        e = _positive("axial_strain", axial_strain, "-")
-        if e > 0.5:
-            raise InputError(f"axial_strain: expects a number in (0, 0.5], got {axial_strain!r}")
-        if cycle:
-            raise InputError("cycle: not a triaxial option (the path goes one way, in axial strain)")
-    else:
-        if axial_strain is not None:
-            raise InputError("axial_strain: only with path='triaxial'")
-        e = 0.0
+    e = None if axial_strain is None else _positive("axial_strain", axial_strain, "-")
     steps = _integer("strain_steps", strain_steps, 1, 100000)
+    # The rules between the arguments (a triaxial path's one pressure and
+    # axial strain, ...) are the library's (session/compress.hpp), as the CLI's.
+    ax = None if path == "isotropic" else "xyz".index(axis)
     cfg = _config(config)
     cb, bar = _progress(progress, None, "point")
     try:
-        text = _core.compress(state, path, "xyz".index(axis), ps, bool(cycle), e, steps, bool(moduli), cfg, cb)
+        text = _core.compress(
+            state, path, ax, ps, bool(cycle), e, steps if path == "triaxial" else None, bool(moduli), cfg, cb,
+            _dir(output), bool(resume)
+        )
     finally:
         if bar is not None:
             bar.close()

@@ -16,17 +16,22 @@
 #include <pybind11/stl/filesystem.h>
 
 #include <algorithm>
-#include <chrono>
 #include <memory>
 #include <optional>
 
 #include "config/config.hpp"
-#include "config/setup.hpp"
 #include "core/errors.hpp"
 #include "dynamics/contact_view.hpp"
 #include "io/packing_file.hpp"
 #include "io/path_table.hpp"
+#include "io/state_file.hpp"
 #include "report/reports.hpp"
+#include "session/compress.hpp"
+#include "session/moduli.hpp"
+#include "session/prepare.hpp"
+#include "session/pulse.hpp"
+#include "session/run.hpp"
+#include "session/setup.hpp"
 
 namespace py = pybind11;
 using namespace packwave;
@@ -43,12 +48,6 @@ struct State {
   /// CLI does (dynamics/simulation.hpp, measured_auto_threads).
   bool threads_unmeasured = false;
 };
-
-void measure_threads(State& st, long steps) {
-  if (!st.threads_unmeasured) return;
-  st.sim->set_threads(measured_auto_threads(*st.sim, steps));
-  st.threads_unmeasured = false;
-}
 
 /// The Python exception of a callback, kept until the GIL-free call returns.
 struct PendingError {
@@ -127,183 +126,167 @@ State load(const std::string& path, const Config& cfg, int threads) {
   return {std::make_shared<Simulation>(std::move(sim)), path, format_name(format), threads < 1};
 }
 
-py::tuple prepare(const std::string& protocol, const Config& cfg, const py::object& progress) {
-  const Protocol proto = parse_protocol(protocol);
-  const PreparationPlan plan = preparation_plan(cfg, proto);
-  auto sim = std::make_shared<Simulation>(make_gas_simulation(cfg, assembly_friction(plan)));
-  if (cfg.run.threads == 0) sim->set_threads(measured_auto_threads(*sim));  // as the CLI's prepare
+/// The configuration of a use case on `st`: once its threads are measured (or
+/// were given), the count it has, so that the use case keeps it.
+Config for_state(const State& st, Config cfg) {
+  if (!st.threads_unmeasured) cfg.run.threads = st.sim->threads();
+  return cfg;
+}
+
+py::tuple prepare(const std::string& protocol, const Config& cfg, const py::object& progress,
+                  const std::string& output, bool resume, const std::string& from) {
+  const session::PrepareRequest request{parse_protocol(protocol), from, output, resume};
   PendingError pending;
-  PreparationOutcome out;
-  double wall = 0.0;
+  session::PrepareObserver observer;
+  observer.progress = [&](const session::PrepareProgress& p) {
+    return pending.call(progress, [&] {
+      py::dict d;
+      d["stage"] = stage_name(p.stage);
+      d["step"] = p.step;
+      d["force_evaluations"] = p.evaluations;
+      d["pressure"] = p.pressure;
+      d["phi"] = p.phi;
+      d["worst_residual"] = p.worst_residual;
+      return d;
+    });
+  };
+  session::PrepareResult r;
   {
     py::gil_scoped_release release;
-    const PreparationProgress cb = [&](PreparationStage stage, const Simulation& s,
-                                       const EquilibriumResiduals& r, long evaluations) {
-      return pending.call(progress, [&] {
-        py::dict d;
-        d["stage"] = stage_name(stage);
-        d["step"] = s.step();
-        d["force_evaluations"] = evaluations;
-        d["pressure"] = s.pressure();
-        d["phi"] = s.solid_fraction();
-        d["worst_residual"] = r.worst_ratio(plan.settings.compression.tolerances);
-        return d;
-      });
-    };
-    const auto t0 = std::chrono::steady_clock::now();
-    out = prepare_packing(*sim, plan, cb);
-    wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    r = session::prepare(cfg, request, observer);
   }
   pending.rethrow();
-  const Json j = preparation_summary_json(
-      *sim, packing_stats(*sim), out,
-      {protocol, static_cast<long long>(cfg.preparation.seed), cfg.preparation.pressure, sim->step(),
-       out.force_evaluations, false, wall, plan.settings.time_step});
-  return py::make_tuple(State{sim, "", ""}, json_object(j));
+  if (r.already_complete) {
+    const std::filesystem::path dir(output);
+    State st = load((dir / (std::string("state") + kStateExtension)).string(), cfg,
+                    static_cast<int>(cfg.run.threads));
+    return py::make_tuple(st, json_object(read_json(dir / "summary.json")));
+  }
+  auto sim = std::make_shared<Simulation>(std::move(*r.sim));
+  return py::make_tuple(
+      State{sim, r.state_path.string(), r.state_path.empty() ? "" : format_name(PackingFormat::State)},
+      json_object(r.summary));
 }
 
 py::object moduli(const State& st, const Config& cfg, const std::vector<Vec3>& directions, bool probe) {
-  const Simulation& sim = *st.sim;
-  const PackingStats s = packing_stats(sim);
-  Moduli m;
-  std::optional<LinearProbeResult> pr;
+  session::ModuliResult r;
   {
     py::gil_scoped_release release;
-    m = compute_moduli(sim, stiffness_options(cfg));
-    if (probe && m.status == ModuliStatus::Ok) pr = linear_probe_moduli(sim, probe_params(cfg));
+    r = session::moduli(*st.sim, cfg, {directions, probe});
   }
-  Json j = moduli_report_json(m, s, stiffness_options(cfg), direction_velocities(m, directions), pr);
-  if (!st.file.empty()) j["file"] = st.file;
-  return json_object(j);
+  if (!st.file.empty()) r.json["file"] = st.file;
+  return json_object(r.json);
 }
 
-/// A pulse as `packwave pulse` sends it (apps/packwave/commands/pulse.cpp): the
-/// CLI's pulse.json as a dict, with `time` [s], `signals` [m/s] and `stresses`
-/// [Pa] (receivers x samples) as arrays. The equilibrium check is the CLI's.
+py::array_t<double> traces_array(const Traces& tr) {
+  const py::ssize_t nr = static_cast<py::ssize_t>(tr.value.size());
+  const py::ssize_t ns = nr ? static_cast<py::ssize_t>(tr.value[0].size()) : 0;
+  py::array_t<double> a({nr, ns});
+  auto v = a.mutable_unchecked<2>();
+  for (py::ssize_t k = 0; k < nr; ++k)
+    for (py::ssize_t i = 0; i < ns; ++i) v(k, i) = tr.value[k][i];
+  return a;
+}
+
+/// A pulse (session/pulse.hpp): pulse.json as a dict, with `time` [s],
+/// `signals` [m/s] and `stresses` [Pa] (receivers x samples) as arrays.
 py::object pulse(const State& st, const PulseParams& given, bool allow_unrelaxed, const Config& cfg,
-                 const py::object& progress) {
-  Simulation sim = *st.sim;  // the pulse's friction on a copy: the state is not changed
-  prepare_pulse_state(sim, cfg, allow_unrelaxed, "state", "relax it (compress) or pass allow_unrelaxed=True");
-  PulseParams p = given;
-  p.threads = static_cast<int>(cfg.run.threads);
+                 const py::object& progress, const std::string& output) {
+  session::PulseRequest request;
+  request.params = given;
+  request.params.threads = static_cast<int>(cfg.run.threads);
+  request.allow_unrelaxed = allow_unrelaxed;
+  request.output = output;
+  request.state = st.file;
   PendingError pending;
-  PulseRecord rec;
-  double wall = 0.0;
+  session::PulseResult r;
   {
     py::gil_scoped_release release;
-    const auto t0 = std::chrono::steady_clock::now();
-    rec = run_pulse(sim, p, [&](double fraction) {
+    r = session::pulse(*st.sim, cfg, request, [&](double fraction) {
       return pending.call(progress, [&] {
         py::dict d;
         d["fraction"] = fraction;
         return d;
       });
     });
-    wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   }
   pending.rethrow();
-  const PulseAnalysis a = analyse_pulse(rec, p);
-  Json j = pulse_json(rec, a, p);
-  j["wall_seconds"] = wall;
-  if (!st.file.empty()) j["state"] = st.file;
-  py::dict out = json_object(j);
-  const Traces& t = rec.traces;
+  py::dict out = json_object(r.json);
+  const Traces& t = r.record.traces;
   py::array_t<double> time(static_cast<py::ssize_t>(t.value.empty() ? 0 : t.value[0].size()));
   auto tm = time.mutable_unchecked<1>();
   for (py::ssize_t k = 0; k < tm.shape(0); ++k) tm(k) = t.start + double(k) * t.interval;
-  // receivers x samples
-  auto traces_array = [](const Traces& tr) {
-    const py::ssize_t nr = static_cast<py::ssize_t>(tr.value.size());
-    const py::ssize_t ns = nr ? static_cast<py::ssize_t>(tr.value[0].size()) : 0;
-    py::array_t<double> a({nr, ns});
-    auto v = a.mutable_unchecked<2>();
-    for (py::ssize_t r = 0; r < nr; ++r)
-      for (py::ssize_t k = 0; k < ns; ++k) v(r, k) = tr.value[r][k];
-    return a;
-  };
-  const py::array_t<double> signals = traces_array(t), stresses = traces_array(rec.stress);
   out["time"] = time;
-  out["signals"] = signals;
-  out["stresses"] = stresses;
+  out["signals"] = traces_array(t);
+  out["stresses"] = traces_array(r.record.stress);
   return out;
 }
 
 py::object run(State& st, long steps, const std::optional<double>& pressure,
                const std::optional<double>& strain_rate, const std::optional<double>& friction,
-               const Config& cfg, const py::object& progress) {
-  measure_threads(st, std::clamp(steps / 100, 10L, 300L));  // as the CLI's run
-  Simulation& sim = *st.sim;
-  if (friction) sim.set_friction(*friction, false);
-  CellControl control = sim.control();
-  control.law = cfg.cell.law;
-  if (pressure) control.drive = CellDrive::isotropic_pressure(*pressure);
-  if (strain_rate) control.drive = CellDrive::isotropic_strain_rate(*strain_rate);
-  sim.set_control(control);
+               const Config& cfg, const py::object& progress, const std::string& output) {
+  session::RunRequest request;
+  request.steps = steps;
+  request.output = output;
+  request.friction = friction;
+  if (pressure) request.drive = CellDrive::isotropic_pressure(*pressure);
+  if (strain_rate) request.drive = CellDrive::isotropic_strain_rate(*strain_rate);
+  const Config local = for_state(st, cfg);
   PendingError pending;
-  RunReport rep;
-  double wall = 0.0;
-  const long start = sim.step();
+  session::RunResult r;
   {
     py::gil_scoped_release release;
-    RunObserver obs;
-    obs.interval = std::max<long>(1, std::min<long>(cfg.run.progress_interval, std::max(steps, 1L)));
-    obs.callback = [&](const Simulation& s) {
+    r = session::run(*st.sim, local, request, [&](const session::RunProgress& p) {
       return pending.call(progress, [&] {
         py::dict d;
-        d["step"] = s.step() - start;
-        d["steps"] = steps;
-        d["pressure"] = s.pressure();
-        d["phi"] = s.solid_fraction();
+        d["step"] = p.done;
+        d["steps"] = p.steps;
+        d["pressure"] = p.pressure;
+        d["phi"] = p.phi;
         return d;
       });
-    };
-    const auto t0 = std::chrono::steady_clock::now();
-    rep = sim.run(steps, &obs);
-    wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    });
   }
+  st.threads_unmeasured = false;
   pending.rethrow();
-  return json_object(run_report_json(sim, rep, wall));
+  return json_object(r.json);
 }
 
-/// A loading path as `packwave compress` follows it (apps/packwave/commands/compress.cpp),
-/// the state advanced in place; the path table's text (io/path_table.hpp).
-std::string compress(State& st, const std::string& path, int axis, const std::vector<double>& pressures,
-                     bool cycle, double axial_strain, int strain_steps, bool with_moduli, const Config& cfg,
-                     const py::object& progress) {
-  Simulation& sim = *st.sim;
+/// A loading path (session/compress.hpp), the state advanced in place; the
+/// path table's text (io/path_table.hpp).
+std::string compress(State& st, const std::string& path, std::optional<int> axis,
+                     const std::vector<double>& pressures, bool cycle, std::optional<double> axial_strain,
+                     std::optional<int> strain_steps, bool with_moduli, const Config& cfg,
+                     const py::object& progress, const std::string& output, bool resume) {
   const std::optional<Loading> loading = parse_loading(path);
   if (!loading) throw InputError("path: expects one of isotropic, oedometric, triaxial, got '" + path + "'");
-  if (*loading == Loading::Triaxial && !rectangular(sim.cell()))
-    throw InputError("path: triaxial expects a rectangular cell (its off-diagonal entries zero)");
-  const std::vector<PathPoint> points =
-      loading_points(*loading, pressures, cycle, axial_strain, strain_steps);
-  measure_threads(st, 300);  // as the CLI's compress, once the arguments are valid
-  apply_path_friction(sim, cfg);
-  Vec3 l0 = cell_lengths(sim.cell());
-  const double r_min = *std::min_element(sim.grains().radius.begin(), sim.grains().radius.end());
-  std::vector<PathRow> rows;
+  session::CompressRequest request{*loading,     axis,        pressures, cycle, axial_strain,
+                                   strain_steps, with_moduli, output,    resume};
+  session::check_compress_request(request, session::ArgumentStyle::Python);
+  const Config local = for_state(st, cfg);
   PendingError pending;
+  session::CompressObserver observer;
+  observer.step = [&](const session::CompressStep& s) {
+    return pending.call(progress, [&] {
+      py::dict d;
+      d["index"] = s.result.point.index;
+      d["points"] = s.points;
+      d["pressure"] = s.result.stats.pressure;
+      d["equilibrium"] = s.result.outcome.equilibrium;
+      return d;
+    });
+  };
+  observer.checked = [&](const Simulation&, const EquilibriumResiduals&) {
+    return pending.call(py::none(), {});
+  };
+  session::CompressResult r;
   {
     py::gil_scoped_release release;
-    (void)follow_pressure_path(
-        sim, *loading, axis, points, 0, l0, [&](double p) { return step_settings(cfg, r_min, p); },
-        [&](const Simulation& s, const PathResult& r) {
-          std::optional<Moduli> m;
-          if (with_moduli && r.outcome.equilibrium) m = compute_moduli(s, stiffness_options(cfg));
-          rows.push_back(path_row(r, s, m, l0, axis, ""));
-          return pending.call(progress, [&] {
-            py::dict d;
-            d["index"] = r.point.index;
-            d["points"] = points.size();
-            d["pressure"] = r.stats.pressure;
-            d["equilibrium"] = r.outcome.equilibrium;
-            return d;
-          });
-        },
-        [&](const Simulation&, const EquilibriumResiduals&) { return pending.call(py::none(), {}); });
+    r = session::compress(*st.sim, local, request, observer, session::ArgumentStyle::Python);
   }
+  st.threads_unmeasured = false;
   pending.rethrow();
-  return format_path_table(rows);
+  return format_path_table(r.rows);
 }
 
 }  // namespace
@@ -383,7 +366,8 @@ PYBIND11_MODULE(_core, m) {
       });
 
   m.def("load", &load, py::arg("path"), py::arg("config"), py::arg("threads"));
-  m.def("prepare", &prepare, py::arg("protocol"), py::arg("config"), py::arg("progress"));
+  m.def("prepare", &prepare, py::arg("protocol"), py::arg("config"), py::arg("progress"),
+        py::arg("output") = "", py::arg("resume") = false, py::arg("from_state") = "");
   py::class_<PulseParams>(m, "PulseParams")
       .def(py::init([](const Config& cfg) { return cfg.pulse; }))
       .def_readwrite("axis", &PulseParams::axis)
@@ -400,11 +384,11 @@ PYBIND11_MODULE(_core, m) {
       .def_readwrite("duration", &PulseParams::duration)
       .def_readwrite("inverted_pair", &PulseParams::inverted_pair);
   m.def("pulse", &pulse, py::arg("state"), py::arg("params"), py::arg("allow_unrelaxed"), py::arg("config"),
-        py::arg("progress"));
+        py::arg("progress"), py::arg("output") = "");
   m.def("moduli", &moduli, py::arg("state"), py::arg("config"), py::arg("directions"), py::arg("probe"));
   m.def("run", &run, py::arg("state"), py::arg("steps"), py::arg("pressure"), py::arg("strain_rate"),
-        py::arg("friction"), py::arg("config"), py::arg("progress"));
+        py::arg("friction"), py::arg("config"), py::arg("progress"), py::arg("output") = "");
   m.def("compress", &compress, py::arg("state"), py::arg("path"), py::arg("axis"), py::arg("pressures"),
         py::arg("cycle"), py::arg("axial_strain"), py::arg("strain_steps"), py::arg("moduli"),
-        py::arg("config"), py::arg("progress"));
+        py::arg("config"), py::arg("progress"), py::arg("output") = "", py::arg("resume") = false);
 }

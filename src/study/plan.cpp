@@ -8,7 +8,6 @@
 #include <map>
 #include <numbers>
 
-#include "config/setup.hpp"
 #include "core/errors.hpp"
 #include "io/atomic_file.hpp"
 #include "io/csv_table.hpp"
@@ -16,6 +15,7 @@
 #include "io/path_table.hpp"
 #include "io/state_file.hpp"
 #include "protocols/granular_gas.hpp"
+#include "session/setup.hpp"
 
 namespace packwave {
 

@@ -279,6 +279,7 @@ PulseRecord run_pulse(const Simulation& state, const PulseParams& p, const Pulse
   // auto (0): more than one thread only where trial steps on copies of the
   // replicated sample find it faster (dynamics/simulation.hpp).
   sim.set_threads(p.threads == 0 ? measured_auto_threads(sim, 100) : p.threads);
+  rec.threads = sim.threads();
   sim.set_drive(CellDrive::fixed());
   sim.set_global_damping(0.0);
   sim.set_free_grain_damping(0.0);

@@ -180,7 +180,8 @@ struct PulseRecord {
   // The run
   double time_step = 0.0;
   long sample_every = 1;
-  long steps = 0;  ///< per run
+  long steps = 0;   ///< per run
+  int threads = 1;  ///< of the replicated sample's runs (auto measured on it)
   double duration = 0.0;
   Traces traces;  ///< receivers' velocity along the polarisation [m/s]
   /// The receivers' stress sigma_ne (n the direction, e the polarisation),

@@ -6,12 +6,12 @@
 #include <cmath>
 
 #include "analysis/packing_stats.hpp"
-#include "config/setup.hpp"
 #include "core/rng.hpp"
 #include "dynamics/contact_view.hpp"
 #include "dynamics/reference_forces.hpp"
 #include "protocols/enthalpy_minimiser.hpp"
 #include "protocols/preparation.hpp"
+#include "session/setup.hpp"
 #include "support/packings.hpp"
 
 using namespace packwave;

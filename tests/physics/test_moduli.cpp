@@ -13,11 +13,11 @@
 #include <cmath>
 #include <cstdio>
 
-#include "config/setup.hpp"
 #include "dynamics/contact_view.hpp"
 #include "elasticity/stiffness.hpp"
 #include "elasticity/strain_probe.hpp"
 #include "protocols/preparation.hpp"
+#include "session/setup.hpp"
 #include "support/packings.hpp"
 
 using namespace packwave;

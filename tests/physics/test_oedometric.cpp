@@ -8,9 +8,9 @@
 #include <cstdio>
 
 #include "analysis/packing_stats.hpp"
-#include "config/setup.hpp"
 #include "elasticity/stiffness.hpp"
 #include "protocols/pressure_path.hpp"
+#include "session/setup.hpp"
 #include "support/packings.hpp"
 
 using namespace packwave;

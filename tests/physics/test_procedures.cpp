@@ -6,11 +6,11 @@
 #include <cmath>
 
 #include "analysis/packing_stats.hpp"
-#include "config/setup.hpp"
 #include "dynamics/reference_forces.hpp"
 #include "protocols/mixing.hpp"
 #include "protocols/preparation.hpp"
 #include "protocols/pressure_path.hpp"
+#include "session/setup.hpp"
 
 using namespace packwave;
 

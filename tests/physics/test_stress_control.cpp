@@ -8,10 +8,10 @@
 #include <cmath>
 
 #include "analysis/packing_stats.hpp"
-#include "config/setup.hpp"
 #include "dynamics/equilibrium.hpp"
 #include "dynamics/reference_forces.hpp"
 #include "protocols/compression.hpp"
+#include "session/setup.hpp"
 
 using namespace packwave;
 

@@ -9,8 +9,8 @@
 #include <cmath>
 #include <vector>
 
-#include "config/setup.hpp"
 #include "protocols/pressure_path.hpp"
+#include "session/setup.hpp"
 #include "support/packings.hpp"
 
 using namespace packwave;

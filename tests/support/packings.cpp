@@ -4,9 +4,9 @@
 
 #include <gtest/gtest.h>
 
-#include "config/setup.hpp"
 #include "core/rng.hpp"
 #include "protocols/granular_gas.hpp"
+#include "session/setup.hpp"
 
 namespace packwave::test {
 

@@ -10,7 +10,6 @@
 #include <optional>
 #include <sstream>
 
-#include "config/setup.hpp"
 #include "elasticity/christoffel.hpp"
 #include "io/atomic_file.hpp"
 #include "io/directory_lock.hpp"
@@ -18,6 +17,8 @@
 #include "io/state_file.hpp"
 #include "packwave/commands/commands.hpp"
 #include "packwave/progress.hpp"
+#include "session/compress.hpp"
+#include "session/setup.hpp"
 
 namespace packwave::cli {
 
@@ -68,122 +69,42 @@ struct CompressCommand : Command {
     add_common(sub_, common);
   }
 
-  /// The options a path needs and the ones it does not take (InputError, exit 2).
-  void check_options() const {
-    const bool triaxial = path == "triaxial";
-    const auto given = [&](const char* name) { return sub_->count(name) > 0; };
-    if (triaxial) {
-      if (pressures.size() != 1)
-        throw InputError(
-            "--path triaxial: expects one --pressures value, the lateral pressure P [Pa], e.g. --pressures "
-            "1e5");
-      if (!given("--axial-strain"))
-        throw InputError("--path triaxial: expects --axial-strain E, the final axial strain (0 < E <= 0.5)");
-      if (axial_strain > 0.5)
-        throw InputError(fmt::format("--axial-strain: expects a number in (0, 0.5], got {}", axial_strain));
-      if (cycle) throw InputError("--cycle: not a triaxial option (the path goes one way, in axial strain)");
-    } else {
-      for (const char* name : {"--axial-strain", "--strain-steps"})
-        if (given(name)) throw InputError(fmt::format("{}: only with --path triaxial", name));
-    }
-    if (path == "isotropic" && given("--axis"))
-      throw InputError("--axis: only with --path oedometric or triaxial");
-  }
-
   int run(const Common& common) override {
-    keep_freed_memory();  // a stiffness solve per point (command.hpp)
-    check_options();
     const Config cfg = load_common(common);
-    const int threads = static_cast<int>(cfg.run.threads);
-    const Loading loading = *parse_loading(path);  // one of the names, by the option's check
-    const std::vector<PathPoint> points =
-        loading_points(loading, pressures, cycle, axial_strain, strain_steps);
-    const fs::path dir(output);
-    const fs::path table = dir / "path.csv";
-    const int axis = axis_name[0] - 'x';
-    std::vector<PathRow> rows;
-    size_t first = 0;
-    std::optional<Simulation> sim;
-    Vec3 l0 = Vec3::Zero();  // the initial cell lengths, for the cumulative strains
-    if (resume && fs::exists(table)) {
-      rows = read_path_table(table);
-      for (size_t k = 0; k < rows.size(); ++k) {
-        if (k >= points.size() ||
-            std::abs(rows[k].target_pressure - points[k].pressure) > 1e-6 * points[k].pressure ||
-            std::abs(rows[k].target_axial_strain - points[k].axial_strain) > 1e-9)
-          throw InputError(
-              fmt::format("{}: data row {}: the table does not follow the requested pressures; use "
-                          "another --output",
-                          table.string(), k + 1));
-        if (!rows[k].equilibrium)
-          throw InputError(
-              fmt::format("{}: data row {}: this step did not reach equilibrium; nothing to resume",
-                          table.string(), k + 1));
-      }
-      if (!rows.empty()) {
-        first = rows.size();
-        StateMetadata meta;
-        sim.emplace(load_state(dir / rows.back().state, threads, cfg.validation, &meta));
-        if (meta.count("path.initial_lengths") == 0)
-          throw InputError(
-              fmt::format("{}: no path.initial_lengths in the state's metadata; use another --output",
-                          (dir / rows.back().state).string()));
-        std::istringstream in(meta["path.initial_lengths"]);
-        in >> l0[0] >> l0[1] >> l0[2];
-      }
-    }
-    if (!sim) {
-      sim.emplace(read_packing(file, cfg, threads));
-      apply_path_friction(*sim, cfg);
-      l0 = cell_lengths(sim->cell());
-    }
-    // auto: more than one thread only where trial steps at the start find it faster
-    if (threads == 0) sim->set_threads(measured_auto_threads(*sim));
-    if (loading == Loading::Triaxial && !rectangular(sim->cell()))
-      throw InputError(fmt::format(
-          "{}: --path triaxial: expects a rectangular cell (its off-diagonal entries zero)", file));
-    // The lengths the strains are counted from: the initial state's, or for a
-    // triaxial test the consolidated state's (step 0), in each state's metadata.
-    const auto path_meta = [&] {
-      return StateMetadata{
-          {"path.loading", loading_name(loading)},
-          {"path.axis", axis_name},
-          {"path.initial_lengths", fmt::format("{:.17g} {:.17g} {:.17g}", l0[0], l0[1], l0[2])}};
-    };
-    fs::create_directories(dir);
-    const DirectoryLock lock(dir);
-    const double r_min = *std::min_element(sim->grains().radius.begin(), sim->grains().radius.end());
+    session::CompressRequest request;
+    request.loading = *parse_loading(path);  // one of the names, by the option's check
+    if (sub_->count("--axis")) request.axis = axis_name[0] - 'x';
+    request.pressures = pressures;
+    request.cycle = cycle;
+    if (sub_->count("--axial-strain")) request.axial_strain = axial_strain;
+    if (sub_->count("--strain-steps")) request.strain_steps = strain_steps;
+    request.moduli = !no_moduli;
+    request.output = output;
+    request.resume = resume;
+    session::check_compress_request(request, session::ArgumentStyle::Cli);
+    Simulation sim = read_packing(file, cfg, static_cast<int>(cfg.run.threads));
     Progress progress(common.json);
-    const bool ok = follow_pressure_path(
-        *sim, loading, axis, points, first, l0, [&](double p) { return step_settings(cfg, r_min, p); },
-        [&](const Simulation& s, const PathResult& r) {
-          const std::string name =
-              loading == Loading::Triaxial
-                  ? fmt::format("state_{:02d}_eps{:.4g}{}", r.point.index, r.point.axial_strain,
-                                kStateExtension)
-                  : fmt::format("state_{:02d}_{:.3g}Pa{}", r.point.index, r.point.pressure, kStateExtension);
-          save_state(dir / name, s, path_meta());
-          std::optional<Moduli> moduli;
-          if (!no_moduli && r.outcome.equilibrium) moduli = compute_moduli(s, stiffness_options(cfg));
-          rows.push_back(path_row(r, s, moduli, l0, axis, name));
-          write_file_atomically(table, format_path_table(rows));
-          progress.finish();
-          if (!common.json) print_step(r, rows.back(), loading, moduli);
-          return true;
-        },
-        [&](const Simulation& s, const EquilibriumResiduals& r) {
-          progress.update(fmt::format("step {}  P {:.4g} Pa  Phi {:.4f}  worst residual/tol {:.3g}", s.step(),
-                                      s.pressure(), s.solid_fraction(), r.worst_ratio(cfg.equilibrium)));
-          return true;
-        });
+    session::CompressObserver observer;
+    observer.checked = [&](const Simulation& s, const EquilibriumResiduals& r) {
+      progress.update(fmt::format("step {}  P {:.4g} Pa  Phi {:.4f}  worst residual/tol {:.3g}", s.step(),
+                                  s.pressure(), s.solid_fraction(), r.worst_ratio(cfg.equilibrium)));
+      return true;
+    };
+    observer.step = [&](const session::CompressStep& step) {
+      progress.finish();
+      if (!common.json) print_step(step.result, step.row, request.loading, step.moduli);
+      return true;
+    };
+    const session::CompressResult r =
+        session::compress(sim, cfg, request, observer, session::ArgumentStyle::Cli);
     progress.finish();
     if (common.json)
-      print_json(Json{{"table", table.string()}, {"completed", ok}});
+      print_json(Json{{"table", r.table.string()}, {"completed", r.completed}});
     else
-      fmt::print("wrote {}\n", table.string());
-    if (!ok) {
+      fmt::print("wrote {}\n", r.table.string());
+    if (!r.completed) {
       std::fprintf(stderr, "packwave: the path stopped at a step without equilibrium (see %s)\n",
-                   table.c_str());
+                   r.table.c_str());
       return 1;
     }
     return 0;

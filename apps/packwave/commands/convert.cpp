@@ -3,10 +3,10 @@
 // (protocols/replicate.hpp).
 #include <fmt/format.h>
 
-#include "config/setup.hpp"
 #include "io/packing_file.hpp"
 #include "packwave/commands/commands.hpp"
 #include "protocols/replicate.hpp"
+#include "session/setup.hpp"
 
 namespace packwave::cli {
 

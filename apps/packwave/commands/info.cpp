@@ -1,9 +1,9 @@
 // `packwave info FILE`: the measurements of a packing (docs/physics.md, section 6).
 #include <fmt/format.h>
 
-#include "config/setup.hpp"
 #include "io/packing_file.hpp"
 #include "packwave/commands/commands.hpp"
+#include "session/setup.hpp"
 
 namespace packwave::cli {
 

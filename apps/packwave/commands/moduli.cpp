@@ -7,10 +7,11 @@
 #include <optional>
 #include <sstream>
 
-#include "config/setup.hpp"
 #include "core/parse.hpp"
 #include "elasticity/christoffel.hpp"
 #include "packwave/commands/commands.hpp"
+#include "session/moduli.hpp"
+#include "session/setup.hpp"
 
 namespace packwave::cli {
 
@@ -49,41 +50,35 @@ struct ModuliCommand : Command {
   }
 
   int run(const Common& common) override {
-    keep_freed_memory();  // its stiffness solves (command.hpp)
     Config cfg = load_common(common);
     if (no_geometric) cfg.elasticity.stiffness.geometric = false;
     if (no_tangential) cfg.elasticity.stiffness.tangential = false;
-    const Simulation sim = read_packing(file, cfg, static_cast<int>(cfg.run.threads));
-    const PackingStats s = packing_stats(sim);
-    const Moduli m = compute_moduli(sim, stiffness_options(cfg));
-    std::optional<LinearProbeResult> pr;
-    if (probe && m.status == ModuliStatus::Ok) pr = linear_probe_moduli(sim, probe_params(cfg));
-    // Velocities along x, y, z and every --direction (elasticity/christoffel.hpp).
-    std::vector<Vec3> dirs;
+    session::ModuliRequest request;
+    request.probe = probe;
     for (const auto& d : directions) {
       Vec3 n;
       (void)parse_triple(d, n, false, kDirectionForm);
-      dirs.push_back(n);
+      request.directions.push_back(n);
     }
-    const std::vector<WaveVelocities> velocities = direction_velocities(m, dirs);
+    const Simulation sim = read_packing(file, cfg, static_cast<int>(cfg.run.threads));
+    const session::ModuliResult r = session::moduli(sim, cfg, request);
+    const Moduli& m = r.moduli;
     if (common.json) {
-      Json j = moduli_report_json(m, s, stiffness_options(cfg), velocities, pr);
+      Json j = r.json;
       j["file"] = file;
       print_json(j);
     } else {
-      print_text(m, s, pr);
-      for (const WaveVelocities& w : velocities)
+      print_text(m, r.stats, r.probe);
+      for (const WaveVelocities& w : r.velocities)
         fmt::print("along ({:.3f}, {:.3f}, {:.3f})  P {:.2f}  S1 {:.2f}  S2 {:.2f} m/s\n", w.direction.x(),
                    w.direction.y(), w.direction.z(), w.p, w.s1, w.s2);
       if (m.status == ModuliStatus::Ok)
         fmt::print("anisotropy index    {:.4g}  (0 for an isotropic C; docs/physics.md)\n",
                    anisotropy_index(m.stiffness));
     }
-    if (m.status != ModuliStatus::Ok) {
+    if (m.status != ModuliStatus::Ok)
       std::fprintf(stderr, "packwave: no moduli for %s: %s\n", file.c_str(), m.message.c_str());
-      return 1;
-    }
-    return pr && !pr->converged ? 1 : 0;
+    return r.exit_code();
   }
 
   void print_text(const Moduli& m, const PackingStats& s, const std::optional<LinearProbeResult>& pr) const {

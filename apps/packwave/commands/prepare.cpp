@@ -1,25 +1,18 @@
-// `packwave prepare --protocol A|B|C|D`: a granular gas assembled by one of the
-// procedures of docs/physics.md, section 5 (protocols/preparation.hpp), with
-// checkpoints (io/checkpoint.hpp) and --resume.
+// `packwave prepare --protocol A|B|C|D`: the adapter of session/prepare.hpp
+// (the procedures of docs/physics.md section 5, checkpoints and --resume):
+// options in, the result printed.
 #include <fmt/format.h>
 
-#include <chrono>
 #include <cstdio>
 #include <optional>
 
-#include "config/setup.hpp"
-#include "io/atomic_file.hpp"
-#include "io/checkpoint.hpp"
-#include "io/directory_lock.hpp"
-#include "io/state_file.hpp"
 #include "packwave/commands/commands.hpp"
 #include "packwave/progress.hpp"
+#include "session/prepare.hpp"
 
 namespace packwave::cli {
 
 namespace {
-
-namespace fs = std::filesystem;
 
 const std::string kAspectForm = "three positive numbers AX,AY,AZ";
 
@@ -32,6 +25,7 @@ struct PrepareCommand : Command {
   std::string aspect;
   std::string from;
   bool resume = false;
+  double msd_target_ = 0.0;
 
   void add_to(CLI::App& app, Common& common) override {
     sub_ = app.add_subcommand("prepare",
@@ -69,142 +63,70 @@ struct PrepareCommand : Command {
     if (seed) cfg.preparation.seed = *seed;
     if (pressure) cfg.preparation.pressure = *pressure;
     if (!aspect.empty()) (void)parse_triple(aspect, cfg.preparation.aspect, true, kAspectForm);
-    const Protocol proto = parse_protocol(protocol);
-    if (!from.empty() && proto != Protocol::C)
-      throw InputError("--from: only procedure C starts from an existing (A) state");
-    const PreparationPlan plan = preparation_plan(cfg, proto);
-    const fs::path dir(output);
-    fs::create_directories(dir);
-    const DirectoryLock lock(dir);
-    const int threads = static_cast<int>(cfg.run.threads);
-
-    PreparationStart start;
-    std::optional<Simulation> loaded;
-    long first_step = 0;         // step counter when the procedure began (C: that of its A state)
-    long prior_evaluations = 0;  // the minimiser's evaluations before the checkpoint
-    const fs::path state_path = dir / (std::string("state") + kStateExtension);
-    if (resume) {
-      if (auto ck = load_checkpoint(dir, threads, cfg.validation)) {
-        if (ck->record.protocol != protocol)
-          throw InputError(fmt::format("{}: the checkpoint is of procedure {}, not {}",
-                                       checkpoint_path(dir).string(), ck->record.protocol, protocol));
-        first_step = ck->record.first_step;
-        prior_evaluations = ck->record.evaluations;
-        start = {static_cast<PreparationStage>(ck->record.stage), true};
-        if (!common.json)
-          fmt::print("resuming procedure {} at step {} ({})\n", protocol, ck->record.step,
-                     stage_name(start.stage));
-        loaded.emplace(std::move(ck->sim));
-      } else if (fs::exists(dir / "summary.json") && fs::exists(state_path)) {
-        if (!common.json) fmt::print("{}: already complete (summary.json present)\n", dir.string());
-        return 0;
-      }
-    }
-    if (!loaded && !from.empty()) {
-      loaded.emplace(read_packing(from, cfg, threads));
-      if (loaded->law().friction != 0.0)
-        throw InputError(
-            fmt::format("{}: --from needs a frictionless (procedure A) state, this one has friction {}", from,
-                        loaded->law().friction));
-      start = {PreparationStage::Mixing, false};
-      first_step = loaded->step();
-    }
-    Simulation sim = loaded ? std::move(*loaded) : make_gas_simulation(cfg, assembly_friction(plan));
-    sim.set_threads(threads);
-    // auto: measured on the start when that is a packing (--from, --resume);
-    // from the gas, the grain count's (set_threads(0)): the dilute gas of step 0
-    // is not the run, whose steps (or the minimiser's evaluations) are on a
-    // denser and denser packing. At 4000 grains the trial on the gas kept one
-    // thread for procedure A, whose preparation two threads run 1.32x faster,
-    // and D 1.44x (docs/performance.md, "Two threads", December 18, 2026).
-    if (threads == 0 && loaded) sim.set_threads(measured_auto_threads(sim));
-
-    const EquilibriumTolerances& tol = plan.settings.compression.tolerances;
+    const session::PrepareRequest request{parse_protocol(protocol), from, output, resume};
+    const EquilibriumTolerances& tol = cfg.equilibrium;
     Progress progress(common.json);
-    long last_step = sim.step();
-    long last_checkpoint = sim.step();
-    auto last_time = std::chrono::steady_clock::now();
-    double rate = 0.0;
-    const long step_at_start = sim.step();
-    bool unloading_saved = false;  // the checkpoint at the start of the unloading
-    const PreparationProgress cb = [&](PreparationStage stage, const Simulation& s,
-                                       const EquilibriumResiduals& r, long evaluations) {
-      const auto now = std::chrono::steady_clock::now();
-      const double dtw = std::chrono::duration<double>(now - last_time).count();
-      if (dtw > 0.5) {
-        rate = (s.step() - last_step) / dtw;
-        last_step = s.step();
-        last_time = now;
-      }
-      // Checkpoints during compressions (the mixing of C restarts from its A
-      // state; the minimisation from the assembly's last one), and once at the
-      // start of the unloading, the state at rest at the preload.
-      const bool compressing = stage != PreparationStage::Mixing && stage != PreparationStage::Minimisation &&
-                               stage != PreparationStage::Unloading;
-      const long minimiser_evaluations = evaluations - (s.step() - step_at_start);
-      const bool unloading_starts = stage == PreparationStage::Unloading && !unloading_saved;
-      if (cfg.run.checkpoint_interval > 0 &&
-          (unloading_starts || (compressing && s.step() - last_checkpoint >= cfg.run.checkpoint_interval))) {
-        save_checkpoint(dir, s,
-                        {protocol, static_cast<int>(stage), s.step(), first_step,
-                         prior_evaluations + minimiser_evaluations});
-        last_checkpoint = s.step();
-        if (unloading_starts) unloading_saved = true;
-      }
-      const bool minimising = stage == PreparationStage::Minimisation || stage == PreparationStage::Unloading;
-      progress.update(fmt::format(
-          "{} {}  {}  P {:.4g} Pa  Phi {:.4f}  worst residual/tol {:.3g} (force {:.2e}/{:.0e}){}", protocol,
-          stage_name(stage),
-          minimising ? fmt::format("evaluation {}", minimiser_evaluations) : fmt::format("step {}", s.step()),
-          s.pressure(), s.solid_fraction(), r.worst_ratio(tol), r.force, tol.force,
-          minimising ? std::string() : fmt::format("  {:.3g} steps/s", rate)));
+    session::PrepareObserver observer;
+    observer.resumed = [&](const session::PrepareResume& r) {
+      if (!common.json)
+        fmt::print("resuming procedure {} at step {} ({})\n", protocol, r.step, stage_name(r.stage));
+    };
+    observer.progress = [&](const session::PrepareProgress& p) {
+      progress.update(
+          fmt::format("{} {}  {}  P {:.4g} Pa  Phi {:.4f}  worst residual/tol {:.3g} (force {:.2e}/{:.0e}){}",
+                      protocol, stage_name(p.stage),
+                      p.minimising ? fmt::format("evaluation {}", p.minimiser_evaluations)
+                                   : fmt::format("step {}", p.step),
+                      p.pressure, p.phi, p.worst_residual, p.residuals.force, tol.force,
+                      p.minimising ? std::string() : fmt::format("  {:.3g} steps/s", p.steps_per_second)));
       return true;
     };
-    const auto t0 = std::chrono::steady_clock::now();
-    const PreparationOutcome out = prepare_packing(sim, plan, cb, start);
-    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const session::PrepareResult r = session::prepare(cfg, request, observer);
     progress.finish();
-
-    save_state(state_path, sim);
-    const PackingStats s = packing_stats(sim);
-    const long steps = first_step >= 0 ? sim.step() - first_step : out.steps;
-    const long evaluations = steps + prior_evaluations + (out.force_evaluations - out.steps);
-    Json j = preparation_summary_json(
-        sim, s, out,
-        {protocol, static_cast<long long>(cfg.preparation.seed), cfg.preparation.pressure, steps, evaluations,
-         start.resumed, wall, plan.settings.time_step});
-    j["state"] = state_path.string();
-    write_file_atomically(dir / "summary.json", json_text(j) + "\n");
-    if (out.equilibrium) remove_checkpoint(dir);  // no longer needed
-    if (common.json) {
-      print_json(j);
-    } else {
-      fmt::print("protocol {} (assembly friction {}), {} grains, seed {}, P0 = {:.4g} Pa\n", protocol,
-                 assembly_friction(plan), s.grains, cfg.preparation.seed, cfg.preparation.pressure);
-      if (out.mixing)
-        fmt::print(
-            "mixing              {} steps, mean square displacement {:.3g} a^2 (target {}{}), {} "
-            "contacts after dilation\n",
-            out.mixing->steps, out.mixing->msd, plan.mixing.msd_target,
-            out.mixing->reached ? ", reached" : (out.mixing->plateau ? ", levelled off" : ", budget spent"),
-            out.mixing->contacts_after_dilation);
-      print_stats(s);
-      fmt::print("equilibrium         {}  ({})\n", out.equilibrium ? "yes" : "NO",
-                 residual_text(out.residuals, tol));
-      if (out.preload)
-        fmt::print("preload             {:.4g} Pa: {} after {} force evaluations\n", out.preload_pressure,
-                   minimiser_status_name(out.preload->status), out.preload->evaluations);
-      if (out.minimiser)
-        fmt::print("minimiser           {} after {} force evaluations (enthalpy {:.6g} -> {:.6g} J){}\n",
-                   minimiser_status_name(out.minimiser->status), out.minimiser->evaluations,
-                   out.minimiser->enthalpy_start, out.minimiser->enthalpy_end,
-                   out.minimiser->converged() ? "" : ": the dynamics finished the end game");
-      fmt::print("steps               {} in {:.2f} s ({} force evaluations)\n", out.steps, wall,
-                 out.force_evaluations);
-      for (const StageCost& c : out.stages)
-        fmt::print("  {:<17} {:>9} force evaluations  {:8.2f} s\n", c.stage, c.evaluations, c.seconds);
-      fmt::print("wrote               {} and {}\n", state_path.string(), (dir / "summary.json").string());
+    if (r.already_complete) {
+      if (!common.json) fmt::print("{}: already complete (summary.json present)\n", output);
+      return 0;
     }
+    msd_target_ = cfg.mixing.msd_target;
+    if (common.json)
+      print_json(r.summary);
+    else
+      print_text(r, cfg);
+    return exit_code(r.outcome, tol);
+  }
+
+  void print_text(const session::PrepareResult& r, const Config& cfg) const {
+    const PreparationOutcome& out = r.outcome;
+    const PackingStats& s = r.stats;
+    fmt::print("protocol {} (assembly friction {}), {} grains, seed {}, P0 = {:.4g} Pa\n", protocol,
+               r.assembly_friction, s.grains, cfg.preparation.seed, cfg.preparation.pressure);
+    if (out.mixing)
+      fmt::print(
+          "mixing              {} steps, mean square displacement {:.3g} a^2 (target {}{}), {} "
+          "contacts after dilation\n",
+          out.mixing->steps, out.mixing->msd, cfg.mixing.msd_target,
+          out.mixing->reached ? ", reached" : (out.mixing->plateau ? ", levelled off" : ", budget spent"),
+          out.mixing->contacts_after_dilation);
+    print_stats(s);
+    fmt::print("equilibrium         {}  ({})\n", out.equilibrium ? "yes" : "NO",
+               residual_text(out.residuals, cfg.equilibrium));
+    if (out.preload)
+      fmt::print("preload             {:.4g} Pa: {} after {} force evaluations\n", out.preload_pressure,
+                 minimiser_status_name(out.preload->status), out.preload->evaluations);
+    if (out.minimiser)
+      fmt::print("minimiser           {} after {} force evaluations (enthalpy {:.6g} -> {:.6g} J){}\n",
+                 minimiser_status_name(out.minimiser->status), out.minimiser->evaluations,
+                 out.minimiser->enthalpy_start, out.minimiser->enthalpy_end,
+                 out.minimiser->converged() ? "" : ": the dynamics finished the end game");
+    fmt::print("steps               {} in {:.2f} s ({} force evaluations)\n", out.steps, r.wall_seconds,
+               out.force_evaluations);
+    for (const StageCost& c : out.stages)
+      fmt::print("  {:<17} {:>9} force evaluations  {:8.2f} s\n", c.stage, c.evaluations, c.seconds);
+    fmt::print("wrote               {} and {}\n", r.state_path.string(),
+               (r.state_path.parent_path() / "summary.json").string());
+  }
+
+  [[nodiscard]] int exit_code(const PreparationOutcome& out, const EquilibriumTolerances& tol) const {
     if (out.status == RunStatus::NumericalTrouble) {
       std::fprintf(stderr, "packwave: numerical trouble in %s: %s\n", out.failed_stage.c_str(),
                    out.message.c_str());
@@ -219,8 +141,7 @@ struct PrepareCommand : Command {
       std::fprintf(
           stderr,
           "packwave: note: the mixing ended %s at a mean square displacement of %.3g a^2 (target %.3g)\n",
-          out.mixing->plateau ? "on a plateau" : "at mixing.max_steps", out.mixing->msd,
-          plan.mixing.msd_target);
+          out.mixing->plateau ? "on a plateau" : "at mixing.max_steps", out.mixing->msd, msd_target_);
     return 0;
   }
 };

@@ -9,7 +9,6 @@
 #include <filesystem>
 #include <optional>
 
-#include "config/setup.hpp"
 #include "io/atomic_file.hpp"
 #include "io/csv_table.hpp"
 #include "io/directory_lock.hpp"
@@ -19,6 +18,8 @@
 #include "packwave/commands/study_scheduler.hpp"
 #include "packwave/embedded.hpp"
 #include "packwave/progress.hpp"
+#include "session/pulse.hpp"
+#include "session/setup.hpp"
 
 namespace packwave::cli {
 
@@ -87,9 +88,10 @@ struct PulseCommand : Command {
   }
 
   int run(const Common& common) override {
-    keep_freed_memory();  // a stiffness solve per point (command.hpp)
     const Config cfg = load_common(common);
-    PulseParams p = cfg.pulse;
+    session::PulseRequest request;
+    PulseParams& p = request.params;
+    p = session::pulse_params(cfg);
     p.axis = axis[0] - 'x';
     p.wave = wave == "S" ? WaveType::S : WaveType::P;
     p.copies = copies;
@@ -100,151 +102,76 @@ struct PulseCommand : Command {
     if (receivers > 0) p.receivers = receivers;
     p.duration = duration;
     if (single) p.inverted_pair = false;
-    p.threads = static_cast<int>(cfg.run.threads);
-    check_output_path(output);
-    if (fs::path(file).extension() == ".csv") return run_table(common, cfg, p);
-    const Simulation sim = checked_state(file, cfg, p.threads);
-    const fs::path dir(output);
+    request.allow_unrelaxed = allow_unrelaxed;
+    request.output = output;
     Progress progress(common.json);
-    const Sent r = send(sim, p, dir, progress, !no_figures);
-    r.json["state"] = file;
-    write_file_atomically(dir / "pulse.json", r.json.dump(2) + "\n");
+    const auto report = [&](double fraction) {
+      progress.update(fmt::format("pulse {} {:.0f}%", wave_name(p.wave), 100.0 * fraction));
+      return true;
+    };
+    if (fs::path(file).extension() == ".csv") return run_table(common, cfg, request, progress, report);
+    request.state = file;
+    const Simulation sim = read_packing(file, cfg, std::max(1, p.threads));
+    const session::PulseResult r = session::pulse(sim, cfg, request, report, session::ArgumentStyle::Cli);
+    progress.finish();
+    const fs::path dir(output);
+    const int plot_rc = r.ok() && !no_figures ? make_figures(dir) : 0;
     if (common.json)
       print_json(r.json);
     else
       print_text(r.record, r.analysis, p, r.json["wall_seconds"].get<double>(),
-                 r.json["particle_steps"].get<long>(), dir, r.plot_rc == 0 && !no_figures);
-    if (r.record.status != PulseStatus::Ok) {
+                 r.json["particle_steps"].get<long>(), dir, plot_rc == 0 && !no_figures);
+    if (!r.ok()) {
       std::fprintf(stderr, "packwave: the pulse did not complete (%s): %s\n",
                    pulse_status_name(r.record.status), r.record.message.c_str());
       return 1;
     }
-    if (r.plot_rc != 0) {
-      std::fprintf(stderr,
-                   "packwave: the figures could not be made (%s; see %s): install python3-matplotlib "
-                   "(scripts/bootstrap.sh does), or pass --no-figures\n",
-                   r.plot_rc == 127 ? "no /usr/bin/python3" : "the figure script failed",
-                   (dir / "figures.log").c_str());
-      return 1;
-    }
-    return 0;
+    return plot_rc == 0 ? 0 : figures_failed(plot_rc, dir);
   }
 
-  /// The state of `path`, refused (InputError) when it is not in equilibrium
-  /// unless --allow-unrelaxed, with the friction of the loading paths
-  /// (config/setup.hpp, prepare_pulse_state).
-  [[nodiscard]] Simulation checked_state(const std::string& path, const Config& cfg, int threads) const {
-    Simulation sim = read_packing(path, cfg, std::max(1, threads));
-    prepare_pulse_state(sim, cfg, allow_unrelaxed, path,
-                        "relax it (packwave compress) or pass --allow-unrelaxed");
-    return sim;
+  /// The figures of DIR/pulse.json by the embedded scripts/pulse_figures.py;
+  /// the script's exit code (127: no /usr/bin/python3).
+  static int make_figures(const fs::path& dir) {
+    write_file_atomically(dir / "pulse_figures.py", embedded_pulse_script());
+    const std::string python = "/usr/bin/python3";
+    if (!fs::exists(python)) return 127;
+    return *wait_child(spawn_child({python, (dir / "pulse_figures.py").string(), dir.string()},
+                                   (dir / "figures.log").string()),
+                       true);
   }
 
-  struct Sent {
-    PulseRecord record;
-    PulseAnalysis analysis;
-    mutable Json json;
-    int plot_rc = 0;
-  };
-
-  /// One pulse into `dir`: signals.csv, the figures (when asked); pulse.json is the caller's.
-  static Sent send(const Simulation& sim, const PulseParams& p, const fs::path& dir, Progress& progress,
-                   bool figures) {
-    Sent out;
-    const auto start = std::chrono::steady_clock::now();
-    out.record = run_pulse(sim, p, [&](double fraction) {
-      progress.update(fmt::format("pulse {} {:.0f}%", wave_name(p.wave), 100.0 * fraction));
-      return true;
-    });
-    progress.finish();
-    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    out.analysis = analyse_pulse(out.record, p);
-    Json& j = out.json;
-    j = pulse_json(out.record, out.analysis, p);
-    j["wall_seconds"] = wall;
-    const long particle_steps = out.record.grains * out.record.steps * (p.inverted_pair ? 2 : 1);
-    j["particle_steps"] = particle_steps;
-    j["particle_steps_per_second"] = wall > 0.0 ? double(particle_steps) / wall : 0.0;
-    j["threads"] = sim.threads();
-    fs::create_directories(dir);
-    const DirectoryLock lock(dir);
-    if (out.record.status == PulseStatus::Ok) {
-      write_file_atomically(dir / "signals.csv", pulse_signals_csv(out.record.traces));
-      write_file_atomically(dir / "stresses.csv", pulse_signals_csv(out.record.stress));
-    }
-    if (out.record.status == PulseStatus::Ok && figures) {
-      write_file_atomically(dir / "pulse.json", j.dump(2) + "\n");  // the script reads it
-      write_file_atomically(dir / "pulse_figures.py", embedded_pulse_script());
-      const std::string python = "/usr/bin/python3";
-      out.plot_rc = fs::exists(python)
-                        ? *wait_child(spawn_child({python, (dir / "pulse_figures.py").string(), dir.string()},
-                                                  (dir / "figures.log").string()),
-                                      true)
-                        : 127;
-    }
-    return out;
+  static int figures_failed(int rc, const fs::path& dir) {
+    std::fprintf(stderr,
+                 "packwave: the figures could not be made (%s; see %s): install python3-matplotlib "
+                 "(scripts/bootstrap.sh does), or pass --no-figures\n",
+                 rc == 127 ? "no /usr/bin/python3" : "the figure script failed",
+                 (dir / "figures.log").c_str());
+    return 1;
   }
 
   /// `packwave pulse DIR/path.csv`: P and S pulses through every state of a
-  /// path table (the study's pulse stage, study.pulse), each into
-  /// OUTPUT/<state>_<wave>/, and OUTPUT/pulses.csv, one row per row of the
-  /// table (speeds empty where the step was not in equilibrium or the pulse
-  /// failed). A pulse whose pulse.json is there and ok is read, not sent again.
-  int run_table(const Common& common, const Config& cfg, PulseParams p) {
+  /// path table (session/pulse.hpp, pulse_path_table), the figures of each.
+  int run_table(const Common& common, const Config& cfg, const session::PulseRequest& request,
+                Progress& progress, const std::function<bool(double)>& report) {
     if (sub_->count("--wave"))
       throw InputError(fmt::format("{}: --wave: a path table gets both P and S pulses", file));
-    const std::vector<PathRow> rows = read_path_table(file);
-    const fs::path dir(output), base = fs::path(file).parent_path();
-    CsvTable out;
-    out.header = {"state",      "target_pressure", "p",   "V_P_tof", "V_S_tof",
-                  "V_P_matrix", "V_S_matrix",      "Q_P", "Q_S",     "warnings"};
-    Progress progress(common.json);
-    int failed = 0;
-    for (const PathRow& row : rows) {
-      std::vector<std::string> line{row.state, fmt::format("{:.9g}", row.target_pressure),
-                                    fmt::format("{:.9g}", row.p)};
-      std::string speeds[2], matrix[2], q[2];
-      long warnings = 0;
-      if (row.equilibrium) {
-        std::optional<Simulation> sim;
-        for (const WaveType w : {WaveType::P, WaveType::S}) {
-          const int k = w == WaveType::P ? 0 : 1;
-          const fs::path sub = dir / fmt::format("{}_{}", fs::path(row.state).stem().string(), wave_name(w));
-          Json j;
-          if (fs::exists(sub / "pulse.json")) j = read_json(sub / "pulse.json");
-          if (!j.is_object() || j.value("status", "") != "ok") {
-            if (!sim) sim.emplace(checked_state((base / row.state).string(), cfg, p.threads));
-            p.wave = w;
-            const Sent r = send(*sim, p, sub, progress, !no_figures);
-            r.json["state"] = (base / row.state).string();
-            write_file_atomically(sub / "pulse.json", r.json.dump(2) + "\n");
-            j = r.json;
-            if (!common.json)
-              fmt::print("{} {}: {} m/s by cross-correlation, {} from the stiffness matrix\n", row.state,
-                         wave_name(w), j["velocity_xcorr"].dump(), j["velocity_stiffness"].dump());
-          }
-          if (j.value("status", "") != "ok" || !j["velocity_xcorr"].is_number()) {
-            ++failed;
-            continue;
-          }
-          speeds[k] = fmt::format("{:.9g}", j["velocity_xcorr"].get<double>());
-          matrix[k] = fmt::format("{:.9g}", j["velocity_stiffness"].get<double>());
-          if (j["attenuation"]["quality_factor"].is_number())
-            q[k] = fmt::format("{:.6g}", j["attenuation"]["quality_factor"].get<double>());
-          warnings += static_cast<long>(j["warnings"].size());
-        }
-      }
-      line.insert(line.end(),
-                  {speeds[0], speeds[1], matrix[0], matrix[1], q[0], q[1], std::to_string(warnings)});
-      out.rows.push_back(line);
-    }
-    fs::create_directories(dir);
-    write_file_atomically(dir / "pulses.csv", out.str());
+    session::PathPulseObserver observer;
+    observer.progress = report;
+    observer.sent = [&](const fs::path& dir, const session::PulseResult& r) {
+      progress.finish();
+      if (r.ok() && !no_figures) (void)make_figures(dir);
+      if (!common.json)
+        fmt::print("{} {}: {} m/s by cross-correlation, {} from the stiffness matrix\n",
+                   r.json.value("state", std::string()), r.json.value("wave", std::string()),
+                   r.json["velocity_xcorr"].dump(), r.json["velocity_stiffness"].dump());
+    };
+    const session::PathPulses r =
+        session::pulse_path_table(file, cfg, request, observer, session::ArgumentStyle::Cli);
     if (common.json)
-      print_json(Json{{"table", (dir / "pulses.csv").string()}, {"failed", failed}});
+      print_json(Json{{"table", r.csv.string()}, {"failed", r.failed}});
     else
-      fmt::print("wrote {}\n", (dir / "pulses.csv").string());
-    return failed > 0 ? 1 : 0;
+      fmt::print("wrote {}\n", r.csv.string());
+    return r.failed > 0 ? 1 : 0;
   }
 
   static void print_text(const PulseRecord& r, const PulseAnalysis& a, const PulseParams& p, double wall,

@@ -8,11 +8,12 @@
 #include <optional>
 #include <sstream>
 
-#include "config/setup.hpp"
 #include "core/parse.hpp"
 #include "io/packing_file.hpp"
 #include "packwave/commands/commands.hpp"
 #include "packwave/progress.hpp"
+#include "session/run.hpp"
+#include "session/setup.hpp"
 
 namespace packwave::cli {
 
@@ -88,50 +89,36 @@ struct RunCommand : Command {
 
   int run(const Common& common) override {
     const Config cfg = load_common(common);
-    check_output_path(output);
-    (void)output_format(output);  // an unknown extension is refused before the run
+    session::RunRequest request;
+    request.steps = steps;
+    request.friction = friction;
+    request.time_step = dt;
+    request.output = output;
+    request.checkpoint_interval = checkpoint_interval;
+    session::check_run_request(request);
     Simulation sim = read_packing(file, cfg, static_cast<int>(cfg.run.threads));
-    if (friction) sim.set_friction(*friction, false);
-    if (dt) sim.set_time_step(*dt);
-    CellControl control = sim.control();
-    control.law = cfg.cell.law;
-    if (pressure) control.drive = CellDrive::isotropic_pressure(*pressure);
-    if (strain_rate) control.drive = CellDrive::isotropic_strain_rate(*strain_rate);
-    if (!axis_control.empty()) (void)apply_axis_control(axis_control, control.drive);
-    sim.set_control(control);
-    // auto: measured here, on trials of at most 1/25 of the run (4 of 1/100)
-    if (cfg.run.threads == 0) sim.set_threads(measured_auto_threads(sim, std::clamp(steps / 100, 10L, 300L)));
-
+    CellDrive drive = sim.control().drive;
+    if (pressure) drive = CellDrive::isotropic_pressure(*pressure);
+    if (strain_rate) drive = CellDrive::isotropic_strain_rate(*strain_rate);
+    if (!axis_control.empty()) (void)apply_axis_control(axis_control, drive);
+    request.drive = drive;
     Progress progress(common.json);
-    const long start_step = sim.step();
-    RunObserver obs;
-    obs.interval = std::max<long>(1, std::min<long>(cfg.run.progress_interval, steps));
-    obs.callback = [&](const Simulation& s) {
-      const long done = s.step() - start_step;
-      const double rate = done / std::max(progress.elapsed_seconds(), 1e-9);
-      progress.update(fmt::format("step {}/{}  P {:.4g} Pa  Phi {:.4f}  {:.3g} steps/s  ETA {:.0f} s", done,
-                                  steps, s.pressure(), s.solid_fraction(), rate,
-                                  (steps - done) / std::max(rate, 1e-9)));
-      if (checkpoint_interval > 0 && done % checkpoint_interval == 0) write_packing(output, s);
+    const session::RunResult r = session::run(sim, cfg, request, [&](const session::RunProgress& p) {
+      progress.update(fmt::format("step {}/{}  P {:.4g} Pa  Phi {:.4f}  {:.3g} steps/s  ETA {:.0f} s", p.done,
+                                  p.steps, p.pressure, p.phi, p.steps_per_second,
+                                  (p.steps - p.done) / std::max(p.steps_per_second, 1e-9)));
       return true;
-    };
-    const auto t0 = std::chrono::steady_clock::now();
-    const RunReport rep = sim.run(steps, &obs);
-    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    });
     progress.finish();
-    write_packing(output, sim);
-    const double pss = double(rep.steps) * sim.grains().size() / std::max(wall, 1e-12);
     if (common.json) {
-      Json j = run_report_json(sim, rep, wall);
-      j["output"] = output;
-      print_json(j);
+      print_json(r.json);
     } else {
-      fmt::print("advanced {} steps in {:.3f} s ({:.3g} particle-steps/s on {} thread(s))\n", rep.steps, wall,
-                 pss, sim.threads());
+      fmt::print("advanced {} steps in {:.3f} s ({:.3g} particle-steps/s on {} thread(s))\n", r.report.steps,
+                 r.wall_seconds, r.json["particle_steps_per_second"].get<double>(), sim.threads());
       fmt::print("pressure {:.6g} Pa, Phi {:.5f}; wrote {}\n", sim.pressure(), sim.solid_fraction(), output);
     }
-    if (rep.status == RunStatus::NumericalTrouble) {
-      std::fprintf(stderr, "packwave: numerical trouble: %s\n", rep.message.c_str());
+    if (r.report.status == RunStatus::NumericalTrouble) {
+      std::fprintf(stderr, "packwave: numerical trouble: %s\n", r.report.message.c_str());
       return 1;
     }
     return 0;

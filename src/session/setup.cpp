@@ -1,4 +1,4 @@
-#include "config/setup.hpp"
+#include "session/setup.hpp"
 
 #include <fmt/format.h>
 

@@ -1,0 +1,141 @@
+"""The two front doors give the same documents, key for key.
+
+Every use case runs once, in the library (src/session/); the CLI's commands and
+this package only adapt it. Each test runs one use case through both doors on
+the same inputs and compares the whole documents: the same keys at every level,
+and the same values (doubles in their shortest round-trip form, so equal means
+equal bits), except the wall-clock timings, which no two runs share.
+"""
+
+import csv
+import json
+import os
+import subprocess
+
+import numpy as np
+import pytest
+
+import packwave
+
+CLI = os.environ["PACKWAVE_CLI"]
+
+# Wall-clock measurements (seconds, and rates per second): present in both
+# documents, equal in neither.
+def timing(key):
+    return key == "seconds" or key.endswith("_seconds") or key.startswith("particle_steps_per_second")
+
+
+def cli(*args):
+    return subprocess.run([CLI, *args], check=True, capture_output=True, text=True).stdout
+
+
+def plain(value):
+    """NumPy arrays as lists, so that documents compare as JSON does."""
+    if isinstance(value, np.ndarray):
+        return value.tolist()
+    if isinstance(value, dict):
+        return {k: plain(v) for k, v in value.items()}
+    if isinstance(value, list):
+        return [plain(v) for v in value]
+    return value
+
+
+def assert_same_document(a, b, where="", ignore=()):
+    """The same keys everywhere; the same values but for timings and `ignore`."""
+    if isinstance(a, dict):
+        assert isinstance(b, dict), where
+        assert sorted(a) == sorted(b), f"{where}: keys {sorted(set(a) ^ set(b))} in one door only"
+        for k in a:
+            if timing(k) or k in ignore:
+                continue
+            assert_same_document(a[k], b[k], f"{where}.{k}", ignore)
+    elif isinstance(a, list):
+        assert isinstance(b, list) and len(a) == len(b), where
+        for k, (x, y) in enumerate(zip(a, b)):
+            assert_same_document(x, y, f"{where}[{k}]", ignore)
+    else:
+        assert a == b, f"{where}: {a!r} != {b!r}"
+
+
+@pytest.fixture(scope="module")
+def prepared(tmp_path_factory):
+    """procedure D, 200 grains, seed 5, one thread, through both doors into directories."""
+    d = tmp_path_factory.mktemp("doors")
+    cli("prepare", "--protocol", "D", "--grains", "200", "--seed", "5", "--threads", "1", "--output", str(d / "cli"))
+    state, summary = packwave.prepare(protocol="D", grains=200, seed=5, threads=1, output=d / "py")
+    return d, state, summary
+
+
+def test_prepare_documents_are_the_same(prepared):
+    d, state, summary = prepared
+    ref = json.loads((d / "cli" / "summary.json").read_text())
+    written = json.loads((d / "py" / "summary.json").read_text())
+    # The returned summary is the one written; both are the CLI's, but for the
+    # directory each names.
+    assert_same_document(summary, written)
+    assert_same_document(ref, written, ignore={"state"})
+    assert os.path.basename(written["state"]) == os.path.basename(ref["state"]) == "state.pwstate"
+    assert (d / "py" / "state.pwstate").read_bytes() == (d / "cli" / "state.pwstate").read_bytes()
+    assert state.file == written["state"]
+
+
+def test_moduli_documents_are_the_same(prepared):
+    d, _, _ = prepared
+    path = str(d / "cli" / "state.pwstate")
+    ref = json.loads(cli("moduli", path, "--direction", "1,1,0", "--threads", "1", "--json"))
+    out = packwave.moduli(packwave.load(path, threads=1), directions=[(1, 1, 0)], config={"run": {"threads": 1}})
+    assert_same_document(ref, plain(out))
+
+
+def test_run_documents_are_the_same(prepared, tmp_path):
+    d, _, _ = prepared
+    path = str(d / "cli" / "state.pwstate")
+    ref = json.loads(cli("run", path, "--steps", "300", "--pressure", "2e4", "--threads", "1",
+                         "--output", str(tmp_path / "cli.pwstate"), "--json"))
+    state = packwave.load(path, threads=1)
+    out = packwave.run(state, steps=300, pressure=2e4, output=tmp_path / "py.pwstate")
+    assert_same_document(ref, out, ignore={"output"})
+    assert (tmp_path / "cli.pwstate").read_bytes() == (tmp_path / "py.pwstate").read_bytes()
+
+
+def test_compress_documents_are_the_same(prepared, tmp_path):
+    d, _, _ = prepared
+    path = str(d / "cli" / "state.pwstate")
+    cli("compress", path, "--path", "oedometric", "--pressures", "3e4,1e5", "--threads", "1",
+        "--output", str(tmp_path / "cli"))
+    state = packwave.load(path, threads=1)
+    table = packwave.compress(state, pressures=[3e4, 1e5], path="oedometric", output=tmp_path / "py",
+                              config={"run": {"threads": 1}})
+    ref, written = (list(csv.DictReader(open(tmp_path / door / "path.csv"))) for door in ("cli", "py"))
+    assert len(ref) == len(written) == 2
+    for r, w in zip(ref, written):
+        assert list(r) == list(w)
+        assert_same_document(r, w)
+    # The returned table is the written one's columns (less the states' names).
+    cols = packwave.Table.read(str(tmp_path / "py" / "path.csv"), drop=("state",))
+    assert table.keys() == cols.keys()
+    for c in cols:
+        if not timing(c):
+            a, b = np.asarray(table[c]), np.asarray(cols[c])
+            assert np.array_equal(a, b, equal_nan=a.dtype.kind == "f"), c
+    for row in ref:
+        name = row["state"]
+        assert (tmp_path / "py" / name).read_bytes() == (tmp_path / "cli" / name).read_bytes(), name
+
+
+def test_pulse_documents_are_the_same(prepared, tmp_path):
+    d, _, _ = prepared
+    path = str(d / "cli" / "state.pwstate")
+    args = ["--axis", "x", "--copies", "12", "--wavelength", "8", "--receivers", "6", "--threads", "1"]
+    cli("pulse", path, *args, "--no-figures", "--output", str(tmp_path / "cli"))
+    ref = json.loads((tmp_path / "cli" / "pulse.json").read_text())
+    state = packwave.load(path, threads=1)
+    out = packwave.pulse(state, axis="x", copies=12, wavelength=8, receivers=6, config={"run": {"threads": 1}},
+                         output=tmp_path / "py")
+    written = json.loads((tmp_path / "py" / "pulse.json").read_text())
+    arrays = {"time", "signals", "stresses"}  # the traces, as arrays, in Python only
+    assert arrays <= set(out)
+    assert_same_document(ref, {k: v for k, v in plain(out).items() if k not in arrays})
+    assert_same_document(ref, written)
+    for name in ("signals.csv", "stresses.csv"):
+        assert (tmp_path / "py" / name).read_bytes() == (tmp_path / "cli" / name).read_bytes(), name

@@ -1,0 +1,134 @@
+#include "session/pulse.hpp"
+
+#include <fmt/format.h>
+
+#include <chrono>
+#include <optional>
+
+#include "io/atomic_file.hpp"
+#include "io/csv_table.hpp"
+#include "io/directory_lock.hpp"
+#include "io/path_table.hpp"
+#include "report/reports.hpp"
+#include "session/resources.hpp"
+#include "session/setup.hpp"
+
+namespace packwave::session {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string unrelaxed_hint(ArgumentStyle style) {
+  return style == ArgumentStyle::Cli ? "relax it (packwave compress) or pass --allow-unrelaxed"
+                                     : "relax it (packwave.compress) or pass allow_unrelaxed=True";
+}
+
+/// The pulse on a checked copy of `state` (prepare_pulse_state: equilibrium,
+/// the loading paths' friction).
+PulseResult send(const Simulation& state, const Config& cfg, const PulseRequest& req,
+                 const std::function<bool(double)>& progress, ArgumentStyle style) {
+  Simulation sim = state;
+  prepare_pulse_state(sim, cfg, req.allow_unrelaxed, req.state.empty() ? "state" : req.state,
+                      unrelaxed_hint(style));
+  const PulseParams& p = req.params;
+  PulseResult out;
+  const auto start = std::chrono::steady_clock::now();
+  out.record = run_pulse(sim, p, [&](double fraction) { return !progress || progress(fraction); });
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  out.analysis = analyse_pulse(out.record, p);
+  Json& j = out.json;
+  j = pulse_json(out.record, out.analysis, p);
+  j["wall_seconds"] = wall;
+  const long particle_steps = out.record.grains * out.record.steps * (p.inverted_pair ? 2 : 1);
+  j["particle_steps"] = particle_steps;
+  j["particle_steps_per_second"] = wall > 0.0 ? double(particle_steps) / wall : 0.0;
+  j["threads"] = out.record.threads;
+  if (!req.state.empty()) j["state"] = req.state;
+  return out;
+}
+
+void write_pulse(const fs::path& dir, const PulseResult& r) {
+  fs::create_directories(dir);
+  const DirectoryLock lock(dir);
+  if (r.ok()) {
+    write_file_atomically(dir / "signals.csv", pulse_signals_csv(r.record.traces));
+    write_file_atomically(dir / "stresses.csv", pulse_signals_csv(r.record.stress));
+  }
+  write_file_atomically(dir / "pulse.json", r.json.dump(2) + "\n");
+}
+
+}  // namespace
+
+PulseParams pulse_params(const Config& cfg) {
+  PulseParams p = cfg.pulse;
+  p.threads = static_cast<int>(cfg.run.threads);
+  return p;
+}
+
+PulseResult pulse(const Simulation& state, const Config& cfg, const PulseRequest& req,
+                  const std::function<bool(double)>& progress, ArgumentStyle style) {
+  keep_freed_memory();  // the stiffness solves of the pulse's speed
+  if (!req.output.empty()) check_output_path(req.output);
+  PulseResult r = send(state, cfg, req, progress, style);
+  if (!req.output.empty()) write_pulse(req.output, r);
+  return r;
+}
+
+PathPulses pulse_path_table(const fs::path& table, const Config& cfg, const PulseRequest& req,
+                            const PathPulseObserver& observer, ArgumentStyle style) {
+  keep_freed_memory();
+  check_output_path(req.output);
+  const std::vector<PathRow> rows = read_path_table(table);
+  const fs::path base = table.parent_path();
+  CsvTable out;
+  out.header = {"state",      "target_pressure", "p",   "V_P_tof", "V_S_tof",
+                "V_P_matrix", "V_S_matrix",      "Q_P", "Q_S",     "warnings"};
+  PathPulses result;
+  for (const PathRow& row : rows) {
+    std::vector<std::string> line{row.state, fmt::format("{:.9g}", row.target_pressure),
+                                  fmt::format("{:.9g}", row.p)};
+    std::string speeds[2], matrix[2], q[2];
+    long warnings = 0;
+    if (row.equilibrium) {
+      std::optional<Simulation> sim;
+      for (const WaveType w : {WaveType::P, WaveType::S}) {
+        const int k = w == WaveType::P ? 0 : 1;
+        const fs::path sub =
+            req.output / fmt::format("{}_{}", fs::path(row.state).stem().string(), wave_name(w));
+        Json j;
+        if (fs::exists(sub / "pulse.json")) j = read_json(sub / "pulse.json");
+        if (!j.is_object() || j.value("status", "") != "ok") {
+          const std::string path = (base / row.state).string();
+          if (!sim) sim.emplace(read_packing(path, cfg, std::max(1, req.params.threads)));
+          PulseRequest one = req;
+          one.params.wave = w;
+          one.output = sub;
+          one.state = path;
+          const PulseResult r = send(*sim, cfg, one, observer.progress, style);
+          write_pulse(sub, r);
+          if (observer.sent) observer.sent(sub, r);
+          j = r.json;
+        }
+        if (j.value("status", "") != "ok" || !j["velocity_xcorr"].is_number()) {
+          ++result.failed;
+          continue;
+        }
+        speeds[k] = fmt::format("{:.9g}", j["velocity_xcorr"].get<double>());
+        matrix[k] = fmt::format("{:.9g}", j["velocity_stiffness"].get<double>());
+        if (j["attenuation"]["quality_factor"].is_number())
+          q[k] = fmt::format("{:.6g}", j["attenuation"]["quality_factor"].get<double>());
+        warnings += static_cast<long>(j["warnings"].size());
+      }
+    }
+    line.insert(line.end(),
+                {speeds[0], speeds[1], matrix[0], matrix[1], q[0], q[1], std::to_string(warnings)});
+    out.rows.push_back(line);
+  }
+  fs::create_directories(req.output);
+  result.csv = req.output / "pulses.csv";
+  write_file_atomically(result.csv, out.str());
+  return result;
+}
+
+}  // namespace packwave::session

@@ -1,0 +1,53 @@
+#include "session/run.hpp"
+
+#include <algorithm>
+#include <chrono>
+
+#include "io/packing_file.hpp"
+#include "report/reports.hpp"
+#include "session/resources.hpp"
+
+namespace packwave::session {
+
+void check_run_request(const RunRequest& req) {
+  if (req.output.empty()) return;
+  check_output_path(req.output);
+  (void)output_format(req.output);  // an unknown extension is refused before the run
+}
+
+RunResult run(Simulation& sim, const Config& cfg, const RunRequest& req,
+              const std::function<bool(const RunProgress&)>& progress) {
+  check_run_request(req);
+  if (req.friction) sim.set_friction(*req.friction, false);
+  if (req.time_step) sim.set_time_step(*req.time_step);
+  CellControl control = sim.control();
+  control.law = cfg.cell.law;
+  if (req.drive) control.drive = *req.drive;
+  sim.set_control(control);
+  // auto: measured on trials of at most 1/25 of the run (4 of 1/100)
+  choose_threads(sim, cfg.run.threads, ThreadTrial::Packing, std::clamp(req.steps / 100, 10L, 300L));
+
+  const long start_step = sim.step();
+  const auto t0 = std::chrono::steady_clock::now();
+  RunObserver obs;
+  obs.interval = std::max<long>(1, std::min<long>(cfg.run.progress_interval, std::max(req.steps, 1L)));
+  obs.callback = [&](const Simulation& s) {
+    const long done = s.step() - start_step;
+    if (req.checkpoint_interval > 0 && !req.output.empty() && done % req.checkpoint_interval == 0)
+      write_packing(req.output, s);
+    if (!progress) return true;
+    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return progress({done, req.steps, s.pressure(), s.solid_fraction(), done / std::max(elapsed, 1e-9)});
+  };
+  RunResult r;
+  r.report = sim.run(req.steps, &obs);
+  r.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  r.json = run_report_json(sim, r.report, r.wall_seconds);
+  if (!req.output.empty()) {
+    write_packing(req.output, sim);
+    r.json["output"] = req.output.string();
+  }
+  return r;
+}
+
+}  // namespace packwave::session

@@ -1,0 +1,53 @@
+// The use case "advance a packing by plain dynamics" (`packwave run`,
+// `packwave.run`): the cell's control replaced as asked, the threads chosen,
+// the output written every checkpoint interval and at the end, the report
+// (`run --json`) made by report/.
+#pragma once
+
+#include <filesystem>
+#include <functional>
+#include <optional>
+
+#include "config/config.hpp"
+#include "dynamics/simulation.hpp"
+#include "io/json.hpp"
+
+namespace packwave::session {
+
+struct RunRequest {
+  long steps = 0;
+  std::optional<double> friction;   ///< set mu, the tangential histories kept
+  std::optional<double> time_step;  ///< [s]
+  /// What drives the cell (isotropic pressure, strain rate, per axis); empty:
+  /// the state's own drive. The law is the configuration's `[cell]`.
+  std::optional<CellDrive> drive;
+  /// Written at the end (and every `checkpoint_interval` steps when > 0), in
+  /// the format of its extension; empty: nothing written.
+  std::filesystem::path output;
+  long checkpoint_interval = 0;
+};
+
+struct RunProgress {
+  long done = 0;   ///< steps of this run so far
+  long steps = 0;  ///< steps asked
+  double pressure = 0.0;
+  double phi = 0.0;
+  double steps_per_second = 0.0;
+};
+
+struct RunResult {
+  RunReport report;
+  double wall_seconds = 0.0;
+  Json json;  ///< `packwave run --json` (report/reports.hpp), with "output" when written
+};
+
+/// Checks the request before anything runs (InputError: an output whose
+/// directory is missing or whose extension no format has).
+void check_run_request(const RunRequest& request);
+
+/// Run `sim` in place. Numerical trouble is in the result's report, not thrown.
+/// `progress` (every run.progress_interval steps) returns false to stop.
+[[nodiscard]] RunResult run(Simulation& sim, const Config& config, const RunRequest& request,
+                            const std::function<bool(const RunProgress&)>& progress = {});
+
+}  // namespace packwave::session
