@@ -20,7 +20,7 @@ packages=(
   lammps                                        # cross-check test (lmp)
   python3-matplotlib                            # figures of the study report (/usr/bin/python3)
   pybind11-dev python3-dev python3-numpy        # the Python package (build/python/packwave)
-  python3-pytest                                # its tests
+  python3-pytest python3-mypy                   # its tests (mypy --strict on a use of the package)
 )
 missing=()
 for p in "${packages[@]}"; do

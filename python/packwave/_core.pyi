@@ -1,4 +1,5 @@
-# Types of packwave._core (python/src/module.cpp); the documented API is packwave/__init__.py.
+# Types of packwave._core (python/src/module.cpp), checked against the module by
+# python/tests/test_typing.py; the documented API is the package's (packwave/__init__.py).
 from typing import Any, Callable, Dict, List, Optional, Sequence, Tuple
 
 import numpy as np
@@ -70,7 +71,9 @@ class State:
 ProgressCallback = Optional[Callable[[Dict[str, Any]], Optional[bool]]]
 
 def load(path: str, config: Config, threads: int) -> State: ...
-def prepare(protocol: str, config: Config, progress: ProgressCallback) -> Tuple[State, Dict[str, Any]]: ...
+def prepare(
+    protocol: str, config: Config, progress: ProgressCallback, output: str = "", resume: bool = False, from_state: str = ""
+) -> Tuple[State, Dict[str, Any]]: ...
 class PulseParams:
     axis: int
     wave: str
@@ -82,7 +85,12 @@ class PulseParams:
     def __init__(self, config: Config) -> None: ...
 
 def pulse(
-    state: State, params: PulseParams, allow_unrelaxed: bool, config: Config, progress: ProgressCallback
+    state: State,
+    params: PulseParams,
+    allow_unrelaxed: bool,
+    config: Config,
+    progress: ProgressCallback,
+    output: str = "",
 ) -> Dict[str, Any]: ...
 def moduli(state: State, config: Config, directions: List[npt.NDArray[np.float64]], probe: bool) -> Dict[str, Any]: ...
 def run(
@@ -93,16 +101,19 @@ def run(
     friction: Optional[float],
     config: Config,
     progress: ProgressCallback,
+    output: str = "",
 ) -> Dict[str, Any]: ...
 def compress(
     state: State,
     path: str,
-    axis: int,
+    axis: Optional[int],
     pressures: Sequence[float],
     cycle: bool,
-    axial_strain: float,
-    strain_steps: int,
+    axial_strain: Optional[float],
+    strain_steps: Optional[int],
     moduli: bool,
     config: Config,
     progress: ProgressCallback,
+    output: str = "",
+    resume: bool = False,
 ) -> str: ...

@@ -246,7 +246,7 @@ except KeyboardInterrupt:
     state.save({str(out)!r})
     print("interrupted", state.step - start, flush=True)
 """
-    p = subprocess.Popen([sys.executable, "-c", script], stdout=subprocess.PIPE, text=True, env=os.environ)
+    p = subprocess.Popen([sys.executable, "-c", script], stdout=subprocess.PIPE, text=True, env=os.environ, cwd=tmp_path)
     assert p.stdout.readline().strip() == "ready"
     time.sleep(1.0)
     p.send_signal(signal.SIGINT)

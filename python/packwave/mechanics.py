@@ -1,0 +1,134 @@
+"""What a packing does under load: plain dynamics, loading paths, elastic moduli."""
+
+from __future__ import annotations
+
+import math
+from typing import Any, Dict, Iterable, List, Optional, Sequence
+
+import numpy as np
+
+from . import _core
+from ._arguments import ConfigLike, PathLike, Progress, _choice, _dir, _integer, _positive, _progress
+from ._core import InputError, State
+from ._table import Table
+from .configuration import _with
+from .configuration import config as _config
+
+_PATHS = ("isotropic", "oedometric", "triaxial")
+
+
+def moduli(
+    state: State,
+    directions: Optional[Iterable[Sequence[float]]] = None,
+    probe: bool = False,
+    geometric: Optional[bool] = None,
+    tangential: Optional[bool] = None,
+    config: ConfigLike = None,
+) -> Dict[str, Any]:
+    """Elastic moduli from the contact stiffness matrix (``packwave moduli --json``).
+
+    Returns the CLI's JSON as a dict, with ``C`` and ``C_voigt`` as 6 x 6
+    float64 arrays [Pa] (Voigt order, engineering shears), ``B``, ``G`` [Pa],
+    ``V_P``, ``V_S`` [m/s], ``velocities`` along x, y, z and each of
+    ``directions`` (Christoffel, m/s), ``anisotropy_index``; with
+    ``probe=True`` the strain probes (slow). ``geometric`` and ``tangential``
+    override ``elasticity.geometric`` / ``elasticity.tangential``.
+    """
+    el: Dict[str, Any] = {}
+    if geometric is not None:
+        el["geometric"] = bool(geometric)
+    if tangential is not None:
+        el["tangential"] = bool(tangential)
+    cfg = _with(config, {"elasticity": el})
+    dirs: List[np.ndarray] = []
+    for d in directions or []:
+        v = np.asarray(d, dtype=np.float64)
+        if v.shape != (3,) or not np.all(np.isfinite(v)) or not np.any(v != 0.0):
+            raise InputError(f"directions: expects directions nx,ny,nz (three numbers, not all 0), got {d!r}")
+        dirs.append(v)
+    out = _core.moduli(state, cfg, dirs, bool(probe))
+    for key in ("C", "C_voigt"):
+        out[key] = np.asarray(out[key], dtype=np.float64)
+    if probe and out.get("probe", {}).get("C") is not None:
+        out["probe"]["C"] = np.asarray(out["probe"]["C"], dtype=np.float64)
+    return out
+
+
+def run(
+    state: State,
+    steps: int,
+    pressure: Optional[float] = None,
+    strain_rate: Optional[float] = None,
+    friction: Optional[float] = None,
+    config: ConfigLike = None,
+    progress: Progress = None,
+    output: Optional[PathLike] = None,
+) -> Dict[str, Any]:
+    """Advance ``state`` in place by ``steps`` time steps of plain dynamics (``packwave run``).
+
+    ``pressure`` [Pa]: isotropic stress control; ``strain_rate`` [1/s]:
+    isotropic strain control; neither: the state's own cell control.
+    Returns the CLI's report (steps, wall_seconds, particle_steps_per_second,
+    pressure, stress, phi, status). ``output``: a packing file written at the
+    end, in the format of its extension, as the CLI's ``--output``.
+    """
+    steps = _integer("steps", steps, 0, 2**50)
+    if pressure is not None and strain_rate is not None:
+        raise InputError("pressure: excludes strain_rate (one control of the cell)")
+    if pressure is not None and not (isinstance(pressure, (int, float)) and math.isfinite(pressure)):
+        raise InputError(f"pressure: expects a number [Pa], got {pressure!r}")
+    if friction is not None and (not isinstance(friction, (int, float)) or not 0.0 <= friction <= 100.0):
+        raise InputError(f"friction: expects a number in [0, 100], got {friction!r}")
+    cfg = _config(config)
+    cb, bar = _progress(progress, steps, "step")
+    try:
+        return _core.run(state, steps, pressure, strain_rate, friction, cfg, cb, _dir(output))
+    finally:
+        if bar is not None:
+            bar.close()
+
+
+def compress(
+    state: State,
+    pressures: Optional[Sequence[float]] = None,
+    path: str = "isotropic",
+    axis: str = "z",
+    cycle: bool = False,
+    axial_strain: Optional[float] = None,
+    strain_steps: int = 20,
+    moduli: bool = True,
+    config: ConfigLike = None,
+    progress: Progress = None,
+    output: Optional[PathLike] = None,
+    resume: bool = False,
+) -> Table:
+    """Follow a loading path from ``state``, each step to equilibrium (``packwave compress``).
+
+    ``path``: "isotropic" (every axis at each pressure [Pa]), "oedometric"
+    (the stress along ``axis`` at each target, the lateral lengths fixed) or
+    "triaxial" (one lateral pressure, the axial strain in ``strain_steps``
+    steps to ``axial_strain``). The state is advanced in place (take
+    ``state.copy()`` first to keep the start). Returns the rows of
+    ``path.csv`` as a Table of NumPy columns. ``output``: a directory that
+    receives ``path.csv`` and one state per step, as the CLI's; ``resume``
+    continues after its last completed step.
+    """
+    _choice("path", path, _PATHS)
+    _choice("axis", axis, ("x", "y", "z"))
+    ps = [] if pressures is None else [_positive("pressures", p, "Pa") for p in pressures]
+    e = None if axial_strain is None else _positive("axial_strain", axial_strain, "-")
+    steps = _integer("strain_steps", strain_steps, 1, 100000)
+    # The rules between the arguments (a triaxial path's one pressure and
+    # axial strain, ...) are the library's (session/compress.hpp), as the CLI's.
+    ax = None if path == "isotropic" else "xyz".index(axis)
+    cfg = _config(config)
+    cb, bar = _progress(progress, None, "point")
+    try:
+        text = _core.compress(
+            state, path, ax, ps, bool(cycle), e, steps if path == "triaxial" else None, bool(moduli), cfg, cb,
+            _dir(output), bool(resume)
+        )
+    finally:
+        if bar is not None:
+            bar.close()
+    return Table.from_csv(text)

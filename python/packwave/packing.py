@@ -1,0 +1,73 @@
+"""Packings: read one from a file, or prepare one by procedure A, B, C or D."""
+
+from __future__ import annotations
+
+import os
+from typing import Any, Dict, Optional, Tuple
+
+from . import _core
+from ._arguments import ConfigLike, PathLike, Progress, _choice, _dir, _file, _integer, _positive, _progress, _threads
+from ._core import InputError, State
+from .configuration import _with
+from .configuration import config as _config
+
+_PROTOCOLS = ("A", "B", "C", "D")
+
+
+def load(path: PathLike, config: ConfigLike = None, threads: Optional[int] = None) -> State:
+    """A packing from a packwave state (.pwstate) or a LAMMPS data file (atom_style sphere).
+
+    LAMMPS grains take the configuration's elastic constants and friction, as
+    ``packwave info`` does. ``threads`` None: the configuration's
+    ``run.threads``, whose default 0 (auto) is measured, as the CLI does, at the
+    state's first ``run`` or ``compress`` (trial steps on copies: one thread
+    against one per 2000 grains, the faster kept; the state is not advanced).
+    Raises InputError naming the file when it is not a valid packing.
+    """
+    cfg = _config(config)
+    p = os.fspath(path)
+    if not os.path.isfile(p):
+        raise InputError(f"path: expects an existing file, got '{p}'")
+    return _core.load(p, cfg, _threads(cfg, threads))
+
+
+def prepare(
+    protocol: str = "A",
+    grains: Optional[int] = None,
+    seed: Optional[int] = None,
+    pressure: Optional[float] = None,
+    config: ConfigLike = None,
+    threads: Optional[int] = None,
+    progress: Progress = None,
+    output: Optional[PathLike] = None,
+    resume: bool = False,
+    from_state: Optional[PathLike] = None,
+) -> Tuple[State, Dict[str, Any]]:
+    """Assemble a packing by procedure A, B, C or D (``packwave prepare``).
+
+    ``grains``, ``seed`` and ``pressure`` [Pa] override the configuration's
+    ``preparation`` section. Returns the equilibrated state and the summary
+    (the keys of ``summary.json``: phi, z_star, equilibrium, residuals, steps,
+    wall_seconds, ...). The same seed and threads give the CLI's bits.
+    ``output``: a directory that receives ``state.pwstate``, ``summary.json``
+    and the checkpoints, as the CLI's ``--output``; ``resume`` continues from
+    its checkpoint (``--resume``); ``from_state``: procedure C from an
+    equilibrated A state (``--from``).
+    """
+    _choice("protocol", protocol, _PROTOCOLS)
+    prep: Dict[str, Any] = {}
+    if grains is not None:
+        prep["grains"] = _integer("grains", grains, 2, 1e8)
+    if seed is not None:
+        prep["seed"] = _integer("seed", seed, 0, 9e18)
+    if pressure is not None:
+        prep["pressure"] = _positive("pressure", pressure, "Pa")
+    run = {} if threads is None else {"threads": _integer("threads", threads, 1, 4096)}
+    cfg = _with(config, {"preparation": prep, "run": run})
+    cb, bar = _progress(progress, None, "check")
+    try:
+        state, summary = _core.prepare(protocol, cfg, cb, _dir(output), bool(resume), _file("from_state", from_state))
+    finally:
+        if bar is not None:
+            bar.close()
+    return state, summary
