@@ -20,16 +20,16 @@ packwave_module(contact SOURCES contact/hertz_mindlin.cpp DEPS packwave::core)
 packwave_module(dynamics SOURCES dynamics/grains.cpp dynamics/cell_control.cpp dynamics/contact_table.cpp
                 dynamics/contact_view.cpp dynamics/force_pass.cpp dynamics/force_partition.cpp
                 dynamics/simulation.cpp dynamics/time_step.cpp
-                dynamics/reference_forces.cpp dynamics/equilibrium.cpp
+                dynamics/reference_forces.cpp dynamics/equilibrium.cpp dynamics/replicate.cpp
                 DEPS packwave::geometry packwave::contact fmt::fmt OpenMP::OpenMP_CXX)
 packwave_module(analysis SOURCES analysis/packing_stats.cpp DEPS packwave::dynamics)
 packwave_module(protocols SOURCES protocols/granular_gas.cpp protocols/compression.cpp protocols/mixing.cpp protocols/preparation.cpp protocols/pressure_path.cpp
-                        protocols/replicate.cpp protocols/enthalpy_minimiser.cpp
+                        dynamics/replicate.cpp protocols/enthalpy_minimiser.cpp
                 DEPS packwave::dynamics packwave::analysis)
 packwave_module(elasticity SOURCES elasticity/stiffness.cpp elasticity/strain_probe.cpp elasticity/christoffel.cpp
-                DEPS packwave::analysis packwave::protocols SuiteSparse::CHOLMOD fmt::fmt OpenMP::OpenMP_CXX)
+                DEPS packwave::analysis SuiteSparse::CHOLMOD fmt::fmt OpenMP::OpenMP_CXX)
 packwave_module(wave SOURCES wave/source_signal.cpp wave/signal_analysis.cpp wave/pulse.cpp
-                DEPS packwave::elasticity packwave::protocols fmt::fmt)
+                DEPS packwave::elasticity fmt::fmt)
 find_package(nlohmann_json 3.10 REQUIRED)
 packwave_module(io SOURCES io/atomic_file.cpp io/state_file.cpp io/lammps_data.cpp io/vtk_writer.cpp
                 io/packing_file.cpp io/path_table.cpp io/directory_lock.cpp io/checkpoint.cpp io/json.cpp
@@ -37,12 +37,18 @@ packwave_module(io SOURCES io/atomic_file.cpp io/state_file.cpp io/lammps_data.c
 packwave_module(config SOURCES config/config.cpp
                 DEPS packwave::protocols packwave::elasticity packwave::wave packwave::io PkgConfig::TOMLPP fmt::fmt)
 
-packwave_module(report SOURCES report/reports.cpp DEPS packwave::elasticity packwave::wave packwave::io)
+packwave_module(report SOURCES report/reports.cpp DEPS packwave::protocols packwave::elasticity packwave::wave packwave::io)
 # The use cases, once for both front doors (apps/packwave and python/).
 packwave_module(session SOURCES session/setup.cpp session/resources.cpp session/prepare.cpp session/run.cpp
                 session/compress.cpp session/moduli.cpp session/pulse.cpp
                 DEPS packwave::config packwave::report packwave::io fmt::fmt)
-packwave_module(study SOURCES study/plan.cpp study/tables.cpp DEPS packwave::session packwave::io fmt::fmt)
+# The study's cost model, a table that scripts/fit_cost_model.py regenerates, embedded.
+file(READ ${CMAKE_CURRENT_SOURCE_DIR}/study/cost_model.csv PACKWAVE_COST_MODEL)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/study/cost_model.csv)
+configure_file(study/cost_model_table.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/study/cost_model_table.hpp @ONLY)
+packwave_module(study SOURCES study/plan.cpp study/tables.cpp study/cost_model.cpp
+                DEPS packwave::session packwave::io fmt::fmt)
+target_include_directories(packwave_study PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 
 add_library(packwave_all INTERFACE)
 target_link_libraries(packwave_all INTERFACE packwave::study packwave::session packwave::report packwave::config packwave::io

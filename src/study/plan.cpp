@@ -16,6 +16,7 @@
 #include "io/state_file.hpp"
 #include "protocols/granular_gas.hpp"
 #include "session/setup.hpp"
+#include "study/cost_model.hpp"
 
 namespace packwave {
 
@@ -34,11 +35,10 @@ std::size_t path_points(const Config& cfg) {
   return cfg.study.cycle ? 2 * n - 1 : n;
 }
 
-/// One stiffness matrix of N grains [s]: 1.3 (N / 4000)^1.4 s at 1e7
-/// particle-steps/s, scaled by the rate (the paper study of December 18,
-/// 2026: 1.02 s per point at 1.28e7, with the freed memory kept).
+/// One stiffness matrix of N grains [s] at `rate` (the cost model's
+/// moduli_seconds, at 1e7 particle-steps/s, scaled by the rate).
 double moduli_seconds(double grains, double rate) {
-  return 1.3 * std::pow(grains / 4000.0, 1.4) * (1e7 / rate);
+  return cost_term("moduli_seconds", "all", grains) * (1e7 / rate);
 }
 
 std::string join_pressures(const std::vector<double>& p) {
@@ -205,28 +205,9 @@ fs::path stage_log(const StudySample& sample, SampleStage stage) {
 }
 
 double expected_preparation_steps(const std::string& procedure, double grains, EndGame end_game) {
-  // Measured (December 2026, seeds 1 and 3, this machine): A 386 600 steps at
-  // 500 grains, 467 200 at 1000, 1 378 600 at 4000 (0.52-1.38 million over
-  // seeds 1-5, the issue 18 log); B 171 400, 244 000; D 129 600-145 200 from
-  // 200 to 4000 grains. C after its A, its mixing ending on a plateau of the
-  // MSD whose detection scatters: 272 000-472 000 at 500 grains (seeds 1-8,
-  // mean 376 000, December 18), 339 000-771 000 at 4000 (the paper study's
-  // seeds 1-5, mean 493 000), whose steps, in the elastic gas, cost about 0.55
-  // of the measured rate's since the elastic law and the pass's local pointers
-  // (docs/performance.md, "The elastic law", "Local pointers in the pass"):
-  // 2.6e5 steps of that rate (the paper study of December 18, 13:14 UTC: C 82 s
-  // per sample at 1.28e7 particle-steps/s; 106 s at 10:38 UTC, 3.4e5).
-  // With the minimising end game (the default since December 2026, a preload
-  // of 10 P0): A 120 000-189 000 force evaluations at 4000 grains (seeds 1-5,
-  // mean 157 000), 35 000-101 000 at 1000 (seeds 1, 2, 5), 31 600 at 500 (seed
-  // 1), an evaluation about 1.2 steps of the measured rate (the same study: A
-  // 58 s per sample, 185 000 steps; docs/performance.md, "The preload").
-  static const std::map<std::string, std::pair<double, double>> model{
-      {"A", {9.0e5, 0.45}}, {"C", {2.6e5, 0.13}}, {"B", {2.3e5, 0.17}}, {"D", {1.7e5, 0.05}}};
-  const std::pair<double, double> a_minimised{1.9e5, 0.77};
-  const auto& [s4000, alpha] =
-      procedure == "A" && end_game == EndGame::Minimise ? a_minimised : model.at(procedure);
-  return s4000 * std::pow(grains / 4000.0, alpha);
+  return cost_term("preparation_steps",
+                   procedure == "A" && end_game == EndGame::Minimise ? std::string("A_minimised") : procedure,
+                   grains);
 }
 
 namespace {
@@ -240,11 +221,7 @@ double sample_seconds(const Config& cfg, const std::string& procedure, bool repo
       (cfg.study.path == "isotropic" ? 1.0 : 2.0);  // the isotropic reference of an oedometric study
   double steps = expected_preparation_steps(procedure, n, cfg.preparation.end_game), seconds = 0.0;
   if (reported) {
-    // Per point: 3.5e3 steps at 4000 grains (the paper study of December 18,
-    // 2026: 3 190 steps per point, A 1 790, B 1 840, C 4 960, D 4 180, 1.09 s
-    // at 1.28e7 particle-steps/s), 2e3 at 500 (the path tables of December
-    // 2026); the moduli 1.3 s at 4000, 0.07 s at 500, at 1e7 steps/s.
-    steps += 3.5e3 * std::pow(n / 4000.0, 0.27) * points;
+    steps += cost_term("path_steps", "all", n) * points;
     seconds += moduli_seconds(n, rate) * points;
   }
   return steps * n / rate + seconds;
@@ -258,21 +235,17 @@ double expected_pulse_seconds(const Config& cfg, double rate) {
   const double n = static_cast<double>(cfg.preparation.grains);
   // The copies the path needs (wave/pulse.hpp) of a cube at Phi about 0.6.
   const double copies = pulse_copies(pp, std::cbrt(n * std::numbers::pi / 6.0 / 0.6));
-  // Steps of a P and an S pulse together, both runs of the inverted pair, at
-  // the defaults (the 4000-grain study of December 2026, mean over 1e4-1e8
-  // Pa: A 8.2e3, B 8.4e3, C 10.9e3, D 11.0e3; the slower waves of C and D take
-  // more), in proportion to the duration, about the path plus two wavelengths.
-  static const std::map<std::string, double> per_point{
-      {"A", 8.2e3}, {"B", 8.4e3}, {"C", 10.9e3}, {"D", 11.0e3}};
+  // Steps of a P and an S pulse together, in proportion to the duration,
+  // about the path plus two wavelengths (100 diameters at the defaults).
   double steps = 0.0;
-  for (const auto& p : cfg.study.procedures) steps += per_point.at(p);
+  for (const auto& p : cfg.study.procedures) steps += cost_term("pulse_steps", p, n);
   steps *= (pp.min_path + 2.0 * pp.wavelength) / 100.0 * (pp.inverted_pair ? 1.0 : 0.5);
-  // The replicated sample runs at about 0.58 of the rate of measure_rate
-  // (7.2e6 against 1.24e7 particle-steps/s at 32 000 grains, the same study:
-  // out of cache); two stiffness matrices per point (P and S).
+  // The replicated sample runs slower than measure_rate's (out of cache);
+  // two stiffness matrices per point (P and S).
   const auto points = static_cast<double>(path_points(cfg));
   const double procedures = static_cast<double>(cfg.study.procedures.size());
-  return points * (steps * n * copies / (0.58 * rate) + procedures * 2.0 * moduli_seconds(n, rate));
+  const double rate_fraction = cost_term("pulse_rate", "all", n);
+  return points * (steps * n * copies / (rate_fraction * rate) + procedures * 2.0 * moduli_seconds(n, rate));
 }
 
 double expected_core_seconds(const Config& cfg, double rate) {

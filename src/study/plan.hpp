@@ -85,26 +85,21 @@ struct StudyPlan {
 [[nodiscard]] std::filesystem::path stage_log(const StudySample& sample, SampleStage stage);
 
 /// The steps a sample of `procedure` takes to equilibrium at N grains
-/// (C: after its A state), in steps of the measured rate (measure_rate),
-/// s_4000 (N / 4000)^alpha with the values measured on this project's machine
-/// (docs/performance.md, "Cost of a study"): A 9.0e5, 0.45 with the
-/// dynamical end game, 1.9e5, 0.77 with the minimiser (its force evaluations
-/// at 1.2 steps each); C 2.6e5, 0.13 (its mixing's steps at 0.55 each); B
-/// 2.3e5, 0.17; D 1.7e5, 0.05.
+/// (C: after its A state), in steps of the measured rate (measure_rate): the
+/// cost model's preparation_steps (study/cost_model.hpp; A_minimised for A
+/// with the minimising end game, its force evaluations in steps).
 [[nodiscard]] double expected_preparation_steps(const std::string& procedure, double grains,
                                                 EndGame end_game = EndGame::Minimise);
 
 /// The cost of the study [core-seconds] at `rate` particle-steps per second
-/// per core (measure_rate): the preparations, 3.5e3 (N / 4000)^0.27 steps per
-/// point of each path (and of the isotropic reference of an oedometric study),
-/// and the moduli of each point, 1.3 (N / 4000)^1.4 s at 1e7 particle-steps/s,
-/// scaled by the rate.
+/// per core (measure_rate): the preparations, the cost model's path_steps per
+/// point of each path (and of the isotropic reference of an oedometric study)
+/// and its moduli_seconds per point (study/cost_model.hpp).
 [[nodiscard]] double expected_core_seconds(const Config& config, double rate);
 /// Its share for the pulses of `study.pulse` (one sample per procedure, P and
-/// S at every point): per point 8.2e3 (A), 8.4e3 (B), 10.9e3 (C), 11.0e3 (D)
-/// times (min_path + 2 wavelength) / 100 steps (both waves, both runs of the
-/// inverted pair) of N K grains, K the copies
-/// the path needs, at 0.58 of `rate`, and two stiffness matrices per point.
+/// S at every point): the cost model's pulse_steps per point, times
+/// (min_path + 2 wavelength) / 100, of N K grains, K the copies the path
+/// needs, at pulse_rate of `rate`, and two stiffness matrices per point.
 [[nodiscard]] double expected_pulse_seconds(const Config& config, double rate);
 
 /// The longest chain of one seed [seconds]: its A state then its C, with

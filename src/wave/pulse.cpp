@@ -10,9 +10,9 @@
 
 #include "core/errors.hpp"
 #include "dynamics/contact_view.hpp"
+#include "dynamics/replicate.hpp"
 #include "elasticity/christoffel.hpp"
 #include "elasticity/stiffness.hpp"
-#include "protocols/replicate.hpp"
 
 namespace packwave {
 

@@ -4,7 +4,7 @@
 // ../shared/seed, sections on the experiments).
 //
 // The sample: the state repeated `copies` times along one axis
-// (protocols/replicate.hpp, contacts and histories kept), the cell held fixed,
+// (dynamics/replicate.hpp, contacts and histories kept), the cell held fixed,
 // periodic across the axis. Along the axis x in [0, L) (L = copies L0, x the
 // reduced coordinate times the distance between the cell's lattice planes):
 //   [0, slab)                     the source: its grains' displacement is

@@ -14,3 +14,8 @@ target_link_libraries(packwave_headers_self_contained PRIVATE packwave::packwave
 
 add_test(NAME format_check COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/format_check.sh)
 set_tests_properties(format_check PROPERTIES LABELS unit SKIP_RETURN_CODE 77)
+
+# The module graph: includes against link dependencies, no cycle, and
+# ARCHITECTURE.md's table true to both (tests/tooling/module_graph.py).
+add_test(NAME module_graph COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/module_graph.py)
+set_tests_properties(module_graph PROPERTIES LABELS unit)

@@ -1,4 +1,4 @@
-// Replicated packings (protocols/replicate.hpp): the copy of a periodic packing
+// Replicated packings (dynamics/replicate.hpp): the copy of a periodic packing
 // repeated k_x x k_y x k_z times is the same packing, so one force evaluation
 // gives every copy of a grain the force and torque of the original grain, and
 // the same stress; the copy keeps every contact and its history.
@@ -7,7 +7,7 @@
 #include <cmath>
 
 #include "core/errors.hpp"
-#include "protocols/replicate.hpp"
+#include "dynamics/replicate.hpp"
 #include "support/packings.hpp"
 
 using namespace packwave;

@@ -6,6 +6,7 @@
 
 #include "core/errors.hpp"
 #include "io/atomic_file.hpp"
+#include "study/cost_model.hpp"
 #include "study/plan.hpp"
 #include "study/tables.hpp"
 
@@ -160,38 +161,76 @@ TEST(StudyTables, IsotropicReferenceVelocityIsInterpolatedLogLog) {
 }
 
 TEST(StudyPlan, ExpectedCostFollowsTheStepModel) {
-  // The model of plan.hpp: linear in the samples, inverse in the rate (but
-  // the moduli, also scaled by the rate), the A of a C counted when A is not
-  // studied, twice the path points for an oedometric study.
+  // The model of plan.hpp on the terms of the cost-model table
+  // (study/cost_model.csv, whatever the last fit made them): linear in the
+  // samples, inverse in the rate (but the moduli, also scaled by the rate),
+  // the A of a C counted when A is not studied, twice the path points for an
+  // oedometric study.
+  const auto term = [](const char* q, const char* k) {
+    for (const CostTerm& t : cost_model())
+      if (t.quantity == q && t.key == k) return t;
+    ADD_FAILURE() << "no term " << q << " " << k;
+    return CostTerm{};
+  };
+  const CostTerm a_dyn = term("preparation_steps", "A"), a_min = term("preparation_steps", "A_minimised");
+  const double c = term("preparation_steps", "C").scale, d4000 = term("preparation_steps", "D").scale;
+  const double path = term("path_steps", "all").scale, moduli = term("moduli_seconds", "all").scale;
   Config cfg;
   cfg.preparation.grains = 4000;
   cfg.study.procedures = {"D"};
   cfg.study.samples = 1;
   cfg.study.pressures = {1e4, 1e5};
-  EXPECT_DOUBLE_EQ(expected_preparation_steps("A", 4000, EndGame::Dynamics), 9.0e5);
-  EXPECT_NEAR(expected_preparation_steps("A", 500, EndGame::Dynamics), 9.0e5 * std::pow(0.125, 0.45), 1e-6);
+  EXPECT_DOUBLE_EQ(expected_preparation_steps("A", 4000, EndGame::Dynamics), a_dyn.scale);
+  EXPECT_NEAR(expected_preparation_steps("A", 500, EndGame::Dynamics),
+              a_dyn.scale * std::pow(0.125, a_dyn.exponent), 1e-6);
   // The end game changes A's cost only (the default minimises).
-  EXPECT_DOUBLE_EQ(expected_preparation_steps("A", 4000), 1.9e5);
-  EXPECT_NEAR(expected_preparation_steps("A", 1000), 1.9e5 * std::pow(0.25, 0.77), 1e-6);
+  EXPECT_DOUBLE_EQ(expected_preparation_steps("A", 4000), a_min.scale);
+  EXPECT_NEAR(expected_preparation_steps("A", 1000), a_min.scale * std::pow(0.25, a_min.exponent), 1e-6);
   EXPECT_DOUBLE_EQ(expected_preparation_steps("C", 4000, EndGame::Dynamics),
                    expected_preparation_steps("C", 4000));
   const double rate = 1e7;
   const double d = expected_core_seconds(cfg, rate);
-  // D at 4000: 1.7e5 steps + 2 points x 3.5e3, at 4000 grains, over 1e7; moduli 2 x 1.3 s.
-  EXPECT_NEAR(d, (1.7e5 + 7e3) * 4000 / rate + 2.6, 1e-9);
+  // D at 4000: its steps + 2 points of the path, at 4000 grains, over 1e7; 2 stiffness matrices.
+  EXPECT_NEAR(d, (d4000 + 2 * path) * 4000 / rate + 2 * moduli, 1e-9);
   EXPECT_NEAR(expected_core_seconds(cfg, 2 * rate), d / 2, 1e-9);
   cfg.study.samples = 3;
   EXPECT_NEAR(expected_core_seconds(cfg, rate), 3 * d, 1e-9);
   cfg.study.samples = 1;
   cfg.study.procedures = {"C"};
-  // C counts its A, minimised (1.9e5) or by the dynamics (9.0e5).
-  EXPECT_NEAR(expected_core_seconds(cfg, rate), (2.6e5 + 1.9e5 + 7e3) * 4000 / rate + 2.6, 1e-9);
+  // C counts its A, minimised or by the dynamics.
+  EXPECT_NEAR(expected_core_seconds(cfg, rate), (c + a_min.scale + 2 * path) * 4000 / rate + 2 * moduli,
+              1e-9);
   EXPECT_NEAR(expected_chain_seconds(cfg, rate), expected_core_seconds(cfg, rate), 1e-9);
   cfg.preparation.end_game = EndGame::Dynamics;
-  EXPECT_NEAR(expected_core_seconds(cfg, rate), (2.6e5 + 9.0e5 + 7e3) * 4000 / rate + 2.6, 1e-9);
+  EXPECT_NEAR(expected_core_seconds(cfg, rate), (c + a_dyn.scale + 2 * path) * 4000 / rate + 2 * moduli,
+              1e-9);
   cfg.study.procedures = {"D"};
   cfg.study.path = "oedometric";
-  EXPECT_NEAR(expected_core_seconds(cfg, rate), (1.7e5 + 1.4e4) * 4000 / rate + 5.2, 1e-9);
+  EXPECT_NEAR(expected_core_seconds(cfg, rate), (d4000 + 4 * path) * 4000 / rate + 4 * moduli, 1e-9);
+}
+
+TEST(StudyCostModel, TheTableParsesAndItsRowsAreChecked) {
+  // Every quantity the plan reads is there, for every procedure.
+  for (const char* p : {"A", "A_minimised", "B", "C", "D"})
+    EXPECT_GT(cost_term("preparation_steps", p, 4000), 0.0);
+  for (const char* p : {"A", "B", "C", "D"}) EXPECT_GT(cost_term("pulse_steps", p, 4000), 0.0);
+  EXPECT_GT(cost_term("path_steps", "D", 4000), 0.0);  // a key absent for its quantity: "all"
+  // scale (N / 4000)^exponent
+  const auto t = parse_cost_model("# c\nquantity,key,scale,exponent,unit\nx,all,2,0.5,s\n", "m.csv");
+  ASSERT_EQ(t.size(), 1u);
+  EXPECT_EQ(t[0].scale, 2.0);
+  EXPECT_EQ(t[0].exponent, 0.5);
+  EXPECT_EQ(t[0].unit, "s");
+  for (const char* bad : {"quantity,key,scale,exponent,unit\nx,all,-2,0.5,s\n",
+                          "quantity,key,scale,exponent,unit\nx,all,two,0.5,s\n",
+                          "quantity,key,scale,exponent,unit\nx,all\n", "q,k\nx,all,2,0.5,s\n"}) {
+    try {
+      (void)parse_cost_model(bad, "m.csv");
+      ADD_FAILURE() << "accepted: " << bad;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("m.csv:"), std::string::npos) << e.what();
+    }
+  }
 }
 
 TEST(StudyPlan, MeasuredRateIsPositiveAndFinite) {

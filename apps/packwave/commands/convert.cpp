@@ -1,11 +1,11 @@
 // `packwave convert IN OUT [--replicate K|KX,KY,KZ]`: between the packing
 // formats of io/packing_file.hpp, optionally repeated periodically
-// (protocols/replicate.hpp).
+// (dynamics/replicate.hpp).
 #include <fmt/format.h>
 
+#include "dynamics/replicate.hpp"
 #include "io/packing_file.hpp"
 #include "packwave/commands/commands.hpp"
-#include "protocols/replicate.hpp"
 #include "session/setup.hpp"
 
 namespace packwave::cli {

@@ -169,6 +169,18 @@ struct StudyCommand : Command {
         "this machine; steps to equilibrium of docs/performance.md)\n",
         duration_text(cost, "core-"), duration_text(wall, ""), workers, rate);
     std::fflush(stdout);
+    // What the estimate rested on, for scripts/fit_cost_model.py to refit the
+    // cost model (study/cost_model.csv) from this study once it is done.
+    if (!report_only)
+      write_file_atomically(plan.output / "cost.json",
+                            Json{{"rate", rate},
+                                 {"expected_core_seconds", cost},
+                                 {"expected_wall_seconds", wall},
+                                 {"workers", workers},
+                                 {"grains", cfg.preparation.grains},
+                                 {"end_game", end_game_name(cfg.preparation.end_game)}}
+                                    .dump(2) +
+                                "\n");
     std::signal(SIGTERM, on_stop_signal);
     std::signal(SIGINT, on_stop_signal);
 

@@ -1,4 +1,4 @@
-#include "protocols/replicate.hpp"
+#include "dynamics/replicate.hpp"
 
 #include <algorithm>
 #include <cmath>
