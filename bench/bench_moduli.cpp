@@ -30,7 +30,7 @@ void report(const std::string& name, const Simulation& sim, StiffnessOptions opt
   const Moduli& m = runs[1];
   fmt::print("{:>24} {:>8} {:>9} {:>9} {:>10.3f} {:>10.3f} {:>10.3f}  {}\n", name, sim.grains().size(),
              m.contacts, m.unknowns, m.assembly_seconds, m.factor_seconds, m.solve_seconds,
-             moduli_status_name(m.status));
+             to_string(m.status));
 }
 
 }  // namespace

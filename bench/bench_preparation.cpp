@@ -26,7 +26,7 @@ int main(int argc, char** argv) try {
   fmt::print("{:>4} {:>7} {:>10} {:>10} {:>12} {:>8} {:>8} {:>6}\n", "proc", "grains", "steps", "wall_s",
              "steps/s", "Phi", "z*", "equil");
   for (char c : which) {
-    const Protocol protocol = parse_protocol(std::string(1, c));
+    const Protocol protocol = to_enum<Protocol>(std::string(1, c));
     const PreparationPlan plan = preparation_plan(cfg, protocol);
     Simulation sim = make_gas_simulation(cfg, assembly_friction(plan));
     const auto t0 = std::chrono::steady_clock::now();

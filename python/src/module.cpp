@@ -124,11 +124,11 @@ py::dict contacts_of(const Simulation& sim) {
 State load(const std::string& path, const Config& cfg, int threads) {
   PackingFormat format;
   Simulation sim = read_packing(path, cfg, threads, &format);
-  return {std::make_shared<Simulation>(std::move(sim)), path, format_name(format), threads < 1};
+  return {std::make_shared<Simulation>(std::move(sim)), path, to_string(format), threads < 1};
 }
 
 py::tuple prepare(const std::string& protocol, const Config& cfg, const py::object& progress) {
-  const Protocol proto = parse_protocol(protocol);
+  const Protocol proto = to_enum<Protocol>(protocol);
   const PreparationPlan plan = preparation_plan(cfg, proto);
   auto sim = std::make_shared<Simulation>(make_gas_simulation(cfg, assembly_friction(plan)));
   if (cfg.run.threads == 0) sim->set_threads(measured_auto_threads(*sim));  // as the CLI's prepare
@@ -141,7 +141,7 @@ py::tuple prepare(const std::string& protocol, const Config& cfg, const py::obje
                                        const EquilibriumResiduals& r, long evaluations) {
       return pending.call(progress, [&] {
         py::dict d;
-        d["stage"] = stage_name(stage);
+        d["stage"] = to_string(stage);
         d["step"] = s.step();
         d["force_evaluations"] = evaluations;
         d["pressure"] = s.pressure();
@@ -271,8 +271,8 @@ std::string compress(State& st, const std::string& path, int axis, const std::ve
                      bool cycle, double axial_strain, int strain_steps, bool with_moduli, const Config& cfg,
                      const py::object& progress) {
   Simulation& sim = *st.sim;
-  const std::optional<Loading> loading = parse_loading(path);
-  if (!loading) throw InputError("path: expects one of isotropic, oedometric, triaxial, got '" + path + "'");
+  const std::optional<Loading> loading = parse_enum<Loading>(path);
+  if (!loading) throw InputError("path: expects " + expected_names<Loading>() + ", got '" + path + "'");
   if (*loading == Loading::Triaxial && !rectangular(sim.cell()))
     throw InputError("path: triaxial expects a rectangular cell (its off-diagonal entries zero)");
   const std::vector<PathPoint> points =
@@ -388,13 +388,11 @@ PYBIND11_MODULE(_core, m) {
       .def(py::init([](const Config& cfg) { return cfg.pulse; }))
       .def_readwrite("axis", &PulseParams::axis)
       .def_property(
-          "wave", [](const PulseParams& p) { return std::string(wave_name(p.wave)); },
-          [](PulseParams& p, const std::string& w) { p.wave = w == "S" ? WaveType::S : WaveType::P; })
+          "wave", [](const PulseParams& p) { return std::string(to_string(p.wave)); },
+          [](PulseParams& p, const std::string& w) { p.wave = to_enum<WaveType>(w); })
       .def_property(
-          "signal", [](const PulseParams& p) { return std::string(source_signal_name(p.signal)); },
-          [](PulseParams& p, const std::string& s) {
-            p.signal = s == "sine-burst" ? SourceSignal::SineBurst : SourceSignal::Ricker;
-          })
+          "signal", [](const PulseParams& p) { return std::string(to_string(p.signal)); },
+          [](PulseParams& p, const std::string& s) { p.signal = to_enum<SourceSignal>(s); })
       .def_readwrite("copies", &PulseParams::copies)
       .def_readwrite("damping_ratio", &PulseParams::damping_ratio)
       .def_readwrite("duration", &PulseParams::duration)

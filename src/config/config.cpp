@@ -93,15 +93,20 @@ Field text_list(std::string key, std::string doc, std::vector<std::string> choic
                &ConfigValue::texts);
 }
 
-/// A choice among names, held as an enum: `parse` reads a name, `name` writes it.
-template <class Acc, class Parse, class Name>
-Field enumerated(std::string key, std::string doc, std::vector<std::string> choices, Acc acc, Parse parse,
-                 Name name) {
+/// A choice among the names of an enum's table (core/names.hpp), or of the
+/// enumerators `only` when given; the schema checks the name before `set`.
+template <NamedEnum E, class Acc>
+Field enumerated(std::string key, std::string doc, Acc acc, std::vector<E> only = {}) {
+  std::vector<std::string> choices = enum_names<E>();
+  if (!only.empty()) {
+    choices.clear();
+    for (E e : only) choices.emplace_back(to_string(e));
+  }
   Field f = plain(std::move(key), ValueType::Choice, std::move(doc), std::move(choices));
-  f.set = [acc, parse](Config& c, const ConfigValue& v) { acc(c) = parse(v.text); };
-  f.get = [acc, name](const Config& c) {
+  f.set = [acc](Config& c, const ConfigValue& v) { acc(c) = to_enum<E>(v.text); };
+  f.get = [acc](const Config& c) {
     ConfigValue v;
-    v.text = name(acc(c));
+    v.text = to_string(acc(c));
     return v;
   };
   return f;
@@ -173,23 +178,10 @@ std::vector<Field> make_schema() {
       "contact.damping_ratio", "-",
       "normal viscous damping zeta, as a fraction of the critical damping of the contact (choice)",
       Range{0.0, 10.0}, [](auto& c) -> auto& { return c.contact.damping_ratio; }));
-  {
-    Field f;
-    f.key = "contact.lever_arm";
-    f.type = ValueType::Choice;
-    f.unit = "-";
-    f.doc = "lever arm of the contact point: mid-overlap (objective under rigid rotations) or the radius";
-    f.choices = {"contact_point", "radius"};
-    f.set = [](Config& c, const ConfigValue& v) {
-      c.contact.lever_arm = v.text == "radius" ? LeverArm::Radius : LeverArm::ContactPoint;
-    };
-    f.get = [](const Config& c) {
-      ConfigValue v;
-      v.text = c.contact.lever_arm == LeverArm::Radius ? "radius" : "contact_point";
-      return v;
-    };
-    s.push_back(f);
-  }
+  s.push_back(enumerated<LeverArm>(
+      "contact.lever_arm",
+      "lever arm of the contact point: mid-overlap (objective under rigid rotations) or the radius",
+      [](auto& c) -> auto& { return c.contact.lever_arm; }));
   // [integration]
   s.push_back(real(
       "integration.dt_factor", "-",
@@ -259,7 +251,7 @@ std::vector<Field> make_schema() {
   s.push_back(integer(
       "preparation.check_interval", "-", "steps between equilibrium checks", Range{1.0, 1e9},
       [](auto& c) -> auto& { return c.preparation.check_interval; }));
-  s.push_back(enumerated(
+  s.push_back(enumerated<EndGame>(
       "preparation.end_game",
       "how a frictionless assembly (A, the A state of C) comes to rest once at the pressure: minimise "
       "(the enthalpy minimiser of [minimiser], by default L-BFGS from the gas at a preload of 10 P0, "
@@ -267,15 +259,13 @@ std::vector<Field> make_schema() {
       "dynamics alone, the default before December 2026); at 4000 grains the minimiser takes 4-11 "
       "times fewer force evaluations and ends within the scatter of the dynamics' states "
       "(docs/performance.md, The preload; choice)",
-      {"minimise", "dynamics"}, [](auto& c) -> auto& { return c.preparation.end_game; }, parse_end_game,
-      end_game_name));
+      [](auto& c) -> auto& { return c.preparation.end_game; }));
   // [minimiser]
-  s.push_back(enumerated(
+  s.push_back(enumerated<MinimiserMethod>(
       "minimiser.method",
       "the enthalpy minimiser of the frictionless end game: lbfgs (limited-memory BFGS with a "
       "backtracking line search) or fire (FIRE 2.0 with the cell's stretches; choice)",
-      {"lbfgs", "fire"}, [](auto& c) -> auto& { return c.minimiser.method; }, parse_minimiser_method,
-      minimiser_method_name));
+      [](auto& c) -> auto& { return c.minimiser.method; }));
   add_declared<MinimiserParams>(
       s, "minimiser", [](auto& c) -> auto& { return c.minimiser; });
   // [mixing]
@@ -319,7 +309,7 @@ std::vector<Field> make_schema() {
   // [study]
   s.push_back(text_list(
       "study.procedures", "procedures of the study (C also prepares the A state of its seed)",
-      {"A", "B", "C", "D"}, [](auto& c) -> auto& { return c.study.procedures; }));
+      enum_names<Protocol>(), [](auto& c) -> auto& { return c.study.procedures; }));
   s.push_back(integer(
       "study.samples", "-", "independent samples per procedure", Range{1.0, 1e6},
       [](auto& c) -> auto& { return c.study.samples; }));
@@ -330,13 +320,13 @@ std::vector<Field> make_schema() {
       "study.pressures", "Pa",
       "pressures of the compression path, increasing (from the state prepared at preparation.pressure)",
       kPositive, [](auto& c) -> auto& { return c.study.pressures; }));
-  s.push_back(bound(
-      plain("study.path", ValueType::Choice,
-            "loading path of every sample: isotropic (every axis at the pressure) or oedometric (the "
-            "axial stress along z at each of study.pressures, the lateral cell lengths fixed; each sample "
-            "also follows the isotropic path, the reference of the report)",
-            {"isotropic", "oedometric"}),
-      [](auto& c) -> auto& { return c.study.path; }, &ConfigValue::text));
+  // The triaxial test is not a study's path (study/plan.hpp runs pressures).
+  s.push_back(enumerated<Loading>(
+      "study.path",
+      "loading path of every sample: isotropic (every axis at the pressure) or oedometric (the "
+      "axial stress along z at each of study.pressures, the lateral cell lengths fixed; each sample "
+      "also follows the isotropic path, the reference of the report)",
+      [](auto& c) -> auto& { return c.study.path; }, {Loading::Isotropic, Loading::Oedometric}));
   s.push_back(boolean(
       "study.cycle", "also come back down the pressures (a cycle)",
       [](auto& c) -> auto& { return c.study.cycle; }));
@@ -356,21 +346,10 @@ std::vector<Field> make_schema() {
   // [pulse]
   add_declared<PulseParams>(
       s, "pulse", [](auto& c) -> auto& { return c.pulse; });
-  {
-    Field f = plain("pulse.signal", ValueType::Choice,
-                    "source wavelet: ricker (peak frequency f) or sine-burst (pulse.sine_cycles cycles at f, "
-                    "Hann window)",
-                    {"ricker", "sine-burst"});
-    f.set = [](Config& c, const ConfigValue& v) {
-      c.pulse.signal = v.text == "sine-burst" ? SourceSignal::SineBurst : SourceSignal::Ricker;
-    };
-    f.get = [](const Config& c) {
-      ConfigValue v;
-      v.text = source_signal_name(c.pulse.signal);
-      return v;
-    };
-    s.push_back(std::move(f));
-  }
+  s.push_back(enumerated<SourceSignal>(
+      "pulse.signal",
+      "source wavelet: ricker (peak frequency f) or sine-burst (pulse.sine_cycles cycles at f, Hann window)",
+      [](auto& c) -> auto& { return c.pulse.signal; }));
   // [run]
   s.push_back(integer(
       "run.threads", "-",

@@ -17,6 +17,7 @@
 #include "io/state_file.hpp"
 #include "protocols/mixing.hpp"
 #include "protocols/preparation.hpp"
+#include "protocols/pressure_path.hpp"
 #include "wave/pulse.hpp"
 
 namespace packwave {
@@ -104,9 +105,9 @@ struct StudyConfig {
   std::vector<double> pressures{1e4, 3.16227766016838e4, 1e5, 3.16227766016838e5, 1e6, 3.16227766016838e6,
                                 1e7, 3.16227766016838e7, 1e8};  ///< [Pa]
   bool cycle = false;                                           ///< come back down the pressures
-  /// The loading path of every sample: "isotropic" or "oedometric" (along z;
+  /// The loading path of every sample: isotropic or oedometric (along z;
   /// study.pressures are then the axial stresses).
-  std::string path = "isotropic";
+  Loading path = Loading::Isotropic;
   std::int64_t parallel = 0;          ///< samples run at once; 0: the number of cores
   std::vector<std::string> lab_data;  ///< overlay CSV files (columns source,sample,pressure,V_P,V_S)
   bool pulse = false;                 ///< P and S pulses through the first sample of each procedure

@@ -37,11 +37,19 @@
 #include <type_traits>
 
 #include "contact/lanes.hpp"
+#include "core/names.hpp"
 #include "core/types.hpp"
 
 namespace packwave {
 
 enum class LeverArm { ContactPoint, Radius };
+/// contact.lever_arm of the configuration and of state files (io/state_file.hpp).
+template <>
+struct EnumNames<LeverArm> {
+  static constexpr std::string_view what = "lever arm";
+  static constexpr std::array table{std::pair{LeverArm::ContactPoint, "contact_point"},
+                                    std::pair{LeverArm::Radius, "radius"}};
+};
 
 struct HertzMindlinParams {
   double plane_strain_modulus = 70e9 / (1 - 0.09);  ///< E~ = E / (1 - nu^2) [Pa]

@@ -45,6 +45,7 @@
 #include <array>
 
 #include "core/material.hpp"
+#include "core/names.hpp"
 #include "core/parameter.hpp"
 #include "core/types.hpp"
 #include "geometry/periodic_cell.hpp"
@@ -52,6 +53,14 @@
 namespace packwave {
 
 enum class AxisControl { Strain, Stress };
+/// The kinds of `packwave run --axis-control` and drive.mode of state files
+/// (io/state_file.hpp).
+template <>
+struct EnumNames<AxisControl> {
+  static constexpr std::string_view what = "cell control";
+  static constexpr std::array table{std::pair{AxisControl::Strain, "strain"},
+                                    std::pair{AxisControl::Stress, "stress"}};
+};
 
 /// What drives the cell: per axis, strain or stress control, and the targets.
 struct CellDrive {

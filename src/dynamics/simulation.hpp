@@ -27,6 +27,7 @@
 
 #include "contact/hertz_mindlin.hpp"
 #include "core/material.hpp"
+#include "core/names.hpp"
 #include "dynamics/cell_control.hpp"
 #include "dynamics/contact_table.hpp"
 #include "dynamics/force_pass.hpp"
@@ -52,6 +53,14 @@ struct IntegrationParams {
 };
 
 enum class RunStatus { Completed, Stopped, NumericalTrouble };
+/// "status" of the run report (report/reports.hpp, run_report_json).
+template <>
+struct EnumNames<RunStatus> {
+  static constexpr std::string_view what = "run status";
+  static constexpr std::array table{std::pair{RunStatus::Completed, "completed"},
+                                    std::pair{RunStatus::Stopped, "stopped"},
+                                    std::pair{RunStatus::NumericalTrouble, "numerical_trouble"}};
+};
 
 struct RunReport {
   RunStatus status = RunStatus::Completed;

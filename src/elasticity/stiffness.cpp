@@ -116,20 +116,6 @@ EffectiveMedium effective_medium(const HertzMindlinParams& law, double diameter,
   return out;
 }
 
-const char* moduli_status_name(ModuliStatus s) {
-  switch (s) {
-    case ModuliStatus::Ok:
-      return "ok";
-    case ModuliStatus::Singular:
-      return "singular";
-    case ModuliStatus::IllConditioned:
-      return "ill-conditioned";
-    case ModuliStatus::NoNetwork:
-      return "no-network";
-  }
-  return "?";
-}
-
 std::vector<StiffnessContact> stiffness_contacts(const Simulation& sim, const StiffnessOptions& options) {
   std::vector<StiffnessContact> out;
   for (const ContactView& v : touching_contacts(sim)) {

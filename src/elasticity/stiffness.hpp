@@ -59,6 +59,7 @@
 #include <string>
 #include <vector>
 
+#include "core/names.hpp"
 #include "dynamics/simulation.hpp"
 
 namespace packwave {
@@ -126,7 +127,14 @@ struct StiffnessContact {
                                                              const StiffnessOptions& options);
 
 enum class ModuliStatus { Ok, Singular, IllConditioned, NoNetwork };
-[[nodiscard]] const char* moduli_status_name(ModuliStatus s);
+template <>
+struct EnumNames<ModuliStatus> {
+  static constexpr std::string_view what = "moduli status";
+  static constexpr std::array table{std::pair{ModuliStatus::Ok, "ok"},
+                                    std::pair{ModuliStatus::Singular, "singular"},
+                                    std::pair{ModuliStatus::IllConditioned, "ill-conditioned"},
+                                    std::pair{ModuliStatus::NoNetwork, "no-network"}};
+};
 
 struct Moduli {
   ModuliStatus status = ModuliStatus::NoNetwork;

@@ -24,18 +24,6 @@ PackingFormat output_format(const std::filesystem::path& path) {
                   path.string(), ext, kStateExtension));
 }
 
-const char* format_name(PackingFormat format) {
-  switch (format) {
-    case PackingFormat::State:
-      return "packwave-state";
-    case PackingFormat::LammpsData:
-      return "lammps-data";
-    case PackingFormat::Vtk:
-      return "vtk";
-  }
-  return "?";
-}
-
 void check_output_path(const std::filesystem::path& path) {
   const std::filesystem::path parent =
       path.has_parent_path() ? path.parent_path() : std::filesystem::path(".");

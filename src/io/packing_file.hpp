@@ -9,11 +9,20 @@
 #include <filesystem>
 #include <string>
 
+#include "core/names.hpp"
 #include "dynamics/simulation.hpp"
 
 namespace packwave {
 
 enum class PackingFormat { State, LammpsData, Vtk };
+/// "format" of `packwave info`.
+template <>
+struct EnumNames<PackingFormat> {
+  static constexpr std::string_view what = "packing format";
+  static constexpr std::array table{std::pair{PackingFormat::State, "packwave-state"},
+                                    std::pair{PackingFormat::LammpsData, "lammps-data"},
+                                    std::pair{PackingFormat::Vtk, "vtk"}};
+};
 
 /// The format of an input packing from its first bytes and its name: a file
 /// that starts with the state magic, or is named .pwstate, is a state (a
@@ -22,7 +31,6 @@ enum class PackingFormat { State, LammpsData, Vtk };
 /// The format of an output from its extension; InputError naming the file and
 /// the extensions known.
 [[nodiscard]] PackingFormat output_format(const std::filesystem::path& path);
-[[nodiscard]] const char* format_name(PackingFormat format);
 
 /// The directory of an output file must exist before a run starts (InputError).
 void check_output_path(const std::filesystem::path& path);

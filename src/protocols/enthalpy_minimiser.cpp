@@ -7,34 +7,9 @@
 #include <stdexcept>
 #include <vector>
 
-#include "core/errors.hpp"
 #include "dynamics/contact_view.hpp"
 
 namespace packwave {
-
-const char* minimiser_status_name(MinimiserStatus s) {
-  switch (s) {
-    case MinimiserStatus::Converged:
-      return "converged";
-    case MinimiserStatus::Budget:
-      return "budget";
-    case MinimiserStatus::Uphill:
-      return "uphill";
-    case MinimiserStatus::Stopped:
-      return "stopped";
-    case MinimiserStatus::NumericalTrouble:
-      return "numerical_trouble";
-  }
-  return "?";
-}
-
-const char* minimiser_method_name(MinimiserMethod m) { return m == MinimiserMethod::Fire ? "fire" : "lbfgs"; }
-
-MinimiserMethod parse_minimiser_method(const std::string& name) {
-  if (name == "fire") return MinimiserMethod::Fire;
-  if (name == "lbfgs") return MinimiserMethod::Lbfgs;
-  throw InputError("minimiser method '" + name + "' is not one of lbfgs, fire");
-}
 
 double enthalpy(const Simulation& sim, double pressure) {
   return elastic_energy(sim) + pressure * sim.cell().volume();

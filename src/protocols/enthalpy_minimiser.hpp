@@ -38,6 +38,7 @@
 #include <functional>
 #include <string>
 
+#include "core/names.hpp"
 #include "core/parameter.hpp"
 #include "dynamics/equilibrium.hpp"
 #include "dynamics/simulation.hpp"
@@ -46,9 +47,13 @@ namespace packwave {
 
 /// FIRE 2.0 or L-BFGS (see the header).
 enum class MinimiserMethod { Fire, Lbfgs };
-[[nodiscard]] const char* minimiser_method_name(MinimiserMethod m);
-/// "fire" | "lbfgs"; throws InputError otherwise.
-[[nodiscard]] MinimiserMethod parse_minimiser_method(const std::string& name);
+/// minimiser.method; the default first, as the configuration lists them.
+template <>
+struct EnumNames<MinimiserMethod> {
+  static constexpr std::string_view what = "minimiser method";
+  static constexpr std::array table{std::pair{MinimiserMethod::Lbfgs, "lbfgs"},
+                                    std::pair{MinimiserMethod::Fire, "fire"}};
+};
 
 struct MinimiserParams {
   /// The method: declared with the configuration's keys (config/config.cpp,
@@ -148,7 +153,14 @@ struct MinimiserParams {
 };
 
 enum class MinimiserStatus { Converged, Budget, Uphill, Stopped, NumericalTrouble };
-[[nodiscard]] const char* minimiser_status_name(MinimiserStatus s);
+template <>
+struct EnumNames<MinimiserStatus> {
+  static constexpr std::string_view what = "minimiser status";
+  static constexpr std::array table{
+      std::pair{MinimiserStatus::Converged, "converged"}, std::pair{MinimiserStatus::Budget, "budget"},
+      std::pair{MinimiserStatus::Uphill, "uphill"}, std::pair{MinimiserStatus::Stopped, "stopped"},
+      std::pair{MinimiserStatus::NumericalTrouble, "numerical_trouble"}};
+};
 
 struct MinimiserOutcome {
   MinimiserStatus status = MinimiserStatus::Budget;

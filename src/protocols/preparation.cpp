@@ -6,28 +6,6 @@
 
 namespace packwave {
 
-const char* protocol_name(Protocol p) {
-  switch (p) {
-    case Protocol::A:
-      return "A";
-    case Protocol::B:
-      return "B";
-    case Protocol::C:
-      return "C";
-    case Protocol::D:
-      return "D";
-  }
-  return "?";
-}
-
-Protocol parse_protocol(const std::string& name) {
-  if (name == "A") return Protocol::A;
-  if (name == "B") return Protocol::B;
-  if (name == "C") return Protocol::C;
-  if (name == "D") return Protocol::D;
-  throw InputError("protocol '" + name + "' is not one of A, B, C, D");
-}
-
 double assembly_friction(const PreparationPlan& plan) {
   switch (plan.protocol) {
     case Protocol::A:
@@ -41,39 +19,13 @@ double assembly_friction(const PreparationPlan& plan) {
   return 0.0;
 }
 
-const char* end_game_name(EndGame e) { return e == EndGame::Dynamics ? "dynamics" : "minimise"; }
-
-EndGame parse_end_game(const std::string& name) {
-  if (name == "dynamics") return EndGame::Dynamics;
-  if (name == "minimise") return EndGame::Minimise;
-  throw InputError("end game '" + name + "' is not one of dynamics, minimise");
-}
-
-const char* stage_name(PreparationStage s) {
-  switch (s) {
-    case PreparationStage::Assembly:
-      return "assembly";
-    case PreparationStage::Mixing:
-      return "mixing";
-    case PreparationStage::FinalCompression:
-      return "final compression";
-    case PreparationStage::Minimisation:
-      return "minimisation";
-    case PreparationStage::Settling:
-      return "settling";
-    case PreparationStage::Unloading:
-      return "unloading";
-  }
-  return "?";
-}
-
 PreparationOutcome prepare_packing(Simulation& sim, const PreparationPlan& plan,
                                    const PreparationProgress& progress, PreparationStart start) {
   using Clock = std::chrono::steady_clock;
   PreparationOutcome out;
   auto cost = [&](PreparationStage stage, long steps, long evaluations, Clock::time_point t0) {
     out.stages.push_back(
-        {stage_name(stage), steps, evaluations, std::chrono::duration<double>(Clock::now() - t0).count()});
+        {to_string(stage), steps, evaluations, std::chrono::duration<double>(Clock::now() - t0).count()});
     out.force_evaluations += evaluations;
   };
   // A compression to equilibrium at P0. With `hand_over`, it stops early (and
@@ -107,7 +59,7 @@ PreparationOutcome prepare_packing(Simulation& sim, const PreparationPlan& plan,
     out.equilibrium = c.equilibrium;
     out.status = c.status;
     out.message = c.message;
-    if (!c.equilibrium && !res.handed_over) out.failed_stage = stage_name(stage);
+    if (!c.equilibrium && !res.handed_over) out.failed_stage = to_string(stage);
     res.equilibrium = c.equilibrium;
     return res;
   };
@@ -126,7 +78,7 @@ PreparationOutcome prepare_packing(Simulation& sim, const PreparationPlan& plan,
     out.residuals = m.residuals;
     if (m.status == MinimiserStatus::Stopped || m.status == MinimiserStatus::NumericalTrouble) {
       out.equilibrium = false;
-      out.failed_stage = stage_name(stage);
+      out.failed_stage = to_string(stage);
       if (m.status == MinimiserStatus::NumericalTrouble) {
         out.status = RunStatus::NumericalTrouble;
         out.message = m.message;
@@ -159,7 +111,7 @@ PreparationOutcome prepare_packing(Simulation& sim, const PreparationPlan& plan,
       // At rest at the preload (or resumed there): the caller's checkpoint.
       if (progress && !progress(PreparationStage::Unloading, sim, out.residuals, out.force_evaluations)) {
         out.equilibrium = false;
-        out.failed_stage = stage_name(PreparationStage::Unloading);
+        out.failed_stage = to_string(PreparationStage::Unloading);
         return false;
       }
       if (!minimise(PreparationStage::Unloading, p0, out.minimiser)) return false;
@@ -201,7 +153,7 @@ PreparationOutcome prepare_packing(Simulation& sim, const PreparationPlan& plan,
       out.equilibrium = false;
       out.status = mix.status;
       out.message = mix.message;
-      out.failed_stage = stage_name(PreparationStage::Mixing);
+      out.failed_stage = to_string(PreparationStage::Mixing);
       return out;
     }
     restore_loading();

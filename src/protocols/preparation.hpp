@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "core/names.hpp"
 #include "protocols/compression.hpp"
 #include "protocols/enthalpy_minimiser.hpp"
 #include "protocols/mixing.hpp"
@@ -18,6 +19,12 @@
 namespace packwave {
 
 enum class Protocol { A, B, C, D };
+template <>
+struct EnumNames<Protocol> {
+  static constexpr std::string_view what = "protocol";
+  static constexpr std::array table{std::pair{Protocol::A, "A"}, std::pair{Protocol::B, "B"},
+                                    std::pair{Protocol::C, "C"}, std::pair{Protocol::D, "D"}};
+};
 
 /// How a frictionless assembly (A, and the A state of C) comes to rest once the
 /// gas has jammed (docs/physics.md, section 5; docs/model_choices.md "End game"):
@@ -25,13 +32,13 @@ enum class Protocol { A, B, C, D };
 /// (enthalpy_minimiser.hpp) at minimiser.preload x P0, then at P0, and then the
 /// dynamics from rest, which confirms the criterion.
 enum class EndGame { Dynamics, Minimise };
-[[nodiscard]] const char* end_game_name(EndGame e);
-/// "dynamics" | "minimise"; throws InputError otherwise.
-[[nodiscard]] EndGame parse_end_game(const std::string& name);
-
-[[nodiscard]] const char* protocol_name(Protocol p);
-/// "A".."D"; throws InputError otherwise.
-[[nodiscard]] Protocol parse_protocol(const std::string& name);
+/// preparation.end_game; the default first, as the configuration lists them.
+template <>
+struct EnumNames<EndGame> {
+  static constexpr std::string_view what = "end game";
+  static constexpr std::array table{std::pair{EndGame::Minimise, "minimise"},
+                                    std::pair{EndGame::Dynamics, "dynamics"}};
+};
 
 struct PreparationPlan {
   Protocol protocol = Protocol::A;
@@ -46,7 +53,7 @@ struct PreparationPlan {
 
 /// What one stage cost: force evaluations (a time step is one) and wall time.
 struct StageCost {
-  std::string stage;     ///< stage_name()
+  std::string stage;     ///< to_string(PreparationStage)
   long steps = 0;        ///< time steps of the dynamics
   long evaluations = 0;  ///< force evaluations, steps included
   double seconds = 0.0;  ///< wall time [s]
@@ -90,7 +97,18 @@ enum class PreparationStage {
   Settling = 4,
   Unloading = 5
 };
-[[nodiscard]] const char* stage_name(PreparationStage s);
+/// The stages' names in summary.json, messages and checkpoints (io/checkpoint.hpp;
+/// the values above are those of the checkpoints written before the names).
+template <>
+struct EnumNames<PreparationStage> {
+  static constexpr std::string_view what = "preparation stage";
+  static constexpr std::array table{std::pair{PreparationStage::Assembly, "assembly"},
+                                    std::pair{PreparationStage::Mixing, "mixing"},
+                                    std::pair{PreparationStage::FinalCompression, "final compression"},
+                                    std::pair{PreparationStage::Minimisation, "minimisation"},
+                                    std::pair{PreparationStage::Settling, "settling"},
+                                    std::pair{PreparationStage::Unloading, "unloading"}};
+};
 
 /// Where prepare_packing starts. `resumed`: `sim` is a checkpoint taken during
 /// `stage` (a compression), which continues without resetting anything.

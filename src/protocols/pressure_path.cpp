@@ -12,24 +12,6 @@ std::vector<double> paper_pressures() {
   return p;
 }
 
-const char* loading_name(Loading l) {
-  switch (l) {
-    case Loading::Oedometric:
-      return "oedometric";
-    case Loading::Triaxial:
-      return "triaxial";
-    case Loading::Isotropic:
-      break;
-  }
-  return "isotropic";
-}
-
-std::optional<Loading> parse_loading(const std::string& name) {
-  for (Loading l : {Loading::Isotropic, Loading::Oedometric, Loading::Triaxial})
-    if (name == loading_name(l)) return l;
-  return std::nullopt;
-}
-
 CellDrive loading_drive(Loading loading, int axis, double target) {
   if (loading == Loading::Isotropic) return CellDrive::isotropic_pressure(target);
   CellDrive d;  // strain control at rate 0 on every axis, then the stress axes

@@ -13,11 +13,11 @@
 #pragma once
 
 #include <functional>
-#include <optional>
 #include <string>
 #include <vector>
 
 #include "analysis/packing_stats.hpp"
+#include "core/names.hpp"
 #include "protocols/compression.hpp"
 
 namespace packwave {
@@ -38,9 +38,14 @@ namespace packwave {
 /// The equilibrium criterion is the one of the isotropic paths, on the
 /// stress-controlled axes, with the target as its stress scale.
 enum class Loading { Isotropic, Oedometric, Triaxial };
-[[nodiscard]] const char* loading_name(Loading l);
-/// The loading of a name of loading_name(); empty for any other text.
-[[nodiscard]] std::optional<Loading> parse_loading(const std::string& name);
+/// `packwave compress --path`, study.path, path.loading of summaries.
+template <>
+struct EnumNames<Loading> {
+  static constexpr std::string_view what = "loading path";
+  static constexpr std::array table{std::pair{Loading::Isotropic, "isotropic"},
+                                    std::pair{Loading::Oedometric, "oedometric"},
+                                    std::pair{Loading::Triaxial, "triaxial"}};
+};
 
 /// The drive of a step at `target` [Pa] along `axis` (0, 1, 2 for x, y, z);
 /// for Triaxial, the lateral stresses at `target` and the axial length fixed.

@@ -31,7 +31,7 @@ Json residual_json(const EquilibriumResiduals& r) {
 
 Json moduli_json(const Moduli& m) {
   Json o;
-  o["status"] = moduli_status_name(m.status);
+  o["status"] = to_string(m.status);
   o["message"] = m.message;
   o["B"] = m.bulk;
   o["G"] = m.shear;
@@ -134,7 +134,9 @@ Json run_report_json(const Simulation& sim, const RunReport& rep, double wall) {
               {"stress", json_matrix(sim.stress())},
               {"phi", sim.solid_fraction()},
               {"time_step", sim.integration().time_step},
-              {"status", rep.status == RunStatus::NumericalTrouble ? "numerical_trouble" : "completed"},
+              // A run its observer stopped (packwave.run's progress returning
+              // False) is reported "completed", as before the names were a table.
+              {"status", to_string(rep.status == RunStatus::Stopped ? RunStatus::Completed : rep.status)},
               {"message", rep.message}};
 }
 
@@ -159,8 +161,8 @@ Json preparation_summary_json(const Simulation& sim, const PackingStats& s, cons
   j["stages"] = stages;
   if (out.steps_to_pressure >= 0) j["steps_to_pressure"] = out.steps_to_pressure;
   auto minimiser_json = [](const MinimiserOutcome& m) {
-    return Json{{"status", minimiser_status_name(m.status)},
-                {"method", minimiser_method_name(m.method)},
+    return Json{{"status", to_string(m.status)},
+                {"method", to_string(m.method)},
                 {"force_evaluations", m.evaluations},
                 {"iterations", m.iterations},
                 {"capped_steps", m.capped},
@@ -268,7 +270,7 @@ PathRow path_row(const PathResult& r, const Simulation& sim, const std::optional
     row.B_emt = m.bulk_emt;
     row.G_emt = m.shear_emt;
     row.floppy_modes = m.floppy_modes;
-    row.moduli_status = moduli_status_name(m.status);
+    row.moduli_status = to_string(m.status);
     row.moduli_seconds = m.solve_seconds;
   }
   row.contact_numbers.assign(s.contact_numbers.begin(), s.contact_numbers.end());
@@ -295,11 +297,11 @@ Json pulse_json(const PulseRecord& r, const PulseAnalysis& a, const PulseParams&
                         {"phase_velocity", d.phase_velocity},
                         {"attenuation", d.attenuation}});
   Json j;
-  j["status"] = pulse_status_name(r.status);
+  j["status"] = to_string(r.status);
   j["message"] = r.message;
   j["axis"] = std::string(1, static_cast<char>('x' + p.axis));
-  j["wave"] = wave_name(p.wave);
-  j["signal"] = source_signal_name(r.wavelet.kind);
+  j["wave"] = to_string(p.wave);
+  j["signal"] = to_string(r.wavelet.kind);
   j["grains"] = r.grains;
   j["copies"] = r.copies;
   j["length"] = r.length;

@@ -73,7 +73,7 @@ StudyPlan plan_study(const Config& cfg, const fs::path& output, const std::strin
       s.seed = cfg.study.first_seed + k;
       s.dir = plan.output / p / fmt::format("s{}", s.seed);
       s.reported = wants(cfg, p);
-      s.reference = s.reported && plan.path != "isotropic";
+      s.reference = s.reported && plan.path != Loading::Isotropic;
       s.pulse = s.reported && cfg.study.pulse && k == 0;
       if (std::string(p) == "C")
         for (size_t a = 0; a < plan.samples.size(); ++a)
@@ -95,24 +95,6 @@ bool sample_prepared(const StudySample& sample) {
   } catch (const InputError&) {
     return false;  // a damaged summary is not a finished preparation
   }
-}
-
-const char* stage_name(SampleStage stage) {
-  switch (stage) {
-    case SampleStage::Prepare:
-      return "preparation";
-    case SampleStage::Path:
-      return "compression path";
-    case SampleStage::Reference:
-      return "isotropic reference path";
-    case SampleStage::Pulse:
-      return "pulses";
-    case SampleStage::Done:
-      return "done";
-    case SampleStage::Failed:
-      break;
-  }
-  return "failed";
 }
 
 int stage_tier(const StudySample& sample, SampleStage stage) {
@@ -194,7 +176,8 @@ std::vector<std::string> stage_arguments(const StudyPlan& plan, std::size_t k, S
       "--threads",   std::to_string(plan.threads),
       "--resume"};
   if (plan.cycle) args.push_back("--cycle");
-  if (plan.path != "isotropic" && !reference) args.insert(args.end(), {"--path", plan.path, "--axis", "z"});
+  if (plan.path != Loading::Isotropic && !reference)
+    args.insert(args.end(), {"--path", to_string(plan.path), "--axis", "z"});
   return args;
 }
 
@@ -237,7 +220,7 @@ double sample_seconds(const Config& cfg, const std::string& procedure, bool repo
   const double n = static_cast<double>(cfg.preparation.grains);
   const double points =
       static_cast<double>(cfg.study.pressures.size()) * (cfg.study.cycle ? 2.0 : 1.0) *
-      (cfg.study.path == "isotropic" ? 1.0 : 2.0);  // the isotropic reference of an oedometric study
+      (cfg.study.path == Loading::Isotropic ? 1.0 : 2.0);  // the isotropic reference of an oedometric study
   double steps = expected_preparation_steps(procedure, n, cfg.preparation.end_game), seconds = 0.0;
   if (reported) {
     // Per point: 3.5e3 steps at 4000 grains (the paper study of December 18,

@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "config/config.hpp"
+#include "core/names.hpp"
 
 namespace packwave {
 
@@ -35,8 +36,17 @@ struct StudySample {
 /// Reference: the isotropic path of a sample of a non-isotropic study; Pulse:
 /// the pulses through the states of its path (study.pulse).
 enum class SampleStage { Prepare, Path, Reference, Pulse, Done, Failed };
-/// "preparation", "compression path", "isotropic reference path", "pulses".
-[[nodiscard]] const char* stage_name(SampleStage stage);
+/// The stages in the scheduler's messages.
+template <>
+struct EnumNames<SampleStage> {
+  static constexpr std::string_view what = "sample stage";
+  static constexpr std::array table{std::pair{SampleStage::Prepare, "preparation"},
+                                    std::pair{SampleStage::Path, "compression path"},
+                                    std::pair{SampleStage::Reference, "isotropic reference path"},
+                                    std::pair{SampleStage::Pulse, "pulses"},
+                                    std::pair{SampleStage::Done, "done"},
+                                    std::pair{SampleStage::Failed, "failed"}};
+};
 /// The order in which the runner starts the stages that are ready, longest
 /// first as the plan's: tier 0, the preparations (40-170 s each at 4000
 /// grains), the pulses, and the paths whose pulses follow; tier 1, the other
@@ -51,10 +61,10 @@ struct StudyPlan {
   std::filesystem::path config_copy;  ///< DIR/study.toml
   std::vector<double> pressures;      ///< increasing [Pa]
   bool cycle = false;
-  std::size_t points = 0;            ///< rows of a finished path table
-  int threads = 1;                   ///< threads of each child (packwave study --threads)
-  std::string path = "isotropic";    ///< the loading path (study.path)
-  std::vector<StudySample> samples;  ///< in the order they are started
+  std::size_t points = 0;             ///< rows of a finished path table
+  int threads = 1;                    ///< threads of each child (packwave study --threads)
+  Loading path = Loading::Isotropic;  ///< the loading path (study.path)
+  std::vector<StudySample> samples;   ///< in the order they are started
 };
 
 /// The plan of `config`'s [study] in `output`, longest first, so that the last

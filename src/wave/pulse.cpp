@@ -16,22 +16,6 @@
 
 namespace packwave {
 
-const char* wave_name(WaveType w) { return w == WaveType::P ? "P" : "S"; }
-
-const char* pulse_status_name(PulseStatus s) {
-  switch (s) {
-    case PulseStatus::Ok:
-      return "ok";
-    case PulseStatus::NoStiffness:
-      return "no_stiffness";
-    case PulseStatus::NumericalTrouble:
-      return "numerical_trouble";
-    case PulseStatus::Stopped:
-      return "stopped";
-  }
-  return "?";
-}
-
 namespace {
 
 constexpr double kPi = std::numbers::pi;

@@ -44,6 +44,7 @@
 #include <string>
 #include <vector>
 
+#include "core/names.hpp"
 #include "core/parameter.hpp"
 #include "dynamics/simulation.hpp"
 #include "wave/signal_analysis.hpp"
@@ -52,6 +53,11 @@
 namespace packwave {
 
 enum class WaveType { P, S };
+template <>
+struct EnumNames<WaveType> {
+  static constexpr std::string_view what = "wave";
+  static constexpr std::array table{std::pair{WaveType::P, "P"}, std::pair{WaveType::S, "S"}};
+};
 
 struct PulseParams {
   // --- of the command (axis, wave, copies, signal, damping, duration, threads)
@@ -132,8 +138,6 @@ struct PulseParams {
   }
 };
 
-[[nodiscard]] const char* wave_name(WaveType w);
-
 /// Work and energy of the first (+V0) run [J]: the source's work on the
 /// sample, W = -sum_steps (F_b(n) + F_b(n+1))/2 . (u_b(n+1) - u_b(n)) over the
 /// source grains b, and the sample's energy E = U + D (U the elastic energy
@@ -149,7 +153,14 @@ struct PulseEnergy {
 };
 
 enum class PulseStatus { Ok, NoStiffness, NumericalTrouble, Stopped };
-[[nodiscard]] const char* pulse_status_name(PulseStatus s);
+template <>
+struct EnumNames<PulseStatus> {
+  static constexpr std::string_view what = "pulse status";
+  static constexpr std::array table{std::pair{PulseStatus::Ok, "ok"},
+                                    std::pair{PulseStatus::NoStiffness, "no_stiffness"},
+                                    std::pair{PulseStatus::NumericalTrouble, "numerical_trouble"},
+                                    std::pair{PulseStatus::Stopped, "stopped"}};
+};
 
 struct PulseRecord {
   PulseStatus status = PulseStatus::Ok;

@@ -6,8 +6,6 @@
 
 namespace packwave {
 
-const char* source_signal_name(SourceSignal s) { return s == SourceSignal::Ricker ? "ricker" : "sine-burst"; }
-
 namespace {
 constexpr double kPi = std::numbers::pi;
 

@@ -17,11 +17,18 @@
 
 #include <string>
 
+#include "core/names.hpp"
+
 namespace packwave {
 
 enum class SourceSignal { Ricker, SineBurst };
-
-[[nodiscard]] const char* source_signal_name(SourceSignal s);
+/// pulse.signal, `packwave pulse --signal`.
+template <>
+struct EnumNames<SourceSignal> {
+  static constexpr std::string_view what = "source signal";
+  static constexpr std::array table{std::pair{SourceSignal::Ricker, "ricker"},
+                                    std::pair{SourceSignal::SineBurst, "sine-burst"}};
+};
 
 struct Wavelet {
   SourceSignal kind = SourceSignal::Ricker;

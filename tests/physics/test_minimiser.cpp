@@ -94,7 +94,7 @@ TEST_P(EachMethod, FindsTheAnalyticEquilibriumOfTheFccLattice) {
 
 INSTANTIATE_TEST_SUITE_P(EnthalpyMinimiser, EachMethod,
                          ::testing::Values(MinimiserMethod::Lbfgs, MinimiserMethod::Fire),
-                         [](const auto& info) { return std::string(minimiser_method_name(info.param)); });
+                         [](const auto& info) { return std::string(to_string(info.param)); });
 
 TEST(EnthalpyMinimiser, RefusesAFrictionalLaw) {
   const Material m = test::glass();

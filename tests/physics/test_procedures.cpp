@@ -31,7 +31,7 @@ Simulation prepared(Protocol protocol, PreparationOutcome* outcome = nullptr, st
   const PreparationPlan plan = preparation_plan(cfg, protocol);
   Simulation sim = make_gas_simulation(cfg, assembly_friction(plan));
   const PreparationOutcome out = prepare_packing(sim, plan);
-  EXPECT_TRUE(out.equilibrium) << protocol_name(protocol) << " stopped in " << out.failed_stage;
+  EXPECT_TRUE(out.equilibrium) << to_string(protocol) << " stopped in " << out.failed_stage;
   const EquilibriumResiduals r = equilibrium_residuals(sim, cfg.preparation.pressure);
   EXPECT_TRUE(r.satisfied(cfg.equilibrium));
   // The all-pairs path at the reported state (the tangential forces the last

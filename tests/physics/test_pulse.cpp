@@ -213,7 +213,7 @@ TEST(Pulse, RandomPackingTimeOfFlightIsTheStiffnessMatrixSpeed) {
     const PulseAnalysis a = analyse_pulse(r, p);
     const double v = r.velocity_stiffness;
     std::printf("%s: stiffness %.2f, xcorr %.2f, envelope %.2f, first arrival %.2f m/s; even/odd %.3f\n",
-                wave_name(w), v, a.cross_correlation.velocity, a.envelope_peak.velocity,
+                to_string(w), v, a.cross_correlation.velocity, a.envelope_peak.velocity,
                 a.first_arrival.velocity, r.even_over_odd);
     EXPECT_NEAR(a.cross_correlation.velocity, v, 0.03 * v);
     EXPECT_NEAR(a.envelope_peak.velocity, v, 0.06 * v);

@@ -115,7 +115,7 @@ TEST(StudyTables, OverlayFilesAreCheckedAndMerged) {
 TEST(StudyPlan, OedometricStudiesPassTheirPath) {
   Config cfg;
   cfg.study.procedures = {"D"};
-  cfg.study.path = "oedometric";
+  cfg.study.path = Loading::Oedometric;
   const StudyPlan plan = plan_study(cfg, "/tmp/s", "test");
   const auto args = stage_arguments(plan, 0, SampleStage::Path);
   const auto at = std::find(args.begin(), args.end(), "--path");
@@ -132,7 +132,7 @@ TEST(StudyPlan, OedometricStudiesPassTheirPath) {
   EXPECT_EQ(*(out + 1), (plan.samples[0].dir / "isotropic").string());
   EXPECT_EQ(stage_log(plan.samples[0], SampleStage::Reference), plan.samples[0].dir / "isotropic.log");
   Config iso = cfg;
-  iso.study.path = "isotropic";
+  iso.study.path = Loading::Isotropic;
   EXPECT_FALSE(plan_study(iso, "/tmp/s", "test").samples[0].reference);
 }
 
@@ -190,7 +190,7 @@ TEST(StudyPlan, ExpectedCostFollowsTheStepModel) {
   cfg.preparation.end_game = EndGame::Dynamics;
   EXPECT_NEAR(expected_core_seconds(cfg, rate), (2.6e5 + 9.0e5 + 7e3) * 4000 / rate + 2.6, 1e-9);
   cfg.study.procedures = {"D"};
-  cfg.study.path = "oedometric";
+  cfg.study.path = Loading::Oedometric;
   EXPECT_NEAR(expected_core_seconds(cfg, rate), (1.7e5 + 1.4e4) * 4000 / rate + 5.2, 1e-9);
 }
 

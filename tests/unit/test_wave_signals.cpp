@@ -28,7 +28,7 @@ TEST(Wavelet, IntegralIsTheDisplacementOfTheVelocity) {
       scale = std::max(scale, std::abs(sum));
       peak = std::max(peak, std::abs(w.value((k + 1) * h)));
     }
-    EXPECT_LT(worst, 1e-9 * scale) << source_signal_name(kind);
+    EXPECT_LT(worst, 1e-9 * scale) << to_string(kind);
     // The Ricker's peak is 1; the 3-cycle burst's, under its window, 0.937.
     EXPECT_NEAR(peak, kind == SourceSignal::Ricker ? 1.0 : 0.937, 1e-3);
     // Back where it started: no net displacement of the source.

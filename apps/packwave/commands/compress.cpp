@@ -45,7 +45,7 @@ struct CompressCommand : Command {
             "isotropic (every axis at the pressure), oedometric (the axial stress at the target, the "
             "lateral cell lengths fixed) or triaxial (the lateral stresses at the one pressure, the axial "
             "strain in steps to --axial-strain)")
-        ->check(one_of({"isotropic", "oedometric", "triaxial"}));
+        ->check(one_of(enum_names<Loading>()));
     sub_->add_option("--axis", axis_name, "loading axis of an oedometric or triaxial path (default z)")
         ->check(one_of({"x", "y", "z"}));
     sub_->add_option("--axial-strain", axial_strain,
@@ -70,7 +70,7 @@ struct CompressCommand : Command {
 
   /// The options a path needs and the ones it does not take (InputError, exit 2).
   void check_options() const {
-    const bool triaxial = path == "triaxial";
+    const bool triaxial = to_enum<Loading>(path) == Loading::Triaxial;
     const auto given = [&](const char* name) { return sub_->count(name) > 0; };
     if (triaxial) {
       if (pressures.size() != 1)
@@ -86,7 +86,7 @@ struct CompressCommand : Command {
       for (const char* name : {"--axial-strain", "--strain-steps"})
         if (given(name)) throw InputError(fmt::format("{}: only with --path triaxial", name));
     }
-    if (path == "isotropic" && given("--axis"))
+    if (to_enum<Loading>(path) == Loading::Isotropic && given("--axis"))
       throw InputError("--axis: only with --path oedometric or triaxial");
   }
 
@@ -95,7 +95,7 @@ struct CompressCommand : Command {
     check_options();
     const Config cfg = load_common(common);
     const int threads = static_cast<int>(cfg.run.threads);
-    const Loading loading = *parse_loading(path);  // one of the names, by the option's check
+    const Loading loading = to_enum<Loading>(path);  // one of the names, by the option's check
     const std::vector<PathPoint> points =
         loading_points(loading, pressures, cycle, axial_strain, strain_steps);
     const fs::path dir(output);
@@ -146,7 +146,7 @@ struct CompressCommand : Command {
     // triaxial test the consolidated state's (step 0), in each state's metadata.
     const auto path_meta = [&] {
       return StateMetadata{
-          {"path.loading", loading_name(loading)},
+          {"path.loading", to_string(loading)},
           {"path.axis", axis_name},
           {"path.initial_lengths", fmt::format("{:.17g} {:.17g} {:.17g}", l0[0], l0[1], l0[2])}};
     };

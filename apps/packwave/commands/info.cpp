@@ -28,7 +28,7 @@ struct InfoCommand : Command {
     if (common.json) {
       Json o = packing_info_json(sim, s);
       o["file"] = file;
-      o["format"] = format_name(format);
+      o["format"] = to_string(format);
       print_json(o);
     } else {
       fmt::print("file                {} ({})\n", file,

@@ -89,8 +89,7 @@ struct ModuliCommand : Command {
   void print_text(const Moduli& m, const PackingStats& s, const std::optional<LinearProbeResult>& pr) const {
     fmt::print("file                {}\n", file);
     fmt::print("pressure            {:.6g} Pa   Phi {:.5f}   z* {:.4f}\n", s.pressure, s.phi, s.z_star);
-    fmt::print("status              {}{}\n", moduli_status_name(m.status),
-               m.message.empty() ? "" : ": " + m.message);
+    fmt::print("status              {}{}\n", to_string(m.status), m.message.empty() ? "" : ": " + m.message);
     if (m.status == ModuliStatus::Ok) {
       fmt::print("bulk modulus B      {:.6g} Pa   (Voigt {:.6g}, EMT {:.6g})\n", m.bulk, m.bulk_voigt,
                  m.bulk_emt);

@@ -39,7 +39,7 @@ struct PrepareCommand : Command {
     sub_->add_option(
             "--protocol", protocol,
             "A (mu = 0), B (mu0 = 0.02), C (A, dilated, mixed, compressed with mu = 0.3) or D (mu = 0.3)")
-        ->check(one_of({"A", "B", "C", "D"}));
+        ->check(one_of(enum_names<Protocol>()));
     sub_->add_option("--grains", grains, "number of grains (default: preparation.grains)")
         ->check(integer_in(2, 100000000));
     sub_->add_option("--seed", seed, "random seed (default: preparation.seed)")
@@ -69,7 +69,7 @@ struct PrepareCommand : Command {
     if (seed) cfg.preparation.seed = *seed;
     if (pressure) cfg.preparation.pressure = *pressure;
     if (!aspect.empty()) (void)parse_triple(aspect, cfg.preparation.aspect, true, kAspectForm);
-    const Protocol proto = parse_protocol(protocol);
+    const Protocol proto = to_enum<Protocol>(protocol);
     if (!from.empty() && proto != Protocol::C)
       throw InputError("--from: only procedure C starts from an existing (A) state");
     const PreparationPlan plan = preparation_plan(cfg, proto);
@@ -93,7 +93,7 @@ struct PrepareCommand : Command {
         start = {static_cast<PreparationStage>(ck->record.stage), true};
         if (!common.json)
           fmt::print("resuming procedure {} at step {} ({})\n", protocol, ck->record.step,
-                     stage_name(start.stage));
+                     to_string(start.stage));
         loaded.emplace(std::move(ck->sim));
       } else if (fs::exists(dir / "summary.json") && fs::exists(state_path)) {
         if (!common.json) fmt::print("{}: already complete (summary.json present)\n", dir.string());
@@ -154,7 +154,7 @@ struct PrepareCommand : Command {
       const bool minimising = stage == PreparationStage::Minimisation || stage == PreparationStage::Unloading;
       progress.update(fmt::format(
           "{} {}  {}  P {:.4g} Pa  Phi {:.4f}  worst residual/tol {:.3g} (force {:.2e}/{:.0e}){}", protocol,
-          stage_name(stage),
+          to_string(stage),
           minimising ? fmt::format("evaluation {}", minimiser_evaluations) : fmt::format("step {}", s.step()),
           s.pressure(), s.solid_fraction(), r.worst_ratio(tol), r.force, tol.force,
           minimising ? std::string() : fmt::format("  {:.3g} steps/s", rate)));
@@ -193,10 +193,10 @@ struct PrepareCommand : Command {
                  residual_text(out.residuals, tol));
       if (out.preload)
         fmt::print("preload             {:.4g} Pa: {} after {} force evaluations\n", out.preload_pressure,
-                   minimiser_status_name(out.preload->status), out.preload->evaluations);
+                   to_string(out.preload->status), out.preload->evaluations);
       if (out.minimiser)
         fmt::print("minimiser           {} after {} force evaluations (enthalpy {:.6g} -> {:.6g} J){}\n",
-                   minimiser_status_name(out.minimiser->status), out.minimiser->evaluations,
+                   to_string(out.minimiser->status), out.minimiser->evaluations,
                    out.minimiser->enthalpy_start, out.minimiser->enthalpy_end,
                    out.minimiser->converged() ? "" : ": the dynamics finished the end game");
       fmt::print("steps               {} in {:.2f} s ({} force evaluations)\n", out.steps, wall,

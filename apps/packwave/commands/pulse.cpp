@@ -52,7 +52,7 @@ struct PulseCommand : Command {
     sub_->add_option("--axis", axis, "propagation axis, x, y or z (default z, the oedometer's)")
         ->check(one_of({"x", "y", "z"}));
     sub_->add_option("--wave", wave, "P (polarised along the axis) or S (across it: x->y, y->z, z->x)")
-        ->check(one_of({"P", "S"}));
+        ->check(one_of(enum_names<WaveType>()));
     sub_->add_option("--output", output, "output directory (signals.csv, stresses.csv, pulse.json, figures/)")
         ->required();
     sub_->add_option("--copies", copies,
@@ -64,7 +64,7 @@ struct PulseCommand : Command {
                      "frequency follows from the stiffness-matrix speed")
         ->check(number_in(2.0, 1e6, "diameters"));
     sub_->add_option("--signal", signal, "source wavelet, ricker or sine-burst (default pulse.signal)")
-        ->check(one_of({"ricker", "sine-burst"}));
+        ->check(one_of(enum_names<SourceSignal>()));
     sub_->add_option("--amplitude", amplitude,
                      "peak strain of the emitted wave, V0 / V (default pulse.amplitude, 1e-7)")
         ->check(number_in(1e-15, 1e-3, ""));
@@ -91,10 +91,10 @@ struct PulseCommand : Command {
     const Config cfg = load_common(common);
     PulseParams p = cfg.pulse;
     p.axis = axis[0] - 'x';
-    p.wave = wave == "S" ? WaveType::S : WaveType::P;
+    p.wave = to_enum<WaveType>(wave);
     p.copies = copies;
     if (sub_->count("--wavelength")) p.wavelength = wavelength;
-    if (!signal.empty()) p.signal = signal == "sine-burst" ? SourceSignal::SineBurst : SourceSignal::Ricker;
+    if (!signal.empty()) p.signal = to_enum<SourceSignal>(signal);
     if (sub_->count("--amplitude")) p.amplitude = amplitude;
     if (damping >= 0.0) p.damping_ratio = damping;
     if (receivers > 0) p.receivers = receivers;
@@ -115,8 +115,8 @@ struct PulseCommand : Command {
       print_text(r.record, r.analysis, p, r.json["wall_seconds"].get<double>(),
                  r.json["particle_steps"].get<long>(), dir, r.plot_rc == 0 && !no_figures);
     if (r.record.status != PulseStatus::Ok) {
-      std::fprintf(stderr, "packwave: the pulse did not complete (%s): %s\n",
-                   pulse_status_name(r.record.status), r.record.message.c_str());
+      std::fprintf(stderr, "packwave: the pulse did not complete (%s): %s\n", to_string(r.record.status),
+                   r.record.message.c_str());
       return 1;
     }
     if (r.plot_rc != 0) {
@@ -153,7 +153,7 @@ struct PulseCommand : Command {
     Sent out;
     const auto start = std::chrono::steady_clock::now();
     out.record = run_pulse(sim, p, [&](double fraction) {
-      progress.update(fmt::format("pulse {} {:.0f}%", wave_name(p.wave), 100.0 * fraction));
+      progress.update(fmt::format("pulse {} {:.0f}%", to_string(p.wave), 100.0 * fraction));
       return true;
     });
     progress.finish();
@@ -209,7 +209,7 @@ struct PulseCommand : Command {
         std::optional<Simulation> sim;
         for (const WaveType w : {WaveType::P, WaveType::S}) {
           const int k = w == WaveType::P ? 0 : 1;
-          const fs::path sub = dir / fmt::format("{}_{}", fs::path(row.state).stem().string(), wave_name(w));
+          const fs::path sub = dir / fmt::format("{}_{}", fs::path(row.state).stem().string(), to_string(w));
           Json j;
           if (fs::exists(sub / "pulse.json")) j = read_json(sub / "pulse.json");
           if (!j.is_object() || j.value("status", "") != "ok") {
@@ -221,7 +221,7 @@ struct PulseCommand : Command {
             j = r.json;
             if (!common.json)
               fmt::print("{} {}: {} m/s by cross-correlation, {} from the stiffness matrix\n", row.state,
-                         wave_name(w), j["velocity_xcorr"].dump(), j["velocity_stiffness"].dump());
+                         to_string(w), j["velocity_xcorr"].dump(), j["velocity_stiffness"].dump());
           }
           if (j.value("status", "") != "ok" || !j["velocity_xcorr"].is_number()) {
             ++failed;
@@ -251,13 +251,13 @@ struct PulseCommand : Command {
                          long particle_steps, const fs::path& dir, bool figures) {
     const double d = r.diameter;
     fmt::print("pulse               {} along {}, {} grains ({} copies of {:.2f} d), receivers to {:.1f} d\n",
-               wave_name(p.wave), char('x' + p.axis), r.grains, r.copies, r.period_length / d,
+               to_string(p.wave), char('x' + p.axis), r.grains, r.copies, r.period_length / d,
                r.traces.distance.empty() ? 0.0 : r.traces.distance.back() / d);
     fmt::print("source              {}, f {:.4g} kHz, wavelength {:g} d, peak strain {:.3g}, zeta {:.3g}\n",
-               source_signal_name(r.wavelet.kind), r.wavelet.frequency / 1e3, p.wavelength, p.amplitude,
+               to_string(r.wavelet.kind), r.wavelet.frequency / 1e3, p.wavelength, p.amplitude,
                r.damping_ratio);
     if (r.status != PulseStatus::Ok) {
-      fmt::print("status              {}: {}\n", pulse_status_name(r.status), r.message);
+      fmt::print("status              {}: {}\n", to_string(r.status), r.message);
       return;
     }
     auto v = [](double x) { return x > 0.0 ? fmt::format("{:.2f}", x) : std::string("none"); };

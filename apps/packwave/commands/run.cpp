@@ -28,14 +28,15 @@ std::string apply_axis_control(const std::string& spec, CellDrive& drive) {
     if (axis > 2) return "expects three entries kind:value for x,y,z, got more";
     const auto colon = item.find(':');
     const std::string kind = item.substr(0, colon);
-    if (colon == std::string::npos || (kind != "stress" && kind != "strain"))
+    const std::optional<AxisControl> mode = parse_enum<AxisControl>(kind);
+    if (colon == std::string::npos || !mode)
       return "expects entries stress:PASCALS or strain:RATE_PER_S for x,y,z, got '" + item.substr(0, 40) +
              "'";
     const std::string value = item.substr(colon + 1);
     const auto parsed = parse_real(value);
     if (!parsed || !std::isfinite(*parsed)) return "expects a number after '" + kind + ":'";
     const double v = *parsed;
-    if (kind == "stress") {
+    if (*mode == AxisControl::Stress) {
       drive.mode[axis] = AxisControl::Stress;
       drive.target_stress[axis] = v;
     } else {

@@ -168,7 +168,7 @@ ScheduleResult run_schedule(const StudyPlan& plan, std::vector<std::unique_ptr<S
       slots[s]->start(args, log.string());
       running[s] = k;
       say(fmt::format("[{}] {} s{}: {} started on {} (log {})", now_text(), sm.procedure, sm.seed,
-                      stage_name(stage[k]), slots[s]->where(), log.string()));
+                      to_string(stage[k]), slots[s]->where(), log.string()));
     }
     if (std::all_of(running.begin(), running.end(), [](long r) { return r < 0; })) break;
     bool progressed = false;
@@ -186,7 +186,7 @@ ScheduleResult run_schedule(const StudyPlan& plan, std::vector<std::unique_ptr<S
       if (*rc == 0 && now != was) {
         stage[k] = now;
         say(fmt::format("[{}] {} s{}: {} done ({:.0f} s into the study)", now_text(), sm.procedure, sm.seed,
-                        stage_name(was), t));
+                        to_string(was), t));
       } else {
         stage[k] = SampleStage::Failed;
         const fs::path log = stage_log(sm, was);
@@ -195,7 +195,7 @@ ScheduleResult run_schedule(const StudyPlan& plan, std::vector<std::unique_ptr<S
                                     "its directory is in use by another packwave process, or could not "
                                     "be written (see {})",
                                     log.string())
-                              : fmt::format("{} exited with {} (see {})", stage_name(was), *rc, log.string());
+                              : fmt::format("{} exited with {} (see {})", to_string(was), *rc, log.string());
         say(fmt::format("[{}] {} s{}: FAILED: {}", now_text(), sm.procedure, sm.seed, out.failures[k]));
       }
     }
