@@ -27,7 +27,7 @@ fs::path checkpoint_path(const fs::path& dir) { return dir / (std::string("check
 
 void save_checkpoint(const fs::path& dir, const Simulation& sim, const PreparationCheckpoint& record) {
   const StateMetadata meta{{"checkpoint.protocol", record.protocol},
-                           {"checkpoint.stage", std::to_string(record.stage)},
+                           {"checkpoint.stage", record.stage},
                            {"checkpoint.step", std::to_string(record.step)},
                            {"checkpoint.first_step", std::to_string(record.first_step)},
                            {"checkpoint.evaluations", std::to_string(record.evaluations)}};
@@ -46,7 +46,7 @@ std::optional<LoadedCheckpoint> load_checkpoint(const fs::path& dir, int threads
   const std::string source = state.string();
   if (meta.count("checkpoint.protocol")) {
     r.protocol = meta.at("checkpoint.protocol");
-    r.stage = static_cast<int>(to_long(meta["checkpoint.stage"], source, "checkpoint.stage"));
+    r.stage = meta["checkpoint.stage"];
     r.step = to_long(meta["checkpoint.step"], source, "checkpoint.step");
     r.first_step = to_long(meta["checkpoint.first_step"], source, "checkpoint.first_step");
     if (meta.count("checkpoint.evaluations"))  // since the minimising end game (December 2026)
@@ -61,9 +61,7 @@ std::optional<LoadedCheckpoint> load_checkpoint(const fs::path& dir, int threads
   } else {
     return std::nullopt;  // a state without a record is not a checkpoint
   }
-  // Stage 3 (the minimisation) is never checkpointed; 5, the unloading, at its start.
-  if (r.stage < 0 || r.stage > 5 || r.stage == 3)
-    throw InputError(fmt::format("{}: checkpoint stage {} is not one of 0, 1, 2, 4, 5", source, r.stage));
+  if (r.stage.empty()) throw InputError(source + ": checkpoint record without its stage");
   return LoadedCheckpoint{std::move(sim), r};
 }
 

@@ -4,6 +4,10 @@
 // disagree. `packwave prepare --resume` reads it; checkpoints written by
 // earlier versions (a version-3 state beside a checkpoint.txt of the form
 // "<protocol> <stage> <step> [<first step>]") are still read.
+// The stage is kept by its name (protocols/preparation.hpp, EnumNames of
+// PreparationStage), which this module does not know: the record holds the
+// text, and protocols' checkpoint_stage() reads it, the integers of the
+// records written before the names included.
 #pragma once
 
 #include <filesystem>
@@ -17,7 +21,7 @@ namespace packwave {
 
 struct PreparationCheckpoint {
   std::string protocol;  ///< "A" .. "D"
-  int stage = 0;         ///< protocols/preparation.hpp PreparationStage: 0, 1, 2, 4 or 5
+  std::string stage;     ///< the PreparationStage's name, or its integer in older records
   long step = 0;         ///< step counter of the state
   long first_step = -1;  ///< step counter when the procedure began (-1: unknown)
   /// Force evaluations of the procedure that were not time steps (the

@@ -3,6 +3,7 @@
 #include <chrono>
 
 #include "core/errors.hpp"
+#include "core/parse.hpp"
 
 namespace packwave {
 
@@ -17,6 +18,17 @@ double assembly_friction(const PreparationPlan& plan) {
       return plan.loading_friction;
   }
   return 0.0;
+}
+
+PreparationStage checkpoint_stage(const std::string& text, const std::string& source) {
+  std::optional<PreparationStage> stage = parse_enum<PreparationStage>(text);
+  if (!stage)
+    if (const auto v = parse_integer(text)) stage = enum_from_integer<PreparationStage>(*v);
+  if (stage && *stage != PreparationStage::Minimisation) return *stage;
+  std::string names;
+  for (const auto& [s, name] : EnumNames<PreparationStage>::table)
+    if (s != PreparationStage::Minimisation) names += (names.empty() ? "" : ", ") + std::string(name);
+  throw InputError(source + ": checkpoint stage '" + text + "' is not one of " + names);
 }
 
 PreparationOutcome prepare_packing(Simulation& sim, const PreparationPlan& plan,

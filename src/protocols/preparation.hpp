@@ -109,6 +109,11 @@ struct EnumNames<PreparationStage> {
                                     std::pair{PreparationStage::Settling, "settling"},
                                     std::pair{PreparationStage::Unloading, "unloading"}};
 };
+/// The stage of a checkpoint's record (io/checkpoint.hpp): its name, or the
+/// integer of the records of earlier versions. InputError naming `source` for
+/// any other text, and for the minimisation, which is never checkpointed (the
+/// unloading is, at its start).
+[[nodiscard]] PreparationStage checkpoint_stage(const std::string& text, const std::string& source);
 
 /// Where prepare_packing starts. `resumed`: `sim` is a checkpoint taken during
 /// `stage` (a compression), which continues without resetting anything.

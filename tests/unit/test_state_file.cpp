@@ -9,6 +9,7 @@
 #include "io/atomic_file.hpp"
 #include "io/checkpoint.hpp"
 #include "io/state_file.hpp"
+#include "protocols/preparation.hpp"
 #include "support/packings.hpp"
 
 using namespace packwave;
@@ -173,15 +174,18 @@ TEST(Checkpoint, KeepsTheSettlingStageAndTheMinimisersEvaluations) {
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   const Simulation sim = running_packing();
-  save_checkpoint(dir, sim, {"A", 4, sim.step(), 0, 23829});
+  save_checkpoint(dir, sim, {"A", to_string(PreparationStage::Settling), sim.step(), 0, 23829});
   const auto ck = load_checkpoint(dir, 1, StateValidation{});
   ASSERT_TRUE(ck.has_value());
   EXPECT_EQ(ck->record.protocol, "A");
-  EXPECT_EQ(ck->record.stage, 4);  // settling (protocols/preparation.hpp)
+  EXPECT_EQ(checkpoint_stage(ck->record.stage, "ck"), PreparationStage::Settling);
   EXPECT_EQ(ck->record.evaluations, 23829);
   EXPECT_EQ(encode_state(ck->sim), encode_state(sim));
-  // Stage 3, the minimisation, is never checkpointed: such a record is damaged.
-  save_checkpoint(dir, sim, {"A", 3, sim.step(), 0, 0});
-  EXPECT_THROW((void)load_checkpoint(dir, 1, StateValidation{}), InputError);
+  // The minimisation is never checkpointed: such a record is damaged
+  // (tests/unit/test_names.cpp: the stages of older records, by integer).
+  save_checkpoint(dir, sim, {"A", to_string(PreparationStage::Minimisation), sim.step(), 0, 0});
+  const auto damaged = load_checkpoint(dir, 1, StateValidation{});
+  ASSERT_TRUE(damaged.has_value());
+  EXPECT_THROW((void)checkpoint_stage(damaged->record.stage, "ck"), InputError);
   std::filesystem::remove_all(dir);
 }

@@ -90,7 +90,7 @@ struct PrepareCommand : Command {
                                        checkpoint_path(dir).string(), ck->record.protocol, protocol));
         first_step = ck->record.first_step;
         prior_evaluations = ck->record.evaluations;
-        start = {static_cast<PreparationStage>(ck->record.stage), true};
+        start = {checkpoint_stage(ck->record.stage, checkpoint_path(dir).string()), true};
         if (!common.json)
           fmt::print("resuming procedure {} at step {} ({})\n", protocol, ck->record.step,
                      to_string(start.stage));
@@ -145,9 +145,9 @@ struct PrepareCommand : Command {
       const bool unloading_starts = stage == PreparationStage::Unloading && !unloading_saved;
       if (cfg.run.checkpoint_interval > 0 &&
           (unloading_starts || (compressing && s.step() - last_checkpoint >= cfg.run.checkpoint_interval))) {
-        save_checkpoint(dir, s,
-                        {protocol, static_cast<int>(stage), s.step(), first_step,
-                         prior_evaluations + minimiser_evaluations});
+        save_checkpoint(
+            dir, s,
+            {protocol, to_string(stage), s.step(), first_step, prior_evaluations + minimiser_evaluations});
         last_checkpoint = s.step();
         if (unloading_starts) unloading_saved = true;
       }
