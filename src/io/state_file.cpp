@@ -4,6 +4,8 @@
 
 #include <cmath>
 #include <cstring>
+#include <optional>
+#include <sstream>
 
 #include "core/errors.hpp"
 #include "dynamics/contact_view.hpp"
@@ -108,11 +110,21 @@ Entry entry_of(std::int64_t v) {
   e.integer = v;
   return e;
 }
-Entry entry_of(LeverArm v) { return entry_of(static_cast<std::int64_t>(v)); }
-Entry entry_of(const std::array<AxisControl, 3>& m) {
-  Entry e = entry(Kind::Reals);
-  for (auto a : m) e.reals.push_back(a == AxisControl::Stress ? 1.0 : 0.0);
+Entry text_entry(const std::string& text) {
+  Entry e = entry(Kind::Text);
+  e.text = text;
   return e;
+}
+/// An enum by its name (core/names.hpp); the files written before the names
+/// held the lever arm as an integer and the drive's modes as reals 0 and 1,
+/// which take() still reads.
+template <NamedEnum E>
+Entry entry_of(E v) {
+  return text_entry(to_string(v));
+}
+/// "strain,strain,stress": the modes of x, y, z.
+Entry entry_of(const std::array<AxisControl, 3>& m) {
+  return text_entry(std::string(to_string(m[0])) + "," + to_string(m[1]) + "," + to_string(m[2]));
 }
 Entry entry_of(const Vec3& v) {
   Entry e = entry(Kind::Reals);
@@ -124,12 +136,6 @@ Entry entry_of(const Mat3& m) {
   e.reals.assign(m.data(), m.data() + 9);
   return e;
 }
-Entry text_entry(const std::string& text) {
-  Entry e = entry(Kind::Text);
-  e.text = text;
-  return e;
-}
-
 [[noreturn]] void bad_entry(const std::string& source, const std::string& key, const char* expected) {
   throw InputError(fmt::format("{}: state file entry '{}' is not {}", source, key, expected));
 }
@@ -145,9 +151,11 @@ void take(const Entry& e, const std::string& src, const std::string& key, std::i
   v = e.integer;
 }
 void take(const Entry& e, const std::string& src, const std::string& key, LeverArm& v) {
-  if (e.kind != Kind::Integer || (e.integer != 0 && e.integer != 1))
-    bad_entry(src, key, "a lever arm (0 or 1)");
-  v = static_cast<LeverArm>(e.integer);
+  std::optional<LeverArm> a;
+  if (e.kind == Kind::Text) a = parse_enum<LeverArm>(e.text);
+  if (e.kind == Kind::Integer) a = enum_from_integer<LeverArm>(e.integer);
+  if (!a) bad_entry(src, key, "a lever arm (contact_point or radius; 0 or 1 in earlier files)");
+  v = *a;
 }
 std::vector<double> finite_reals(const Entry& e, const std::string& src, const std::string& key, size_t n) {
   if (e.kind != Kind::Reals || e.reals.size() != n) bad_entry(src, key, "an array of the right length");
@@ -156,10 +164,25 @@ std::vector<double> finite_reals(const Entry& e, const std::string& src, const s
   return e.reals;
 }
 void take(const Entry& e, const std::string& src, const std::string& key, std::array<AxisControl, 3>& m) {
+  constexpr const char* expected = "three cell control modes (strain or stress; 0 or 1 in earlier files)";
+  if (e.kind == Kind::Text) {
+    std::stringstream ss(e.text);
+    std::string name;
+    int a = 0;
+    for (; std::getline(ss, name, ','); ++a) {
+      const auto mode = parse_enum<AxisControl>(name);
+      if (a > 2 || !mode) bad_entry(src, key, expected);
+      m[a] = *mode;
+    }
+    if (a != 3) bad_entry(src, key, expected);
+    return;
+  }
   const auto r = finite_reals(e, src, key, 3);
   for (int a = 0; a < 3; ++a) {
-    if (r[a] != 0.0 && r[a] != 1.0) bad_entry(src, key, "three cell control modes (0 or 1)");
-    m[a] = r[a] == 1.0 ? AxisControl::Stress : AxisControl::Strain;
+    const auto mode =
+        r[a] == 0.0 || r[a] == 1.0 ? enum_from_integer<AxisControl>(std::int64_t(r[a])) : std::nullopt;
+    if (!mode) bad_entry(src, key, expected);
+    m[a] = *mode;
   }
 }
 void take(const Entry& e, const std::string& src, const std::string& key, Vec3& v) {
@@ -211,9 +234,9 @@ Parameters read_positional(Reader& r, std::uint32_t version) {
   law.poisson_ratio = r.real("law.poisson_ratio");
   law.friction = r.real("law.friction");
   law.damping_ratio = r.real("law.damping_ratio");
-  const auto lever = r.get<std::int32_t>("law.lever_arm");
-  if (lever != 0 && lever != 1) throw InputError(r.source() + ": state file has an invalid lever arm");
-  law.lever_arm = static_cast<LeverArm>(lever);
+  const auto lever = enum_from_integer<LeverArm>(r.get<std::int32_t>("law.lever_arm"));
+  if (!lever) throw InputError(r.source() + ": state file has an invalid lever arm");
+  law.lever_arm = *lever;
   IntegrationParams& ip = p.integration;
   ip.time_step = r.real("integration.time_step");
   ip.skin = r.real("integration.skin");
@@ -223,9 +246,9 @@ Parameters read_positional(Reader& r, std::uint32_t version) {
   CellDrive& d = p.control.drive;
   CellLaw& c = p.control.law;
   for (auto& mode : d.mode) {
-    const auto v = r.get<std::int32_t>("control.mode");
-    if (v != 0 && v != 1) throw InputError(r.source() + ": state file has an invalid cell control mode");
-    mode = static_cast<AxisControl>(v);
+    const auto v = enum_from_integer<AxisControl>(r.get<std::int32_t>("control.mode"));
+    if (!v) throw InputError(r.source() + ": state file has an invalid cell control mode");
+    mode = *v;
   }
   d.target_stress = r.vec("control.target_stress");
   d.prescribed_rate = r.mat("control.prescribed_rate");

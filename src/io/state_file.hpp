@@ -17,7 +17,10 @@
 //     ("state.*") and free metadata ("meta.*", e.g. the checkpoint record of
 //     io/checkpoint.hpp). A reader takes each key it knows, with the default of
 //     the struct when it is missing, and ignores others: a new parameter needs
-//     no new version.
+//     no new version. Enums are text, by their names (core/names.hpp):
+//     "contact.lever_arm" (e.g. "contact_point") and "drive.mode" (the modes
+//     of x, y, z, e.g. "strain,strain,stress"); the first version-4 files held
+//     them as an integer and three reals 0 or 1, which are still read.
 //   the arrays: cell matrix, velocity gradient, stress; the grains (radius,
 //     mass, inertia, reduced position, velocity, angular velocity, force,
 //     torque); the Verlet list (pairs, reference positions, cell at build,
