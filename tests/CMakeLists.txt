@@ -29,6 +29,7 @@ packwave_test(test_stiffness unit unit/test_stiffness.cpp)
 packwave_test(test_replicate unit unit/test_replicate.cpp)
 packwave_test(test_path_table unit unit/test_path_table.cpp)
 packwave_test(test_study unit unit/test_study.cpp)
+packwave_test(test_names unit unit/test_names.cpp)
 # The study's child processes: the scheduler's source compiled in (it belongs
 # to the program, not the library).
 packwave_test(test_study_scheduler unit unit/test_study_scheduler.cpp
