@@ -123,7 +123,7 @@ py::dict contacts_of(const Simulation& sim) {
 State load(const std::string& path, const Config& cfg, int threads) {
   PackingFormat format;
   Simulation sim = read_packing(path, cfg, threads, &format);
-  return {std::make_shared<Simulation>(std::move(sim)), path, format_name(format), threads < 1};
+  return {std::make_shared<Simulation>(std::move(sim)), path, to_string(format), threads < 1};
 }
 
 /// The configuration of a use case on `st`: once its threads are measured (or
@@ -135,13 +135,13 @@ Config for_state(const State& st, Config cfg) {
 
 py::tuple prepare(const std::string& protocol, const Config& cfg, const py::object& progress,
                   const std::string& output, bool resume, const std::string& from) {
-  const session::PrepareRequest request{parse_protocol(protocol), from, output, resume};
+  const session::PrepareRequest request{to_enum<Protocol>(protocol), from, output, resume};
   PendingError pending;
   session::PrepareObserver observer;
   observer.progress = [&](const session::PrepareProgress& p) {
     return pending.call(progress, [&] {
       py::dict d;
-      d["stage"] = stage_name(p.stage);
+      d["stage"] = to_string(p.stage);
       d["step"] = p.step;
       d["force_evaluations"] = p.evaluations;
       d["pressure"] = p.pressure;
@@ -164,7 +164,7 @@ py::tuple prepare(const std::string& protocol, const Config& cfg, const py::obje
   }
   auto sim = std::make_shared<Simulation>(std::move(*r.sim));
   return py::make_tuple(
-      State{sim, r.state_path.string(), r.state_path.empty() ? "" : format_name(PackingFormat::State)},
+      State{sim, r.state_path.string(), r.state_path.empty() ? "" : to_string(PackingFormat::State)},
       json_object(r.summary));
 }
 
@@ -258,8 +258,8 @@ std::string compress(State& st, const std::string& path, std::optional<int> axis
                      const std::vector<double>& pressures, bool cycle, std::optional<double> axial_strain,
                      std::optional<int> strain_steps, bool with_moduli, const Config& cfg,
                      const py::object& progress, const std::string& output, bool resume) {
-  const std::optional<Loading> loading = parse_loading(path);
-  if (!loading) throw InputError("path: expects one of isotropic, oedometric, triaxial, got '" + path + "'");
+  const std::optional<Loading> loading = parse_enum<Loading>(path);
+  if (!loading) throw InputError("path: expects " + expected_names<Loading>() + ", got '" + path + "'");
   session::CompressRequest request{*loading,     axis,        pressures, cycle, axial_strain,
                                    strain_steps, with_moduli, output,    resume};
   session::check_compress_request(request, session::ArgumentStyle::Python);
@@ -372,13 +372,11 @@ PYBIND11_MODULE(_core, m) {
       .def(py::init([](const Config& cfg) { return cfg.pulse; }))
       .def_readwrite("axis", &PulseParams::axis)
       .def_property(
-          "wave", [](const PulseParams& p) { return std::string(wave_name(p.wave)); },
-          [](PulseParams& p, const std::string& w) { p.wave = w == "S" ? WaveType::S : WaveType::P; })
+          "wave", [](const PulseParams& p) { return std::string(to_string(p.wave)); },
+          [](PulseParams& p, const std::string& w) { p.wave = to_enum<WaveType>(w); })
       .def_property(
-          "signal", [](const PulseParams& p) { return std::string(source_signal_name(p.signal)); },
-          [](PulseParams& p, const std::string& s) {
-            p.signal = s == "sine-burst" ? SourceSignal::SineBurst : SourceSignal::Ricker;
-          })
+          "signal", [](const PulseParams& p) { return std::string(to_string(p.signal)); },
+          [](PulseParams& p, const std::string& s) { p.signal = to_enum<SourceSignal>(s); })
       .def_readwrite("copies", &PulseParams::copies)
       .def_readwrite("damping_ratio", &PulseParams::damping_ratio)
       .def_readwrite("duration", &PulseParams::duration)

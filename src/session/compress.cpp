@@ -125,7 +125,7 @@ CompressResult compress(Simulation& sim, const Config& cfg, const CompressReques
   const std::string axis_name(1, char('x' + axis));
   const auto path_meta = [&] {
     return StateMetadata{
-        {"path.loading", loading_name(req.loading)},
+        {"path.loading", to_string(req.loading)},
         {"path.axis", axis_name},
         {"path.initial_lengths", fmt::format("{:.17g} {:.17g} {:.17g}", l0[0], l0[1], l0[2])}};
   };

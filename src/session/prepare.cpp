@@ -30,7 +30,7 @@ struct Start {
 
 Start find_start(const Config& cfg, const PrepareRequest& req, int threads) {
   Start s;
-  const std::string protocol = protocol_name(req.protocol);
+  const std::string protocol = to_string(req.protocol);
   if (req.resume && !req.output.empty()) {
     if (auto ck = load_checkpoint(req.output, threads, cfg.validation)) {
       if (ck->record.protocol != protocol)
@@ -38,7 +38,7 @@ Start find_start(const Config& cfg, const PrepareRequest& req, int threads) {
                                      checkpoint_path(req.output).string(), ck->record.protocol, protocol));
       s.first_step = ck->record.first_step;
       s.prior_evaluations = ck->record.evaluations;
-      s.stage = {static_cast<PreparationStage>(ck->record.stage), true};
+      s.stage = {checkpoint_stage(ck->record.stage, checkpoint_path(req.output).string()), true};
       s.resumed = PrepareResume{s.stage.stage, ck->record.step};
       s.sim.emplace(std::move(ck->sim));
       return s;
@@ -82,9 +82,9 @@ class Checkpoints {
                              stage != PreparationStage::Unloading;
     const bool unloading_starts = stage == PreparationStage::Unloading && !unloading_saved_;
     if (!unloading_starts && !(compressing && s.step() - last_ >= interval_)) return;
-    save_checkpoint(dir_, s,
-                    {protocol_, static_cast<int>(stage), s.step(), first_step_,
-                     prior_evaluations_ + minimiser_evaluations});
+    save_checkpoint(
+        dir_, s,
+        {protocol_, to_string(stage), s.step(), first_step_, prior_evaluations_ + minimiser_evaluations});
     last_ = s.step();
     if (unloading_starts) unloading_saved_ = true;
   }
@@ -103,7 +103,7 @@ PrepareResult prepare(const Config& cfg, const PrepareRequest& req, const Prepar
   if (!req.from.empty() && req.protocol != Protocol::C)
     throw InputError("--from: only procedure C starts from an existing (A) state");
   const PreparationPlan plan = preparation_plan(cfg, req.protocol);
-  const std::string protocol = protocol_name(req.protocol);
+  const std::string protocol = to_string(req.protocol);
   std::optional<DirectoryLock> lock;
   if (!req.output.empty()) {
     fs::create_directories(req.output);

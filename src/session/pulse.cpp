@@ -95,7 +95,7 @@ PathPulses pulse_path_table(const fs::path& table, const Config& cfg, const Puls
       for (const WaveType w : {WaveType::P, WaveType::S}) {
         const int k = w == WaveType::P ? 0 : 1;
         const fs::path sub =
-            req.output / fmt::format("{}_{}", fs::path(row.state).stem().string(), wave_name(w));
+            req.output / fmt::format("{}_{}", fs::path(row.state).stem().string(), to_string(w));
         Json j;
         if (fs::exists(sub / "pulse.json")) j = read_json(sub / "pulse.json");
         if (!j.is_object() || j.value("status", "") != "ok") {

@@ -116,7 +116,7 @@ TEST(StudyTables, OverlayFilesAreCheckedAndMerged) {
 TEST(StudyPlan, OedometricStudiesPassTheirPath) {
   Config cfg;
   cfg.study.procedures = {"D"};
-  cfg.study.path = "oedometric";
+  cfg.study.path = Loading::Oedometric;
   const StudyPlan plan = plan_study(cfg, "/tmp/s", "test");
   const auto args = stage_arguments(plan, 0, SampleStage::Path);
   const auto at = std::find(args.begin(), args.end(), "--path");
@@ -133,7 +133,7 @@ TEST(StudyPlan, OedometricStudiesPassTheirPath) {
   EXPECT_EQ(*(out + 1), (plan.samples[0].dir / "isotropic").string());
   EXPECT_EQ(stage_log(plan.samples[0], SampleStage::Reference), plan.samples[0].dir / "isotropic.log");
   Config iso = cfg;
-  iso.study.path = "isotropic";
+  iso.study.path = Loading::Isotropic;
   EXPECT_FALSE(plan_study(iso, "/tmp/s", "test").samples[0].reference);
 }
 
@@ -205,7 +205,7 @@ TEST(StudyPlan, ExpectedCostFollowsTheStepModel) {
   EXPECT_NEAR(expected_core_seconds(cfg, rate), (c + a_dyn.scale + 2 * path) * 4000 / rate + 2 * moduli,
               1e-9);
   cfg.study.procedures = {"D"};
-  cfg.study.path = "oedometric";
+  cfg.study.path = Loading::Oedometric;
   EXPECT_NEAR(expected_core_seconds(cfg, rate), (d4000 + 4 * path) * 4000 / rate + 4 * moduli, 1e-9);
 }
 

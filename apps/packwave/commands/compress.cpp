@@ -46,7 +46,7 @@ struct CompressCommand : Command {
             "isotropic (every axis at the pressure), oedometric (the axial stress at the target, the "
             "lateral cell lengths fixed) or triaxial (the lateral stresses at the one pressure, the axial "
             "strain in steps to --axial-strain)")
-        ->check(one_of({"isotropic", "oedometric", "triaxial"}));
+        ->check(one_of(enum_names<Loading>()));
     sub_->add_option("--axis", axis_name, "loading axis of an oedometric or triaxial path (default z)")
         ->check(one_of({"x", "y", "z"}));
     sub_->add_option("--axial-strain", axial_strain,
@@ -72,7 +72,7 @@ struct CompressCommand : Command {
   int run(const Common& common) override {
     const Config cfg = load_common(common);
     session::CompressRequest request;
-    request.loading = *parse_loading(path);  // one of the names, by the option's check
+    request.loading = to_enum<Loading>(path);  // one of the names, by the option's check
     if (sub_->count("--axis")) request.axis = axis_name[0] - 'x';
     request.pressures = pressures;
     request.cycle = cycle;

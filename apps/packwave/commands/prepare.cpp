@@ -33,7 +33,7 @@ struct PrepareCommand : Command {
     sub_->add_option(
             "--protocol", protocol,
             "A (mu = 0), B (mu0 = 0.02), C (A, dilated, mixed, compressed with mu = 0.3) or D (mu = 0.3)")
-        ->check(one_of({"A", "B", "C", "D"}));
+        ->check(one_of(enum_names<Protocol>()));
     sub_->add_option("--grains", grains, "number of grains (default: preparation.grains)")
         ->check(integer_in(2, 100000000));
     sub_->add_option("--seed", seed, "random seed (default: preparation.seed)")
@@ -63,18 +63,18 @@ struct PrepareCommand : Command {
     if (seed) cfg.preparation.seed = *seed;
     if (pressure) cfg.preparation.pressure = *pressure;
     if (!aspect.empty()) (void)parse_triple(aspect, cfg.preparation.aspect, true, kAspectForm);
-    const session::PrepareRequest request{parse_protocol(protocol), from, output, resume};
+    const session::PrepareRequest request{to_enum<Protocol>(protocol), from, output, resume};
     const EquilibriumTolerances& tol = cfg.equilibrium;
     Progress progress(common.json);
     session::PrepareObserver observer;
     observer.resumed = [&](const session::PrepareResume& r) {
       if (!common.json)
-        fmt::print("resuming procedure {} at step {} ({})\n", protocol, r.step, stage_name(r.stage));
+        fmt::print("resuming procedure {} at step {} ({})\n", protocol, r.step, to_string(r.stage));
     };
     observer.progress = [&](const session::PrepareProgress& p) {
       progress.update(
           fmt::format("{} {}  {}  P {:.4g} Pa  Phi {:.4f}  worst residual/tol {:.3g} (force {:.2e}/{:.0e}){}",
-                      protocol, stage_name(p.stage),
+                      protocol, to_string(p.stage),
                       p.minimising ? fmt::format("evaluation {}", p.minimiser_evaluations)
                                    : fmt::format("step {}", p.step),
                       p.pressure, p.phi, p.worst_residual, p.residuals.force, tol.force,
@@ -112,11 +112,11 @@ struct PrepareCommand : Command {
                residual_text(out.residuals, cfg.equilibrium));
     if (out.preload)
       fmt::print("preload             {:.4g} Pa: {} after {} force evaluations\n", out.preload_pressure,
-                 minimiser_status_name(out.preload->status), out.preload->evaluations);
+                 to_string(out.preload->status), out.preload->evaluations);
     if (out.minimiser)
       fmt::print("minimiser           {} after {} force evaluations (enthalpy {:.6g} -> {:.6g} J){}\n",
-                 minimiser_status_name(out.minimiser->status), out.minimiser->evaluations,
-                 out.minimiser->enthalpy_start, out.minimiser->enthalpy_end,
+                 to_string(out.minimiser->status), out.minimiser->evaluations, out.minimiser->enthalpy_start,
+                 out.minimiser->enthalpy_end,
                  out.minimiser->converged() ? "" : ": the dynamics finished the end game");
     fmt::print("steps               {} in {:.2f} s ({} force evaluations)\n", out.steps, r.wall_seconds,
                out.force_evaluations);
