@@ -119,203 +119,217 @@ void ForcePass::range_pass(const Context& c, int t) {
   }
 }
 
+// The parts of range_pass_with(), forced inline into its four instantiations:
+// the pass stays one function, with no call in its loops.
 template <bool kSeveral, bool kElastic>
-void ForcePass::range_pass_with(const Context& c, int t) {
+[[gnu::always_inline]] inline Index ForcePass::screen_block(const Context& c, Index g1, Index p0, Index p1,
+                                                            std::vector<Screened>& list) {
   const auto pairs = c.in.pairs;
-  const HertzMindlinParams law = c.in.law;  // a local copy: no aliasing with the outputs
-  const Mat3 L = c.in.velocity_gradient;
-  const double dt = c.in.dt;
-  const bool diagonal = c.diagonal;
   Grains& g = c.grains;
   ContactTable& table = c.table;
-  const Index g0 = thread_grain_begin_[t];
-  const Index g1 = thread_grain_begin_[t + 1];
+  const bool prefetch = g.size() > kPrefetchGrains;
+  // Screening: every pair is written to the list, and the list advances only
+  // past touching ones (no branch on the outcome). What the loop reads and
+  // writes goes through local pointers: its byte stores (`touching`) may alias
+  // any object, and through the members the compiler read every pointer again
+  // after each of them (a quarter of the loop's instructions, December 2026).
+  list.resize(static_cast<size_t>(p1 - p0));
+  const NeighborPair* const pair_at = pairs.data();
+  const double* const radius = g.radius.data();
+  const Vec3* const position = position_.data();
+  std::uint8_t* const touched = table.touching.data();
+  Screened* const out = list.data();
+  const Branches branch = c.branch;
+  Index m = 0;
+  for (Index p = p0; p < p1; ++p) {
+    const NeighborPair& pr = pair_at[p];
+    // In a large packing some second grains are far along the curve, out of
+    // cache: ask for the position of the pair kPrefetch ahead, and for what
+    // the law and the scatter will read of this pair's second grain.
+    if (prefetch) {
+      if (p + kPrefetch < p1) __builtin_prefetch(&position[pair_at[p + kPrefetch].j]);
+      if constexpr (!kElastic) {  // the elastic law reads no velocity, adds no torque
+        __builtin_prefetch(&g.velocity[pr.j]);
+        __builtin_prefetch(&g.omega[pr.j]);
+        __builtin_prefetch(&g.torque[pr.j], 1);
+      }
+      __builtin_prefetch(&g.force[pr.j], 1);
+    }
+    // A cross pair: its second grain belongs to a later range, and is read
+    // from its ghost (ghost_of_ is 0 for a grain that none has).
+    Index ghost = 0;
+    Vec3 r;
+    if constexpr (kSeveral) {
+      ghost = pr.j >= g1 ? ghost_of_[pr.j] : 0;
+      r = branch.between(position[pr.i], ghost != 0 ? ghosts_[ghost].x : position[pr.j], pr, p);
+    } else {
+      r = branch(pr, p);
+    }
+    const bool touches = touching(r, radius[pr.i] + radius[pr.j]);
+    // One comparison, and one branch, on a contact that opened (touching
+    // before, 1 > 0 now; rare): written as `!touches && table.touching[p]`
+    // (or with `&`) the compiler branched on one of the two first, a coin
+    // toss in a packing, and which one changed with unrelated edits (a
+    // tenth of the pass's samples on it, December 18, 2026).
+    if (touched[p] > static_cast<std::uint8_t>(touches ? 1 : 0))
+      forget(table.history[p], table.normal_force[p]);
+    touched[p] = touches ? 1 : 0;
+    out[m] = {p, ghost, r};
+    m += touches ? 1 : 0;
+  }
+  return m;
+}
+
+template <bool kSeveral, bool kElastic>
+[[gnu::always_inline]] inline LawInput<Lanes> ForcePass::gather_lanes(const Context& c, const Screened* batch,
+                                                                      int lanes) const {
+  const auto pairs = c.in.pairs;
+  const Mat3 L = c.in.velocity_gradient;
+  const bool diagonal = c.diagonal;
+  const Grains& g = c.grains;
+  const ContactTable& table = c.table;
   // The grains' own velocities and spins (the closing kick comes after the
   // pairs), but for the second grain of a cross pair: its ghost's.
-  for (Index k = g0; k < g1; ++k) {
-    g.force[k].setZero();
-    g.torque[k].setZero();
-    contact_count_[k] = 0;
-  }
-  if constexpr (kSeveral) incoming<kElastic>(c, t);
-
-  std::vector<Screened>& list = screened_[t];
-  const bool prefetch = g.size() > kPrefetchGrains;
-  for (Index b0 = g0; b0 < g1; b0 += kGrainBlock) {
-    const Index b1 = std::min(g1, b0 + kGrainBlock);
-    const Index p0 = pair_begin_by_grain_[b0];
-    const Index p1 = pair_begin_by_grain_[b1];
-    // Screening: every pair is written to the list, and the list advances only
-    // past touching ones (no branch on the outcome). What the loop reads and
-    // writes goes through local pointers: its byte stores (`touching`) may alias
-    // any object, and through the members the compiler read every pointer again
-    // after each of them (a quarter of the loop's instructions, December 2026).
-    list.resize(static_cast<size_t>(p1 - p0));
-    const NeighborPair* const pair_at = pairs.data();
-    const double* const radius = g.radius.data();
-    const Vec3* const position = position_.data();
-    std::uint8_t* const touched = table.touching.data();
-    Screened* const out = list.data();
-    const Branches branch = c.branch;
-    Index m = 0;
-    for (Index p = p0; p < p1; ++p) {
-      const NeighborPair& pr = pair_at[p];
-      // In a large packing some second grains are far along the curve, out of
-      // cache: ask for the position of the pair kPrefetch ahead, and for what
-      // the law and the scatter will read of this pair's second grain.
-      if (prefetch) {
-        if (p + kPrefetch < p1) __builtin_prefetch(&position[pair_at[p + kPrefetch].j]);
-        if constexpr (!kElastic) {  // the elastic law reads no velocity, adds no torque
-          __builtin_prefetch(&g.velocity[pr.j]);
-          __builtin_prefetch(&g.omega[pr.j]);
-          __builtin_prefetch(&g.torque[pr.j], 1);
-        }
-        __builtin_prefetch(&g.force[pr.j], 1);
-      }
-      // A cross pair: its second grain belongs to a later range, and is read
-      // from its ghost (ghost_of_ is 0 for a grain that none has).
-      Index ghost = 0;
-      Vec3 r;
+  LawInput<Lanes> in;
+  for (int l = 0; l < kLanes; ++l) {
+    const Screened& s = batch[std::min(l, lanes - 1)];  // spare lanes repeat the last pair
+    const NeighborPair& pr = pairs[s.pair];
+    if constexpr (kElastic) {
+      set_geometry_lane(in, l, g, pr, s.branch, table.reduced[s.pair]);
+    } else {
+      const Vec3* vj = &g.velocity[pr.j];
+      const Vec3* wj = &g.omega[pr.j];
       if constexpr (kSeveral) {
-        ghost = pr.j >= g1 ? ghost_of_[pr.j] : 0;
-        r = branch.between(position[pr.i], ghost != 0 ? ghosts_[ghost].x : position[pr.j], pr, p);
-      } else {
-        r = branch(pr, p);
-      }
-      const bool touches = touching(r, radius[pr.i] + radius[pr.j]);
-      // One comparison, and one branch, on a contact that opened (touching
-      // before, 1 > 0 now; rare): written as `!touches && table.touching[p]`
-      // (or with `&`) the compiler branched on one of the two first, a coin
-      // toss in a packing, and which one changed with unrelated edits (a
-      // tenth of the pass's samples on it, December 18, 2026).
-      if (touched[p] > static_cast<std::uint8_t>(touches ? 1 : 0))
-        forget(table.history[p], table.normal_force[p]);
-      touched[p] = touches ? 1 : 0;
-      out[m] = {p, ghost, r};
-      m += touches ? 1 : 0;
-    }
-    // The contact law on the touching pairs, kLanes at a time, then added to
-    // the grains in pair order (to the first grain only for a cross pair).
-    // The contact stress of the block, -sum f_i (x) r_ij, summed per lane (the
-    // lanes of a block are the same whatever the thread count), then over the
-    // lanes in lane order.
-    std::array<Lanes, 9> lane_stress;
-    lane_stress.fill(Lanes{} * 0.0);
-    // The pairs of a grain i as first grain are consecutive: its force, torque
-    // and count stay in registers while they last (the same additions in the
-    // same order as in memory, without a store and reload between them).
-    Vec3 sink_force = Vec3::Zero(), sink_torque = Vec3::Zero();
-    std::uint16_t sink_count = 0;
-    Index cur = -1;
-    Vec3 f_cur = Vec3::Zero();
-    Vec3 t_cur = Vec3::Zero();
-    int n_cur = 0;
-    auto flush = [&]() __attribute__((always_inline)) {
-      if (cur < 0) return;
-      g.force[cur] = f_cur;
-      g.torque[cur] = t_cur;
-      contact_count_[cur] = static_cast<std::uint16_t>(n_cur);
-    };
-    auto take = [&](Index i) __attribute__((always_inline)) {
-      if (i == cur) return;
-      flush();
-      cur = i;
-      f_cur = g.force[i];
-      t_cur = g.torque[i];
-      n_cur = contact_count_[i];
-    };
-    for (Index e0 = 0; e0 < m; e0 += kLanes) {
-      const int lanes = static_cast<int>(std::min<Index>(kLanes, m - e0));
-      LawInput<Lanes> in;
-      for (int l = 0; l < kLanes; ++l) {
-        const Screened& s = list[e0 + std::min(l, lanes - 1)];  // spare lanes repeat the last pair
-        const NeighborPair& pr = pairs[s.pair];
-        if constexpr (kElastic) {
-          set_geometry_lane(in, l, g, pr, s.branch, table.reduced[s.pair]);
-        } else {
-          const Vec3* vj = &g.velocity[pr.j];
-          const Vec3* wj = &g.omega[pr.j];
-          if constexpr (kSeveral) {
-            if (s.ghost != 0) {
-              vj = &ghosts_[s.ghost].v;
-              wj = &ghosts_[s.ghost].w;
-            }
-          }
-          set_lane(in, l,
-                   pair_input(g, pr, g.velocity[pr.i], g.omega[pr.i], *vj, *wj, s.branch, L, diagonal,
-                              table.reduced[s.pair], table.history[s.pair]));
+        if (s.ghost != 0) {
+          vj = &ghosts_[s.ghost].v;
+          wj = &ghosts_[s.ghost].w;
         }
       }
-      const LawOutput<Lanes> res =
-          kElastic ? hertz_mindlin_elastic(law, in) : hertz_mindlin_touching(law, in, dt);
-      Vec3T<Lanes> f_stress = res.force_on_i;  // spare lanes 0
-      for (int l = 0; l < kLanes; ++l)
-        if (l >= lanes) f_stress.x[l] = f_stress.y[l] = f_stress.z[l] = 0.0;
-      for (int l = 0; l < lanes; ++l) {
-        const Screened& s = list[e0 + l];
-        const NeighborPair& pr = pairs[s.pair];
-        take(pr.i);
-        const Vec3 f(res.force_on_i.x[l], res.force_on_i.y[l], res.force_on_i.z[l]);
-        f_cur += f;
-        // The elastic law's torques are zeros, which a sum from +0 never
-        // keeps (hertz_mindlin.hpp): the grains' torques stay +0 unadded.
-        if constexpr (!kElastic) t_cur += Vec3(res.torque_i.x[l], res.torque_i.y[l], res.torque_i.z[l]);
-        ++n_cur;
-        // j > i: never the grain in registers; a cross pair's j is a later
-        // range's (its owner adds the share), and its contribution goes to a
-        // sink, so that the loop has no branch. One range has no cross pairs,
-        // and its loop no sink (the one-barrier pass without this split was
-        // 8-9 % slower on one thread, with it 3 % faster than the two-barrier
-        // pass before: docs/performance.md, "Two threads").
-        const bool mine = !kSeveral || s.ghost == 0;
-        Vec3& f_j = mine ? g.force[pr.j] : sink_force;
-        Vec3& t_j = mine ? g.torque[pr.j] : sink_torque;
-        std::uint16_t& n_j = mine ? contact_count_[pr.j] : sink_count;
-        f_j -= f;
-        if constexpr (!kElastic) t_j += Vec3(res.torque_j.x[l], res.torque_j.y[l], res.torque_j.z[l]);
-        ++n_j;
-        table.normal_force[s.pair] = res.normal_total[l];
-        ContactHistory& hist = table.history[s.pair];
-        hist.tangential_force = {res.tangential_force.x[l], res.tangential_force.y[l],
-                                 res.tangential_force.z[l]};
-        hist.tangential_stiffness = res.tangential_stiffness[l];
-      }
-      // f_j (x) r_ij, f_j = -f_i
-      const Vec3T<Lanes>& r = in.branch;
-      const Lanes* fa[3] = {&f_stress.x, &f_stress.y, &f_stress.z};
-      const Lanes* rb[3] = {&r.x, &r.y, &r.z};
-      for (int a = 0; a < 3; ++a)
-        for (int b = 0; b < 3; ++b) lane_stress[3 * a + b] -= *fa[a] * *rb[b];
+      set_lane(in, l,
+               pair_input(g, pr, g.velocity[pr.i], g.omega[pr.i], *vj, *wj, s.branch, L, diagonal,
+                          table.reduced[s.pair], table.history[s.pair]));
     }
-    flush();  // the last grain of the block
-    Mat3 acc;
-    for (int a = 0; a < 3; ++a)
-      for (int b = 0; b < 3; ++b) {
-        double sum = 0.0;
-        for (int l = 0; l < kLanes; ++l) sum += lane_stress[3 * a + b][l];
-        acc(a, b) = sum;
-      }
-    // Kinetic part of the stress, m v~ (x) v~, for the grains of the block.
-    for (Index k = b0; k < b1; ++k) acc.noalias() += g.mass[k] * g.velocity[k] * g.velocity[k].transpose();
-    block_stress_[static_cast<size_t>(b0 / kGrainBlock)] = acc;
   }
+  return in;
+}
 
-  if (!c.in.kick) return;
+template <bool kSeveral, bool kElastic>
+[[gnu::always_inline]] inline std::array<Lanes, 9> ForcePass::contact_law_block(const Context& c,
+                                                                                const Screened* list,
+                                                                                Index m) {
+  const auto pairs = c.in.pairs;
+  const HertzMindlinParams law = c.in.law;  // a local copy: no aliasing with the outputs
+  const double dt = c.in.dt;
+  Grains& g = c.grains;
+  ContactTable& table = c.table;
+  // The contact law on the touching pairs, kLanes at a time, then added to
+  // the grains in pair order (to the first grain only for a cross pair).
+  // The contact stress of the block, -sum f_i (x) r_ij, summed per lane (the
+  // lanes of a block are the same whatever the thread count), then over the
+  // lanes in lane order.
+  std::array<Lanes, 9> lane_stress;
+  lane_stress.fill(Lanes{} * 0.0);
+  // The pairs of a grain i as first grain are consecutive: its force, torque
+  // and count stay in registers while they last (the same additions in the
+  // same order as in memory, without a store and reload between them).
+  Vec3 sink_force = Vec3::Zero(), sink_torque = Vec3::Zero();
+  std::uint16_t sink_count = 0;
+  Index cur = -1;
+  Vec3 f_cur = Vec3::Zero();
+  Vec3 t_cur = Vec3::Zero();
+  int n_cur = 0;
+  auto flush = [&]() __attribute__((always_inline)) {
+    if (cur < 0) return;
+    g.force[cur] = f_cur;
+    g.torque[cur] = t_cur;
+    contact_count_[cur] = static_cast<std::uint16_t>(n_cur);
+  };
+  auto take = [&](Index i) __attribute__((always_inline)) {
+    if (i == cur) return;
+    flush();
+    cur = i;
+    f_cur = g.force[i];
+    t_cur = g.torque[i];
+    n_cur = contact_count_[i];
+  };
+  for (Index e0 = 0; e0 < m; e0 += kLanes) {
+    const int lanes = static_cast<int>(std::min<Index>(kLanes, m - e0));
+    const LawInput<Lanes> in = gather_lanes<kSeveral, kElastic>(c, list + e0, lanes);
+    const LawOutput<Lanes> res =
+        kElastic ? hertz_mindlin_elastic(law, in) : hertz_mindlin_touching(law, in, dt);
+    Vec3T<Lanes> f_stress = res.force_on_i;  // spare lanes 0
+    for (int l = 0; l < kLanes; ++l)
+      if (l >= lanes) f_stress.x[l] = f_stress.y[l] = f_stress.z[l] = 0.0;
+    for (int l = 0; l < lanes; ++l) {
+      const Screened& s = list[e0 + l];
+      const NeighborPair& pr = pairs[s.pair];
+      take(pr.i);
+      const Vec3 f(res.force_on_i.x[l], res.force_on_i.y[l], res.force_on_i.z[l]);
+      f_cur += f;
+      // The elastic law's torques are zeros, which a sum from +0 never
+      // keeps (hertz_mindlin.hpp): the grains' torques stay +0 unadded.
+      if constexpr (!kElastic) t_cur += Vec3(res.torque_i.x[l], res.torque_i.y[l], res.torque_i.z[l]);
+      ++n_cur;
+      // j > i: never the grain in registers; a cross pair's j is a later
+      // range's (its owner adds the share), and its contribution goes to a
+      // sink, so that the loop has no branch. One range has no cross pairs,
+      // and its loop no sink (the one-barrier pass without this split was
+      // 8-9 % slower on one thread, with it 3 % faster than the two-barrier
+      // pass before: docs/performance.md, "Two threads").
+      const bool mine = !kSeveral || s.ghost == 0;
+      Vec3& f_j = mine ? g.force[pr.j] : sink_force;
+      Vec3& t_j = mine ? g.torque[pr.j] : sink_torque;
+      std::uint16_t& n_j = mine ? contact_count_[pr.j] : sink_count;
+      f_j -= f;
+      if constexpr (!kElastic) t_j += Vec3(res.torque_j.x[l], res.torque_j.y[l], res.torque_j.z[l]);
+      ++n_j;
+      table.normal_force[s.pair] = res.normal_total[l];
+      ContactHistory& hist = table.history[s.pair];
+      hist.tangential_force = {res.tangential_force.x[l], res.tangential_force.y[l],
+                               res.tangential_force.z[l]};
+      hist.tangential_stiffness = res.tangential_stiffness[l];
+    }
+    // f_j (x) r_ij, f_j = -f_i
+    const Vec3T<Lanes>& r = in.branch;
+    const Lanes* fa[3] = {&f_stress.x, &f_stress.y, &f_stress.z};
+    const Lanes* rb[3] = {&r.x, &r.y, &r.z};
+    for (int a = 0; a < 3; ++a)
+      for (int b = 0; b < 3; ++b) lane_stress[3 * a + b] -= *fa[a] * *rb[b];
+  }
+  flush();  // the last grain of the block
+  return lane_stress;
+}
+
+[[gnu::always_inline]] inline Mat3 ForcePass::block_stress(const std::array<Lanes, 9>& lane_stress,
+                                                           const Grains& g, Index b0, Index b1) {
+  // The lanes summed in lane order (force_pass.hpp), then the kinetic part m v~ (x) v~.
+  Mat3 acc;
+  for (int a = 0; a < 3; ++a)
+    for (int b = 0; b < 3; ++b) {
+      double sum = 0.0;
+      for (int l = 0; l < kLanes; ++l) sum += lane_stress[3 * a + b][l];
+      acc(a, b) = sum;
+    }
+  for (Index k = b0; k < b1; ++k) acc.noalias() += g.mass[k] * g.velocity[k] * g.velocity[k].transpose();
+  return acc;
+}
+
+[[gnu::always_inline]] inline void ForcePass::closing_kick(const Context& c, Index g0, Index g1) {
   // The closing half kick, and the damping of grains that touch nothing: every
   // contribution to these grains is in. The factor is picked without a branch
   // (whether a grain of a gas touches something is a coin toss: this loop held
   // a quarter of the elastic gas's pass, its samples at that branch's targets),
   // through local pointers as in the screening.
-  const double half = 0.5 * dt;
+  const double half = 0.5 * c.in.dt;
   const double factor_of[2] = {c.in.kick_factor_all, c.in.kick_factor_free};
   const double* const grain_factor = c.in.grain_kick_factor;
   const double* const inverse_mass = c.in.inverse_mass;
   const double* const inverse_inertia = c.in.inverse_inertia;
   const std::uint16_t* const count = contact_count_.data();
-  Vec3* const velocity = g.velocity.data();
-  Vec3* const omega = g.omega.data();
-  const Vec3* const force = g.force.data();
-  const Vec3* const torque = g.torque.data();
+  Vec3* const velocity = c.grains.velocity.data();
+  Vec3* const omega = c.grains.omega.data();
+  const Vec3* const force = c.grains.force.data();
+  const Vec3* const torque = c.grains.torque.data();
   // Without damping (the elastic gas of the mixing) every factor is 1, and a
   // product by 1 is the value itself: left out.
   const bool undamped = factor_of[0] == 1.0 && factor_of[1] == 1.0 && !grain_factor;
@@ -328,6 +342,30 @@ void ForcePass::range_pass_with(const Context& c, int t) {
     velocity[k] *= f;
     omega[k] *= f;
   }
+}
+
+template <bool kSeveral, bool kElastic>
+void ForcePass::range_pass_with(const Context& c, int t) {
+  // The incoming shares, then by block the screening, the law, the stress; the kick.
+  Grains& g = c.grains;
+  const Index g0 = thread_grain_begin_[t];
+  const Index g1 = thread_grain_begin_[t + 1];
+  // Sums from zero: the incoming shares and the pairs add in pair order (header).
+  for (Index k = g0; k < g1; ++k) {
+    g.force[k].setZero();
+    g.torque[k].setZero();
+    contact_count_[k] = 0;
+  }
+  if constexpr (kSeveral) incoming<kElastic>(c, t);
+  std::vector<Screened>& list = screened_[t];
+  for (Index b0 = g0; b0 < g1; b0 += kGrainBlock) {
+    const Index b1 = std::min(g1, b0 + kGrainBlock);
+    const Index m =
+        screen_block<kSeveral, kElastic>(c, g1, pair_begin_by_grain_[b0], pair_begin_by_grain_[b1], list);
+    const std::array<Lanes, 9> lane_stress = contact_law_block<kSeveral, kElastic>(c, list.data(), m);
+    block_stress_[static_cast<size_t>(b0 / kGrainBlock)] = block_stress(lane_stress, g, b0, b1);
+  }
+  if (c.in.kick) closing_kick(c, g0, g1);
 }
 
 void ForcePass::prepare(const ForcePassInput& in, Grains& grains, ContactTable& table) {

@@ -174,6 +174,24 @@ class ForcePass {
   struct Ghost {   // a grain of a cross pair as the other ranges read it
     Vec3 x, v, w;  // position, velocity v~ and spin of the pass
   };
+  // The parts of range_pass_with(), each inlined into it (force_pass.cpp).
+  /// The screening of pairs [p0, p1) (a block's; g1: the end of the range):
+  /// updates the contact table's flags, forgets the contacts that opened, and
+  /// compacts the touching pairs into `list`; returns their count.
+  template <bool kSeveral, bool kElastic>
+  Index screen_block(const Context& c, Index g1, Index p0, Index p1, std::vector<Screened>& list);
+  /// The law's input of `lanes` screened pairs (spare lanes repeat the last).
+  template <bool kSeveral, bool kElastic>
+  LawInput<Lanes> gather_lanes(const Context& c, const Screened* batch, int lanes) const;
+  /// The law on a block's m touching pairs, its forces, torques and counts added
+  /// to the grains, the table updated; returns the block's contact stress per lane.
+  template <bool kSeveral, bool kElastic>
+  std::array<Lanes, 9> contact_law_block(const Context& c, const Screened* list, Index m);
+  /// A block's stress: the lanes' contact parts summed, plus the kinetic part
+  /// of grains [b0, b1).
+  static Mat3 block_stress(const std::array<Lanes, 9>& lane_stress, const Grains& g, Index b0, Index b1);
+  /// The closing half kick and damping of grains [g0, g1) (with `kick`).
+  void closing_kick(const Context& c, Index g0, Index g1);
   int threads_ = 1;
   Index grains_ = -1;
   std::vector<Index> thread_grain_begin_;        // thread t owns [begin[t], begin[t+1])
