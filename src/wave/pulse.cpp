@@ -180,31 +180,43 @@ RunOutput send(Simulation sim, const Layout& lay, const PulseRecord& rec, double
 
 }  // namespace
 
-double pulse_overhead(const PulseParams& p) {
-  return 2.5 * p.slab + (p.margin_wavelengths + p.sponge_wavelengths) * p.wavelength;
-}
+namespace {
 
-int pulse_copies(const PulseParams& p, double period) {
-  if (p.copies > 0) return p.copies;
-  return std::max(1, static_cast<int>(std::ceil((p.min_path + pulse_overhead(p)) / period)));
-}
-
-PulseRecord run_pulse(const Simulation& state, const PulseParams& p, const PulseProgress& progress) {
-  PulseRecord rec;
+/// Parameters that no pulse can run with: InputError (pulse.hpp, run_pulse).
+void check_pulse_params(const PulseParams& p) {
   if (p.axis < 0 || p.axis > 2) throw InputError("pulse: the axis must be x, y or z");
   if (!(p.wavelength >= 2.0))
     throw InputError(fmt::format("pulse: wavelength {} diameters; expected at least 2", p.wavelength));
   if (p.copies < 0 || p.copies > 1000)
     throw InputError(fmt::format("pulse: copies {}; expected 1 to 1000 (0: the default)", p.copies));
   if (p.receivers < 2) throw InputError("pulse: at least 2 receivers");
-  // The wave's speed along the axis from the stiffness matrix.
+}
+
+/// The Christoffel speed of the wave polarised nearest to `polarization` along
+/// `direction`, from the moduli `mod` (elasticity/christoffel.hpp).
+double christoffel_speed(const Moduli& mod, const Vec3& direction, const Vec3& polarization) {
+  const Mat3 gamma = christoffel_matrix(mod.stiffness, mod.density, direction);
+  Eigen::SelfAdjointEigenSolver<Mat3> es(gamma);
+  int best = 0;
+  for (int k = 1; k < 3; ++k)
+    if (std::abs(es.eigenvectors().col(k).dot(polarization)) >
+        std::abs(es.eigenvectors().col(best).dot(polarization)))
+      best = k;
+  return std::sqrt(std::max(0.0, es.eigenvalues()[best]));
+}
+
+/// The wave's direction (normal to the lattice planes of the axis) and
+/// polarisation (the direction for P, the next axis made normal to it for S),
+/// and its speed from the stiffness matrix, with the bound of the sliding
+/// contacts; false (`rec` says why) when the matrix gives no speed.
+bool stiffness_speed(const Simulation& state, const PulseParams& p, PulseRecord& rec) {
   StiffnessOptions so;
   so.threads = std::max(1, p.threads);
   const Moduli m = compute_moduli(state, so);
   if (m.status != ModuliStatus::Ok) {
     rec.status = PulseStatus::NoStiffness;
     rec.message = fmt::format("no stiffness matrix, hence no frequency for the pulse: {}", m.message);
-    return rec;
+    return false;
   }
   const Mat3 hinv = state.cell().inverse();
   const Vec3 row = hinv.row(p.axis).transpose();
@@ -217,62 +229,68 @@ PulseRecord run_pulse(const Simulation& state, const PulseParams& p, const Pulse
     rec.polarization = (next - next.dot(rec.direction) * rec.direction).normalized();
   }
   rec.density = m.density;
-  // The Christoffel speed of the wave polarised nearest to rec.polarization.
-  auto christoffel_speed = [&](const Moduli& mod) {
-    const Mat3 gamma = christoffel_matrix(mod.stiffness, mod.density, rec.direction);
-    Eigen::SelfAdjointEigenSolver<Mat3> es(gamma);
-    int best = 0;
-    for (int k = 1; k < 3; ++k)
-      if (std::abs(es.eigenvectors().col(k).dot(rec.polarization)) >
-          std::abs(es.eigenvectors().col(best).dot(rec.polarization)))
-        best = k;
-    return std::sqrt(std::max(0.0, es.eigenvalues()[best]));
-  };
-  rec.velocity_stiffness = christoffel_speed(m);
+  rec.velocity_stiffness = christoffel_speed(m, rec.direction, rec.polarization);
   // Contacts at the Coulomb bound: the matrix holds them stuck, the pulse
   // makes them slide in the half of its cycle that pushes them further along
   // the bound. The same matrix with their K_T set to zero bounds the speed
   // from below (docs/physics.md, section 11, "Sliding contacts").
-  {
-    Index carrying = 0, sliding = 0;
-    for (const ContactView& c : touching_contacts(state))
-      if (c.carries_force()) {
-        ++carrying;
-        sliding += c.sliding ? 1 : 0;
-      }
-    rec.sliding_fraction = carrying > 0 ? double(sliding) / double(carrying) : 0.0;
-    rec.velocity_stiffness_sliding = rec.velocity_stiffness;
-    if (sliding > 0) {
-      StiffnessOptions free = so;
-      free.sliding_tangential = 0.0;
-      const Moduli ms = compute_moduli(state, free);
-      rec.velocity_stiffness_sliding = ms.status == ModuliStatus::Ok ? christoffel_speed(ms) : 0.0;
+  Index carrying = 0, sliding = 0;
+  for (const ContactView& c : touching_contacts(state))
+    if (c.carries_force()) {
+      ++carrying;
+      sliding += c.sliding ? 1 : 0;
     }
+  rec.sliding_fraction = carrying > 0 ? double(sliding) / double(carrying) : 0.0;
+  rec.velocity_stiffness_sliding = rec.velocity_stiffness;
+  if (sliding > 0) {
+    StiffnessOptions free = so;
+    free.sliding_tangential = 0.0;
+    const Moduli ms = compute_moduli(state, free);
+    rec.velocity_stiffness_sliding =
+        ms.status == ModuliStatus::Ok ? christoffel_speed(ms, rec.direction, rec.polarization) : 0.0;
   }
   if (!(rec.velocity_stiffness > 0.0)) {
     rec.status = PulseStatus::NoStiffness;
     rec.message = "the stiffness matrix gives no speed for this wave along this axis (an unstable C)";
-    return rec;
+    return false;
   }
+  return true;
+}
+
+/// The lengths of the layout along the axis [m] (pulse.hpp).
+struct PulseLengths {
+  double slab = 0.0, sponge = 0.0, margin = 0.0;
+};
+
+/// The wavelet (f = V_C / (wavelength <2R>)), the slab, layer and margin, and
+/// the copies the path needs; InputError when they make the sample too short.
+PulseLengths size_sample(const Simulation& state, const PulseParams& p, PulseRecord& rec) {
   const Grains& g = state.grains();
   double rsum = 0.0;
   for (Index k = 0; k < g.size(); ++k) rsum += g.radius[k];
   rec.diameter = 2.0 * rsum / double(g.size());
   const double lambda = p.wavelength * rec.diameter;
   rec.wavelet = Wavelet{p.signal, rec.velocity_stiffness / lambda, static_cast<int>(p.sine_cycles)};
-  const double slab = p.slab * rec.diameter;
-  rec.slab = slab;
-  const double sponge = p.sponge_wavelengths * lambda;
-  const double margin = p.margin_wavelengths * lambda;
+  PulseLengths len;
+  len.slab = p.slab * rec.diameter;
+  rec.slab = len.slab;
+  len.sponge = p.sponge_wavelengths * lambda;
+  len.margin = p.margin_wavelengths * lambda;
   const double needed = pulse_overhead(p) * rec.diameter;  // source, receivers, margin, layer
   rec.copies = pulse_copies(p, rec.period_length / rec.diameter);
   rec.length = rec.copies * rec.period_length;
-  if (rec.length - needed < 2.0 * slab)
+  if (rec.length - needed < 2.0 * len.slab)
     throw InputError(
         fmt::format("pulse: {} copies make a sample {:.1f} diameters long, too short: the pulse "
                     "needs {:.1f}; give more --copies or a shorter --wavelength",
-                    rec.copies, rec.length / rec.diameter, (needed + 2.0 * slab) / rec.diameter));
+                    rec.copies, rec.length / rec.diameter, (needed + 2.0 * len.slab) / rec.diameter));
+  return len;
+}
 
+/// The sample: the state replicated along the axis, the cell fixed, the
+/// accelerators of the approach to rest off, the contacts' damping of the
+/// pulse (pulse.hpp).
+Simulation pulse_sample(const Simulation& state, const PulseParams& p, PulseRecord& rec) {
   std::array<int, 3> times{1, 1, 1};
   times[p.axis] = rec.copies;
   Simulation sim = replicate(state, times, std::max(1, p.threads));
@@ -288,8 +306,15 @@ PulseRecord run_pulse(const Simulation& state, const PulseParams& p, const Pulse
   sim.set_law(law);
   rec.grains = sim.grains().size();
   rec.time_step = sim.integration().time_step;
+  return sim;
+}
 
-  // The layout along the axis (the header).
+/// The layout along the axis (pulse.hpp): the source slab, the receivers'
+/// slabs and distances from the source's centroid, the absorbing layer's
+/// rates gamma_max sin^2(pi xi); InputError for an empty slab.
+Layout pulse_layout(const Simulation& sim, const PulseParams& p, const PulseLengths& len, PulseRecord& rec) {
+  const double slab = len.slab;
+  const double sponge = len.sponge;
   Layout lay;
   const Index n = sim.grains().size();
   lay.imposed.assign(static_cast<size_t>(n), 0);
@@ -319,7 +344,7 @@ PulseRecord run_pulse(const Simulation& state, const PulseParams& p, const Pulse
   if (lay.source.empty())
     throw InputError("pulse: no grain in the source slab; give a thicker slab (pulse.slab)");
   lay.source_centroid = xs / ms;
-  const double first = 1.5 * slab, last = big_l - sponge - margin;
+  const double first = 1.5 * slab, last = big_l - sponge - len.margin;
   lay.receivers.assign(static_cast<size_t>(p.receivers), {});
   rec.traces.distance.assign(static_cast<size_t>(p.receivers), 0.0);
   for (long r = 0; r < p.receivers; ++r) {
@@ -343,8 +368,14 @@ PulseRecord run_pulse(const Simulation& state, const PulseParams& p, const Pulse
   rec.sponge_grains = lay.sponge;
   rec.path_end = last - lay.source_centroid;
   rec.sponge_start = big_l - sponge - lay.source_centroid;
-  rec.source_velocity = p.amplitude * rec.velocity_stiffness;
+  return lay;
+}
 
+/// The source's velocity, the sampling interval (samples_per_period per period
+/// of the wavelet) and the steps of a run: the wavelet's length plus
+/// duration_factor times the path's travel time, unless a duration is given.
+void schedule_run(const PulseParams& p, PulseRecord& rec) {
+  rec.source_velocity = p.amplitude * rec.velocity_stiffness;
   const double dt = rec.time_step;
   rec.sample_every =
       std::max<long>(1, std::lround(1.0 / (rec.wavelet.frequency * double(p.samples_per_period) * dt)));
@@ -356,35 +387,24 @@ PulseRecord run_pulse(const Simulation& state, const PulseParams& p, const Pulse
           : rec.wavelet.length() + p.duration_factor * rec.traces.distance.back() / rec.velocity_stiffness;
   rec.steps = static_cast<long>(std::ceil(duration / dt));
   rec.duration = double(rec.steps) * dt;
+}
 
-  const int runs = p.inverted_pair ? 2 : 1;
-  RunOutput plus = send(sim, lay, rec, 1.0, rec.steps, progress, 0.0, 1.0 / runs, true);
-  rec.energy = plus.energy;
-  auto status_of = [&](const RunOutput& o) {
-    if (o.report.status == RunStatus::NumericalTrouble) {
-      rec.status = PulseStatus::NumericalTrouble;
-      rec.message = o.report.message;
-    } else if (o.report.status == RunStatus::Stopped) {
-      rec.status = PulseStatus::Stopped;
-      rec.message = "stopped before the end of the pulse";
-    }
-    return rec.status == PulseStatus::Ok;
-  };
-  if (!status_of(plus)) return rec;
-  rec.stress.interval = rec.traces.interval;
-  rec.stress.distance = rec.traces.distance;
-  if (!p.inverted_pair) {
-    rec.traces.value = std::move(plus.traces);
-    // The pulse's stress: the change from the state's.
-    rec.stress.value = std::move(plus.stress);
-    for (auto& v : rec.stress.value) {
-      const double initial = v.empty() ? 0.0 : v.front();
-      for (double& x : v) x -= initial;
-    }
-    return rec;
+/// Whether run `o` went to its end; if not, `rec` says why.
+bool run_finished(const RunOutput& o, PulseRecord& rec) {
+  if (o.report.status == RunStatus::NumericalTrouble) {
+    rec.status = PulseStatus::NumericalTrouble;
+    rec.message = o.report.message;
+  } else if (o.report.status == RunStatus::Stopped) {
+    rec.status = PulseStatus::Stopped;
+    rec.message = "stopped before the end of the pulse";
   }
-  RunOutput minus = send(std::move(sim), lay, rec, -1.0, rec.steps, progress, 0.5, 0.5, false);
-  if (!status_of(minus)) return rec;
+  return rec.status == PulseStatus::Ok;
+}
+
+/// The traces of the inverted pair (pulse.hpp): the half difference of the
+/// runs with V0 and -V0, and the largest half sum over the largest half
+/// difference (`even_over_odd`).
+void combine_inverted_pair(const RunOutput& plus, const RunOutput& minus, PulseRecord& rec) {
   double odd_max = 0.0, even_max = 0.0;
   rec.traces.value.assign(plus.traces.size(), {});
   rec.stress.value.assign(plus.stress.size(), {});
@@ -401,6 +421,48 @@ PulseRecord run_pulse(const Simulation& state, const PulseParams& p, const Pulse
     }
   }
   rec.even_over_odd = odd_max > 0.0 ? even_max / odd_max : 0.0;
+}
+
+}  // namespace
+
+double pulse_overhead(const PulseParams& p) {
+  return 2.5 * p.slab + (p.margin_wavelengths + p.sponge_wavelengths) * p.wavelength;
+}
+
+int pulse_copies(const PulseParams& p, double period) {
+  if (p.copies > 0) return p.copies;
+  return std::max(1, static_cast<int>(std::ceil((p.min_path + pulse_overhead(p)) / period)));
+}
+
+PulseRecord run_pulse(const Simulation& state, const PulseParams& p, const PulseProgress& progress) {
+  PulseRecord rec;
+  check_pulse_params(p);
+  // The wave's speed along the axis from the stiffness matrix.
+  if (!stiffness_speed(state, p, rec)) return rec;
+  const PulseLengths len = size_sample(state, p, rec);
+  Simulation sim = pulse_sample(state, p, rec);
+  const Layout lay = pulse_layout(sim, p, len, rec);
+  schedule_run(p, rec);
+
+  const int runs = p.inverted_pair ? 2 : 1;
+  RunOutput plus = send(sim, lay, rec, 1.0, rec.steps, progress, 0.0, 1.0 / runs, true);
+  rec.energy = plus.energy;
+  if (!run_finished(plus, rec)) return rec;
+  rec.stress.interval = rec.traces.interval;
+  rec.stress.distance = rec.traces.distance;
+  if (!p.inverted_pair) {
+    rec.traces.value = std::move(plus.traces);
+    // The pulse's stress: the change from the state's.
+    rec.stress.value = std::move(plus.stress);
+    for (auto& v : rec.stress.value) {
+      const double initial = v.empty() ? 0.0 : v.front();
+      for (double& x : v) x -= initial;
+    }
+    return rec;
+  }
+  RunOutput minus = send(std::move(sim), lay, rec, -1.0, rec.steps, progress, 0.5, 0.5, false);
+  if (!run_finished(minus, rec)) return rec;
+  combine_inverted_pair(plus, minus, rec);
   return rec;
 }
 
