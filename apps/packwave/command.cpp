@@ -60,6 +60,11 @@ CLI::Validator integer_in(long min, long max) {
       "INT", "");
 }
 
+CLI::Validator declared(const std::string& key) {
+  (void)declared_value_error(key, "0");  // a key without a numeric declaration is a bug, found at start-up
+  return CLI::Validator([key](std::string& s) { return declared_value_error(key, s); }, "NUMBER", "");
+}
+
 CLI::Validator positive_number(const std::string& unit) {
   const std::string form = "a number > 0" + (unit.empty() ? "" : " [" + unit + "]");
   return CLI::Validator(

@@ -51,6 +51,10 @@ class Command {
 // --- validators: each checks the text of a value before CLI11 converts it, and
 // --- says what was expected ("--grains: expects an integer in [2, 1e8], got 'x'").
 [[nodiscard]] CLI::Validator integer_in(long min, long max);
+/// The range of the configuration key an option overrides (`--grains` of
+/// preparation.grains): its declaration's, with its words
+/// (config/config.hpp, declared_value_error).
+[[nodiscard]] CLI::Validator declared(const std::string& key);
 [[nodiscard]] CLI::Validator positive_number(const std::string& unit);
 [[nodiscard]] CLI::Validator number_in(double min, double max, const std::string& unit);
 [[nodiscard]] CLI::Validator one_of(const std::vector<std::string>& choices);

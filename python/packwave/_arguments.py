@@ -21,6 +21,19 @@ PathLike = Union[str, "os.PathLike[str]"]
 Progress = Union[None, bool, Callable[[Dict[str, Any]], Optional[bool]]]
 
 
+def _declared(name: str, v: Any, key: str) -> Any:
+    """`v` as a value of the configuration key `key`, within its declared range
+    (the bound the CLI's option and the configuration file use: one owner,
+    config/config.hpp declared_value_error); InputError naming `name` otherwise."""
+    if isinstance(v, bool) or not isinstance(v, (int, float, np.integer, np.floating)):
+        raise InputError(f"{name}: expects a number, got {v!r}")
+    text = str(int(v)) if isinstance(v, (int, np.integer)) else repr(float(v))
+    error = _core.declared_value_error(key, text)
+    if error:
+        raise InputError(f"{name}: {error}")
+    return v
+
+
 def _integer(name: str, v: Any, lo: int, hi: float) -> int:
     if isinstance(v, bool) or not isinstance(v, (int, np.integer)) or not lo <= int(v) <= hi:
         raise InputError(f"{name}: expects an integer in [{lo}, {hi:g}], got {v!r}")

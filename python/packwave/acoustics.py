@@ -5,8 +5,8 @@ from __future__ import annotations
 from typing import Any, Dict, Optional
 
 from . import _core
-from ._arguments import ConfigLike, PathLike, Progress, _choice, _dir, _integer, _positive, _progress
-from ._core import InputError, State
+from ._arguments import ConfigLike, PathLike, Progress, _choice, _declared, _dir, _integer, _positive, _progress
+from ._core import State
 from .configuration import _with
 
 
@@ -42,16 +42,16 @@ def pulse(
     ``pulse.json``, ``signals.csv`` and ``stresses.csv``, as the CLI's.
     """
     _choice("axis", axis, ("x", "y", "z"))
-    _choice("wave", wave, ("P", "S"))
+    _choice("wave", wave, _core.enum_names("wave"))
     keys: Dict[str, Any] = {}
     if wavelength is not None:
-        keys["wavelength"] = float(_positive("wavelength", wavelength, "diameters"))
+        keys["wavelength"] = float(_declared("wavelength", wavelength, "pulse.wavelength"))
     if signal is not None:
-        keys["signal"] = _choice("signal", signal, ("ricker", "sine-burst"))
+        keys["signal"] = _choice("signal", signal, _core.enum_names("source signal"))
     if amplitude is not None:
-        keys["amplitude"] = float(_positive("amplitude", amplitude, ""))
+        keys["amplitude"] = float(_declared("amplitude", amplitude, "pulse.amplitude"))
     if receivers is not None:
-        keys["receivers"] = _integer("receivers", receivers, 2, 1000)
+        keys["receivers"] = int(_declared("receivers", receivers, "pulse.receivers"))
     cfg = _with(config, {"pulse": keys})
     p = _core.PulseParams(cfg)
     p.axis = "xyz".index(axis)
@@ -59,10 +59,7 @@ def pulse(
     if copies is not None:
         p.copies = _integer("copies", copies, 1, 1000)
     if damping is not None:
-        d = float(damping)
-        if not 0.0 <= d <= 10.0:
-            raise InputError(f"damping: expects a number in [0, 10], got {damping!r}")
-        p.damping_ratio = d
+        p.damping_ratio = float(_declared("damping", damping, "contact.damping_ratio"))
     if duration is not None:
         p.duration = _positive("duration", duration, "s")
     p.inverted_pair = not single and p.inverted_pair

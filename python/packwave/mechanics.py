@@ -8,14 +8,11 @@ from typing import Any, Dict, Iterable, List, Optional, Sequence
 import numpy as np
 
 from . import _core
-from ._arguments import ConfigLike, PathLike, Progress, _choice, _dir, _integer, _positive, _progress
+from ._arguments import ConfigLike, PathLike, Progress, _choice, _declared, _dir, _integer, _positive, _progress
 from ._core import InputError, State
 from ._table import Table
 from .configuration import _with
 from .configuration import config as _config
-
-_PATHS = ("isotropic", "oedometric", "triaxial")
-
 
 def moduli(
     state: State,
@@ -77,8 +74,8 @@ def run(
         raise InputError("pressure: excludes strain_rate (one control of the cell)")
     if pressure is not None and not (isinstance(pressure, (int, float)) and math.isfinite(pressure)):
         raise InputError(f"pressure: expects a number [Pa], got {pressure!r}")
-    if friction is not None and (not isinstance(friction, (int, float)) or not 0.0 <= friction <= 100.0):
-        raise InputError(f"friction: expects a number in [0, 100], got {friction!r}")
+    if friction is not None:
+        _declared("friction", friction, "contact.friction")
     cfg = _config(config)
     cb, bar = _progress(progress, steps, "step")
     try:
@@ -113,7 +110,7 @@ def compress(
     receives ``path.csv`` and one state per step, as the CLI's; ``resume``
     continues after its last completed step.
     """
-    _choice("path", path, _PATHS)
+    _choice("path", path, _core.enum_names("loading path"))
     _choice("axis", axis, ("x", "y", "z"))
     ps = [] if pressures is None else [_positive("pressures", p, "Pa") for p in pressures]
     e = None if axial_strain is None else _positive("axial_strain", axial_strain, "-")

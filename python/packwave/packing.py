@@ -6,13 +6,10 @@ import os
 from typing import Any, Dict, Optional, Tuple
 
 from . import _core
-from ._arguments import ConfigLike, PathLike, Progress, _choice, _dir, _file, _integer, _positive, _progress, _threads
+from ._arguments import ConfigLike, PathLike, Progress, _choice, _declared, _dir, _file, _integer, _progress, _threads
 from ._core import InputError, State
 from .configuration import _with
 from .configuration import config as _config
-
-_PROTOCOLS = ("A", "B", "C", "D")
-
 
 def load(path: PathLike, config: ConfigLike = None, threads: Optional[int] = None) -> State:
     """A packing from a packwave state (.pwstate) or a LAMMPS data file (atom_style sphere).
@@ -54,14 +51,14 @@ def prepare(
     its checkpoint (``--resume``); ``from_state``: procedure C from an
     equilibrated A state (``--from``).
     """
-    _choice("protocol", protocol, _PROTOCOLS)
+    _choice("protocol", protocol, _core.enum_names("protocol"))
     prep: Dict[str, Any] = {}
     if grains is not None:
-        prep["grains"] = _integer("grains", grains, 2, 1e8)
+        prep["grains"] = int(_declared("grains", grains, "preparation.grains"))
     if seed is not None:
-        prep["seed"] = _integer("seed", seed, 0, 9e18)
+        prep["seed"] = int(_declared("seed", seed, "preparation.seed"))
     if pressure is not None:
-        prep["pressure"] = _positive("pressure", pressure, "Pa")
+        prep["pressure"] = float(_declared("pressure", pressure, "preparation.pressure"))
     run = {} if threads is None else {"threads": _integer("threads", threads, 1, 4096)}
     cfg = _with(config, {"preparation": prep, "run": run})
     cb, bar = _progress(progress, None, "check")

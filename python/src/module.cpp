@@ -309,6 +309,20 @@ PYBIND11_MODULE(_core, m) {
   m.def(
       "load_config", [](const std::string& p) { return load_config(p); }, py::arg("path"));
   m.def("default_config_toml", &default_config_toml);
+  m.def("declared_value_error", &declared_value_error, py::arg("key"), py::arg("text"));
+  // The names of the enums the package's arguments take, from their tables
+  // (core/names.hpp), by the tables' own `what`.
+  m.def(
+      "enum_names",
+      [](const std::string& what) {
+        const auto of = [&]<class E>(E) { return what == EnumNames<E>::what; };
+        if (of(Protocol{})) return enum_names<Protocol>();
+        if (of(Loading{})) return enum_names<Loading>();
+        if (of(WaveType{})) return enum_names<WaveType>();
+        if (of(SourceSignal{})) return enum_names<SourceSignal>();
+        throw InputError("enum_names: no table named '" + what + "'");
+      },
+      py::arg("what"));
 
   py::class_<State>(m, "State")
       .def_property_readonly("grains", [](const State& s) { return s.sim->grains().size(); })

@@ -276,7 +276,7 @@ def test_pulse_gives_the_cli_pulse(d300, tmp_path):
     stresses = np.loadtxt(tmp_path / "p" / "stresses.csv", delimiter=",", skiprows=1)
     assert out["stresses"].shape == out["signals"].shape
     np.testing.assert_allclose(out["stresses"], stresses[:, 1:].T, rtol=1e-8, atol=1e-12)
-    for bad, name in [(dict(axis="w"), "axis"), (dict(wave="R"), "wave"), (dict(wavelength=1.0), "pulse.wavelength"),
+    for bad, name in [(dict(axis="w"), "axis"), (dict(wave="R"), "wave"), (dict(wavelength=1.0), "wavelength: expects a number in [2, 1e+06]"),
                       (dict(copies=0), "copies"), (dict(signal="square"), "signal")]:
         with pytest.raises(packwave.InputError) as e:
             packwave.pulse(state, **bad)

@@ -56,9 +56,9 @@ std::string format_defaults(const std::vector<SchemaField<Target>>& fields,
                             const std::vector<std::pair<std::string, std::string>>& sections);
 
 /// The TOML document of the current values of `target`.
+/// (The templates' definitions, and toml++, are in config/schema_impl.hpp,
+/// which only the configuration's own translation unit includes.)
 template <class Target>
 std::string format_values(const std::vector<SchemaField<Target>>& fields, const Target& target);
 
 }  // namespace packwave
-
-#include "config/schema_impl.hpp"

@@ -18,8 +18,9 @@ namespace packwave {
 /// Contacts side by side: as many doubles as one register of the widest vector
 /// unit the build may use holds, and at least 4 (which a portable SSE2 build
 /// computes in two halves, still overlapping the latencies of 4 chains). With
-/// AVX-512, 8 lanes are one register and 1.2x faster than 4 on the 4000-grain
-/// packing of docs/performance.md. The bits of a contact do not depend on it.
+/// AVX-512, 8 lanes are one register, and faster than 4 (docs/performance.md,
+/// "Measurements moved out of the source"). The bits of a contact do not
+/// depend on it.
 #if defined(__AVX512F__)
 inline constexpr int kLanes = 8;
 #else

@@ -1,13 +1,18 @@
 // Declared parameters: a library struct whose fields are parameters lists them
 // once, in a static `parameters(self, visit)` beside the fields, each with its
 // name, unit, description and range. The configuration schema
-// (config/config.cpp) and the state file (io/state_file.cpp) both read that
-// list, so adding a parameter to such a struct is one field and one line of
+// (config/config.cpp) reads every such list, and the state file
+// (io/state_file.cpp) the cell law's, so adding a parameter to such a struct is one field and one line of
 // its list: the TOML key, the `packwave config --defaults` text, the range
-// check and the state-file entry all follow.
+// check, the command line's and the Python package's checks of an override of
+// it (config/config.hpp, declared_value_error) all follow. Members may be
+// numbers, booleans, enums with a name table (core/names.hpp), texts, and
+// lists of numbers or texts.
 #pragma once
 
 #include <limits>
+#include <string>
+#include <vector>
 
 namespace packwave {
 
@@ -19,6 +24,9 @@ struct ParameterSpec {
   double max = std::numeric_limits<double>::infinity();
   bool min_exclusive = false;
   bool max_exclusive = false;
+  /// For a text or a list of texts: the names it may take (empty: any). An
+  /// enum member takes its table's names (core/names.hpp) without this.
+  std::vector<std::string> (*choices)() = nullptr;
 };
 
 /// Common ranges of ParameterSpec (min, max, exclusive bounds).

@@ -132,7 +132,7 @@ template <bool kSeveral, bool kElastic>
   // past touching ones (no branch on the outcome). What the loop reads and
   // writes goes through local pointers: its byte stores (`touching`) may alias
   // any object, and through the members the compiler read every pointer again
-  // after each of them (a quarter of the loop's instructions, December 2026).
+  // after each of them (docs/performance.md, "Local pointers in the pass").
   list.resize(static_cast<size_t>(p1 - p0));
   const NeighborPair* const pair_at = pairs.data();
   const double* const radius = g.radius.data();
@@ -169,8 +169,8 @@ template <bool kSeveral, bool kElastic>
     // One comparison, and one branch, on a contact that opened (touching
     // before, 1 > 0 now; rare): written as `!touches && table.touching[p]`
     // (or with `&`) the compiler branched on one of the two first, a coin
-    // toss in a packing, and which one changed with unrelated edits (a
-    // tenth of the pass's samples on it, December 18, 2026).
+    // toss in a packing, and which one changed with unrelated edits
+    // (docs/performance.md, "Measurements moved out of the source").
     if (touched[p] > static_cast<std::uint8_t>(touches ? 1 : 0))
       forget(table.history[p], table.normal_force[p]);
     touched[p] = touches ? 1 : 0;
@@ -273,9 +273,9 @@ template <bool kSeveral, bool kElastic>
       // j > i: never the grain in registers; a cross pair's j is a later
       // range's (its owner adds the share), and its contribution goes to a
       // sink, so that the loop has no branch. One range has no cross pairs,
-      // and its loop no sink (the one-barrier pass without this split was
-      // 8-9 % slower on one thread, with it 3 % faster than the two-barrier
-      // pass before: docs/performance.md, "Two threads").
+      // and its loop no sink (without this split the one-barrier pass was
+      // slower on one thread than the two-barrier pass before it:
+      // docs/performance.md, "Two threads").
       const bool mine = !kSeveral || s.ghost == 0;
       Vec3& f_j = mine ? g.force[pr.j] : sink_force;
       Vec3& t_j = mine ? g.torque[pr.j] : sink_torque;

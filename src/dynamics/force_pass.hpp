@@ -26,7 +26,7 @@
 //     project's 2-core machine (AMD EPYC, a VM) two threads that write
 //     disjoint chunks of 512 B-8 KiB of one array ran 2-5 times slower than
 //     one, and a third of each half of a 4000-grain packing is in cross
-//     pairs (docs/performance.md, "Two threads": 1.37x one thread since);
+//     pairs (docs/performance.md, "Two threads");
 //   - the stress is summed per grain block, in pair order, and the blocks in
 //     block order, whatever the thread count.
 // In a time step the integrator's drift and the pass share one parallel
@@ -42,8 +42,8 @@
 // evaluated in a lane or alone gives the same bits. With one range there are
 // no cross pairs, and its pass is compiled without them (range_pass_with<false>:
 // no ghosts, no sink in the scatter), so one thread pays nothing for the others.
-// (docs/performance.md, "Two threads": one barrier per step since December 18,
-// 2026, the same bits as the two-barrier pass before it.)
+// (docs/performance.md, "Two threads": one barrier per step, the same bits as
+// the two-barrier pass before it.)
 #pragma once
 
 #include <algorithm>

@@ -38,8 +38,8 @@ struct Branches {
 /// component: as an Eigen expression the compiler stored the diagonal product
 /// L r in two halves and read it back as one 16-byte load, which the store
 /// forwarding cannot serve; in the pass of several ranges that stall held a
-/// fifth of its samples (perf, December 18, 2026: docs/performance.md, "Two
-/// threads"). The same operations in the same order: the same bits.
+/// large share of its samples (docs/performance.md, "Two threads"). The same
+/// operations in the same order: the same bits.
 [[gnu::always_inline]] inline Vec3 relative_velocity(const Vec3& vi, const Vec3& vj, const Vec3& r,
                                                      const Mat3& L, bool diagonal) {
   const Vec3 lr = apply(L, diagonal, r);

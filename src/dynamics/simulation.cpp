@@ -231,7 +231,7 @@ RunReport Simulation::run(long steps, const RunObserver* observer) {
     std::vector<Vec3>& position = pass_.positions();
     position.resize(static_cast<size_t>(n));
     // Through local pointers: through the members the compiler kept reading
-    // the arrays' addresses from memory in the loop (December 2026).
+    // the arrays' addresses from memory in the loop.
     Vec3* const velocity = grains_.velocity.data();
     Vec3* const omega = grains_.omega.data();
     Vec3* const reduced = grains_.reduced.data();

@@ -76,10 +76,9 @@ struct RunObserver {
 
 /// The threads a run of N grains uses when none are asked for (`--threads
 /// auto`, run.threads = 0): one per 2000 grains, at least 1, at most the
-/// processors OpenMP offers. Measured on this project's 2-core machine (5
-/// alternating runs of 5000 steps, December 2026): 200 grains 0.40 s on one
-/// thread against 0.53 s on two, 500 and 1000 grains equal within the noise,
-/// 4000 grains 1.63-1.98 s against 1.18-1.38 s. Any count gives the same bits.
+/// processors OpenMP offers: below that, two threads were no faster than one
+/// on this project's 2-core machine (docs/performance.md, "Measurements
+/// moved out of the source"). Any count gives the same bits.
 [[nodiscard]] int auto_threads(Index grains);
 
 class Simulation;

@@ -49,7 +49,7 @@ std::optional<LoadedCheckpoint> load_checkpoint(const fs::path& dir, int threads
     r.stage = meta["checkpoint.stage"];
     r.step = to_long(meta["checkpoint.step"], source, "checkpoint.step");
     r.first_step = to_long(meta["checkpoint.first_step"], source, "checkpoint.first_step");
-    if (meta.count("checkpoint.evaluations"))  // since the minimising end game (December 2026)
+    if (meta.count("checkpoint.evaluations"))  // written since the minimising end game
       r.evaluations = to_long(meta["checkpoint.evaluations"], source, "checkpoint.evaluations");
   } else if (fs::exists(legacy_record(dir))) {
     // Written by packwave before state files had metadata.

@@ -92,15 +92,20 @@ struct MinimiserParams {
   /// The preload: the minimiser first finds the equilibrium at preload x P0,
   /// then unloads to P0 (protocols/preparation.hpp; 1: at P0 directly). Near
   /// jamming the frictionless packing creeps towards its jammed density, and the
-  /// creep is shorter where the packing is stiffer: at 10 P0 the 4000-grain A
-  /// assemblies reach the strict equilibrium in 120 000-190 000 force
-  /// evaluations in all, within the dynamics' scatter of Phi, z* and moduli
-  /// (docs/performance.md, "The preload") [-].
+  /// creep is shorter where the packing is stiffer: at 10 P0 the A assemblies
+  /// reach the strict equilibrium in fewer force evaluations, within the
+  /// dynamics' scatter of Phi, z* and moduli (docs/performance.md, "The
+  /// preload") [-].
   double preload = 10.0;
 
   /// The declared parameters (core/parameter.hpp): [minimiser] of the configuration.
   template <class Self, class Visit>
   static void parameters(Self& t, Visit&& visit) {
+    visit(t.method,
+          ParameterSpec{"method", "-",
+                        "the enthalpy minimiser of the frictionless end game: lbfgs (limited-memory BFGS "
+                        "with a backtracking line search) or fire (FIRE 2.0 with the cell's stretches; "
+                        "choice)"});
     visit(t.max_step, ParameterSpec{"max_step", "-", "largest FIRE step, in units of the dynamics' time step",
                                     0.0, 100.0, true, false});
     visit(t.min_step,

@@ -18,8 +18,8 @@
 // measures the integration error of that step (docs/model_choices.md, "Mixing
 // of procedure C": +1e-4 at the default, +2e-3 to +8e-3 at twice the step).
 // Without friction or damping the force pass runs the short elastic law
-// (contact/hertz_mindlin.hpp, hertz_mindlin_elastic: the same forces, 12 %
-// faster here). The agitation's speed is part of the protocol: at twice the
+// (contact/hertz_mindlin.hpp, hertz_mindlin_elastic: the same forces, faster;
+// docs/performance.md, "The elastic law"). The agitation's speed is part of the protocol: at twice the
 // default the grains are softer than hard spheres and C comes out 0.0011 less
 // dense (docs/performance.md, "Where the steps of B, C and D go").
 #pragma once

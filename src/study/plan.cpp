@@ -49,11 +49,9 @@ std::string join_pressures(const std::vector<double>& p) {
 
 }  // namespace
 
-StudyPlan plan_study(const Config& cfg, const fs::path& output, const std::string& source) {
+StudyPlan plan_study(const Config& cfg, const fs::path& output, [[maybe_unused]] const std::string& source) {
   const std::vector<double>& pressures = cfg.study.pressures;
-  if (!std::is_sorted(pressures.begin(), pressures.end()) ||
-      std::adjacent_find(pressures.begin(), pressures.end()) != pressures.end())
-    throw InputError(fmt::format("{}: study.pressures must increase strictly", source));
+  // study.pressures increase strictly: a rule of the configuration (config/config.cpp).
   StudyPlan plan;
   plan.output = fs::absolute(output);
   plan.config_copy = plan.output / "study.toml";

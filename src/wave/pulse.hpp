@@ -87,10 +87,14 @@ struct PulseParams {
 
   template <class Self, class Visit>
   static void parameters(Self& p, Visit&& visit) {
+    visit(p.signal,
+          ParameterSpec{"signal", "-",
+                        "source wavelet: ricker (peak frequency f) or sine-burst (pulse.sine_cycles "
+                        "cycles at f, Hann window)"});
     visit(p.wavelength, ParameterSpec{"wavelength", "-",
                                       "dominant wavelength of the source, in mean grain diameters (frequency "
                                       "from the stiffness-matrix speed along the axis)",
-                                      2.0, kNoBound});
+                                      2.0, 1e6});
     visit(p.amplitude, ParameterSpec{"amplitude", "-",
                                      "peak strain V0 / V of the emitted wave (linear response: "
                                      "docs/physics.md, section 11)",

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "config/config.hpp"
+#include "config/schema.hpp"
 #include "core/errors.hpp"
 #include "core/names.hpp"
 #include "io/checkpoint.hpp"

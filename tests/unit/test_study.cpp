@@ -57,9 +57,18 @@ TEST(StudyPlan, PreparationsStartBeforeTheShortPaths) {
 }
 
 TEST(StudyPlan, PressuresMustIncrease) {
-  Config cfg;
-  cfg.study.pressures = {1e5, 1e4};
-  EXPECT_THROW((void)plan_study(cfg, "/tmp/s", "x.toml"), InputError);
+  // A rule of the configuration (config/config.cpp, config_rules), checked
+  // when a study file is read, with the file and both pressures named.
+  try {
+    (void)parse_config("[study]\npressures = [1e5, 1e4]\n", "x.toml");
+    ADD_FAILURE() << "decreasing pressures accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(
+        std::string(e.what()).find("x.toml: study.pressures must increase strictly, got 10000 after 100000"),
+        std::string::npos)
+        << e.what();
+  }
+  EXPECT_NO_THROW((void)parse_config("[study]\npressures = [1e4, 1e5]\n", "x.toml"));
 }
 
 TEST(StudyPlan, FinishedStagesAreReadFromDisk) {

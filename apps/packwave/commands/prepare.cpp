@@ -35,11 +35,11 @@ struct PrepareCommand : Command {
             "A (mu = 0), B (mu0 = 0.02), C (A, dilated, mixed, compressed with mu = 0.3) or D (mu = 0.3)")
         ->check(one_of(enum_names<Protocol>()));
     sub_->add_option("--grains", grains, "number of grains (default: preparation.grains)")
-        ->check(integer_in(2, 100000000));
+        ->check(declared("preparation.grains"));
     sub_->add_option("--seed", seed, "random seed (default: preparation.seed)")
-        ->check(integer_in(0, 9000000000000000000L));
+        ->check(declared("preparation.seed"));
     sub_->add_option("--pressure", pressure, "assembly pressure P0 [Pa] (default: preparation.pressure)")
-        ->check(positive_number("Pa"));
+        ->check(declared("preparation.pressure"));
     sub_->add_option("--aspect", aspect,
                      "relative edge lengths AX,AY,AZ of the cell (default 1,1,1; 1,1,16: a sample 16 times "
                      "longer along z, for pulses: packwave pulse)")

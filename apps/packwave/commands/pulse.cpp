@@ -63,19 +63,19 @@ struct PulseCommand : Command {
     sub_->add_option("--wavelength", wavelength,
                      "dominant wavelength in mean grain diameters (default pulse.wavelength, 20); the "
                      "frequency follows from the stiffness-matrix speed")
-        ->check(number_in(2.0, 1e6, "diameters"));
+        ->check(declared("pulse.wavelength"));
     sub_->add_option("--signal", signal, "source wavelet, ricker or sine-burst (default pulse.signal)")
         ->check(one_of(enum_names<SourceSignal>()));
     sub_->add_option("--amplitude", amplitude,
                      "peak strain of the emitted wave, V0 / V (default pulse.amplitude, 1e-7)")
-        ->check(number_in(1e-15, 1e-3, ""));
+        ->check(declared("pulse.amplitude"));
     sub_->add_option(
             "--damping", damping,
             "contact damping ratio zeta during the pulse (default: the state's contact.damping_ratio)")
-        ->check(number_in(0.0, 10.0, ""));
+        ->check(declared("contact.damping_ratio"));
     sub_->add_option("--receivers", receivers,
                      "receiver slabs at equal distances (default pulse.receivers, 16)")
-        ->check(integer_in(2, 1000));
+        ->check(declared("pulse.receivers"));
     sub_->add_option("--duration", duration,
                      "simulated time [s] (default: until the pulse has passed the last receiver)")
         ->check(positive_number("s"));

@@ -66,7 +66,7 @@ struct RunCommand : Command {
     sub_->add_option("--steps", steps, "number of time steps")->required()->check(integer_in(0, 1L << 50));
     sub_->add_option("--output", output, "output packing (.pwstate, .data/.lmp, .vtu)")->required();
     sub_->add_option("--friction", friction, "set the friction coefficient mu")
-        ->check(number_in(0.0, 100.0, ""));
+        ->check(declared("contact.friction"));
     sub_->add_option("--dt", dt, "time step [s]")->check(positive_number("s"));
     auto* p = sub_->add_option("--pressure", pressure, "isotropic stress control at this pressure [Pa]")
                   ->check(number_in(-1e12, 1e12, "Pa"));
