@@ -8,16 +8,17 @@
 #include <string>
 #include <vector>
 
+// What the configuration holds, and nothing of the engine that runs it: the
+// library's parameter structs (their own light headers) and the contact law.
 #include "contact/hertz_mindlin.hpp"
 #include "core/material.hpp"
-#include "dynamics/equilibrium.hpp"
-#include "elasticity/stiffness.hpp"
-#include "elasticity/strain_probe.hpp"
-#include "io/state_file.hpp"
-#include "protocols/mixing.hpp"
-#include "protocols/preparation.hpp"
-#include "protocols/pressure_path.hpp"
-#include "wave/pulse.hpp"
+#include "core/types.hpp"
+#include "dynamics/cell_control.hpp"
+#include "dynamics/equilibrium_tolerances.hpp"
+#include "elasticity/elasticity_params.hpp"
+#include "io/state_validation.hpp"
+#include "protocols/protocol_params.hpp"
+#include "wave/pulse_params.hpp"
 
 namespace packwave {
 

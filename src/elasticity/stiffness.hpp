@@ -61,30 +61,12 @@
 
 #include "core/names.hpp"
 #include "dynamics/simulation.hpp"
+#include "elasticity/elasticity_params.hpp"
 
 namespace packwave {
 
 using Mat6 = Eigen::Matrix<double, 6, 6>;
 using Vec6 = Eigen::Matrix<double, 6, 1>;
-
-struct StiffnessOptions {
-  bool tangential = true;  ///< include K_T (Mindlin, no micro-slip)
-  /// K_T of the contacts at the Coulomb bound (ContactView::sliding), as a
-  /// fraction of theirs [-]. 1 (the paper's matrix): no contact slides in the
-  /// infinitesimal response; 0: the sliding contacts give no tangential
-  /// resistance at all, the softest response they allow (the lower bound of
-  /// the pulse's speed, wave/pulse.hpp).
-  double sliding_tangential = 1.0;
-  bool geometric = true;  ///< include the geometric term of the normal forces
-  /// A grain-block eigenvalue below this fraction of the block's largest one
-  /// is a floppy mode [-].
-  double floppy_tolerance = 1e-8;
-  /// Relative residual |K x - b| / |b| of the solve above which the system is
-  /// reported as ill-conditioned [-].
-  double residual_tolerance = 1e-8;
-  int threads = 1;                ///< threads of the factorisation (BLAS)
-  double regularization = 1e-10;  ///< diagonal shift after a failed factorisation, x mean diagonal [-]
-};
 
 /// Isotropic projections of a Voigt stiffness (docs/physics.md, section 7) [Pa].
 [[nodiscard]] double bulk_modulus_of(const Mat6& c);

@@ -20,19 +20,10 @@
 #include <string>
 
 #include "dynamics/simulation.hpp"
+#include "elasticity/elasticity_params.hpp"
 #include "elasticity/stiffness.hpp"
 
 namespace packwave {
-
-struct StrainProbeParams {
-  double strain = 1e-6;           ///< amplitude of each probe [-]
-  long ramp_steps = 200;          ///< steps over which the strain is applied
-  double force_tolerance = 1e-7;  ///< relaxation bound on |F| / (a^2 P), |T| / (a^3 P) [-]
-  long max_steps = 400000;        ///< step budget of each relaxation
-  long check_interval = 100;      ///< steps between checks
-  double friction = -1.0;         ///< mu during the probes (< 0: keep the state's); F_T reset when changed
-  double global_damping = -1.0;   ///< damping rate during relaxation [1/s] (< 0: keep the state's)
-};
 
 struct StrainProbeResult {
   bool converged = false;         ///< every relaxation met the bound
@@ -73,14 +64,6 @@ struct StrainProbeResult {
 ///     (the largest amplitude tested that agreed, a lower bound of the range);
 ///     when not, no modulus is reported and `elastic_range` is 0 (the range is
 ///     below the smallest `strain` tried, not resolved).
-struct LinearProbeParams {
-  StrainProbeParams probe;         ///< relaxation and friction; probe.strain as above
-  double strain_factor = 1e-3;     ///< e / (<h>/a) when probe.strain is 0 [-]
-  double reference_strain = 1e-6;  ///< amplitude at which probe.force_tolerance holds as given [-]
-  double ratio = 4.0;              ///< the second amplitude is e / ratio [-]
-  double linearity = 1e-2;         ///< bound on the relative difference of the two C [-]
-  int refinements = 2;             ///< further pairs, each `ratio` smaller, for a scaled amplitude [-]
-};
 
 struct LinearProbeResult {
   bool converged = false;               ///< every relaxation of both amplitudes met its bound

@@ -41,25 +41,11 @@
 
 #include "core/parameter.hpp"
 #include "dynamics/simulation.hpp"
+#include "io/state_validation.hpp"
 
 namespace packwave {
 
 inline constexpr const char* kStateExtension = ".pwstate";
-
-/// Validation applied to every state read from a file.
-struct StateValidation {
-  double max_overlap = 0.25;  ///< largest overlap allowed, as a fraction of the smaller radius [-]
-
-  /// The declared parameters (core/parameter.hpp): [validation] of the configuration.
-  template <class Self, class Visit>
-  static void parameters(Self& p, Visit&& visit) {
-    visit(p.max_overlap,
-          ParameterSpec{"max_overlap", "-",
-                        "largest overlap accepted in an input packing, as a fraction of the smaller "
-                        "radius",
-                        0.0, 1.0, true});
-  }
-};
 
 /// Free metadata of a state ("meta.<key>" entries of the keyed section).
 using StateMetadata = std::map<std::string, std::string>;

@@ -29,48 +29,9 @@
 
 #include "core/parameter.hpp"
 #include "dynamics/simulation.hpp"
+#include "protocols/protocol_params.hpp"
 
 namespace packwave {
-
-struct MixingParams {
-  double dilation = 1.005;       ///< lambda [-]
-  double velocity = 1.0;         ///< r.m.s. velocity per component of the agitation [m/s]
-  double msd_target = 1.0;       ///< mean square displacement to reach [a^2]
-  long max_steps = 5'000'000;    ///< step budget of the mixing
-  long check_interval = 500;     ///< steps between displacement updates
-  long plateau_window = 100000;  ///< steps over which a levelled-off MSD ends the mixing; 0: never
-  double plateau_growth = 0.02;  ///< relative MSD growth below which it has levelled off [-]
-  double dt_factor = 0.15;       ///< as integration.dt_factor, for the collision stiffness [-]
-  std::uint64_t seed = 1;
-
-  /// The declared parameters (core/parameter.hpp): [mixing] of the configuration
-  /// (dt_factor and seed come from [integration] and [preparation]).
-  template <class Self, class Visit>
-  static void parameters(Self& m, Visit&& visit) {
-    visit(m.dilation,
-          ParameterSpec{"dilation", "-",
-                        "procedure C: factor lambda on the cell and the coordinates of the A state", 1.0, 1.5,
-                        true, false});
-    visit(m.velocity, ParameterSpec{"velocity", "m/s",
-                                    "procedure C: r.m.s. velocity per component of the agitation (elastic "
-                                    "frictionless collisions; choice)",
-                                    0.0, kNoBound, true});
-    visit(m.msd_target,
-          ParameterSpec{"msd_target", "-",
-                        "procedure C: mix until the mean square displacement reaches this, in a^2", 0.0,
-                        kNoBound, true});
-    visit(m.max_steps, ParameterSpec{"max_steps", "-", "procedure C: step budget of the mixing", 1.0, 1e15});
-    visit(m.plateau_window, ParameterSpec{"plateau_window", "-",
-                                          "procedure C: the mixing also ends when the MSD grew by less than "
-                                          "plateau_growth over this many steps (0: never)",
-                                          0.0, 1e15});
-    visit(m.plateau_growth,
-          ParameterSpec{"plateau_growth", "-",
-                        "procedure C: relative growth of the MSD over plateau_window below which "
-                        "it has levelled off",
-                        0.0, 1.0, true});
-  }
-};
 
 struct MixingOutcome {
   Index contacts_after_dilation = 0;  ///< touching pairs right after the dilation (0 expected)

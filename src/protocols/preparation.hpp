@@ -15,30 +15,9 @@
 #include "protocols/compression.hpp"
 #include "protocols/enthalpy_minimiser.hpp"
 #include "protocols/mixing.hpp"
+#include "protocols/protocol_params.hpp"
 
 namespace packwave {
-
-enum class Protocol { A, B, C, D };
-template <>
-struct EnumNames<Protocol> {
-  static constexpr std::string_view what = "protocol";
-  static constexpr std::array table{std::pair{Protocol::A, "A"}, std::pair{Protocol::B, "B"},
-                                    std::pair{Protocol::C, "C"}, std::pair{Protocol::D, "D"}};
-};
-
-/// How a frictionless assembly (A, and the A state of C) comes to rest once the
-/// gas has jammed (docs/physics.md, section 5; docs/model_choices.md "End game"):
-/// the damped dynamics alone, or (the default) the enthalpy minimiser
-/// (enthalpy_minimiser.hpp) at minimiser.preload x P0, then at P0, and then the
-/// dynamics from rest, which confirms the criterion.
-enum class EndGame { Dynamics, Minimise };
-/// preparation.end_game; the default first, as the configuration lists them.
-template <>
-struct EnumNames<EndGame> {
-  static constexpr std::string_view what = "end game";
-  static constexpr std::array table{std::pair{EndGame::Minimise, "minimise"},
-                                    std::pair{EndGame::Dynamics, "dynamics"}};
-};
 
 struct PreparationPlan {
   Protocol protocol = Protocol::A;

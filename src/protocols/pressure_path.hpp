@@ -19,33 +19,12 @@
 #include "analysis/packing_stats.hpp"
 #include "core/names.hpp"
 #include "protocols/compression.hpp"
+#include "protocols/protocol_params.hpp"
 
 namespace packwave {
 
 /// The half-decades 1e4, 3.16e4, ..., 1e8 Pa of the paper [Pa].
 [[nodiscard]] std::vector<double> paper_pressures();
-
-/// How the cell is loaded along a path:
-///   Isotropic   every axis under stress control at the target pressure P;
-///   Oedometric  the stress along `axis` driven to the target sigma_aa, the
-///               lateral cell lengths fixed (strain control at rate 0: the
-///               lateral strains stay exactly zero), the lateral stresses free
-///               (the laboratory's oedometer, docs/physics.md, section 10).
-///   Triaxial    the lateral stresses held at P (stress control), the length
-///               along `axis` prescribed: strained at the capped rate of the
-///               cell law to the step's target, then held while the sample
-///               comes to rest (docs/physics.md, section 10).
-/// The equilibrium criterion is the one of the isotropic paths, on the
-/// stress-controlled axes, with the target as its stress scale.
-enum class Loading { Isotropic, Oedometric, Triaxial };
-/// `packwave compress --path`, study.path, path.loading of summaries.
-template <>
-struct EnumNames<Loading> {
-  static constexpr std::string_view what = "loading path";
-  static constexpr std::array table{std::pair{Loading::Isotropic, "isotropic"},
-                                    std::pair{Loading::Oedometric, "oedometric"},
-                                    std::pair{Loading::Triaxial, "triaxial"}};
-};
 
 /// The drive of a step at `target` [Pa] along `axis` (0, 1, 2 for x, y, z);
 /// for Triaxial, the lateral stresses at `target` and the axial length fixed.

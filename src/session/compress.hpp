@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "config/config.hpp"
+#include "elasticity/stiffness.hpp"
 #include "io/path_table.hpp"
 #include "protocols/pressure_path.hpp"
 #include "session/arguments.hpp"

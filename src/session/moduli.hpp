@@ -11,6 +11,7 @@
 #include "analysis/packing_stats.hpp"
 #include "config/config.hpp"
 #include "elasticity/christoffel.hpp"
+#include "elasticity/strain_probe.hpp"
 #include "io/json.hpp"
 
 namespace packwave::session {

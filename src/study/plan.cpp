@@ -17,6 +17,7 @@
 #include "protocols/granular_gas.hpp"
 #include "session/setup.hpp"
 #include "study/cost_model.hpp"
+#include "wave/pulse.hpp"
 
 namespace packwave {
 

@@ -7,6 +7,9 @@ For each module src/<module>/ (a packwave_module(...) of src/CMakeLists.txt):
   module includes a header of it (an edge nothing needs is a false statement
   of the graph, and a cost in build order);
 - the graph has no cycle;
+- config/config.hpp, which every use of the configuration includes, reaches
+  neither the engine (dynamics/simulation.hpp) nor toml++ through its
+  includes (its users get the parameter structs, not what runs them);
 - ARCHITECTURE.md's table has a row for the module whose "depends on" column
   names exactly its direct module dependencies, and every header of the
   module is named somewhere in ARCHITECTURE.md.
@@ -60,6 +63,20 @@ def architecture_rows():
     return rows
 
 
+def reached(header, seen=None):
+    """Every header `header` includes, directly or not: the project's as paths
+    under src/, the others as written."""
+    seen = set() if seen is None else seen
+    path = os.path.join(SRC, header)
+    if not os.path.isfile(path):
+        return seen
+    for inc in re.findall(r'#include [<"]([^>"]+)[>"]', open(path).read()):
+        if inc not in seen:
+            seen.add(inc)
+            reached(inc, seen)
+    return seen
+
+
 def main():
     deps = cmake_modules()
     modules = set(deps)
@@ -76,6 +93,10 @@ def main():
             errors.append(f"{m}: includes {inc}/ without a link dependency on it")
         for d in sorted(deps[m] - used):
             errors.append(f"{m}: links {d} but includes none of its headers")
+    light = reached("config/config.hpp")
+    for heavy in ("dynamics/simulation.hpp", "toml++/toml.h"):
+        if heavy in light:
+            errors.append(f"config/config.hpp reaches {heavy} through its includes")
     rows = architecture_rows()
     arch = open(os.path.join(ROOT, "ARCHITECTURE.md")).read()
     for m in sorted(modules):

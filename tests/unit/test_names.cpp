@@ -14,6 +14,7 @@
 #include "config/schema.hpp"
 #include "core/errors.hpp"
 #include "core/names.hpp"
+#include "elasticity/stiffness.hpp"
 #include "io/checkpoint.hpp"
 #include "io/packing_file.hpp"
 #include "io/state_file.hpp"

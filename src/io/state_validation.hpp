@@ -1,0 +1,24 @@
+// The checks on an input packing (io/state_file.hpp, io/packing_file.hpp), a
+// value the configuration holds without the engine.
+#pragma once
+
+#include "core/parameter.hpp"
+
+namespace packwave {
+
+/// Validation applied to every state read from a file.
+struct StateValidation {
+  double max_overlap = 0.25;  ///< largest overlap allowed, as a fraction of the smaller radius [-]
+
+  /// The declared parameters (core/parameter.hpp): [validation] of the configuration.
+  template <class Self, class Visit>
+  static void parameters(Self& p, Visit&& visit) {
+    visit(p.max_overlap,
+          ParameterSpec{"max_overlap", "-",
+                        "largest overlap accepted in an input packing, as a fraction of the smaller "
+                        "radius",
+                        0.0, 1.0, true});
+  }
+};
+
+}  // namespace packwave
