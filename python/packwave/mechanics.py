@@ -89,10 +89,10 @@ def compress(
     state: State,
     pressures: Optional[Sequence[float]] = None,
     path: str = "isotropic",
-    axis: str = "z",
+    axis: Optional[str] = None,
     cycle: bool = False,
     axial_strain: Optional[float] = None,
-    strain_steps: int = 20,
+    strain_steps: Optional[int] = None,
     moduli: bool = True,
     config: ConfigLike = None,
     progress: Progress = None,
@@ -104,25 +104,28 @@ def compress(
     ``path``: "isotropic" (every axis at each pressure [Pa]), "oedometric"
     (the stress along ``axis`` at each target, the lateral lengths fixed) or
     "triaxial" (one lateral pressure, the axial strain in ``strain_steps``
-    steps to ``axial_strain``). The state is advanced in place (take
+    steps, default 20, to ``axial_strain``); ``axis`` (default "z") only for
+    the last two, as the CLI's ``--axis``. The state is advanced in place (take
     ``state.copy()`` first to keep the start). Returns the rows of
     ``path.csv`` as a Table of NumPy columns. ``output``: a directory that
     receives ``path.csv`` and one state per step, as the CLI's; ``resume``
     continues after its last completed step.
     """
     _choice("path", path, _core.enum_names("loading path"))
-    _choice("axis", axis, ("x", "y", "z"))
+    if axis is not None:
+        _choice("axis", axis, ("x", "y", "z"))
     ps = [] if pressures is None else [_positive("pressures", p, "Pa") for p in pressures]
     e = None if axial_strain is None else _positive("axial_strain", axial_strain, "-")
-    steps = _integer("strain_steps", strain_steps, 1, 100000)
+    steps = None if strain_steps is None else _integer("strain_steps", strain_steps, 1, 100000)
     # The rules between the arguments (a triaxial path's one pressure and
-    # axial strain, ...) are the library's (session/compress.hpp), as the CLI's.
-    ax = None if path == "isotropic" else "xyz".index(axis)
+    # axial strain, the axis only where the path has one, ...) are the
+    # library's (session/compress.hpp), as the CLI's.
+    ax = None if axis is None else "xyz".index(axis)
     cfg = _config(config)
     cb, bar = _progress(progress, None, "point")
     try:
         text = _core.compress(
-            state, path, ax, ps, bool(cycle), e, steps if path == "triaxial" else None, bool(moduli), cfg, cb,
+            state, path, ax, ps, bool(cycle), e, steps, bool(moduli), cfg, cb,
             _dir(output), bool(resume)
         )
     finally:

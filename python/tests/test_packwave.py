@@ -177,6 +177,14 @@ def test_bad_path_arguments(d300):
         packwave.compress(state, pressures=[0.0])
     with pytest.raises(packwave.InputError, match="axis"):
         packwave.compress(state, pressures=[1e5], path="oedometric", axis="w")
+    # The rules between arguments are the library's, shared with the CLI
+    # (session/compress.hpp), in this door's spelling.
+    with pytest.raises(packwave.InputError, match="^axis: only with path oedometric or triaxial"):
+        packwave.compress(state, pressures=[1e5], axis="x")
+    with pytest.raises(packwave.InputError, match="^strain_steps: only with path triaxial"):
+        packwave.compress(state, pressures=[1e5], strain_steps=4)
+    with pytest.raises(packwave.InputError, match="^path triaxial: expects one pressures value"):
+        packwave.compress(state, pressures=[1e5, 2e5], path="triaxial", axial_strain=0.01)
     assert state.step == d300[0].step  # nothing ran
 
 
