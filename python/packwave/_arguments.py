@@ -71,7 +71,7 @@ def _file(name: str, path: Optional[PathLike]) -> str:
 
 
 def _threads(cfg: "_core.Config", threads: Optional[int]) -> int:
-    return cfg.threads if threads is None else _integer("threads", threads, 1, 4096)
+    return cfg.threads if threads is None else int(_declared("threads", threads, "run.threads"))
 
 
 def _progress(progress: Progress, total: Optional[int], unit: str) -> Tuple[Any, Any]:

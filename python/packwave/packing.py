@@ -6,7 +6,7 @@ import os
 from typing import Any, Dict, Optional, Tuple
 
 from . import _core
-from ._arguments import ConfigLike, PathLike, Progress, _choice, _declared, _dir, _file, _integer, _progress, _threads
+from ._arguments import ConfigLike, PathLike, Progress, _choice, _declared, _dir, _file, _progress, _threads
 from ._core import InputError, State
 from .configuration import _with
 from .configuration import config as _config
@@ -59,7 +59,7 @@ def prepare(
         prep["seed"] = int(_declared("seed", seed, "preparation.seed"))
     if pressure is not None:
         prep["pressure"] = float(_declared("pressure", pressure, "preparation.pressure"))
-    run = {} if threads is None else {"threads": _integer("threads", threads, 1, 4096)}
+    run = {} if threads is None else {"threads": int(_declared("threads", threads, "run.threads"))}
     cfg = _with(config, {"preparation": prep, "run": run})
     cb, bar = _progress(progress, None, "check")
     try:

@@ -7,7 +7,7 @@ import shutil
 import subprocess
 from typing import Any, Dict, Optional, Union
 
-from ._arguments import PathLike, _integer
+from ._arguments import PathLike, _declared
 from ._core import InputError
 from ._table import Table
 from .configuration import _toml_text
@@ -61,9 +61,9 @@ def study(
             raise InputError(f"config: expects an existing TOML file, got '{path}'")
     args = [_cli(), "study", path, "--output", out]
     if parallel is not None:
-        args += ["--parallel", str(_integer("parallel", parallel, 1, 4096))]
+        args += ["--parallel", str(_declared("parallel", parallel, "study.parallel"))]
     if threads is not None:
-        args += ["--threads", str(_integer("threads", threads, 1, 4096))]
+        args += ["--threads", str(_declared("threads", threads, "run.threads"))]
     r = subprocess.run(args, capture_output=quiet, text=True)
     if r.returncode == 2:
         raise InputError((r.stderr or "").strip().removeprefix("packwave: ") or "study: bad input")
