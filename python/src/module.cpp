@@ -1,8 +1,8 @@
 // packwave._core: the Python binding of the C++ library (pybind11). A thin
-// layer: every number comes from the same library calls as the CLI's
-// (apps/packwave/commands/*.cpp), every JSON document from report/reports.hpp;
-// the Python package (python/packwave/__init__.py) adds the argument checks,
-// the dict configuration and the progress bar.
+// layer: each function adapts a use case of src/session/, the one the CLI's
+// commands adapt too (apps/packwave/commands/*.cpp), so every number and every
+// document is the CLI's; the Python package (python/packwave/) adds the
+// argument types, the dict configuration and the progress bar.
 //
 // Long calls release the GIL; the progress callback takes it back, and a
 // Python exception raised there (KeyboardInterrupt from Ctrl-C included, read

@@ -52,7 +52,7 @@ struct MixingOutcome {
 using MixingProgress = std::function<bool(const Simulation&, double msd)>;
 
 /// Dilate and mix `sim` in place. On return the cell is fixed, friction and
-/// damping are off; the caller restores the loading parameters (see setup.hpp).
+/// damping are off; the caller restores the loading parameters (session/setup.hpp).
 MixingOutcome dilate_and_mix(Simulation& sim, const MixingParams& params,
                              const MixingProgress& progress = {});
 
