@@ -128,9 +128,9 @@ void add_common(CLI::App* app, Common& c, bool with_json) {
       ->check(existing_file());
   app->add_option(
          "--threads", c.threads,
-         "OpenMP threads, or auto: one per 2000 grains up to the processors, which run (and prepare from a "
-         "state) keep only when a trial at the start finds them faster than one thread (default: run.threads "
-         "of the configuration, auto)")
+         "OpenMP threads, or auto: one per 2000 grains up to the processors, of which run, compress, pulse "
+         "and prepare from a state keep more than one only when a trial at the start finds them faster "
+         "(default: run.threads of the configuration, auto)")
       ->transform(CLI::Validator(
           [](std::string& s) {
             if (s == "auto") {

@@ -260,8 +260,8 @@ std::string compress(State& st, const std::string& path, std::optional<int> axis
                      const py::object& progress, const std::string& output, bool resume) {
   const std::optional<Loading> loading = parse_enum<Loading>(path);
   if (!loading) throw InputError("path: expects " + expected_names<Loading>() + ", got '" + path + "'");
-  session::CompressRequest request{*loading,     axis,        pressures, cycle, axial_strain,
-                                   strain_steps, with_moduli, output,    resume};
+  session::CompressRequest request{*loading,     axis,        pressures, cycle,  axial_strain,
+                                   strain_steps, with_moduli, output,    resume, st.file};
   session::check_compress_request(request, session::ArgumentStyle::Python);
   const Config local = for_state(st, cfg);
   PendingError pending;

@@ -139,3 +139,34 @@ def test_pulse_documents_are_the_same(prepared, tmp_path):
     assert_same_document(ref, written)
     for name in ("signals.csv", "stresses.csv"):
         assert (tmp_path / "py" / name).read_bytes() == (tmp_path / "cli" / name).read_bytes(), name
+
+
+def test_a_stopped_preparation_writes_nothing_final_and_resumes(tmp_path):
+    """Stopped by its callback, a preparation with an output directory leaves no
+    summary.json (it is not finished); resumed, it runs to the end, as the CLI's
+    --resume does after a kill."""
+    out = tmp_path / "p"
+    calls = []
+
+    def stop(info):
+        calls.append(info["step"])
+        return len(calls) < 3
+
+    state, summary = packwave.prepare(protocol="D", grains=120, seed=3, threads=1, output=out, progress=stop)
+    assert not summary["equilibrium"] and len(calls) == 3
+    assert not (out / "summary.json").exists() and not (out / "state.pwstate").exists()
+    state, summary = packwave.prepare(protocol="D", grains=120, seed=3, threads=1, output=out, resume=True)
+    assert summary["equilibrium"] and (out / "summary.json").exists()
+    ref, _ = packwave.prepare(protocol="D", grains=120, seed=3, threads=1)
+    assert np.array_equal(state.positions, ref.positions)  # from the start again: no checkpoint was due
+
+
+def test_a_refused_path_leaves_the_state_as_it_was(prepared):
+    """The request's rules are checked before anything changes the state (the
+    triaxial test's rectangular cell too, session/compress.cpp)."""
+    d, _, _ = prepared
+    state = packwave.load(str(d / "cli" / "state.pwstate"), threads=1)
+    before = state.positions.copy()
+    with pytest.raises(packwave.InputError, match="path triaxial"):
+        packwave.compress(state, pressures=[1e5, 2e5], path="triaxial", axial_strain=0.01)
+    assert np.array_equal(state.positions, before) and state.step == packwave.load(str(d / "cli" / "state.pwstate")).step

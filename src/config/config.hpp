@@ -304,8 +304,9 @@ struct RunConfig {
   static void parameters(Self& p, Visit&& visit) {
     visit(p.threads,
           ParameterSpec{"threads", "-",
-                        "OpenMP threads; 0: auto, one per 2000 grains up to the processors (prepare and "
-                        "run keep them only when a trial at the start finds them faster than one thread)",
+                        "OpenMP threads; 0: auto, one per 2000 grains up to the processors (from a packing, "
+                        "run, compress, pulse and prepare --from or --resume keep more than one only when a "
+                        "trial at the start finds them faster)",
                         0.0, 1024.0});
     visit(p.progress_interval,
           ParameterSpec{"progress_interval", "-", "steps between progress reports", 1.0, 1e12});

@@ -25,7 +25,10 @@ CompressionOutcome compress_to_equilibrium(Simulation& sim, const CompressionPar
       out.equilibrium = true;
       return out;
     }
-    if (progress && !progress(sim, out.residuals)) return out;
+    if (progress && !progress(sim, out.residuals)) {
+      out.status = RunStatus::Stopped;  // not a spent budget: the caller asked
+      return out;
+    }
     if (out.steps >= params.max_steps) return out;
     if (!advance(std::min(params.check_interval, params.max_steps - out.steps))) return out;
   }

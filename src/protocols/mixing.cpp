@@ -95,7 +95,10 @@ MixingOutcome dilate_and_mix(Simulation& sim, const MixingParams& params, const 
         return finish();
       }
     }
-    if (progress && !progress(sim, out.msd)) return finish();
+    if (progress && !progress(sim, out.msd)) {
+      out.status = RunStatus::Stopped;  // not a plateau or a spent budget: the caller asked
+      return finish();
+    }
   }
   return finish();
 }

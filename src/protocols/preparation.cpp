@@ -94,6 +94,8 @@ PreparationOutcome prepare_packing(Simulation& sim, const PreparationPlan& plan,
       if (m.status == MinimiserStatus::NumericalTrouble) {
         out.status = RunStatus::NumericalTrouble;
         out.message = m.message;
+      } else {
+        out.status = RunStatus::Stopped;
       }
       return false;
     }
@@ -161,7 +163,7 @@ PreparationOutcome prepare_packing(Simulation& sim, const PreparationPlan& plan,
     cost(PreparationStage::Mixing, mix.steps, mix.steps, t0);
     out.mixing = mix;
     out.steps += mix.steps;
-    if (mix.status == RunStatus::NumericalTrouble) {
+    if (mix.status == RunStatus::NumericalTrouble || mix.status == RunStatus::Stopped) {
       out.equilibrium = false;
       out.status = mix.status;
       out.message = mix.message;

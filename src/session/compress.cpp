@@ -21,15 +21,16 @@ namespace fs = std::filesystem;
 
 /// The rows of a table to resume and the state of its last one; InputError
 /// when the table does not follow `points` or a step did not reach equilibrium.
-std::vector<PathRow> resumable_rows(const fs::path& table, const std::vector<PathPoint>& points) {
+std::vector<PathRow> resumable_rows(const fs::path& table, const std::vector<PathPoint>& points,
+                                    const std::string& output) {
   std::vector<PathRow> rows = read_path_table(table);
   for (size_t k = 0; k < rows.size(); ++k) {
     if (k >= points.size() ||
         std::abs(rows[k].target_pressure - points[k].pressure) > 1e-6 * points[k].pressure ||
         std::abs(rows[k].target_axial_strain - points[k].axial_strain) > 1e-9)
-      throw InputError(fmt::format(
-          "{}: data row {}: the table does not follow the requested pressures; use another --output",
-          table.string(), k + 1));
+      throw InputError(
+          fmt::format("{}: data row {}: the table does not follow the requested pressures; use another {}",
+                      table.string(), k + 1, output));
     if (!rows[k].equilibrium)
       throw InputError(fmt::format("{}: data row {}: this step did not reach equilibrium; nothing to resume",
                                    table.string(), k + 1));
@@ -39,11 +40,11 @@ std::vector<PathRow> resumable_rows(const fs::path& table, const std::vector<Pat
 
 /// The cell lengths a resumed path counts its strains from, kept in the
 /// metadata of each of its states.
-Vec3 initial_lengths(const StateMetadata& meta, const fs::path& state) {
+Vec3 initial_lengths(const StateMetadata& meta, const fs::path& state, const std::string& output) {
   const auto it = meta.find("path.initial_lengths");
   if (it == meta.end())
-    throw InputError(fmt::format("{}: no path.initial_lengths in the state's metadata; use another --output",
-                                 state.string()));
+    throw InputError(fmt::format("{}: no path.initial_lengths in the state's metadata; use another {}",
+                                 state.string(), output));
   Vec3 l0;
   std::istringstream in(it->second);
   in >> l0[0] >> l0[1] >> l0[2];
@@ -97,17 +98,21 @@ CompressResult compress(Simulation& sim, const Config& cfg, const CompressReques
   const bool writes = !req.output.empty();
   CompressResult result;
   if (writes) result.table = req.output / "path.csv";
+  // Checked before anything changes `sim` (a refused request leaves it as it was).
+  if (req.loading == Loading::Triaxial && !rectangular(sim.cell()))
+    throw InputError(fmt::format("{}{} triaxial: expects a rectangular cell (its off-diagonal entries zero)",
+                                 req.state.empty() ? "" : req.state + ": ", argument_name("path", style)));
   size_t first = 0;
   Vec3 l0 = Vec3::Zero();  // the initial cell lengths, for the cumulative strains
   bool resumed = false;
   if (writes && req.resume && fs::exists(result.table)) {
-    result.rows = resumable_rows(result.table, points);
+    result.rows = resumable_rows(result.table, points, argument_name("output", style));
     if (!result.rows.empty()) {
       first = result.rows.size();
       StateMetadata meta;
       const fs::path last = req.output / result.rows.back().state;
       sim = load_state(last, static_cast<int>(cfg.run.threads), cfg.validation, &meta);
-      l0 = initial_lengths(meta, last);
+      l0 = initial_lengths(meta, last, argument_name("output", style));
       resumed = true;
     }
   }
@@ -117,9 +122,6 @@ CompressResult compress(Simulation& sim, const Config& cfg, const CompressReques
   }
   // auto: more than one thread only where trial steps at the start find it faster
   choose_threads(sim, cfg.run.threads, ThreadTrial::Packing);
-  if (req.loading == Loading::Triaxial && !rectangular(sim.cell()))
-    throw InputError(fmt::format("{} triaxial: expects a rectangular cell (its off-diagonal entries zero)",
-                                 argument_name("path", style)));
   // The lengths the strains are counted from: the initial state's, or for a
   // triaxial test the consolidated state's (step 0), in each state's metadata.
   const std::string axis_name(1, char('x' + axis));

@@ -30,6 +30,7 @@ struct CompressRequest {
   /// path.csv and one state per step; empty: nothing written.
   std::filesystem::path output;
   bool resume = false;  ///< continue after the last completed step of output/path.csv
+  std::string state;    ///< the starting state's file, for messages; may be empty
 };
 
 /// The rules of a request that no single option's range says (a triaxial path

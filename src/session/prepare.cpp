@@ -28,7 +28,10 @@ struct Start {
   bool already_complete = false;
 };
 
-Start find_start(const Config& cfg, const PrepareRequest& req, int threads) {
+/// The option of `from` as each door spells it.
+std::string from_name(ArgumentStyle style) { return style == ArgumentStyle::Cli ? "--from" : "from_state"; }
+
+Start find_start(const Config& cfg, const PrepareRequest& req, int threads, ArgumentStyle style) {
   Start s;
   const std::string protocol = to_string(req.protocol);
   if (req.resume && !req.output.empty()) {
@@ -53,8 +56,8 @@ Start find_start(const Config& cfg, const PrepareRequest& req, int threads) {
     s.sim.emplace(read_packing(req.from, cfg, threads));
     if (s.sim->law().friction != 0.0)
       throw InputError(
-          fmt::format("{}: --from needs a frictionless (procedure A) state, this one has friction {}",
-                      req.from.string(), s.sim->law().friction));
+          fmt::format("{}: {} needs a frictionless (procedure A) state, this one has friction {}",
+                      req.from.string(), from_name(style), s.sim->law().friction));
     s.stage = {PreparationStage::Mixing, false};
     s.first_step = s.sim->step();
   }
@@ -99,9 +102,10 @@ class Checkpoints {
 
 }  // namespace
 
-PrepareResult prepare(const Config& cfg, const PrepareRequest& req, const PrepareObserver& observer) {
+PrepareResult prepare(const Config& cfg, const PrepareRequest& req, const PrepareObserver& observer,
+                      ArgumentStyle style) {
   if (!req.from.empty() && req.protocol != Protocol::C)
-    throw InputError("--from: only procedure C starts from an existing (A) state");
+    throw InputError(from_name(style) + ": only procedure C starts from an existing (A) state");
   const PreparationPlan plan = preparation_plan(cfg, req.protocol);
   const std::string protocol = to_string(req.protocol);
   std::optional<DirectoryLock> lock;
@@ -110,7 +114,7 @@ PrepareResult prepare(const Config& cfg, const PrepareRequest& req, const Prepar
     lock.emplace(req.output);
   }
   const int threads = static_cast<int>(cfg.run.threads);
-  Start start = find_start(cfg, req, threads);
+  Start start = find_start(cfg, req, threads, style);
   PrepareResult result;
   if (start.already_complete) {
     result.already_complete = true;
@@ -167,7 +171,10 @@ PrepareResult prepare(const Config& cfg, const PrepareRequest& req, const Prepar
       sim, result.stats, out,
       {protocol, static_cast<long long>(cfg.preparation.seed), cfg.preparation.pressure, steps, evaluations,
        start.stage.resumed, result.wall_seconds, plan.settings.time_step});
-  if (!req.output.empty()) {
+  // A run stopped by its observer (Python's callback, Ctrl-C there) is not
+  // finished: nothing final is written, so that --resume continues from its
+  // last checkpoint (or from the start) instead of taking it for complete.
+  if (!req.output.empty() && out.status != RunStatus::Stopped) {
     result.state_path = req.output / (std::string("state") + kStateExtension);
     save_state(result.state_path, sim);
     result.summary["state"] = result.state_path.string();

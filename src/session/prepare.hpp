@@ -14,6 +14,7 @@
 #include "config/config.hpp"
 #include "io/json.hpp"
 #include "protocols/preparation.hpp"
+#include "session/arguments.hpp"
 
 namespace packwave::session {
 
@@ -68,7 +69,9 @@ struct PrepareResult {
   double wall_seconds = 0.0;
   /// summary.json (report/reports.hpp), with "state" when it was written.
   Json summary;
-  std::filesystem::path state_path;  ///< empty when nothing was written
+  /// Empty when nothing was written: no output, or a run stopped by the
+  /// observer (its checkpoints stay, and a resume continues from the last).
+  std::filesystem::path state_path;
 };
 
 /// Run the preparation. InputError (nothing written) for a bad request: --from
@@ -76,6 +79,7 @@ struct PrepareResult {
 /// another procedure. The outcome (equilibrium or not, numerical trouble) is in
 /// the result, never thrown.
 [[nodiscard]] PrepareResult prepare(const Config& config, const PrepareRequest& request,
-                                    const PrepareObserver& observer = {});
+                                    const PrepareObserver& observer = {},
+                                    ArgumentStyle style = ArgumentStyle::Python);
 
 }  // namespace packwave::session

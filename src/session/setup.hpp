@@ -1,5 +1,6 @@
 // Assembling simulations from a configuration: the bridge between the typed
-// configuration and the engine, used by the command line and the tests.
+// configuration and the engine (its units to the engine's), used by the use
+// cases of this module, the study's plan, the benchmarks and the tests.
 #pragma once
 
 #include <filesystem>

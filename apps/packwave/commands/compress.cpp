@@ -81,6 +81,7 @@ struct CompressCommand : Command {
     request.moduli = !no_moduli;
     request.output = output;
     request.resume = resume;
+    request.state = file;
     session::check_compress_request(request, session::ArgumentStyle::Cli);
     Simulation sim = read_packing(file, cfg, static_cast<int>(cfg.run.threads));
     Progress progress(common.json);

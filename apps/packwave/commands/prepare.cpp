@@ -81,7 +81,7 @@ struct PrepareCommand : Command {
                       p.minimising ? std::string() : fmt::format("  {:.3g} steps/s", p.steps_per_second)));
       return true;
     };
-    const session::PrepareResult r = session::prepare(cfg, request, observer);
+    const session::PrepareResult r = session::prepare(cfg, request, observer, session::ArgumentStyle::Cli);
     progress.finish();
     if (r.already_complete) {
       if (!common.json) fmt::print("{}: already complete (summary.json present)\n", output);

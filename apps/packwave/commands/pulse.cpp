@@ -132,6 +132,7 @@ struct PulseCommand : Command {
   /// The figures of DIR/pulse.json by the embedded scripts/pulse_figures.py;
   /// the script's exit code (127: no /usr/bin/python3).
   static int make_figures(const fs::path& dir) {
+    const DirectoryLock lock(dir);  // as the use case held it for its files
     write_file_atomically(dir / "pulse_figures.py", embedded_pulse_script());
     const std::string python = "/usr/bin/python3";
     if (!fs::exists(python)) return 127;
@@ -162,8 +163,9 @@ struct PulseCommand : Command {
       if (r.ok() && !no_figures) (void)make_figures(dir);
       if (!common.json)
         fmt::print("{} {}: {} m/s by cross-correlation, {} from the stiffness matrix\n",
-                   r.json.value("state", std::string()), r.json.value("wave", std::string()),
-                   r.json["velocity_xcorr"].dump(), r.json["velocity_stiffness"].dump());
+                   fs::path(r.json.value("state", std::string())).filename().string(),
+                   r.json.value("wave", std::string()), r.json["velocity_xcorr"].dump(),
+                   r.json["velocity_stiffness"].dump());
     };
     const session::PathPulses r =
         session::pulse_path_table(file, cfg, request, observer, session::ArgumentStyle::Cli);
