@@ -19,11 +19,6 @@ namespace {
 
 using Field = SchemaField<Config>;
 
-template <class T>
-struct is_vector : std::false_type {};
-template <class T>
-struct is_vector<std::vector<T>> : std::true_type {};
-
 /// The schema's type of a declared member.
 template <class T>
 constexpr ValueType value_type() {

@@ -2,12 +2,44 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
+#include <sstream>
 
+#include "core/parse.hpp"
 #include "io/packing_file.hpp"
 #include "report/reports.hpp"
 #include "session/resources.hpp"
 
 namespace packwave::session {
+
+std::string parse_axis_control(const std::string& spec, CellDrive& drive) {
+  std::stringstream ss(spec);
+  std::string item;
+  int axis = 0;
+  while (std::getline(ss, item, ',')) {
+    if (axis > 2) return "expects three entries kind:value for x,y,z, got more";
+    const auto colon = item.find(':');
+    const std::string kind = item.substr(0, colon);
+    const std::optional<AxisControl> mode = parse_enum<AxisControl>(kind);
+    if (colon == std::string::npos || !mode)
+      return "expects entries stress:PASCALS or strain:RATE_PER_S for x,y,z, got '" + item.substr(0, 40) +
+             "'";
+    const std::string value = item.substr(colon + 1);
+    const auto parsed = parse_real(value);
+    if (!parsed || !std::isfinite(*parsed)) return "expects a number after '" + kind + ":'";
+    const double v = *parsed;
+    if (*mode == AxisControl::Stress) {
+      drive.mode[axis] = AxisControl::Stress;
+      drive.target_stress[axis] = v;
+    } else {
+      drive.mode[axis] = AxisControl::Strain;
+      drive.prescribed_rate(axis, axis) = v;
+    }
+    ++axis;
+  }
+  if (axis != 3) return "expects three entries kind:value, for x, y and z";
+  return {};
+}
 
 void check_run_request(const RunRequest& req) {
   if (req.output.empty()) return;

@@ -41,6 +41,11 @@ struct RunResult {
   Json json;  ///< `packwave run --json` (report/reports.hpp), with "output" when written
 };
 
+/// "stress:VALUE,strain:RATE,..." for x, y, z (Pa, 1/s) onto `drive` (`packwave
+/// run --axis-control`): the error text ("expects ..."), or empty when the
+/// whole specification is valid.
+[[nodiscard]] std::string parse_axis_control(const std::string& spec, CellDrive& drive);
+
 /// Checks the request before anything runs (InputError: an output whose
 /// directory is missing or whose extension no format has).
 void check_run_request(const RunRequest& request);

@@ -25,7 +25,6 @@ struct PrepareCommand : Command {
   std::string aspect;
   std::string from;
   bool resume = false;
-  double msd_target_ = 0.0;
 
   void add_to(CLI::App& app, Common& common) override {
     sub_ = app.add_subcommand("prepare",
@@ -87,12 +86,11 @@ struct PrepareCommand : Command {
       if (!common.json) fmt::print("{}: already complete (summary.json present)\n", output);
       return 0;
     }
-    msd_target_ = cfg.mixing.msd_target;
     if (common.json)
       print_json(r.summary);
     else
       print_text(r, cfg);
-    return exit_code(r.outcome, tol);
+    return exit_code(r.outcome, cfg);
   }
 
   void print_text(const session::PrepareResult& r, const Config& cfg) const {
@@ -126,7 +124,8 @@ struct PrepareCommand : Command {
                (r.state_path.parent_path() / "summary.json").string());
   }
 
-  [[nodiscard]] int exit_code(const PreparationOutcome& out, const EquilibriumTolerances& tol) const {
+  [[nodiscard]] static int exit_code(const PreparationOutcome& out, const Config& cfg) {
+    const EquilibriumTolerances& tol = cfg.equilibrium;
     if (out.status == RunStatus::NumericalTrouble) {
       std::fprintf(stderr, "packwave: numerical trouble in %s: %s\n", out.failed_stage.c_str(),
                    out.message.c_str());
@@ -141,7 +140,8 @@ struct PrepareCommand : Command {
       std::fprintf(
           stderr,
           "packwave: note: the mixing ended %s at a mean square displacement of %.3g a^2 (target %.3g)\n",
-          out.mixing->plateau ? "on a plateau" : "at mixing.max_steps", out.mixing->msd, msd_target_);
+          out.mixing->plateau ? "on a plateau" : "at mixing.max_steps", out.mixing->msd,
+          cfg.mixing.msd_target);
     return 0;
   }
 };

@@ -19,37 +19,6 @@ namespace packwave::cli {
 
 namespace {
 
-/// "stress:VALUE,strain:RATE,..." for x, y, z onto `drive`; the error text, or
-/// empty when the whole specification is valid.
-std::string apply_axis_control(const std::string& spec, CellDrive& drive) {
-  std::stringstream ss(spec);
-  std::string item;
-  int axis = 0;
-  while (std::getline(ss, item, ',')) {
-    if (axis > 2) return "expects three entries kind:value for x,y,z, got more";
-    const auto colon = item.find(':');
-    const std::string kind = item.substr(0, colon);
-    const std::optional<AxisControl> mode = parse_enum<AxisControl>(kind);
-    if (colon == std::string::npos || !mode)
-      return "expects entries stress:PASCALS or strain:RATE_PER_S for x,y,z, got '" + item.substr(0, 40) +
-             "'";
-    const std::string value = item.substr(colon + 1);
-    const auto parsed = parse_real(value);
-    if (!parsed || !std::isfinite(*parsed)) return "expects a number after '" + kind + ":'";
-    const double v = *parsed;
-    if (*mode == AxisControl::Stress) {
-      drive.mode[axis] = AxisControl::Stress;
-      drive.target_stress[axis] = v;
-    } else {
-      drive.mode[axis] = AxisControl::Strain;
-      drive.prescribed_rate(axis, axis) = v;
-    }
-    ++axis;
-  }
-  if (axis != 3) return "expects three entries kind:value, for x, y and z";
-  return {};
-}
-
 struct RunCommand : Command {
   std::string file;
   long steps = 0;
@@ -77,7 +46,7 @@ struct RunCommand : Command {
                   ->check(CLI::Validator(
                       [](std::string& text) {
                         CellDrive d;
-                        return apply_axis_control(text, d);
+                        return session::parse_axis_control(text, d);
                       },
                       "SPEC", ""));
     p->excludes(s)->excludes(a);
@@ -101,7 +70,7 @@ struct RunCommand : Command {
     CellDrive drive = sim.control().drive;
     if (pressure) drive = CellDrive::isotropic_pressure(*pressure);
     if (strain_rate) drive = CellDrive::isotropic_strain_rate(*strain_rate);
-    if (!axis_control.empty()) (void)apply_axis_control(axis_control, drive);
+    if (!axis_control.empty()) (void)session::parse_axis_control(axis_control, drive);
     request.drive = drive;
     Progress progress(common.json);
     const session::RunResult r = session::run(sim, cfg, request, [&](const session::RunProgress& p) {

@@ -1,0 +1,41 @@
+// validate_packing() (io/state_file.hpp): the checks on a packing read from
+// any file (io/state_validation.hpp), apart from the format that read it.
+#include <fmt/format.h>
+
+#include <algorithm>
+
+#include "core/errors.hpp"
+#include "dynamics/contact_view.hpp"
+#include "io/state_file.hpp"
+
+namespace packwave {
+
+void validate_packing(const Simulation& sim, const std::string& source, const StateValidation& validation) {
+  const Grains& g = sim.grains();
+  for (Index k = 0; k < g.size(); ++k) {
+    if (!(g.radius[k] > 0.0) || !(g.mass[k] > 0.0) || !(g.inertia[k] > 0.0))
+      throw InputError(
+          fmt::format("{}: grain {} has a non-positive radius, mass or inertia "
+                      "(radius {} m, mass {} kg)",
+                      source, k, g.radius[k], g.mass[k]));
+  }
+  const Material& m = sim.material();
+  if (!(m.young_modulus > 0.0) || !(m.poisson_ratio > -1.0 && m.poisson_ratio < 0.5) || !(m.density > 0.0) ||
+      !(m.diameter > 0.0))
+    throw InputError(source + ": material parameters out of range");
+  // Overlaps: search all pairs within contact with a fresh list (the stored one
+  // might not cover every pair if the file was edited).
+  std::vector<Vec3> s(g.reduced.begin(), g.reduced.end());
+  NeighborList list;
+  list.build(sim.cell(), s, g.radius, 0.0);
+  for (const ContactView& c : touching_contacts(sim.cell(), s, g.radius, sim.law(), list.pairs(), nullptr)) {
+    const double rmin = std::min(g.radius[c.i], g.radius[c.j]);
+    if (c.overlap > validation.max_overlap * rmin)
+      throw InputError(fmt::format(
+          "{}: grains {} and {} overlap by {:.3g} of the smaller radius (at most {} allowed): the "
+          "packing is not a sane granular state",
+          source, c.i, c.j, c.overlap / rmin, validation.max_overlap));
+  }
+}
+
+}  // namespace packwave
