@@ -19,7 +19,7 @@ packwave_module(geometry SOURCES geometry/periodic_cell.cpp geometry/neighbor_li
 packwave_module(contact SOURCES contact/hertz_mindlin.cpp DEPS packwave::core)
 packwave_module(dynamics SOURCES dynamics/grains.cpp dynamics/cell_control.cpp dynamics/contact_table.cpp
                 dynamics/contact_view.cpp dynamics/force_pass.cpp dynamics/force_partition.cpp
-                dynamics/simulation.cpp dynamics/time_step.cpp
+                dynamics/simulation.cpp dynamics/time_step.cpp dynamics/walls.cpp
                 dynamics/reference_forces.cpp dynamics/equilibrium.cpp dynamics/replicate.cpp
                 DEPS packwave::geometry packwave::contact fmt::fmt OpenMP::OpenMP_CXX)
 packwave_module(analysis SOURCES analysis/packing_stats.cpp DEPS packwave::dynamics)

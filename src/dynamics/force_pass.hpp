@@ -104,10 +104,20 @@ struct ForcePassInput {
   /// C's mixing). Simulation::evaluate_forces sets it (docs/performance.md, "The
   /// elastic law").
   bool at_rest = false;
+  /// Gravity and the walls (dynamics/walls.hpp), added to the grains of each
+  /// block of kGrainBlock grains once its pairs are done (every pair
+  /// contribution to a block's grains is in by then: its pairs' first grains
+  /// are in it or before it), before the closing kick, with the block's index
+  /// (for sums in block order), the pass's positions and the contact counts;
+  /// empty: none.
+  std::function<void(Index b0, Index b1, Index block, const Vec3* x, std::uint16_t* counts)> body_forces;
 };
 
 class ForcePass {
  public:
+  // Grains per block of the stress sum; fixed so that the sum does not depend
+  // on the number of threads (thread ranges are whole blocks).
+  static constexpr Index kGrainBlock = 256;
   /// Thread ranges and cross pairs (see the header); after each
   /// rebuild of the list and when the thread count changes. `touching` (the
   /// contact table's flags, parallel to `pairs`; empty: unknown) weighs the
@@ -145,9 +155,6 @@ class ForcePass {
   [[nodiscard]] std::size_t memory_bytes() const;
 
  private:
-  // Grains per block of the stress sum; fixed so that the sum does not depend
-  // on the number of threads (thread ranges are whole blocks).
-  static constexpr Index kGrainBlock = 256;
   struct Context;
   /// The copies the other ranges read while range t runs (the ghosts of its
   /// grains of cross pairs, cross_history_ of its cross pairs).

@@ -51,6 +51,8 @@ Simulation Simulation::restore(const Material& material, const HertzMindlinParam
   // The positions and images of the pass that produced the saved forces, for
   // pair_contact() before the next pass.
   sim.pass_.refresh_geometry(sim.cell_.matrix(), sim.grains_.reduced);
+  sim.walls_ = std::move(saved.walls);
+  sim.walls_.resize(sim.grains_.size());
   sim.velocity_gradient_ = saved.velocity_gradient;
   sim.stress_ = saved.stress;
   sim.step_ = saved.step;
@@ -99,11 +101,47 @@ void Simulation::set_threads(int threads) {
 
 void Simulation::set_friction(double mu, bool reset_tangential) {
   law_.friction = mu;
-  if (reset_tangential)
+  if (reset_tangential) {
     for (auto& h : table_.history) h.tangential_force.setZero();
+    walls_.reset_tangential();
+  }
 }
 
-ForcePassInput Simulation::pass_input(bool kick) const {
+void Simulation::set_walls(WallSet walls) {
+  walls_ = std::move(walls);
+  walls_.resize(grains_.size());
+}
+
+void Simulation::add_grains(const Grains& more) {
+  auto append = [](auto& to, const auto& from) { to.insert(to.end(), from.begin(), from.end()); };
+  append(grains_.radius, more.radius);
+  append(grains_.mass, more.mass);
+  append(grains_.inertia, more.inertia);
+  append(grains_.reduced, more.reduced);
+  append(grains_.velocity, more.velocity);
+  append(grains_.omega, more.omega);
+  append(grains_.force, more.force);
+  append(grains_.torque, more.torque);
+  walls_.resize(grains_.size());
+  if (!grain_damping_.empty()) grain_damping_.resize(grains_.radius.size(), 0.0);
+  min_radius_ =
+      grains_.radius.empty() ? 0.0 : *std::min_element(grains_.radius.begin(), grains_.radius.end());
+  total_mass_ = grains_.total_mass();
+  rebuild_neighbors();
+}
+
+void Simulation::collect_wall_forces() {
+  const size_t nw = walls_.walls.size();
+  if (nw == 0) return;
+  const size_t blocks = wall_block_force_.size() / nw;
+  for (size_t w = 0; w < nw; ++w) {
+    Vec3 sum = Vec3::Zero();
+    for (size_t b = 0; b < blocks; ++b) sum += wall_block_force_[b * nw + w];
+    walls_.walls[w].force = sum;
+  }
+}
+
+ForcePassInput Simulation::pass_input(bool kick) {
   ForcePassInput in;
   in.pairs = list_.pairs();
   in.cell = cell_.matrix();
@@ -117,6 +155,20 @@ ForcePassInput Simulation::pass_input(bool kick) const {
   in.grain_kick_factor = grain_kick_factor_.empty() ? nullptr : grain_kick_factor_.data();
   in.inverse_mass = inverse_mass_.data();
   in.inverse_inertia = inverse_inertia_.data();
+  if (walls_.active()) {
+    const size_t nw = walls_.walls.size();
+    wall_laws_.resize(nw);
+    for (size_t w = 0; w < nw; ++w)
+      wall_laws_[w] = wall_law(material_, walls_.walls[w].material, law_.lever_arm);
+    const Index n = grains_.size();
+    const Index blocks = (n + ForcePass::kGrainBlock - 1) / ForcePass::kGrainBlock;
+    wall_block_force_.assign(static_cast<size_t>(blocks) * nw, Vec3::Zero());
+    BodyForceInput body{&walls_, wall_laws_.data(), integration_.time_step, walls_.gravity_at(time_)};
+    in.body_forces = [this, body, nw](Index b0, Index b1, Index block, const Vec3* x, std::uint16_t* counts) {
+      add_body_forces(body, b0, b1, x, grains_, walls_.contacts, counts,
+                      wall_block_force_.data() + static_cast<size_t>(block) * nw);
+    };
+  }
   return in;
 }
 
@@ -124,6 +176,7 @@ void Simulation::force_pass(bool kick, bool at_rest) {
   ForcePassInput in = pass_input(kick);
   in.at_rest = at_rest;
   stress_ = pass_.run(in, grains_, table_);
+  collect_wall_forces();
 }
 
 void Simulation::compute_forces() { force_pass(false); }
@@ -206,6 +259,7 @@ RunReport Simulation::run(long steps, const RunObserver* observer) {
     if (!velocity_gradient_.isZero(0.0)) {
       cell_.set_matrix(cell_.matrix() + dt * velocity_gradient_ * cell_.matrix());
     }
+    if (!walls_.walls.empty()) walls_.advance(time_, dt);
     if (imposed) {
       const Vec3 v = imposed_.velocity(time_, dt);
       for (const Index k : imposed_.grains) {
@@ -278,6 +332,7 @@ RunReport Simulation::run(long steps, const RunObserver* observer) {
       bad = f.nonfinite;
       rebuild = f.moved;
       forces_done = f.forces;
+      if (forces_done) collect_wall_forces();
     }
     if (!forces_done) {
       // 5. neighbours
@@ -328,7 +383,7 @@ std::size_t Simulation::memory_bytes() const {
   std::size_t total = bytes(g.radius) + bytes(g.mass) + bytes(g.inertia) + bytes(g.reduced) +
                       bytes(g.velocity) + bytes(g.omega) + bytes(g.force) + bytes(g.torque);
   return total + list_.memory_bytes() + table_.memory_bytes() + pass_.memory_bytes() + bytes(inverse_mass_) +
-         bytes(inverse_inertia_);
+         bytes(inverse_inertia_) + walls_.memory_bytes() + bytes(wall_block_force_);
 }
 
 double Simulation::solid_fraction() const { return grains_.solid_volume() / cell_.volume(); }

@@ -32,6 +32,7 @@
 #include "dynamics/contact_table.hpp"
 #include "dynamics/force_pass.hpp"
 #include "dynamics/grains.hpp"
+#include "dynamics/walls.hpp"
 #include "geometry/neighbor_list.hpp"
 #include "geometry/periodic_cell.hpp"
 
@@ -157,6 +158,16 @@ class Simulation {
   Grains& mutable_grains() { return grains_; }
   /// Forget all contact history and rebuild the neighbour list now.
   void reset_contacts();
+  /// Gravity and rigid walls (dynamics/walls.hpp); their contacts get one
+  /// entry per grain. A simulation with walls keeps its cell fixed (the
+  /// periodic directions are those the walls leave open).
+  void set_walls(WallSet walls);
+  /// The walls to change between runs (drive, target, friction, the imposed
+  /// offset); their number and shapes stay.
+  WallSet& mutable_walls() { return walls_; }
+  /// Append grains (deposition: protocols/laboratory.hpp); they touch nothing
+  /// yet; the list is rebuilt before the next pass.
+  void add_grains(const Grains& more);
 
   // --- read access ------------------------------------------------------------
   [[nodiscard]] const Material& material() const { return material_; }
@@ -173,6 +184,7 @@ class Simulation {
   /// as the force pass used, as long as neither the grains nor the cell have
   /// changed since.
   [[nodiscard]] PairContact pair_contact(Index p) const;
+  [[nodiscard]] const WallSet& walls() const { return walls_; }
   [[nodiscard]] const Mat3& velocity_gradient() const { return velocity_gradient_; }
   [[nodiscard]] long step() const { return step_; }
   [[nodiscard]] double time() const { return time_; }
@@ -204,6 +216,7 @@ class Simulation {
     double time;
     NeighborList::Snapshot list;
     ContactTable contacts;  ///< history, normal_force, touching (derived arrays recomputed)
+    WallSet walls;          ///< gravity, walls and their contacts (empty: none)
   };
   /// Rebuild a simulation exactly as it was saved (no force evaluation).
   static Simulation restore(const Material& material, const HertzMindlinParams& law, const PeriodicCell& cell,
@@ -217,7 +230,9 @@ class Simulation {
   void rebuild_neighbors();
   /// The pass with `kick`; `at_rest`: ForcePassInput::at_rest (evaluate_forces).
   void force_pass(bool kick, bool at_rest = false);
-  [[nodiscard]] ForcePassInput pass_input(bool kick) const;
+  [[nodiscard]] ForcePassInput pass_input(bool kick);
+  /// The walls' forces of the last pass, summed over the blocks in block order.
+  void collect_wall_forces();
 
   Material material_;
   HertzMindlinParams law_;
@@ -244,6 +259,9 @@ class Simulation {
   double kick_factor_free_ = 1.0;
   double min_radius_ = 0.0;
   double total_mass_ = 0.0;
+  WallSet walls_;
+  std::vector<HertzMindlinParams> wall_laws_;  // one per wall, at each pass
+  std::vector<Vec3> wall_block_force_;         // per grain block and wall, the last pass
 };
 
 }  // namespace packwave

@@ -4,7 +4,7 @@
 //
 // Layout (little-endian, as written by x86-64 and arm64):
 //   "PKWSTATE"            8 bytes magic
-//   u32 version           4 (versions 1 to 3 are still read)
+//   u32 version           5 (versions 1 to 4 are still read)
 //   u64 payload size
 //   payload
 //   u64 checksum          FNV-1a 64 of the payload
@@ -26,6 +26,12 @@
 //     torque); the Verlet list (pairs, reference positions, cell at build,
 //     skin, largest radius, builds); per pair the contact history, the normal
 //     force and the touching flag (dynamics/contact_table.hpp).
+//   version 5 adds, last: gravity (3 f64), its start and ramp times; u64 the
+//     number of walls, then per wall its name, shape and drive (texts), its
+//     16 numbers (facing, position, base, axis x and y, radius, velocity,
+//     area, target stress, mass, damping rate, largest speed, E_w, nu_w,
+//     mu_w, zeta_w), its force (3 f64), and per grain its contact with the
+//     wall: F_T (3 f64), K_T, F_N, touching (u8) (dynamics/walls.hpp).
 // Versions 1-3 hold the parameters by position instead of the keyed section
 // (version 3 added the cell's deviatoric damping ratio, equal to its damping
 // ratio before; version 1 kept each pair's force and torques instead of its

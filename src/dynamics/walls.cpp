@@ -1,0 +1,158 @@
+#include "dynamics/walls.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace packwave {
+
+HertzMindlinParams wall_law(const Material& grains, const WallMaterial& wall, LeverArm lever) {
+  // MODEL.md s.10: 1/E* = (1 - nu_g^2)/E_g + (1 - nu_w^2)/E_w and
+  // 1/G* = (2 - nu_g)/G_g + (2 - nu_w)/G_w with G = E / (2 (1 + nu)).
+  const double ng = grains.poisson_ratio, nw = wall.poisson_ratio;
+  const double e_star = 1.0 / ((1.0 - ng * ng) / grains.young_modulus + (1.0 - nw * nw) / wall.young_modulus);
+  const double gg = grains.young_modulus / (2.0 * (1.0 + ng));
+  const double gw = wall.young_modulus / (2.0 * (1.0 + nw));
+  const double g_star = 1.0 / ((2.0 - ng) / gg + (2.0 - nw) / gw);
+  // The pair law's K_T / K_N = 2 (1 - nu) / (2 - nu) = r is inverted by the
+  // same form: nu = 2 (1 - r) / (2 - r).
+  const double r = 4.0 * g_star / e_star;
+  HertzMindlinParams law;
+  law.plane_strain_modulus = 2.0 * e_star;
+  law.poisson_ratio = 2.0 * (1.0 - r) / (2.0 - r);
+  law.friction = wall.friction;
+  law.damping_ratio = wall.damping_ratio;
+  law.lever_arm = lever;
+  return law;
+}
+
+double cylinder_reduced_radius(double r, double rc) {
+  const double ra = 1.0 / (1.0 / r - 1.0 / rc);
+  return std::sqrt(ra * r);
+}
+
+Vec3 WallSet::gravity_at(double t) const {
+  if (gravity_ramp <= 0.0) return t >= gravity_start ? gravity : Vec3::Zero();
+  const double f = std::clamp((t - gravity_start) / gravity_ramp, 0.0, 1.0);
+  return f * gravity;
+}
+
+void WallSet::resize(Index grains) {
+  contacts.resize(walls.size());
+  for (WallContacts& c : contacts) {
+    c.history.resize(static_cast<size_t>(grains));
+    c.normal_force.resize(static_cast<size_t>(grains), 0.0);
+    c.touching.resize(static_cast<size_t>(grains), 0);
+  }
+}
+
+void WallSet::advance(double t, double dt) {
+  for (Wall& w : walls) {
+    switch (w.drive) {
+      case WallDrive::Fixed:
+        w.velocity = 0.0;
+        break;
+      case WallDrive::Imposed: {
+        // The position follows the imposed offset exactly; the velocity is that of the step.
+        const double next = w.base + (imposed_offset ? imposed_offset(t + dt) : 0.0);
+        w.velocity = (next - w.position) / dt;
+        w.position = next;
+        break;
+      }
+      case WallDrive::Stress: {
+        // M dv/dt = F_z + f sigma A - M gamma v (header), semi-implicit Euler.
+        const double load = w.facing * w.target_stress * w.area;
+        double v = w.velocity + dt * ((w.force.z() + load) / w.mass - w.damping_rate * w.velocity);
+        if (w.max_speed > 0.0) v = std::clamp(v, -w.max_speed, w.max_speed);
+        w.velocity = v;
+        w.position += dt * v;
+        break;
+      }
+    }
+  }
+}
+
+void WallSet::reset_tangential() {
+  for (WallContacts& c : contacts)
+    for (ContactHistory& h : c.history) h.tangential_force.setZero();
+}
+
+std::size_t WallSet::memory_bytes() const {
+  std::size_t total = walls.capacity() * sizeof(Wall);
+  for (const WallContacts& c : contacts)
+    total += c.history.capacity() * sizeof(ContactHistory) + c.normal_force.capacity() * sizeof(double) +
+             c.touching.capacity();
+  return total;
+}
+
+int WallSet::find(const std::string& name) const {
+  for (size_t w = 0; w < walls.size(); ++w)
+    if (walls[w].name == name) return static_cast<int>(w);
+  return -1;
+}
+
+void add_body_forces(const BodyForceInput& in, Index b0, Index b1, const Vec3* x, Grains& g,
+                     std::vector<WallContacts>& contacts, std::uint16_t* counts, Vec3* wall_force) {
+  const std::vector<Wall>& walls = in.set->walls;
+  const bool gravity = in.gravity != Vec3::Zero();
+  if (gravity)
+    for (Index k = b0; k < b1; ++k) g.force[k] += g.mass[k] * in.gravity;
+  for (size_t w = 0; w < walls.size(); ++w) {
+    const Wall& wall = walls[w];
+    WallContacts& c = contacts[w];
+    const HertzMindlinParams& law = in.laws[w];
+    const Vec3 wall_velocity(0.0, 0.0, wall.velocity);
+    Vec3 reaction = Vec3::Zero();
+    for (Index k = b0; k < b1; ++k) {
+      const double r = g.radius[k];
+      // The branch from the grain's centre to the wall, along the wall's normal.
+      Vec3 branch;
+      double r_star;
+      if (wall.shape == WallShape::Plane) {
+        const double gap = wall.facing * (x[k].z() - wall.position);
+        if (!(gap < r)) {
+          c.touching[k] = 0;
+          c.history[k] = {};
+          c.normal_force[k] = 0.0;
+          continue;
+        }
+        // A centre past the wall (a blow-up) keeps the wall's normal.
+        branch = Vec3(0.0, 0.0, -wall.facing * std::max(gap, 1e-6 * r));
+        r_star = r;
+      } else {
+        const Vec3 radial(x[k].x() - wall.center_x, x[k].y() - wall.center_y, 0.0);
+        const double rho = radial.norm();
+        const double gap = wall.radius - rho;
+        if (!(gap < r) || rho == 0.0) {
+          c.touching[k] = 0;
+          c.history[k] = {};
+          c.normal_force[k] = 0.0;
+          continue;
+        }
+        branch = (std::max(gap, 1e-6 * r) / rho) * radial;
+        r_star = cylinder_reduced_radius(r, wall.radius);
+      }
+      const LawInput<double> li{lanes_of(branch),
+                                lanes_of(Vec3(wall_velocity - g.velocity[k])),
+                                lanes_of(g.omega[k]),
+                                Vec3T<double>{0.0, 0.0, 0.0},
+                                r,
+                                0.0,
+                                r_star,
+                                g.mass[k],
+                                lanes_of(c.history[k].tangential_force),
+                                c.history[k].tangential_stiffness};
+      const LawOutput<double> out = hertz_mindlin_touching(law, li, in.dt);
+      const Vec3 f = vec_of(out.force_on_i);
+      g.force[k] += f;
+      g.torque[k] += vec_of(out.torque_i);
+      reaction -= f;
+      c.history[k] = {vec_of(out.tangential_force), out.tangential_stiffness};
+      c.normal_force[k] = out.normal_total;
+      c.touching[k] = 1;
+      ++counts[k];
+    }
+    wall_force[w] = reaction;
+  }
+}
+
+}  // namespace packwave

@@ -1,0 +1,154 @@
+// Rigid walls and gravity: the container of the laboratory's sample
+// (../shared/MODEL.md, section 10; docs/laboratory.md).
+//
+// A wall is a body of infinite mass: a horizontal plane (the floor, a piston)
+// or a vertical cylinder (the side of the container), seen by each grain
+// through the contact law of grain pairs (contact/hertz_mindlin.hpp) with
+//   R* = R            for a plane,
+//   R* = sqrt(R_a R_b), 1/R_a = 1/R - 1/R_c, R_b = R, inside a cylinder of
+//                     radius R_c (concave across, flat along its axis: the
+//                     equivalent radius of an elliptical contact, an
+//                     approximation for R_c >> R; a *choice*, MODEL.md s.10),
+//   m* = m,
+// and the moduli of two materials, 1/E* = (1 - nu_g^2)/E_g + (1 - nu_w^2)/E_w,
+// 1/G* = (2 - nu_g)/G_g + (2 - nu_w)/G_w: F_N^e = (4/3) E* sqrt(R*) h^(3/2),
+// K_N = 2 E* c, K_T = 8 G* c, c = sqrt(R* h), which the pair law computes when
+// its E~ is 2 E* and its K_T / K_N, 2 (1 - nu) / (2 - nu), is 4 G* / E*
+// (wall_law()). Each grain keeps its own tangential history with each wall.
+//
+// Walls move along z only: fixed, imposed (an offset against time common to
+// the container's walls, a tap), or driven by a stress (a piston of mass M
+// under a load sigma A toward the grains, with a viscous damping rate gamma:
+// M dv/dt = F_z + f sigma A - M gamma v, f the side the grains are on),
+// advanced by semi-implicit Euler before each drift (Simulation::run).
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "contact/hertz_mindlin.hpp"
+#include "core/material.hpp"
+#include "core/names.hpp"
+#include "core/parameter.hpp"
+#include "dynamics/grains.hpp"
+
+namespace packwave {
+
+enum class WallShape { Plane, Cylinder };
+template <>
+struct EnumNames<WallShape> {
+  static constexpr std::string_view what = "wall shape";
+  static constexpr std::array table{std::pair{WallShape::Plane, "plane"},
+                                    std::pair{WallShape::Cylinder, "cylinder"}};
+};
+
+enum class WallDrive { Fixed, Imposed, Stress };
+template <>
+struct EnumNames<WallDrive> {
+  static constexpr std::string_view what = "wall drive";
+  static constexpr std::array table{std::pair{WallDrive::Fixed, "fixed"},
+                                    std::pair{WallDrive::Imposed, "imposed"},
+                                    std::pair{WallDrive::Stress, "stress"}};
+};
+
+/// A wall's material and its contact with the grains. The defaults are the
+/// container of the experiments, duralumin (aluminium alloy 2024-T3: E = 73.1
+/// GPa, nu = 0.33, ASM Aerospace Specification Metals' data sheet; a *choice*,
+/// docs/model_choices.md), with the grains' friction and damping.
+struct WallMaterial {
+  double young_modulus = 73.1e9;  ///< E_w [Pa]
+  double poisson_ratio = 0.33;    ///< nu_w [-]
+  double friction = 0.3;          ///< mu_w, grain-wall Coulomb coefficient [-]
+  double damping_ratio = 0.98;    ///< zeta_w, fraction of critical damping of a grain-wall contact [-]
+
+  template <class Self, class Visit>
+  static void parameters(Self& m, Visit&& visit) {
+    visit(m.young_modulus,
+          ParameterSpec{"wall_young_modulus", "Pa",
+                        "Young modulus E_w of the walls (duralumin 2024-T3: 73.1 GPa)", 0.0, kNoBound, true});
+    visit(m.poisson_ratio,
+          ParameterSpec{"wall_poisson_ratio", "-", "Poisson ratio nu_w of the walls (duralumin: 0.33)", -1.0,
+                        0.5, true, true});
+    visit(m.friction,
+          ParameterSpec{"wall_friction", "-", "grain-wall friction coefficient mu_w", 0.0, kNoBound, false});
+    visit(m.damping_ratio,
+          ParameterSpec{"wall_damping_ratio", "-", "grain-wall normal damping, fraction zeta_w of critical",
+                        0.0, kNoBound, false});
+  }
+};
+
+/// The pair law of a grain of `grains` against a wall of `wall` (header):
+/// E~ = 2 E*, nu such that 2 (1 - nu) / (2 - nu) = 4 G* / E*, mu_w, zeta_w.
+[[nodiscard]] HertzMindlinParams wall_law(const Material& grains, const WallMaterial& wall, LeverArm lever);
+
+/// R* of a grain of radius r inside a cylinder of radius rc (header).
+[[nodiscard]] double cylinder_reduced_radius(double r, double rc);
+
+struct Wall {
+  std::string name;  ///< "floor", "piston", "side" (reports)
+  WallShape shape = WallShape::Plane;
+  WallDrive drive = WallDrive::Fixed;
+  double facing = 1.0;    ///< plane: +1 grains above it (a floor), -1 grains below it (a top piston)
+  double position = 0.0;  ///< plane: its height z; cylinder: its offset along z [m]
+  double base = 0.0;      ///< position at zero imposed offset [m]
+  double center_x = 0.0;  ///< cylinder axis [m]
+  double center_y = 0.0;
+  double radius = 0.0;         ///< cylinder radius R_c [m] (it is unbounded along z)
+  double velocity = 0.0;       ///< along z [m/s]
+  double area = 0.0;           ///< a plane's loaded area (the container's cross-section) [m^2]
+  double target_stress = 0.0;  ///< stress drive: the load per area, toward the grains [Pa]
+  double mass = 0.0;           ///< stress drive: M [kg]
+  double damping_rate = 0.0;   ///< stress drive: gamma [1/s]
+  double max_speed = 0.0;      ///< stress drive: |v| bound [m/s], 0: none
+  WallMaterial material;
+  Vec3 force = Vec3::Zero();  ///< force of the grains on the wall at the last pass [N]
+};
+
+/// What each grain keeps of its contact with one wall.
+struct WallContacts {
+  std::vector<ContactHistory> history;  ///< per grain
+  std::vector<double> normal_force;     ///< F_N at the last pass [N]
+  std::vector<std::uint8_t> touching;   ///< 1 when touching at the last pass
+};
+
+struct WallSet {
+  std::vector<Wall> walls;
+  std::vector<WallContacts> contacts;  ///< one per wall, one entry per grain
+  Vec3 gravity = Vec3::Zero();         ///< g [m/s^2] (full value)
+  double gravity_start = 0.0;          ///< time at which g starts growing [s]
+  double gravity_ramp = 0.0;           ///< duration of its linear growth from zero [s]; 0: at once
+  /// The offset along z of the imposed walls against time [m] (a tap;
+  /// protocols/laboratory.hpp); not saved: whoever imposes it sets it again.
+  std::function<double(double t)> imposed_offset;
+
+  [[nodiscard]] bool active() const { return !walls.empty() || gravity != Vec3::Zero(); }
+  [[nodiscard]] Vec3 gravity_at(double t) const;
+  /// One entry per grain in every wall's contacts (new grains touch nothing).
+  void resize(Index grains);
+  /// The walls' positions and velocities over [t, t + dt] (header).
+  void advance(double t, double dt);
+  /// Forget every grain-wall history (friction switched on, as for pairs).
+  void reset_tangential();
+  [[nodiscard]] std::size_t memory_bytes() const;
+  /// Index of the wall of that name, or -1.
+  [[nodiscard]] int find(const std::string& name) const;
+};
+
+/// What the force pass needs to add the walls and gravity to grains [b0, b1).
+struct BodyForceInput {
+  const WallSet* set = nullptr;
+  const HertzMindlinParams* laws = nullptr;  ///< one per wall (wall_law())
+  double dt = 0.0;
+  Vec3 gravity = Vec3::Zero();  ///< at this pass [m/s^2]
+};
+
+/// Adds gravity and the grain-wall contacts to the forces and torques of
+/// grains [b0, b1) at positions x, counts their wall contacts in `counts`,
+/// updates their histories in `contacts`, and adds the reactions, force of the
+/// grains on wall w, to wall_force[w]. Pure in everything but its outputs.
+void add_body_forces(const BodyForceInput& in, Index b0, Index b1, const Vec3* x, Grains& grains,
+                     std::vector<WallContacts>& contacts, std::uint16_t* counts, Vec3* wall_force);
+
+}  // namespace packwave
