@@ -12,7 +12,8 @@ add_executable(packwave packwave/main.cpp packwave/command.cpp packwave/progress
                packwave/commands/config.cpp packwave/commands/info.cpp packwave/commands/run.cpp
                packwave/commands/prepare.cpp packwave/commands/compress.cpp packwave/commands/moduli.cpp
                packwave/commands/study.cpp packwave/commands/study_scheduler.cpp packwave/commands/study_mpi.cpp
-               packwave/commands/convert.cpp packwave/commands/pulse.cpp)
+               packwave/commands/convert.cpp packwave/commands/pulse.cpp
+               packwave/commands/laboratory.cpp)
 target_compile_definitions(packwave PRIVATE PACKWAVE_VERSION="${PROJECT_VERSION}")
 target_link_libraries(packwave PRIVATE packwave::packwave CLI11::CLI11 fmt::fmt)
 set_target_properties(packwave PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

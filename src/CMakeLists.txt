@@ -22,9 +22,9 @@ packwave_module(dynamics SOURCES dynamics/grains.cpp dynamics/cell_control.cpp d
                 dynamics/simulation.cpp dynamics/time_step.cpp dynamics/walls.cpp
                 dynamics/reference_forces.cpp dynamics/equilibrium.cpp dynamics/replicate.cpp
                 DEPS packwave::geometry packwave::contact fmt::fmt OpenMP::OpenMP_CXX)
-packwave_module(analysis SOURCES analysis/packing_stats.cpp DEPS packwave::dynamics)
+packwave_module(analysis SOURCES analysis/packing_stats.cpp analysis/laboratory_measures.cpp DEPS packwave::dynamics)
 packwave_module(protocols SOURCES protocols/granular_gas.cpp protocols/compression.cpp protocols/mixing.cpp protocols/preparation.cpp protocols/pressure_path.cpp
-                        protocols/enthalpy_minimiser.cpp
+                        protocols/enthalpy_minimiser.cpp protocols/laboratory.cpp
                 DEPS packwave::dynamics packwave::analysis)
 packwave_module(elasticity SOURCES elasticity/stiffness.cpp elasticity/isotropic_moduli.cpp elasticity/strain_probe.cpp elasticity/christoffel.cpp
                 DEPS packwave::analysis SuiteSparse::CHOLMOD fmt::fmt OpenMP::OpenMP_CXX)
@@ -37,10 +37,10 @@ packwave_module(io SOURCES io/atomic_file.cpp io/state_file.cpp io/state_validat
 packwave_module(config SOURCES config/config.cpp
                 DEPS packwave::protocols packwave::elasticity packwave::wave packwave::io PkgConfig::TOMLPP fmt::fmt)
 
-packwave_module(report SOURCES report/reports.cpp DEPS packwave::protocols packwave::elasticity packwave::wave packwave::io)
+packwave_module(report SOURCES report/reports.cpp report/laboratory_report.cpp DEPS packwave::protocols packwave::elasticity packwave::wave packwave::io)
 # The use cases, once for both front doors (apps/packwave and python/).
 packwave_module(session SOURCES session/setup.cpp session/resources.cpp session/prepare.cpp session/run.cpp
-                session/compress.cpp session/moduli.cpp session/pulse.cpp
+                session/compress.cpp session/moduli.cpp session/pulse.cpp session/laboratory.cpp
                 DEPS packwave::config packwave::report packwave::io fmt::fmt)
 # The study's cost model, a table that scripts/fit_cost_model.py regenerates, embedded.
 file(READ ${CMAKE_CURRENT_SOURCE_DIR}/study/cost_model.csv PACKWAVE_COST_MODEL)

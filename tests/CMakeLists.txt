@@ -55,6 +55,9 @@ add_test(NAME lammps_pressure COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/lammps/ch
 set_tests_properties(lammps_pressure PROPERTIES LABELS "physics;lammps" SKIP_RETURN_CODE 77)
 add_test(NAME example_frictional_small COMMAND $<TARGET_FILE:packwave> prepare --protocol D --config ${PROJECT_SOURCE_DIR}/examples/frictional_small.toml --output ${CMAKE_CURRENT_BINARY_DIR}/example_out)
 set_tests_properties(example_frictional_small PROPERTIES LABELS cli)
+# The laboratory's deposition killed and resumed ends bit for bit where an uninterrupted one does.
+add_test(NAME cli_laboratory COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/laboratory_resume.sh $<TARGET_FILE:packwave>)
+set_tests_properties(cli_laboratory PROPERTIES LABELS cli)
 # Interrupted and resumed preparations end bit for bit where uninterrupted ones do.
 add_test(NAME cli_resume COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/resume.sh $<TARGET_FILE:packwave>)
 set_tests_properties(cli_resume PROPERTIES LABELS cli)

@@ -27,6 +27,7 @@ std::vector<std::unique_ptr<Command>> all_commands() {
   c.push_back(make_moduli_command());
   c.push_back(make_study_command());
   c.push_back(make_pulse_command());
+  c.push_back(make_laboratory_command());
   c.push_back(make_convert_command());
   return c;
 }

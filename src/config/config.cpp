@@ -1,4 +1,5 @@
 #include "config/config.hpp"
+#include "protocols/laboratory.hpp"
 
 #include "config/schema.hpp"
 #include "config/schema_impl.hpp"
@@ -140,6 +141,8 @@ std::vector<Field> make_schema() {
       s, "run", [](auto& c) -> auto& { return c.run; });
   add_declared<StateValidation>(
       s, "validation", [](auto& c) -> auto& { return c.validation; });
+  add_declared<LaboratoryParams>(
+      s, "laboratory", [](auto& c) -> auto& { return c.laboratory; });
   return s;
 }
 
@@ -166,6 +169,11 @@ const std::vector<ConfigRule>& config_rules() {
                    ? std::string()
                    : fmt::format("preparation.check_interval ({}) must not exceed preparation.max_steps ({})",
                                  c.preparation.check_interval, c.preparation.max_steps);
+      }},
+      // A container the beads fit in, a path with a stress (protocols/laboratory.hpp).
+      {[](const Config& c) {
+        const auto errors = laboratory_plan_errors(c.laboratory);
+        return errors.empty() ? std::string() : errors.front();
       }},
   };
   return rules;

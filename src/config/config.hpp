@@ -17,6 +17,7 @@
 #include "dynamics/equilibrium_tolerances.hpp"
 #include "elasticity/elasticity_params.hpp"
 #include "io/state_validation.hpp"
+#include "protocols/laboratory_params.hpp"
 #include "protocols/protocol_params.hpp"
 #include "wave/pulse_params.hpp"
 
@@ -332,6 +333,7 @@ struct Config {
   StudyConfig study;
   RunConfig run;
   StateValidation validation;
+  LaboratoryParams laboratory;
 
   /// The contact law the configuration describes.
   [[nodiscard]] HertzMindlinParams contact_law() const;

@@ -16,6 +16,8 @@ enum class RngStream : std::uint64_t {
   GasPositions = 1,
   GasRadii = 2,
   MixingVelocities = 3,
+  LaboratoryDiameters = 4,
+  LaboratoryPositions = 5,
   Test = 99,
 };
 

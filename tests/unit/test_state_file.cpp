@@ -117,7 +117,7 @@ TEST(StateFile, VersionTwoFileLoadsWithTheDampingItWasWrittenWith) {
 }
 
 TEST(StateFile, KeyedParametersAreReadByNameWithDefaults) {
-  // Version 4 holds its parameters by name: remove the entry of one (as a file
+  // Versions 4 and 5 hold their parameters by name: remove the entry of one (as a file
   // written before that parameter existed would lack it) and the reader takes
   // the struct's default; the metadata round-trips.
   const Simulation sim = running_packing();
@@ -135,7 +135,7 @@ TEST(StateFile, KeyedParametersAreReadByNameWithDefaults) {
   std::memcpy(&count, payload.data(), sizeof(count));
   --count;
   std::memcpy(payload.data(), &count, sizeof(count));
-  const Simulation back = decode_state(with_payload(file, 4, payload), "older.pwstate");
+  const Simulation back = decode_state(with_payload(file, 5, payload), "older.pwstate");
   EXPECT_EQ(back.control().law.deviatoric_damping_ratio, CellLaw{}.deviatoric_damping_ratio);
   EXPECT_EQ(back.control().law.damping_ratio, sim.control().law.damping_ratio);
   EXPECT_TRUE(same_bits(back.grains().velocity, sim.grains().velocity));

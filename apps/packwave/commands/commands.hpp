@@ -16,5 +16,6 @@ std::unique_ptr<Command> make_moduli_command();
 std::unique_ptr<Command> make_study_command();
 std::unique_ptr<Command> make_convert_command();
 std::unique_ptr<Command> make_pulse_command();
+std::unique_ptr<Command> make_laboratory_command();
 
 }  // namespace packwave::cli

@@ -1,0 +1,507 @@
+#include "protocols/laboratory.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "core/rng.hpp"
+#include "dynamics/time_step.hpp"
+
+namespace packwave {
+
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+/// Fraction of the release slab's volume a batch fills (header).
+constexpr double kBatchFill = 0.15;
+/// Thickness of the release slab [a].
+constexpr double kSlab = 2.0;
+
+/// The mean of d^3 for d uniform in [d1, d2], (d2^4 - d1^4) / (4 (d2 - d1)).
+double mean_cube(double d1, double d2) {
+  if (d2 - d1 < 1e-12 * d2) return d1 * d1 * d1;
+  return (std::pow(d2, 4) - std::pow(d1, 4)) / (4.0 * (d2 - d1));
+}
+
+/// The container's geometry in the cell (make_container).
+struct Geometry {
+  bool cylinder = true;
+  double lx = 0.0, ly = 0.0, lz = 0.0;  ///< the cell [m]
+  double cx = 0.0, cy = 0.0, rc = 0.0;  ///< the cylinder's axis and radius [m]
+  double floor = 0.0;                   ///< z of the floor at rest [m]
+  double area = 0.0;                    ///< cross-section [m^2]
+};
+
+Geometry geometry_of(const LaboratoryParams& p, const Material& m) {
+  const double a = m.diameter;
+  Geometry g;
+  g.cylinder = p.container == Container::Cylinder;
+  // Across, a margin of 2 a keeps the cylinder's grains from their periodic
+  // images; along z, the floor 2 a above the cell's bottom and room for a
+  // loose bed, its release slab and the piston above it.
+  g.lx = g.ly = g.cylinder ? (p.width + 2.0) * a : p.width * a;
+  g.floor = 2.0 * a;
+  g.lz = g.floor + (1.5 * p.height + 8.0) * a;
+  g.cx = 0.5 * g.lx;
+  g.cy = 0.5 * g.ly;
+  g.rc = 0.5 * p.width * a;
+  g.area = g.cylinder ? kPi * g.rc * g.rc : g.lx * g.ly;
+  return g;
+}
+
+Geometry geometry_of(const Simulation& sim, const LaboratoryParams& p) {
+  Geometry g = geometry_of(p, sim.material());
+  const int floor = sim.walls().find("floor");
+  if (floor >= 0) g.floor = sim.walls().walls[floor].base;
+  return g;
+}
+
+/// The top of the bed: the highest top of the grains that touch something, or
+/// the floor. From the contact table's flags, which a saved state holds (the
+/// force pass's counts are not saved: a resumed run must see what the
+/// uninterrupted one saw).
+double bed_surface(const Simulation& sim, double floor) {
+  const Grains& g = sim.grains();
+  std::vector<std::uint8_t> touches(static_cast<size_t>(g.size()), 0);
+  const auto pairs = sim.neighbors().pairs();
+  const auto& flags = sim.contacts().touching;
+  for (size_t p = 0; p < pairs.size() && p < flags.size(); ++p)
+    if (flags[p]) touches[pairs[p].i] = touches[pairs[p].j] = 1;
+  for (const WallContacts& w : sim.walls().contacts)
+    for (size_t k = 0; k < w.touching.size(); ++k) touches[k] |= w.touching[k];
+  double top = floor;
+  for (Index k = 0; k < g.size(); ++k)
+    if (touches[k]) top = std::max(top, (sim.cell().matrix() * g.reduced[k]).z() + g.radius[k]);
+  return top;
+}
+
+/// The grains of the next batch (header), as Cartesian positions.
+struct Batch {
+  std::vector<Vec3> x;
+  std::vector<double> radius;
+};
+
+Batch release_batch(const Simulation* sim, const Geometry& geo, const Material& m,
+                    const std::vector<double>& diameters, Index first, Index count, std::int64_t batch,
+                    std::uint64_t seed) {
+  const double a = m.diameter;
+  double r_max = 0.0;
+  for (double d : diameters) r_max = std::max(r_max, 0.5 * d);
+  const double surface = sim ? bed_surface(*sim, geo.floor) : geo.floor;
+  const double lo = surface + r_max + 0.1 * a, hi = lo + kSlab * a;
+  // The grains already near the slab, for the overlap test.
+  std::vector<Vec3> near;
+  std::vector<double> near_r;
+  if (sim) {
+    const Grains& g = sim->grains();
+    for (Index k = 0; k < g.size(); ++k) {
+      const Vec3 x = sim->cell().matrix() * g.reduced[k];
+      if (x.z() + g.radius[k] > lo - r_max) {
+        near.push_back(x);
+        near_r.push_back(g.radius[k]);
+      }
+    }
+  }
+  Batch out;
+  auto overlaps = [&](const Vec3& x, double r, const std::vector<Vec3>& others,
+                      const std::vector<double>& radii) {
+    for (size_t k = 0; k < others.size(); ++k) {
+      Vec3 d = others[k] - x;
+      if (!geo.cylinder) {  // periodic across: the nearest image
+        d.x() -= geo.lx * std::round(d.x() / geo.lx);
+        d.y() -= geo.ly * std::round(d.y() / geo.ly);
+      }
+      const double c = r + radii[k];
+      if (d.squaredNorm() < c * c) return true;
+    }
+    return false;
+  };
+  constexpr int kAttempts = 200;
+  for (Index q = 0; q < count; ++q) {
+    const double r = 0.5 * diameters[first + q];
+    bool placed = false;
+    for (int attempt = 0; attempt < kAttempts && !placed; ++attempt) {
+      const std::uint64_t id = (static_cast<std::uint64_t>(q) * kAttempts + attempt) * 3;
+      auto u = [&](int c) {
+        return random_uniform(seed, RngStream::LaboratoryPositions, static_cast<std::uint64_t>(batch),
+                              id + c);
+      };
+      Vec3 x;
+      if (geo.cylinder) {
+        // Uniform over the disc the centre may take (a gap of 1 % of a to the wall).
+        const double rho = std::sqrt(u(0)) * (geo.rc - r - 0.01 * a), phi = 2.0 * kPi * u(1);
+        x = Vec3(geo.cx + rho * std::cos(phi), geo.cy + rho * std::sin(phi), 0.0);
+      } else {
+        x = Vec3(u(0) * geo.lx, u(1) * geo.ly, 0.0);
+      }
+      x.z() = lo + u(2) * (hi - lo);
+      if (overlaps(x, r, near, near_r) || overlaps(x, r, out.x, out.radius)) continue;
+      out.x.push_back(x);
+      out.radius.push_back(r);
+      placed = true;
+    }
+    if (!placed) break;  // the rest wait for the next batch
+  }
+  return out;
+}
+
+Grains grains_of(const Batch& b, const Material& m, const Geometry& geo, double speed) {
+  const Mat3 h = Vec3(geo.lx, geo.ly, geo.lz).asDiagonal();
+  std::vector<Vec3> s;
+  for (const Vec3& x : b.x) s.push_back(h.inverse() * x);
+  Grains g = Grains::make(m, b.radius, s);
+  for (Vec3& v : g.velocity) v = Vec3(0.0, 0.0, -speed);
+  return g;
+}
+
+/// The batch's capacity (header).
+Index batch_capacity(const LaboratoryParams& p, const Material& m, const Geometry& geo) {
+  const double a = m.diameter;
+  const double v_mean = kPi / 6.0 * mean_cube(p.size_min * a, p.size_max * a);
+  return std::max<Index>(1, static_cast<Index>(kBatchFill * geo.area * kSlab * a / v_mean));
+}
+
+double fall_speed(const LaboratoryParams& p, const Material& m) {
+  return std::sqrt(2.0 * p.gravity * p.drop_height * m.diameter);
+}
+
+HertzMindlinParams grain_law(const Material& m, const LaboratoryPlan& plan, double friction) {
+  HertzMindlinParams law;
+  law.plane_strain_modulus = m.plane_strain_modulus();
+  law.poisson_ratio = m.poisson_ratio;
+  law.friction = friction;
+  law.damping_ratio = plan.damping_ratio;
+  return law;
+}
+
+/// K_N of a grain-wall contact over that of a pair at the same force, and of
+/// their masses m / m*: the wall's oscillation time over the pair's squared.
+double wall_time_ratio2(const Material& m, const HertzMindlinParams& law, const WallMaterial& w, double r) {
+  const HertzMindlinParams wl = wall_law(m, w, law.lever_arm);
+  const double f = 1e-3;  // any force: both stiffnesses go as F^(1/3)
+  const double kp = law.normal_stiffness(0.5 * r, law.overlap_for_force(0.5 * r, f));
+  const double kw = wl.normal_stiffness(r, wl.overlap_for_force(r, f));
+  return kp / kw;  // sqrt(m / kw) over sqrt(m / kp) squared, with the pair's mass taken as m (time_step.hpp)
+}
+
+/// The deposition's time step: the impacts at the fall speed (and the taps').
+double deposition_time_step(const Material& m, const LaboratoryPlan& plan, const HertzMindlinParams& law,
+                            double r_min) {
+  const LaboratoryParams& p = plan.params;
+  const double v = 1.5 * std::sqrt(2.0 * p.gravity * (p.drop_height + kSlab + 1.0) * m.diameter) +
+                   p.tap_acceleration * p.gravity * p.tap_duration / kPi;
+  const double mass = m.sphere_mass(r_min);
+  const double hp = law.impact_overlap(0.5 * r_min, 0.5 * mass, v);
+  const double dt_pair = std::sqrt(mass / law.normal_stiffness(0.5 * r_min, hp));
+  const HertzMindlinParams wl = wall_law(m, p.wall, law.lever_arm);
+  const double hw = wl.impact_overlap(r_min, mass, v);
+  const double dt_wall = std::sqrt(mass / wl.normal_stiffness(r_min, hw));
+  return plan.dt_factor * std::min(dt_pair, dt_wall);
+}
+
+double min_radius(const Simulation& sim) {
+  return *std::min_element(sim.grains().radius.begin(), sim.grains().radius.end());
+}
+
+/// Run `steps` steps in chunks, the progress asked between them; false when stopped.
+bool run_for(Simulation& sim, long steps, const LaboratoryPlan& plan, const std::string& stage,
+             const DepositionProgress& where, const LaboratoryProgress& progress, RunReport& report) {
+  const long chunk = std::max<long>(1, plan.params.check_interval);
+  for (long done = 0; done < steps;) {
+    const long n = std::min(chunk, steps - done);
+    report = sim.run(n);
+    done += n;
+    if (report.status != RunStatus::Completed) return false;
+    if (progress && !progress(stage, sim, where, false)) {
+      report.status = RunStatus::Stopped;
+      return false;
+    }
+  }
+  return true;
+}
+
+/// Run until the kinetic energy per grain is below settle_energy m g a, or settle_time.
+bool settle(Simulation& sim, const LaboratoryPlan& plan, const std::string& stage,
+            const DepositionProgress& where, const LaboratoryProgress& progress, RunReport& report,
+            long& steps) {
+  const LaboratoryParams& p = plan.params;
+  const Material& m = sim.material();
+  const double bound = p.settle_energy * m.sphere_mass(0.5 * m.diameter) * p.gravity * m.diameter;
+  const double dt = sim.integration().time_step;
+  const long budget = static_cast<long>(std::ceil(p.settle_time / dt));
+  for (long done = 0; done < budget;) {
+    const long n = std::min<long>(p.check_interval, budget - done);
+    if (!run_for(sim, n, plan, stage, where, progress, report)) return false;
+    done += n;
+    steps += n;
+    if (sim.kinetic_energy() / double(sim.grains().size()) < bound) break;
+  }
+  return true;
+}
+
+}  // namespace
+
+std::vector<double> laboratory_diameters(const LaboratoryParams& p, const Material& m, std::uint64_t seed) {
+  const double a = m.diameter;
+  const Geometry geo = geometry_of(p, m);
+  const double v_mean = kPi / 6.0 * mean_cube(p.size_min * a, p.size_max * a);
+  const auto n = std::max<Index>(1, static_cast<Index>(std::llround(0.6 * geo.area * p.height * a / v_mean)));
+  std::vector<double> d(static_cast<size_t>(n));
+  for (Index k = 0; k < n; ++k)
+    d[k] = a * (p.size_min + (p.size_max - p.size_min) * random_uniform(seed, RngStream::LaboratoryDiameters,
+                                                                        static_cast<std::uint64_t>(k), 0));
+  return d;
+}
+
+std::vector<std::string> laboratory_plan_errors(const LaboratoryParams& p) {
+  std::vector<std::string> errors;
+  if (p.size_max < p.size_min)
+    errors.push_back(
+        fmt::format("laboratory.size_max ({}) is below laboratory.size_min ({})", p.size_max, p.size_min));
+  if (p.width < 3.0 * p.size_max)
+    errors.push_back(
+        fmt::format("laboratory.width ({} diameters) is narrower than 3 of the largest beads ({} diameters)",
+                    p.width, 3.0 * p.size_max));
+  if (p.container == Container::Periodic && p.width < 2.0 * p.size_max + 0.2)
+    errors.push_back("laboratory.width is narrower than one neighbour cutoff of the periodic box");
+  if (p.stresses.empty())
+    errors.push_back("laboratory.stresses is empty: the path needs at least one stress");
+  return errors;
+}
+
+Simulation make_container(const Material& material, const LaboratoryPlan& plan, int threads) {
+  const LaboratoryParams& p = plan.params;
+  const Geometry geo = geometry_of(p, material);
+  const std::vector<double> diameters = laboratory_diameters(p, material, plan.seed);
+  const double mu = p.deposition == Deposition::Lubricated ? p.lubricated_friction : plan.friction;
+  const HertzMindlinParams law = grain_law(material, plan, mu);
+
+  WallSet set;
+  Wall floor;
+  floor.name = "floor";
+  floor.shape = WallShape::Plane;
+  floor.drive = WallDrive::Imposed;
+  floor.facing = 1.0;
+  floor.position = floor.base = geo.floor;
+  floor.area = geo.area;
+  floor.material = p.wall;
+  if (p.deposition == Deposition::Lubricated) floor.material.friction = p.lubricated_friction;
+  set.walls.push_back(floor);
+  if (geo.cylinder) {
+    Wall side = floor;
+    side.name = "side";
+    side.shape = WallShape::Cylinder;
+    side.position = side.base = 0.0;
+    side.center_x = geo.cx;
+    side.center_y = geo.cy;
+    side.radius = geo.rc;
+    set.walls.push_back(side);
+  }
+  set.gravity = Vec3(0.0, 0.0, -p.gravity);
+  set.gravity_ramp = p.gravity_ramp;
+
+  const Index capacity = batch_capacity(p, material, geo);
+  const Batch first =
+      release_batch(nullptr, geo, material, diameters, 0,
+                    std::min<Index>(capacity, static_cast<Index>(diameters.size())), 0, plan.seed);
+  Grains grains = grains_of(first, material, geo, fall_speed(p, material));
+  const double r_min = 0.5 * p.size_min * material.diameter;
+  IntegrationParams ip;
+  ip.time_step = deposition_time_step(material, plan, law, r_min);
+  ip.skin = plan.skin * material.diameter;
+  // No damping of grains that touch nothing: they are falling.
+  ip.free_grain_damping = 0.0;
+  ip.global_damping = 0.0;
+  Simulation sim(material, law, PeriodicCell(Vec3(geo.lx, geo.ly, geo.lz).asDiagonal()), std::move(grains),
+                 ip, CellControl{CellDrive::fixed(), CellLaw{}}, threads);
+  sim.set_walls(std::move(set));
+  sim.compute_forces();
+  return sim;
+}
+
+DepositionOutcome deposit(Simulation& sim, const LaboratoryPlan& plan, DepositionProgress& where,
+                          const LaboratoryProgress& progress) {
+  const LaboratoryParams& p = plan.params;
+  const Material& m = sim.material();
+  const Geometry geo = geometry_of(sim, p);
+  const std::vector<double> diameters = laboratory_diameters(p, m, plan.seed);
+  const auto total = static_cast<Index>(diameters.size());
+  const Index capacity = batch_capacity(p, m, geo);
+  const double speed = fall_speed(p, m);
+  const double dt = sim.integration().time_step;
+  const std::int64_t layers = p.deposition == Deposition::Pour ? 1 : p.layers;
+  DepositionOutcome out;
+  // The first batch is the container's own (make_container).
+  if (where.batch == 0) {
+    where.batch = 1;
+    where.poured = sim.grains().size();
+  }
+  RunReport report;
+  auto stopped = [&]() {
+    out.status = report.status;
+    out.message = report.message;
+    out.grains = sim.grains().size();
+    return out;
+  };
+  auto pour_time = [&](Index inserted) {
+    double mass = 0.0;
+    for (Index k = 0; k < inserted; ++k) mass += m.sphere_mass(0.5 * diameters[where.poured - inserted + k]);
+    if (inserted == 0) mass = double(capacity) * m.sphere_mass(0.25 * (p.size_min + p.size_max) * m.diameter);
+    return mass / (p.flux * geo.area);
+  };
+  for (; where.layer < layers; ++where.layer) {
+    const Index target = total * (where.layer + 1) / layers;
+    const std::string layer = fmt::format("layer {}/{}", where.layer + 1, layers);
+    while (where.poured < target) {
+      const Index want = std::min<Index>(capacity, target - static_cast<Index>(where.poured));
+      const Batch b = release_batch(&sim, geo, m, diameters, where.poured, want, where.batch, plan.seed);
+      const auto inserted = static_cast<Index>(b.x.size());
+      if (inserted > 0) sim.add_grains(grains_of(b, m, geo, speed));
+      where.poured += inserted;
+      ++where.batch;
+      const long steps = std::max<long>(1, std::lround(pour_time(inserted) / dt));
+      out.poured_time += double(steps) * dt;
+      if (!run_for(sim, steps, plan, layer + " pour", where, progress, report)) return stopped();
+      out.steps += steps;
+      if (progress && !progress(layer + " pour", sim, where, true)) {
+        report.status = RunStatus::Stopped;
+        return stopped();
+      }
+    }
+    if (!where.settled) {
+      if (!settle(sim, plan, layer + " settling", where, progress, report, out.steps)) return stopped();
+      where.settled = true;
+      if (progress && !progress(layer + " settled", sim, where, true)) {
+        report.status = RunStatus::Stopped;
+        return stopped();
+      }
+    }
+    const std::int64_t taps = p.deposition == Deposition::Layers ? p.taps : 0;
+    while (where.tap < taps) {
+      // One cosine bump of the container (header): peak acceleration Gamma g.
+      const double tau = p.tap_duration;
+      const double lift = 2.0 * p.tap_acceleration * p.gravity * std::pow(tau / (2.0 * kPi), 2);
+      const double t0 = sim.time();
+      sim.mutable_walls().imposed_offset = [=](double t) {
+        const double u = (t - t0) / tau;
+        return u <= 0.0 || u >= 1.0 ? 0.0 : 0.5 * lift * (1.0 - std::cos(2.0 * kPi * u));
+      };
+      const std::string tap = fmt::format("{} tap {}/{}", layer, where.tap + 1, taps);
+      const long steps = std::lround(tau / dt) + 1;
+      const bool ran = run_for(sim, steps, plan, tap, where, progress, report);
+      sim.mutable_walls().imposed_offset = nullptr;
+      if (!ran) return stopped();
+      out.steps += steps;
+      if (!settle(sim, plan, tap + " settling", where, progress, report, out.steps)) return stopped();
+      ++where.tap;  // done: the checkpoint resumes after it
+      if (progress && !progress(tap, sim, where, true)) {
+        report.status = RunStatus::Stopped;
+        return stopped();
+      }
+    }
+    where.tap = 0;
+    where.settled = false;
+  }
+  if (p.deposition == Deposition::Lubricated) {
+    // The friction restored before loading; every contact starts at F_T = 0 (MODEL.md s.2).
+    HertzMindlinParams law = sim.law();
+    law.friction = plan.friction;
+    sim.set_law(law);
+    sim.set_friction(plan.friction, true);
+    for (Wall& w : sim.mutable_walls().walls) w.material.friction = p.wall.friction;
+  }
+  out.completed = true;
+  out.grains = sim.grains().size();
+  return out;
+}
+
+OedometerStep oedometer_step(Simulation& sim, const LaboratoryPlan& plan, double target,
+                             const LaboratoryProgress& progress) {
+  const LaboratoryParams& p = plan.params;
+  const Material& m = sim.material();
+  const double a = m.diameter;
+  const Geometry geo = geometry_of(sim, p);
+  if (sim.walls().find("piston") < 0) {
+    // The piston on the highest grain; the container fixed from now on.
+    WallSet set = sim.walls();
+    for (Wall& w : set.walls) {
+      w.drive = WallDrive::Fixed;
+      w.position = w.base;
+      w.velocity = 0.0;
+    }
+    double top = geo.floor;
+    for (Index k = 0; k < sim.grains().size(); ++k)
+      top = std::max(top, (sim.cell().matrix() * sim.grains().reduced[k]).z() + sim.grains().radius[k]);
+    Wall piston;
+    piston.name = "piston";
+    piston.shape = WallShape::Plane;
+    piston.drive = WallDrive::Stress;
+    piston.facing = -1.0;
+    piston.position = piston.base = top;
+    piston.area = geo.area;
+    piston.material = p.wall;
+    set.walls.push_back(piston);
+    set.imposed_offset = nullptr;
+    sim.set_walls(std::move(set));
+  }
+  WallSet& set = sim.mutable_walls();
+  Wall& piston = set.walls[set.find("piston")];
+  const double height = piston.position - geo.floor;
+  const double grains_mass = sim.grains().total_mass();
+  const double mean_mass = m.sphere_mass(0.5 * a);
+  piston.target_stress = target;
+  piston.mass = p.piston_mass * grains_mass;
+  const double stiffness =
+      std::pow(m.plane_strain_modulus(), 2.0 / 3.0) * std::cbrt(target) * geo.area / height;
+  piston.damping_rate = 2.0 * p.piston_damping * std::sqrt(stiffness / piston.mass);
+  piston.max_speed = plan.max_inertia_number * height * std::sqrt(a * target / mean_mass);
+  // The time step of the stress (dynamics/time_step.hpp), shortened where the walls' contacts are stiffer.
+  const double r_min = min_radius(sim);
+  const double dt_pairs = stable_time_step(m, sim.law(), r_min, target, plan.dt_factor, plan.force_factor);
+  sim.set_time_step(dt_pairs * std::min(1.0, std::sqrt(wall_time_ratio2(m, sim.law(), p.wall, r_min))));
+  const double t_i = a * std::sqrt(m.density / target);
+  sim.set_free_grain_damping(plan.free_grain_damping / t_i);
+  sim.set_global_damping(plan.global_damping / t_i);
+
+  OedometerStep out;
+  out.target = target;
+  const double n = double(sim.grains().size());
+  const std::string stage = fmt::format("sigma {:.4g} Pa", target);
+  DepositionProgress where;
+  RunReport report;
+  for (long done = 0; done < p.max_steps;) {
+    const long chunk = std::min<long>(p.check_interval, p.max_steps - done);
+    report = sim.run(chunk);
+    done += chunk;
+    out.steps += chunk;
+    if (report.status != RunStatus::Completed) break;
+    double fmax = 0.0, tmax = 0.0;
+    for (Index k = 0; k < sim.grains().size(); ++k) {
+      fmax = std::max(fmax, sim.grains().force[k].norm());
+      tmax = std::max(tmax, sim.grains().torque[k].norm());
+    }
+    const Wall& pw = sim.walls().walls[sim.walls().find("piston")];
+    out.force_residual = fmax / (a * a * target);
+    out.torque_residual = tmax / (a * a * a * target);
+    out.stress_residual = std::abs(pw.force.z() - target * pw.area) / (target * pw.area);
+    out.kinetic_residual = sim.kinetic_energy() / n / (target * a * a * a);
+    const EquilibriumTolerances& tol = plan.tolerances;
+    out.equilibrium = out.force_residual < tol.force && out.torque_residual < tol.torque &&
+                      out.stress_residual < tol.stress && out.kinetic_residual < tol.kinetic;
+    if (out.equilibrium) break;
+    if (progress && !progress(stage, sim, where, false)) {
+      report.status = RunStatus::Stopped;
+      break;
+    }
+  }
+  out.status = report.status;
+  out.message = report.message;
+  if (!out.equilibrium && out.status == RunStatus::Completed)
+    out.message = fmt::format("no equilibrium at {:.4g} Pa within {} steps", target, p.max_steps);
+  out.measures = measure_laboratory(sim, p.core_margin * a);
+  return out;
+}
+
+}  // namespace packwave

@@ -1,0 +1,38 @@
+#!/usr/bin/env bash
+# The laboratory's deposition (a small cylinder poured in two layers and
+# tapped) killed with SIGKILL and resumed with --resume ends in the same
+# deposited state, bit for bit, as an uninterrupted run; then a short
+# oedometric path runs on it and writes its table and profiles.
+set -u
+PW="$1"
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+cat > "$tmp/lab.toml" <<'TOML'
+[laboratory]
+width = 5.0
+height = 4.0
+layers = 2
+taps = 1
+preload = [1e5]
+stresses = [1e5]
+max_steps = 400000
+TOML
+"$PW" laboratory --config "$tmp/lab.toml" --output "$tmp/straight" --deposit-only > /dev/null 2>&1 || { echo "FAIL: uninterrupted deposition"; exit 1; }
+fail=0
+for t in 0.7 1.6; do
+  rm -rf "$tmp/kill"
+  timeout -s KILL "$t" "$PW" laboratory --config "$tmp/lab.toml" --output "$tmp/kill" --deposit-only > /dev/null 2>&1
+  [ -f "$tmp/kill/deposited.pwstate" ] && echo "note: the run killed at $t s had already finished"
+  "$PW" laboratory --config "$tmp/lab.toml" --output "$tmp/kill" --deposit-only --resume > /dev/null 2>&1 || { echo "FAIL: resume after kill at $t s"; fail=1; }
+  cmp -s "$tmp/straight/deposited.pwstate" "$tmp/kill/deposited.pwstate" && echo "ok: killed at $t s, resumed bit for bit" || { echo "FAIL: deposited state after kill at $t s differs"; fail=1; }
+done
+"$PW" laboratory --config "$tmp/lab.toml" --output "$tmp/path" > "$tmp/path.log" 2>&1
+rc=$?
+[ "$rc" = 0 ] || { echo "FAIL: the path exited $rc"; cat "$tmp/path.log"; fail=1; }
+for f in deposited.pwstate step_01.pwstate laboratory.csv profiles.csv summary.json; do
+  [ -f "$tmp/path/$f" ] || { echo "FAIL: no $f"; fail=1; }
+done
+[ -f "$tmp/path/checkpoint.pwstate" ] && { echo "FAIL: checkpoint left after a finished run"; fail=1; }
+# The piston carries its load at equilibrium (the criterion's stress tolerance, 1e-4).
+awk -F, 'NR == 2 { r = ($6 - $3) / $3; if (r < 0) r = -r; if (r > 1e-4 || $4 != 1) { print "FAIL: step 1 top stress " $6 " for " $3 ", equilibrium " $4; exit 1 } }' "$tmp/path/laboratory.csv" || fail=1
+exit $fail
