@@ -24,8 +24,8 @@ from ._table import Table
 from .acoustics import pulse
 from .configuration import config
 from .mechanics import compress, moduli, run
-from .packing import load, prepare
+from .packing import laboratory, load, prepare
 from .studies import study
 
 __version__: str = _core.__version__
-__all__ = ["InputError", "State", "Table", "load", "prepare", "moduli", "run", "compress", "pulse", "study", "config"]
+__all__ = ["InputError", "State", "Table", "load", "prepare", "laboratory", "moduli", "run", "compress", "pulse", "study", "config"]

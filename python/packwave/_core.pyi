@@ -76,6 +76,9 @@ def load(path: str, config: Config, threads: int) -> State: ...
 def prepare(
     protocol: str, config: Config, progress: ProgressCallback, output: str = "", resume: bool = False, from_state: str = ""
 ) -> Tuple[State, Dict[str, Any]]: ...
+def laboratory(
+    config: Config, progress: ProgressCallback, output: str, resume: bool = False, deposit_only: bool = False
+) -> Dict[str, Any]: ...
 class PulseParams:
     axis: int
     wave: str

@@ -1,4 +1,4 @@
-"""Packings: read one from a file, or prepare one by procedure A, B, C or D."""
+"""Packings: read one from a file, prepare one by procedure A, B, C or D, or make the laboratory's sample."""
 
 from __future__ import annotations
 
@@ -68,3 +68,33 @@ def prepare(
         if bar is not None:
             bar.close()
     return state, summary
+
+
+def laboratory(
+    output: PathLike,
+    config: ConfigLike = None,
+    threads: Optional[int] = None,
+    progress: Progress = None,
+    resume: bool = False,
+    deposit_only: bool = False,
+) -> Dict[str, Any]:
+    """The laboratory's sample, deposited and loaded piston to piston (``packwave laboratory``).
+
+    The configuration's ``laboratory`` section says the container, the
+    deposition (``layers``: the dry E1 surrogate, ``lubricated``: E2,
+    ``pour``) and the oedometer's path (docs/laboratory.md). ``output``: the
+    directory that receives ``deposited.pwstate``, one ``step_NN.pwstate`` per
+    stress, ``laboratory.csv``, ``profiles.csv`` and ``summary.json``, as the
+    CLI's ``--output``; ``resume`` continues from its checkpoint;
+    ``deposit_only`` stops once the sample is deposited. Returns the summary
+    (the keys of ``summary.json``; ``status`` says whether every step reached
+    equilibrium). The same seed and threads give the CLI's bits.
+    """
+    run = {} if threads is None else {"threads": int(_declared("threads", threads, "run.threads"))}
+    cfg = _with(config, {"run": run})
+    cb, bar = _progress(progress, None, "step")
+    try:
+        return _core.laboratory(cfg, cb, _dir(output), bool(resume), bool(deposit_only))
+    finally:
+        if bar is not None:
+            bar.close()

@@ -27,6 +27,7 @@
 #include "io/state_file.hpp"
 #include "report/reports.hpp"
 #include "session/compress.hpp"
+#include "session/laboratory.hpp"
 #include "session/moduli.hpp"
 #include "session/prepare.hpp"
 #include "session/pulse.hpp"
@@ -166,6 +167,35 @@ py::tuple prepare(const std::string& protocol, const Config& cfg, const py::obje
   return py::make_tuple(
       State{sim, r.state_path.string(), r.state_path.empty() ? "" : to_string(PackingFormat::State)},
       json_object(r.summary));
+}
+
+/// `packwave laboratory`: the summary (summary.json); a stopped run raises
+/// what stopped it (Ctrl-C, the callback's exception) or returns its status.
+py::object laboratory(const Config& cfg, const py::object& progress, const std::string& output, bool resume,
+                      bool deposit_only) {
+  PendingError pending;
+  session::LaboratoryResult r;
+  {
+    py::gil_scoped_release release;
+    r = session::laboratory(cfg, {output, resume, deposit_only}, [&](const session::LaboratoryEvent& e) {
+      return pending.call(progress, [&] {
+        py::dict d;
+        d["stage"] = e.stage;
+        d["step"] = e.step;
+        d["grains"] = e.grains;
+        d["time"] = e.time;
+        return d;
+      });
+    });
+  }
+  pending.rethrow();
+  if (r.json.is_null()) {
+    py::dict d;
+    d["status"] = r.stopped ? "stopped" : "numerical_trouble";
+    d["message"] = r.message;
+    return std::move(d);
+  }
+  return json_object(r.json);
 }
 
 py::object moduli(const State& st, const Config& cfg, const std::vector<Vec3>& directions, bool probe) {
@@ -398,6 +428,8 @@ PYBIND11_MODULE(_core, m) {
   m.def("pulse", &pulse, py::arg("state"), py::arg("params"), py::arg("allow_unrelaxed"), py::arg("config"),
         py::arg("progress"), py::arg("output") = "");
   m.def("moduli", &moduli, py::arg("state"), py::arg("config"), py::arg("directions"), py::arg("probe"));
+  m.def("laboratory", &laboratory, py::arg("config"), py::arg("progress"), py::arg("output"),
+        py::arg("resume") = false, py::arg("deposit_only") = false);
   m.def("run", &run, py::arg("state"), py::arg("steps"), py::arg("pressure"), py::arg("strain_rate"),
         py::arg("friction"), py::arg("config"), py::arg("progress"), py::arg("output") = "");
   m.def("compress", &compress, py::arg("state"), py::arg("path"), py::arg("axis"), py::arg("pressures"),

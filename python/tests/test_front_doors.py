@@ -170,3 +170,20 @@ def test_a_refused_path_leaves_the_state_as_it_was(prepared):
     with pytest.raises(packwave.InputError, match="path triaxial"):
         packwave.compress(state, pressures=[1e5, 2e5], path="triaxial", axial_strain=0.01)
     assert np.array_equal(state.positions, before) and state.step == packwave.load(str(d / "cli" / "state.pwstate")).step
+
+
+def test_laboratory_documents_are_the_same(tmp_path):
+    """A small cylinder poured and tapped, loaded to one stress: the same summary, states and tables."""
+    lab = tmp_path / "lab.toml"
+    lab.write_text(
+        "[laboratory]\nwidth = 5.0\nheight = 3.0\nlayers = 1\ntaps = 1\npreload = [1e5]\nstresses = [1e5]\n"
+        "max_steps = 300000\n"
+    )
+    ref = json.loads(cli("laboratory", "--config", str(lab), "--threads", "1", "--output", str(tmp_path / "cli"), "--json"))
+    summary = packwave.laboratory(tmp_path / "py", config=lab, threads=1)
+    written = json.loads((tmp_path / "py" / "summary.json").read_text())
+    assert_same_document(summary, written)
+    assert_same_document(ref, written)
+    assert summary["status"] == "completed"
+    for name in ("deposited.pwstate", "step_01.pwstate", "step_02.pwstate", "profiles.csv"):
+        assert (tmp_path / "py" / name).read_bytes() == (tmp_path / "cli" / name).read_bytes(), name

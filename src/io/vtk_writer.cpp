@@ -1,5 +1,8 @@
 #include "io/vtk_writer.hpp"
 
+#include <cmath>
+#include <numbers>
+
 #include <fmt/format.h>
 
 #include <type_traits>
@@ -98,11 +101,61 @@ std::string format_vtk_contacts(const Simulation& sim) {
   return s + kFooter;
 }
 
+std::string format_vtk_walls(const Simulation& sim) {
+  // A plane as one quad over the cell's cross-section; the cylinder as kSides
+  // quads around its axis, from the floor (or the cell's bottom) to the piston
+  // (or the cell's top).
+  constexpr int kSides = 48;
+  const WallSet& set = sim.walls();
+  const Mat3& h = sim.cell().matrix();
+  const Vec3 e0 = h.col(0), e1 = h.col(1);
+  const int floor = set.find("floor"), piston = set.find("piston");
+  const double z0 = floor >= 0 ? set.walls[floor].position : 0.0;
+  const double z1 = piston >= 0 ? set.walls[piston].position : h(2, 2);
+  std::vector<Vec3> points;
+  std::vector<int> cell_wall;
+  for (size_t w = 0; w < set.walls.size(); ++w) {
+    const Wall& wall = set.walls[w];
+    if (wall.shape == WallShape::Plane) {
+      const Vec3 z(0.0, 0.0, wall.position);
+      for (const Vec3& p : {Vec3(z), Vec3(z + e0), Vec3(z + e0 + e1), Vec3(z + e1)}) points.push_back(p);
+      cell_wall.push_back(static_cast<int>(w));
+    } else {
+      for (int k = 0; k < kSides; ++k) {
+        const double a0 = 2.0 * std::numbers::pi * k / kSides, a1 = 2.0 * std::numbers::pi * (k + 1) / kSides;
+        auto at = [&](double a, double z) {
+          return Vec3(wall.center_x + wall.radius * std::cos(a), wall.center_y + wall.radius * std::sin(a),
+                      z + wall.position);
+        };
+        for (const Vec3& p : {at(a0, z0), at(a1, z0), at(a1, z1), at(a0, z1)}) points.push_back(p);
+        cell_wall.push_back(static_cast<int>(w));
+      }
+    }
+  }
+  const size_t m = cell_wall.size();
+  std::string s = header(points.size(), m);
+  s += "<Points>\n" + vector_array("position", points.size(), [&](size_t k) { return points[k]; }) +
+       "</Points>\n";
+  s += "<Cells>\n";
+  s += scalar_array("connectivity", "Int64", points.size(), [](size_t k) { return k; });
+  s += scalar_array("offsets", "Int64", m, [](size_t k) { return 4 * (k + 1); });
+  s += scalar_array("types", "UInt8", m, [](size_t) { return 9; });  // VTK_QUAD
+  s += "</Cells>\n<CellData Scalars=\"wall\">\n";
+  s += scalar_array("wall", "Int32", m, [&](size_t k) { return cell_wall[k]; });
+  s += vector_array("wall_force", m, [&](size_t k) { return set.walls[cell_wall[k]].force; });
+  s += "</CellData>\n";
+  return s + kFooter;
+}
+
 void write_vtk(const std::filesystem::path& path, const Simulation& sim) {
+  auto beside = [&](const char* suffix) {
+    std::filesystem::path p = path;
+    p.replace_filename(path.stem().string() + suffix + path.extension().string());
+    return p;
+  };
   write_file_atomically(path, format_vtk_grains(sim));
-  std::filesystem::path contacts = path;
-  contacts.replace_filename(path.stem().string() + "_contacts" + path.extension().string());
-  write_file_atomically(contacts, format_vtk_contacts(sim));
+  write_file_atomically(beside("_contacts"), format_vtk_contacts(sim));
+  if (!sim.walls().walls.empty()) write_file_atomically(beside("_walls"), format_vtk_walls(sim));
 }
 
 }  // namespace packwave

@@ -222,13 +222,16 @@ bool run_for(Simulation& sim, long steps, const LaboratoryPlan& plan, const std:
   return true;
 }
 
-/// Run until the kinetic energy per grain is below settle_energy m g a, or settle_time.
+/// Run until the kinetic energy per grain is below settle_energy m g a and
+/// every grain's net force below settle_force m g, or settle_time.
 bool settle(Simulation& sim, const LaboratoryPlan& plan, const std::string& stage,
             const DepositionProgress& where, const LaboratoryProgress& progress, RunReport& report,
             long& steps) {
   const LaboratoryParams& p = plan.params;
   const Material& m = sim.material();
-  const double bound = p.settle_energy * m.sphere_mass(0.5 * m.diameter) * p.gravity * m.diameter;
+  const double weight = m.sphere_mass(0.5 * m.diameter) * p.gravity;
+  const double bound = p.settle_energy * weight * m.diameter;
+  const double force_bound = p.settle_force * weight;
   const double dt = sim.integration().time_step;
   const long budget = static_cast<long>(std::ceil(p.settle_time / dt));
   for (long done = 0; done < budget;) {
@@ -236,7 +239,11 @@ bool settle(Simulation& sim, const LaboratoryPlan& plan, const std::string& stag
     if (!run_for(sim, n, plan, stage, where, progress, report)) return false;
     done += n;
     steps += n;
-    if (sim.kinetic_energy() / double(sim.grains().size()) < bound) break;
+    if (sim.kinetic_energy() / double(sim.grains().size()) >= bound) continue;
+    // The energy alone is small at the turning points of the bed's vibration too.
+    double fmax = 0.0;
+    for (const Vec3& f : sim.grains().force) fmax = std::max(fmax, f.norm());
+    if (fmax < force_bound) break;
   }
   return true;
 }

@@ -11,7 +11,8 @@
 // volume in grains; the next one comes after the time that pours its mass at
 // the flux, inserted mass / (flux A). A grain that finds no room waits for the
 // next batch. A layer ends with the settling: until the kinetic energy per
-// grain is below settle_energy m g a, or settle_time.
+// grain is below settle_energy m g a and every grain's net force below
+// settle_force m g (m, the mass of a bead of diameter a), or settle_time.
 // Tapping: the floor and the side (the container) rise and fall by one cosine
 // bump, z(t) = Z (1 - cos(2 pi t / tau)) / 2, Z = 2 Gamma g (tau / 2 pi)^2, so
 // that its peak acceleration is Gamma g; then the settling.

@@ -50,9 +50,10 @@ struct LaboratoryParams {
   std::int64_t layers = 4;            ///< layers of the deposition
   std::int64_t taps = 3;              ///< taps after each layer (Layers)
   double tap_acceleration = 2.0;      ///< peak acceleration of a tap, Gamma [g]
-  double tap_duration = 2e-3;         ///< duration of a tap [s]
+  double tap_duration = 10e-3;        ///< duration of a tap [s]
   double settle_time = 5e-3;          ///< longest settling after a layer or a tap [s]
   double settle_energy = 1e-6;        ///< settled: kinetic energy per grain below this m g a [-]
+  double settle_force = 1e-2;         ///< and every grain's net force below this m g [-]
   double lubricated_friction = 0.02;  ///< mu0 of the lubricated deposition [-]
   double gravity = 9.81;              ///< g along -z [m/s^2]
   double gravity_ramp = 0.0;          ///< time over which g grows from zero [s]
@@ -95,6 +96,9 @@ struct LaboratoryParams {
           ParameterSpec{"settle_time", "s", "longest settling after a layer or a tap", 0.0, kNoBound, true});
     visit(p.settle_energy,
           ParameterSpec{"settle_energy", "-", "settled: kinetic energy per grain below this, in m g a", 0.0,
+                        kNoBound, true});
+    visit(p.settle_force,
+          ParameterSpec{"settle_force", "-", "settled: and every grain's net force below this, in m g", 0.0,
                         kNoBound, true});
     visit(p.lubricated_friction,
           ParameterSpec{"lubricated_friction", "-", "friction mu0 of the lubricated deposition", 0.0, 100.0});

@@ -70,6 +70,26 @@ Json packing_info_json(const Simulation& sim, const PackingStats& s) {
   o["damping_ratio"] = sim.law().damping_ratio;
   o["poisson_ratio"] = sim.law().poisson_ratio;
   o["young_modulus"] = sim.material().young_modulus;
+  const WallSet& set = sim.walls();
+  if (set.active()) {
+    o["gravity"] = {set.gravity.x(), set.gravity.y(), set.gravity.z()};
+    Json walls = Json::array();
+    for (size_t w = 0; w < set.walls.size(); ++w) {
+      const Wall& wall = set.walls[w];
+      long touching = 0;
+      for (auto t : set.contacts[w].touching) touching += t;
+      Json j{{"name", wall.name},
+             {"shape", to_string(wall.shape)},
+             {"drive", to_string(wall.drive)},
+             {"position", wall.position},
+             {"force", {wall.force.x(), wall.force.y(), wall.force.z()}},
+             {"contacts", touching}};
+      if (wall.shape == WallShape::Cylinder) j["radius"] = wall.radius;
+      if (wall.drive == WallDrive::Stress) j["target_stress"] = wall.target_stress;
+      walls.push_back(j);
+    }
+    o["walls"] = walls;
+  }
   return o;
 }
 

@@ -146,8 +146,9 @@ LaboratoryResult laboratory(const Config& cfg, const LaboratoryRequest& req,
     save_state(checkpoint, sim, metadata_of(place));
   }
 
-  auto summary = [&] {
+  auto summary = [&](const std::string& status) {
     Json j;
+    j["status"] = status;
     j["container"] = to_string(plan.params.container);
     j["deposition"] = to_string(plan.params.deposition);
     j["width"] = plan.params.width;
@@ -170,7 +171,7 @@ LaboratoryResult laboratory(const Config& cfg, const LaboratoryRequest& req,
     const OedometerStep r = oedometer_step(sim, plan, path[k].second, observe);
     if (r.status == RunStatus::Stopped) {
       result.stopped = true;
-      result.json = summary();
+      result.json = summary("stopped");
       return result;
     }
     LaboratoryRow row{k + 1, path[k].first, r, seconds() - w0,
@@ -191,10 +192,14 @@ LaboratoryResult laboratory(const Config& cfg, const LaboratoryRequest& req,
   // laboratory.csv from every row, this call's and the resumed ones'.
   const std::string csv = laboratory_csv(place.rows);
   write_file_atomically(req.output / "laboratory.csv", csv);
-  result.json = summary();
+  result.completed = all && result.message.empty();
+  // "completed": every step at equilibrium; "no_equilibrium": some step's
+  // budget ran out (its row says which); "numerical_trouble": the message says.
+  result.json =
+      summary(!result.message.empty() ? "numerical_trouble" : (all ? "completed" : "no_equilibrium"));
+  if (!result.message.empty()) result.json["message"] = result.message;
   write_file_atomically(req.output / "summary.json", result.json.dump(2) + "\n");
   if (result.message.empty()) fs::remove(checkpoint);
-  result.completed = all && result.message.empty();
   return result;
 }
 

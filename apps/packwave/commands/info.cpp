@@ -35,6 +35,9 @@ struct InfoCommand : Command {
                  format == PackingFormat::State ? "packwave state" : "LAMMPS data");
       fmt::print("step                {}\n", sim.step());
       print_stats(s);
+      for (const Wall& w : sim.walls().walls)
+        fmt::print("wall {:<14} {} {}, at {:.6g} m, force ({:.4g}, {:.4g}, {:.4g}) N\n", w.name,
+                   to_string(w.shape), to_string(w.drive), w.position, w.force.x(), w.force.y(), w.force.z());
     }
     return 0;
   }
