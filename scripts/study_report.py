@@ -26,8 +26,13 @@ NAMES = {
     "C": "C (dilated, mixed, mu = 0.3: vibrated dry)",
     "D": "D (direct compression, mu = 0.3)",
 }
-MARKERS = {"A": "s", "B": "*", "C": "o", "D": "^"}
-COLORS = {"A": "tab:blue", "B": "tab:orange", "C": "tab:green", "D": "tab:red"}
+NAMES.update({
+    "E1": "E1 (cylinder, layers and taps: dry)",
+    "E2": "E2 (cylinder, poured with mu0 = 0.02: lubricated)",
+})
+MARKERS = {"A": "s", "B": "*", "C": "o", "D": "^", "E1": "P", "E2": "X"}
+COLORS = {"A": "tab:blue", "B": "tab:orange", "C": "tab:green", "D": "tab:red", "E1": "tab:purple",
+          "E2": "tab:brown"}
 
 
 def read_csv(path):
@@ -173,6 +178,29 @@ def fig_oedometric(summary, procs, outdir):
     axes[0].legend()
     fig.tight_layout()
     return save(fig, outdir, "oedometric")
+
+
+def fig_laboratory(summary, procs, labs, outdir):
+    """Phi of the periodic samples and of the laboratory samples' cores; K0 and the Janssen ratio of the latter."""
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4))
+    for p in procs:
+        x, y, e = series(summary, p, "phi")
+        axes[0].errorbar(x, y, yerr=e, marker=MARKERS[p], color=COLORS[p], capsize=3, label=NAMES[p])
+    for p in labs:
+        x, y, e = series(summary, p, "phi_core")
+        axes[0].errorbar(x, y, yerr=e, marker=MARKERS[p], color=COLORS[p], capsize=3, label=NAMES[p] + ", core")
+        x, y, e = series(summary, p, "K0")
+        axes[1].errorbar(x, y, yerr=e, marker=MARKERS[p], color=COLORS[p], capsize=3, label=p + ": K0")
+        x, y, e = series(summary, p, "janssen_ratio")
+        axes[1].plot(x, y, ls="--", marker=MARKERS[p], color=COLORS[p], mfc="none", label=p + ": bottom / top")
+    axes[0].set_xscale("log")
+    axes[0].set_xlabel("stress [Pa] (periodic: pressure; laboratory: on the top piston)")
+    axes[0].set_ylabel("solid fraction")
+    axes[0].legend(fontsize=7)
+    axes[1].set_xscale("log")
+    axes[1].set_xlabel("stress on the top piston [Pa]")
+    axes[1].legend(fontsize=7)
+    return save(fig, outdir, "laboratory")
 
 
 def at(summary, proc, key, which=0):
@@ -350,6 +378,28 @@ def main():
                          f"{num(r['B_emt_mean']) / 1e6:.4g}", f"{num(r['G_emt_mean']) / 1e6:.4g}"])
     table_out(["proc.", "P [Pa]", "n", "Phi", "z*", "x0", "B [MPa]", "G [MPa]", "V_P [m/s]", "V_S [m/s]",
                "B_EMT [MPa]", "G_EMT [MPa]"], rows)
+    labs = [p for p in ("E1", "E2") if any(r["procedure"] == p for r in summary)]
+    if labs:
+        heading("The laboratory's samples beside the periodic ones")
+        para("E1: beads poured in layers into the duralumin cylinder, each layer tapped; E2: poured with the friction "
+             "mu0 everywhere (the lubricant), untapped (packwave laboratory, docs/laboratory.md; the [laboratory] "
+             "section of study.toml). Loaded by the top piston, the floor fixed, after the preload cycle. Phi core and "
+             "z* are those of the core, farther than laboratory.core_margin diameters from every wall; K0 is the side "
+             "wall's mean normal stress over the mean of the pistons'; bottom / top is the Janssen ratio.")
+        rows = []
+        for p in labs:
+            for r in sorted((r for r in summary if r["procedure"] == p), key=lambda r: num(r["target_pressure"])):
+                rows.append([p, f"{num(r['target_pressure']):.3g}", r["samples"],
+                             fmt_pm(num(r["phi_mean"]), num(r["phi_std"])),
+                             fmt_pm(num(r["phi_core_mean"]), num(r["phi_core_std"])),
+                             fmt_pm(num(r["z_star_mean"]), num(r["z_star_std"]), 3),
+                             fmt_pm(num(r["K0_mean"]), num(r["K0_std"]), 3),
+                             f"{num(r['sigma_top_mean']):.4g}", f"{num(r['sigma_bottom_mean']):.4g}",
+                             f"{num(r['janssen_ratio_mean']):.3f}"])
+        table_out(["proc.", "sigma top [Pa]", "n", "Phi", "Phi core", "z* core", "K0", "top [Pa]", "bottom [Pa]",
+                   "bottom / top"], rows)
+        figures.append(("The laboratory's samples: Phi of the core, K0, the Janssen ratio",
+                        fig_laboratory(summary, procs, labs, outdir)))
     if oedometric:
         heading("Oedometric path: the axial velocity against the isotropic one")
         para("Each sample is loaded along z with fixed lateral cell lengths (study.pressures are axial stresses). "

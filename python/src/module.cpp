@@ -193,7 +193,7 @@ py::object laboratory(const Config& cfg, const py::object& progress, const std::
     py::dict d;
     d["status"] = r.stopped ? "stopped" : "numerical_trouble";
     d["message"] = r.message;
-    return std::move(d);
+    return d;
   }
   return json_object(r.json);
 }

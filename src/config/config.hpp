@@ -255,6 +255,14 @@ struct StudyConfig {
   std::vector<std::string> lab_data;  ///< overlay CSV files (columns source,sample,pressure,V_P,V_S)
   bool pulse = false;                 ///< P and S pulses through the first sample of each procedure
 
+  /// The procedures a study runs: the periodic A-D, and the laboratory's
+  /// walled samples E1 (poured in layers and tapped) and E2 (lubricated),
+  /// made by `packwave laboratory` (study/plan.hpp).
+  static std::vector<std::string> procedure_names() {
+    std::vector<std::string> names = enum_names<Protocol>();
+    names.insert(names.end(), {"E1", "E2"});
+    return names;
+  }
   /// The paths a study runs (study/plan.hpp runs pressures: not the triaxial test).
   static std::vector<std::string> path_names() {
     return {to_string(Loading::Isotropic), to_string(Loading::Oedometric)};
@@ -262,9 +270,11 @@ struct StudyConfig {
 
   template <class Self, class Visit>
   static void parameters(Self& p, Visit&& visit) {
-    visit(p.procedures, ParameterSpec{"procedures", "-",
-                                      "procedures of the study (C also prepares the A state of its seed)",
-                                      -kNoBound, kNoBound, false, false, &enum_names<Protocol>});
+    visit(p.procedures,
+          ParameterSpec{"procedures", "-",
+                        "procedures of the study (C also prepares the A state of its seed; E1 and "
+                        "E2 are the laboratory's samples of [laboratory])",
+                        -kNoBound, kNoBound, false, false, &procedure_names});
     visit(p.samples, ParameterSpec{"samples", "-", "independent samples per procedure", 1.0, 1e6});
     visit(p.first_seed,
           ParameterSpec{"first_seed", "-", "seed of the first sample; the others follow", 0.0, 1e15});

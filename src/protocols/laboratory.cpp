@@ -262,6 +262,18 @@ std::vector<double> laboratory_diameters(const LaboratoryParams& p, const Materi
   return d;
 }
 
+double expected_laboratory_steps(const Material& material, const LaboratoryPlan& plan) {
+  const LaboratoryParams& p = plan.params;
+  const double r_min = 0.5 * p.size_min * material.diameter;
+  const double mu = p.deposition == Deposition::Lubricated ? p.lubricated_friction : plan.friction;
+  const double dt = deposition_time_step(material, plan, grain_law(material, plan, mu), r_min);
+  const double layers = p.deposition == Deposition::Pour ? 1.0 : double(p.layers);
+  const double taps = p.deposition == Deposition::Layers ? double(p.taps) : 0.0;
+  const double pour = 0.6 * material.density * p.height * material.diameter / p.flux;
+  const double time = pour + layers * p.settle_time + layers * taps * (p.tap_duration + p.settle_time);
+  return time / dt + kOedometerSteps * double(p.preload.size() + p.stresses.size());
+}
+
 std::vector<std::string> laboratory_plan_errors(const LaboratoryParams& p) {
   std::vector<std::string> errors;
   if (p.size_max < p.size_min)

@@ -72,6 +72,14 @@ struct DepositionProgress {
 /// first batch of grains; the time step for the impacts of the deposition.
 [[nodiscard]] Simulation make_container(const Material& material, const LaboratoryPlan& plan, int threads);
 
+/// The steps the plan is expected to take: its deposition's (the pouring time
+/// M / (flux A) at a solid fraction of 0.6, each layer's settling and each
+/// tap with its settling, all at their longest, over the deposition's time
+/// step) and kOedometerSteps per stress of its path (docs/laboratory.md: an
+/// estimate, not yet fitted). For the study's cost (study/plan.hpp).
+inline constexpr double kOedometerSteps = 3e5;
+[[nodiscard]] double expected_laboratory_steps(const Material& material, const LaboratoryPlan& plan);
+
 /// Reasons the plan cannot make a sample, for the front doors' messages: a
 /// container narrower than 3 diameters, beads that do not fit, an empty path.
 [[nodiscard]] std::vector<std::string> laboratory_plan_errors(const LaboratoryParams& p);

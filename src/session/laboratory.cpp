@@ -16,9 +16,7 @@ namespace packwave::session {
 
 namespace fs = std::filesystem;
 
-namespace {
-
-LaboratoryPlan plan_of(const Config& c) {
+LaboratoryPlan laboratory_plan(const Config& c) {
   LaboratoryPlan plan;
   plan.params = c.laboratory;
   plan.seed = static_cast<std::uint64_t>(c.preparation.seed);
@@ -33,6 +31,8 @@ LaboratoryPlan plan_of(const Config& c) {
   plan.tolerances = c.equilibrium;
   return plan;
 }
+
+namespace {
 
 /// Where a run is, in the checkpoint's metadata.
 struct Place {
@@ -94,7 +94,7 @@ LaboratoryResult laboratory(const Config& cfg, const LaboratoryRequest& req,
   fs::create_directories(req.output);
   DirectoryLock lock(req.output);
   const fs::path checkpoint = req.output / "checkpoint.pwstate";
-  const LaboratoryPlan plan = plan_of(cfg);
+  const LaboratoryPlan plan = laboratory_plan(cfg);
   const auto total = static_cast<Index>(laboratory_diameters(plan.params, cfg.material, plan.seed).size());
   const int threads = cfg.run.threads > 0 ? static_cast<int>(cfg.run.threads) : auto_threads(total);
 

@@ -22,6 +22,7 @@
 
 #include "config/config.hpp"
 #include "io/json.hpp"
+#include "protocols/laboratory.hpp"
 
 namespace packwave::session {
 
@@ -45,6 +46,10 @@ struct LaboratoryResult {
   std::string message;     ///< what failed
   Json json;               ///< summary.json
 };
+
+/// The plan of the configuration's [laboratory] with its contact law,
+/// integration and tolerances (the study's cost uses it too).
+[[nodiscard]] LaboratoryPlan laboratory_plan(const Config& config);
 
 /// Throws InputError for a plan that cannot be made (the configuration's rules
 /// say why) or a missing output.

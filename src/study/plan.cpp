@@ -15,6 +15,7 @@
 #include "io/path_table.hpp"
 #include "io/state_file.hpp"
 #include "protocols/granular_gas.hpp"
+#include "session/laboratory.hpp"
 #include "session/setup.hpp"
 #include "study/cost_model.hpp"
 #include "wave/pulse.hpp"
@@ -50,6 +51,8 @@ std::string join_pressures(const std::vector<double>& p) {
 
 }  // namespace
 
+bool is_laboratory(const std::string& procedure) { return procedure == "E1" || procedure == "E2"; }
+
 StudyPlan plan_study(const Config& cfg, const fs::path& output, [[maybe_unused]] const std::string& source) {
   const std::vector<double>& pressures = cfg.study.pressures;
   // study.pressures increase strictly: a rule of the configuration (config/config.cpp).
@@ -64,6 +67,18 @@ StudyPlan plan_study(const Config& cfg, const fs::path& output, [[maybe_unused]]
   // after its A) waits for its A, which comes first (0.5-1.4 million steps with
   // the dynamical end game, 0.14-0.23 million with the minimiser's), then B
   // (0.2-0.25 million), then D (0.15-0.19).
+  // The laboratory's samples first: their deposition under gravity is the
+  // longest stage of all (docs/laboratory.md).
+  for (const char* p : {"E1", "E2"}) {
+    if (!wants(cfg, p)) continue;
+    for (long k = 0; k < cfg.study.samples; ++k) {
+      StudySample s;
+      s.procedure = p;
+      s.seed = cfg.study.first_seed + k;
+      s.dir = plan.output / p / fmt::format("s{}", s.seed);
+      plan.samples.push_back(s);
+    }
+  }
   for (const char* p : {"A", "C", "B", "D"}) {
     if (!wants(cfg, p) && !(std::string(p) == "A" && wants(cfg, "C"))) continue;
     for (long k = 0; k < cfg.study.samples; ++k) {
@@ -85,6 +100,17 @@ StudyPlan plan_study(const Config& cfg, const fs::path& output, [[maybe_unused]]
 }
 
 bool sample_prepared(const StudySample& sample) {
+  if (is_laboratory(sample.procedure)) {
+    // Deposited and taken through its path, every step at equilibrium.
+    const fs::path summary = sample.dir / "laboratory" / "summary.json";
+    if (!fs::exists(summary)) return false;
+    try {
+      const Json j = read_json(summary);
+      return j.contains("status") && j["status"] == "completed";
+    } catch (const InputError&) {
+      return false;
+    }
+  }
   const fs::path summary = sample.dir / "prepare" / "summary.json";
   if (!fs::exists(summary) || !fs::exists(sample.dir / "prepare" / (std::string("state") + kStateExtension)))
     return false;
@@ -132,7 +158,7 @@ bool sample_pulses_done(const StudySample& sample, std::size_t points) {
 
 SampleStage stage_on_disk(const StudySample& sample, std::size_t points) {
   if (!sample_prepared(sample)) return SampleStage::Prepare;
-  if (!sample.reported) return SampleStage::Done;
+  if (!sample.reported || is_laboratory(sample.procedure)) return SampleStage::Done;
   if (!sample_path_done(sample, points)) return SampleStage::Path;
   if (sample.reference && !sample_reference_done(sample, points)) return SampleStage::Reference;
   if (sample.pulse && !sample_pulses_done(sample, points)) return SampleStage::Pulse;
@@ -141,6 +167,19 @@ SampleStage stage_on_disk(const StudySample& sample, std::size_t points) {
 
 std::vector<std::string> stage_arguments(const StudyPlan& plan, std::size_t k, SampleStage stage) {
   const StudySample& s = plan.samples[k];
+  if (stage == SampleStage::Prepare && is_laboratory(s.procedure))
+    return {"laboratory",
+            "--deposition",
+            s.procedure == "E1" ? to_string(Deposition::Layers) : to_string(Deposition::Lubricated),
+            "--seed",
+            std::to_string(s.seed),
+            "--output",
+            (s.dir / "laboratory").string(),
+            "--config",
+            plan.config_copy.string(),
+            "--threads",
+            std::to_string(plan.threads),
+            "--resume"};
   if (stage == SampleStage::Prepare) {
     std::vector<std::string> args{"prepare",
                                   "--protocol",
@@ -181,6 +220,7 @@ std::vector<std::string> stage_arguments(const StudyPlan& plan, std::size_t k, S
 }
 
 fs::path stage_log(const StudySample& sample, SampleStage stage) {
+  if (stage == SampleStage::Prepare && is_laboratory(sample.procedure)) return sample.dir / "laboratory.log";
   if (stage == SampleStage::Prepare) return sample.dir / "prepare.log";
   if (stage == SampleStage::Pulse) return sample.dir / "pulse.log";
   return sample.dir / (stage == SampleStage::Reference ? "isotropic.log" : "path.log");
@@ -197,6 +237,12 @@ namespace {
 /// The seconds of one sample of `procedure` (its preparation, then its path
 /// and moduli when `reported`), at `rate`.
 double sample_seconds(const Config& cfg, const std::string& procedure, bool reported, double rate) {
+  if (is_laboratory(procedure)) {
+    LaboratoryPlan lab = session::laboratory_plan(cfg);
+    lab.params.deposition = procedure == "E1" ? Deposition::Layers : Deposition::Lubricated;
+    const auto n = static_cast<double>(laboratory_diameters(lab.params, cfg.material, lab.seed).size());
+    return expected_laboratory_steps(cfg.material, lab) * n / rate;
+  }
   const double n = static_cast<double>(cfg.preparation.grains);
   const double points =
       static_cast<double>(cfg.study.pressures.size()) * (cfg.study.cycle ? 2.0 : 1.0) *
@@ -220,12 +266,16 @@ double expected_pulse_seconds(const Config& cfg, double rate) {
   // Steps of a P and an S pulse together, in proportion to the duration,
   // about the path plus two wavelengths (100 diameters at the defaults).
   double steps = 0.0;
-  for (const auto& p : cfg.study.procedures) steps += cost_term("pulse_steps", p, n);
+  double procedures = 0.0;  // the periodic ones: the laboratory's samples send no pulse yet
+  for (const auto& p : cfg.study.procedures)
+    if (!is_laboratory(p)) {
+      steps += cost_term("pulse_steps", p, n);
+      procedures += 1.0;
+    }
   steps *= (pp.min_path + 2.0 * pp.wavelength) / 100.0 * (pp.inverted_pair ? 1.0 : 0.5);
   // The replicated sample runs slower than measure_rate's (out of cache);
   // two stiffness matrices per point (P and S).
   const auto points = static_cast<double>(path_points(cfg));
-  const double procedures = static_cast<double>(cfg.study.procedures.size());
   const double rate_fraction = cost_term("pulse_rate", "all", n);
   return points * (steps * n * copies / (rate_fraction * rate) + procedures * 2.0 * moduli_seconds(n, rate));
 }

@@ -24,7 +24,7 @@
 namespace packwave {
 
 struct StudySample {
-  std::string procedure;  ///< "A" .. "D"
+  std::string procedure;  ///< "A" .. "D", or the laboratory's "E1", "E2"
   long seed = 0;
   std::filesystem::path dir;  ///< DIR/<P>/s<seed>
   bool reported = true;       ///< false: an A state prepared only for the C of its seed (no path)
@@ -75,6 +75,11 @@ struct StudyPlan {
 [[nodiscard]] StudyPlan plan_study(const Config& config, const std::filesystem::path& output,
                                    const std::string& source);
 
+/// E1 and E2: the laboratory's samples (`packwave laboratory` in
+/// DIR/<P>/s<seed>/laboratory: E1 poured in layers and tapped, E2 lubricated),
+/// one stage that deposits them and takes them through laboratory.preload and
+/// laboratory.stresses; their rows of table.csv are the path's steps.
+[[nodiscard]] bool is_laboratory(const std::string& procedure);
 /// What is finished of a sample on disk: a preparation whose summary.json says
 /// equilibrium, a path whose table has every point, all in equilibrium.
 [[nodiscard]] bool sample_prepared(const StudySample& sample);

@@ -38,10 +38,51 @@ double isotropic_velocity_at(const std::vector<PathRow>& reference, double p) {
   return std::nan("");
 }
 
+namespace {
+
+/// The columns of the laboratory's samples (E1, E2) beside the periodic ones.
+const std::vector<std::string> kLaboratoryColumns{"phi_core", "sigma_top", "sigma_bottom", "janssen_ratio"};
+
+/// The rows of a laboratory sample's measured path (phase "path" of its
+/// laboratory.csv) in the columns of `header` (empty where it has none).
+void add_laboratory_rows(const StudyPlan& plan, const StudySample& s, CsvTable& all) {
+  const fs::path table = s.dir / "laboratory" / "laboratory.csv";
+  if (!fs::exists(table)) return;
+  const CsvTable t = CsvTable::parse(read_file(table), table.string());
+  int index = 0;
+  for (const auto& r : t.rows) {
+    if (r[t.column("phase")] != "path") continue;
+    std::map<std::string, std::string> v{
+        {"procedure", s.procedure},
+        {"seed", std::to_string(s.seed)},
+        {"index", std::to_string(index++)},
+        {"branch", "loading"},
+        {"target_pressure", r[t.column("target")]},
+        {"equilibrium", r[t.column("equilibrium")] == "1" ? "true" : "false"},
+        {"phi", r[t.column("phi")]},
+        {"z_star", r[t.column("z_star_core")]},
+        {"K0", r[t.column("K0")]},
+        {"sigma_zz", r[t.column("sigma_top")]},
+        {"steps", r[t.column("steps")]},
+        {"state", (fs::relative(s.dir, plan.output) / "laboratory" /
+                   fmt::format("step_{:02d}.pwstate", std::stoi(r[t.column("step")])))
+                      .string()}};
+    for (const auto& c : kLaboratoryColumns) v[c] = r[t.column(c)];
+    std::vector<std::string> row;
+    for (const auto& h : all.header) {
+      const auto it = v.find(h);
+      row.push_back(it == v.end() || it->second == "nan" ? std::string() : it->second);
+    }
+    all.rows.push_back(row);
+  }
+}
+
+}  // namespace
+
 CsvTable gather_table(const StudyPlan& plan) {
   CsvTable all;
   for (const StudySample& s : plan.samples) {
-    if (!s.reported) continue;
+    if (!s.reported || is_laboratory(s.procedure)) continue;
     const fs::path table = s.dir / "path" / "path.csv";
     if (!fs::exists(table)) continue;
     const CsvTable t = CsvTable::parse(read_file(table), table.string());
@@ -71,9 +112,23 @@ CsvTable gather_table(const StudyPlan& plan) {
       row.push_back(speeds == tof.end() ? std::string() : speeds->second.first);
       row.push_back(speeds == tof.end() ? std::string() : speeds->second.second);
       row.insert(row.begin(), {s.procedure, std::to_string(s.seed)});
+      row.insert(row.end(), kLaboratoryColumns.size(), std::string());
       all.rows.push_back(row);
     }
   }
+  bool laboratory = false;
+  for (const StudySample& s : plan.samples) laboratory = laboratory || is_laboratory(s.procedure);
+  if (!laboratory) {
+    // Without laboratory samples the table keeps its periodic columns alone.
+    for (auto& row : all.rows) row.resize(row.size() - kLaboratoryColumns.size());
+    return all;
+  }
+  if (all.header.empty())
+    all.header = {"procedure", "seed", "index",    "branch", "target_pressure", "equilibrium",  "phi",
+                  "z_star",    "K0",   "sigma_zz", "steps",  "state",           "moduli_status"};
+  all.header.insert(all.header.end(), kLaboratoryColumns.begin(), kLaboratoryColumns.end());
+  for (const StudySample& s : plan.samples)
+    if (is_laboratory(s.procedure)) add_laboratory_rows(plan, s, all);
   return all;
 }
 
@@ -112,7 +167,17 @@ const std::vector<std::string>& summary_columns() {
 CsvTable summarise(const CsvTable& table) {
   CsvTable sum;
   sum.header = {"procedure", "index", "branch", "target_pressure", "samples"};
-  for (const auto& c : summary_columns()) {
+  // The columns the table has: a study of laboratory samples alone has few
+  // of the periodic ones, a study without them none of theirs.
+  std::vector<std::string> columns;
+  auto has = [&](const std::string& c) {
+    return std::find(table.header.begin(), table.header.end(), c) != table.header.end();
+  };
+  for (const auto& c : summary_columns())
+    if (has(c) || table.header.empty()) columns.push_back(c);
+  for (const auto& c : kLaboratoryColumns)
+    if (has(c)) columns.push_back(c);
+  for (const auto& c : columns) {
     sum.header.push_back(c + "_mean");
     sum.header.push_back(c + "_std");
   }
@@ -129,7 +194,7 @@ CsvTable summarise(const CsvTable& table) {
   for (const auto& [key, rows] : groups) {
     std::vector<std::string> line{std::get<0>(key), std::to_string(std::get<1>(key)), std::get<2>(key),
                                   (*rows.front())[target], std::to_string(rows.size())};
-    for (const auto& c : summary_columns()) {
+    for (const auto& c : columns) {
       const size_t col = table.column(c);
       const bool modulus = std::find(moduli.begin(), moduli.end(), c) != moduli.end();
       std::vector<double> v;

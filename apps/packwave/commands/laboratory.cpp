@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 
 #include <cstdio>
+#include <optional>
 
 #include "packwave/commands/commands.hpp"
 #include "packwave/progress.hpp"
@@ -18,6 +19,8 @@ struct LaboratoryCommand : Command {
   std::string output;
   bool resume = false;
   bool deposit_only = false;
+  std::string deposition;
+  std::optional<long> seed;
 
   void add_to(CLI::App& app, Common& common) override {
     sub_ =
@@ -30,11 +33,18 @@ struct LaboratoryCommand : Command {
         ->required();
     sub_->add_flag("--resume", resume, "continue from the directory's checkpoint.pwstate");
     sub_->add_flag("--deposit-only", deposit_only, "stop once the sample is deposited");
+    sub_->add_option("--deposition", deposition,
+                     "layers (E1), lubricated (E2) or pour: laboratory.deposition")
+        ->check(one_of(enum_names<Deposition>()));
+    sub_->add_option("--seed", seed, "random seed of the beads and their pouring: preparation.seed")
+        ->check(declared("preparation.seed"));
     add_common(sub_, common);
   }
 
   int run(const Common& common) override {
-    const Config cfg = load_common(common);
+    Config cfg = load_common(common);
+    if (!deposition.empty()) cfg.laboratory.deposition = to_enum<Deposition>(deposition);
+    if (seed) cfg.preparation.seed = *seed;
     Progress progress(common.json);
     const session::LaboratoryResult r =
         session::laboratory(cfg, {output, resume, deposit_only}, [&](const session::LaboratoryEvent& e) {
