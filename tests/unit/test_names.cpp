@@ -121,7 +121,9 @@ TEST(Names, TheConfigurationTakesItsChoicesFromTheTables) {
       {"preparation.end_game", enum_names<EndGame>()},
       {"minimiser.method", enum_names<MinimiserMethod>()},
       {"pulse.signal", enum_names<SourceSignal>()},
-      {"study.procedures", enum_names<Protocol>()},
+      {"study.procedures", {"A", "B", "C", "D", "E1", "E2"}},  // and the laboratory's samples
+      {"laboratory.container", enum_names<Container>()},
+      {"laboratory.deposition", enum_names<Deposition>()},
       {"study.path", {"isotropic", "oedometric"}}};  // no triaxial study
   std::size_t seen = 0;
   for (const auto& f : config_schema()) {
