@@ -60,8 +60,12 @@ void WallSet::advance(double t, double dt) {
       }
       case WallDrive::Stress: {
         // M dv/dt = F_z + f sigma A - M gamma v (header), semi-implicit Euler.
+        // The damping is that of the piston's motion against the bed: a
+        // piston that touches no grain comes down under its load alone, at
+        // most at its largest speed (overdamped, it would crawl).
         const double load = w.facing * w.target_stress * w.area;
-        double v = w.velocity + dt * ((w.force.z() + load) / w.mass - w.damping_rate * w.velocity);
+        const double gamma = w.force.isZero(0.0) ? 0.0 : w.damping_rate;
+        double v = w.velocity + dt * ((w.force.z() + load) / w.mass - gamma * w.velocity);
         if (w.max_speed > 0.0) v = std::clamp(v, -w.max_speed, w.max_speed);
         w.velocity = v;
         w.position += dt * v;

@@ -19,7 +19,8 @@
 // Walls move along z only: fixed, imposed (an offset against time common to
 // the container's walls, a tap), or driven by a stress (a piston of mass M
 // under a load sigma A toward the grains, with a viscous damping rate gamma:
-// M dv/dt = F_z + f sigma A - M gamma v, f the side the grains are on),
+// M dv/dt = F_z + f sigma A - M gamma v, f the side the grains are on, the
+// damping only while it touches grains),
 // advanced by semi-implicit Euler before each drift (Simulation::run).
 #pragma once
 

@@ -510,7 +510,12 @@ OedometerStep oedometer_step(Simulation& sim, const LaboratoryPlan& plan, double
     out.equilibrium = out.force_residual < tol.force && out.torque_residual < tol.torque &&
                       out.stress_residual < tol.stress && out.kinetic_residual < tol.kinetic;
     if (out.equilibrium) break;
-    if (progress && !progress(stage, sim, where, false)) {
+    // The residuals over their tolerances in the progress line: what a long step waits for.
+    const std::string line =
+        fmt::format("{}  force {:.2g}  torque {:.2g}  stress {:.2g}  kinetic {:.2g} (x tolerance)", stage,
+                    out.force_residual / tol.force, out.torque_residual / tol.torque,
+                    out.stress_residual / tol.stress, out.kinetic_residual / tol.kinetic);
+    if (progress && !progress(line, sim, where, false)) {
       report.status = RunStatus::Stopped;
       break;
     }
