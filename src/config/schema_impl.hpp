@@ -87,7 +87,7 @@ std::string SchemaField<Target>::expected() const {
     }
     case ValueType::TextList: {
       if (choices.empty()) return "an array of strings";
-      std::string s = "a non-empty array of strings, each one of";
+      std::string s = "a non-empty array, each of";
       for (size_t k = 0; k < choices.size(); ++k) s += (k ? ", \"" : " \"") + choices[k] + "\"";
       return s;
     }
