@@ -24,14 +24,14 @@ packwave_module(dynamics SOURCES dynamics/grains.cpp dynamics/cell_control.cpp d
                 DEPS packwave::geometry packwave::contact fmt::fmt OpenMP::OpenMP_CXX)
 packwave_module(analysis SOURCES analysis/packing_stats.cpp analysis/laboratory_measures.cpp DEPS packwave::dynamics)
 packwave_module(protocols SOURCES protocols/granular_gas.cpp protocols/compression.cpp protocols/mixing.cpp protocols/preparation.cpp protocols/pressure_path.cpp
-                        protocols/enthalpy_minimiser.cpp protocols/laboratory.cpp
+                        protocols/enthalpy_minimiser.cpp protocols/laboratory.cpp protocols/oedometer.cpp
                 DEPS packwave::dynamics packwave::analysis)
 packwave_module(elasticity SOURCES elasticity/stiffness.cpp elasticity/isotropic_moduli.cpp elasticity/strain_probe.cpp elasticity/christoffel.cpp
                 DEPS packwave::analysis SuiteSparse::CHOLMOD fmt::fmt OpenMP::OpenMP_CXX)
 packwave_module(wave SOURCES wave/source_signal.cpp wave/signal_analysis.cpp wave/pulse.cpp wave/pulse_analysis.cpp
                 DEPS packwave::elasticity fmt::fmt)
 find_package(nlohmann_json 3.10 REQUIRED)
-packwave_module(io SOURCES io/atomic_file.cpp io/state_file.cpp io/state_validation.cpp io/lammps_data.cpp io/vtk_writer.cpp
+packwave_module(io SOURCES io/atomic_file.cpp io/state_file.cpp io/state_walls.cpp io/state_validation.cpp io/lammps_data.cpp io/vtk_writer.cpp
                 io/packing_file.cpp io/path_table.cpp io/directory_lock.cpp io/checkpoint.cpp io/json.cpp
                 DEPS packwave::dynamics fmt::fmt nlohmann_json::nlohmann_json)
 packwave_module(config SOURCES config/config.cpp
