@@ -326,6 +326,7 @@ template <bool kSeveral, bool kElastic>
   const double* const inverse_mass = c.in.inverse_mass;
   const double* const inverse_inertia = c.in.inverse_inertia;
   const std::uint16_t* const count = contact_count_.data();
+  const std::uint16_t free_below = c.in.free_contacts;
   Vec3* const velocity = c.grains.velocity.data();
   Vec3* const omega = c.grains.omega.data();
   const Vec3* const force = c.grains.force.data();
@@ -337,7 +338,7 @@ template <bool kSeveral, bool kElastic>
     velocity[k] += (half * inverse_mass[k]) * force[k];
     omega[k] += (half * inverse_inertia[k]) * torque[k];
     if (undamped) continue;
-    double f = factor_of[count[k] == 0 ? 1 : 0];
+    double f = factor_of[count[k] < free_below ? 1 : 0];
     if (grain_factor) f *= grain_factor[k];
     velocity[k] *= f;
     omega[k] *= f;

@@ -88,10 +88,12 @@ struct ForcePassInput {
   double dt = 0.0;  ///< [s]
   /// The closing half kick (step 7 of simulation.hpp), when `kick`: v~ += dt/2
   /// F/m, omega += dt/2 T/I, then the damping factors of grains that touch
-  /// something (`kick_factor_all`) or nothing (`kick_factor_free`).
+  /// something (`kick_factor_all`) or are free, with fewer touching contacts
+  /// than `free_contacts` (`kick_factor_free`).
   bool kick = false;
   double kick_factor_all = 1.0;
   double kick_factor_free = 1.0;
+  std::uint16_t free_contacts = 1;  ///< fewer touching contacts than this: free (IntegrationParams)
   /// Per-grain damping factors exp(-gamma_k dt) of an absorbing layer
   /// (Simulation::set_grain_damping), applied on top of the others; null: none.
   const double* grain_kick_factor = nullptr;

@@ -152,14 +152,19 @@ ForcePassInput Simulation::pass_input(bool kick) {
   in.kick = kick;
   in.kick_factor_all = kick_factor_all_;
   in.kick_factor_free = kick_factor_free_;
+  in.free_contacts =
+      static_cast<std::uint16_t>(std::clamp<std::int64_t>(integration_.free_contacts, 0, 65535));
   in.grain_kick_factor = grain_kick_factor_.empty() ? nullptr : grain_kick_factor_.data();
   in.inverse_mass = inverse_mass_.data();
   in.inverse_inertia = inverse_inertia_.data();
   if (walls_.active()) {
     const size_t nw = walls_.walls.size();
     wall_laws_.resize(nw);
+    // A pair law softer than the material (a deposition's, protocols/laboratory.hpp)
+    // softens the walls by the same factor; 1 exactly otherwise.
+    const double scale = law_.plane_strain_modulus / material_.plane_strain_modulus();
     for (size_t w = 0; w < nw; ++w)
-      wall_laws_[w] = wall_law(material_, walls_.walls[w].material, law_.lever_arm);
+      wall_laws_[w] = wall_law(material_, walls_.walls[w].material, law_.lever_arm, scale);
     const Index n = grains_.size();
     const Index blocks = (n + ForcePass::kGrainBlock - 1) / ForcePass::kGrainBlock;
     wall_block_force_.assign(static_cast<size_t>(blocks) * nw, Vec3::Zero());
@@ -309,7 +314,8 @@ RunReport Simulation::run(long steps, const RunObserver* observer) {
       if (!list_stale && apply(h, hdiag, sk - reference[k]).squaredNorm() >= list_limit2) moved = 1;
     };
     kick_factor_all_ = std::exp(-integration_.global_damping * dt);
-    kick_factor_free_ = kick_factor_all_ * std::exp(-integration_.free_grain_damping * dt);
+    kick_factor_free_ = (integration_.free_global != 0 ? kick_factor_all_ : 1.0) *
+                        std::exp(-integration_.free_grain_damping * dt);
     bool forces_done = false;
     if (threads_ == 1) {
       for (Index k = 0; k < n; ++k) drift(k, max_disp2, bad, rebuild);

@@ -51,6 +51,14 @@ struct IntegrationParams {
   /// Rate [1/s] of a viscous damping of the fluctuating velocity and spin of
   /// every grain (a numerical accelerator of the approach to rest; 0 disables).
   double global_damping = 0.0;
+  /// A grain with fewer touching contacts (walls included) than this is free
+  /// for the damping: 1, those that touch nothing. Under gravity a grain on
+  /// one contact cannot rest either (protocols/oedometer.cpp takes 2).
+  std::int64_t free_contacts = 1;
+  /// 1: free grains take the global damping too; 0: only free_grain_damping
+  /// (under gravity, a viscous damping makes a grain that cannot rest creep
+  /// at its terminal speed instead of falling into place).
+  std::int64_t free_global = 1;
 };
 
 enum class RunStatus { Completed, Stopped, NumericalTrouble };
@@ -143,6 +151,12 @@ class Simulation {
   void set_time_step(double dt) { integration_.time_step = dt; }
   void set_free_grain_damping(double rate) { integration_.free_grain_damping = rate; }
   void set_global_damping(double rate) { integration_.global_damping = rate; }
+  /// Which grains are free for the damping, and whether they take the global
+  /// damping too (IntegrationParams::free_contacts, free_global).
+  void set_free_grains(std::int64_t below_contacts, bool global_damping) {
+    integration_.free_contacts = below_contacts;
+    integration_.free_global = global_damping ? 1 : 0;
+  }
   /// Impose the motion of some grains (see ImposedMotion); an empty list frees them.
   void set_imposed_motion(ImposedMotion motion);
   /// A damping rate [1/s] of the velocity and spin of each grain, on top of the

@@ -5,7 +5,8 @@
 
 namespace packwave {
 
-HertzMindlinParams wall_law(const Material& grains, const WallMaterial& wall, LeverArm lever) {
+HertzMindlinParams wall_law(const Material& grains, const WallMaterial& wall, LeverArm lever,
+                            double stiffness_scale) {
   // MODEL.md s.10: 1/E* = (1 - nu_g^2)/E_g + (1 - nu_w^2)/E_w and
   // 1/G* = (2 - nu_g)/G_g + (2 - nu_w)/G_w with G = E / (2 (1 + nu)).
   const double ng = grains.poisson_ratio, nw = wall.poisson_ratio;
@@ -17,7 +18,7 @@ HertzMindlinParams wall_law(const Material& grains, const WallMaterial& wall, Le
   // same form: nu = 2 (1 - r) / (2 - r).
   const double r = 4.0 * g_star / e_star;
   HertzMindlinParams law;
-  law.plane_strain_modulus = 2.0 * e_star;
+  law.plane_strain_modulus = 2.0 * e_star * stiffness_scale;
   law.poisson_ratio = 2.0 * (1.0 - r) / (2.0 - r);
   law.friction = wall.friction;
   law.damping_ratio = wall.damping_ratio;
@@ -59,12 +60,15 @@ void WallSet::advance(double t, double dt) {
         break;
       }
       case WallDrive::Stress: {
-        // M dv/dt = F_z + f sigma A - M gamma v (header), semi-implicit Euler.
-        // The damping is that of the piston's motion against the bed: a
-        // piston that touches no grain comes down under its load alone, at
-        // most at its largest speed (overdamped, it would crawl).
+        // M dv/dt = F_z + f sigma A - M gamma' v (header), semi-implicit Euler.
+        // The damping is that of the piston's motion against the bed, in
+        // proportion to the load it carries: a piston that touches no grain,
+        // or a few loose ones, comes down under its load, at most at its
+        // largest speed (damped at gamma, it crawled at 16 mm/s through the
+        // loose surface of a poured bed: docs/laboratory.md).
         const double load = w.facing * w.target_stress * w.area;
-        const double gamma = w.force.isZero(0.0) ? 0.0 : w.damping_rate;
+        const double carried = load == 0.0 ? 1.0 : std::min(1.0, std::abs(w.force.z() / load));
+        const double gamma = w.damping_rate * carried;
         double v = w.velocity + dt * ((w.force.z() + load) / w.mass - gamma * w.velocity);
         if (w.max_speed > 0.0) v = std::clamp(v, -w.max_speed, w.max_speed);
         w.velocity = v;

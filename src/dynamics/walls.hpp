@@ -19,8 +19,10 @@
 // Walls move along z only: fixed, imposed (an offset against time common to
 // the container's walls, a tap), or driven by a stress (a piston of mass M
 // under a load sigma A toward the grains, with a viscous damping rate gamma:
-// M dv/dt = F_z + f sigma A - M gamma v, f the side the grains are on, the
-// damping only while it touches grains),
+// M dv/dt = F_z + f sigma A - M gamma' v, f the side the grains are on, the
+// damping gamma' = gamma min(1, |F_z| / sigma A) in proportion to the load the
+// grains carry: a piston on a few loose grains of the surface is not held
+// back, one that carries its load is damped at gamma),
 // advanced by semi-implicit Euler before each drift (Simulation::run).
 #pragma once
 
@@ -56,7 +58,10 @@ struct EnumNames<WallDrive> {
 
 /// The pair law of a grain of `grains` against a wall of `wall` (header):
 /// E~ = 2 E*, nu such that 2 (1 - nu) / (2 - nu) = 4 G* / E*, mu_w, zeta_w.
-[[nodiscard]] HertzMindlinParams wall_law(const Material& grains, const WallMaterial& wall, LeverArm lever);
+/// `stiffness_scale` multiplies both Young moduli (so E* and G*): the walls
+/// follow a pair law softened by that factor (a deposition's, laboratory.hpp).
+[[nodiscard]] HertzMindlinParams wall_law(const Material& grains, const WallMaterial& wall, LeverArm lever,
+                                          double stiffness_scale = 1.0);
 
 /// R* of a grain of radius r inside a cylinder of radius rc (header).
 [[nodiscard]] double cylinder_reduced_radius(double r, double rc);

@@ -56,6 +56,8 @@ void visit_parameters(P& p, Visit&& v) {
   v("integration.max_step_displacement", p.integration.max_step_displacement);
   v("integration.free_grain_damping", p.integration.free_grain_damping);
   v("integration.global_damping", p.integration.global_damping);
+  v("integration.free_contacts", p.integration.free_contacts);
+  v("integration.free_global", p.integration.free_global);
   CellLaw::parameters(p.control.law,
                       [&](auto& m, const ParameterSpec& s) { v(std::string("cell.") + s.name, m); });
   v("drive.mode", p.control.drive.mode);

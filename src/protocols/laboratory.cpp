@@ -167,9 +167,13 @@ double fall_speed(const LaboratoryParams& p, const Material& m) {
   return std::sqrt(2.0 * p.gravity * p.drop_height * m.diameter);
 }
 
-HertzMindlinParams grain_law(const Material& m, const LaboratoryPlan& plan, double friction) {
+/// The grains' law with friction mu, its moduli scaled by `stiffness` (the
+/// deposition's softening, header; exactly the material's at 1).
+HertzMindlinParams grain_law(const Material& m, const LaboratoryPlan& plan, double friction,
+                             double stiffness) {
   HertzMindlinParams law;
-  law.plane_strain_modulus = m.plane_strain_modulus();
+  law.plane_strain_modulus =
+      stiffness == 1.0 ? m.plane_strain_modulus() : stiffness * m.plane_strain_modulus();
   law.poisson_ratio = m.poisson_ratio;
   law.friction = friction;
   law.damping_ratio = plan.damping_ratio;
@@ -185,7 +189,8 @@ double deposition_time_step(const Material& m, const LaboratoryPlan& plan, const
   const double mass = m.sphere_mass(r_min);
   const double hp = law.impact_overlap(0.5 * r_min, 0.5 * mass, v);
   const double dt_pair = std::sqrt(mass / law.normal_stiffness(0.5 * r_min, hp));
-  const HertzMindlinParams wl = wall_law(m, p.wall, law.lever_arm);
+  const HertzMindlinParams wl =
+      wall_law(m, p.wall, law.lever_arm, law.plane_strain_modulus / m.plane_strain_modulus());
   const double hw = wl.impact_overlap(r_min, mass, v);
   const double dt_wall = std::sqrt(mass / wl.normal_stiffness(r_min, hw));
   return plan.dt_factor * std::min(dt_pair, dt_wall);
@@ -234,6 +239,21 @@ bool settle(Simulation& sim, const LaboratoryPlan& plan, const std::string& stag
   return true;
 }
 
+/// The stages that restore the moduli from deposition_stiffness, a factor of
+/// 10 (at most) each (header).
+std::int64_t stiffening_stages(const LaboratoryParams& p) {
+  return p.deposition_stiffness >= 1.0
+             ? 0
+             : std::max<std::int64_t>(
+                   1, static_cast<std::int64_t>(std::ceil(-std::log10(p.deposition_stiffness) - 1e-9)));
+}
+
+/// The moduli's factor after `stage` of the stiffening's stages: f^(1 - stage / stages).
+double stiffness_after(const LaboratoryParams& p, std::int64_t stage) {
+  const std::int64_t n = stiffening_stages(p);
+  return stage >= n ? 1.0 : std::pow(p.deposition_stiffness, 1.0 - double(stage) / double(n));
+}
+
 }  // namespace
 
 std::vector<double> laboratory_diameters(const LaboratoryParams& p, const Material& m, std::uint64_t seed) {
@@ -252,12 +272,18 @@ double expected_laboratory_steps(const Material& material, const LaboratoryPlan&
   const LaboratoryParams& p = plan.params;
   const double r_min = 0.5 * p.size_min * material.diameter;
   const double mu = p.deposition == Deposition::Lubricated ? p.lubricated_friction : plan.friction;
-  const double dt = deposition_time_step(material, plan, grain_law(material, plan, mu), r_min);
+  const double dt =
+      deposition_time_step(material, plan, grain_law(material, plan, mu, p.deposition_stiffness), r_min);
   const double layers = p.deposition == Deposition::Pour ? 1.0 : double(p.layers);
   const double taps = p.deposition == Deposition::Layers ? double(p.taps) : 0.0;
   const double pour = 0.6 * material.density * p.height * material.diameter / p.flux;
   const double time = pour + layers * p.settle_time + layers * taps * (p.tap_duration + p.settle_time);
-  return time / dt + kOedometerSteps * double(p.preload.size() + p.stresses.size());
+  double stiffening = 0.0;
+  for (std::int64_t s = 1; s <= stiffening_stages(p); ++s)
+    stiffening +=
+        p.settle_time /
+        deposition_time_step(material, plan, grain_law(material, plan, mu, stiffness_after(p, s)), r_min);
+  return time / dt + stiffening + kOedometerSteps * double(p.preload.size() + p.stresses.size());
 }
 
 std::vector<std::string> laboratory_plan_errors(const LaboratoryParams& p) {
@@ -281,7 +307,7 @@ Simulation make_container(const Material& material, const LaboratoryPlan& plan, 
   const Geometry geo = geometry_of(p, material);
   const std::vector<double> diameters = laboratory_diameters(p, material, plan.seed);
   const double mu = p.deposition == Deposition::Lubricated ? p.lubricated_friction : plan.friction;
-  const HertzMindlinParams law = grain_law(material, plan, mu);
+  const HertzMindlinParams law = grain_law(material, plan, mu, p.deposition_stiffness);
 
   WallSet set;
   Wall floor;
@@ -408,6 +434,21 @@ DepositionOutcome deposit(Simulation& sim, const LaboratoryPlan& plan, Depositio
     }
     where.tap = 0;
     where.settled = false;
+  }
+  // The moduli restored by stages (header), each settled; the last exactly the material's.
+  const double r_min = 0.5 * p.size_min * m.diameter;
+  const double mu = sim.law().friction;
+  while (where.stiffened < stiffening_stages(p)) {
+    const HertzMindlinParams law = grain_law(m, plan, mu, stiffness_after(p, where.stiffened + 1));
+    sim.set_law(law);
+    sim.set_time_step(deposition_time_step(m, plan, law, r_min));
+    const std::string stage = fmt::format("stiffening {}/{}", where.stiffened + 1, stiffening_stages(p));
+    if (!settle(sim, plan, stage, where, progress, report, out.steps)) return stopped();
+    ++where.stiffened;  // done: the checkpoint resumes after it
+    if (progress && !progress(stage, sim, where, true)) {
+      report.status = RunStatus::Stopped;
+      return stopped();
+    }
   }
   if (p.deposition == Deposition::Lubricated) {
     // The friction restored before loading; every contact starts at F_T = 0 (MODEL.md s.2).

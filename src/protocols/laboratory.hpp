@@ -13,13 +13,22 @@
 // next batch. A layer ends with the settling: until the kinetic energy per
 // grain is below settle_energy m g a and every grain's net force below
 // settle_force m g (m, the mass of a bead of diameter a), or settle_time.
+// Softened deposition (a choice, docs/model_choices.md): during the deposition
+// the Young moduli of grains and walls are deposition_stiffness times their
+// own. Under the weight of a bed of 20 a the stiffness number kappa = (E~ /
+// rho g H)^(2/3) stays near 1e4 at 1e-3 (the rigid limit; the paper's states
+// at 1 MPa have 1 800), the restitution is the damping ratio's whatever the
+// modulus (MODEL.md s.2), and the impact time step grows as E^(-2/5), 16
+// times at 1e-3. The moduli are then restored by stages of a factor of 10 at
+// most, each stage settled as a layer is, the last exactly the material's.
 // Tapping: the floor and the side (the container) rise and fall by one cosine
 // bump, z(t) = Z (1 - cos(2 pi t / tau)) / 2, Z = 2 Gamma g (tau / 2 pi)^2, so
 // that its peak acceleration is Gamma g; then the settling.
 // The oedometer: the piston placed on the highest grain's top, of mass
 // piston_mass x the grains', damped at piston_damping of the critical rate
 // 2 sqrt(k / M) of a bed of stiffness k = E~^(2/3) sigma^(1/3) A / H (the
-// modulus scale of a Hertzian packing), its speed capped at the inertia
+// modulus scale of a Hertzian packing) times the fraction of its load the
+// grains carry (dynamics/walls.hpp), its speed capped at the inertia
 // number I_max of the cell law (H sqrt(a sigma / m) I_max). Each stress of
 // the path ends at equilibrium: every grain's force below force a^2 sigma
 // and torque below torque a^3 sigma, the piston's force within stress x
@@ -47,20 +56,21 @@ struct LaboratoryPlan {
   double force_factor = 10.0;        ///< of the oedometer's time step (dynamics/time_step.hpp)
   double max_inertia_number = 1e-3;  ///< the piston's speed cap [-]
   double skin = 0.1;                 ///< Verlet skin [a]
-  /// Damping of the oedometer's steps (none during deposition), in units of
-  /// 1 / t_i, t_i = a sqrt(rho_s / sigma) (config/config.hpp, [integration]) [-].
-  double free_grain_damping = 1.0;
+  /// Global damping of the oedometer's steps (none during deposition; grains
+  /// that touch nothing undamped, oedometer.cpp), in units of 1 / t_i, t_i =
+  /// a sqrt(rho_s / sigma) (config/config.hpp, [integration]) [-].
   double global_damping = 0.3;
   EquilibriumTolerances tolerances;
 };
 
 /// Where a deposition is, for checkpoints: what it has done.
 struct DepositionProgress {
-  std::int64_t layer = 0;   ///< layers finished (poured, settled, tapped)
-  std::int64_t poured = 0;  ///< grains poured in all
-  std::int64_t batch = 0;   ///< batches released in all
-  std::int64_t tap = 0;     ///< taps done in the current layer
-  bool settled = false;     ///< the current layer's pouring has settled
+  std::int64_t layer = 0;      ///< layers finished (poured, settled, tapped)
+  std::int64_t poured = 0;     ///< grains poured in all
+  std::int64_t batch = 0;      ///< batches released in all
+  std::int64_t tap = 0;        ///< taps done in the current layer
+  bool settled = false;        ///< the current layer's pouring has settled
+  std::int64_t stiffened = 0;  ///< stages of the moduli's restoring done (after the layers)
 };
 
 /// The grains the container is filled with: the count for the bed's height
@@ -75,9 +85,12 @@ struct DepositionProgress {
 /// The steps the plan is expected to take: its deposition's (the pouring time
 /// M / (flux A) at a solid fraction of 0.6, each layer's settling and each
 /// tap with its settling, all at their longest, over the deposition's time
-/// step) and kOedometerSteps per stress of its path (docs/laboratory.md: an
-/// estimate, not yet fitted). For the study's cost (study/plan.hpp).
-inline constexpr double kOedometerSteps = 3e5;
+/// step, and each stage of the stiffening at its longest settling) and
+/// kOedometerSteps per stress of its path (the mean over the stresses of the
+/// three samples of docs/performance.md, "The laboratory's sample", which
+/// does not grow with the sample's size there). For the study's cost
+/// (study/plan.hpp).
+inline constexpr double kOedometerSteps = 1.1e5;
 [[nodiscard]] double expected_laboratory_steps(const Material& material, const LaboratoryPlan& plan);
 
 /// Reasons the plan cannot make a sample, for the front doors' messages: a

@@ -41,22 +41,23 @@ struct EnumNames<Deposition> {
 struct LaboratoryParams {
   Container container = Container::Cylinder;
   Deposition deposition = Deposition::Layers;
-  double width = 20.0;                ///< container's inner diameter, or the periodic box's side [a]
-  double height = 20.0;               ///< height of the bed to pour [a]
-  double size_min = 0.3 / 0.35;       ///< smallest bead diameter [a] (the laboratory's 0.3-0.4 mm)
-  double size_max = 0.4 / 0.35;       ///< largest [a]; diameters uniform in between
-  double flux = 100.0;                ///< mass poured per unit area and time [kg/m^2/s]
-  double drop_height = 5.0;           ///< fall of a grain onto the bed [a]
-  std::int64_t layers = 4;            ///< layers of the deposition
-  std::int64_t taps = 3;              ///< taps after each layer (Layers)
-  double tap_acceleration = 2.0;      ///< peak acceleration of a tap, Gamma [g]
-  double tap_duration = 10e-3;        ///< duration of a tap [s]
-  double settle_time = 5e-3;          ///< longest settling after a layer or a tap [s]
-  double settle_energy = 1e-6;        ///< settled: kinetic energy per grain below this m g a [-]
-  double settle_force = 1e-2;         ///< and every grain's net force below this m g [-]
-  double lubricated_friction = 0.02;  ///< mu0 of the lubricated deposition [-]
-  double gravity = 9.81;              ///< g along -z [m/s^2]
-  double gravity_ramp = 0.0;          ///< time over which g grows from zero [s]
+  double width = 20.0;                 ///< container's inner diameter, or the periodic box's side [a]
+  double height = 20.0;                ///< height of the bed to pour [a]
+  double size_min = 0.3 / 0.35;        ///< smallest bead diameter [a] (the laboratory's 0.3-0.4 mm)
+  double size_max = 0.4 / 0.35;        ///< largest [a]; diameters uniform in between
+  double flux = 100.0;                 ///< mass poured per unit area and time [kg/m^2/s]
+  double drop_height = 5.0;            ///< fall of a grain onto the bed [a]
+  std::int64_t layers = 4;             ///< layers of the deposition
+  std::int64_t taps = 3;               ///< taps after each layer (Layers)
+  double tap_acceleration = 2.0;       ///< peak acceleration of a tap, Gamma [g]
+  double tap_duration = 10e-3;         ///< duration of a tap [s]
+  double settle_time = 5e-3;           ///< longest settling after a layer or a tap [s]
+  double settle_energy = 1e-6;         ///< settled: kinetic energy per grain below this m g a [-]
+  double settle_force = 1e-2;          ///< and every grain's net force below this m g [-]
+  double lubricated_friction = 0.02;   ///< mu0 of the lubricated deposition [-]
+  double deposition_stiffness = 1e-3;  ///< Young moduli during the deposition over their own [-]
+  double gravity = 9.81;               ///< g along -z [m/s^2]
+  double gravity_ramp = 0.0;           ///< time over which g grows from zero [s]
   WallMaterial wall;
   double piston_mass = 1.0;     ///< piston mass / the grains' mass [-]
   double piston_damping = 1.0;  ///< piston damping, fraction of its critical damping [-]
@@ -102,6 +103,11 @@ struct LaboratoryParams {
                         kNoBound, true});
     visit(p.lubricated_friction,
           ParameterSpec{"lubricated_friction", "-", "friction mu0 of the lubricated deposition", 0.0, 100.0});
+    visit(
+        p.deposition_stiffness,
+        ParameterSpec{"deposition_stiffness", "-",
+                      "Young moduli of grains and walls during the deposition over their own (1: as loaded)",
+                      0.0, 1.0, true});
     visit(p.gravity, ParameterSpec{"gravity", "m/s^2", "gravity g along -z", 0.0, kNoBound, true});
     visit(p.gravity_ramp, ParameterSpec{"gravity_ramp", "s", "time over which g grows from zero (0: at once)",
                                         0.0, kNoBound});

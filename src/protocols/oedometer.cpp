@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "dynamics/contact_view.hpp"
 #include "dynamics/time_step.hpp"
 #include "protocols/laboratory.hpp"
 
@@ -24,6 +25,23 @@ double wall_time_ratio2(const Material& m, const HertzMindlinParams& law, const 
 
 double min_radius(const Simulation& sim) {
   return *std::min_element(sim.grains().radius.begin(), sim.grains().radius.end());
+}
+
+/// Where grain k is and what holds it: its height above the floor and its
+/// distance from the axis in diameters, its touching contacts (walls apart).
+std::string grain_where(const Simulation& sim, Index k, double floor, double a) {
+  const Vec3 x = sim.cell().matrix() * sim.grains().reduced[k];
+  int pairs = 0;
+  for (const ContactView& c : touching_contacts(sim)) pairs += int(c.i == k) + int(c.j == k);
+  std::string walls;
+  for (size_t w = 0; w < sim.walls().walls.size(); ++w)
+    if (sim.walls().contacts[w].touching[static_cast<size_t>(k)]) walls += " " + sim.walls().walls[w].name;
+  const int side = sim.walls().find("side");
+  const double rho = side < 0 ? 0.0
+                              : std::hypot(x.x() - sim.walls().walls[side].center_x,
+                                           x.y() - sim.walls().walls[side].center_y);
+  return fmt::format("grain {} at z {:.2f} a, r {:.2f} a, {} grain contacts{}{}", k, (x.z() - floor) / a,
+                     rho / a, pairs, walls.empty() ? "" : ", walls", walls);
 }
 
 }  // namespace
@@ -74,7 +92,15 @@ OedometerStep oedometer_step(Simulation& sim, const LaboratoryPlan& plan, double
   const double dt_pairs = stable_time_step(m, sim.law(), r_min, target, plan.dt_factor, plan.force_factor);
   sim.set_time_step(dt_pairs * std::min(1.0, std::sqrt(wall_time_ratio2(m, sim.law(), p.wall, r_min))));
   const double t_i = a * std::sqrt(m.density / target);
-  sim.set_free_grain_damping(plan.free_grain_damping / t_i);
+  // Grains that cannot rest under gravity (fewer than two contacts, walls
+  // included) are not damped: damped viscously, such a grain creeps down its
+  // cage or rolls over its one neighbour at the terminal speed g / rate (3 mm/s
+  // at 30 kPa under the global damping alone), which held the 30 kPa steps of
+  // a 20 x 20 a cylinder for 4e5 steps at 1.4 times the force tolerance
+  // (docs/laboratory.md); undamped it falls into place, where its contacts
+  // damp it. The others take the global damping.
+  sim.set_free_grain_damping(0.0);
+  sim.set_free_grains(2, false);
   sim.set_global_damping(plan.global_damping / t_i);
 
   OedometerStep out;
@@ -90,8 +116,13 @@ OedometerStep oedometer_step(Simulation& sim, const LaboratoryPlan& plan, double
     out.steps += chunk;
     if (report.status != RunStatus::Completed) break;
     double fmax = 0.0, tmax = 0.0;
+    Index worst = 0;
     for (Index k = 0; k < sim.grains().size(); ++k) {
-      fmax = std::max(fmax, sim.grains().force[k].norm());
+      const double f = sim.grains().force[k].norm();
+      if (f > fmax) {
+        fmax = f;
+        worst = k;
+      }
       tmax = std::max(tmax, sim.grains().torque[k].norm());
     }
     const Wall& pw = sim.walls().walls[sim.walls().find("piston")];
@@ -104,10 +135,12 @@ OedometerStep oedometer_step(Simulation& sim, const LaboratoryPlan& plan, double
                       out.stress_residual < tol.stress && out.kinetic_residual < tol.kinetic;
     if (out.equilibrium) break;
     // The residuals over their tolerances in the progress line: what a long step waits for.
-    const std::string line =
-        fmt::format("{}  force {:.2g}  torque {:.2g}  stress {:.2g}  kinetic {:.2g} (x tolerance)", stage,
-                    out.force_residual / tol.force, out.torque_residual / tol.torque,
-                    out.stress_residual / tol.stress, out.kinetic_residual / tol.kinetic);
+    // The grain with the largest force says why the force does not settle.
+    const std::string line = fmt::format(
+        "{}  force {:.2g}  torque {:.2g}  stress {:.2g}  kinetic {:.2g} (x tolerance); largest force on {}",
+        stage, out.force_residual / tol.force, out.torque_residual / tol.torque,
+        out.stress_residual / tol.stress, out.kinetic_residual / tol.kinetic,
+        progress ? grain_where(sim, worst, floor.base, a) : std::string());
     if (progress && !progress(line, sim, where, false)) {
       report.status = RunStatus::Stopped;
       break;

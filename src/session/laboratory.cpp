@@ -26,7 +26,6 @@ LaboratoryPlan laboratory_plan(const Config& c) {
   plan.force_factor = c.integration.force_factor;
   plan.max_inertia_number = c.cell.law.max_inertia_number;
   plan.skin = c.integration.skin;
-  plan.free_grain_damping = c.integration.free_grain_damping;
   plan.global_damping = c.integration.global_damping;
   plan.tolerances = c.equilibrium;
   return plan;
@@ -52,6 +51,7 @@ StateMetadata metadata_of(const Place& p) {
   m["laboratory.batch"] = std::to_string(p.where.batch);
   m["laboratory.tap"] = std::to_string(p.where.tap);
   m["laboratory.settled"] = p.where.settled ? "1" : "0";
+  m["laboratory.stiffened"] = std::to_string(p.where.stiffened);
   m["laboratory.next_step"] = std::to_string(p.next_step);
   m["laboratory.rows"] = p.rows.dump();
   m["laboratory.profiles"] = p.profiles;
@@ -78,6 +78,7 @@ Place place_of(const StateMetadata& m, const std::string& source) {
   p.where.batch = integer("laboratory.batch");
   p.where.tap = integer("laboratory.tap");
   p.where.settled = integer("laboratory.settled") != 0;
+  p.where.stiffened = integer("laboratory.stiffened");
   p.next_step = static_cast<int>(integer("laboratory.next_step"));
   p.rows = Json::parse(get("laboratory.rows"));
   p.profiles = get("laboratory.profiles");

@@ -17,14 +17,32 @@ preload = [1e5]
 stresses = [1e5]
 max_steps = 400000
 TOML
+t0=$(date +%s.%N)
 "$PW" laboratory --config "$tmp/lab.toml" --output "$tmp/straight" --deposit-only > /dev/null 2>&1 || { echo "FAIL: uninterrupted deposition"; exit 1; }
+T=$(awk -v a="$t0" -v b="$(date +%s.%N)" 'BEGIN { print b - a }')
 fail=0
-for t in 0.7 1.6; do
-  rm -rf "$tmp/kill"
-  timeout -s KILL "$t" "$PW" laboratory --config "$tmp/lab.toml" --output "$tmp/kill" --deposit-only > /dev/null 2>&1
-  [ -f "$tmp/kill/deposited.pwstate" ] && echo "note: the run killed at $t s had already finished"
+# Killed at about a third and two thirds of the uninterrupted run's time: a
+# kill that came before the first checkpoint or after the end is tried again
+# later or sooner (the machine's load varies), so that each resume starts
+# from a checkpoint in the middle of the deposition.
+for f in 0.35 0.7; do
+  t=$(awk -v T="$T" -v f="$f" 'BEGIN { print T * f }')
+  killed=0
+  for try in 1 2 3 4 5 6; do
+    rm -rf "$tmp/kill"
+    timeout -s KILL "$t" "$PW" laboratory --config "$tmp/lab.toml" --output "$tmp/kill" --deposit-only > /dev/null 2>&1
+    if [ -f "$tmp/kill/deposited.pwstate" ]; then
+      t=$(awk -v t="$t" 'BEGIN { print t * 0.6 }')
+    elif [ ! -f "$tmp/kill/checkpoint.pwstate" ]; then
+      t=$(awk -v t="$t" 'BEGIN { print t * 1.5 }')
+    else
+      killed=1
+      break
+    fi
+  done
+  [ "$killed" = 1 ] || { echo "FAIL: no kill at fraction $f landed in the deposition"; fail=1; continue; }
   "$PW" laboratory --config "$tmp/lab.toml" --output "$tmp/kill" --deposit-only --resume > /dev/null 2>&1 || { echo "FAIL: resume after kill at $t s"; fail=1; }
-  cmp -s "$tmp/straight/deposited.pwstate" "$tmp/kill/deposited.pwstate" && echo "ok: killed at $t s, resumed bit for bit" || { echo "FAIL: deposited state after kill at $t s differs"; fail=1; }
+  cmp -s "$tmp/straight/deposited.pwstate" "$tmp/kill/deposited.pwstate" && echo "ok: killed at $t s of $T, resumed bit for bit" || { echo "FAIL: deposited state after kill at $t s differs"; fail=1; }
 done
 "$PW" laboratory --config "$tmp/lab.toml" --output "$tmp/path" > "$tmp/path.log" 2>&1
 rc=$?

@@ -160,8 +160,65 @@ TEST(Laboratory, SlowerPouringGivesADenserBed) {
     LaboratoryPlan p = plan(Container::Periodic, 6.0, 8.0, 0.3, 1e-2);
     p.params.flux = flux[k];
     p.params.drop_height = 5.0;
+    p.params.settle_time = 0.02;  // the bed's Phi is set by then: the weight tests settle further
     phi[k] = bulk_phi(deposited(p));
   }
   std::printf("phi at flux 30: %.4f, at flux 1000: %.4f\n", phi[0], phi[1]);
   EXPECT_GT(phi[0], phi[1]);
+}
+
+namespace {
+
+/// Mean touching contacts per grain, walls included (laboratory_measures.hpp's count).
+double coordination(const Simulation& sim) {
+  const LaboratoryMeasures m = measure_laboratory(sim, 0.0);
+  Index walls = 0;
+  for (const WallContacts& c : sim.walls().contacts)
+    for (char t : c.touching) walls += t;
+  return (2.0 * double(m.contacts) + double(walls)) / double(sim.grains().size());
+}
+
+}  // namespace
+
+TEST(Laboratory, SoftenedDepositionMakesTheSameBed) {
+  // protocols/laboratory.hpp: at deposition_stiffness 1e-3 the bed stays in
+  // the rigid limit and the restitution is the damping ratio's. The same three
+  // pourings at 1e-3 and at 1 (the material's moduli throughout), then loaded
+  // to 30 kPa in the oedometer. Deposited, the softened beds have more
+  // contacts (those it closed at its 100 times larger overlaps stay closed:
+  // 4.6 against 4.3 per grain, printed) but the same Phi; at 30 kPa, where the
+  // oedometer's path begins, the same coordination and Phi. Tolerances from
+  // the spread of single beds (printed: Phi 0.001-0.002, coordination
+  // 0.03-0.06 at 30 kPa): the mean of three within 0.005 in Phi (the
+  // softened beds came 0.003 denser here and in a 10 x 10 a cylinder,
+  // docs/laboratory.md), within 0.1 in coordination. The softened bed ends
+  // with the material's law exactly.
+  const int seeds = 3;
+  double phi[2] = {0.0, 0.0}, phi30[2] = {0.0, 0.0}, z30[2] = {0.0, 0.0};
+  for (int soft = 0; soft < 2; ++soft)
+    for (int s = 0; s < seeds; ++s) {
+      LaboratoryPlan p = plan(Container::Periodic, 6.0, 8.0, 0.3, 1e-2);
+      p.params.settle_time = 0.02;
+      p.params.deposition_stiffness = soft ? 1e-3 : 1.0;
+      p.seed = 11 + static_cast<std::uint64_t>(s);
+      Simulation sim = deposited(p);
+      if (soft) EXPECT_EQ(sim.law().plane_strain_modulus, kGlass.plane_strain_modulus());
+      const double ph = bulk_phi(sim), c = coordination(sim);
+      const OedometerStep st = oedometer_step(sim, p, 30e3);
+      EXPECT_TRUE(st.equilibrium) << st.message;
+      const double ph30 = bulk_phi(sim), c30 = coordination(sim);
+      std::printf(
+          "stiffness %g seed %d: deposited phi %.4f coordination %.3f; at 30 kPa phi %.4f coordination "
+          "%.3f\n",
+          p.params.deposition_stiffness, s, ph, c, ph30, c30);
+      phi[soft] += ph / seeds;
+      phi30[soft] += ph30 / seeds;
+      z30[soft] += c30 / seeds;
+    }
+  std::printf(
+      "means (stiff, soft): deposited phi %.4f %.4f; at 30 kPa phi %.4f %.4f coordination %.3f %.3f\n",
+      phi[0], phi[1], phi30[0], phi30[1], z30[0], z30[1]);
+  EXPECT_NEAR(phi[1], phi[0], 0.005);
+  EXPECT_NEAR(phi30[1], phi30[0], 0.005);
+  EXPECT_NEAR(z30[1], z30[0], 0.1);
 }
