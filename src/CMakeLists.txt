@@ -34,7 +34,7 @@ find_package(nlohmann_json 3.10 REQUIRED)
 packwave_module(io SOURCES io/atomic_file.cpp io/state_file.cpp io/state_walls.cpp io/state_validation.cpp io/lammps_data.cpp io/vtk_writer.cpp
                 io/packing_file.cpp io/path_table.cpp io/directory_lock.cpp io/checkpoint.cpp io/json.cpp
                 DEPS packwave::dynamics fmt::fmt nlohmann_json::nlohmann_json)
-packwave_module(config SOURCES config/config.cpp
+packwave_module(config SOURCES config/config.cpp config/domain.cpp
                 DEPS packwave::protocols packwave::elasticity packwave::wave packwave::io PkgConfig::TOMLPP fmt::fmt)
 
 packwave_module(report SOURCES report/reports.cpp report/laboratory_report.cpp DEPS packwave::protocols packwave::elasticity packwave::wave packwave::io)

@@ -266,16 +266,19 @@ py::object run(State& st, long steps, const std::optional<double>& pressure,
   session::RunResult r;
   {
     py::gil_scoped_release release;
-    r = session::run(*st.sim, local, request, [&](const session::RunProgress& p) {
-      return pending.call(progress, [&] {
-        py::dict d;
-        d["step"] = p.done;
-        d["steps"] = p.steps;
-        d["pressure"] = p.pressure;
-        d["phi"] = p.phi;
-        return d;
-      });
-    });
+    r = session::run(
+        *st.sim, local, request,
+        [&](const session::RunProgress& p) {
+          return pending.call(progress, [&] {
+            py::dict d;
+            d["step"] = p.done;
+            d["steps"] = p.steps;
+            d["pressure"] = p.pressure;
+            d["phi"] = p.phi;
+            return d;
+          });
+        },
+        session::ArgumentStyle::Python);
   }
   st.threads_unmeasured = false;
   pending.rethrow();

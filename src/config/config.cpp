@@ -1,6 +1,7 @@
 #include "config/config.hpp"
 #include "protocols/laboratory.hpp"
 
+#include "config/domain.hpp"
 #include "config/schema.hpp"
 #include "config/schema_impl.hpp"
 
@@ -169,6 +170,17 @@ const std::vector<ConfigRule>& config_rules() {
                    ? std::string()
                    : fmt::format("preparation.check_interval ({}) must not exceed preparation.max_steps ({})",
                                  c.preparation.check_interval, c.preparation.max_steps);
+      }},
+      // Every stress the configuration asks within the model's domain (config/domain.hpp).
+      {[](const Config& c) {
+        std::string e = stress_domain_error(c, c.preparation.pressure, "preparation.pressure");
+        for (double s : c.study.pressures)
+          if (e.empty()) e = stress_domain_error(c, s, "study.pressures");
+        for (double s : c.laboratory.preload)
+          if (e.empty()) e = stress_domain_error(c, s, "laboratory.preload");
+        for (double s : c.laboratory.stresses)
+          if (e.empty()) e = stress_domain_error(c, s, "laboratory.stresses");
+        return e;
       }},
       // A container the beads fit in, a path with a stress (protocols/laboratory.hpp).
       {[](const Config& c) {

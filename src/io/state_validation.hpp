@@ -9,6 +9,9 @@ namespace packwave {
 /// Validation applied to every state read from a file.
 struct StateValidation {
   double max_overlap = 0.25;  ///< largest overlap allowed, as a fraction of the smaller radius [-]
+  /// The model's domain (config/domain.hpp): the largest mean overlap over the
+  /// diameter that a stress asked of the model may give [-].
+  double max_mean_overlap = 0.05;
 
   /// The declared parameters (core/parameter.hpp): [validation] of the configuration.
   template <class Self, class Visit>
@@ -18,6 +21,12 @@ struct StateValidation {
                         "largest overlap accepted in an input packing, as a fraction of the smaller "
                         "radius",
                         0.0, 1.0, true});
+    visit(p.max_mean_overlap,
+          ParameterSpec{"max_mean_overlap", "-",
+                        "the model's domain: a stress is refused whose mean overlap in a dense packing "
+                        "(z = 6, Phi = 0.64) would exceed this fraction of the diameter (Hertz's law is a "
+                        "small-strain law)",
+                        0.0, 0.5, true});
   }
 };
 

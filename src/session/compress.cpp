@@ -6,6 +6,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "config/domain.hpp"
 #include "io/atomic_file.hpp"
 #include "io/directory_lock.hpp"
 #include "io/state_file.hpp"
@@ -91,6 +92,12 @@ void check_compress_request(const CompressRequest& req, ArgumentStyle style) {
 CompressResult compress(Simulation& sim, const Config& cfg, const CompressRequest& req,
                         const CompressObserver& observer, ArgumentStyle style) {
   check_compress_request(req, style);
+  // Each pressure within the model's domain for the state's grains (config/domain.hpp).
+  for (double p : req.pressures)
+    if (const std::string e = stress_domain_error(sim.material(), cfg.validation.max_mean_overlap, p,
+                                                  argument_name("pressures", style));
+        !e.empty())
+      throw InputError(e);
   keep_freed_memory();  // a stiffness solve per point
   const int axis = req.axis.value_or(2);
   const std::vector<PathPoint> points = loading_points(

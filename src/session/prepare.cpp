@@ -4,6 +4,7 @@
 
 #include <chrono>
 
+#include "config/domain.hpp"
 #include "io/atomic_file.hpp"
 #include "io/checkpoint.hpp"
 #include "io/directory_lock.hpp"
@@ -106,6 +107,12 @@ PrepareResult prepare(const Config& cfg, const PrepareRequest& req, const Prepar
                       ArgumentStyle style) {
   if (!req.from.empty() && req.protocol != Protocol::C)
     throw InputError(from_name(style) + ": only procedure C starts from an existing (A) state");
+  // The assembly pressure within the model's domain (config/domain.hpp), named as
+  // it comes: the option, or the key of a configuration.
+  if (const std::string e = stress_domain_error(cfg, cfg.preparation.pressure,
+                                                argument_name("pressure", style) + " (preparation.pressure)");
+      !e.empty())
+    throw InputError(e);
   const PreparationPlan plan = preparation_plan(cfg, req.protocol);
   const std::string protocol = to_string(req.protocol);
   std::optional<DirectoryLock> lock;

@@ -5,6 +5,10 @@
 #include <cmath>
 #include <sstream>
 
+#include <fmt/format.h>
+
+#include "config/domain.hpp"
+#include "core/errors.hpp"
 #include "core/parse.hpp"
 #include "io/packing_file.hpp"
 #include "report/reports.hpp"
@@ -29,6 +33,9 @@ std::string parse_axis_control(const std::string& spec, CellDrive& drive) {
     if (!parsed || !std::isfinite(*parsed)) return "expects a number after '" + kind + ":'";
     const double v = *parsed;
     if (*mode == AxisControl::Stress) {
+      // Tension needs a cohesion, which no contact law here has (config/domain.hpp).
+      if (v < 0.0)
+        return "expects a stress >= 0 (compression): a tension needs a cohesion, and the model has none";
       drive.mode[axis] = AxisControl::Stress;
       drive.target_stress[axis] = v;
     } else {
@@ -48,13 +55,27 @@ void check_run_request(const RunRequest& req) {
 }
 
 RunResult run(Simulation& sim, const Config& cfg, const RunRequest& req,
-              const std::function<bool(const RunProgress&)>& progress) {
+              const std::function<bool(const RunProgress&)>& progress, ArgumentStyle style) {
   check_run_request(req);
   if (req.friction) sim.set_friction(*req.friction, false);
   if (req.time_step) sim.set_time_step(*req.time_step);
   CellControl control = sim.control();
   control.law = cfg.cell.law;
-  if (req.drive) control.drive = *req.drive;
+  if (req.drive) {
+    // The stress targets within the model's domain (config/domain.hpp).
+    const std::string names =
+        argument_name("pressure", style) + " or " + argument_name("axis_control", style);
+    for (int k = 0; k < 3; ++k)
+      if (req.drive->mode[k] == AxisControl::Stress) {
+        const double s = req.drive->target_stress[k];
+        const std::string what = fmt::format("{}: the stress along {}", names, "xyz"[k]);
+        const std::string e =
+            s < 0.0 ? what + " is a tension, and the model has no cohesion"
+                    : stress_domain_error(sim.material(), cfg.validation.max_mean_overlap, s, what);
+        if (!e.empty()) throw InputError(e);
+      }
+    control.drive = *req.drive;
+  }
   sim.set_control(control);
   // auto: measured on trials of at most 1/25 of the run (4 of 1/100)
   choose_threads(sim, cfg.run.threads, ThreadTrial::Packing, std::clamp(req.steps / 100, 10L, 300L));

@@ -11,6 +11,7 @@
 #include "config/config.hpp"
 #include "dynamics/simulation.hpp"
 #include "io/json.hpp"
+#include "session/arguments.hpp"
 
 namespace packwave::session {
 
@@ -52,7 +53,9 @@ void check_run_request(const RunRequest& request);
 
 /// Run `sim` in place. Numerical trouble is in the result's report, not thrown.
 /// `progress` (every run.progress_interval steps) returns false to stop.
+/// `style` spells the arguments in messages (session/arguments.hpp).
 [[nodiscard]] RunResult run(Simulation& sim, const Config& config, const RunRequest& request,
-                            const std::function<bool(const RunProgress&)>& progress = {});
+                            const std::function<bool(const RunProgress&)>& progress = {},
+                            ArgumentStyle style = ArgumentStyle::Cli);
 
 }  // namespace packwave::session

@@ -1,7 +1,11 @@
 // The declared configuration schema: defaults, round trip, and bad input.
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <numbers>
+
 #include "config/config.hpp"
+#include "config/domain.hpp"
 #include "core/errors.hpp"
 
 using namespace packwave;
@@ -67,4 +71,26 @@ TEST(Config, UnstableTimeStepFactorIsRejected) {
   EXPECT_THROW((void)parse_config("[integration]\ndt_factor = 0.8\n", "x.toml"), InputError);
   EXPECT_THROW((void)parse_config("[contact]\nfriction = -0.1\n", "x.toml"), InputError);
   EXPECT_THROW((void)parse_config("[contact]\nlever_arm = \"middle\"\n", "x.toml"), InputError);
+}
+
+TEST(Domain, MeanOverlapIsHertzsAtTheDensePackingsMeanForce) {
+  // config/domain.hpp: F = pi a^2 sigma / (z Phi) with z = 6, Phi = 0.64, and
+  // Hertz's F = (4/3) E* sqrt(R*) h^(3/2), E* = E~ / 2, R* = a / 4 (MODEL.md
+  // s.2), inverted here by hand: to rounding.
+  const Config c;
+  const Material& m = c.material;
+  const double a = m.diameter, sigma = 1e7;
+  const double f = std::numbers::pi * a * a * sigma / (6.0 * 0.64);
+  const double e_star = 0.5 * m.plane_strain_modulus();
+  const double h = std::pow(3.0 * f / (4.0 * e_star * std::sqrt(0.25 * a)), 2.0 / 3.0);
+  EXPECT_NEAR(dense_mean_overlap(m, sigma), h / a, 1e-12);
+  // The domain's bound is where that overlap is the configured one, and the
+  // paper's path (to 100 MPa) lies inside it for glass; a stress above it is
+  // refused with its key, one below it is not.
+  const double limit = max_model_stress(m, c.validation.max_mean_overlap);
+  EXPECT_NEAR(dense_mean_overlap(m, limit), c.validation.max_mean_overlap, 1e-12);
+  EXPECT_GT(limit, 1e8);
+  EXPECT_TRUE(stress_domain_error(c, 1e8, "x").empty());
+  const std::string e = stress_domain_error(c, 2.0 * limit, "preparation.pressure");
+  EXPECT_EQ(e.rfind("preparation.pressure: ", 0), 0u) << e;
 }
