@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cmath>
 
 #include "core/errors.hpp"
 #include "dynamics/contact_view.hpp"
@@ -36,6 +37,21 @@ void validate_packing(const Simulation& sim, const std::string& source, const St
           "packing is not a sane granular state",
           source, c.i, c.j, c.overlap / rmin, validation.max_overlap));
   }
+  // Walls that start inside grains (dynamics/walls.hpp): a grain's overlap with
+  // a wall within the same bound, its centre on the grains' side.
+  const WallSet& walls = sim.walls();
+  for (const Wall& w : walls.walls)
+    for (Index k = 0; k < g.size(); ++k) {
+      const Vec3 x = sim.cell().matrix() * g.reduced[k];
+      const double gap = w.shape == WallShape::Plane
+                             ? w.facing * (x.z() - w.position)
+                             : w.radius - std::hypot(x.x() - w.center_x, x.y() - w.center_y);
+      const double r = g.radius[k];
+      if (!(gap >= r * (1.0 - validation.max_overlap)))
+        throw InputError(fmt::format(
+            "{}: wall '{}' starts inside grain {} (overlap {:.3g} of its radius, at most {} allowed)", source,
+            w.name, k, (r - gap) / r, validation.max_overlap));
+    }
 }
 
 }  // namespace packwave

@@ -10,6 +10,7 @@
 #include <cstring>
 #include <numbers>
 
+#include "core/errors.hpp"
 #include "core/rng.hpp"
 #include "io/state_file.hpp"
 #include "support/packings.hpp"
@@ -319,4 +320,22 @@ TEST(Walls, SavedAndResumedRunRepeatsTheBits) {
   for (const auto& c : sim.walls().contacts)
     for (auto t : c.touching) touching += t;
   EXPECT_GT(touching, 0);
+}
+
+TEST(Walls, StateWithAWallInsideAGrainIsRefused) {
+  // io/state_validation.cpp: a state whose wall starts inside a grain (its
+  // overlap beyond validation.max_overlap of the radius, or the centre past the
+  // wall) is bad input, named by the wall and the grain; the state as made is not.
+  Simulation sim = falling_in_a_cylinder(1);
+  EXPECT_NO_THROW((void)decode_state(encode_state(sim), "ok.pwstate", 1));
+  WallSet set = sim.walls();
+  set.walls[0].position = set.walls[0].base = 4.5 * kR;  // the floor through the lowest layer's centres
+  sim.set_walls(std::move(set));
+  try {
+    (void)decode_state(encode_state(sim), "inside.pwstate", 1);
+    ADD_FAILURE() << "a floor through the grains was accepted";
+  } catch (const InputError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("inside.pwstate: wall 'floor' starts inside grain"), std::string::npos) << what;
+  }
 }
