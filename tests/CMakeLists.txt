@@ -59,6 +59,8 @@ set_tests_properties(example_frictional_small PROPERTIES LABELS cli)
 # The laboratory's deposition killed and resumed ends bit for bit where an uninterrupted one does.
 add_test(NAME cli_laboratory COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/laboratory_resume.sh $<TARGET_FILE:packwave>)
 set_tests_properties(cli_laboratory PROPERTIES LABELS cli)
+add_test(NAME cli_compress_domain COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/compress_domain.sh $<TARGET_FILE:packwave>)
+set_tests_properties(cli_compress_domain PROPERTIES LABELS cli)
 # A study with the laboratory's E2 beside a periodic procedure: its rows in table.csv and the report.
 add_test(NAME cli_study_laboratory COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/study_laboratory.sh $<TARGET_FILE:packwave>)
 set_tests_properties(cli_study_laboratory PROPERTIES LABELS cli)

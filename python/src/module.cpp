@@ -319,6 +319,9 @@ std::string compress(State& st, const std::string& path, std::optional<int> axis
   }
   st.threads_unmeasured = false;
   pending.rethrow();
+  // The table so far, and why it ends early (session/compress.hpp).
+  if (!r.left_domain.empty() && PyErr_WarnEx(PyExc_RuntimeWarning, r.left_domain.c_str(), 1) != 0)
+    throw py::error_already_set();
   return format_path_table(r.rows);
 }
 

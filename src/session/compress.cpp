@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "config/domain.hpp"
+#include "dynamics/contact_view.hpp"
 #include "io/atomic_file.hpp"
 #include "io/directory_lock.hpp"
 #include "io/state_file.hpp"
@@ -56,6 +57,16 @@ std::string state_name(Loading loading, const PathPoint& point) {
   return loading == Loading::Triaxial
              ? fmt::format("state_{:02d}_eps{:.4g}{}", point.index, point.axial_strain, kStateExtension)
              : fmt::format("state_{:02d}_{:.3g}Pa{}", point.index, point.pressure, kStateExtension);
+}
+
+/// The mean overlap of the touching contacts over the grains' mean diameter (config/domain.hpp) [-].
+double mean_overlap(const Simulation& sim) {
+  double overlap = 0.0, diameter = 0.0;
+  const std::vector<ContactView> contacts = touching_contacts(sim);
+  for (const ContactView& c : contacts) overlap += c.overlap;
+  for (double r : sim.grains().radius) diameter += 2.0 * r;
+  if (contacts.empty()) return 0.0;
+  return overlap / double(contacts.size()) / (diameter / double(sim.grains().size()));
 }
 
 }  // namespace
@@ -147,6 +158,15 @@ CompressResult compress(Simulation& sim, const Config& cfg, const CompressReques
   result.completed = follow_pressure_path(
       sim, req.loading, axis, points, first, l0, [&](double p) { return step_settings(cfg, r_min, p); },
       [&](const Simulation& s, const PathResult& r) {
+        // A state beyond the small overlaps Hertz's law vouches for is not kept.
+        if (const double h = mean_overlap(s); h > cfg.validation.max_mean_overlap) {
+          result.left_domain = fmt::format(
+              "step {} at {:.4g} Pa left the model's domain: mean overlap {:.3g} diameters, beyond "
+              "validation.max_mean_overlap {:g} (config/domain.hpp); the step is neither saved nor in the "
+              "table",
+              r.point.index, r.point.pressure, h, cfg.validation.max_mean_overlap);
+          return false;
+        }
         const std::string name = writes ? state_name(req.loading, r.point) : std::string();
         if (writes) save_state(req.output / name, s, path_meta());
         std::optional<Moduli> moduli;
@@ -158,6 +178,7 @@ CompressResult compress(Simulation& sim, const Config& cfg, const CompressReques
       [&](const Simulation& s, const EquilibriumResiduals& r) {
         return !observer.checked || observer.checked(s, r);
       });
+  if (!result.left_domain.empty()) result.completed = false;
   return result;
 }
 

@@ -57,6 +57,10 @@ struct CompressResult {
   std::vector<PathRow> rows;    ///< every step of the path so far (a resumed one's included)
   bool completed = false;       ///< false: a step without equilibrium, or stopped
   std::filesystem::path table;  ///< output/path.csv, when written
+  /// Why the path stopped at a step that left the model's domain (config/domain.hpp:
+  /// its mean overlap beyond validation.max_mean_overlap), that step neither
+  /// saved nor in the table; empty otherwise.
+  std::string left_domain;
 };
 
 /// Follow the path from `sim`, advanced in place (resumed: `sim` becomes the

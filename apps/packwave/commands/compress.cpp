@@ -100,9 +100,14 @@ struct CompressCommand : Command {
         session::compress(sim, cfg, request, observer, session::ArgumentStyle::Cli);
     progress.finish();
     if (common.json)
-      print_json(Json{{"table", r.table.string()}, {"completed", r.completed}});
+      print_json(
+          Json{{"table", r.table.string()}, {"completed", r.completed}, {"left_domain", r.left_domain}});
     else
       fmt::print("wrote {}\n", r.table.string());
+    if (!r.left_domain.empty()) {
+      std::fprintf(stderr, "packwave: the path stopped: %s\n", r.left_domain.c_str());
+      return 1;
+    }
     if (!r.completed) {
       std::fprintf(stderr, "packwave: the path stopped at a step without equilibrium (see %s)\n",
                    r.table.c_str());

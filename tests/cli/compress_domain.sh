@@ -1,0 +1,28 @@
+#!/usr/bin/env bash
+# A compression whose step leaves the model's domain (config/domain.hpp) stops
+# there with the reason, without saving that state or adding its row: a D
+# state (z* about 4.6, Phi about 0.58) has larger overlaps at a stress than the
+# dense packing the up-front check assumes (z = 6, Phi = 0.64), so a bound
+# between the two (validation.max_mean_overlap) lets the request in and stops
+# the step. With the default bound the same path completes.
+set -u
+PW="$1"
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+fail=0
+"$PW" prepare --protocol D --grains 200 --seed 2 --output "$tmp/d" > /dev/null 2>&1 || { echo "FAIL: prepare"; exit 1; }
+# At 1e5 Pa the dense estimate is 2.17e-4 diameters for glass (0.05 at 3.5e8 Pa, as sigma^(2/3)).
+# Every stress of the configuration within that bound too (its rules check them all).
+printf '[validation]\nmax_mean_overlap = 2.4e-4\n[study]\npressures = [3e4, 1e5]\n[laboratory]\npreload = [3e4]\nstresses = [3e4, 1e5]\n' > "$tmp/narrow.toml"
+"$PW" compress "$tmp/d/state.pwstate" --config "$tmp/narrow.toml" --pressures 3e4,1e5 --no-moduli \
+  --output "$tmp/narrow" > "$tmp/narrow.log" 2>&1
+rc=$?
+[ "$rc" = 1 ] || { echo "FAIL: the path left the domain and exited $rc, not 1"; cat "$tmp/narrow.log"; fail=1; }
+grep -q "left the model's domain: mean overlap" "$tmp/narrow.log" || { echo "FAIL: no reason given"; cat "$tmp/narrow.log"; fail=1; }
+rows=$(($(wc -l < "$tmp/narrow/path.csv") - 1))
+[ "$rows" = 1 ] || { echo "FAIL: $rows rows in the table, expected the 30 kPa step only"; fail=1; }
+ls "$tmp/narrow" | grep -q "1e+05Pa" && { echo "FAIL: the state outside the domain was saved"; fail=1; }
+"$PW" compress "$tmp/d/state.pwstate" --pressures 3e4,1e5 --no-moduli --output "$tmp/wide" > /dev/null 2>&1 \
+  || { echo "FAIL: the same path within the default domain did not complete"; fail=1; }
+[ "$fail" = 0 ] && echo "ok: stopped at the step that left the domain, with its reason; the default domain completes"
+exit $fail
