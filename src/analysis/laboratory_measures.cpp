@@ -52,7 +52,8 @@ std::vector<Vec3> positions(const Simulation& sim) {
   return x;
 }
 
-/// Touching contacts per grain, pairs and walls.
+}  // namespace
+
 std::vector<int> contact_counts(const Simulation& sim, const std::vector<ContactView>& pairs) {
   std::vector<int> count(static_cast<size_t>(sim.grains().size()), 0);
   for (const ContactView& c : pairs) {
@@ -63,8 +64,6 @@ std::vector<int> contact_counts(const Simulation& sim, const std::vector<Contact
     for (size_t k = 0; k < w.touching.size(); ++k) count[k] += w.touching[k];
   return count;
 }
-
-}  // namespace
 
 double sphere_slab_volume(double r, double zc, double z1, double z2) {
   const double lo = std::max(-r, z1 - zc), hi = std::min(r, z2 - zc);

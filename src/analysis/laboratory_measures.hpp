@@ -21,6 +21,7 @@
 
 #include <vector>
 
+#include "dynamics/contact_view.hpp"
 #include "dynamics/simulation.hpp"
 
 namespace packwave {
@@ -46,6 +47,9 @@ struct ProfileSlice {
   double sigma_zz = 0.0;      ///< [Pa], from the grains whose centres are in it
   Index grains = 0;
 };
+
+/// Touching contacts per grain, `pairs` (touching_contacts(sim)) and walls.
+[[nodiscard]] std::vector<int> contact_counts(const Simulation& sim, const std::vector<ContactView>& pairs);
 
 /// `core_margin` [m]: the core's distance from every wall.
 [[nodiscard]] LaboratoryMeasures measure_laboratory(const Simulation& sim, double core_margin);

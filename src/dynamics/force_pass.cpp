@@ -315,11 +315,10 @@ template <bool kSeveral, bool kElastic>
 }
 
 [[gnu::always_inline]] inline void ForcePass::closing_kick(const Context& c, Index g0, Index g1) {
-  // The closing half kick, and the damping of grains that touch nothing: every
-  // contribution to these grains is in. The factor is picked without a branch
-  // (whether a grain of a gas touches something is a coin toss: this loop held
-  // a quarter of the elastic gas's pass, its samples at that branch's targets),
-  // through local pointers as in the screening.
+  // The closing half kick, and the damping of free grains: every contribution
+  // to these grains is in. The factor is picked without a branch (whether a gas
+  // grain touches something is a coin toss: this loop held a quarter of the
+  // elastic gas's pass, its samples at that branch's targets), via local pointers.
   const double half = 0.5 * c.in.dt;
   const double factor_of[2] = {c.in.kick_factor_all, c.in.kick_factor_free};
   const double* const grain_factor = c.in.grain_kick_factor;

@@ -5,7 +5,6 @@
 #include <algorithm>
 #include <cmath>
 
-#include "dynamics/contact_view.hpp"
 #include "dynamics/time_step.hpp"
 #include "protocols/laboratory.hpp"
 
@@ -31,11 +30,13 @@ double min_radius(const Simulation& sim) {
 /// distance from the axis in diameters, its touching contacts (walls apart).
 std::string grain_where(const Simulation& sim, Index k, double floor, double a) {
   const Vec3 x = sim.cell().matrix() * sim.grains().reduced[k];
-  int pairs = 0;
-  for (const ContactView& c : touching_contacts(sim)) pairs += int(c.i == k) + int(c.j == k);
+  int pairs = contact_counts(sim, touching_contacts(sim))[static_cast<size_t>(k)];
   std::string walls;
   for (size_t w = 0; w < sim.walls().walls.size(); ++w)
-    if (sim.walls().contacts[w].touching[static_cast<size_t>(k)]) walls += " " + sim.walls().walls[w].name;
+    if (sim.walls().contacts[w].touching[static_cast<size_t>(k)]) {
+      walls += " " + sim.walls().walls[w].name;
+      --pairs;
+    }
   const int side = sim.walls().find("side");
   const double rho = side < 0 ? 0.0
                               : std::hypot(x.x() - sim.walls().walls[side].center_x,

@@ -161,7 +161,8 @@ CompressResult compress(Simulation& sim, const Config& cfg, const CompressReques
         // A state beyond the small overlaps Hertz's law vouches for is not kept.
         if (const double h = mean_overlap(s); h > cfg.validation.max_mean_overlap) {
           result.left_domain = fmt::format(
-              "step {} at {:.4g} Pa left the model's domain: mean overlap {:.3g} diameters, beyond "
+              "the path stopped at step {} ({:.4g} Pa), which left the model's domain: mean overlap {:.3g} "
+              "diameters, beyond "
               "validation.max_mean_overlap {:g} (config/domain.hpp); the step is neither saved nor in the "
               "table",
               r.point.index, r.point.pressure, h, cfg.validation.max_mean_overlap);

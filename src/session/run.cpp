@@ -57,10 +57,6 @@ void check_run_request(const RunRequest& req) {
 RunResult run(Simulation& sim, const Config& cfg, const RunRequest& req,
               const std::function<bool(const RunProgress&)>& progress, ArgumentStyle style) {
   check_run_request(req);
-  if (req.friction) sim.set_friction(*req.friction, false);
-  if (req.time_step) sim.set_time_step(*req.time_step);
-  CellControl control = sim.control();
-  control.law = cfg.cell.law;
   if (req.drive) {
     // The stress targets within the model's domain (config/domain.hpp).
     const std::string names =
@@ -74,8 +70,12 @@ RunResult run(Simulation& sim, const Config& cfg, const RunRequest& req,
                     : stress_domain_error(sim.material(), cfg.validation.max_mean_overlap, s, what);
         if (!e.empty()) throw InputError(e);
       }
-    control.drive = *req.drive;
   }
+  if (req.friction) sim.set_friction(*req.friction, false);
+  if (req.time_step) sim.set_time_step(*req.time_step);
+  CellControl control = sim.control();
+  control.law = cfg.cell.law;
+  if (req.drive) control.drive = *req.drive;
   sim.set_control(control);
   // auto: measured on trials of at most 1/25 of the run (4 of 1/100)
   choose_threads(sim, cfg.run.threads, ThreadTrial::Packing, std::clamp(req.steps / 100, 10L, 300L));

@@ -171,11 +171,9 @@ namespace {
 
 /// Mean touching contacts per grain, walls included (laboratory_measures.hpp's count).
 double coordination(const Simulation& sim) {
-  const LaboratoryMeasures m = measure_laboratory(sim, 0.0);
-  Index walls = 0;
-  for (const WallContacts& c : sim.walls().contacts)
-    for (char t : c.touching) walls += t;
-  return (2.0 * double(m.contacts) + double(walls)) / double(sim.grains().size());
+  double sum = 0.0;
+  for (int c : contact_counts(sim, touching_contacts(sim))) sum += c;
+  return sum / double(sim.grains().size());
 }
 
 }  // namespace
@@ -188,8 +186,8 @@ TEST(Laboratory, SoftenedDepositionMakesTheSameBed) {
   // contacts (those it closed at its 100 times larger overlaps stay closed:
   // 4.6 against 4.3 per grain, printed) but the same Phi; at 30 kPa, where the
   // oedometer's path begins, the same coordination and Phi. Tolerances from
-  // the spread of single beds (printed: Phi 0.001-0.002, coordination
-  // 0.03-0.06 at 30 kPa): the mean of three within 0.005 in Phi (the
+  // the spread of single beds (printed, standard deviations at 30 kPa: Phi
+  // 0.0003-0.003, coordination 0.02-0.04): the mean of three within 0.005 in Phi (the
   // softened beds came 0.003 denser here and in a 10 x 10 a cylinder,
   // docs/laboratory.md), within 0.1 in coordination. The softened bed ends
   // with the material's law exactly.

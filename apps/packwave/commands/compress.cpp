@@ -104,13 +104,12 @@ struct CompressCommand : Command {
           Json{{"table", r.table.string()}, {"completed", r.completed}, {"left_domain", r.left_domain}});
     else
       fmt::print("wrote {}\n", r.table.string());
-    if (!r.left_domain.empty()) {
-      std::fprintf(stderr, "packwave: the path stopped: %s\n", r.left_domain.c_str());
-      return 1;
-    }
     if (!r.completed) {
-      std::fprintf(stderr, "packwave: the path stopped at a step without equilibrium (see %s)\n",
-                   r.table.c_str());
+      const std::string why =
+          r.left_domain.empty()
+              ? fmt::format("the path stopped at a step without equilibrium (see {})", r.table.string())
+              : r.left_domain;
+      std::fprintf(stderr, "packwave: %s\n", why.c_str());
       return 1;
     }
     return 0;
