@@ -28,7 +28,7 @@ packwave_module(protocols SOURCES protocols/granular_gas.cpp protocols/compressi
                 DEPS packwave::dynamics packwave::analysis)
 packwave_module(elasticity SOURCES elasticity/stiffness.cpp elasticity/isotropic_moduli.cpp elasticity/strain_probe.cpp elasticity/christoffel.cpp
                 DEPS packwave::analysis SuiteSparse::CHOLMOD fmt::fmt OpenMP::OpenMP_CXX)
-packwave_module(wave SOURCES wave/source_signal.cpp wave/signal_analysis.cpp wave/pulse.cpp wave/pulse_analysis.cpp
+packwave_module(wave SOURCES wave/source_signal.cpp wave/signal_analysis.cpp wave/pulse.cpp wave/pulse_analysis.cpp wave/piston_pulse.cpp
                 DEPS packwave::elasticity fmt::fmt)
 find_package(nlohmann_json 3.10 REQUIRED)
 packwave_module(io SOURCES io/atomic_file.cpp io/state_file.cpp io/state_walls.cpp io/state_validation.cpp io/lammps_data.cpp io/vtk_writer.cpp
@@ -37,7 +37,7 @@ packwave_module(io SOURCES io/atomic_file.cpp io/state_file.cpp io/state_walls.c
 packwave_module(config SOURCES config/config.cpp config/domain.cpp
                 DEPS packwave::protocols packwave::elasticity packwave::wave packwave::io PkgConfig::TOMLPP fmt::fmt)
 
-packwave_module(report SOURCES report/reports.cpp report/laboratory_report.cpp DEPS packwave::protocols packwave::elasticity packwave::wave packwave::io)
+packwave_module(report SOURCES report/reports.cpp report/laboratory_report.cpp report/piston_pulse_report.cpp DEPS packwave::protocols packwave::elasticity packwave::wave packwave::io)
 # The use cases, once for both front doors (apps/packwave and python/).
 packwave_module(session SOURCES session/setup.cpp session/resources.cpp session/prepare.cpp session/run.cpp
                 session/compress.cpp session/moduli.cpp session/pulse.cpp session/laboratory.cpp

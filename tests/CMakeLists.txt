@@ -45,6 +45,7 @@ packwave_test(test_minimiser slow physics/test_minimiser.cpp)
 packwave_test(test_moduli physics physics/test_moduli.cpp)
 packwave_test(test_oedometric physics physics/test_oedometric.cpp)
 packwave_test(test_walls physics physics/test_walls.cpp)
+packwave_test(test_piston_pulse physics physics/test_piston_pulse.cpp)
 packwave_test(test_laboratory slow physics/test_laboratory.cpp)
 packwave_test(test_triaxial slow physics/test_triaxial.cpp)
 

@@ -21,6 +21,8 @@ def pulse(
     damping: Optional[float] = None,
     receivers: Optional[int] = None,
     duration: Optional[float] = None,
+    sample: Optional[str] = None,
+    frequency: Optional[float] = None,
     single: bool = False,
     allow_unrelaxed: bool = False,
     config: ConfigLike = None,
@@ -40,6 +42,17 @@ def pulse(
     not changed (the pulse runs on copies). A state not in equilibrium is
     refused unless ``allow_unrelaxed``. ``output``: a directory that receives
     ``pulse.json``, ``signals.csv`` and ``stresses.csv``, as the CLI's.
+
+    A laboratory sample (``packwave.laboratory``'s states, with a top piston
+    and a floor) takes the pulse between its pistons (``sample`` "auto", or
+    "pistons"; "periodic" the replicated sample; docs/physics.md section 12):
+    ``frequency`` [Hz] (default ``pulse.piston_frequency``, the laboratory's
+    500 kHz; ``wavelength`` alone sets it from the affine speed), the times of
+    flight piston to piston (``velocity_first_break``, ``velocity_peak``,
+    ``velocity_xcorr``, ``piston_to_piston``), ``signals`` the receivers'
+    slabs and ``pistons`` (2 x samples: the piston's velocity [m/s], the
+    floor's stress [Pa]); ``output`` receives ``pistons.csv`` instead of
+    ``stresses.csv``.
     """
     _choice("axis", axis, ("x", "y", "z"))
     _choice("wave", wave, _core.enum_names("wave"))
@@ -52,6 +65,12 @@ def pulse(
         keys["amplitude"] = float(_declared("amplitude", amplitude, "pulse.amplitude"))
     if receivers is not None:
         keys["receivers"] = int(_declared("receivers", receivers, "pulse.receivers"))
+    if sample is not None:
+        keys["sample"] = _choice("sample", sample, _core.enum_names("pulse sample"))
+    if frequency is not None:
+        keys["piston_frequency"] = float(_declared("frequency", frequency, "pulse.piston_frequency"))
+    elif wavelength is not None:
+        keys["piston_frequency"] = 0.0
     cfg = _with(config, {"pulse": keys})
     p = _core.PulseParams(cfg)
     p.axis = "xyz".index(axis)

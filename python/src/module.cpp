@@ -242,13 +242,16 @@ py::object pulse(const State& st, const PulseParams& given, bool allow_unrelaxed
   }
   pending.rethrow();
   py::dict out = json_object(r.json);
-  const Traces& t = r.record.traces;
+  const Traces& t = r.piston ? r.piston->traces : r.record.traces;
   py::array_t<double> time(static_cast<py::ssize_t>(t.value.empty() ? 0 : t.value[0].size()));
   auto tm = time.mutable_unchecked<1>();
   for (py::ssize_t k = 0; k < tm.shape(0); ++k) tm(k) = t.start + double(k) * t.interval;
   out["time"] = time;
   out["signals"] = traces_array(t);
-  out["stresses"] = traces_array(r.record.stress);
+  if (r.piston)
+    out["pistons"] = traces_array(r.piston->ends);
+  else
+    out["stresses"] = traces_array(r.record.stress);
   return out;
 }
 
@@ -356,6 +359,7 @@ PYBIND11_MODULE(_core, m) {
         if (of(Loading{})) return enum_names<Loading>();
         if (of(WaveType{})) return enum_names<WaveType>();
         if (of(SourceSignal{})) return enum_names<SourceSignal>();
+        if (of(PulseSample{})) return enum_names<PulseSample>();
         throw InputError("enum_names: no table named '" + what + "'");
       },
       py::arg("what"));

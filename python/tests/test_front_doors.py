@@ -187,3 +187,13 @@ def test_laboratory_documents_are_the_same(tmp_path):
     assert summary["status"] == "completed"
     for name in ("deposited.pwstate", "step_01.pwstate", "step_02.pwstate", "profiles.csv"):
         assert (tmp_path / "py" / name).read_bytes() == (tmp_path / "cli" / name).read_bytes(), name
+    # The pulse between its pistons (docs/physics.md section 12): the same document, the signals as arrays.
+    step = str(tmp_path / "py" / "step_02.pwstate")
+    ref = json.loads(cli("pulse", step, "--wave", "S", "--frequency", "2e5", "--output", str(tmp_path / "pc"),
+                         "--json", "--no-figures"))
+    p = packwave.pulse(packwave.load(step), wave="S", frequency=2e5, output=tmp_path / "pp")
+    assert p["sample"] == "pistons" and p["status"] == "ok"
+    assert p["pistons"].shape == (2, p["signals"].shape[1]) and p["signals"].shape[0] == len(p["receivers"])
+    assert_same_document({k: v for k, v in p.items() if k not in ("time", "signals", "pistons")}, ref)
+    for name in ("signals.csv", "pistons.csv"):
+        assert (tmp_path / "pp" / name).read_bytes() == (tmp_path / "pc" / name).read_bytes(), name

@@ -57,6 +57,22 @@ double elastic_energy(const Simulation& sim) {
     e += sim.law().normal_energy(c.reduced_radius, c.overlap);
     if (c.tangential_stiffness > 0.0) e += c.tangential_force.squaredNorm() / (2.0 * c.tangential_stiffness);
   }
+  // The grain-wall contacts (dynamics/walls.hpp), by the same law with their R*.
+  const WallSet& set = sim.walls();
+  const Grains& g = sim.grains();
+  for (std::size_t w = 0; w < set.walls.size(); ++w) {
+    const HertzMindlinParams law = sim.wall_law_of(w);
+    const WallContacts& wc = set.contacts[w];
+    for (Index k = 0; k < g.size(); ++k) {
+      if (!wc.touching[k]) continue;
+      const WallGap at = wall_gap(set.walls[w], sim.cell().matrix() * g.reduced[k], g.radius[k]);
+      if (!at.touching || !(at.overlap > 0.0)) continue;
+      e += law.normal_energy(at.reduced_radius, at.overlap);
+      const ContactHistory& h = wc.history[k];
+      if (h.tangential_stiffness > 0.0)
+        e += h.tangential_force.squaredNorm() / (2.0 * h.tangential_stiffness);
+    }
+  }
   return e;
 }
 

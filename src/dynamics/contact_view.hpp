@@ -57,7 +57,8 @@ struct ContactView {
 
 /// Elastic energy of the touching contacts, sum (2/5) F_N^e h + |F_T|^2 / (2 K_T)
 /// [J] (docs/physics.md, section 2: (2/5) F_N^e h = (4/15) E~ sqrt(R*) h^(5/2) is
-/// the potential of the Hertz force; the tangential spring's energy with it).
+/// the potential of the Hertz force; the tangential spring's energy with it),
+/// the grain-wall contacts' included.
 [[nodiscard]] double elastic_energy(const Simulation& sim);
 
 }  // namespace packwave

@@ -107,6 +107,13 @@ void Simulation::set_friction(double mu, bool reset_tangential) {
   }
 }
 
+HertzMindlinParams Simulation::wall_law_of(std::size_t w) const {
+  // A pair law softer than the material (a deposition's, protocols/laboratory.hpp)
+  // softens the walls by the same factor; 1 exactly otherwise.
+  const double scale = law_.plane_strain_modulus / material_.plane_strain_modulus();
+  return wall_law(material_, walls_.walls.at(w).material, law_.lever_arm, scale);
+}
+
 void Simulation::set_walls(WallSet walls) {
   walls_ = std::move(walls);
   walls_.resize(grains_.size());
@@ -160,11 +167,7 @@ ForcePassInput Simulation::pass_input(bool kick) {
   if (walls_.active()) {
     const size_t nw = walls_.walls.size();
     wall_laws_.resize(nw);
-    // A pair law softer than the material (a deposition's, protocols/laboratory.hpp)
-    // softens the walls by the same factor; 1 exactly otherwise.
-    const double scale = law_.plane_strain_modulus / material_.plane_strain_modulus();
-    for (size_t w = 0; w < nw; ++w)
-      wall_laws_[w] = wall_law(material_, walls_.walls[w].material, law_.lever_arm, scale);
+    for (size_t w = 0; w < nw; ++w) wall_laws_[w] = wall_law_of(w);
     const Index n = grains_.size();
     const Index blocks = (n + ForcePass::kGrainBlock - 1) / ForcePass::kGrainBlock;
     wall_block_force_.assign(static_cast<size_t>(blocks) * nw, Vec3::Zero());

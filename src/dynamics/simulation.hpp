@@ -199,6 +199,9 @@ class Simulation {
   /// changed since.
   [[nodiscard]] PairContact pair_contact(Index p) const;
   [[nodiscard]] const WallSet& walls() const { return walls_; }
+  /// The pair law of grains against wall w as the force pass uses it
+  /// (wall_law(), softened as the pair law is).
+  [[nodiscard]] HertzMindlinParams wall_law_of(std::size_t w) const;
   [[nodiscard]] const Mat3& velocity_gradient() const { return velocity_gradient_; }
   [[nodiscard]] long step() const { return step_; }
   [[nodiscard]] double time() const { return time_; }

@@ -51,12 +51,18 @@ void WallSet::advance(double t, double dt) {
     switch (w.drive) {
       case WallDrive::Fixed:
         w.velocity = 0.0;
+        w.lateral_velocity.setZero();
         break;
       case WallDrive::Imposed: {
         // The position follows the imposed offset exactly; the velocity is that of the step.
-        const double next = w.base + (imposed_offset ? imposed_offset(t + dt) : 0.0);
+        const Vec3 off = imposed_offset ? imposed_offset(t + dt) : Vec3::Zero();
+        const Vec3 before = imposed_offset ? imposed_offset(t) : Vec3::Zero();
+        const double next = w.base + off.z();
         w.velocity = (next - w.position) / dt;
         w.position = next;
+        w.lateral_velocity = Vec3((off.x() - before.x()) / dt, (off.y() - before.y()) / dt, 0.0);
+        w.center_x += dt * w.lateral_velocity.x();
+        w.center_y += dt * w.lateral_velocity.y();
         break;
       }
       case WallDrive::Stress: {
@@ -98,6 +104,27 @@ int WallSet::find(const std::string& name) const {
   return -1;
 }
 
+WallGap wall_gap(const Wall& wall, const Vec3& x, double r) {
+  WallGap out;
+  double gap = 0.0;
+  if (wall.shape == WallShape::Plane) {
+    gap = wall.facing * (x.z() - wall.position);
+    if (!(gap < r)) return out;
+    out.branch = Vec3(0.0, 0.0, -wall.facing * std::max(gap, 1e-6 * r));
+    out.reduced_radius = r;
+  } else {
+    const Vec3 radial(x.x() - wall.center_x, x.y() - wall.center_y, 0.0);
+    const double rho = radial.norm();
+    gap = wall.radius - rho;
+    if (!(gap < r) || rho == 0.0) return out;
+    out.branch = (std::max(gap, 1e-6 * r) / rho) * radial;
+    out.reduced_radius = cylinder_reduced_radius(r, wall.radius);
+  }
+  out.touching = true;
+  out.overlap = r - out.branch.norm();
+  return out;
+}
+
 void add_body_forces(const BodyForceInput& in, Index b0, Index b1, const Vec3* x, Grains& g,
                      std::vector<WallContacts>& contacts, std::uint16_t* counts, Vec3* wall_force) {
   const std::vector<Wall>& walls = in.set->walls;
@@ -108,37 +135,19 @@ void add_body_forces(const BodyForceInput& in, Index b0, Index b1, const Vec3* x
     const Wall& wall = walls[w];
     WallContacts& c = contacts[w];
     const HertzMindlinParams& law = in.laws[w];
-    const Vec3 wall_velocity(0.0, 0.0, wall.velocity);
+    const Vec3 wall_velocity = wall.lateral_velocity + Vec3(0.0, 0.0, wall.velocity);
     Vec3 reaction = Vec3::Zero();
     for (Index k = b0; k < b1; ++k) {
       const double r = g.radius[k];
-      // The branch from the grain's centre to the wall, along the wall's normal.
-      Vec3 branch;
-      double r_star;
-      if (wall.shape == WallShape::Plane) {
-        const double gap = wall.facing * (x[k].z() - wall.position);
-        if (!(gap < r)) {
-          c.touching[k] = 0;
-          c.history[k] = {};
-          c.normal_force[k] = 0.0;
-          continue;
-        }
-        // A centre past the wall (a blow-up) keeps the wall's normal.
-        branch = Vec3(0.0, 0.0, -wall.facing * std::max(gap, 1e-6 * r));
-        r_star = r;
-      } else {
-        const Vec3 radial(x[k].x() - wall.center_x, x[k].y() - wall.center_y, 0.0);
-        const double rho = radial.norm();
-        const double gap = wall.radius - rho;
-        if (!(gap < r) || rho == 0.0) {
-          c.touching[k] = 0;
-          c.history[k] = {};
-          c.normal_force[k] = 0.0;
-          continue;
-        }
-        branch = (std::max(gap, 1e-6 * r) / rho) * radial;
-        r_star = cylinder_reduced_radius(r, wall.radius);
+      const WallGap at = wall_gap(wall, x[k], r);
+      if (!at.touching) {
+        c.touching[k] = 0;
+        c.history[k] = {};
+        c.normal_force[k] = 0.0;
+        continue;
       }
+      const Vec3& branch = at.branch;
+      const double r_star = at.reduced_radius;
       const LawInput<double> li{lanes_of(branch),
                                 lanes_of(Vec3(wall_velocity - g.velocity[k])),
                                 lanes_of(g.omega[k]),

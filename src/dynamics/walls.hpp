@@ -16,8 +16,11 @@
 // its E~ is 2 E* and its K_T / K_N, 2 (1 - nu) / (2 - nu), is 4 G* / E*
 // (wall_law()). Each grain keeps its own tangential history with each wall.
 //
-// Walls move along z only: fixed, imposed (an offset against time common to
-// the container's walls, a tap), or driven by a stress (a piston of mass M
+// Walls move along z, and an imposed plane across too: fixed, imposed (an
+// offset against time common to the imposed walls: the container's in a tap,
+// the top piston as a pulse's source, wave/piston_pulse.hpp; its x and y parts
+// a plane's sliding, which moves no contact point but shears every contact,
+// as a shear transducer does), or driven by a stress (a piston of mass M
 // under a load sigma A toward the grains, with a viscous damping rate gamma:
 // M dv/dt = F_z + f sigma A - M gamma' v, f the side the grains are on, the
 // damping gamma' = gamma min(1, |F_z| / sigma A) in proportion to the load the
@@ -75,8 +78,12 @@ struct Wall {
   double base = 0.0;      ///< position at zero imposed offset [m]
   double center_x = 0.0;  ///< cylinder axis [m]
   double center_y = 0.0;
-  double radius = 0.0;         ///< cylinder radius R_c [m] (it is unbounded along z)
-  double velocity = 0.0;       ///< along z [m/s]
+  double radius = 0.0;    ///< cylinder radius R_c [m] (it is unbounded along z)
+  double velocity = 0.0;  ///< along z [m/s]
+  /// Across z, of an imposed wall: the x and y parts of the imposed offset's
+  /// rate over the step [m/s] (z left 0); not saved (whoever imposes it sets
+  /// it again). A cylinder's axis moves with it.
+  Vec3 lateral_velocity = Vec3::Zero();
   double area = 0.0;           ///< a plane's loaded area (the container's cross-section) [m^2]
   double target_stress = 0.0;  ///< stress drive: the load per area, toward the grains [Pa]
   double mass = 0.0;           ///< stress drive: M [kg]
@@ -99,9 +106,10 @@ struct WallSet {
   Vec3 gravity = Vec3::Zero();         ///< g [m/s^2] (full value)
   double gravity_start = 0.0;          ///< time at which g starts growing [s]
   double gravity_ramp = 0.0;           ///< duration of its linear growth from zero [s]; 0: at once
-  /// The offset along z of the imposed walls against time [m] (a tap;
-  /// protocols/laboratory.hpp); not saved: whoever imposes it sets it again.
-  std::function<double(double t)> imposed_offset;
+  /// The offset of the imposed walls against time [m] (a tap along z,
+  /// protocols/laboratory.hpp; a pulse's piston, wave/piston_pulse.hpp); not
+  /// saved: whoever imposes it sets it again.
+  std::function<Vec3(double t)> imposed_offset;
 
   [[nodiscard]] bool active() const { return !walls.empty() || gravity != Vec3::Zero(); }
   [[nodiscard]] Vec3 gravity_at(double t) const;
@@ -115,6 +123,19 @@ struct WallSet {
   /// Index of the wall of that name, or -1.
   [[nodiscard]] int find(const std::string& name) const;
 };
+
+/// Where a grain of radius r at x meets a wall: `touching` when its surface
+/// reaches it, the branch from the centre to the wall along the wall's
+/// normal (its length the centre's distance, at least 1e-6 r: a centre past
+/// the wall, a blow-up, keeps the wall's normal), the overlap h = r - |branch|
+/// and R* (header).
+struct WallGap {
+  bool touching = false;
+  Vec3 branch = Vec3::Zero();
+  double overlap = 0.0;
+  double reduced_radius = 0.0;
+};
+[[nodiscard]] WallGap wall_gap(const Wall& wall, const Vec3& x, double r);
 
 /// What the force pass needs to add the walls and gravity to grains [b0, b1).
 struct BodyForceInput {

@@ -417,7 +417,7 @@ DepositionOutcome deposit(Simulation& sim, const LaboratoryPlan& plan, Depositio
       const double t0 = sim.time();
       sim.mutable_walls().imposed_offset = [=](double t) {
         const double u = (t - t0) / tau;
-        return u <= 0.0 || u >= 1.0 ? 0.0 : 0.5 * lift * (1.0 - std::cos(2.0 * kPi * u));
+        return Vec3(0.0, 0.0, u <= 0.0 || u >= 1.0 ? 0.0 : 0.5 * lift * (1.0 - std::cos(2.0 * kPi * u)));
       };
       const std::string tap = fmt::format("{} tap {}/{}", layer, where.tap + 1, taps);
       const long steps = std::lround(tau / dt) + 1;

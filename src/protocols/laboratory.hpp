@@ -41,6 +41,7 @@
 #include <vector>
 
 #include "analysis/laboratory_measures.hpp"
+#include "dynamics/equilibrium.hpp"
 #include "dynamics/equilibrium_tolerances.hpp"
 #include "dynamics/simulation.hpp"
 #include "protocols/laboratory_params.hpp"
@@ -126,6 +127,14 @@ struct OedometerStep {
   std::string message;
   LaboratoryMeasures measures;
 };
+
+/// The residuals of the oedometer's equilibrium at the piston's stress
+/// `target` (header): the largest net force on a grain over a^2 target, its
+/// torque over a^3 target, the piston's force against target A, the kinetic
+/// energy per grain over target a^3 (a = material.diameter); `worst`, when
+/// given, is set to the grain with the largest force.
+[[nodiscard]] EquilibriumResiduals oedometer_residuals(const Simulation& sim, double target,
+                                                       Index* worst = nullptr);
 
 /// Put the piston on the bed (the first call), then load it to `target`.
 OedometerStep oedometer_step(Simulation& sim, const LaboratoryPlan& plan, double target,

@@ -47,6 +47,26 @@ std::string grain_where(const Simulation& sim, Index k, double floor, double a) 
 
 }  // namespace
 
+EquilibriumResiduals oedometer_residuals(const Simulation& sim, double target, Index* worst) {
+  const double a = sim.material().diameter;
+  double fmax = 0.0, tmax = 0.0;
+  for (Index k = 0; k < sim.grains().size(); ++k) {
+    const double f = sim.grains().force[k].norm();
+    if (f > fmax) {
+      fmax = f;
+      if (worst) *worst = k;
+    }
+    tmax = std::max(tmax, sim.grains().torque[k].norm());
+  }
+  const Wall& pw = sim.walls().walls.at(static_cast<size_t>(sim.walls().find("piston")));
+  EquilibriumResiduals r;
+  r.force = fmax / (a * a * target);
+  r.torque = tmax / (a * a * a * target);
+  r.stress = std::abs(pw.force.z() - target * pw.area) / (target * pw.area);
+  r.kinetic = sim.kinetic_energy() / double(sim.grains().size()) / (target * a * a * a);
+  return r;
+}
+
 OedometerStep oedometer_step(Simulation& sim, const LaboratoryPlan& plan, double target,
                              const LaboratoryProgress& progress) {
   const LaboratoryParams& p = plan.params;
@@ -106,7 +126,6 @@ OedometerStep oedometer_step(Simulation& sim, const LaboratoryPlan& plan, double
 
   OedometerStep out;
   out.target = target;
-  const double n = double(sim.grains().size());
   const std::string stage = fmt::format("sigma {:.4g} Pa", target);
   DepositionProgress where;
   RunReport report;
@@ -116,24 +135,14 @@ OedometerStep oedometer_step(Simulation& sim, const LaboratoryPlan& plan, double
     done += chunk;
     out.steps += chunk;
     if (report.status != RunStatus::Completed) break;
-    double fmax = 0.0, tmax = 0.0;
     Index worst = 0;
-    for (Index k = 0; k < sim.grains().size(); ++k) {
-      const double f = sim.grains().force[k].norm();
-      if (f > fmax) {
-        fmax = f;
-        worst = k;
-      }
-      tmax = std::max(tmax, sim.grains().torque[k].norm());
-    }
-    const Wall& pw = sim.walls().walls[sim.walls().find("piston")];
-    out.force_residual = fmax / (a * a * target);
-    out.torque_residual = tmax / (a * a * a * target);
-    out.stress_residual = std::abs(pw.force.z() - target * pw.area) / (target * pw.area);
-    out.kinetic_residual = sim.kinetic_energy() / n / (target * a * a * a);
+    const EquilibriumResiduals r = oedometer_residuals(sim, target, &worst);
+    out.force_residual = r.force;
+    out.torque_residual = r.torque;
+    out.stress_residual = r.stress;
+    out.kinetic_residual = r.kinetic;
     const EquilibriumTolerances& tol = plan.tolerances;
-    out.equilibrium = out.force_residual < tol.force && out.torque_residual < tol.torque &&
-                      out.stress_residual < tol.stress && out.kinetic_residual < tol.kinetic;
+    out.equilibrium = r.satisfied(tol);
     if (out.equilibrium) break;
     // The residuals over their tolerances in the progress line: what a long step waits for.
     // The grain with the largest force says why the force does not settle.

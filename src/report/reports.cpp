@@ -299,23 +299,30 @@ PathRow path_row(const PathResult& r, const Simulation& sim, const std::optional
   return row;
 }
 
-Json pulse_json(const PulseRecord& r, const PulseAnalysis& a, const PulseParams& p) {
-  auto fit = [](const ArrivalFit& f) {
-    Json times = Json::array();
-    for (double t : f.times) times.push_back(std::isfinite(t) ? Json(t) : Json(nullptr));
-    return Json{{"velocity", f.velocity > 0.0 ? Json(f.velocity) : Json(nullptr)},
-                {"intercept", f.intercept},
-                {"rms_residual", f.rms_residual},
-                {"receivers_used", f.used},
-                {"times", times}};
-  };
-  auto or_null = [](double v) { return v > 0.0 ? Json(v) : Json(nullptr); };
+Json arrival_fit_json(const ArrivalFit& f) {
+  Json times = Json::array();
+  for (double t : f.times) times.push_back(std::isfinite(t) ? Json(t) : Json(nullptr));
+  return Json{{"velocity", f.velocity > 0.0 ? Json(f.velocity) : Json(nullptr)},
+              {"intercept", f.intercept},
+              {"rms_residual", f.rms_residual},
+              {"receivers_used", f.used},
+              {"times", times}};
+}
+
+Json dispersion_json(const std::vector<DispersionPoint>& points) {
   Json disp = Json::array();
-  for (const DispersionPoint& d : a.dispersion)
+  for (const DispersionPoint& d : points)
     disp.push_back(Json{{"frequency", d.frequency},
                         {"wavenumber", d.wavenumber},
                         {"phase_velocity", d.phase_velocity},
                         {"attenuation", d.attenuation}});
+  return disp;
+}
+
+Json pulse_json(const PulseRecord& r, const PulseAnalysis& a, const PulseParams& p) {
+  const auto fit = arrival_fit_json;
+  auto or_null = [](double v) { return v > 0.0 ? Json(v) : Json(nullptr); };
+  const Json disp = dispersion_json(a.dispersion);
   Json j;
   j["status"] = to_string(r.status);
   j["message"] = r.message;

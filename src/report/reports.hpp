@@ -17,6 +17,7 @@
 #include "io/path_table.hpp"
 #include "protocols/preparation.hpp"
 #include "protocols/pressure_path.hpp"
+#include "wave/piston_pulse.hpp"
 #include "wave/pulse.hpp"
 
 namespace packwave {
@@ -79,6 +80,17 @@ struct PreparationRecord {
 /// attenuation, the band gap of the copies, the energy balance and the warnings
 /// (docs/physics.md, section 11).
 [[nodiscard]] Json pulse_json(const PulseRecord& r, const PulseAnalysis& a, const PulseParams& p);
+/// One picker's fit of pulse.json's "arrivals" (velocity null where none).
+[[nodiscard]] Json arrival_fit_json(const ArrivalFit& f);
+/// pulse.json's "dispersion": frequency, wavenumber, phase velocity, attenuation per point.
+[[nodiscard]] Json dispersion_json(const std::vector<DispersionPoint>& points);
+/// pulse.json of a pulse between pistons (wave/piston_pulse.hpp): the
+/// sample, the source, the times of flight piston to piston by each picker
+/// and their speeds H / t ("velocity_first_break", "velocity_peak",
+/// "velocity_xcorr"), the receivers' fits, the dispersion, the energy, the
+/// warnings; "sample": "pistons".
+[[nodiscard]] Json piston_pulse_json(const PistonPulseRecord& r, const PistonPulseAnalysis& a,
+                                     const PulseParams& p);
 
 /// DIR/signals.csv (and stresses.csv): `time` [s], then one column per
 /// receiver, named by its distance from the source [m], holding its velocity

@@ -9,6 +9,7 @@
 #include "io/csv_table.hpp"
 #include "io/directory_lock.hpp"
 #include "io/path_table.hpp"
+#include "protocols/laboratory.hpp"
 #include "report/reports.hpp"
 #include "session/resources.hpp"
 #include "session/setup.hpp"
@@ -24,10 +25,62 @@ std::string unrelaxed_hint(ArgumentStyle style) {
                                      : "relax it (packwave.compress) or pass allow_unrelaxed=True";
 }
 
+/// Whether the pulse runs between the state's pistons (PulseSample);
+/// InputError for a periodic pulse through a walled state.
+bool between_pistons(const Simulation& s, PulseSample sample, const std::string& name) {
+  const bool has = s.walls().find("piston") >= 0 && s.walls().find("floor") >= 0;
+  if (sample == PulseSample::Periodic && !s.walls().walls.empty())
+    throw InputError(
+        fmt::format("{}: the state has walls and cannot be replicated for a periodic pulse; use "
+                    "pulse.sample = \"pistons\"",
+                    name));
+  return sample == PulseSample::Pistons || (sample == PulseSample::Auto && has);
+}
+
+/// The pulse between the pistons of a checked copy of `state`: the
+/// oedometer's equilibrium at the piston's stress (protocols/laboratory.hpp).
+PulseResult send_between_pistons(const Simulation& state, const Config& cfg, const PulseRequest& req,
+                                 const std::function<bool(double)>& progress, ArgumentStyle style) {
+  const std::string name = req.state.empty() ? "state" : req.state;
+  check_pistons(state);
+  const Wall& piston = state.walls().walls[state.walls().find("piston")];
+  if (!req.allow_unrelaxed) {
+    if (piston.drive != WallDrive::Stress || !(piston.target_stress > 0.0))
+      throw InputError(
+          fmt::format("{}: the piston carries no load; a pulse between pistons needs a sample "
+                      "loaded in the oedometer (packwave laboratory)",
+                      name));
+    const EquilibriumResiduals r = oedometer_residuals(state, piston.target_stress);
+    if (!r.satisfied(cfg.equilibrium))
+      throw InputError(fmt::format(
+          "{}: not in equilibrium under the piston ({:.3g} x tolerance): more laboratory.max_steps, or {}",
+          name, r.worst_ratio(cfg.equilibrium),
+          style == ArgumentStyle::Cli ? "--allow-unrelaxed" : "allow_unrelaxed=True"));
+  }
+  PulseResult out;
+  const PulseParams& p = req.params;
+  const auto start = std::chrono::steady_clock::now();
+  out.piston = run_piston_pulse(state, p, [&](double fraction) { return !progress || progress(fraction); });
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  out.piston_analysis = analyse_piston_pulse(*out.piston, p);
+  Json& j = out.json;
+  j = piston_pulse_json(*out.piston, out.piston_analysis, p);
+  j["wall_seconds"] = wall;
+  const long particle_steps = out.piston->grains * out.piston->steps * (p.inverted_pair ? 2 : 1);
+  j["particle_steps"] = particle_steps;
+  j["particle_steps_per_second"] = wall > 0.0 ? double(particle_steps) / wall : 0.0;
+  j["threads"] = out.piston->threads;
+  j["target_stress"] = piston.target_stress;
+  if (!req.state.empty()) j["state"] = req.state;
+  return out;
+}
+
 /// The pulse on a checked copy of `state` (prepare_pulse_state: equilibrium,
 /// the loading paths' friction).
 PulseResult send(const Simulation& state, const Config& cfg, const PulseRequest& req,
                  const std::function<bool(double)>& progress, ArgumentStyle style) {
+  if (between_pistons(state, req.params.sample, req.state.empty() ? "state" : req.state))
+    return send_between_pistons(state, cfg, req, progress, style);
   Simulation sim = state;
   prepare_pulse_state(sim, cfg, req.allow_unrelaxed, req.state.empty() ? "state" : req.state,
                       unrelaxed_hint(style));
@@ -51,7 +104,10 @@ PulseResult send(const Simulation& state, const Config& cfg, const PulseRequest&
 void write_pulse(const fs::path& dir, const PulseResult& r) {
   fs::create_directories(dir);
   const DirectoryLock lock(dir);
-  if (r.ok()) {
+  if (r.ok() && r.piston) {
+    write_file_atomically(dir / "signals.csv", pulse_signals_csv(r.piston->traces));
+    write_file_atomically(dir / "pistons.csv", pulse_signals_csv(r.piston->ends));
+  } else if (r.ok()) {
     write_file_atomically(dir / "signals.csv", pulse_signals_csv(r.record.traces));
     write_file_atomically(dir / "stresses.csv", pulse_signals_csv(r.record.stress));
   }

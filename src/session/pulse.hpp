@@ -1,17 +1,22 @@
 // The use case "send a pulse" (`packwave pulse`, `packwave.pulse`): the state
-// checked for equilibrium, the pulse run and read (wave/pulse.hpp, docs/physics.md
-// section 11), its document (pulse.json, made by report/) and, with an output
-// directory, signals.csv, stresses.csv and pulse.json; and the pulses through
+// checked for equilibrium, the pulse run and read (in the periodic sample,
+// wave/pulse.hpp, docs/physics.md section 11; between the pistons of a
+// laboratory sample, wave/piston_pulse.hpp, section 12), its document
+// (pulse.json, made by report/) and, with an output directory, signals.csv,
+// stresses.csv (periodic) or pistons.csv (the source and the detector) and
+// pulse.json; and the pulses through
 // every state of a path table (the study's pulse stage), resumed pulse by pulse.
 #pragma once
 
 #include <filesystem>
 #include <functional>
+#include <optional>
 #include <string>
 
 #include "config/config.hpp"
 #include "io/json.hpp"
 #include "session/arguments.hpp"
+#include "wave/piston_pulse.hpp"
 #include "wave/pulse.hpp"
 #include "wave/signal_analysis.hpp"
 
@@ -27,12 +32,17 @@ struct PulseRequest {
 };
 
 struct PulseResult {
-  PulseRecord record;
+  PulseRecord record;  ///< a periodic pulse's (wave/pulse.hpp)
   PulseAnalysis analysis;
+  /// A pulse between pistons (wave/piston_pulse.hpp): set instead of `record`.
+  std::optional<PistonPulseRecord> piston;
+  PistonPulseAnalysis piston_analysis;
   /// pulse.json: pulse_json (report/reports.hpp) with wall_seconds,
   /// particle_steps, particle_steps_per_second, threads and the state.
   Json json;
-  [[nodiscard]] bool ok() const { return record.status == PulseStatus::Ok; }
+  [[nodiscard]] PulseStatus status() const { return piston ? piston->status : record.status; }
+  [[nodiscard]] const std::string& message() const { return piston ? piston->message : record.message; }
+  [[nodiscard]] bool ok() const { return status() == PulseStatus::Ok; }
 };
 
 /// The pulse's parameters of the configuration's [pulse], for run.threads.

@@ -20,20 +20,21 @@ namespace {
 
 constexpr double kPi = std::numbers::pi;
 
-/// D of PulseEnergy: the kinetic energy at the half steps around the current
-/// one, sum m v_n^2/2 - dt^2/8 F_n^2/m (and the same for the spins), for the
-/// grains that are not imposed.
+}  // namespace
+
 double verlet_kinetic(const Simulation& sim, const std::vector<char>& imposed) {
   const Grains& g = sim.grains();
   const double dt = sim.integration().time_step;
   double e = 0.0;
   for (Index k = 0; k < g.size(); ++k) {
-    if (imposed[k]) continue;
+    if (!imposed.empty() && imposed[k]) continue;
     e += 0.5 * g.mass[k] * g.velocity[k].squaredNorm() + 0.5 * g.inertia[k] * g.omega[k].squaredNorm();
     e -= dt * dt / 8.0 * (g.force[k].squaredNorm() / g.mass[k] + g.torque[k].squaredNorm() / g.inertia[k]);
   }
   return e;
 }
+
+namespace {
 
 struct Layout {
   std::vector<char> imposed;  // per grain
@@ -376,13 +377,7 @@ void schedule_run(const PulseParams& p, PulseRecord& rec) {
 
 /// Whether run `o` went to its end; if not, `rec` says why.
 bool run_finished(const RunOutput& o, PulseRecord& rec) {
-  if (o.report.status == RunStatus::NumericalTrouble) {
-    rec.status = PulseStatus::NumericalTrouble;
-    rec.message = o.report.message;
-  } else if (o.report.status == RunStatus::Stopped) {
-    rec.status = PulseStatus::Stopped;
-    rec.message = "stopped before the end of the pulse";
-  }
+  rec.status = pulse_run_status(o.report, rec.message);
   return rec.status == PulseStatus::Ok;
 }
 
@@ -409,6 +404,18 @@ void combine_inverted_pair(const RunOutput& plus, const RunOutput& minus, PulseR
 }
 
 }  // namespace
+
+PulseStatus pulse_run_status(const RunReport& report, std::string& message) {
+  if (report.status == RunStatus::NumericalTrouble) {
+    message = report.message;
+    return PulseStatus::NumericalTrouble;
+  }
+  if (report.status == RunStatus::Stopped) {
+    message = "stopped before the end of the pulse";
+    return PulseStatus::Stopped;
+  }
+  return PulseStatus::Ok;
+}
 
 double pulse_overhead(const PulseParams& p) {
   return 2.5 * p.slab + (p.margin_wavelengths + p.sponge_wavelengths) * p.wavelength;

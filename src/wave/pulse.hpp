@@ -67,6 +67,11 @@ struct PulseEnergy {
   double elastic_initial = 0.0, elastic_final = 0.0;
 };
 
+/// D of PulseEnergy: the kinetic energy at the half steps around the current
+/// one, sum m v_n^2/2 - dt^2/8 F_n^2/m (and the same for the spins), for the
+/// grains not marked in `imposed` (one entry per grain; empty: none imposed).
+[[nodiscard]] double verlet_kinetic(const Simulation& sim, const std::vector<char>& imposed);
+
 enum class PulseStatus { Ok, NoStiffness, NumericalTrouble, Stopped };
 template <>
 struct EnumNames<PulseStatus> {
@@ -126,6 +131,18 @@ struct PulseRecord {
 /// The copies of a sample `period` mean diameters long along the axis:
 /// params.copies, or by default enough for params.min_path plus the overhead.
 [[nodiscard]] int pulse_copies(const PulseParams& params, double period);
+
+/// The status of a pulse whose run ended with `report`: Ok when it went to its
+/// end, else NumericalTrouble (with the run's message) or Stopped; `message`
+/// is set when not Ok.
+[[nodiscard]] PulseStatus pulse_run_status(const RunReport& report, std::string& message);
+
+/// The pulse's band [Hz]: where the wavelet's spectrum is above `fraction`
+/// of its peak, scanned on a grid of f / 200 up to 10 f.
+struct Band {
+  double low = 0.0, high = 0.0;
+};
+[[nodiscard]] Band pulse_band(const Wavelet& wavelet, double fraction);
 
 /// Called now and then with the fraction done; return false to stop.
 using PulseProgress = std::function<bool(double fraction)>;

@@ -9,6 +9,16 @@
 
 namespace packwave {
 
+Band pulse_band(const Wavelet& w, double fraction) {
+  const double f = w.frequency;
+  Band b{f, f};
+  for (double nu = f; nu > 0.0; nu -= f / 200.0)
+    if (w.relative_spectrum(nu) >= fraction) b.low = nu;
+  for (double nu = f; nu < 10.0 * f; nu += f / 200.0)
+    if (w.relative_spectrum(nu) >= fraction) b.high = nu;
+  return b;
+}
+
 PulseAnalysis analyse_pulse(const PulseRecord& rec, const PulseParams& p) {
   PulseAnalysis a;
   if (rec.status != PulseStatus::Ok || rec.traces.value.empty()) return a;
@@ -16,14 +26,9 @@ PulseAnalysis analyse_pulse(const PulseRecord& rec, const PulseParams& p) {
   a.first_arrival = first_arrival(t, p.arrival_threshold);
   a.envelope_peak = envelope_peak(t);
   a.cross_correlation = cross_correlation(t);
-  // The band: where the source spectrum is above band_fraction of its peak
-  // (scanned on a grid of f / 200 up to 10 f).
-  const double f = rec.wavelet.frequency;
-  a.band_low = a.band_high = f;
-  for (double nu = f; nu > 0.0; nu -= f / 200.0)
-    if (rec.wavelet.relative_spectrum(nu) >= p.band_fraction) a.band_low = nu;
-  for (double nu = f; nu < 10.0 * f; nu += f / 200.0)
-    if (rec.wavelet.relative_spectrum(nu) >= p.band_fraction) a.band_high = nu;
+  const Band band = pulse_band(rec.wavelet, p.band_fraction);
+  a.band_low = band.low;
+  a.band_high = band.high;
   const double v = a.cross_correlation.velocity > 0.0 ? a.cross_correlation.velocity : rec.velocity_stiffness;
   a.dispersion = dispersion(t, a.band_low, a.band_high, v);
   a.attenuation = attenuation(t, v);

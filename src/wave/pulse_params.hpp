@@ -19,12 +19,26 @@ struct EnumNames<WaveType> {
   static constexpr std::array table{std::pair{WaveType::P, "P"}, std::pair{WaveType::S, "S"}};
 };
 
+/// Where the pulse runs: in the periodic sample replicated along an axis
+/// (wave/pulse.hpp), or piston to piston in a walled laboratory sample
+/// (wave/piston_pulse.hpp); auto: between the pistons when the state has a
+/// top piston and a floor.
+enum class PulseSample { Auto, Periodic, Pistons };
+template <>
+struct EnumNames<PulseSample> {
+  static constexpr std::string_view what = "pulse sample";
+  static constexpr std::array table{std::pair{PulseSample::Auto, "auto"},
+                                    std::pair{PulseSample::Periodic, "periodic"},
+                                    std::pair{PulseSample::Pistons, "pistons"}};
+};
+
 struct PulseParams {
   // --- of the command (axis, wave, copies, signal, damping, duration, threads)
   int axis = 0;                 ///< 0, 1, 2: x, y, z
   WaveType wave = WaveType::P;  ///< P (along the axis) or S (polarised across it)
   int copies = 0;               ///< replicas along the axis; 0: enough for min_path
   SourceSignal signal = SourceSignal::Ricker;
+  PulseSample sample = PulseSample::Auto;
   std::optional<double> damping_ratio;  ///< zeta during the pulse; none: the state's
   double duration = 0.0;                ///< [s]; 0: until the pulse has passed the last receiver
   int threads = 1;                      ///< 0: auto_threads
@@ -44,6 +58,8 @@ struct PulseParams {
   double duration_factor = 1.5;     ///< default duration: pulse length + this x path / V_C [-]
   bool inverted_pair = true;        ///< send +V0 and -V0 and keep the half difference
   double sliding_tolerance = 0.01;  ///< warn when the sliding bound is this far below V_C [-]
+  /// Between pistons: the source's frequency [Hz]; 0: from the wavelength.
+  double piston_frequency = 5e5;
 
   template <class Self, class Visit>
   static void parameters(Self& p, Visit&& visit) {
@@ -51,6 +67,15 @@ struct PulseParams {
           ParameterSpec{"signal", "-",
                         "source wavelet: ricker (peak frequency f) or sine-burst (pulse.sine_cycles "
                         "cycles at f, Hann window)"});
+    visit(p.sample, ParameterSpec{"sample", "-",
+                                  "where the pulse runs: periodic (the sample replicated along the axis), "
+                                  "pistons (top piston to floor of a laboratory sample) or auto (pistons "
+                                  "when the state has them)"});
+    visit(p.piston_frequency,
+          ParameterSpec{"piston_frequency", "Hz",
+                        "between pistons: the source's peak frequency (the paper's transducers: 500 kHz); "
+                        "0: from pulse.wavelength",
+                        0.0, 1e9});
     visit(p.wavelength, ParameterSpec{"wavelength", "-",
                                       "dominant wavelength of the source, in mean grain diameters (frequency "
                                       "from the stiffness-matrix speed along the axis)",

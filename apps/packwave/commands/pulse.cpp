@@ -34,6 +34,8 @@ struct PulseCommand : Command {
   std::string output;
   int copies = 0;
   double wavelength = 0.0;
+  double frequency = 0.0;
+  std::string sample;
   std::string signal;
   double amplitude = 0.0;
   double damping = -1.0;
@@ -64,6 +66,14 @@ struct PulseCommand : Command {
                      "dominant wavelength in mean grain diameters (default pulse.wavelength, 20); the "
                      "frequency follows from the stiffness-matrix speed")
         ->check(declared("pulse.wavelength"));
+    sub_->add_option("--sample", sample,
+                     "periodic (the sample replicated along the axis), pistons (top piston to floor of a "
+                     "laboratory sample) or auto (default pulse.sample: pistons when the state has them)")
+        ->check(one_of(enum_names<PulseSample>()));
+    sub_->add_option("--frequency", frequency,
+                     "between pistons: the source's peak frequency [Hz] (default pulse.piston_frequency, the "
+                     "laboratory's 500 kHz); --wavelength instead sets it from the sample's affine speed")
+        ->check(declared("pulse.piston_frequency"));
     sub_->add_option("--signal", signal, "source wavelet, ricker or sine-burst (default pulse.signal)")
         ->check(one_of(enum_names<SourceSignal>()));
     sub_->add_option("--amplitude", amplitude,
@@ -96,6 +106,9 @@ struct PulseCommand : Command {
     p.wave = to_enum<WaveType>(wave);
     p.copies = copies;
     if (sub_->count("--wavelength")) p.wavelength = wavelength;
+    if (sub_->count("--wavelength") && !sub_->count("--frequency")) p.piston_frequency = 0.0;
+    if (sub_->count("--frequency")) p.piston_frequency = frequency;
+    if (!sample.empty()) p.sample = to_enum<PulseSample>(sample);
     if (!signal.empty()) p.signal = to_enum<SourceSignal>(signal);
     if (sub_->count("--amplitude")) p.amplitude = amplitude;
     if (damping >= 0.0) p.damping_ratio = damping;
@@ -116,14 +129,18 @@ struct PulseCommand : Command {
     progress.finish();
     const fs::path dir(output);
     const int plot_rc = r.ok() && !no_figures ? make_figures(dir) : 0;
+    const double wall = r.json["wall_seconds"].get<double>();
+    const long particle_steps = r.json["particle_steps"].get<long>();
     if (common.json)
       print_json(r.json);
+    else if (r.piston)
+      print_piston_text(*r.piston, r.piston_analysis, p, wall, particle_steps, dir,
+                        plot_rc == 0 && !no_figures);
     else
-      print_text(r.record, r.analysis, p, r.json["wall_seconds"].get<double>(),
-                 r.json["particle_steps"].get<long>(), dir, plot_rc == 0 && !no_figures);
+      print_text(r.record, r.analysis, p, wall, particle_steps, dir, plot_rc == 0 && !no_figures);
     if (!r.ok()) {
-      std::fprintf(stderr, "packwave: the pulse did not complete (%s): %s\n", to_string(r.record.status),
-                   r.record.message.c_str());
+      std::fprintf(stderr, "packwave: the pulse did not complete (%s): %s\n", to_string(r.status()),
+                   r.message().c_str());
       return 1;
     }
     return plot_rc == 0 ? 0 : figures_failed(plot_rc, dir);
@@ -174,6 +191,36 @@ struct PulseCommand : Command {
     else
       fmt::print("wrote {}\n", r.csv.string());
     return r.failed > 0 ? 1 : 0;
+  }
+
+  static void print_piston_text(const PistonPulseRecord& r, const PistonPulseAnalysis& a,
+                                const PulseParams& p, double wall, long particle_steps, const fs::path& dir,
+                                bool figures) {
+    const double d = r.diameter;
+    fmt::print("pulse               {} piston to floor, {} grains, H {:.2f} d, {} receivers\n",
+               to_string(p.wave), r.grains, r.height / d, r.traces.distance.size());
+    fmt::print("source              {}, f {:.4g} kHz, peak strain {:.3g}, zeta {:.3g}\n",
+               to_string(r.wavelet.kind), r.wavelet.frequency / 1e3, p.amplitude, r.damping_ratio);
+    if (r.status != PulseStatus::Ok) {
+      fmt::print("status              {}: {}\n", to_string(r.status), r.message);
+      return;
+    }
+    auto v = [](double x) { return x > 0.0 ? fmt::format("{:.2f}", x) : std::string("none"); };
+    fmt::print("piston to piston    first break {}  envelope peak {}  cross-correlation {} (m/s, H / t)\n",
+               v(a.first_break.velocity), v(a.envelope_peak.velocity), v(a.cross_correlation.velocity));
+    fmt::print(
+        "receivers' fit      first arrival {}  envelope peak {}  cross-correlation {}  affine bound {}\n",
+        v(a.first_arrival.velocity), v(a.envelope_fit.velocity), v(a.correlation_fit.velocity),
+        v(r.velocity_affine));
+    fmt::print("wavelength          {:.2f} d at the cross-correlation speed\n", a.wavelength);
+    fmt::print("steps               {} x {} in {:.1f} s ({:.3g} particle-steps/s)\n", p.inverted_pair ? 2 : 1,
+               r.steps, wall, wall > 0.0 ? double(particle_steps) / wall : 0.0);
+    for (const std::string& w : a.warnings) fmt::print("warning             {}\n", w);
+    fmt::print("wrote               {}, {}, {}{}\n", (dir / "pulse.json").string(),
+               (dir / "signals.csv").string(), (dir / "pistons.csv").string(),
+               figures ? fmt::format(", {}/seismogram.png, {}/dispersion.png", (dir / "figures").string(),
+                                     (dir / "figures").string())
+                       : "");
   }
 
   static void print_text(const PulseRecord& r, const PulseAnalysis& a, const PulseParams& p, double wall,
