@@ -26,13 +26,14 @@ double affine_share(WaveType wave, const Vec3& n, double l, double kn, double kt
 }
 
 /// The sample's energy (PistonPulseRecord::energy): the contacts' elastic
-/// energy, Verlet's kinetic energy and the potential of gravity -sum m g.x.
-double sample_energy(const Simulation& sim) {
+/// energy `elastic` (elastic_energy(sim)), Verlet's kinetic energy and the
+/// potential of gravity -sum m g.x.
+double sample_energy(const Simulation& sim, double elastic) {
   const Grains& g = sim.grains();
   const Vec3 grav = sim.walls().gravity_at(sim.time());
   double potential = 0.0;
   for (Index k = 0; k < g.size(); ++k) potential -= g.mass[k] * grav.dot(sim.cell().matrix() * g.reduced[k]);
-  return elastic_energy(sim) + verlet_kinetic(sim, {}) + potential;
+  return elastic + verlet_kinetic(sim, {}) + potential;
 }
 
 struct Slabs {
@@ -76,8 +77,10 @@ RunOutput send(Simulation sim, const Slabs& slabs, const PistonPulseRecord& rec,
   top.drive = WallDrive::Imposed;
   top.base = top.position;
   set.imposed_offset = [=](double t) { return Vec3(e * (v0 * w.integral(t - t_start))); };
-  if (energy) out.energy.initial = sample_energy(sim);
-  out.energy.elastic_initial = energy ? elastic_energy(sim) : 0.0;
+  if (energy) {
+    out.energy.elastic_initial = elastic_energy(sim);
+    out.energy.initial = sample_energy(sim, out.energy.elastic_initial);
+  }
   record(sim);
   Vec3 f_prev = sim.walls().walls[piston].force;
   double work = 0.0;
@@ -103,7 +106,7 @@ RunOutput send(Simulation sim, const Slabs& slabs, const PistonPulseRecord& rec,
   if (energy) {
     out.energy.work = work;
     out.energy.elastic_final = elastic_energy(sim);
-    out.energy.final = sample_energy(sim);
+    out.energy.final = sample_energy(sim, out.energy.elastic_final);
     out.energy.kinetic_final = sim.kinetic_energy();
   }
   return out;
@@ -117,11 +120,13 @@ Slabs receiver_slabs(const Simulation& sim, const PulseParams& p, PistonPulseRec
   Slabs out;
   out.grains.assign(static_cast<size_t>(p.receivers), {});
   rec.traces.distance.assign(static_cast<size_t>(p.receivers), 0.0);
+  std::vector<double> height(static_cast<size_t>(g.size()));
+  for (Index k = 0; k < g.size(); ++k) height[k] = (sim.cell().matrix() * g.reduced[k]).z();
   for (long r = 0; r < p.receivers; ++r) {
     const double c = (top - 0.5 * slab) - (rec.height - slab) * double(r) / double(p.receivers - 1);
     double zm = 0.0, mm = 0.0;
     for (Index k = 0; k < g.size(); ++k) {
-      const double z = (sim.cell().matrix() * g.reduced[k]).z();
+      const double z = height[k];
       if (std::abs(z - c) < 0.5 * slab) {
         out.grains[r].push_back(k);
         zm += g.mass[k] * z;
