@@ -26,7 +26,7 @@ packwave_module(analysis SOURCES analysis/packing_stats.cpp analysis/laboratory_
 packwave_module(protocols SOURCES protocols/granular_gas.cpp protocols/compression.cpp protocols/mixing.cpp protocols/preparation.cpp protocols/pressure_path.cpp
                         protocols/enthalpy_minimiser.cpp protocols/laboratory.cpp protocols/oedometer.cpp
                 DEPS packwave::dynamics packwave::analysis)
-packwave_module(elasticity SOURCES elasticity/stiffness.cpp elasticity/isotropic_moduli.cpp elasticity/strain_probe.cpp elasticity/christoffel.cpp
+packwave_module(elasticity SOURCES elasticity/stiffness.cpp elasticity/stiffness_system.cpp elasticity/piston_stiffness.cpp elasticity/isotropic_moduli.cpp elasticity/strain_probe.cpp elasticity/christoffel.cpp
                 DEPS packwave::analysis SuiteSparse::CHOLMOD fmt::fmt OpenMP::OpenMP_CXX)
 packwave_module(wave SOURCES wave/source_signal.cpp wave/signal_analysis.cpp wave/pulse.cpp wave/pulse_analysis.cpp wave/piston_pulse.cpp
                 DEPS packwave::elasticity fmt::fmt)
@@ -40,7 +40,7 @@ packwave_module(config SOURCES config/config.cpp config/domain.cpp
 packwave_module(report SOURCES report/reports.cpp report/laboratory_report.cpp report/piston_pulse_report.cpp DEPS packwave::protocols packwave::elasticity packwave::wave packwave::io)
 # The use cases, once for both front doors (apps/packwave and python/).
 packwave_module(session SOURCES session/setup.cpp session/resources.cpp session/prepare.cpp session/run.cpp
-                session/compress.cpp session/moduli.cpp session/pulse.cpp session/laboratory.cpp
+                session/compress.cpp session/moduli.cpp session/pulse.cpp session/laboratory_pulses.cpp session/laboratory.cpp
                 DEPS packwave::config packwave::report packwave::io fmt::fmt)
 # The study's cost model, a table that scripts/fit_cost_model.py regenerates, embedded.
 file(READ ${CMAKE_CURRENT_SOURCE_DIR}/study/cost_model.csv PACKWAVE_COST_MODEL)

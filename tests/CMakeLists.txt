@@ -5,7 +5,7 @@
 # `ctest --test-dir build -L unit` or `ctest --preset unit` (CMakePresets.json).
 include(GoogleTest)
 
-add_library(packwave_test_support STATIC support/packings.cpp)
+add_library(packwave_test_support STATIC support/packings.cpp support/walled.cpp)
 target_include_directories(packwave_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(packwave_test_support PUBLIC packwave::packwave GTest::gtest GTest::gtest_main)
 target_compile_definitions(packwave_test_support PUBLIC PACKWAVE_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
@@ -46,6 +46,7 @@ packwave_test(test_moduli physics physics/test_moduli.cpp)
 packwave_test(test_oedometric physics physics/test_oedometric.cpp)
 packwave_test(test_walls physics physics/test_walls.cpp)
 packwave_test(test_piston_pulse physics physics/test_piston_pulse.cpp)
+packwave_test(test_piston_stiffness physics physics/test_piston_stiffness.cpp)
 packwave_test(test_laboratory slow physics/test_laboratory.cpp)
 packwave_test(test_triaxial slow physics/test_triaxial.cpp)
 

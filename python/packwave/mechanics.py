@@ -29,7 +29,11 @@ def moduli(
     ``V_P``, ``V_S`` [m/s], ``velocities`` along x, y, z and each of
     ``directions`` (Christoffel, m/s), ``anisotropy_index``; with
     ``probe=True`` the strain probes (slow). ``geometric`` and ``tangential``
-    override ``elasticity.geometric`` / ``elasticity.tangential``.
+    override ``elasticity.geometric`` / ``elasticity.tangential``. A
+    laboratory sample (a piston and a floor) gets its piston's stiffness
+    instead (``"sample": "pistons"``): ``K_piston`` and ``K_piston_affine``
+    as 3 x 3 arrays [N/m], ``M`` and ``G_piston`` [Pa], ``V_P`` =
+    sqrt(M / rho) and ``V_S`` = sqrt(G_piston / rho) [m/s].
     """
     el: Dict[str, Any] = {}
     if geometric is not None:
@@ -44,8 +48,9 @@ def moduli(
             raise InputError(f"directions: expects directions nx,ny,nz (three numbers, not all 0), got {d!r}")
         dirs.append(v)
     out = _core.moduli(state, cfg, dirs, bool(probe))
-    for key in ("C", "C_voigt"):
-        out[key] = np.asarray(out[key], dtype=np.float64)
+    for key in ("C", "C_voigt", "K_piston", "K_piston_affine"):
+        if key in out:
+            out[key] = np.asarray(out[key], dtype=np.float64)
     if probe and out.get("probe", {}).get("C") is not None:
         out["probe"]["C"] = np.asarray(out["probe"]["C"], dtype=np.float64)
     return out

@@ -202,7 +202,7 @@ py::object moduli(const State& st, const Config& cfg, const std::vector<Vec3>& d
   session::ModuliResult r;
   {
     py::gil_scoped_release release;
-    r = session::moduli(*st.sim, cfg, {directions, probe});
+    r = session::moduli(*st.sim, cfg, {directions, probe, st.file});
   }
   if (!st.file.empty()) r.json["file"] = st.file;
   return json_object(r.json);

@@ -197,3 +197,23 @@ def test_laboratory_documents_are_the_same(tmp_path):
     assert_same_document({k: v for k, v in p.items() if k not in ("time", "signals", "pistons")}, ref)
     for name in ("signals.csv", "pistons.csv"):
         assert (tmp_path / "pp" / name).read_bytes() == (tmp_path / "pc" / name).read_bytes(), name
+    # The static reference of the same sample (docs/physics.md section 13): the same document through both
+    # doors, V_S = sqrt(G_piston / rho), and the pulse's velocity_stiffness is it.
+    m_ref = json.loads(cli("moduli", step, "--json"))
+    m = packwave.moduli(packwave.load(step))
+    assert m["sample"] == "pistons" and m["status"] == "ok" and m["K_piston"].shape == (3, 3)
+    assert_same_document({k: v.tolist() if isinstance(v, np.ndarray) else v for k, v in m.items()}, m_ref)
+    assert m["V_S"] == pytest.approx(np.sqrt(m["G_piston"] / m["rho"]), rel=1e-12)
+    assert p["velocity_stiffness"] == pytest.approx(m["V_S"], rel=1e-12)
+    # Every step of the laboratory's path (`packwave pulse DIR/laboratory.csv`): a row per step with the
+    # speeds at the frequency asked and at the long wavelength, and the static ones of the same states.
+    table = json.loads(cli("pulse", str(tmp_path / "py" / "laboratory.csv"), "--frequency", "2e5",
+                           "--output", str(tmp_path / "lp"), "--json", "--no-figures"))
+    assert table["failed"] == 0
+    with open(tmp_path / "lp" / "pulses.csv") as f:
+        rows = list(csv.DictReader(f))
+    assert [r["state"] for r in rows] == ["step_01.pwstate", "step_02.pwstate"]
+    for r in rows:
+        assert all(r[c] for c in ("V_P_lab", "V_S_lab", "V_P_long", "V_S_long", "V_P_M", "V_S_M")), r
+    assert float(rows[1]["V_S_M"]) == pytest.approx(m["V_S"], rel=1e-8)
+    assert float(rows[1]["V_S_lab"]) == pytest.approx(p["velocity_xcorr"], rel=1e-8)

@@ -50,42 +50,10 @@ PackingStats packing_stats(const Simulation& sim, const PackingStatsOptions& opt
       ++s.normal_force_histogram[b];
     }
 
-  // Rattlers: recursive removal of grains with fewer than min_contacts contacts,
-  // with a work list over a per-grain adjacency (linear in the contact count).
-  std::vector<Index> adj_begin(static_cast<size_t>(n) + 1, 0);
-  for (const ContactView& c : touching) {
-    ++adj_begin[c.i + 1];
-    ++adj_begin[c.j + 1];
-  }
-  for (Index k = 0; k < n; ++k) adj_begin[k + 1] += adj_begin[k];
-  std::vector<Index> adj(static_cast<size_t>(adj_begin[n]));
-  {
-    std::vector<Index> fill(adj_begin.begin(), adj_begin.end() - 1);
-    for (const ContactView& c : touching) {
-      adj[fill[c.i]++] = c.j;
-      adj[fill[c.j]++] = c.i;
-    }
-  }
-  s.rattler.assign(static_cast<size_t>(n), 0);
-  std::vector<int> live = count;
-  std::vector<Index> work;
-  for (Index k = 0; k < n; ++k)
-    if (live[k] < options.min_contacts) {
-      s.rattler[k] = 1;
-      work.push_back(k);
-    }
-  while (!work.empty()) {
-    const Index k = work.back();
-    work.pop_back();
-    for (Index q = adj_begin[k]; q < adj_begin[k + 1]; ++q) {
-      const Index m = adj[q];
-      if (s.rattler[m]) continue;
-      if (--live[m] < options.min_contacts) {
-        s.rattler[m] = 1;
-        work.push_back(m);
-      }
-    }
-  }
+  std::vector<std::pair<Index, Index>> pairs;
+  pairs.reserve(touching.size());
+  for (const ContactView& c : touching) pairs.emplace_back(c.i, c.j);
+  s.rattler = recursive_rattlers(pairs, count, options.min_contacts);
   Index rattlers = 0;
   for (char r : s.rattler) rattlers += r;
   for (const ContactView& c : touching)
@@ -96,6 +64,46 @@ PackingStats packing_stats(const Simulation& sim, const PackingStatsOptions& opt
     s.z_star = rattlers < n ? s.z / (1.0 - s.x0) : 0.0;
   }
   return s;
+}
+
+std::vector<char> recursive_rattlers(std::span<const std::pair<Index, Index>> pairs, std::vector<int> live,
+                                     int min_contacts) {
+  // A work list over a per-grain adjacency: linear in the contact count.
+  const Index n = static_cast<Index>(live.size());
+  std::vector<Index> adj_begin(static_cast<size_t>(n) + 1, 0);
+  for (const auto& [i, j] : pairs) {
+    ++adj_begin[i + 1];
+    ++adj_begin[j + 1];
+  }
+  for (Index k = 0; k < n; ++k) adj_begin[k + 1] += adj_begin[k];
+  std::vector<Index> adj(static_cast<size_t>(adj_begin[n]));
+  {
+    std::vector<Index> fill(adj_begin.begin(), adj_begin.end() - 1);
+    for (const auto& [i, j] : pairs) {
+      adj[fill[i]++] = j;
+      adj[fill[j]++] = i;
+    }
+  }
+  std::vector<char> rattler(static_cast<size_t>(n), 0);
+  std::vector<Index> work;
+  for (Index k = 0; k < n; ++k)
+    if (live[k] < min_contacts) {
+      rattler[k] = 1;
+      work.push_back(k);
+    }
+  while (!work.empty()) {
+    const Index k = work.back();
+    work.pop_back();
+    for (Index q = adj_begin[k]; q < adj_begin[k + 1]; ++q) {
+      const Index m = adj[q];
+      if (rattler[m]) continue;
+      if (--live[m] < min_contacts) {
+        rattler[m] = 1;
+        work.push_back(m);
+      }
+    }
+  }
+  return rattler;
 }
 
 }  // namespace packwave

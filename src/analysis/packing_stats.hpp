@@ -11,6 +11,8 @@
 //   fabric <n (x) n> over force-carrying contacts
 #pragma once
 
+#include <span>
+#include <utility>
 #include <vector>
 
 #include "dynamics/simulation.hpp"
@@ -45,5 +47,12 @@ struct PackingStats {
 };
 
 [[nodiscard]] PackingStats packing_stats(const Simulation& sim, const PackingStatsOptions& options = {});
+
+/// The rattlers by the recursive rule (header): a grain with fewer than
+/// `min_contacts` of its `count` is one, and its contacts of `pairs` (between
+/// grains i, j) go with it, until none is left; `count` may hold contacts
+/// that never go (a wall's: the walled sample's stiffness, piston_stiffness.hpp).
+[[nodiscard]] std::vector<char> recursive_rattlers(std::span<const std::pair<Index, Index>> pairs,
+                                                   std::vector<int> count, int min_contacts);
 
 }  // namespace packwave

@@ -57,7 +57,15 @@ double elastic_energy(const Simulation& sim) {
     e += sim.law().normal_energy(c.reduced_radius, c.overlap);
     if (c.tangential_stiffness > 0.0) e += c.tangential_force.squaredNorm() / (2.0 * c.tangential_stiffness);
   }
-  // The grain-wall contacts (dynamics/walls.hpp), by the same law with their R*.
+  for (const WallContactView& c : wall_contacts(sim)) {
+    e += sim.wall_law_of(c.wall).normal_energy(c.reduced_radius, c.overlap);
+    if (c.tangential_stiffness > 0.0) e += c.tangential_force.squaredNorm() / (2.0 * c.tangential_stiffness);
+  }
+  return e;
+}
+
+std::vector<WallContactView> wall_contacts(const Simulation& sim) {
+  std::vector<WallContactView> out;
   const WallSet& set = sim.walls();
   const Grains& g = sim.grains();
   for (std::size_t w = 0; w < set.walls.size(); ++w) {
@@ -67,13 +75,25 @@ double elastic_energy(const Simulation& sim) {
       if (!wc.touching[k]) continue;
       const WallGap at = wall_gap(set.walls[w], sim.cell().matrix() * g.reduced[k], g.radius[k]);
       if (!at.touching || !(at.overlap > 0.0)) continue;
-      e += law.normal_energy(at.reduced_radius, at.overlap);
-      const ContactHistory& h = wc.history[k];
-      if (h.tangential_stiffness > 0.0)
-        e += h.tangential_force.squaredNorm() / (2.0 * h.tangential_stiffness);
+      WallContactView c;
+      c.wall = w;
+      c.grain = k;
+      c.branch = at.branch;
+      c.normal = at.branch.normalized();
+      c.overlap = at.overlap;
+      c.reduced_radius = at.reduced_radius;
+      // The wall enters the pair law as a grain of radius 0 (walls.cpp).
+      c.lever = contact_geometry(law, at.branch, g.radius[k], 0.0).lever_i;
+      c.normal_elastic = law.normal_force(at.reduced_radius, at.overlap);
+      c.normal_stiffness = law.normal_stiffness(at.reduced_radius, at.overlap);
+      c.tangential_stiffness = law.tangential_ratio() * c.normal_stiffness;
+      c.tangential_force = wc.history[k].tangential_force;
+      c.sliding =
+          law.friction > 0.0 && c.tangential_force.norm() >= law.friction * c.normal_elastic * (1.0 - 1e-9);
+      out.push_back(c);
     }
   }
-  return e;
+  return out;
 }
 
 }  // namespace packwave

@@ -55,6 +55,24 @@ struct ContactView {
 /// The touching pairs of a simulation's list, at its current positions.
 [[nodiscard]] std::vector<ContactView> touching_contacts(const Simulation& sim);
 
+/// A grain's force-carrying contact with a wall (dynamics/walls.hpp), by the
+/// pair law with the wall's R* (Simulation::wall_law_of): the branch from the
+/// centre to the wall, n = branch / |branch| (toward the wall), h > 0, the lever
+/// l = R - h/2 or R, F_N^e, K_N and K_T as for a pair, and the tangential force
+/// of the grain's history with that wall (force of the wall on the grain).
+struct WallContactView {
+  std::size_t wall = 0;
+  Index grain = 0;
+  Vec3 branch = Vec3::Zero();                               ///< centre to the wall [m]
+  Vec3 normal = Vec3::Zero();                               ///< toward the wall [-]
+  double overlap = 0.0, lever = 0.0, reduced_radius = 0.0;  ///< [m]
+  double normal_elastic = 0.0, normal_stiffness = 0.0, tangential_stiffness = 0.0;  ///< [N], [N/m]
+  Vec3 tangential_force = Vec3::Zero();                                             ///< [N]
+  bool sliding = false;  ///< |F_T| at mu_w F_N^e (as ContactView's)
+};
+/// The grains' force-carrying wall contacts of the last pass, wall by wall, in grain order.
+[[nodiscard]] std::vector<WallContactView> wall_contacts(const Simulation& sim);
+
 /// Elastic energy of the touching contacts, sum (2/5) F_N^e h + |F_T|^2 / (2 K_T)
 /// [J] (docs/physics.md, section 2: (2/5) F_N^e h = (4/15) E~ sqrt(R*) h^(5/2) is
 /// the potential of the Hertz force; the tangential spring's energy with it),

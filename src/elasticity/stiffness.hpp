@@ -118,28 +118,33 @@ struct EnumNames<ModuliStatus> {
                                     std::pair{ModuliStatus::NoNetwork, "no-network"}};
 };
 
-struct Moduli {
+/// How a condensation of the stiffness matrix went: what both the periodic
+/// moduli and the walled sample's piston stiffness (piston_stiffness.hpp) say.
+struct StiffnessSolve {
   ModuliStatus status = ModuliStatus::NoNetwork;
-  std::string message;                   ///< what went wrong, when status != Ok
-  std::vector<Index> singular_grains;    ///< grains where the plain factorisation failed
-  bool regularized = false;              ///< solved with the diagonal shift (see header)
-  bool geometric_dropped = false;        ///< the geometric term made the matrix indefinite and was left out
-  Mat6 stiffness = Mat6::Zero();         ///< relaxed C [Pa]
-  Mat6 affine_stiffness = Mat6::Zero();  ///< Voigt (no relaxation) [Pa]
-  double bulk = 0.0, shear = 0.0;        ///< B, G [Pa]
+  std::string message;                 ///< what went wrong, when status != Ok
+  std::vector<Index> singular_grains;  ///< grains where the plain factorisation failed
+  bool regularized = false;            ///< solved with the diagonal shift (see header)
+  bool geometric_dropped = false;      ///< the geometric term made the matrix indefinite and was left out
+  Index grains = 0;                    ///< grains in the system (after removals)
+  Index removed_grains = 0;            ///< rattlers and loose clusters left out
+  Index contacts = 0;                  ///< contacts in the system
+  Index unknowns = 0;                  ///< size of the factorised system
+  Index floppy_modes = 0;              ///< modes projected out (rotations and grain-local modes)
+  double residual = 0.0;               ///< relative residual of the solve [-]
+  double assembly_seconds = 0.0;       ///< contacts, floppy-mode analysis, assembly [s]
+  double factor_seconds = 0.0;         ///< ordering and Cholesky factorisation [s]
+  double solve_seconds = 0.0;          ///< everything: assembly + factorisation + solve [s]
+};
+
+struct Moduli : StiffnessSolve {
+  Mat6 stiffness = Mat6::Zero();               ///< relaxed C [Pa]
+  Mat6 affine_stiffness = Mat6::Zero();        ///< Voigt (no relaxation) [Pa]
+  double bulk = 0.0, shear = 0.0;              ///< B, G [Pa]
   double bulk_voigt = 0.0, shear_voigt = 0.0;  ///< [Pa]
   double bulk_emt = 0.0, shear_emt = 0.0;      ///< Digby / Walton [Pa]
   double density = 0.0;                        ///< rho = Phi rho_s [kg/m^3]
   double v_p = 0.0, v_s = 0.0;                 ///< [m/s]
-  Index grains = 0;                            ///< grains in the system (after removals)
-  Index removed_grains = 0;                    ///< rattlers and loose clusters left out
-  Index contacts = 0;                          ///< contacts in the system
-  Index unknowns = 0;                          ///< size of the factorised system
-  Index floppy_modes = 0;                      ///< modes projected out (rotations and grain-local modes)
-  double residual = 0.0;                       ///< relative residual of the solve [-]
-  double assembly_seconds = 0.0;               ///< contacts, floppy-mode analysis, assembly [s]
-  double factor_seconds = 0.0;                 ///< ordering and Cholesky factorisation [s]
-  double solve_seconds = 0.0;                  ///< everything: assembly + factorisation + solve [s]
 };
 
 /// Moduli of the equilibrium state held by `sim` (positions, cell, material).

@@ -48,11 +48,16 @@ Json laboratory_row_json(const LaboratoryRow& row) {
   return j;
 }
 
-std::string laboratory_csv(const Json& rows) {
-  std::string out =
+const std::string& laboratory_csv_header() {
+  static const std::string h =
       "step,phase,target,equilibrium,steps,sigma_top,sigma_bottom,sigma_lateral,K0,janssen_ratio,phi,phi_"
       "core,"
-      "z_star_core,fabric_zz,height,force_residual,stress_residual,kinetic_residual,wall_seconds\n";
+      "z_star_core,fabric_zz,height,force_residual,stress_residual,kinetic_residual,wall_seconds";
+  return h;
+}
+
+std::string laboratory_csv(const Json& rows) {
+  std::string out = laboratory_csv_header() + "\n";
   // Every number from the row's JSON (laboratory_row_json), null as nan.
   auto v = [](const Json& x) {
     return x.is_null() ? std::string("nan") : fmt::format("{}", x.get<double>());

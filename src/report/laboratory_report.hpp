@@ -22,6 +22,8 @@ struct LaboratoryRow {
 [[nodiscard]] Json laboratory_row_json(const LaboratoryRow& row);
 /// laboratory.csv of the rows of laboratory_row_json() (header included).
 [[nodiscard]] std::string laboratory_csv(const Json& rows);
+/// Its header line (no newline): the columns a reader of laboratory.csv finds.
+[[nodiscard]] const std::string& laboratory_csv_header();
 /// The lines of profiles.csv for one state (`with_header`: the header first).
 [[nodiscard]] std::string profile_csv(int step, double target, const std::vector<ProfileSlice>& profile,
                                       bool with_header);

@@ -1,4 +1,5 @@
-// pulse.json of a pulse between pistons (report/reports.hpp, piston_pulse_json).
+// pulse.json of a pulse between pistons and the static stiffness of the same
+// sample (report/reports.hpp: piston_pulse_json, piston_stiffness_json).
 #include <cmath>
 
 #include "report/reports.hpp"
@@ -62,6 +63,27 @@ Json piston_pulse_json(const PistonPulseRecord& r, const PistonPulseAnalysis& a,
                      {"kinetic_final", r.energy.kinetic_final}};
   j["warnings"] = a.warnings;
   return j;
+}
+
+Json piston_stiffness_json(const PistonStiffness& m, const StiffnessOptions& options) {
+  Json o = stiffness_solve_json(m);
+  o["sample"] = "pistons";
+  o["K_piston"] = json_matrix(m.stiffness);
+  o["K_piston_affine"] = json_matrix(m.affine_stiffness);
+  o["M"] = m.modulus;
+  o["G_piston"] = m.shear_modulus;
+  o["M_affine"] = m.modulus_affine;
+  o["G_piston_affine"] = m.shear_modulus_affine;
+  o["V_P"] = m.v_p;
+  o["V_S"] = m.v_s;
+  o["rho"] = m.sample.density;
+  o["height"] = m.sample.height;
+  o["area"] = m.sample.area;
+  o["wall_contacts_in_network"] = m.wall_contacts;
+  o["piston_contacts_in_network"] = m.piston_contacts;
+  o["geometric"] = options.geometric;
+  o["tangential"] = options.tangential;
+  return o;
 }
 
 }  // namespace packwave

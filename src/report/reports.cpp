@@ -29,21 +29,10 @@ Json residual_json(const EquilibriumResiduals& r) {
   return Json{{"force", r.force}, {"torque", r.torque}, {"stress", r.stress}, {"kinetic", r.kinetic}};
 }
 
-Json moduli_json(const Moduli& m) {
+Json stiffness_solve_json(const StiffnessSolve& m) {
   Json o;
   o["status"] = to_string(m.status);
   o["message"] = m.message;
-  o["B"] = m.bulk;
-  o["G"] = m.shear;
-  o["C"] = json_matrix(m.stiffness);
-  o["V_P"] = m.v_p;
-  o["V_S"] = m.v_s;
-  o["rho"] = m.density;
-  o["B_voigt"] = m.bulk_voigt;
-  o["G_voigt"] = m.shear_voigt;
-  o["C_voigt"] = json_matrix(m.affine_stiffness);
-  o["B_emt"] = m.bulk_emt;
-  o["G_emt"] = m.shear_emt;
   o["floppy_modes"] = m.floppy_modes;
   o["grains_in_network"] = m.grains;
   o["removed_grains"] = m.removed_grains;
@@ -56,6 +45,22 @@ Json moduli_json(const Moduli& m) {
   o["assembly_seconds"] = m.assembly_seconds;
   o["factor_seconds"] = m.factor_seconds;
   o["solve_seconds"] = m.solve_seconds;
+  return o;
+}
+
+Json moduli_json(const Moduli& m) {
+  Json o = stiffness_solve_json(m);
+  o["B"] = m.bulk;
+  o["G"] = m.shear;
+  o["C"] = json_matrix(m.stiffness);
+  o["V_P"] = m.v_p;
+  o["V_S"] = m.v_s;
+  o["rho"] = m.density;
+  o["B_voigt"] = m.bulk_voigt;
+  o["G_voigt"] = m.shear_voigt;
+  o["C_voigt"] = json_matrix(m.affine_stiffness);
+  o["B_emt"] = m.bulk_emt;
+  o["G_emt"] = m.shear_emt;
   return o;
 }
 

@@ -28,6 +28,14 @@ namespace packwave {
 [[nodiscard]] Json residual_json(const EquilibriumResiduals& r);
 /// The stiffness-matrix moduli (elasticity/stiffness.hpp): C, B, G [Pa], V_P, V_S [m/s], ...
 [[nodiscard]] Json moduli_json(const Moduli& m);
+/// What every condensation says: status, message, the network, the solve.
+[[nodiscard]] Json stiffness_solve_json(const StiffnessSolve& m);
+/// `packwave moduli --json` of a laboratory sample less the file's name
+/// (elasticity/piston_stiffness.hpp): "sample": "pistons", the solve's
+/// report, K_piston and K_piston_affine [N/m], M, G_piston and their affine
+/// values [Pa], V_P = sqrt(M / rho), V_S = sqrt(G_piston / rho) [m/s], rho,
+/// the height, the area, the wall contacts and the options.
+[[nodiscard]] Json piston_stiffness_json(const PistonStiffness& m, const StiffnessOptions& options);
 
 /// `packwave info --json` less the file's name and format: the measurements,
 /// the cell [m], the step, the contact law and the integration.

@@ -1,5 +1,8 @@
 #include "session/moduli.hpp"
 
+#include <fmt/format.h>
+
+#include "core/errors.hpp"
 #include "report/reports.hpp"
 #include "session/resources.hpp"
 #include "session/setup.hpp"
@@ -7,6 +10,7 @@
 namespace packwave::session {
 
 int ModuliResult::exit_code() const {
+  if (piston) return piston->status == ModuliStatus::Ok ? 0 : 1;
   if (moduli.status != ModuliStatus::Ok) return 1;
   return probe && !probe->converged ? 1 : 0;
 }
@@ -16,6 +20,18 @@ ModuliResult moduli(const Simulation& sim, const Config& cfg, const ModuliReques
   ModuliResult r;
   r.stats = packing_stats(sim);
   const StiffnessOptions options = stiffness_options(cfg);
+  if (sim.walls().find("piston") >= 0 && sim.walls().find("floor") >= 0) {
+    if (req.probe || !req.directions.empty())
+      throw InputError(
+          fmt::format("{}: probes and directions are a periodic packing's; a laboratory sample gets its "
+                      "piston's stiffness",
+                      req.state.empty() ? "moduli" : req.state));
+    r.piston = compute_piston_stiffness(sim, options);
+    r.json = piston_stiffness_json(*r.piston, options);
+    const PistonSample& ps = r.piston->sample;
+    r.json["sigma_top"] = sim.walls().walls[ps.piston].force.z() / ps.area;
+    return r;
+  }
   r.moduli = compute_moduli(sim, options);
   if (req.probe && r.moduli.status == ModuliStatus::Ok) r.probe = linear_probe_moduli(sim, probe_params(cfg));
   r.velocities = direction_velocities(r.moduli, req.directions);

@@ -42,7 +42,11 @@ bool between_pistons(const Simulation& s, PulseSample sample, const std::string&
 PulseResult send_between_pistons(const Simulation& state, const Config& cfg, const PulseRequest& req,
                                  const std::function<bool(double)>& progress, ArgumentStyle style) {
   const std::string name = req.state.empty() ? "state" : req.state;
-  check_pistons(state);
+  try {
+    (void)piston_sample(state);
+  } catch (const InputError& e) {
+    throw InputError(fmt::format("{}: {}", name, e.what()));
+  }
   const Wall& piston = state.walls().walls[state.walls().find("piston")];
   if (!req.allow_unrelaxed) {
     if (piston.drive != WallDrive::Stress || !(piston.target_stress > 0.0))
@@ -71,6 +75,13 @@ PulseResult send_between_pistons(const Simulation& state, const Config& cfg, con
   j["particle_steps_per_second"] = wall > 0.0 ? double(particle_steps) / wall : 0.0;
   j["threads"] = out.piston->threads;
   j["target_stress"] = piston.target_stress;
+  // The static reference of the same sample (elasticity/piston_stiffness.hpp).
+  const StiffnessOptions options = stiffness_options(cfg);
+  out.piston_static = compute_piston_stiffness(state, options);
+  const bool solved = out.piston_static->status == ModuliStatus::Ok;
+  j["velocity_stiffness"] =
+      solved ? Json(p.wave == WaveType::P ? out.piston_static->v_p : out.piston_static->v_s) : Json(nullptr);
+  j["static"] = piston_stiffness_json(*out.piston_static, options);
   if (!req.state.empty()) j["state"] = req.state;
   return out;
 }
@@ -131,10 +142,27 @@ PulseResult pulse(const Simulation& state, const Config& cfg, const PulseRequest
   return r;
 }
 
+Json table_pulse(const fs::path& sub, const std::string& path, std::optional<Simulation>& sim,
+                 const Config& cfg, PulseRequest one, const PathPulseObserver& observer,
+                 ArgumentStyle style) {
+  if (fs::exists(sub / "pulse.json")) {
+    Json j = read_json(sub / "pulse.json");
+    if (j.is_object() && j.value("status", "") == "ok") return j;
+  }
+  if (!sim) sim.emplace(read_packing(path, cfg, std::max(1, one.params.threads)));
+  one.output = sub;
+  one.state = path;
+  const PulseResult r = send(*sim, cfg, one, observer.progress, style);
+  write_pulse(sub, r);
+  if (observer.sent) observer.sent(sub, r);
+  return r.json;
+}
+
 PathPulses pulse_path_table(const fs::path& table, const Config& cfg, const PulseRequest& req,
                             const PathPulseObserver& observer, ArgumentStyle style) {
   keep_freed_memory();
   check_output_path(req.output);
+  if (is_laboratory_table(table)) return pulse_laboratory_table(table, cfg, req, observer, style);
   const std::vector<PathRow> rows = read_path_table(table);
   const fs::path base = table.parent_path();
   CsvTable out;
@@ -152,20 +180,9 @@ PathPulses pulse_path_table(const fs::path& table, const Config& cfg, const Puls
         const int k = w == WaveType::P ? 0 : 1;
         const fs::path sub =
             req.output / fmt::format("{}_{}", fs::path(row.state).stem().string(), to_string(w));
-        Json j;
-        if (fs::exists(sub / "pulse.json")) j = read_json(sub / "pulse.json");
-        if (!j.is_object() || j.value("status", "") != "ok") {
-          const std::string path = (base / row.state).string();
-          if (!sim) sim.emplace(read_packing(path, cfg, std::max(1, req.params.threads)));
-          PulseRequest one = req;
-          one.params.wave = w;
-          one.output = sub;
-          one.state = path;
-          const PulseResult r = send(*sim, cfg, one, observer.progress, style);
-          write_pulse(sub, r);
-          if (observer.sent) observer.sent(sub, r);
-          j = r.json;
-        }
+        PulseRequest one = req;
+        one.params.wave = w;
+        const Json j = table_pulse(sub, (base / row.state).string(), sim, cfg, one, observer, style);
         if (j.value("status", "") != "ok" || !j["velocity_xcorr"].is_number()) {
           ++result.failed;
           continue;

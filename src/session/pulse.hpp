@@ -37,6 +37,8 @@ struct PulseResult {
   /// A pulse between pistons (wave/piston_pulse.hpp): set instead of `record`.
   std::optional<PistonPulseRecord> piston;
   PistonPulseAnalysis piston_analysis;
+  /// The same sample's piston stiffness, sqrt(M / rho) its static speed.
+  std::optional<PistonStiffness> piston_static;
   /// pulse.json: pulse_json (report/reports.hpp) with wall_seconds,
   /// particle_steps, particle_steps_per_second, threads and the state.
   Json json;
@@ -63,14 +65,42 @@ struct PulseResult {
 struct PathPulses {
   std::filesystem::path csv;  ///< output/pulses.csv
   int failed = 0;             ///< pulses that did not give a speed
+  int refused = 0;            ///< pulses refused as bad input (a laboratory's: a frequency too high)
 };
 struct PathPulseObserver {
   /// After a pulse sent (not one read back): its directory and result.
   std::function<void(const std::filesystem::path& dir, const PulseResult&)> sent;
   std::function<bool(double fraction)> progress;
 };
+/// `table` may be a laboratory's laboratory.csv (`packwave laboratory`):
+/// then pulse_laboratory_table.
 [[nodiscard]] PathPulses pulse_path_table(const std::filesystem::path& table, const Config& config,
                                           const PulseRequest& request, const PathPulseObserver& observer = {},
                                           ArgumentStyle style = ArgumentStyle::Cli);
+
+/// The pulses through every state of a laboratory's path (`packwave pulse
+/// DIR/laboratory.csv`, session/laboratory_pulses.cpp): at each step in
+/// equilibrium, P and S piston to piston at the laboratory's frequency
+/// (pulse.piston_frequency, or 500 kHz when it is 0) and at pulse.wavelength
+/// diameters, each into output/step_NN_<wave>_<lab|long>/ (read back when
+/// done), and output/pulses.csv: step, phase, target, sigma_top, state,
+/// V_P_lab, V_S_lab (by cross-correlation), V_P_lab_first_break,
+/// V_S_lab_first_break, V_P_long, V_S_long, V_P_M, V_S_M (sqrt(M / rho),
+/// elasticity/piston_stiffness.hpp), the lab wavelengths in diameters and the
+/// warnings; a speed is empty where the step was not in equilibrium or the
+/// pulse was refused (a wavelength under 2 diameters) or failed.
+[[nodiscard]] PathPulses pulse_laboratory_table(const std::filesystem::path& table, const Config& config,
+                                                const PulseRequest& request,
+                                                const PathPulseObserver& observer = {},
+                                                ArgumentStyle style = ArgumentStyle::Cli);
+/// Whether `table` is a laboratory.csv (its header).
+[[nodiscard]] bool is_laboratory_table(const std::filesystem::path& table);
+
+/// One pulse of a table into `sub`: its pulse.json read back when it is
+/// there and ok, else sent through the state at `path` (read into `sim` the
+/// first time) and written; the observer told.
+[[nodiscard]] Json table_pulse(const std::filesystem::path& sub, const std::string& path,
+                               std::optional<Simulation>& sim, const Config& config, PulseRequest one,
+                               const PathPulseObserver& observer, ArgumentStyle style);
 
 }  // namespace packwave::session

@@ -146,48 +146,22 @@ Slabs receiver_slabs(const Simulation& sim, const PulseParams& p, PistonPulseRec
 
 }  // namespace
 
-void check_pistons(const Simulation& s) {
-  const int top = s.walls().find("piston"), bottom = s.walls().find("floor");
-  if (top < 0 || bottom < 0)
-    throw InputError(
-        "pulse: the state has no top piston and floor (a laboratory sample, packwave laboratory); a "
-        "periodic packing takes the periodic pulse (pulse.sample = \"periodic\")");
-  const Wall& p = s.walls().walls[top];
-  const Wall& f = s.walls().walls[bottom];
-  if (p.shape != WallShape::Plane || f.shape != WallShape::Plane || p.facing > 0.0 || f.facing < 0.0 ||
-      !(p.position > f.position) || !(p.area > 0.0))
-    throw InputError(
-        "pulse: the state's piston and floor are not a plane above the grains and a plane under them with "
-        "an area; expected a laboratory sample (packwave laboratory)");
-}
-
 AffineSpeed piston_affine_speed(const Simulation& s, WaveType wave) {
-  check_pistons(s);
+  const PistonSample sample = piston_sample(s);
   AffineSpeed out;
-  out.height = named_wall(s, "piston").position - named_wall(s, "floor").position;
-  out.area = named_wall(s, "piston").area;
-  const Grains& g = s.grains();
-  double mass = 0.0;
-  for (Index k = 0; k < g.size(); ++k) mass += g.mass[k];
+  out.height = sample.height;
+  out.area = sample.area;
+  out.density = sample.density;
   const double volume = out.area * out.height;
-  out.density = mass / volume;
   double c = 0.0;
   for (const ContactView& v : touching_contacts(s)) {
     if (!v.carries_force()) continue;
     const double l = v.branch.norm();
     c += affine_share(wave, v.branch / l, l, v.normal_stiffness, v.tangential_stiffness);
   }
-  const WallSet& set = s.walls();
-  for (size_t w = 0; w < set.walls.size(); ++w) {
-    const HertzMindlinParams law = s.wall_law_of(w);
-    for (Index k = 0; k < g.size(); ++k) {
-      if (!set.contacts[w].touching[k]) continue;
-      const WallGap at = wall_gap(set.walls[w], s.cell().matrix() * g.reduced[k], g.radius[k]);
-      if (!at.touching || !(at.overlap > 0.0)) continue;
-      const double kn = law.normal_stiffness(at.reduced_radius, at.overlap);
-      const double l = at.branch.norm();
-      c += affine_share(wave, at.branch / l, l, kn, law.tangential_ratio() * kn);
-    }
+  for (const WallContactView& v : wall_contacts(s)) {
+    const double l = v.branch.norm();
+    c += affine_share(wave, v.normal, l, v.normal_stiffness, v.tangential_stiffness);
   }
   out.velocity = std::sqrt(c / volume / out.density);
   return out;

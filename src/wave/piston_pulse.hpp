@@ -44,6 +44,7 @@
 #include <vector>
 
 #include "dynamics/simulation.hpp"
+#include "elasticity/piston_stiffness.hpp"
 #include "wave/pulse.hpp"
 
 namespace packwave {
@@ -101,9 +102,6 @@ struct PistonPulseAnalysis {
   std::vector<std::string> warnings;
 };
 
-/// The walls the measurement needs: a plane named "piston" facing down and a
-/// plane named "floor" facing up; InputError naming what is missing.
-void check_pistons(const Simulation& state);
 /// The sample's affine speed of the wave (header) [m/s], and its density.
 struct AffineSpeed {
   double velocity = 0.0, density = 0.0, height = 0.0, area = 0.0;

@@ -10,7 +10,10 @@
 #include <numbers>
 
 #include "core/errors.hpp"
+#include "elasticity/stiffness.hpp"
+#include "io/state_file.hpp"
 #include "support/packings.hpp"
+#include "support/walled.hpp"
 #include "wave/piston_pulse.hpp"
 
 using namespace packwave;
@@ -18,62 +21,10 @@ using namespace packwave;
 namespace {
 
 const Material kGlass = test::glass();
-const double kR = 0.5 * kGlass.diameter;
 
-struct Chain {
-  Simulation sim;
-  double k_pair = 0.0, k_wall = 0.0, mass = 0.0, spacing = 0.0;
-};
+using test::Chain;
 
-/// n spheres on the z axis of a box 4R wide (no lateral neighbour), a floor
-/// under them and a piston over them under the force f, every contact at its
-/// Hertz overlap for f: in equilibrium to rounding, without gravity.
-Chain chain(int n, double f, double mu) {
-  const HertzMindlinParams law = test::law_of(kGlass, mu, 0.0);
-  WallMaterial wm;
-  wm.friction = mu;
-  wm.damping_ratio = 0.0;
-  const HertzMindlinParams wl = wall_law(kGlass, wm, law.lever_arm);
-  const double hp = law.overlap_for_force(0.5 * kR, f), hw = wl.overlap_for_force(kR, f);
-  std::vector<Vec3> s;
-  std::vector<double> r;
-  const double spacing = 2.0 * kR - hp;
-  const double floor = 2.0 * kR;
-  const double height = 2.0 * (kR - hw) + (n - 1) * spacing;
-  const Vec3 box(4.0 * kR, 4.0 * kR, floor + height + 4.0 * kR);
-  for (int k = 0; k < n; ++k) {
-    s.push_back(Vec3(0.5, 0.5, (floor + kR - hw + k * spacing) / box.z()));
-    r.push_back(kR);
-  }
-  const double mass = kGlass.sphere_mass(kR);
-  const double k_wall = wl.normal_stiffness(kR, hw);
-  IntegrationParams ip;
-  ip.time_step = 0.05 * std::sqrt(mass / k_wall);
-  ip.skin = 0.1 * kGlass.diameter;
-  Chain c{Simulation(kGlass, law, PeriodicCell(Mat3(box.asDiagonal())), Grains::make(kGlass, r, s), ip,
-                     CellControl{CellDrive::fixed(), CellLaw{}}, 1)};
-  c.k_pair = law.normal_stiffness(0.5 * kR, hp);
-  c.k_wall = k_wall;
-  c.mass = c.sim.grains().mass[0];
-  c.spacing = spacing;
-  WallSet set;
-  Wall fl;
-  fl.name = "floor";
-  fl.facing = 1.0;
-  fl.position = fl.base = floor;
-  fl.area = box.x() * box.y();
-  fl.material = wm;
-  Wall top = fl;
-  top.name = "piston";
-  top.facing = -1.0;
-  top.position = top.base = floor + height;
-  top.drive = WallDrive::Stress;
-  top.target_stress = f / top.area;
-  set.walls = {fl, top};
-  c.sim.set_walls(std::move(set));
-  c.sim.compute_forces();
-  return c;
-}
+Chain chain(int n, double f, double mu) { return test::chain(kGlass, n, f, mu); }
 
 PulseParams chain_params(double frequency) {
   PulseParams p;
@@ -142,6 +93,78 @@ TEST(PistonPulse, ChainsDispersionIsTheLatticesClosedForm) {
   // group velocity of the band, slower.
   EXPECT_NEAR(a.first_break.velocity / speed, 1.0, 0.01);
   EXPECT_LT(a.envelope_peak.velocity, a.first_break.velocity);
+}
+
+TEST(PistonPulse, FccCrystalsSpeedIsItsC11AndItsLayersDisperse) {
+  // An FCC crystal of 60 (100) layers between the walls, periodic across
+  // (tests/support/walled.hpp): along z it is a chain of layers a / 2 apart,
+  // each grain tied to the next layer by K_layer (test_piston_stiffness.cpp),
+  // so c = sqrt(C_zzzz / rho) of the periodic crystal at the same overlap
+  // (its stiffness matrix, elasticity/stiffness.hpp) and omega = 2
+  // sqrt(K_layer / m) sin(k a / 4). At 40 layer spacings the receivers' fits
+  // within 2 % of c, as the chain's; at 10, the receivers' phase velocity
+  // within 0.3 % of the lattice's below 1.6 sqrt(K_layer / m).
+  const double h = 1e-3 * kGlass.diameter;
+  const test::FccColumn c = test::fcc_column(kGlass, 60, 2, h, 0.3);
+  Simulation crystal = test::fcc_lattice(kGlass, test::law_of(kGlass, 0.3, 0.0), 2, h, 1e-9);
+  crystal.compute_forces();
+  const Moduli m = compute_moduli(crystal);
+  ASSERT_EQ(m.status, ModuliStatus::Ok) << m.message;
+  const double speed = std::sqrt(m.stiffness(2, 2) / m.density);
+  const double spacing = 0.5 * c.lattice;
+  PulseParams p = chain_params(speed / (40.0 * spacing));
+  const PistonPulseAnalysis a = analyse_piston_pulse(run_piston_pulse(c.sim, p), p);
+  for (const double v : {a.first_arrival.velocity, a.envelope_fit.velocity, a.correlation_fit.velocity})
+    EXPECT_NEAR(v / speed, 1.0, 0.02);
+  // Piston to piston the time includes the two wall contacts, softer than a
+  // layer's ties, each a delay of order 1 / omega_0 on the 60 / omega_0 of
+  // the crystal (measured 3 % by the first break, 4 % by cross-correlation);
+  // the detector's envelope peaks on the floor's ringing, later: the
+  // laboratory's own picks are the first break and the correlation.
+  EXPECT_NEAR(a.first_break.velocity / speed, 0.97, 0.02);
+  EXPECT_NEAR(a.cross_correlation.velocity / speed, 0.96, 0.02);
+  const double w0 = speed / spacing;  // sqrt(K_layer / m)
+  p = chain_params(speed / (10.0 * spacing));
+  const PistonPulseRecord rec = run_piston_pulse(c.sim, p);
+  ASSERT_EQ(rec.status, PulseStatus::Ok) << rec.message;
+  int checked = 0;
+  for (const DispersionPoint& d : analyse_piston_pulse(rec, p).dispersion) {
+    const double om = 2 * std::numbers::pi * d.frequency;
+    if (om > 1.6 * w0) continue;
+    const double k = 2.0 / spacing * std::asin(om / (2 * w0));
+    EXPECT_NEAR(d.phase_velocity / (om / k), 1.0, 3e-3) << "at " << d.frequency << " Hz";
+    ++checked;
+  }
+  EXPECT_GT(checked, 20);
+}
+
+TEST(PistonPulse, RandomColumnsTimeOfFlightIsItsStaticSpeed) {
+  // A random column periodic across, 6 x 6 by 60 diameters, poured and
+  // loaded to 100 kPa by packwave laboratory (tests/data/lab_column_6x60.toml:
+  // 2 426 grains, 15 on the piston): at a wavelength of 8 diameters (6.4
+  // measured), short against H and long against d, the time of flight
+  // piston to piston by cross-correlation against sqrt(M / rho) and sqrt(G_p
+  // / rho) of the same sample's stiffness (elasticity/piston_stiffness.hpp).
+  // Measured from 4 to 19 diameters: P 0.2 to 1.1 % above, S 2.4 to 2.8 %
+  // below (docs/laboratory.md); the bounds, 3 % and 5 %, hold that spread
+  // and what is left of the dispersion, the 15 piston contacts' compliance
+  // and the sliding contacts the matrix keeps stuck.
+  const Simulation s = load_state(std::string(PACKWAVE_TEST_DATA) + "/lab_column_6x60.pwstate");
+  const PistonStiffness st = compute_piston_stiffness(s);
+  ASSERT_EQ(st.status, ModuliStatus::Ok) << st.message;
+  for (const WaveType wave : {WaveType::P, WaveType::S}) {
+    PulseParams p;
+    p.wave = wave;
+    p.amplitude = 1e-6;
+    p.piston_frequency = 0.0;
+    p.wavelength = 8.0;
+    const PistonPulseRecord rec = run_piston_pulse(s, p);
+    ASSERT_EQ(rec.status, PulseStatus::Ok) << rec.message;
+    const PistonPulseAnalysis a = analyse_piston_pulse(rec, p);
+    const double reference = wave == WaveType::P ? st.v_p : st.v_s;
+    EXPECT_NEAR(a.cross_correlation.velocity / reference, 1.0, wave == WaveType::P ? 0.03 : 0.05)
+        << to_string(wave) << " " << a.cross_correlation.velocity << " against " << reference;
+  }
 }
 
 TEST(PistonPulse, SourcesWorkIsTheSamplesEnergyAndTheResponseIsLinear) {

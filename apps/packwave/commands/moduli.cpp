@@ -55,6 +55,7 @@ struct ModuliCommand : Command {
     if (no_tangential) cfg.elasticity.stiffness.tangential = false;
     session::ModuliRequest request;
     request.probe = probe;
+    request.state = file;
     for (const auto& d : directions) {
       Vec3 n;
       (void)parse_triple(d, n, false, kDirectionForm);
@@ -67,6 +68,8 @@ struct ModuliCommand : Command {
       Json j = r.json;
       j["file"] = file;
       print_json(j);
+    } else if (r.piston) {
+      print_piston_text(*r.piston, r.json);
     } else {
       print_text(m, r.stats, r.probe);
       for (const WaveVelocities& w : r.velocities)
@@ -76,9 +79,30 @@ struct ModuliCommand : Command {
         fmt::print("anisotropy index    {:.4g}  (0 for an isotropic C; docs/physics.md)\n",
                    anisotropy_index(m.stiffness));
     }
-    if (m.status != ModuliStatus::Ok)
-      std::fprintf(stderr, "packwave: no moduli for %s: %s\n", file.c_str(), m.message.c_str());
+    const StiffnessSolve& solve = r.piston ? static_cast<const StiffnessSolve&>(*r.piston) : m;
+    if (solve.status != ModuliStatus::Ok)
+      std::fprintf(stderr, "packwave: no moduli for %s: %s\n", file.c_str(), solve.message.c_str());
     return r.exit_code();
+  }
+
+  void print_piston_text(const PistonStiffness& m, const Json& j) const {
+    fmt::print("file                {}\n", file);
+    fmt::print("sample              between pistons: H {:.6g} m, A {:.6g} m^2, sigma_top {:.6g} Pa\n",
+               m.sample.height, m.sample.area, j["sigma_top"].get<double>());
+    fmt::print("status              {}{}\n", to_string(m.status), m.message.empty() ? "" : ": " + m.message);
+    if (m.status == ModuliStatus::Ok) {
+      fmt::print("constrained M       {:.6g} Pa   (affine {:.6g})\n", m.modulus, m.modulus_affine);
+      fmt::print("piston's shear G_p  {:.6g} Pa   (affine {:.6g})\n", m.shear_modulus,
+                 m.shear_modulus_affine);
+      fmt::print("density rho         {:.6g} kg/m^3\n", m.sample.density);
+      fmt::print("sqrt(M/rho), sqrt(G_p/rho)  {:.2f} m/s, {:.2f} m/s\n", m.v_p, m.v_s);
+    }
+    fmt::print(
+        "network             {} grains ({} left out), {} contacts, {} wall contacts ({} the piston's), "
+        "{} unknowns, {} floppy modes\n",
+        m.grains, m.removed_grains, m.contacts, m.wall_contacts, m.piston_contacts, m.unknowns,
+        m.floppy_modes);
+    fmt::print("solve               {:.3f} s, relative residual {:.2e}\n", m.solve_seconds, m.residual);
   }
 
   void print_text(const Moduli& m, const PackingStats& s, const std::optional<LinearProbeResult>& pr) const {

@@ -134,8 +134,7 @@ struct PulseCommand : Command {
     if (common.json)
       print_json(r.json);
     else if (r.piston)
-      print_piston_text(*r.piston, r.piston_analysis, p, wall, particle_steps, dir,
-                        plot_rc == 0 && !no_figures);
+      print_piston_text(r, p, wall, particle_steps, dir, plot_rc == 0 && !no_figures);
     else
       print_text(r.record, r.analysis, p, wall, particle_steps, dir, plot_rc == 0 && !no_figures);
     if (!r.ok()) {
@@ -179,23 +178,27 @@ struct PulseCommand : Command {
       progress.finish();
       if (r.ok() && !no_figures) (void)make_figures(dir);
       if (!common.json)
-        fmt::print("{} {}: {} m/s by cross-correlation, {} from the stiffness matrix\n",
+        fmt::print("{} {} at {:.4g} Hz: {} m/s by cross-correlation, {} from the stiffness matrix\n",
                    fs::path(r.json.value("state", std::string())).filename().string(),
-                   r.json.value("wave", std::string()), r.json["velocity_xcorr"].dump(),
-                   r.json["velocity_stiffness"].dump());
+                   r.json.value("wave", std::string()), r.json.value("frequency", 0.0),
+                   r.json["velocity_xcorr"].dump(), r.json["velocity_stiffness"].dump());
     };
     const session::PathPulses r =
         session::pulse_path_table(file, cfg, request, observer, session::ArgumentStyle::Cli);
     if (common.json)
-      print_json(Json{{"table", r.csv.string()}, {"failed", r.failed}});
+      print_json(Json{{"table", r.csv.string()}, {"failed", r.failed}, {"refused", r.refused}});
     else
-      fmt::print("wrote {}\n", r.csv.string());
+      fmt::print("wrote {}{}\n", r.csv.string(),
+                 r.refused > 0
+                     ? fmt::format(" ({} pulses refused: a wavelength under 2 diameters)", r.refused)
+                     : "");
     return r.failed > 0 ? 1 : 0;
   }
 
-  static void print_piston_text(const PistonPulseRecord& r, const PistonPulseAnalysis& a,
-                                const PulseParams& p, double wall, long particle_steps, const fs::path& dir,
-                                bool figures) {
+  static void print_piston_text(const session::PulseResult& result, const PulseParams& p, double wall,
+                                long particle_steps, const fs::path& dir, bool figures) {
+    const PistonPulseRecord& r = *result.piston;
+    const PistonPulseAnalysis& a = result.piston_analysis;
     const double d = r.diameter;
     fmt::print("pulse               {} piston to floor, {} grains, H {:.2f} d, {} receivers\n",
                to_string(p.wave), r.grains, r.height / d, r.traces.distance.size());
@@ -213,6 +216,12 @@ struct PulseCommand : Command {
         v(a.first_arrival.velocity), v(a.envelope_fit.velocity), v(a.correlation_fit.velocity),
         v(r.velocity_affine));
     fmt::print("wavelength          {:.2f} d at the cross-correlation speed\n", a.wavelength);
+    if (const auto& st = result.piston_static; st && st->status == ModuliStatus::Ok)
+      fmt::print(
+          "static              sqrt(M/rho) {:.2f}  sqrt(G_p/rho) {:.2f} m/s (the piston's stiffness)\n",
+          st->v_p, st->v_s);
+    else if (st)
+      fmt::print("static              none: {}\n", st->message);
     fmt::print("steps               {} x {} in {:.1f} s ({:.3g} particle-steps/s)\n", p.inverted_pair ? 2 : 1,
                r.steps, wall, wall > 0.0 ? double(particle_steps) / wall : 0.0);
     for (const std::string& w : a.warnings) fmt::print("warning             {}\n", w);
