@@ -88,6 +88,7 @@ class PulseParams:
     duration: float
     inverted_pair: bool
     def __init__(self, config: Config) -> None: ...
+    def set_scale(self, wavelength: Optional[float], frequency: Optional[float]) -> None: ...
 
 def pulse(
     state: State,

@@ -57,8 +57,10 @@ def pulse(
     _choice("axis", axis, ("x", "y", "z"))
     _choice("wave", wave, _core.enum_names("wave"))
     keys: Dict[str, Any] = {}
-    if wavelength is not None:
-        keys["wavelength"] = float(_declared("wavelength", wavelength, "pulse.wavelength"))
+    scale = (
+        None if wavelength is None else float(_declared("wavelength", wavelength, "pulse.wavelength")),
+        None if frequency is None else float(_declared("frequency", frequency, "pulse.piston_frequency")),
+    )
     if signal is not None:
         keys["signal"] = _choice("signal", signal, _core.enum_names("source signal"))
     if amplitude is not None:
@@ -67,12 +69,9 @@ def pulse(
         keys["receivers"] = int(_declared("receivers", receivers, "pulse.receivers"))
     if sample is not None:
         keys["sample"] = _choice("sample", sample, _core.enum_names("pulse sample"))
-    if frequency is not None:
-        keys["piston_frequency"] = float(_declared("frequency", frequency, "pulse.piston_frequency"))
-    elif wavelength is not None:
-        keys["piston_frequency"] = 0.0
     cfg = _with(config, {"pulse": keys})
     p = _core.PulseParams(cfg)
+    p.set_scale(*scale)
     p.axis = "xyz".index(axis)
     p.wave = wave
     if copies is not None:

@@ -434,7 +434,8 @@ PYBIND11_MODULE(_core, m) {
       .def_readwrite("copies", &PulseParams::copies)
       .def_readwrite("damping_ratio", &PulseParams::damping_ratio)
       .def_readwrite("duration", &PulseParams::duration)
-      .def_readwrite("inverted_pair", &PulseParams::inverted_pair);
+      .def_readwrite("inverted_pair", &PulseParams::inverted_pair)
+      .def("set_scale", &session::set_pulse_scale, py::arg("wavelength"), py::arg("frequency"));
   m.def("pulse", &pulse, py::arg("state"), py::arg("params"), py::arg("allow_unrelaxed"), py::arg("config"),
         py::arg("progress"), py::arg("output") = "");
   m.def("moduli", &moduli, py::arg("state"), py::arg("config"), py::arg("directions"), py::arg("probe"));

@@ -50,17 +50,10 @@ Json piston_pulse_json(const PistonPulseRecord& r, const PistonPulseAnalysis& a,
                                {"envelope_peak", pick(a.envelope_peak)},
                                {"cross_correlation", pick(a.cross_correlation)},
                                {"threshold", p.arrival_threshold}};
-  j["arrivals"] = Json{{"first_arrival", arrival_fit_json(a.first_arrival)},
-                       {"envelope_peak", arrival_fit_json(a.envelope_fit)},
-                       {"cross_correlation", arrival_fit_json(a.correlation_fit)},
-                       {"threshold", p.arrival_threshold}};
+  j["arrivals"] = arrivals_json(a.first_arrival, a.envelope_fit, a.correlation_fit, p.arrival_threshold);
   j["band"] = Json{{"low", a.band_low}, {"high", a.band_high}, {"fraction", p.band_fraction}};
   j["dispersion"] = dispersion_json(a.dispersion);
-  j["energy"] = Json{{"source_work", r.energy.work},
-                     {"initial", r.energy.initial},
-                     {"final", r.energy.final},
-                     {"gained", r.energy.final - r.energy.initial},
-                     {"kinetic_final", r.energy.kinetic_final}};
+  j["energy"] = pulse_energy_json(r.energy);
   j["warnings"] = a.warnings;
   return j;
 }

@@ -314,6 +314,22 @@ Json arrival_fit_json(const ArrivalFit& f) {
               {"times", times}};
 }
 
+Json arrivals_json(const ArrivalFit& first_arrival, const ArrivalFit& envelope_peak,
+                   const ArrivalFit& cross_correlation, double threshold) {
+  return Json{{"first_arrival", arrival_fit_json(first_arrival)},
+              {"envelope_peak", arrival_fit_json(envelope_peak)},
+              {"cross_correlation", arrival_fit_json(cross_correlation)},
+              {"threshold", threshold}};
+}
+
+Json pulse_energy_json(const PulseEnergy& e) {
+  return Json{{"source_work", e.work},
+              {"initial", e.initial},
+              {"final", e.final},
+              {"gained", e.final - e.initial},
+              {"kinetic_final", e.kinetic_final}};
+}
+
 Json dispersion_json(const std::vector<DispersionPoint>& points) {
   Json disp = Json::array();
   for (const DispersionPoint& d : points)
@@ -325,7 +341,6 @@ Json dispersion_json(const std::vector<DispersionPoint>& points) {
 }
 
 Json pulse_json(const PulseRecord& r, const PulseAnalysis& a, const PulseParams& p) {
-  const auto fit = arrival_fit_json;
   auto or_null = [](double v) { return v > 0.0 ? Json(v) : Json(nullptr); };
   const Json disp = dispersion_json(a.dispersion);
   Json j;
@@ -364,10 +379,7 @@ Json pulse_json(const PulseRecord& r, const PulseAnalysis& a, const PulseParams&
   j["velocity_first_arrival"] = or_null(a.first_arrival.velocity);
   j["velocity_peak"] = or_null(a.envelope_peak.velocity);
   j["velocity_xcorr"] = or_null(a.cross_correlation.velocity);
-  j["arrivals"] = Json{{"first_arrival", fit(a.first_arrival)},
-                       {"envelope_peak", fit(a.envelope_peak)},
-                       {"cross_correlation", fit(a.cross_correlation)},
-                       {"threshold", p.arrival_threshold}};
+  j["arrivals"] = arrivals_json(a.first_arrival, a.envelope_peak, a.cross_correlation, p.arrival_threshold);
   j["band"] = Json{{"low", a.band_low}, {"high", a.band_high}, {"fraction", p.band_fraction}};
   j["dispersion"] = disp;
   j["attenuation"] = Json{{"alpha", a.attenuation.alpha},
@@ -385,11 +397,7 @@ Json pulse_json(const PulseRecord& r, const PulseAnalysis& a, const PulseParams&
   } else {
     j["band_gap"] = nullptr;
   }
-  j["energy"] = Json{{"source_work", r.energy.work},
-                     {"initial", r.energy.initial},
-                     {"final", r.energy.final},
-                     {"gained", r.energy.final - r.energy.initial},
-                     {"kinetic_final", r.energy.kinetic_final}};
+  j["energy"] = pulse_energy_json(r.energy);
   j["warnings"] = a.warnings;
   return j;
 }

@@ -92,6 +92,11 @@ struct PreparationRecord {
 [[nodiscard]] Json arrival_fit_json(const ArrivalFit& f);
 /// pulse.json's "dispersion": frequency, wavenumber, phase velocity, attenuation per point.
 [[nodiscard]] Json dispersion_json(const std::vector<DispersionPoint>& points);
+/// The three pickers' fits over a pulse's receivers and the first arrival's threshold.
+[[nodiscard]] Json arrivals_json(const ArrivalFit& first_arrival, const ArrivalFit& envelope_peak,
+                                 const ArrivalFit& cross_correlation, double threshold);
+/// A pulse's source work and the sample's energies before and after it.
+[[nodiscard]] Json pulse_energy_json(const PulseEnergy& energy);
 /// pulse.json of a pulse between pistons (wave/piston_pulse.hpp): the
 /// sample, the source, the times of flight piston to piston by each picker
 /// and their speeds H / t ("velocity_first_break", "velocity_peak",

@@ -59,7 +59,7 @@ PathPulses pulse_laboratory_table(const fs::path& table, const Config& cfg, cons
     std::string lab[2], first[2], lng[2], stat[2], wavelength[2];
     long warnings = 0;
     if (row[c_eq] == "1") {
-      std::optional<Simulation> sim;
+      TableState at{(base / state).string(), {}, {}};
       for (const WaveType w : {WaveType::P, WaveType::S}) {
         const int k = w == WaveType::P ? 0 : 1;
         for (const bool at_lab : {true, false}) {
@@ -71,11 +71,11 @@ PathPulses pulse_laboratory_table(const fs::path& table, const Config& cfg, cons
               req.output / fmt::format("step_{:02d}_{}_{}", step, to_string(w), at_lab ? "lab" : "long");
           Json j;
           try {
-            j = table_pulse(sub, (base / state).string(), sim, cfg, one, observer, style);
+            j = table_pulse(sub, at, cfg, one, observer, style);
           } catch (const InputError&) {
             // A frequency this state cannot carry (a wavelength under 2
             // diameters, wave/piston_pulse.hpp): no speed, counted.
-            if (!sim) throw;  // the state itself could not be read
+            if (!at.sim) throw;  // the state itself could not be read
             ++result.refused;
             continue;
           }

@@ -39,8 +39,11 @@ bool between_pistons(const Simulation& s, PulseSample sample, const std::string&
 
 /// The pulse between the pistons of a checked copy of `state`: the
 /// oedometer's equilibrium at the piston's stress (protocols/laboratory.hpp).
+/// `solved`, when given, holds the state's piston stiffness once solved (a
+/// table's pulses through one state share it).
 PulseResult send_between_pistons(const Simulation& state, const Config& cfg, const PulseRequest& req,
-                                 const std::function<bool(double)>& progress, ArgumentStyle style) {
+                                 const std::function<bool(double)>& progress, ArgumentStyle style,
+                                 std::optional<PistonStiffness>* solved) {
   const std::string name = req.state.empty() ? "state" : req.state;
   try {
     (void)piston_sample(state);
@@ -77,10 +80,14 @@ PulseResult send_between_pistons(const Simulation& state, const Config& cfg, con
   j["target_stress"] = piston.target_stress;
   // The static reference of the same sample (elasticity/piston_stiffness.hpp).
   const StiffnessOptions options = stiffness_options(cfg);
-  out.piston_static = compute_piston_stiffness(state, options);
-  const bool solved = out.piston_static->status == ModuliStatus::Ok;
+  if (solved && *solved)
+    out.piston_static = **solved;
+  else
+    out.piston_static = compute_piston_stiffness(state, options);
+  if (solved) *solved = out.piston_static;
+  const bool ok = out.piston_static->status == ModuliStatus::Ok;
   j["velocity_stiffness"] =
-      solved ? Json(p.wave == WaveType::P ? out.piston_static->v_p : out.piston_static->v_s) : Json(nullptr);
+      ok ? Json(p.wave == WaveType::P ? out.piston_static->v_p : out.piston_static->v_s) : Json(nullptr);
   j["static"] = piston_stiffness_json(*out.piston_static, options);
   if (!req.state.empty()) j["state"] = req.state;
   return out;
@@ -89,9 +96,10 @@ PulseResult send_between_pistons(const Simulation& state, const Config& cfg, con
 /// The pulse on a checked copy of `state` (prepare_pulse_state: equilibrium,
 /// the loading paths' friction).
 PulseResult send(const Simulation& state, const Config& cfg, const PulseRequest& req,
-                 const std::function<bool(double)>& progress, ArgumentStyle style) {
+                 const std::function<bool(double)>& progress, ArgumentStyle style,
+                 std::optional<PistonStiffness>* solved = nullptr) {
   if (between_pistons(state, req.params.sample, req.state.empty() ? "state" : req.state))
-    return send_between_pistons(state, cfg, req, progress, style);
+    return send_between_pistons(state, cfg, req, progress, style, solved);
   Simulation sim = state;
   prepare_pulse_state(sim, cfg, req.allow_unrelaxed, req.state.empty() ? "state" : req.state,
                       unrelaxed_hint(style));
@@ -133,6 +141,14 @@ PulseParams pulse_params(const Config& cfg) {
   return p;
 }
 
+void set_pulse_scale(PulseParams& p, std::optional<double> wavelength, std::optional<double> frequency) {
+  if (wavelength) {
+    p.wavelength = *wavelength;
+    p.piston_frequency = 0.0;
+  }
+  if (frequency) p.piston_frequency = *frequency;
+}
+
 PulseResult pulse(const Simulation& state, const Config& cfg, const PulseRequest& req,
                   const std::function<bool(double)>& progress, ArgumentStyle style) {
   keep_freed_memory();  // the stiffness solves of the pulse's speed
@@ -142,17 +158,16 @@ PulseResult pulse(const Simulation& state, const Config& cfg, const PulseRequest
   return r;
 }
 
-Json table_pulse(const fs::path& sub, const std::string& path, std::optional<Simulation>& sim,
-                 const Config& cfg, PulseRequest one, const PathPulseObserver& observer,
-                 ArgumentStyle style) {
+Json table_pulse(const fs::path& sub, TableState& state, const Config& cfg, PulseRequest one,
+                 const PathPulseObserver& observer, ArgumentStyle style) {
   if (fs::exists(sub / "pulse.json")) {
     Json j = read_json(sub / "pulse.json");
     if (j.is_object() && j.value("status", "") == "ok") return j;
   }
-  if (!sim) sim.emplace(read_packing(path, cfg, std::max(1, one.params.threads)));
+  if (!state.sim) state.sim.emplace(read_packing(state.path, cfg, std::max(1, one.params.threads)));
   one.output = sub;
-  one.state = path;
-  const PulseResult r = send(*sim, cfg, one, observer.progress, style);
+  one.state = state.path;
+  const PulseResult r = send(*state.sim, cfg, one, observer.progress, style, &state.piston_static);
   write_pulse(sub, r);
   if (observer.sent) observer.sent(sub, r);
   return r.json;
@@ -175,14 +190,14 @@ PathPulses pulse_path_table(const fs::path& table, const Config& cfg, const Puls
     std::string speeds[2], matrix[2], q[2];
     long warnings = 0;
     if (row.equilibrium) {
-      std::optional<Simulation> sim;
+      TableState state{(base / row.state).string(), {}, {}};
       for (const WaveType w : {WaveType::P, WaveType::S}) {
         const int k = w == WaveType::P ? 0 : 1;
         const fs::path sub =
             req.output / fmt::format("{}_{}", fs::path(row.state).stem().string(), to_string(w));
         PulseRequest one = req;
         one.params.wave = w;
-        const Json j = table_pulse(sub, (base / row.state).string(), sim, cfg, one, observer, style);
+        const Json j = table_pulse(sub, state, cfg, one, observer, style);
         if (j.value("status", "") != "ok" || !j["velocity_xcorr"].is_number()) {
           ++result.failed;
           continue;

@@ -50,6 +50,13 @@ struct PulseResult {
 /// The pulse's parameters of the configuration's [pulse], for run.threads.
 [[nodiscard]] PulseParams pulse_params(const Config& config);
 
+/// The source's scale as either door takes it: a wavelength [mean diameters]
+/// and a frequency between pistons [Hz], each given or not. A wavelength
+/// without a frequency sets the pistons' frequency from it too
+/// (piston_frequency = 0: from the wavelength at the affine speed,
+/// wave/piston_pulse.hpp), so that the one option scales both samples' pulses.
+void set_pulse_scale(PulseParams& params, std::optional<double> wavelength, std::optional<double> frequency);
+
 /// Send the pulse through `state` (not changed: the pulse runs on copies).
 /// InputError (nothing written) when the state is not in equilibrium (unless
 /// allowed) or the sample is too short for the pulse.
@@ -96,11 +103,16 @@ struct PathPulseObserver {
 /// Whether `table` is a laboratory.csv (its header).
 [[nodiscard]] bool is_laboratory_table(const std::filesystem::path& table);
 
+/// A state of a table: read when a pulse first needs it, its piston's
+/// stiffness (a laboratory sample's) solved once for all its pulses.
+struct TableState {
+  std::string path;
+  std::optional<Simulation> sim;
+  std::optional<PistonStiffness> piston_static;
+};
 /// One pulse of a table into `sub`: its pulse.json read back when it is
-/// there and ok, else sent through the state at `path` (read into `sim` the
-/// first time) and written; the observer told.
-[[nodiscard]] Json table_pulse(const std::filesystem::path& sub, const std::string& path,
-                               std::optional<Simulation>& sim, const Config& config, PulseRequest one,
-                               const PathPulseObserver& observer, ArgumentStyle style);
+/// there and ok, else sent through `state` and written; the observer told.
+[[nodiscard]] Json table_pulse(const std::filesystem::path& sub, TableState& state, const Config& config,
+                               PulseRequest one, const PathPulseObserver& observer, ArgumentStyle style);
 
 }  // namespace packwave::session

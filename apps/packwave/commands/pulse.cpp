@@ -105,9 +105,8 @@ struct PulseCommand : Command {
     p.axis = axis[0] - 'x';
     p.wave = to_enum<WaveType>(wave);
     p.copies = copies;
-    if (sub_->count("--wavelength")) p.wavelength = wavelength;
-    if (sub_->count("--wavelength") && !sub_->count("--frequency")) p.piston_frequency = 0.0;
-    if (sub_->count("--frequency")) p.piston_frequency = frequency;
+    session::set_pulse_scale(p, sub_->count("--wavelength") ? std::optional(wavelength) : std::nullopt,
+                             sub_->count("--frequency") ? std::optional(frequency) : std::nullopt);
     if (!sample.empty()) p.sample = to_enum<PulseSample>(sample);
     if (!signal.empty()) p.signal = to_enum<SourceSignal>(signal);
     if (sub_->count("--amplitude")) p.amplitude = amplitude;
