@@ -21,6 +21,7 @@ packwave_module(dynamics SOURCES dynamics/grains.cpp dynamics/cell_control.cpp d
                 dynamics/contact_view.cpp dynamics/force_pass.cpp dynamics/force_partition.cpp
                 dynamics/simulation.cpp dynamics/time_step.cpp dynamics/walls.cpp
                 dynamics/reference_forces.cpp dynamics/equilibrium.cpp dynamics/replicate.cpp
+                dynamics/capillary.cpp
                 DEPS packwave::geometry packwave::contact fmt::fmt OpenMP::OpenMP_CXX)
 packwave_module(analysis SOURCES analysis/packing_stats.cpp analysis/laboratory_measures.cpp DEPS packwave::dynamics)
 packwave_module(protocols SOURCES protocols/granular_gas.cpp protocols/compression.cpp protocols/mixing.cpp protocols/preparation.cpp protocols/pressure_path.cpp

@@ -18,6 +18,7 @@ endfunction()
 
 packwave_test(test_hertz_mindlin unit unit/test_hertz_mindlin.cpp)
 packwave_test(test_liquid_bridge unit unit/test_liquid_bridge.cpp)
+packwave_test(test_capillary unit unit/test_capillary.cpp)
 packwave_test(test_neighbor_list unit unit/test_neighbor_list.cpp)
 packwave_test(test_simulation unit unit/test_simulation.cpp)
 packwave_test(test_cell_law unit unit/test_cell_law.cpp)

@@ -80,3 +80,22 @@ def test_bad_input_names_the_argument(kwargs, starts):
     with pytest.raises(packwave.InputError) as e:
         packwave.bridge_force(**args)
     assert str(e.value).startswith(starts), str(e.value)
+
+
+def test_a_wet_preparation_reports_its_bridges_and_keeps_its_liquid():
+    # [capillary] through the Python door (docs/physics.md section 15): a wet D
+    # packing of 60 grains, its info's bridges, the liquid conserved (1e-12: a
+    # sum of ~100 volumes), its capillary pressure tensile and small beside P.
+    cfg = {"capillary": {"liquid_content": 0.005}, "preparation": {"end_game": "dynamics"}}
+    state, summary = packwave.prepare("D", grains=60, seed=2, config=cfg)
+    assert summary["equilibrium"]
+    info = state.info()
+    cap = info["capillary"]
+    assert cap["liquid_content"] == 0.005 and cap["law"] == "willett"
+    assert cap["bridges"] > 0 and cap["lost_at_rebuild"] == 0
+    assert math.isclose(cap["liquid_in_bridges"] + cap["liquid_on_grains"], cap["liquid"], rel_tol=1e-12)
+    assert -0.2 * info["pressure"] < cap["capillary_pressure"] < 0.0
+    # no bridge pulls more than at contact, 2 pi R gamma for the largest beads (R (1 + polydispersity))
+    assert 0.0 < cap["mean_bridge_force"] <= 2 * math.pi * 1.2 * R * GAMMA
+    dry, _ = packwave.prepare("D", grains=60, seed=2)
+    assert "capillary" not in dry.info()

@@ -9,6 +9,7 @@
 
 #include <cmath>
 #include <functional>
+#include <numbers>
 #include <stdexcept>
 #include <type_traits>
 
@@ -144,6 +145,8 @@ std::vector<Field> make_schema() {
       s, "validation", [](auto& c) -> auto& { return c.validation; });
   add_declared<LaboratoryParams>(
       s, "laboratory", [](auto& c) -> auto& { return c.laboratory; });
+  add_declared<CapillaryConfig>(
+      s, "capillary", [](auto& c) -> auto& { return c.capillary; });
   return s;
 }
 
@@ -182,6 +185,24 @@ const std::vector<ConfigRule>& config_rules() {
           if (e.empty()) e = stress_domain_error(c, s, "laboratory.stresses");
         return e;
       }},
+      // The minimiser's enthalpy has no bridge energy (protocols/enthalpy_minimiser.hpp).
+      {[](const Config& c) {
+        return c.capillary.liquid_content > 0.0 && c.preparation.end_game == EndGame::Minimise
+                   ? std::string(
+                         "capillary.liquid_content > 0 needs preparation.end_game = \"dynamics\" (the "
+                         "minimiser has no bridge energy)")
+                   : std::string();
+      }},
+      // Willett et al.'s fit is made for contact angles up to 50 degrees (contact/liquid_bridge.hpp).
+      {[](const Config& c) {
+        return c.capillary.liquid_content > 0.0 && c.capillary.law == BridgeLaw::WillettFit &&
+                       c.capillary.contact_angle > 50.0
+                   ? fmt::format(
+                         "capillary.contact_angle must be at most 50 degrees with law = "
+                         "\"willett-fit\" (the range of Willett et al.'s fit), got {:g}",
+                         c.capillary.contact_angle)
+                   : std::string();
+      }},
       // A container the beads fit in, a path with a stress (protocols/laboratory.hpp).
       {[](const Config& c) {
         const auto errors = laboratory_plan_errors(c.laboratory);
@@ -205,9 +226,19 @@ const std::vector<std::pair<std::string, std::string>> kSections = {
     {"study", "The study run by 'packwave study' (procedures, samples, pressures)"},
     {"run", "Execution"},
     {"validation", "Checks on input packings"},
+    {"capillary", "Liquid bridges of wet packings (docs/physics.md, section 14)"},
 };
 
 }  // namespace
+
+CapillaryParams CapillaryConfig::params() const {
+  CapillaryParams p;
+  p.liquid_content = liquid_content;
+  p.bridge.surface_tension = surface_tension;
+  p.bridge.contact_angle = contact_angle * std::numbers::pi / 180.0;
+  p.bridge.law = law;
+  return p;
+}
 
 HertzMindlinParams Config::contact_law() const {
   HertzMindlinParams law;

@@ -13,6 +13,7 @@
 #include "contact/hertz_mindlin.hpp"
 #include "core/material.hpp"
 #include "core/types.hpp"
+#include "dynamics/capillary_params.hpp"
 #include "dynamics/cell_control.hpp"
 #include "dynamics/equilibrium_tolerances.hpp"
 #include "elasticity/elasticity_params.hpp"
@@ -310,6 +311,40 @@ struct StudyConfig {
   }
 };
 
+/// [capillary]: the liquid of wet packings (dynamics/capillary.hpp; off with
+/// liquid_content = 0). The surface tension's default is that of a vegetable
+/// triglyceride oil near room temperature (docs/physics.md, section 14: not a
+/// measurement of the paper's trioleine, for which we found none).
+struct CapillaryConfig {
+  double liquid_content = 0.0;     ///< volume of liquid per volume of solid [-]
+  double surface_tension = 0.032;  ///< gamma [N/m]
+  double contact_angle = 0.0;      ///< theta [degrees]
+  BridgeLaw law = BridgeLaw::Willett;
+
+  template <class Self, class Visit>
+  static void parameters(Self& p, Visit&& visit) {
+    visit(p.liquid_content,
+          ParameterSpec{"liquid_content", "-",
+                        "volume of liquid per volume of solid on every grain (the paper's lubricated E2: "
+                        "0.005); 0: dry. Up to the end of the pendular regime (docs/physics.md, section 14)",
+                        0.0, kPendularLiquidContent});
+    visit(
+        p.surface_tension,
+        ParameterSpec{"surface_tension", "N/m",
+                      "surface tension of the liquid (default: a vegetable oil's; choice)", 0.0, 1.0, true});
+    visit(p.contact_angle,
+          ParameterSpec{"contact_angle", "degrees",
+                        "contact angle of the liquid on the grains (0: it wets them, as trioleine wets "
+                        "glass; choice)",
+                        0.0, 90.0});
+    visit(p.law, ParameterSpec{"law", "-",
+                               "force of a bridge: Willett et al.'s closed form or their numerical fit "
+                               "(contact/liquid_bridge.hpp)"});
+  }
+  /// The engine's parameters (the angle in radians).
+  [[nodiscard]] CapillaryParams params() const;
+};
+
 struct RunConfig {
   std::int64_t threads = 0;                   ///< 0: auto (dynamics/simulation.hpp, auto_threads)
   std::int64_t progress_interval = 2000;      ///< steps between progress reports
@@ -348,6 +383,7 @@ struct Config {
   RunConfig run;
   StateValidation validation;
   LaboratoryParams laboratory;
+  CapillaryConfig capillary;
 
   /// The contact law the configuration describes.
   [[nodiscard]] HertzMindlinParams contact_law() const;

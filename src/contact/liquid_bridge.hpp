@@ -78,32 +78,85 @@ struct WillettFit {
 /// text), and f4 < 0, without which it has no value at contact.
 [[nodiscard]] std::optional<std::string> willett_fit_out_of_range(double v_star, double contact_angle);
 
+/// What a bridge's force depends on besides its gap, fixed while its volume
+/// and radius are: computed once per bridge (the engine keeps it while the
+/// bridge lasts, dynamics/capillary.hpp), so that each evaluation costs a
+/// rational function (willett) or two exponentials (willett-fit).
+template <class T>
+struct BridgeShape {
+  T scale;           ///< 2 pi R gamma cos(theta) (willett) or 2 pi R gamma (willett-fit) [N]
+  T inverse_length;  ///< sqrt(R / V) [1/m]: s^ = s sqrt(R / V)
+  T rupture;         ///< s_c = (1 + theta / 2) V^(1/3) [m]
+  T f1, f2, f3, f4;  ///< the fit's exponents at L = ln(V / R^3) (willett-fit only)
+};
+
+template <class T>
+[[nodiscard, gnu::always_inline]] inline BridgeShape<T> bridge_shape(const LiquidBridgeParams& p,
+                                                                     const WillettFit& fit, T radius,
+                                                                     T volume) {
+  BridgeShape<T> b;
+  const T zero = T{} * 0.0;
+  b.inverse_length = lane_sqrt(radius / volume);
+  b.rupture = (1.0 + 0.5 * p.contact_angle) * lane_cbrt(volume);
+  const T scale = (2.0 * std::numbers::pi * p.surface_tension) * radius;
+  b.f1 = b.f2 = b.f3 = b.f4 = zero;
+  if (p.law == BridgeLaw::Willett) {
+    b.scale = scale * std::cos(p.contact_angle);
+  } else {
+    b.scale = scale;
+    const T L = lane_log(volume / (radius * radius * radius));
+    auto poly = [&](const std::array<double, 4>& c) { return c[0] + L * (c[1] + L * (c[2] + L * c[3])); };
+    b.f1 = poly(fit.c[0]), b.f2 = poly(fit.c[1]), b.f3 = poly(fit.c[2]), b.f4 = poly(fit.c[3]);
+  }
+  return b;
+}
+
+/// The force [N] of a bridge of shape b at full gap s [m] (negative in
+/// overlap): its magnitude, attractive, 0 past the rupture distance.
+template <class T>
+[[nodiscard, gnu::always_inline]] inline T bridge_force(const LiquidBridgeParams& p, const BridgeShape<T>& b,
+                                                        T gap) {
+  using Mask = decltype(T{} < T{});
+  const T zero = T{} * 0.0;
+  const T s = select(gap > 0.0, gap, zero);  // in contact: the value at s = 0
+  const T s_hat = s * b.inverse_length;
+  T f;
+  if (p.law == BridgeLaw::Willett) {
+    f = b.scale / (1.0 + s_hat * (1.05 + 2.5 * s_hat));
+  } else {
+    const T s_plus = 0.5 * s_hat;
+    const Mask apart = s_plus > 0.0;
+    const T ls = lane_log(select(apart, s_plus, zero + 1.0));
+    const T decay = select(apart, b.f2 * lane_exp(ls * (b.f3 + b.f4 * ls)), zero);
+    f = b.scale * lane_exp(b.f1 - decay);
+  }
+  return select(gap > b.rupture, zero, f);
+}
+
+/// dF/ds [N/m] of a bridge of shape b at full gap s: the derivative of
+/// bridge_force() (negative: the pull weakens as the surfaces part), 0 in
+/// contact and overlap (the force is constant there) and past rupture. For
+/// the stiffness matrix of a wet packing (elasticity/stiffness.hpp).
+///   willett      dF/ds = -F k (1.05 + 5 s^) / (1 + 1.05 s^ + 2.5 s^^2),  k = sqrt(R / V)
+///   willett-fit  dF/ds = -F f2 exp(f3 l + f4 l^2) (f3 + 2 f4 l) / s,  l = ln S+
+[[nodiscard]] inline double bridge_stiffness(const LiquidBridgeParams& p, const BridgeShape<double>& b,
+                                             double gap) {
+  if (!(gap > 0.0) || gap > b.rupture) return 0.0;
+  const double f = bridge_force(p, b, gap);
+  const double s_hat = gap * b.inverse_length;
+  if (p.law == BridgeLaw::Willett)
+    return -f * b.inverse_length * (1.05 + 5.0 * s_hat) / (1.0 + s_hat * (1.05 + 2.5 * s_hat));
+  const double l = std::log(0.5 * s_hat);
+  return -f * b.f2 * std::exp(l * (b.f3 + b.f4 * l)) * (b.f3 + 2.0 * b.f4 * l) / gap;
+}
+
 /// The force [N] of a bridge of volume V [m^3] between surfaces at full gap
 /// s [m] (negative in overlap) with Derjaguin radius R [m]: its magnitude,
 /// attractive, 0 past the rupture distance.
 template <class T>
 [[nodiscard, gnu::always_inline]] inline T bridge_force(const LiquidBridgeParams& p, const WillettFit& fit,
                                                         T gap, T radius, T volume) {
-  using Mask = decltype(T{} < T{});
-  const T zero = T{} * 0.0;
-  const T s = select(gap > 0.0, gap, zero);  // in contact: the value at s = 0
-  const T s_hat = s * lane_sqrt(radius / volume);
-  const T scale = (2.0 * std::numbers::pi * p.surface_tension) * radius;
-  T f;
-  if (p.law == BridgeLaw::Willett) {
-    f = (scale * std::cos(p.contact_angle)) / (1.0 + s_hat * (1.05 + 2.5 * s_hat));
-  } else {
-    const T L = lane_log(volume / (radius * radius * radius));
-    auto poly = [&](const std::array<double, 4>& c) { return c[0] + L * (c[1] + L * (c[2] + L * c[3])); };
-    const T f1 = poly(fit.c[0]), f2 = poly(fit.c[1]), f3 = poly(fit.c[2]), f4 = poly(fit.c[3]);
-    const T s_plus = 0.5 * s_hat;
-    const Mask apart = s_plus > 0.0;
-    const T ls = lane_log(select(apart, s_plus, zero + 1.0));
-    const T decay = select(apart, f2 * lane_exp(ls * (f3 + f4 * ls)), zero);
-    f = scale * lane_exp(f1 - decay);
-  }
-  const T rupture = (1.0 + 0.5 * p.contact_angle) * lane_cbrt(volume);
-  return select(gap > rupture, zero, f);
+  return bridge_force(p, bridge_shape(p, fit, radius, volume), gap);
 }
 
 /// One bridge between grains i and j (or i and a wall) at branch vector r

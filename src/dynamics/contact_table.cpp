@@ -6,16 +6,19 @@ void ContactTable::carry(std::span<const Index> previous, std::size_t pairs) {
   std::vector<ContactHistory> fresh(pairs);
   std::vector<std::uint8_t> flags(pairs, 0);
   std::vector<double> normal(pairs, 0.0);
+  std::vector<std::uint8_t> bridges(pairs, 0);
   for (std::size_t p = 0; p < pairs; ++p)
     if (!previous.empty() && previous[p] >= 0) {
       const auto q = static_cast<std::size_t>(previous[p]);
       fresh[p] = history[q];
       if (q < touching.size()) flags[p] = touching[q];
       if (q < normal_force.size()) normal[p] = normal_force[q];
+      if (q < bridged.size()) bridges[p] = bridged[q];
     }
   history = std::move(fresh);
   touching = std::move(flags);
   normal_force = std::move(normal);
+  bridged = std::move(bridges);
 }
 
 void ContactTable::refresh_derived(std::span<const NeighborPair> pairs, const Grains& grains) {
@@ -33,18 +36,21 @@ void ContactTable::forget_all() {
   history.assign(history.size(), ContactHistory{});
   touching.assign(touching.size(), 0);
   normal_force.assign(normal_force.size(), 0.0);
+  bridged.assign(bridged.size(), 0);
 }
 
 void ContactTable::mark_pairs_with_history() {
   touching.resize(history.size(), 0);
   normal_force.resize(history.size(), 0.0);
+  bridged.resize(history.size(), 0);
   for (std::size_t p = 0; p < history.size(); ++p)
     if (history[p].tangential_stiffness != 0.0 || !history[p].tangential_force.isZero(0.0)) touching[p] = 1;
 }
 
 std::size_t ContactTable::memory_bytes() const {
   return history.capacity() * sizeof(ContactHistory) + normal_force.capacity() * sizeof(double) +
-         touching.capacity() + reduced.capacity() * sizeof(std::array<double, 2>) + image_code.capacity();
+         touching.capacity() + bridged.capacity() + reduced.capacity() * sizeof(std::array<double, 2>) +
+         image_code.capacity();
 }
 
 }  // namespace packwave

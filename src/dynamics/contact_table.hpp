@@ -11,6 +11,7 @@
 //   reduced        R* and m* (fixed for a pair: computed at each build)  [m, kg]
 //   image_code     the slot of the pair's image shift in the force pass's
 //                  table of image vectors, or kNoImage
+//   bridged        1 when the pair holds a liquid bridge (dynamics/capillary.hpp)
 #pragma once
 
 #include <array>
@@ -47,6 +48,7 @@ struct ContactTable {
   std::vector<std::uint8_t> touching;
   std::vector<std::array<double, 2>> reduced;
   std::vector<std::uint8_t> image_code;
+  std::vector<std::uint8_t> bridged;
 
   [[nodiscard]] std::size_t size() const { return history.size(); }
 
@@ -55,7 +57,7 @@ struct ContactTable {
   void carry(std::span<const Index> previous, std::size_t pairs);
   /// R*, m* and the image codes of the pairs (after a build or a restore).
   void refresh_derived(std::span<const NeighborPair> pairs, const Grains& grains);
-  /// Every contact forgets its history and force (the list is kept).
+  /// Every contact forgets its history, force and bridge (the list is kept).
   void forget_all();
   /// Flags the pairs with a history as touching (a state restored from a file
   /// of version 1 to 3, which kept the forces but not always the flag: the pass

@@ -96,4 +96,26 @@ std::vector<WallContactView> wall_contacts(const Simulation& sim) {
   return out;
 }
 
+std::vector<BridgeView> bridge_views(const Simulation& sim) {
+  std::vector<BridgeView> out;
+  const Bridges& set = sim.bridge_set();
+  const auto pairs = sim.neighbors().pairs();
+  const auto& radius = sim.grains().radius;
+  for (Index b = 0; b < set.count(); ++b) {
+    const Index p = set.pairs()[static_cast<size_t>(b)];
+    const NeighborPair& pr = pairs[static_cast<size_t>(p)];
+    BridgeView v;
+    v.pair = p;
+    v.i = pr.i;
+    v.j = pr.j;
+    v.shift = pr.shift;
+    v.branch = sim.branch(pr);
+    v.gap = v.branch.norm() - radius[pr.i] - radius[pr.j];
+    v.force = bridge_force(set.law(), set.shape(b), v.gap);
+    v.stiffness = bridge_stiffness(set.law(), set.shape(b), v.gap);
+    out.push_back(v);
+  }
+  return out;
+}
+
 }  // namespace packwave

@@ -55,6 +55,21 @@ struct ContactView {
 /// The touching pairs of a simulation's list, at its current positions.
 [[nodiscard]] std::vector<ContactView> touching_contacts(const Simulation& sim);
 
+/// A liquid bridge (dynamics/capillary.hpp) at the current positions: its
+/// pair, branch, gap s = |r| - R_i - R_j (negative in overlap), its pull F
+/// and dF/ds (contact/liquid_bridge.hpp).
+struct BridgeView {
+  Index pair = 0;
+  Index i = 0, j = 0;
+  ImageShift shift;
+  Vec3 branch = Vec3::Zero();  ///< r_ij [m]
+  double gap = 0.0;            ///< [m]
+  double force = 0.0;          ///< F, attractive [N]
+  double stiffness = 0.0;      ///< dF/ds [N/m], <= 0
+};
+/// The bridges of a simulation, in pair order (none when it is dry).
+[[nodiscard]] std::vector<BridgeView> bridge_views(const Simulation& sim);
+
 /// A grain's force-carrying contact with a wall (dynamics/walls.hpp), by the
 /// pair law with the wall's R* (Simulation::wall_law_of): the branch from the
 /// centre to the wall, n = branch / |branch| (toward the wall), h > 0, the lever

@@ -106,13 +106,17 @@ struct ForcePassInput {
   /// C's mixing). Simulation::evaluate_forces sets it (docs/performance.md, "The
   /// elastic law").
   bool at_rest = false;
-  /// Gravity and the walls (dynamics/walls.hpp), added to the grains of each
-  /// block of kGrainBlock grains once its pairs are done (every pair
-  /// contribution to a block's grains is in by then: its pairs' first grains
-  /// are in it or before it), before the closing kick, with the block's index
-  /// (for sums in block order), the pass's positions and the contact counts;
-  /// empty: none.
-  std::function<void(Index b0, Index b1, Index block, const Vec3* x, std::uint16_t* counts)> body_forces;
+  /// Gravity, the walls (dynamics/walls.hpp) and the liquid bridges
+  /// (dynamics/capillary.hpp), added to the grains of each block of
+  /// kGrainBlock grains once its pairs are done (every pair contribution to a
+  /// block's grains is in by then: its pairs' first grains are in it or
+  /// before it), before the closing kick, with the first grain of the block's
+  /// thread range (the range's earlier blocks are done, and what the hook
+  /// wrote for them may be read), the block's index (for sums in block
+  /// order), the pass's positions and the contact counts; empty: none.
+  std::function<void(Index range_begin, Index b0, Index b1, Index block, const Vec3* x,
+                     std::uint16_t* counts)>
+      body_forces;
 };
 
 class ForcePass {

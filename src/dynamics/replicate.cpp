@@ -70,6 +70,7 @@ Simulation replicate(const Simulation& sim, const std::array<int, 3>& times, int
     ContactHistory history;
     double normal_force;
     std::uint8_t touching;
+    std::uint8_t bridged;
   };
   const ContactTable& pf = sim.contacts();
   std::vector<Copy> copies;
@@ -95,6 +96,7 @@ Simulation replicate(const Simulation& sim, const std::array<int, 3>& times, int
       cp.history = pf.history[p];
       cp.normal_force = p < pf.normal_force.size() ? pf.normal_force[p] : 0.0;
       cp.touching = p < pf.touching.size() ? pf.touching[p] : 0;
+      cp.bridged = p < pf.bridged.size() ? pf.bridged[p] : 0;
       if (cp.pair.i > cp.pair.j) {
         std::swap(cp.pair.i, cp.pair.j);
         cp.pair.shift = {static_cast<std::int8_t>(-m[0]), static_cast<std::int8_t>(-m[1]),
@@ -124,7 +126,9 @@ Simulation replicate(const Simulation& sim, const std::array<int, 3>& times, int
     saved.contacts.history.push_back(c.history);
     saved.contacts.normal_force.push_back(c.normal_force);
     saved.contacts.touching.push_back(c.touching);
+    saved.contacts.bridged.push_back(c.bridged);
   }
+  saved.capillary = sim.capillary();
   return Simulation::restore(sim.material(), sim.law(), PeriodicCell(h), std::move(out), sim.integration(),
                              sim.control(), std::move(saved), threads);
 }

@@ -1,6 +1,7 @@
 // A periodic packing repeated k_x x k_y x k_z times: the packing of the cell
 // H diag(k) whose grains are the copies of the original ones, grain for grain,
-// with every pair of the neighbour list and its contact history copied. The
+// with every pair of the neighbour list, its contact history and its liquid
+// bridge copied. The
 // copy is in the same state as the original (the same contacts, forces,
 // velocities and stress), so a large packing in equilibrium costs the
 // preparation of a small one; the throughput benchmarks use it to compare

@@ -53,6 +53,10 @@ Simulation Simulation::restore(const Material& material, const HertzMindlinParam
   sim.pass_.refresh_geometry(sim.cell_.matrix(), sim.grains_.reduced);
   sim.walls_ = std::move(saved.walls);
   sim.walls_.resize(sim.grains_.size());
+  sim.capillary_ = saved.capillary;
+  sim.table_.bridged.resize(sim.table_.size(), 0);
+  sim.refresh_bridges();
+  sim.measure_bridges(true);  // refresh_geometry above made the positions
   sim.velocity_gradient_ = saved.velocity_gradient;
   sim.stress_ = saved.stress;
   sim.step_ = saved.step;
@@ -60,11 +64,56 @@ Simulation Simulation::restore(const Material& material, const HertzMindlinParam
   return sim;
 }
 
+double Simulation::list_skin() const {
+  if (!capillary_.active() || grains_.radius.empty()) return integration_.skin;
+  const double r_max = *std::max_element(grains_.radius.begin(), grains_.radius.end());
+  return std::max(integration_.skin, capillary_.largest_rupture_distance(r_max));
+}
+
 void Simulation::rebuild_neighbors() {
-  list_.build(cell_, grains_.reduced, grains_.radius, integration_.skin);
+  list_.build(cell_, grains_.reduced, grains_.radius, list_skin());
+  const auto bridged_pairs = [this] { return std::count(table_.bridged.begin(), table_.bridged.end(), 1); };
+  const long before = bridged_pairs();
   table_.carry(list_.previous_index(), list_.pairs().size());
+  if (const long after = bridged_pairs(); after < before) bridges_.note_lost(before - after);
   table_.refresh_derived(list_.pairs(), grains_);
   pass_.partition(list_.pairs(), grains_.size(), threads_, table_.touching);
+  refresh_bridges();
+}
+
+void Simulation::refresh_bridges() {
+  if (!capillary_.active()) {
+    table_.bridged.assign(table_.size(), 0);
+    bridges_ = Bridges{};  // dry: nothing to count
+    return;
+  }
+  table_.bridged.resize(table_.size(), 0);
+  bridges_.refresh(capillary_, list_.pairs(), table_.bridged, grains_, ForcePass::kGrainBlock);
+}
+
+void Simulation::measure_bridges(bool positions_of_pass) {
+  if (!capillary_.active()) return;
+  // Outside a pass the positions are made again (a rebuild wraps s).
+  if (!positions_of_pass) pass_.refresh_geometry(cell_.matrix(), grains_.reduced);
+  bridges_.measure(pass_.positions().data(), cell_.matrix(), grains_);
+}
+
+void Simulation::set_capillary(const CapillaryParams& capillary) {
+  capillary_ = capillary;
+  rebuild_neighbors();  // the skin may have changed
+  if (capillary_.active() && bridges_.update(table_.touching, table_.bridged)) refresh_bridges();
+  measure_bridges(false);
+}
+
+void Simulation::finish_pass() {
+  collect_wall_forces();
+  if (!capillary_.active()) return;
+  stress_ += bridges_.stress(cell_.volume());
+  table_.bridged.resize(table_.size(), 0);
+  if (bridges_.update(table_.touching, table_.bridged)) {
+    refresh_bridges();
+    measure_bridges(true);
+  }
 }
 
 void Simulation::reset_contacts() {
@@ -164,7 +213,8 @@ ForcePassInput Simulation::pass_input(bool kick) {
   in.grain_kick_factor = grain_kick_factor_.empty() ? nullptr : grain_kick_factor_.data();
   in.inverse_mass = inverse_mass_.data();
   in.inverse_inertia = inverse_inertia_.data();
-  if (walls_.active()) {
+  const bool wet = capillary_.active() && bridges_.count() > 0;
+  if (walls_.active() || wet) {
     const size_t nw = walls_.walls.size();
     wall_laws_.resize(nw);
     for (size_t w = 0; w < nw; ++w) wall_laws_[w] = wall_law_of(w);
@@ -172,9 +222,16 @@ ForcePassInput Simulation::pass_input(bool kick) {
     const Index blocks = (n + ForcePass::kGrainBlock - 1) / ForcePass::kGrainBlock;
     wall_block_force_.assign(static_cast<size_t>(blocks) * nw, Vec3::Zero());
     BodyForceInput body{&walls_, wall_laws_.data(), integration_.time_step, walls_.gravity_at(time_)};
-    in.body_forces = [this, body, nw](Index b0, Index b1, Index block, const Vec3* x, std::uint16_t* counts) {
-      add_body_forces(body, b0, b1, x, grains_, walls_.contacts, counts,
-                      wall_block_force_.data() + static_cast<size_t>(block) * nw);
+    const bool walls = walls_.active();
+    const Mat3 h = in.cell;
+    // The walls' contacts, then the bridges (dynamics/capillary.hpp), after the
+    // block's pairs: the same order with any number of threads.
+    in.body_forces = [this, body, nw, walls, wet, h](Index range_begin, Index b0, Index b1, Index block,
+                                                     const Vec3* x, std::uint16_t* counts) {
+      if (walls)
+        add_body_forces(body, b0, b1, x, grains_, walls_.contacts, counts,
+                        wall_block_force_.data() + static_cast<size_t>(block) * nw);
+      if (wet) bridges_.add_forces(range_begin, b0, b1, block, x, h, grains_);
     };
   }
   return in;
@@ -184,7 +241,7 @@ void Simulation::force_pass(bool kick, bool at_rest) {
   ForcePassInput in = pass_input(kick);
   in.at_rest = at_rest;
   stress_ = pass_.run(in, grains_, table_);
-  collect_wall_forces();
+  finish_pass();
 }
 
 void Simulation::compute_forces() { force_pass(false); }
@@ -341,7 +398,7 @@ RunReport Simulation::run(long steps, const RunObserver* observer) {
       bad = f.nonfinite;
       rebuild = f.moved;
       forces_done = f.forces;
-      if (forces_done) collect_wall_forces();
+      if (forces_done) finish_pass();
     }
     if (!forces_done) {
       // 5. neighbours
@@ -392,7 +449,7 @@ std::size_t Simulation::memory_bytes() const {
   std::size_t total = bytes(g.radius) + bytes(g.mass) + bytes(g.inertia) + bytes(g.reduced) +
                       bytes(g.velocity) + bytes(g.omega) + bytes(g.force) + bytes(g.torque);
   return total + list_.memory_bytes() + table_.memory_bytes() + pass_.memory_bytes() + bytes(inverse_mass_) +
-         bytes(inverse_inertia_) + walls_.memory_bytes() + bytes(wall_block_force_);
+         bytes(inverse_inertia_) + walls_.memory_bytes() + bytes(wall_block_force_) + bridges_.memory_bytes();
 }
 
 double Simulation::solid_fraction() const { return grains_.solid_volume() / cell_.volume(); }

@@ -28,6 +28,7 @@
 #include "contact/hertz_mindlin.hpp"
 #include "core/material.hpp"
 #include "core/names.hpp"
+#include "dynamics/capillary.hpp"
 #include "dynamics/cell_control.hpp"
 #include "dynamics/contact_table.hpp"
 #include "dynamics/force_pass.hpp"
@@ -179,6 +180,11 @@ class Simulation {
   /// The walls to change between runs (drive, target, friction, the imposed
   /// offset); their number and shapes stay.
   WallSet& mutable_walls() { return walls_; }
+  /// Wet the grains (or dry them: liquid_content 0): liquid bridges
+  /// (dynamics/capillary.hpp) form at once on every pair that touched at the
+  /// last pass, and later on every pair that comes to touch; the list is
+  /// rebuilt with a skin that reaches the largest bridge's rupture distance.
+  void set_capillary(const CapillaryParams& capillary);
   /// Append grains (deposition: protocols/laboratory.hpp); they touch nothing
   /// yet; the list is rebuilt before the next pass.
   void add_grains(const Grains& more);
@@ -199,6 +205,11 @@ class Simulation {
   /// changed since.
   [[nodiscard]] PairContact pair_contact(Index p) const;
   [[nodiscard]] const WallSet& walls() const { return walls_; }
+  [[nodiscard]] const CapillaryParams& capillary() const { return capillary_; }
+  /// The liquid bridges at the last pass (none when dry).
+  [[nodiscard]] BridgeSummary bridges() const { return bridges_.summary(cell_.volume()); }
+  /// Which pairs hold a bridge, with their volumes and laws (contact_view.hpp, bridge_views).
+  [[nodiscard]] const Bridges& bridge_set() const { return bridges_; }
   /// The pair law of grains against wall w as the force pass uses it
   /// (wall_law(), softened as the pair law is).
   [[nodiscard]] HertzMindlinParams wall_law_of(std::size_t w) const;
@@ -232,8 +243,9 @@ class Simulation {
     long step;
     double time;
     NeighborList::Snapshot list;
-    ContactTable contacts;  ///< history, normal_force, touching (derived arrays recomputed)
-    WallSet walls;          ///< gravity, walls and their contacts (empty: none)
+    ContactTable contacts;      ///< history, normal_force, touching (derived arrays recomputed)
+    WallSet walls;              ///< gravity, walls and their contacts (empty: none)
+    CapillaryParams capillary;  ///< the liquid (contacts.bridged: which pairs hold a bridge)
   };
   /// Rebuild a simulation exactly as it was saved (no force evaluation).
   static Simulation restore(const Material& material, const HertzMindlinParams& law, const PeriodicCell& cell,
@@ -250,6 +262,17 @@ class Simulation {
   [[nodiscard]] ForcePassInput pass_input(bool kick);
   /// The walls' forces of the last pass, summed over the blocks in block order.
   void collect_wall_forces();
+  /// After every pass: the walls' forces, the bridges' stress added to the
+  /// pass's, the bridges that form and break.
+  void finish_pass();
+  /// The Verlet skin of the list: the configured one, or the largest bridge's
+  /// rupture distance when that is longer (dynamics/capillary.hpp).
+  [[nodiscard]] double list_skin() const;
+  /// The bridges' lists after their flags or the pairs changed.
+  void refresh_bridges();
+  /// Their forces and stress for bridges() without a pass; `positions_of_pass`:
+  /// the pass's positions are those of the grains now.
+  void measure_bridges(bool positions_of_pass);
 
   Material material_;
   HertzMindlinParams law_;
@@ -279,6 +302,8 @@ class Simulation {
   WallSet walls_;
   std::vector<HertzMindlinParams> wall_laws_;  // one per wall, at each pass
   std::vector<Vec3> wall_block_force_;         // per grain block and wall, the last pass
+  CapillaryParams capillary_;
+  Bridges bridges_;
 };
 
 }  // namespace packwave

@@ -38,6 +38,33 @@ std::vector<StiffnessContact> stiffness_contacts(const Simulation& sim, const St
     c.lever_j = v.lever_j;
     out.push_back(c);
   }
+  // The liquid bridges (docs/physics.md, section 15): in contact, a constant
+  // pull that lowers the pre-stress of the geometric term; apart, a contact of
+  // its own with K_N = dF/ds (negative: the pull weakens as the grains part),
+  // no K_T, and the pull -F as its pre-stress.
+  const std::vector<BridgeView> bridges = bridge_views(sim);
+  if (bridges.empty()) return out;
+  std::vector<Index> at(sim.neighbors().pairs().size(), -1);
+  Index k = 0;
+  for (const ContactView& v : touching_contacts(sim))
+    if (v.carries_force()) at[static_cast<size_t>(v.pair)] = k++;
+  for (const BridgeView& b : bridges) {
+    if (const Index c = at[static_cast<size_t>(b.pair)]; c >= 0) {
+      out[static_cast<size_t>(c)].normal_force -= b.force;
+      continue;
+    }
+    if (!(b.gap > 0.0) || b.force == 0.0) continue;  // touching without force, or past rupture
+    StiffnessContact c;
+    c.i = b.i;
+    c.j = b.j;
+    c.branch = b.branch;
+    c.shift = b.shift;
+    c.normal_stiffness = b.stiffness;
+    c.normal_force = -b.force;
+    c.lever_i = sim.grains().radius[b.i];  // no K_T: the lever arms do not enter
+    c.lever_j = sim.grains().radius[b.j];
+    out.push_back(c);
+  }
   return out;
 }
 

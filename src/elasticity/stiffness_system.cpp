@@ -68,7 +68,7 @@ Mat18 contact_block(const StiffnessContact& c, bool elastic, bool geometric) {
   g.block<3, 3>(0, 6) = Mat3::Identity();
   g.block<3, 6>(0, 12) = strain_map(c.branch);
   Mat18 k = Mat18::Zero();
-  if (geometric && c.normal_force > 0.0) {
+  if (geometric && c.normal_force != 0.0) {  // a bridge's pull is negative
     // dr has no rotation part: the centres do not move when the grains spin.
     k.noalias() -= g.transpose() * ((c.normal_force / r) * perp) * g;
   }

@@ -142,6 +142,12 @@ const std::vector<Column>& columns() {
                            {"V_P_z", &PathRow::V_P_z},
                            {"V_S_z", &PathRow::V_S_z}})
       v.push_back(modulus(name, m));
+    for (auto [name, m] :
+         {std::pair{"bridges", &PathRow::bridges}, {"separated_bridges", &PathRow::separated_bridges}})
+      v.push_back({name, [m](const PathRow& r) { return fmt::format("{}", r.*m); },
+                   [m](PathRow& r, const std::string& s) { r.*m = to_integer(s); }});
+    v.push_back(real("mean_bridge_force", &PathRow::mean_bridge_force, "{:.9g}"));
+    v.push_back(real("capillary_pressure", &PathRow::capillary_pressure, "{:.9g}"));
     v.push_back({"contact_numbers",
                  [](const PathRow& r) {
                    std::string out;
@@ -197,12 +203,22 @@ std::string format_path_table(const std::vector<PathRow>& rows) {
 
 std::vector<PathRow> parse_path_table(const std::string& text, const std::string& source) {
   const CsvTable t = CsvTable::parse(text, source);
-  // A table written before the unstable_modes column (December 24, 2026) is
-  // read with that column empty: the one column a later program added.
-  std::vector<std::string> before = path_table_columns();
-  before.erase(std::find(before.begin(), before.end(), "unstable_modes"));
-  const bool older = t.header == before;
-  if (t.header != path_table_columns() && !older)
+  // The columns later programs added, oldest first (unstable_modes and the
+  // bridges' four, December 24, 2026): a table written before the k-th of
+  // them lacks it and every later one, and is read with their defaults.
+  static const std::vector<std::string> later = {"unstable_modes", "bridges", "separated_bridges",
+                                                 "mean_bridge_force", "capillary_pressure"};
+  std::vector<std::string> missing;
+  bool known = t.header == path_table_columns();
+  for (size_t k = 0; k < later.size() && !known; ++k) {
+    std::vector<std::string> before = path_table_columns();
+    for (size_t m = k; m < later.size(); ++m) before.erase(std::find(before.begin(), before.end(), later[m]));
+    if (t.header == before) {
+      known = true;
+      missing.assign(later.begin() + static_cast<std::ptrdiff_t>(k), later.end());
+    }
+  }
+  if (!known)
     throw InputError(fmt::format("{}: not a packwave path table (its header differs from '{}')", source,
                                  path_table_header()));
   std::vector<PathRow> rows;
@@ -210,7 +226,7 @@ std::vector<PathRow> parse_path_table(const std::string& text, const std::string
   for (size_t k = 0; k < t.rows.size(); ++k) {
     PathRow r;
     for (size_t c = 0, field = 0; c < cols.size(); ++c) {
-      if (older && cols[c].name == "unstable_modes") continue;
+      if (std::find(missing.begin(), missing.end(), cols[c].name) != missing.end()) continue;
       const std::string& text_value = t.rows[k][field++];
       try {
         cols[c].read(r, text_value);

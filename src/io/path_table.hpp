@@ -24,6 +24,10 @@
 // C23, C44, C55, C66 [Pa] (the orthotropic entries of the 6 x 6 C), V_P_x,
 // V_S_x, V_P_z, V_S_z [m/s] (Christoffel velocities along x and z, V_S the
 // slower shear wave),
+// bridges, separated_bridges (liquid bridges, and those between grains that do
+// not touch), mean_bridge_force [N], capillary_pressure (the bridges' part of
+// the mean stress, negative in tension) [Pa] (dynamics/capillary.hpp; 0 when
+// dry; a table written before these four columns is read with 0),
 // contact_numbers (grains with 0, 1, 2, ... contacts, ';'-separated), state
 // (the file name of the state of the step, in the same directory).
 // The moduli columns are empty when moduli_status is "skipped".
@@ -57,6 +61,8 @@ struct PathRow {
          friction_angle = 0.0, fabric_anisotropy = 0.0, force_anisotropy = 0.0;
   double C11 = 0.0, C22 = 0.0, C33 = 0.0, C12 = 0.0, C13 = 0.0, C23 = 0.0, C44 = 0.0, C55 = 0.0, C66 = 0.0;
   double V_P_x = 0.0, V_S_x = 0.0, V_P_z = 0.0, V_S_z = 0.0;
+  long bridges = 0, separated_bridges = 0;
+  double mean_bridge_force = 0.0, capillary_pressure = 0.0;
   std::vector<long> contact_numbers;
   std::string state;
 };

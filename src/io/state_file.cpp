@@ -21,7 +21,7 @@ using binary::Reader;
 using binary::Writer;
 
 constexpr char kMagic[8] = {'P', 'K', 'W', 'S', 'T', 'A', 'T', 'E'};
-constexpr std::uint32_t kVersion = 5;
+constexpr std::uint32_t kVersion = 6;
 /// Magic, version and payload size.
 constexpr std::size_t kHeader = sizeof(kMagic) + sizeof(std::uint32_t) + sizeof(std::uint64_t);
 constexpr std::uint64_t kMaxCount = 1ULL << 31;
@@ -33,6 +33,7 @@ struct Parameters {
   HertzMindlinParams law;
   IntegrationParams integration;
   CellControl control;
+  CapillaryParams capillary;
   std::int64_t step = 0;
   double time = 0.0;
 };
@@ -60,6 +61,10 @@ void visit_parameters(P& p, Visit&& v) {
   v("integration.free_global", p.integration.free_global);
   CellLaw::parameters(p.control.law,
                       [&](auto& m, const ParameterSpec& s) { v(std::string("cell.") + s.name, m); });
+  v("capillary.liquid_content", p.capillary.liquid_content);
+  v("capillary.surface_tension", p.capillary.bridge.surface_tension);
+  v("capillary.contact_angle", p.capillary.bridge.contact_angle);
+  v("capillary.law", p.capillary.bridge.law);
   v("drive.mode", p.control.drive.mode);
   v("drive.target_stress", p.control.drive.target_stress);
   v("drive.prescribed_rate", p.control.drive.prescribed_rate);
@@ -158,6 +163,12 @@ void take(const Entry& e, const std::string& src, const std::string& key, LeverA
   if (e.kind == Kind::Text) a = parse_enum<LeverArm>(e.text);
   if (e.kind == Kind::Integer) a = enum_from_integer<LeverArm>(e.integer);
   if (!a) bad_entry(src, key, "a lever arm (contact_point or radius; 0 or 1 in earlier files)");
+  v = *a;
+}
+void take(const Entry& e, const std::string& src, const std::string& key, BridgeLaw& v) {
+  std::optional<BridgeLaw> a;
+  if (e.kind == Kind::Text) a = parse_enum<BridgeLaw>(e.text);
+  if (!a) bad_entry(src, key, "a bridge law (willett or willett-fit)");
   v = *a;
 }
 std::vector<double> finite_reals(const Entry& e, const std::string& src, const std::string& key, size_t n) {
@@ -303,13 +314,14 @@ std::string encode_state(const Simulation& sim, const StateMetadata& metadata) {
   // memory (docs/performance.md, memory per grain).
   const auto n = static_cast<std::size_t>(sim.grains().size());
   const std::size_t np = sim.neighbors().pairs().size();
-  const std::size_t expected = 4096 + 8 * 8 + n * (3 * 8 + 6 * 24) + np * (11 + 32 + 9);
+  const std::size_t expected = 4096 + 8 * 8 + n * (3 * 8 + 6 * 24) + np * (11 + 32 + 10);
   Writer w;
   w.reserve(expected);
   w.str().append(kMagic, sizeof(kMagic));
   w.put(kVersion);
   w.put(std::uint64_t{0});  // the payload size, written below
-  Parameters p{sim.material(), sim.law(), sim.integration(), sim.control(), sim.step(), sim.time()};
+  Parameters p{sim.material(),  sim.law(),  sim.integration(), sim.control(),
+               sim.capillary(), sim.step(), sim.time()};
   std::vector<std::pair<std::string, Entry>> entries;
   visit_parameters(
       p, [&](const std::string& key, const auto& value) { entries.emplace_back(key, entry_of(value)); });
@@ -357,6 +369,8 @@ std::string encode_state(const Simulation& sim, const StateMetadata& metadata) {
   }
 
   put_walls(w, sim.walls());
+  for (size_t k = 0; k < pairs.size(); ++k)
+    w.put(static_cast<std::uint8_t>(k < table.bridged.size() ? table.bridged[k] : 0));
 
   std::string& out = w.str();
   const std::uint64_t payload_size = out.size() - kHeader;
@@ -469,6 +483,15 @@ Simulation decode_state(std::string_view bytes, const std::string& source, int t
     }
   }
   if (version >= 5) saved.walls = get_walls(r, n);
+  table.bridged.assign(snap.pairs.size(), 0);
+  if (version >= 6)
+    for (auto& b : table.bridged) {
+      b = r.get<std::uint8_t>("pair.bridged");
+      if (b > 1) throw InputError(source + ": state file has an invalid bridge flag");
+    }
+  if (const auto e = capillary_error(p.capillary))
+    throw InputError(fmt::format("{}: state file capillary parameters: {}", source, *e));
+  saved.capillary = p.capillary;
   if (!r.at_end()) throw InputError(source + ": state file has unexpected trailing data");
   saved.list = std::move(snap);
 

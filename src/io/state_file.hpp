@@ -4,7 +4,7 @@
 //
 // Layout (little-endian, as written by x86-64 and arm64):
 //   "PKWSTATE"            8 bytes magic
-//   u32 version           5 (versions 1 to 4 are still read)
+//   u32 version           6 (versions 1 to 5 are still read)
 //   u64 payload size
 //   payload
 //   u64 checksum          FNV-1a 64 of the payload
@@ -32,6 +32,10 @@
 //     area, target stress, mass, damping rate, largest speed, E_w, nu_w,
 //     mu_w, zeta_w), its force (3 f64), and per grain its contact with the
 //     wall: F_T (3 f64), K_T, F_N, touching (u8) (dynamics/walls.hpp).
+//   version 6 adds, last: per pair u8 1 when it holds a liquid bridge
+//     (dynamics/capillary.hpp; the liquid's parameters are the keyed
+//     "capillary.*": liquid content, surface tension [N/m], contact angle
+//     [rad], law); earlier files are dry.
 // Versions 1-3 hold the parameters by position instead of the keyed section
 // (version 3 added the cell's deviatoric damping ratio, equal to its damping
 // ratio before; version 1 kept each pair's force and torques instead of its

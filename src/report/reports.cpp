@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 
 namespace packwave {
 
@@ -95,6 +96,23 @@ Json packing_info_json(const Simulation& sim, const PackingStats& s) {
       walls.push_back(j);
     }
     o["walls"] = walls;
+  }
+  if (const CapillaryParams& c = sim.capillary(); c.active()) {
+    const BridgeSummary b = sim.bridges();
+    o["capillary"] = Json{{"liquid_content", c.liquid_content},
+                          {"surface_tension", c.bridge.surface_tension},
+                          {"contact_angle", c.bridge.contact_angle * 180.0 / std::numbers::pi},
+                          {"law", to_string(c.bridge.law)},
+                          {"bridges", b.bridges},
+                          {"separated_bridges", b.separated},
+                          {"mean_bridge_force", b.mean_force},
+                          {"capillary_stress", json_matrix(b.stress)},
+                          {"capillary_pressure", b.stress.trace() / 3.0},
+                          {"liquid", b.liquid},
+                          {"liquid_in_bridges", b.liquid_in_bridges},
+                          {"liquid_on_grains", b.liquid_on_grains},
+                          {"volume_star_range", {b.smallest_volume_star, b.largest_volume_star}},
+                          {"lost_at_rebuild", b.lost}};
   }
   return o;
 }
@@ -283,6 +301,11 @@ PathRow path_row(const PathResult& r, const Simulation& sim, const std::optional
   row.residual_torque = q.torque;
   row.residual_stress = q.stress;
   row.residual_kinetic = q.kinetic;
+  const BridgeSummary b = sim.bridges();
+  row.bridges = b.bridges;
+  row.separated_bridges = b.separated;
+  row.mean_bridge_force = b.mean_force;
+  row.capillary_pressure = b.stress.trace() / 3.0;
   if (moduli) {
     const Moduli& m = *moduli;
     row.has_moduli = true;

@@ -1,4 +1,5 @@
 #include "session/laboratory.hpp"
+#include "session/setup.hpp"
 
 #include <fmt/format.h>
 
@@ -107,6 +108,7 @@ LaboratoryResult laboratory(const Config& cfg, const LaboratoryRequest& req,
     place = place_of(meta, checkpoint.string());
   }
   Simulation sim = loaded ? std::move(*loaded) : make_container(cfg.material, plan, threads);
+  if (!loaded) apply_capillary(sim, cfg);
   const auto t0 = std::chrono::steady_clock::now();
   auto seconds = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
   LaboratoryResult result;

@@ -43,9 +43,17 @@ Simulation make_gas_simulation(const Config& config, double friction) {
   HertzMindlinParams law = config.contact_law();
   law.friction = friction;
   const CellControl control{CellDrive::isotropic_pressure(p.pressure), config.cell.assembly_law()};
-  return Simulation(config.material, law, gas.cell, Grains::make(config.material, gas.radii, gas.reduced),
-                    integration_for(config, r_min, p.pressure), control,
-                    static_cast<int>(config.run.threads));
+  Simulation sim(config.material, law, gas.cell, Grains::make(config.material, gas.radii, gas.reduced),
+                 integration_for(config, r_min, p.pressure), control, static_cast<int>(config.run.threads));
+  apply_capillary(sim, config);
+  return sim;
+}
+
+void apply_capillary(Simulation& sim, const Config& config) {
+  if (config.capillary.liquid_content > 0.0 && !sim.capillary().active()) {
+    sim.set_capillary(config.capillary.params());
+    sim.evaluate_forces();  // the bridges' forces and stress in the state's
+  }
 }
 
 PreparationPlan preparation_plan(const Config& config, Protocol protocol) {
@@ -98,7 +106,9 @@ Simulation read_packing_unchecked(const std::filesystem::path& path, const Confi
   // state, not a LAMMPS file.
   if (input_format(path, bytes) == PackingFormat::State) {
     if (format) *format = PackingFormat::State;
-    return decode_state(bytes, path.string(), threads, config.validation);
+    Simulation sim = decode_state(bytes, path.string(), threads, config.validation);
+    apply_capillary(sim, config);
+    return sim;
   }
   if (format) *format = PackingFormat::LammpsData;
   const LammpsPacking lp = parse_lammps_data(bytes, path.string());
@@ -113,6 +123,7 @@ Simulation read_packing_unchecked(const std::filesystem::path& path, const Confi
   Simulation sim(material, local.contact_law(), lp.cell, grains_from_lammps(lp),
                  integration_for(local, r_min, config.preparation.pressure), CellControl{}, threads);
   validate_packing(sim, path.string(), config.validation);
+  apply_capillary(sim, config);
   return sim;
 }
 

@@ -26,6 +26,11 @@ namespace packwave {
 /// friction `friction`, under isotropic control at the assembly pressure.
 [[nodiscard]] Simulation make_gas_simulation(const Config& config, double friction);
 
+/// Wet a dry packing with the configuration's liquid ([capillary], when its
+/// liquid_content is not 0), its forces and stress evaluated again with the
+/// bridges; a packing that carries a liquid keeps its own.
+void apply_capillary(Simulation& sim, const Config& config);
+
 /// The plan of procedure `protocol` with the parameters of the configuration.
 [[nodiscard]] PreparationPlan preparation_plan(const Config& config, Protocol protocol);
 

@@ -260,3 +260,34 @@ TEST(Moduli, SlidingContactsCanBeGivenNoTangentialStiffness) {
   EXPECT_LT(free.shear, stuck.shear);
   EXPECT_LE(free.bulk, stuck.bulk * (1.0 + 1e-12));
 }
+
+TEST(Moduli, WetPackingStiffnessMatrixAgreesWithStrainProbes) {
+  // A 200-grain D packing prepared wet with 0.5 % of liquid (docs/physics.md,
+  // section 15), in equilibrium at 10 kPa: its stiffness
+  // matrix, bridges included (their pull in the geometric term, dF/ds of the
+  // bridges between separated grains), against the linear probes of the same
+  // state, which see the bridges through the dynamics. Budget of the dry
+  // tests above: 1 % of the largest diagonal entry.
+  Config cfg;
+  cfg.capillary.liquid_content = 0.005;
+  cfg.preparation.end_game = EndGame::Dynamics;
+  cfg.preparation.grains = 200;
+  cfg.preparation.seed = 3;
+  const PreparationPlan plan = preparation_plan(cfg, Protocol::D);
+  Simulation sim = make_gas_simulation(cfg, assembly_friction(plan));
+  ASSERT_TRUE(prepare_packing(sim, plan).equilibrium);
+  const BridgeSummary b = sim.bridges();
+  ASSERT_GT(b.bridges, 0);
+  ASSERT_GT(b.separated, 0);  // bridges that only the bridge terms hold
+  const Moduli mod = compute_moduli(sim);
+  ASSERT_TRUE(has_moduli(mod.status)) << mod.message;
+  const LinearProbeResult lin = linear_probe_moduli(sim, scaled_probes());
+  ASSERT_TRUE(lin.converged) << lin.message;
+  EXPECT_TRUE(lin.linear) << lin.message;
+  const double scale = mod.stiffness.diagonal().maxCoeff();
+  for (int k = 0; k < 6; ++k)
+    EXPECT_NEAR(lin.stiffness(k, k), mod.stiffness(k, k), 1e-2 * scale) << "C" << k + 1 << k + 1;
+  std::printf("wet: %ld bridges (%ld apart), capillary pressure %.4g Pa; B %.6g / %.6g, G %.6g / %.6g\n",
+              static_cast<long>(b.bridges), static_cast<long>(b.separated), b.stress.trace() / 3.0, mod.bulk,
+              bulk_modulus_of(lin.stiffness), mod.shear, shear_modulus_of(lin.stiffness));
+}

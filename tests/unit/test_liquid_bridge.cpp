@@ -168,3 +168,26 @@ TEST(LiquidBridge, FitRangeIsChecked) {
   ASSERT_TRUE(angle.has_value());
   EXPECT_NE(angle->find("60 degrees"), std::string::npos) << *angle;
 }
+
+TEST(LiquidBridge, StiffnessIsTheDerivativeOfTheForce) {
+  // bridge_stiffness() against a central difference of bridge_force() with
+  // step 1e-6 s_c: truncation (s_c 1e-6)^2 F''' ~ 1e-12 relative, rounding
+  // 1e-16 F / 1e-6 ~ 1e-10 of F / s_c; tolerance 1e-6 relative. 0 in contact,
+  // in overlap and past rupture.
+  for (const BridgeLaw law : {BridgeLaw::Willett, BridgeLaw::WillettFit})
+    for (const double theta : {0.0, 0.3}) {
+      const LiquidBridgeParams p = params(law, theta);
+      const BridgeShape<double> b = bridge_shape(p, willett_fit(theta), kR, kV);
+      const double sc = p.rupture_distance(kV);
+      for (const double f : {0.01, 0.1, 0.5, 0.9}) {
+        const double s = f * sc, ds = 1e-6 * sc;
+        const double numeric = (bridge_force(p, b, s + ds) - bridge_force(p, b, s - ds)) / (2.0 * ds);
+        const double k = bridge_stiffness(p, b, s);
+        EXPECT_LT(k, 0.0);
+        EXPECT_NEAR(k, numeric, 1e-6 * std::abs(numeric)) << int(law) << " " << theta << " " << f;
+      }
+      EXPECT_EQ(bridge_stiffness(p, b, 0.0), 0.0);
+      EXPECT_EQ(bridge_stiffness(p, b, -0.1 * sc), 0.0);
+      EXPECT_EQ(bridge_stiffness(p, b, 1.01 * sc), 0.0);
+    }
+}

@@ -117,7 +117,7 @@ TEST(StateFile, VersionTwoFileLoadsWithTheDampingItWasWrittenWith) {
 }
 
 TEST(StateFile, KeyedParametersAreReadByNameWithDefaults) {
-  // Versions 4 and 5 hold their parameters by name: remove the entry of one (as a file
+  // Versions 4 to 6 hold their parameters by name: remove the entry of one (as a file
   // written before that parameter existed would lack it) and the reader takes
   // the struct's default; the metadata round-trips.
   const Simulation sim = running_packing();
@@ -135,10 +135,24 @@ TEST(StateFile, KeyedParametersAreReadByNameWithDefaults) {
   std::memcpy(&count, payload.data(), sizeof(count));
   --count;
   std::memcpy(payload.data(), &count, sizeof(count));
-  const Simulation back = decode_state(with_payload(file, 5, payload), "older.pwstate");
+  const Simulation back = decode_state(with_payload(file, 6, payload), "older.pwstate");
   EXPECT_EQ(back.control().law.deviatoric_damping_ratio, CellLaw{}.deviatoric_damping_ratio);
   EXPECT_EQ(back.control().law.damping_ratio, sim.control().law.damping_ratio);
   EXPECT_TRUE(same_bits(back.grains().velocity, sim.grains().velocity));
+}
+
+TEST(StateFile, AVersionFiveFileIsDry) {
+  // Version 6 adds a flag per pair, last (a liquid bridge): the same payload
+  // without it, labelled 5, reads back with no bridge and the same grains.
+  const Simulation sim = running_packing();
+  const std::string file = encode_state(sim);
+  constexpr size_t kHeader = 8 + 4 + 8;
+  std::string payload = file.substr(kHeader, file.size() - kHeader - 8);
+  payload.resize(payload.size() - sim.neighbors().pairs().size());
+  const Simulation back = decode_state(with_payload(file, 5, payload), "v5.pwstate");
+  EXPECT_FALSE(back.capillary().active());
+  EXPECT_EQ(back.bridges().bridges, 0);
+  EXPECT_TRUE(same_bits(back.grains().reduced, sim.grains().reduced));
 }
 
 TEST(StateFile, TruncatedFileIsRejected) {

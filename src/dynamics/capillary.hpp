@@ -1,0 +1,140 @@
+// Liquid bridges in a packing: which pairs hold one, how much liquid each
+// holds, and their forces in the force pass (docs/physics.md, section 14; the
+// law of one bridge is contact/liquid_bridge.hpp).
+//
+// The liquid (a *choice*, `capillary.liquid_content`): every grain carries
+// the volume L_i = w V_i of liquid, w the liquid content (volume of liquid
+// per volume of solid, the paper's 0.5 %), and keeps it: the liquid stays on
+// its grain, as a film when the grain has no bridge and split equally
+// between its n_i bridges when it has some (the limit of a film that flows
+// fast along the grain's surface compared with how often its contacts
+// change). A bridge between i and j therefore holds
+//     V_ij = L_i / n_i + L_j / n_j,
+// and the liquid of the packing, sum of the bridges' volumes and the films of
+// grains without a bridge, is sum_i L_i at every step, whatever forms or
+// breaks: nothing is carried across a periodic boundary or a rebuild of the
+// list but the flag of each pair.
+//
+// The bridge's state is one flag per pair of the Verlet list (the contact
+// table's `bridged`): it forms when the pair touches (the pass's touching
+// flag) and breaks when its gap exceeds the rupture distance of its volume
+// (Lian et al. 1993). So that a bridge is never lost at a rebuild, the list
+// is built with a skin of at least the rupture distance of the largest bridge
+// the rule can make, 2 w V of the largest grain (largest_rupture_distance);
+// a bridged pair the rebuild leaves out is one whose gap is beyond that, and
+// would break anyway.
+//
+// The forces: each grain's bridges, in ascending pair order (a list per
+// grain, rebuilt when a bridge forms or breaks or the list is rebuilt), are
+// added to it by the force pass's per-block hook (ForcePassInput::body_forces)
+// after its pairs and walls, each bridge evaluated from the same positions
+// for both of its grains: the same bits with any number of threads. The
+// attraction F acts along the centres' line, F r / |r| on i and the opposite
+// on j, no torque; the capillary stress (1/V) sum f_j (x) r_ij (negative in
+// tension) is summed per block of grains, in block order.
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "contact/liquid_bridge.hpp"
+#include "core/types.hpp"
+#include "dynamics/capillary_params.hpp"
+#include "dynamics/grains.hpp"
+#include "geometry/neighbor_list.hpp"
+
+namespace packwave {
+
+/// What the bridges of a packing are at the last pass.
+struct BridgeSummary {
+  Index bridges = 0;                  ///< pairs that hold a bridge
+  Index separated = 0;                ///< of which between grains that do not touch (gap > 0)
+  double mean_force = 0.0;            ///< mean attraction of the bridges [N]
+  Mat3 stress = Mat3::Zero();         ///< the bridges' part of the stress, positive in compression [Pa]
+  double liquid_in_bridges = 0.0;     ///< sum of V_ij [m^3]
+  double liquid_on_grains = 0.0;      ///< films of grains without a bridge [m^3]
+  double liquid = 0.0;                ///< sum_i L_i [m^3]
+  double smallest_volume_star = 0.0;  ///< min V_ij / R^3 of the bridges (0: none)
+  double largest_volume_star = 0.0;   ///< max V_ij / R^3
+  long formed = 0;                    ///< bridges formed since the simulation was made or read
+  long ruptured = 0;                  ///< bridges broken past their rupture distance since then
+  /// Bridged pairs a rebuild of the list left out since then: 0 unless the
+  /// list's skin is shorter than a bridge's rupture distance (header).
+  long lost = 0;
+};
+
+class Bridges {
+ public:
+  /// Each grain's bridges and their volumes, from the flags `bridged` of
+  /// `pairs` (after a bridge forms or breaks, a rebuild, a restore);
+  /// `block_size`: the grains of the force pass's blocks (for the stress sums).
+  void refresh(const CapillaryParams& p, std::span<const NeighborPair> pairs,
+               std::span<const std::uint8_t> bridged, const Grains& grains, Index block_size);
+  /// The force pass's hook for grains [b0, b1), block `block` of the thread
+  /// range that begins at grain `range_begin`: adds each of their bridges'
+  /// forces at positions x (cell h), the block's stress, and marks the
+  /// bridges past their rupture distance. A bridge is evaluated where its
+  /// first grain i is; its second grain j takes the opposite of that force
+  /// when i is in the same range (done earlier: i < j), and evaluates it
+  /// again, the same operations on the same positions, when i belongs to an
+  /// earlier range (another thread may not have reached it).
+  void add_forces(Index range_begin, Index b0, Index b1, Index block, const Vec3* x, const Mat3& h,
+                  Grains& grains);
+  /// The same without adding the forces to the grains: the bridges' forces,
+  /// gaps and stress at positions x, for summary() outside a pass.
+  void measure(const Vec3* x, const Mat3& h, const Grains& grains);
+  /// After the pass: a bridge forms on every touching pair without one and
+  /// breaks where add_forces marked it; returns whether any flag changed.
+  bool update(std::span<const std::uint8_t> touching, std::vector<std::uint8_t>& bridged);
+  /// The bridges' stress of the last pass, blocks summed in block order [Pa].
+  [[nodiscard]] Mat3 stress(double volume) const;
+  [[nodiscard]] BridgeSummary summary(double volume) const;
+  /// The pair of the list of each bridge, ascending, and bridge b's law's
+  /// constants (for the bridges as consumers see them: contact_view.hpp).
+  [[nodiscard]] std::span<const Index> pairs() const { return bridge_pair_; }
+  [[nodiscard]] const BridgeShape<double>& shape(Index b) const {
+    return bridge_[static_cast<size_t>(b)].shape;
+  }
+  [[nodiscard]] double volume(Index b) const { return volume_[static_cast<size_t>(b)]; }
+  [[nodiscard]] const LiquidBridgeParams& law() const { return params_.bridge; }
+  /// `n` bridged pairs left out of a rebuilt list (they are gone with it).
+  void note_lost(long n) { lost_ += n; }
+  [[nodiscard]] Index count() const { return static_cast<Index>(bridge_pair_.size()); }
+  [[nodiscard]] std::size_t memory_bytes() const;
+
+ private:
+  template <bool kApply>
+  void evaluate(Index range_begin, Index b0, Index b1, Index block, const Vec3* x, const Mat3& h,
+                Vec3* force);
+  struct Bridge {  // what an evaluation reads of a bridge, in one record
+    Index i, j;
+    ImageShift shift;
+    bool imaged;   // shift is not zero
+    double radii;  // R_i + R_j [m]
+    BridgeShape<double> shape;
+  };
+  CapillaryParams params_;
+  WillettFit fit_;
+  std::vector<Index> begin_;          // per grain, into entries_ (CSR): its bridges as i, then as j
+  std::vector<Index> second_;         // per grain: where its bridges as j begin
+  std::vector<Index> entries_;        // each bridge twice, once per grain, pairs ascending in each part
+  std::vector<Vec3> on_i_;            // per bridge: its force on i at this pass
+  std::vector<Bridge> bridge_;        // per bridge, pairs ascending
+  std::vector<Index> bridge_pair_;    // per bridge: its pair of the list
+  std::vector<double> volume_;        // per bridge: V_ij
+  std::vector<double> force_;         // per bridge: F of the last pass [N]
+  std::vector<double> gap_;           // per bridge: the gap of the last pass [m]
+  std::vector<std::uint8_t> broken_;  // per bridge: past its rupture distance at the last pass
+  std::vector<Mat3> block_stress_;    // per grain block: sum f_j (x) r_ij of the bridges whose i it holds
+  std::vector<double> radius_star_;   // per bridge: the Derjaguin radius
+  std::vector<Index> count_;          // scratch of refresh(): bridges per grain
+  double liquid_ = 0.0;
+  double liquid_on_grains_ = 0.0;
+  Index block_size_ = 1;
+  long formed_ = 0;
+  long ruptured_ = 0;
+  long lost_ = 0;
+};
+
+}  // namespace packwave
