@@ -1,7 +1,10 @@
 // Timed throughput run: particle-steps per second per core of full time steps
 // (Verlet list rebuilds included) on dense frictional packings, for several
 // sizes and thread counts, and the memory per grain. Median of `repeats` runs.
-//   build/bench/bench_throughput [grains...]     (default 4000 100000 1000000)
+//   build/bench/bench_throughput [--liquid W] [grains...]     (default 4000 100000 1000000)
+// --liquid W wets the packing with liquid content W (docs/physics.md, section
+// 15: the paper's 0.5 % is 0.005) before the timed runs, and reports its bridges
+// per grain: the cost of the bridges beside the dry packing's.
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -35,15 +38,30 @@ double resident_mib() {
 
 int main(int argc, char** argv) {
   std::vector<long> sizes;
-  for (int k = 1; k < argc; ++k) sizes.push_back(std::atol(argv[k]));
+  double liquid = 0.0;
+  for (int k = 1; k < argc; ++k) {
+    if (std::string(argv[k]) == "--liquid" && k + 1 < argc) {
+      liquid = std::atof(argv[++k]);
+      continue;
+    }
+    sizes.push_back(std::atol(argv[k]));
+  }
   if (sizes.empty()) sizes = {4000, 100000, 1000000};
   const int repeats = 3;
   fmt::print("{:>9} {:>7} {:>7} {:>12} {:>16} {:>14} {:>12} {:>14}\n", "grains", "threads", "steps", "wall_s",
              "p-steps/s/core", "pairs/grain", "bytes/grain", "steps/rebuild");
+  if (liquid > 0.0) fmt::print("wet: liquid content {:g}, bridges per grain at the end of each line's runs\n", liquid);
   for (long n : sizes) {
     for (int threads : {1, 2}) {
       const double before = resident_mib();
       Simulation sim = bench::dense_packing(static_cast<Index>(n), threads);
+      if (liquid > 0.0) {
+        CapillaryParams c;
+        c.liquid_content = liquid;
+        c.bridge.surface_tension = 0.032;
+        sim.set_capillary(c);
+        sim.run(200);  // the bridges formed, the forces with them
+      }
       const double bytes_per_grain = (resident_mib() - before) * 1024.0 * 1024.0 / double(n);
       const long steps = std::max(20L, 40000000L / n);
       std::vector<double> rates;
@@ -61,6 +79,9 @@ int main(int argc, char** argv) {
       fmt::print("{:>9} {:>7} {:>7} {:>12.3f} {:>16.4g} {:>14.2f} {:>12.0f} {:>14.0f}\n", n, threads, steps,
                  wall, rates[repeats / 2], double(sim.neighbors().pairs().size()) / double(n),
                  bytes_per_grain, per_build);
+      if (liquid > 0.0)
+        fmt::print("{:>9} bridges/grain {:.2f} ({:.2f} apart)\n", "", 2.0 * double(sim.bridges().bridges) / double(n),
+                   2.0 * double(sim.bridges().separated) / double(n));
     }
   }
   return 0;

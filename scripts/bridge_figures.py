@@ -54,7 +54,7 @@ def main():
                     arrowprops=dict(arrowstyle="->", color=f"C{k}"))
     ax.set_xlabel("full gap s / R")
     ax.set_ylabel("F / (2 pi R gamma)")
-    ax.set_title(f"One bridge between two beads (theta = {theta:g} deg): retraction; dotted: approach (no force)")
+    ax.set_title(f"One bridge between two beads (theta = {theta:g} deg)\nsolid, dashed: retraction from contact; dotted: approach (no bridge, no force)", fontsize=9)
     ax.legend(fontsize=7)
     ax.grid(alpha=0.3)
     fig.tight_layout()

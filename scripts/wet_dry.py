@@ -51,7 +51,7 @@ def grains_of(directory, procedure, seed):
     """The grain count of a sample, from its summary.json (for bridges per grain)."""
     import json
 
-    path = os.path.join(directory, procedure, f"s{seed}", "summary.json")
+    path = os.path.join(directory, procedure, f"s{seed}", "prepare", "summary.json")
     try:
         with open(path) as f:
             return int(json.load(f)["grains"])
@@ -72,7 +72,7 @@ def main():
     os.makedirs(args.output, exist_ok=True)
     lines = ["# Wet against dry", "",
              f"Wet: `{args.wet}`, dry: `{args.dry}` (scripts/wet_dry.py). Ratios wet / dry; "
-             "n_b: bridges per grain (separated ones in brackets); P_cap / P: the bridges' share of the "
+             "N_b / N: bridges per grain, those between separated grains in brackets (a grain touches twice that many bridges); P_cap / P: the bridges' share of the "
              "mean stress (negative: tension).", ""]
     by_procedure = {}
     for procedure, pressure, w, d in rows:
@@ -82,18 +82,23 @@ def main():
         n = grains_of(args.wet, procedure, seed)
         lines += [f"## {procedure} (seed {seed}, {n} grains)", "",
                   "| P [Pa] | Phi wet / dry | z* wet / dry | V_P wet / dry [m/s] (ratio) | "
-                  "V_S wet / dry [m/s] (ratio) | n_b | P_cap / P |",
+                  "V_S wet / dry [m/s] (ratio) | N_b / N | P_cap / P |",
                   "|---|---|---|---|---|---|---|"]
+        def speed(w, d, key):
+            # A state whose stiffness matrix gave no moduli says so (its status).
+            for row, what in ((w, "wet"), (d, "dry")):
+                if row.get("moduli_status") in ("skipped", "singular", "ill-conditioned", "no-network"):
+                    return f"{what}: {row.get('moduli_status')}"
+            return f"{number(w, key):.1f} / {number(d, key):.1f} ({number(w, key) / number(d, key):.3f})"
+
         for pressure, w, d in sorted(items, key=lambda t: t[0]):
-            vp, vs = number(w, "V_P") / number(d, "V_P"), number(w, "V_S") / number(d, "V_S")
             nb = number(w, "bridges") / n if n else math.nan
             sep = number(w, "separated_bridges") / n if n else math.nan
             cap = number(w, "capillary_pressure") / number(w, "pressure")
             lines.append(
                 f"| {pressure:.3g} | {number(w, 'phi'):.4f} / {number(d, 'phi'):.4f} | "
                 f"{number(w, 'z_star'):.3f} / {number(d, 'z_star'):.3f} | "
-                f"{number(w, 'V_P'):.1f} / {number(d, 'V_P'):.1f} ({vp:.3f}) | "
-                f"{number(w, 'V_S'):.1f} / {number(d, 'V_S'):.1f} ({vs:.3f}) | "
+                f"{speed(w, d, 'V_P')} | {speed(w, d, 'V_S')} | "
                 f"{nb:.2f} ({sep:.2f}) | {cap:.4f} |")
         lines.append("")
     with open(os.path.join(args.output, "wet_dry.md"), "w") as f:
@@ -112,9 +117,11 @@ def main():
         for k, (procedure, items) in enumerate(sorted(by_procedure.items())):
             items = sorted(items, key=lambda t: t[0])
             p = [t[0] for t in items]
-            ax.plot(p, [number(t[1], key) for t in items], "o-", color=f"C{k}", label=f"{procedure} wet")
-            ax.plot(p, [number(t[2], key) for t in items], "s--", color=f"C{k}", mfc="none",
-                    label=f"{procedure} dry")
+            def value(row):
+                v = number(row, key)
+                return v if v > 0 else math.nan  # no moduli: a gap in the curve
+            ax.plot(p, [value(t[1]) for t in items], "o-", color=f"C{k}", label=f"{procedure} wet")
+            ax.plot(p, [value(t[2]) for t in items], "s--", color=f"C{k}", mfc="none", label=f"{procedure} dry")
         ax.set_xscale("log")
         if key.startswith("V_"):
             ax.set_yscale("log")

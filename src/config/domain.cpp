@@ -38,6 +38,12 @@ std::string stress_domain_error(const Material& m, double max_mean_overlap, doub
       name, stress, limit, max_mean_overlap);
 }
 
+double largest_cohesion(const CapillaryParams& c, double a) {
+  if (!c.active()) return 0.0;
+  const double pull = std::numbers::pi * a * c.bridge.surface_tension * std::cos(c.bridge.contact_angle);
+  return 0.74 * 12.0 * pull / (std::numbers::pi * a * a);
+}
+
 std::string stress_domain_error(const Config& c, double stress, std::string_view name) {
   return stress_domain_error(c.material, c.validation.max_mean_overlap, stress, name);
 }

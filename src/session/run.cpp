@@ -34,9 +34,7 @@ std::string parse_axis_control(const std::string& spec, CellDrive& drive) {
     if (!parsed || !std::isfinite(*parsed)) return "expects a number after '" + kind + ":'";
     const double v = *parsed;
     if (*mode == AxisControl::Stress) {
-      // Tension needs a cohesion, which no contact law here has (config/domain.hpp).
-      if (v < 0.0)
-        return "expects a stress >= 0 (compression): a tension needs a cohesion, and the model has none";
+      // A tension is checked against the packing's cohesion by run() (config/domain.hpp).
       drive.mode[axis] = AxisControl::Stress;
       drive.target_stress[axis] = v;
     } else {
@@ -66,9 +64,14 @@ RunResult run(Simulation& sim, const Config& cfg, const RunRequest& req,
       if (req.drive->mode[k] == AxisControl::Stress) {
         const double s = req.drive->target_stress[k];
         const std::string what = fmt::format("{}: the stress along {}", names, "xyz"[k]);
+        const double cohesion = largest_cohesion(sim.capillary(), sim.material().diameter);
         const std::string e =
-            s < 0.0 ? what + " is a tension, and the model has no cohesion"
-                    : stress_domain_error(sim.material(), cfg.validation.max_mean_overlap, s, what);
+            s < 0.0 && cohesion == 0.0
+                ? what + " is a tension, and a dry packing has no cohesion (a liquid gives one: [capillary])"
+            : s < -cohesion ? fmt::format("{} is a tension of {:.4g} Pa, beyond the largest cohesion its liquid "
+                                          "can give ({:.4g} Pa, config/domain.hpp)",
+                                          what, -s, cohesion)
+                            : stress_domain_error(sim.material(), cfg.validation.max_mean_overlap, s, what);
         if (!e.empty()) throw InputError(e);
       }
   }

@@ -131,6 +131,31 @@ TEST(Capillary, ABridgeAcrossThePeriodicBoundaryPullsAsInside) {
   EXPECT_NEAR(f_in, willett(gap, kR, 2.0 * grain_liquid(kR)), 1e-9 * f_in);
 }
 
+TEST(Capillary, ABridgeIsKeptThroughRebuildsAndWraps) {
+  // Two bridged beads apart (half the rupture distance), both moving at
+  // 10 m/s along x: in 60 000 steps of 1 ns they cross the cell (wrapping)
+  // and the list is rebuilt many times; the bridge stays, and pulls with the
+  // closed form's force at the gap of the moment (the pull brings them
+  // together by ~1e-6 m meanwhile, a few per cent of the gap).
+  Simulation sim = two_beads(kR, kR);
+  force_at_gap(sim, -1e-6 * kR, 0.85);  // forms the bridge
+  const double volume = 2.0 * grain_liquid(kR);
+  force_at_gap(sim, 0.5 * std::cbrt(volume), 0.85);  // grain 1 at x 0.955: both cross x = 1
+  for (Vec3& v : sim.mutable_grains().velocity) v = Vec3(10.0, 0.0, 0.0);
+  const long builds = sim.neighbors().builds();
+  ASSERT_EQ(sim.run(60000).status, RunStatus::Completed);
+  EXPECT_GT(sim.neighbors().builds(), builds + 10);
+  for (const Vec3& s : sim.grains().reduced) EXPECT_LT(s.x(), 0.2);  // both wrapped into [0, 1)
+  const BridgeSummary b = sim.bridges();
+  EXPECT_EQ(b.bridges, 1);
+  EXPECT_EQ(b.ruptured, 0);
+  EXPECT_EQ(b.lost, 0);
+  const Vec3 r = sim.branch(sim.neighbors().pairs()[static_cast<size_t>(sim.bridge_set().pairs()[0])]);
+  const double gap = r.norm() - 2.0 * kR;
+  EXPECT_GT(gap, 0.4 * std::cbrt(volume));
+  EXPECT_NEAR(b.mean_force, willett(gap, kR, volume), 1e-9 * b.mean_force);
+}
+
 namespace {
 
 /// A wet, loose, agitated packing: many bridges form and break.
