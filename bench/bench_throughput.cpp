@@ -50,7 +50,8 @@ int main(int argc, char** argv) {
   const int repeats = 3;
   fmt::print("{:>9} {:>7} {:>7} {:>12} {:>16} {:>14} {:>12} {:>14}\n", "grains", "threads", "steps", "wall_s",
              "p-steps/s/core", "pairs/grain", "bytes/grain", "steps/rebuild");
-  if (liquid > 0.0) fmt::print("wet: liquid content {:g}, bridges per grain at the end of each line's runs\n", liquid);
+  if (liquid > 0.0)
+    fmt::print("wet: liquid content {:g}, bridges per grain at the end of each line's runs\n", liquid);
   for (long n : sizes) {
     for (int threads : {1, 2}) {
       const double before = resident_mib();
@@ -80,7 +81,8 @@ int main(int argc, char** argv) {
                  wall, rates[repeats / 2], double(sim.neighbors().pairs().size()) / double(n),
                  bytes_per_grain, per_build);
       if (liquid > 0.0)
-        fmt::print("{:>9} bridges/grain {:.2f} ({:.2f} apart)\n", "", 2.0 * double(sim.bridges().bridges) / double(n),
+        fmt::print("{:>9} bridges/grain {:.2f} ({:.2f} apart)\n", "",
+                   2.0 * double(sim.bridges().bridges) / double(n),
                    2.0 * double(sim.bridges().separated) / double(n));
     }
   }

@@ -71,35 +71,57 @@ def main():
         sys.exit("wet_dry.py: no step is in equilibrium in both studies")
     os.makedirs(args.output, exist_ok=True)
     lines = ["# Wet against dry", "",
-             f"Wet: `{args.wet}`, dry: `{args.dry}` (scripts/wet_dry.py). Ratios wet / dry; "
-             "N_b / N: bridges per grain, those between separated grains in brackets (a grain touches twice that many bridges); P_cap / P: the bridges' share of the "
-             "mean stress (negative: tension).", ""]
+             f"Wet: `{args.wet}`, dry: `{args.dry}` (scripts/wet_dry.py). Means over the seeds in "
+             "equilibrium in both studies, +- their standard deviation (one seed: none); speeds' ratios "
+             "wet / dry of each seed, over the seeds whose two states have moduli. N_b / N: bridges per grain, "
+             "those between separated grains in brackets (a grain touches twice that many bridges); "
+             "P_cap / P: the bridges' share of the mean stress (negative: tension).", ""]
     by_procedure = {}
     for procedure, pressure, w, d in rows:
-        by_procedure.setdefault(procedure, []).append((pressure, w, d))
-    for procedure, items in sorted(by_procedure.items()):
-        seed = items[0][1]["seed"]
-        n = grains_of(args.wet, procedure, seed)
-        lines += [f"## {procedure} (seed {seed}, {n} grains)", "",
-                  "| P [Pa] | Phi wet / dry | z* wet / dry | V_P wet / dry [m/s] (ratio) | "
-                  "V_S wet / dry [m/s] (ratio) | N_b / N | P_cap / P |",
-                  "|---|---|---|---|---|---|---|"]
-        def speed(w, d, key):
-            # A state whose stiffness matrix gave no moduli says so (its status).
-            for row, what in ((w, "wet"), (d, "dry")):
-                if row.get("moduli_status") in ("skipped", "singular", "ill-conditioned", "no-network"):
-                    return f"{what}: {row.get('moduli_status')}"
-            return f"{number(w, key):.1f} / {number(d, key):.1f} ({number(w, key) / number(d, key):.3f})"
+        by_procedure.setdefault(procedure, {}).setdefault(pressure, []).append((w, d))
 
-        for pressure, w, d in sorted(items, key=lambda t: t[0]):
-            nb = number(w, "bridges") / n if n else math.nan
-            sep = number(w, "separated_bridges") / n if n else math.nan
-            cap = number(w, "capillary_pressure") / number(w, "pressure")
+    def stats(values):
+        values = [v for v in values if not math.isnan(v)]
+        if not values:
+            return math.nan, math.nan, 0
+        m = sum(values) / len(values)
+        sd = math.sqrt(sum((v - m) ** 2 for v in values) / (len(values) - 1)) if len(values) > 1 else math.nan
+        return m, sd, len(values)
+
+    def show(values, digits):
+        m, sd, k = stats(values)
+        if k == 0:
+            return "-"
+        return f"{m:.{digits}f}" + (f" +- {sd:.{digits}f}" if k > 1 else "")
+
+    def has_moduli(row):
+        return row.get("moduli_status") not in ("skipped", "singular", "ill-conditioned", "no-network", None)
+
+    summary = {}
+    for procedure, at in sorted(by_procedure.items()):
+        seeds = sorted({w["seed"] for items in at.values() for w, _ in items})
+        n = grains_of(args.wet, procedure, seeds[0])
+        lines += [f"## {procedure} (seeds {', '.join(seeds)}, {n} grains)", "",
+                  "| P [Pa] | Phi wet | Phi dry | z* wet | z* dry | V_P wet / dry | V_S wet / dry | "
+                  "N_b / N | P_cap / P |",
+                  "|---|---|---|---|---|---|---|---|---|"]
+        for pressure in sorted(at):
+            items = at[pressure]
+            both = [(w, d) for w, d in items if has_moduli(w) and has_moduli(d)]
+            vp = [number(w, "V_P") / number(d, "V_P") for w, d in both]
+            vs = [number(w, "V_S") / number(d, "V_S") for w, d in both]
+            nb = [number(w, "bridges") / n for w, _ in items] if n else [math.nan]
+            sep = [number(w, "separated_bridges") / n for w, _ in items] if n else [math.nan]
+            cap = [number(w, "capillary_pressure") / number(w, "pressure") for w, _ in items]
+            missing = len(items) - len(both)
+            note = f" ({missing} without moduli)" if missing else ""
             lines.append(
-                f"| {pressure:.3g} | {number(w, 'phi'):.4f} / {number(d, 'phi'):.4f} | "
-                f"{number(w, 'z_star'):.3f} / {number(d, 'z_star'):.3f} | "
-                f"{speed(w, d, 'V_P')} | {speed(w, d, 'V_S')} | "
-                f"{nb:.2f} ({sep:.2f}) | {cap:.4f} |")
+                f"| {pressure:.3g} | {show([number(w, 'phi') for w, _ in items], 4)} | "
+                f"{show([number(d, 'phi') for _, d in items], 4)} | "
+                f"{show([number(w, 'z_star') for w, _ in items], 3)} | "
+                f"{show([number(d, 'z_star') for _, d in items], 3)} | {show(vp, 3)}{note} | {show(vs, 3)} | "
+                f"{show(nb, 2)} ({show(sep, 2)}) | {show(cap, 4)} |")
+            summary.setdefault(procedure, []).append((pressure, items, both))
         lines.append("")
     with open(os.path.join(args.output, "wet_dry.md"), "w") as f:
         f.write("\n".join(lines) + "\n")
@@ -114,14 +136,16 @@ def main():
     fig, axes = plt.subplots(2, 2, figsize=(10, 8))
     panels = [("phi", "Phi"), ("z_star", "z*"), ("V_P", "V_P [m/s]"), ("V_S", "V_S [m/s]")]
     for ax, (key, label) in zip(axes.flat, panels):
-        for k, (procedure, items) in enumerate(sorted(by_procedure.items())):
-            items = sorted(items, key=lambda t: t[0])
-            p = [t[0] for t in items]
-            def value(row):
-                v = number(row, key)
-                return v if v > 0 else math.nan  # no moduli: a gap in the curve
-            ax.plot(p, [value(t[1]) for t in items], "o-", color=f"C{k}", label=f"{procedure} wet")
-            ax.plot(p, [value(t[2]) for t in items], "s--", color=f"C{k}", mfc="none", label=f"{procedure} dry")
+        for k, (procedure, steps) in enumerate(sorted(summary.items())):
+            p = [t[0] for t in steps]
+            for side, style, fill in ((0, "o-", None), (1, "s--", "none")):
+                def value(row):
+                    v = number(row, key)
+                    return v if v > 0 and (not key.startswith("V_") or has_moduli(row)) else math.nan
+                ms = [stats([value(pair[side]) for pair in t[1]]) for t in steps]
+                ax.errorbar(p, [m[0] for m in ms], yerr=[0.0 if math.isnan(m[1]) else m[1] for m in ms],
+                            fmt=style, color=f"C{k}", mfc=fill, capsize=2,
+                            label=f"{procedure} {'wet' if side == 0 else 'dry'}")
         ax.set_xscale("log")
         if key.startswith("V_"):
             ax.set_yscale("log")

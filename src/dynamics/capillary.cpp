@@ -34,7 +34,8 @@ std::optional<std::string> capillary_error(const CapillaryParams& p) {
 }
 
 void Bridges::refresh(const CapillaryParams& p, std::span<const NeighborPair> pairs,
-                      std::span<const std::uint8_t> bridged, const Grains& g, Index block_size) {
+                      std::span<const std::uint8_t> bridged, const Grains& g, Index block_size,
+                      const WallSet* walls) {
   params_ = p;
   block_size_ = block_size;
   const Index blocks = (g.size() + block_size - 1) / block_size;
@@ -52,13 +53,32 @@ void Bridges::refresh(const CapillaryParams& p, std::span<const NeighborPair> pa
   count_.resize(static_cast<size_t>(n));
   for (Index k = 0; k < n; ++k) count_[k] = begin_[k + 1];
   for (Index k = 0; k < n; ++k) begin_[k + 1] += begin_[k];
+  // A grain's bridges to the walls take their share of its liquid too.
+  const size_t nw = walls ? walls->contacts.size() : 0;
+  wall_bridges_ = 0;
+  for (size_t w = 0; w < nw; ++w)
+    for (Index k = 0; k < n && static_cast<size_t>(k) < walls->contacts[w].bridged.size(); ++k)
+      if (walls->contacts[w].bridged[k]) {
+        ++count_[k];
+        ++wall_bridges_;
+      }
+  wall_share_.assign(static_cast<size_t>(n), 0.0);
   liquid_ = 0.0;
   liquid_on_grains_ = 0.0;
   for (Index k = 0; k < n; ++k) {
     const double l = p.grain_liquid(g.radius[k]);
     liquid_ += l;
-    if (count_[k] == 0) liquid_on_grains_ += l;
+    if (count_[k] == 0)
+      liquid_on_grains_ += l;
+    else
+      wall_share_[k] = l / static_cast<double>(count_[k]);
   }
+  liquid_in_wall_bridges_ = 0.0;
+  for (size_t w = 0; w < nw; ++w)
+    for (Index k = 0; k < n && static_cast<size_t>(k) < walls->contacts[w].bridged.size(); ++k)
+      if (walls->contacts[w].bridged[k]) liquid_in_wall_bridges_ += wall_share_[k];
+  wall_broken_.assign(nw, std::vector<std::uint8_t>(nw ? static_cast<size_t>(n) : 0, 0));
+  wall_force_.assign(nw, std::vector<double>(nw ? static_cast<size_t>(n) : 0, 0.0));
   // V_ij = L_i / n_i + L_j / n_j (header); each grain's entries in pair order,
   // the order bridge_pair_ has (count_ becomes each grain's next slot).
   volume_.resize(nb);
@@ -89,14 +109,49 @@ void Bridges::refresh(const CapillaryParams& p, std::span<const NeighborPair> pa
 }
 
 void Bridges::add_forces(Index range_begin, Index b0, Index b1, Index block, const Vec3* x, const Mat3& h,
-                         Grains& g) {
+                         Grains& g, const WallSet* walls, Vec3* wall_force) {
   evaluate<true>(range_begin, b0, b1, block, x, h, g.force.data());
+  if (walls && wall_bridges_ > 0) evaluate_walls<true>(b0, b1, x, g, *walls, g.force.data(), wall_force);
 }
 
-void Bridges::measure(const Vec3* x, const Mat3& h, const Grains& g) {
+void Bridges::measure(const Vec3* x, const Mat3& h, const Grains& g, const WallSet* walls) {
   const Index n = g.size();
-  for (Index b0 = 0, block = 0; b0 < n; b0 += block_size_, ++block)
+  for (Index b0 = 0, block = 0; b0 < n; b0 += block_size_, ++block) {
     evaluate<false>(0, b0, std::min(n, b0 + block_size_), block, x, h, nullptr);
+    if (walls && wall_bridges_ > 0)
+      evaluate_walls<false>(b0, std::min(n, b0 + block_size_), x, g, *walls, nullptr, nullptr);
+  }
+}
+
+template <bool kApply>
+void Bridges::evaluate_walls(Index b0, Index b1, const Vec3* x, const Grains& g, const WallSet& walls,
+                             Vec3* force, Vec3* wall_force) {
+  // Against a wall the Derjaguin radius is 2 R* of the wall's contact law (R*
+  // = R: 2 R against a plane, section 14; inside a cylinder its R*, the same
+  // approximation as the contact's, dynamics/walls.hpp), the volume the
+  // grain's share alone (a wall carries no liquid).
+  for (size_t w = 0; w < walls.walls.size(); ++w) {
+    const Wall& wall = walls.walls[w];
+    const std::vector<std::uint8_t>& bridged = walls.contacts[w].bridged;
+    Vec3 reaction = Vec3::Zero();
+    for (Index k = b0; k < b1; ++k) {
+      if (!bridged[k]) continue;
+      const double r = g.radius[k];
+      const WallSurfaceGap at = wall_surface_gap(wall, x[k], r);
+      const double r_star = wall.shape == WallShape::Plane ? r : cylinder_reduced_radius(r, wall.radius);
+      const BridgeShape<double> shape = bridge_shape(params_.bridge, fit_, 2.0 * r_star, wall_share_[k]);
+      const bool broken = at.gap > shape.rupture;
+      const double f = broken ? 0.0 : bridge_force(params_.bridge, shape, at.gap);
+      wall_broken_[w][k] = broken ? 1 : 0;
+      wall_force_[w][k] = f;
+      if constexpr (kApply) {
+        force[k] += f * at.toward;
+        reaction -= f * at.toward;
+      }
+    }
+    if constexpr (kApply)
+      if (wall_force) wall_force[w] += reaction;
+  }
 }
 
 template <bool kApply>
@@ -143,8 +198,23 @@ void Bridges::evaluate(Index range_begin, Index b0, Index b1, Index block, const
   block_stress_[static_cast<size_t>(block)] = stress;
 }
 
-bool Bridges::update(std::span<const std::uint8_t> touching, std::vector<std::uint8_t>& bridged) {
+bool Bridges::update(std::span<const std::uint8_t> touching, std::vector<std::uint8_t>& bridged,
+                     WallSet* walls) {
   bool changed = false;
+  for (size_t w = 0; walls && w < walls->contacts.size(); ++w) {
+    WallContacts& c = walls->contacts[w];
+    for (size_t k = 0; k < c.bridged.size(); ++k) {
+      if (c.bridged[k] && w < wall_broken_.size() && k < wall_broken_[w].size() && wall_broken_[w][k]) {
+        c.bridged[k] = 0;
+        ++ruptured_;
+        changed = true;
+      } else if (!c.bridged[k] && c.touching[k]) {
+        c.bridged[k] = 1;
+        ++formed_;
+        changed = true;
+      }
+    }
+  }
   for (size_t b = 0; b < broken_.size(); ++b)
     if (broken_[b]) {
       bridged[static_cast<size_t>(bridge_pair_[b])] = 0;
@@ -170,6 +240,7 @@ Mat3 Bridges::stress(double volume) const {
 BridgeSummary Bridges::summary(double volume) const {
   BridgeSummary s;
   s.bridges = count();
+  s.wall_bridges = wall_bridges_;
   s.stress = stress(volume);
   s.liquid = liquid_;
   s.liquid_on_grains = liquid_on_grains_;
@@ -186,6 +257,7 @@ BridgeSummary Bridges::summary(double volume) const {
     lo = std::min(lo, v_star);
     hi = std::max(hi, v_star);
   }
+  s.liquid_in_bridges += liquid_in_wall_bridges_;  // each grain's share in its bridges to the walls
   if (s.bridges > 0) {
     s.mean_force = sum / static_cast<double>(s.bridges);
     s.smallest_volume_star = lo;

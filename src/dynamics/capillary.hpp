@@ -42,6 +42,7 @@
 #include "core/types.hpp"
 #include "dynamics/capillary_params.hpp"
 #include "dynamics/grains.hpp"
+#include "dynamics/walls.hpp"
 #include "geometry/neighbor_list.hpp"
 
 namespace packwave {
@@ -49,6 +50,7 @@ namespace packwave {
 /// What the bridges of a packing are at the last pass.
 struct BridgeSummary {
   Index bridges = 0;                  ///< pairs that hold a bridge
+  Index wall_bridges = 0;             ///< grains held to a wall by a bridge (not in `bridges`)
   Index separated = 0;                ///< of which between grains that do not touch (gap > 0)
   double mean_force = 0.0;            ///< mean attraction of the bridges [N]
   Mat3 stress = Mat3::Zero();         ///< the bridges' part of the stress, positive in compression [Pa]
@@ -69,8 +71,11 @@ class Bridges {
   /// Each grain's bridges and their volumes, from the flags `bridged` of
   /// `pairs` (after a bridge forms or breaks, a rebuild, a restore);
   /// `block_size`: the grains of the force pass's blocks (for the stress sums).
+  /// A grain's bridges with the walls (`walls`, null: none; their flags in
+  /// WallContacts::bridged) share its liquid with its bridges to grains.
   void refresh(const CapillaryParams& p, std::span<const NeighborPair> pairs,
-               std::span<const std::uint8_t> bridged, const Grains& grains, Index block_size);
+               std::span<const std::uint8_t> bridged, const Grains& grains, Index block_size,
+               const WallSet* walls = nullptr);
   /// The force pass's hook for grains [b0, b1), block `block` of the thread
   /// range that begins at grain `range_begin`: adds each of their bridges'
   /// forces at positions x (cell h), the block's stress, and marks the
@@ -79,14 +84,18 @@ class Bridges {
   /// when i is in the same range (done earlier: i < j), and evaluates it
   /// again, the same operations on the same positions, when i belongs to an
   /// earlier range (another thread may not have reached it).
+  /// Then its bridges to the walls: the pull toward the wall on the grain,
+  /// its reaction added to wall_force[w] (the block's sum for wall w).
   void add_forces(Index range_begin, Index b0, Index b1, Index block, const Vec3* x, const Mat3& h,
-                  Grains& grains);
+                  Grains& grains, const WallSet* walls = nullptr, Vec3* wall_force = nullptr);
   /// The same without adding the forces to the grains: the bridges' forces,
   /// gaps and stress at positions x, for summary() outside a pass.
-  void measure(const Vec3* x, const Mat3& h, const Grains& grains);
+  void measure(const Vec3* x, const Mat3& h, const Grains& grains, const WallSet* walls = nullptr);
   /// After the pass: a bridge forms on every touching pair without one and
   /// breaks where add_forces marked it; returns whether any flag changed.
-  bool update(std::span<const std::uint8_t> touching, std::vector<std::uint8_t>& bridged);
+  /// The same for the bridges to the walls (touching and bridged of `walls`).
+  bool update(std::span<const std::uint8_t> touching, std::vector<std::uint8_t>& bridged,
+              WallSet* walls = nullptr);
   /// The bridges' stress of the last pass, blocks summed in block order [Pa].
   [[nodiscard]] Mat3 stress(double volume) const;
   [[nodiscard]] BridgeSummary summary(double volume) const;
@@ -101,12 +110,18 @@ class Bridges {
   /// `n` bridged pairs left out of a rebuilt list (they are gone with it).
   void note_lost(long n) { lost_ += n; }
   [[nodiscard]] Index count() const { return static_cast<Index>(bridge_pair_.size()); }
+  /// Bridges between a grain and a wall.
+  [[nodiscard]] Index wall_count() const { return wall_bridges_; }
   [[nodiscard]] std::size_t memory_bytes() const;
 
  private:
   template <bool kApply>
   void evaluate(Index range_begin, Index b0, Index b1, Index block, const Vec3* x, const Mat3& h,
                 Vec3* force);
+  /// The bridges of grains [b0, b1) with the walls (kApply: their forces added).
+  template <bool kApply>
+  void evaluate_walls(Index b0, Index b1, const Vec3* x, const Grains& g, const WallSet& walls, Vec3* force,
+                      Vec3* wall_force);
   struct Bridge {  // what an evaluation reads of a bridge, in one record
     Index i, j;
     ImageShift shift;
@@ -129,6 +144,11 @@ class Bridges {
   std::vector<Mat3> block_stress_;    // per grain block: sum f_j (x) r_ij of the bridges whose i it holds
   std::vector<double> radius_star_;   // per bridge: the Derjaguin radius
   std::vector<Index> count_;          // scratch of refresh(): bridges per grain
+  std::vector<double> wall_share_;    // per grain: L_i / n_i, a bridge to a wall's volume [m^3]
+  std::vector<std::vector<std::uint8_t>> wall_broken_;  // per wall, per grain: past rupture at the last pass
+  std::vector<std::vector<double>> wall_force_;         // per wall, per grain: the pull of the last pass [N]
+  Index wall_bridges_ = 0;
+  double liquid_in_wall_bridges_ = 0.0;
   double liquid_ = 0.0;
   double liquid_on_grains_ = 0.0;
   Index block_size_ = 1;

@@ -88,20 +88,20 @@ void Simulation::refresh_bridges() {
     return;
   }
   table_.bridged.resize(table_.size(), 0);
-  bridges_.refresh(capillary_, list_.pairs(), table_.bridged, grains_, ForcePass::kGrainBlock);
+  bridges_.refresh(capillary_, list_.pairs(), table_.bridged, grains_, ForcePass::kGrainBlock, &walls_);
 }
 
 void Simulation::measure_bridges(bool positions_of_pass) {
   if (!capillary_.active()) return;
   // Outside a pass the positions are made again (a rebuild wraps s).
   if (!positions_of_pass) pass_.refresh_geometry(cell_.matrix(), grains_.reduced);
-  bridges_.measure(pass_.positions().data(), cell_.matrix(), grains_);
+  bridges_.measure(pass_.positions().data(), cell_.matrix(), grains_, &walls_);
 }
 
 void Simulation::set_capillary(const CapillaryParams& capillary) {
   capillary_ = capillary;
   rebuild_neighbors();  // the skin may have changed
-  if (capillary_.active() && bridges_.update(table_.touching, table_.bridged)) refresh_bridges();
+  if (capillary_.active() && bridges_.update(table_.touching, table_.bridged, &walls_)) refresh_bridges();
   measure_bridges(false);
 }
 
@@ -110,7 +110,7 @@ void Simulation::finish_pass() {
   if (!capillary_.active()) return;
   stress_ += bridges_.stress(cell_.volume());
   table_.bridged.resize(table_.size(), 0);
-  if (bridges_.update(table_.touching, table_.bridged)) {
+  if (bridges_.update(table_.touching, table_.bridged, &walls_)) {
     refresh_bridges();
     measure_bridges(true);
   }
@@ -166,6 +166,7 @@ HertzMindlinParams Simulation::wall_law_of(std::size_t w) const {
 void Simulation::set_walls(WallSet walls) {
   walls_ = std::move(walls);
   walls_.resize(grains_.size());
+  refresh_bridges();  // the liquid's share with the walls' bridges
 }
 
 void Simulation::add_grains(const Grains& more) {
@@ -213,7 +214,7 @@ ForcePassInput Simulation::pass_input(bool kick) {
   in.grain_kick_factor = grain_kick_factor_.empty() ? nullptr : grain_kick_factor_.data();
   in.inverse_mass = inverse_mass_.data();
   in.inverse_inertia = inverse_inertia_.data();
-  const bool wet = capillary_.active() && bridges_.count() > 0;
+  const bool wet = capillary_.active() && (bridges_.count() > 0 || bridges_.wall_count() > 0);
   if (walls_.active() || wet) {
     const size_t nw = walls_.walls.size();
     wall_laws_.resize(nw);
@@ -231,7 +232,9 @@ ForcePassInput Simulation::pass_input(bool kick) {
       if (walls)
         add_body_forces(body, b0, b1, x, grains_, walls_.contacts, counts,
                         wall_block_force_.data() + static_cast<size_t>(block) * nw);
-      if (wet) bridges_.add_forces(range_begin, b0, b1, block, x, h, grains_);
+      if (wet)
+        bridges_.add_forces(range_begin, b0, b1, block, x, h, grains_, &walls_,
+                            nw ? wall_block_force_.data() + static_cast<size_t>(block) * nw : nullptr);
     };
   }
   return in;

@@ -43,6 +43,7 @@ void WallSet::resize(Index grains) {
     c.history.resize(static_cast<size_t>(grains));
     c.normal_force.resize(static_cast<size_t>(grains), 0.0);
     c.touching.resize(static_cast<size_t>(grains), 0);
+    c.bridged.resize(static_cast<size_t>(grains), 0);
   }
 }
 
@@ -94,7 +95,7 @@ std::size_t WallSet::memory_bytes() const {
   std::size_t total = walls.capacity() * sizeof(Wall);
   for (const WallContacts& c : contacts)
     total += c.history.capacity() * sizeof(ContactHistory) + c.normal_force.capacity() * sizeof(double) +
-             c.touching.capacity();
+             c.touching.capacity() + c.bridged.capacity();
   return total;
 }
 
@@ -122,6 +123,20 @@ WallGap wall_gap(const Wall& wall, const Vec3& x, double r) {
   }
   out.touching = true;
   out.overlap = r - out.branch.norm();
+  return out;
+}
+
+WallSurfaceGap wall_surface_gap(const Wall& wall, const Vec3& x, double r) {
+  WallSurfaceGap out;
+  if (wall.shape == WallShape::Plane) {
+    out.gap = wall.facing * (x.z() - wall.position) - r;
+    out.toward = Vec3(0.0, 0.0, -wall.facing);
+  } else {
+    const Vec3 radial(x.x() - wall.center_x, x.y() - wall.center_y, 0.0);
+    const double rho = radial.norm();
+    out.gap = wall.radius - rho - r;
+    out.toward = rho > 0.0 ? Vec3(radial / rho) : Vec3::UnitX();
+  }
   return out;
 }
 

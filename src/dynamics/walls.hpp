@@ -98,7 +98,16 @@ struct WallContacts {
   std::vector<ContactHistory> history;  ///< per grain
   std::vector<double> normal_force;     ///< F_N at the last pass [N]
   std::vector<std::uint8_t> touching;   ///< 1 when touching at the last pass
+  std::vector<std::uint8_t> bridged;  ///< 1 when a liquid bridge holds the grain to the wall (capillary.hpp)
 };
+
+/// The surface gap s [m] between a grain of radius r at x and a wall
+/// (negative in overlap), and the unit normal from the grain toward the wall.
+struct WallSurfaceGap {
+  double gap = 0.0;
+  Vec3 toward = Vec3::Zero();
+};
+[[nodiscard]] WallSurfaceGap wall_surface_gap(const Wall& wall, const Vec3& x, double r);
 
 struct WallSet {
   std::vector<Wall> walls;

@@ -32,7 +32,8 @@
 //     area, target stress, mass, damping rate, largest speed, E_w, nu_w,
 //     mu_w, zeta_w), its force (3 f64), and per grain its contact with the
 //     wall: F_T (3 f64), K_T, F_N, touching (u8) (dynamics/walls.hpp).
-//   version 6 adds, last: per pair u8 1 when it holds a liquid bridge
+//   version 6 adds, last: per pair u8 1 when it holds a liquid bridge, then
+//     per wall and grain u8 1 when a bridge holds the grain to the wall
 //     (dynamics/capillary.hpp; the liquid's parameters are the keyed
 //     "capillary.*": liquid content, surface tension [N/m], contact angle
 //     [rad], law); earlier files are dry.

@@ -105,6 +105,7 @@ Json packing_info_json(const Simulation& sim, const PackingStats& s) {
                           {"law", to_string(c.bridge.law)},
                           {"bridges", b.bridges},
                           {"separated_bridges", b.separated},
+                          {"wall_bridges", b.wall_bridges},
                           {"mean_bridge_force", b.mean_force},
                           {"capillary_stress", json_matrix(b.stress)},
                           {"capillary_pressure", b.stress.trace() / 3.0},

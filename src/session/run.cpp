@@ -68,9 +68,10 @@ RunResult run(Simulation& sim, const Config& cfg, const RunRequest& req,
         const std::string e =
             s < 0.0 && cohesion == 0.0
                 ? what + " is a tension, and a dry packing has no cohesion (a liquid gives one: [capillary])"
-            : s < -cohesion ? fmt::format("{} is a tension of {:.4g} Pa, beyond the largest cohesion its liquid "
-                                          "can give ({:.4g} Pa, config/domain.hpp)",
-                                          what, -s, cohesion)
+            : s < -cohesion ? fmt::format(
+                                  "{} is a tension of {:.4g} Pa, beyond the largest cohesion its liquid "
+                                  "can give ({:.4g} Pa, config/domain.hpp)",
+                                  what, -s, cohesion)
                             : stress_domain_error(sim.material(), cfg.validation.max_mean_overlap, s, what);
         if (!e.empty()) throw InputError(e);
       }

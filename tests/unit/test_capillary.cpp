@@ -270,3 +270,90 @@ TEST(Capillary, AReplicatedPackingKeepsItsBridges) {
   EXPECT_EQ(copy.capillary().liquid_content, wet.capillary().liquid_content);
   EXPECT_LT((b.stress - a.stress).norm(), 1e-12 * a.stress.norm());
 }
+
+TEST(Capillary, AGrainIsHeldToAWallByABridgeOfItsOwnLiquid) {
+  // One grain over a floor (a plane at z = 0): no force on approach; once it
+  // has touched, Willett's pull with the Derjaguin radius of a sphere on a
+  // plane, 2 R, and the grain's whole liquid (its one bridge), toward the
+  // floor, the floor feeling the opposite; broken past Lian's distance.
+  // Tolerance 1e-13 relative: a few operations from the same numbers.
+  const double edge = 10.0 * kGlass.diameter;
+  Grains g = Grains::make(kGlass, {kR}, {Vec3(0.5, 0.5, 0.5)});
+  IntegrationParams ip;
+  ip.time_step = 1e-9;
+  ip.skin = 0.1 * kGlass.diameter;
+  Simulation sim(kGlass, test::law_of(kGlass, 0.0, 0.0), PeriodicCell(Mat3::Identity() * edge), std::move(g),
+                 ip, CellControl{CellDrive::fixed(), CellLaw{}});
+  WallSet walls;
+  Wall floor;
+  floor.name = "floor";
+  floor.shape = WallShape::Plane;
+  floor.facing = 1.0;
+  floor.position = floor.base = 0.1 * edge;
+  walls.walls.push_back(floor);
+  sim.set_walls(walls);
+  sim.set_capillary(liquid());
+  const double volume = grain_liquid(kR);
+  const double rupture = std::cbrt(volume);
+  auto at_gap = [&](double gap) {
+    sim.mutable_grains().reduced[0] = Vec3(0.5, 0.5, (0.1 * edge + kR + gap) / edge);
+    sim.evaluate_forces();
+    return sim.grains().force[0].z();
+  };
+  EXPECT_EQ(at_gap(0.5 * rupture), 0.0);  // approach: nothing before contact
+  EXPECT_GT(at_gap(-1e-6 * kR), 0.0);     // touching: pushed up by the floor, the bridge forms
+  EXPECT_EQ(sim.bridges().wall_bridges, 1);
+  for (const double f : {0.05, 0.4, 0.95}) {
+    const double gap = f * rupture;
+    const double pull = -at_gap(gap);
+    EXPECT_NEAR(pull, willett(gap, 2.0 * kR, volume), 1e-13 * pull) << f;
+    EXPECT_NEAR(sim.walls().walls[0].force.z(), pull, 1e-13 * pull);  // the floor pulled up
+    const BridgeSummary b = sim.bridges();
+    EXPECT_NEAR(b.liquid_in_bridges + b.liquid_on_grains, b.liquid, 1e-15 * b.liquid);
+    EXPECT_NEAR(b.liquid_in_bridges, volume, 1e-15 * volume);
+  }
+  // Saved and read back with its bridge to the floor.
+  const Simulation back = decode_state(encode_state(sim), "memory");
+  EXPECT_EQ(back.bridges().wall_bridges, 1);
+  EXPECT_EQ(at_gap(rupture * (1.0 + 1e-9)), 0.0);
+  EXPECT_EQ(sim.bridges().wall_bridges, 0);
+  EXPECT_NEAR(sim.bridges().liquid_on_grains, volume, 1e-15 * volume);
+}
+
+TEST(Capillary, WetGrainsOnAFloorKeepTheirLiquidAndTheirBitsWithAnyThreads) {
+  // An agitated wet gas falling on a floor under gravity (20 000 steps of
+  // 2 ns, 1 m/s down: the lowest tenth of a diameter reaches the floor):
+  // bridges between grains and with the floor form and break; the liquid is conserved (1e-12:
+  // sums of ~1000 volumes) and the bits do not depend on the threads.
+  auto make = [](int threads) {
+    Simulation sim = test::dense_random(kGlass, test::law_of(kGlass, 0.3, 0.5), 500, 0.50, 41, 0.2, 500.0,
+                                        Mat3::Identity(), threads);
+    for (Vec3& v : sim.mutable_grains().velocity) v.z() -= 1.0;  // falling onto the floor
+    double z_min = 1e300;
+    for (const Vec3& s : sim.grains().reduced) z_min = std::min(z_min, s.z());
+    WallSet walls;
+    Wall floor;
+    floor.name = "floor";
+    floor.shape = WallShape::Plane;
+    floor.facing = 1.0;
+    floor.position = floor.base = z_min * sim.cell().matrix()(2, 2) - 0.5 * kGlass.diameter;
+    walls.walls.push_back(floor);
+    walls.gravity = Vec3(0.0, 0.0, -200.0);
+    sim.set_walls(walls);
+    sim.set_capillary(liquid(0.01));
+    return sim;
+  };
+  Simulation one = make(1), two = make(2);
+  ASSERT_EQ(one.run(20000).status, RunStatus::Completed);
+  ASSERT_EQ(two.run(20000).status, RunStatus::Completed);
+  const BridgeSummary b = one.bridges();
+  EXPECT_GT(b.wall_bridges, 0);
+  EXPECT_GT(b.bridges, 0);
+  EXPECT_NEAR(b.liquid_in_bridges + b.liquid_on_grains, b.liquid, 1e-12 * b.liquid);
+  EXPECT_EQ(std::memcmp(one.grains().reduced.data(), two.grains().reduced.data(),
+                        one.grains().reduced.size() * sizeof(Vec3)),
+            0);
+  EXPECT_EQ(one.walls().contacts[0].bridged, two.walls().contacts[0].bridged);
+  EXPECT_EQ(std::memcmp(one.walls().walls[0].force.data(), two.walls().walls[0].force.data(), sizeof(Vec3)),
+            0);
+}
