@@ -79,8 +79,7 @@ void Bridges::refresh(const CapillaryParams& p, std::span<const NeighborPair> pa
       if (walls->contacts[w].bridged[k]) liquid_in_wall_bridges_ += wall_share_[k];
   wall_broken_.assign(nw, std::vector<std::uint8_t>(nw ? static_cast<size_t>(n) : 0, 0));
   wall_force_.assign(nw, std::vector<double>(nw ? static_cast<size_t>(n) : 0, 0.0));
-  // V_ij = L_i / n_i + L_j / n_j (header); each grain's entries in pair order,
-  // the order bridge_pair_ has (count_ becomes each grain's next slot).
+  // V_ij = L_i / n_i + L_j / n_j (header), n counting the bridges to the walls.
   volume_.resize(nb);
   radius_star_.resize(nb);
   bridge_.resize(nb);
@@ -95,7 +94,8 @@ void Bridges::refresh(const CapillaryParams& p, std::span<const NeighborPair> pa
                         pr.shift, pr.shift != ImageShift{},
                         ri + rj,  bridge_shape(p.bridge, fit_, radius_star_[b], volume_[b])};
   }
-  // Each grain's bridges as i, then as j (header), in pair order in each part.
+  // Each grain's bridges as i, then as j (header), in pair order in each part
+  // (the order bridge_pair_ has; count_ becomes each grain's next slot).
   second_.resize(static_cast<size_t>(n));
   for (Index k = 0; k < n; ++k) count_[k] = begin_[k];
   for (size_t b = 0; b < nb; ++b) entries_[count_[bridge_[b].i]++] = static_cast<Index>(b);
