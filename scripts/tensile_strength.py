@@ -29,6 +29,8 @@ def main():
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("state")
     parser.add_argument("--step", type=float, default=25.0, help="tension increment [Pa]")
+    parser.add_argument("--start", type=float, default=0.0,
+                        help="tension [Pa] the state already holds: the first one tried is start + step")
     parser.add_argument("--steps", type=int, default=200000, help="time steps at each tension")
     parser.add_argument("--max-levels", type=int, default=60)
     parser.add_argument("--diameter", type=float, default=0.35e-3, help="the grains' diameter [m]")
@@ -43,7 +45,7 @@ def main():
     rows = []
     last_held = None
     for level in range(1, args.max_levels + 1):
-        target = -args.step * level
+        target = -(args.start + args.step * level)
         trial = packwave.load(args.state) if last_held is None else packwave.load(last_held)
         half = args.steps // 2
         packwave.run(trial, half, pressure=target)
