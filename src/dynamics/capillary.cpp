@@ -77,8 +77,13 @@ void Bridges::refresh(const CapillaryParams& p, std::span<const NeighborPair> pa
   for (size_t w = 0; w < nw; ++w)
     for (Index k = 0; k < n && static_cast<size_t>(k) < walls->contacts[w].bridged.size(); ++k)
       if (walls->contacts[w].bridged[k]) liquid_in_wall_bridges_ += wall_share_[k];
-  wall_broken_.assign(nw, std::vector<std::uint8_t>(nw ? static_cast<size_t>(n) : 0, 0));
-  wall_force_.assign(nw, std::vector<double>(nw ? static_cast<size_t>(n) : 0, 0.0));
+  // Refreshed whenever a bridge forms or breaks: the arrays keep their memory.
+  wall_broken_.resize(nw);
+  wall_force_.resize(nw);
+  for (size_t w = 0; w < nw; ++w) {
+    wall_broken_[w].assign(static_cast<size_t>(n), 0);
+    wall_force_[w].assign(static_cast<size_t>(n), 0.0);
+  }
   // V_ij = L_i / n_i + L_j / n_j (header), n counting the bridges to the walls.
   volume_.resize(nb);
   radius_star_.resize(nb);

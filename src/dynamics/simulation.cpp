@@ -72,10 +72,12 @@ double Simulation::list_skin() const {
 
 void Simulation::rebuild_neighbors() {
   list_.build(cell_, grains_.reduced, grains_.radius, list_skin());
+  // Bridges a rebuild drops are counted (dynamics/capillary.hpp); a dry list has none to count.
   const auto bridged_pairs = [this] { return std::count(table_.bridged.begin(), table_.bridged.end(), 1); };
-  const long before = bridged_pairs();
+  const long before = capillary_.active() ? bridged_pairs() : 0;
   table_.carry(list_.previous_index(), list_.pairs().size());
-  if (const long after = bridged_pairs(); after < before) bridges_.note_lost(before - after);
+  if (const long after = capillary_.active() ? bridged_pairs() : 0; after < before)
+    bridges_.note_lost(before - after);
   table_.refresh_derived(list_.pairs(), grains_);
   pass_.partition(list_.pairs(), grains_.size(), threads_, table_.touching);
   refresh_bridges();

@@ -23,42 +23,39 @@ using namespace stiffness_system;
 
 std::vector<StiffnessContact> stiffness_contacts(const Simulation& sim, const StiffnessOptions& options) {
   std::vector<StiffnessContact> out;
+  // A pair's contact in `out`, for its bridge below (-1: none).
+  std::vector<Index> at(sim.neighbors().pairs().size(), -1);
+  auto contact = [&](Index i, Index j, const Vec3& branch, const ImageShift& shift) {
+    StiffnessContact c;
+    c.i = i;
+    c.j = j;
+    c.branch = branch;
+    c.shift = shift;
+    return c;
+  };
   for (const ContactView& v : touching_contacts(sim)) {
     if (!v.carries_force()) continue;
-    StiffnessContact c;
-    c.i = v.i;
-    c.j = v.j;
-    c.branch = v.branch;
-    c.shift = v.shift;
+    StiffnessContact c = contact(v.i, v.j, v.branch, v.shift);
     c.normal_stiffness = v.normal_stiffness;
     c.tangential_stiffness =
         options.tangential ? v.tangential_stiffness * (v.sliding ? options.sliding_tangential : 1.0) : 0.0;
     c.normal_force = v.normal_elastic;
     c.lever_i = v.lever_i;
     c.lever_j = v.lever_j;
+    at[static_cast<size_t>(v.pair)] = static_cast<Index>(out.size());
     out.push_back(c);
   }
   // The liquid bridges (docs/physics.md, section 15): in contact, a constant
   // pull that lowers the pre-stress of the geometric term; apart, a contact of
   // its own with K_N = dF/ds (negative: the pull weakens as the grains part),
   // no K_T, and the pull -F as its pre-stress.
-  const std::vector<BridgeView> bridges = bridge_views(sim);
-  if (bridges.empty()) return out;
-  std::vector<Index> at(sim.neighbors().pairs().size(), -1);
-  Index k = 0;
-  for (const ContactView& v : touching_contacts(sim))
-    if (v.carries_force()) at[static_cast<size_t>(v.pair)] = k++;
-  for (const BridgeView& b : bridges) {
-    if (const Index c = at[static_cast<size_t>(b.pair)]; c >= 0) {
-      out[static_cast<size_t>(c)].normal_force -= b.force;
+  for (const BridgeView& b : bridge_views(sim)) {
+    if (const Index k = at[static_cast<size_t>(b.pair)]; k >= 0) {
+      out[static_cast<size_t>(k)].normal_force -= b.force;
       continue;
     }
     if (!(b.gap > 0.0) || b.force == 0.0) continue;  // touching without force, or past rupture
-    StiffnessContact c;
-    c.i = b.i;
-    c.j = b.j;
-    c.branch = b.branch;
-    c.shift = b.shift;
+    StiffnessContact c = contact(b.i, b.j, b.branch, b.shift);
     c.normal_stiffness = b.stiffness;
     c.normal_force = -b.force;
     c.lever_i = sim.grains().radius[b.i];  // no K_T: the lever arms do not enter
