@@ -1,7 +1,9 @@
 // Timed throughput run: particle-steps per second per core of full time steps
 // (Verlet list rebuilds included) on dense frictional packings, for several
 // sizes and thread counts, and the memory per grain. Median of `repeats` runs.
-//   build/bench/bench_throughput [--liquid W] [grains...]     (default 4000 100000 1000000)
+//   build/bench/bench_throughput [--liquid W] [--threads T] [grains...]
+// (default 4000 100000 1000000 grains, 1 then 2 threads; --threads T: T alone,
+// for a profile of one thread count).
 // --liquid W wets the packing with liquid content W (docs/physics.md, section
 // 15: the paper's 0.5 % is 0.005) before the timed runs, and reports its bridges
 // per grain: the cost of the bridges beside the dry packing's.
@@ -39,7 +41,12 @@ double resident_mib() {
 int main(int argc, char** argv) {
   std::vector<long> sizes;
   double liquid = 0.0;
+  std::vector<int> thread_counts = {1, 2};
   for (int k = 1; k < argc; ++k) {
+    if (std::string(argv[k]) == "--threads" && k + 1 < argc) {
+      thread_counts = {std::max(1, std::atoi(argv[++k]))};
+      continue;
+    }
     if (std::string(argv[k]) == "--liquid" && k + 1 < argc) {
       liquid = std::atof(argv[++k]);
       continue;
@@ -48,12 +55,12 @@ int main(int argc, char** argv) {
   }
   if (sizes.empty()) sizes = {4000, 100000, 1000000};
   const int repeats = 3;
-  fmt::print("{:>9} {:>7} {:>7} {:>12} {:>16} {:>14} {:>12} {:>14}\n", "grains", "threads", "steps", "wall_s",
-             "p-steps/s/core", "pairs/grain", "bytes/grain", "steps/rebuild");
+  fmt::print("{:>9} {:>7} {:>7} {:>12} {:>16} {:>12} {:>9} {:>12} {:>14}\n", "grains", "threads", "steps",
+             "wall_s", "p-steps/s/core", "pairs/grain", "z", "bytes/grain", "steps/rebuild");
   if (liquid > 0.0)
     fmt::print("wet: liquid content {:g}, bridges per grain at the end of each line's runs\n", liquid);
   for (long n : sizes) {
-    for (int threads : {1, 2}) {
+    for (int threads : thread_counts) {
       const double before = resident_mib();
       Simulation sim = bench::dense_packing(static_cast<Index>(n), threads);
       if (liquid > 0.0) {
@@ -77,8 +84,11 @@ int main(int argc, char** argv) {
       std::sort(rates.begin(), rates.end());
       const double per_build =
           double(repeats * steps) / double(std::max(1L, sim.neighbors().builds() - builds0));
-      fmt::print("{:>9} {:>7} {:>7} {:>12.3f} {:>16.4g} {:>14.2f} {:>12.0f} {:>14.0f}\n", n, threads, steps,
-                 wall, rates[repeats / 2], double(sim.neighbors().pairs().size()) / double(n),
+      // z: touching contacts per grain at the end (what the pass's cost depends on).
+      const auto& touching = sim.contacts().touching;
+      const double z = 2.0 * double(std::count(touching.begin(), touching.end(), 1)) / double(n);
+      fmt::print("{:>9} {:>7} {:>7} {:>12.3f} {:>16.4g} {:>12.2f} {:>9.2f} {:>12.0f} {:>14.0f}\n", n, threads,
+                 steps, wall, rates[repeats / 2], double(sim.neighbors().pairs().size()) / double(n), z,
                  bytes_per_grain, per_build);
       if (liquid > 0.0)
         fmt::print("{:>9} bridges/grain {:.2f} ({:.2f} apart)\n", "",

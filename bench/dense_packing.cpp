@@ -14,7 +14,7 @@ Simulation dense_packing(Index grains, int threads, std::uint64_t seed) {
   gp.grains = grains;
   gp.seed = seed;
   const GranularGas gas = make_granular_gas(cfg.material, gp);
-  const double scale = std::cbrt(0.45 / 0.58);
+  const double scale = std::cbrt(0.45 / 0.60);  // header: Phi 0.60 stays jammed
   Grains g = Grains::make(cfg.material, gas.radii, gas.reduced);
   for (Index k = 0; k < grains; ++k)
     for (int a = 0; a < 3; ++a) g.velocity[k][a] = 1e-3 * random_normal(seed, RngStream::Test, a, k);

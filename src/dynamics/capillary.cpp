@@ -3,11 +3,66 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <numbers>
 
 namespace packwave {
+
+namespace {
+
+/// One bridge's pull on its first grain at branch vector r (|r| the centres'
+/// distance, radii R_i + R_j): for one bridge (double) or kLanes of them
+/// (Lanes), the same element-wise operations (contact/lanes.hpp).
+template <class T>
+struct Pull {
+  Vec3T<T> on_i;  // F r / |r| [N]
+  T force, gap;   // F [N], 0 past rupture; s = |r| - R_i - R_j [m]
+};
+template <class T>
+[[gnu::always_inline]] inline Pull<T> pull_on_i(const LiquidBridgeParams& p, const Vec3T<T>& r, T radii,
+                                                const BridgeShape<T>& shape) {
+  const T d = lane_sqrt(dot(r, r));
+  const T gap = d - radii;
+  const T f = bridge_force(p, shape, gap);
+  return {(f / d) * r, f, gap};
+}
+
+/// r_ij = x_j - x_i (+ h n across the periodic boundary): one expression for
+/// the lanes and for a bridge alone.
+[[gnu::always_inline]] inline Vec3 branch_vector(const Vec3* x, Index i, Index j, bool imaged,
+                                                 const ImageShift& shift, const Mat3& h) {
+  Vec3 r = x[j] - x[i];
+  if (imaged) r += h * shift.as_vec();
+  return r;
+}
+
+/// f(q) for every q < n with a[q] set and b[q] (b null: nothing) clear, in
+/// ascending order; the flags are bytes 0 or 1, read eight at a time (a pass
+/// changes few of them: the scan is what costs). f may change a[q] and b[q].
+template <class F>
+void for_each_flag(const std::uint8_t* a, const std::uint8_t* b, size_t n, F&& f) {
+  auto one = [&](size_t q) {
+    if (a[q] && !(b && b[q])) f(q);
+  };
+  size_t q = 0;
+  for (; q + 8 <= n; q += 8) {
+    std::uint64_t wa;
+    std::memcpy(&wa, a + q, 8);
+    if (b) {
+      std::uint64_t wb;
+      std::memcpy(&wb, b + q, 8);
+      wa &= ~wb;
+    }
+    if (wa != 0)
+      for (size_t k = q; k < q + 8; ++k) one(k);
+  }
+  for (; q < n; ++q) one(q);
+}
+
+}  // namespace
 
 double CapillaryParams::grain_liquid(double radius) const {
   return liquid_content * (4.0 / 3.0) * std::numbers::pi * radius * radius * radius;
@@ -41,18 +96,22 @@ void Bridges::refresh(const CapillaryParams& p, std::span<const NeighborPair> pa
   const Index blocks = (g.size() + block_size - 1) / block_size;
   fit_ = willett_fit(p.bridge.contact_angle);
   const Index n = g.size();
-  begin_.assign(static_cast<size_t>(n) + 1, 0);
+  first_as_i_.assign(static_cast<size_t>(n) + 1, 0);
+  first_as_j_.assign(static_cast<size_t>(n) + 1, 0);
   bridge_pair_.clear();
   for (size_t q = 0; q < pairs.size() && q < bridged.size(); ++q)
     if (bridged[q]) {
       bridge_pair_.push_back(static_cast<Index>(q));
-      ++begin_[pairs[q].i + 1];
-      ++begin_[pairs[q].j + 1];
+      ++first_as_i_[pairs[q].i + 1];
+      ++first_as_j_[pairs[q].j + 1];
     }
   const size_t nb = bridge_pair_.size();
   count_.resize(static_cast<size_t>(n));
-  for (Index k = 0; k < n; ++k) count_[k] = begin_[k + 1];
-  for (Index k = 0; k < n; ++k) begin_[k + 1] += begin_[k];
+  for (Index k = 0; k < n; ++k) count_[k] = first_as_i_[k + 1] + first_as_j_[k + 1];
+  for (Index k = 0; k < n; ++k) {
+    first_as_i_[k + 1] += first_as_i_[k];
+    first_as_j_[k + 1] += first_as_j_[k];
+  }
   // A grain's bridges to the walls take their share of its liquid too.
   const size_t nw = walls ? walls->contacts.size() : 0;
   wall_bridges_ = 0;
@@ -88,27 +147,39 @@ void Bridges::refresh(const CapillaryParams& p, std::span<const NeighborPair> pa
   volume_.resize(nb);
   radius_star_.resize(nb);
   bridge_.resize(nb);
-  entries_.resize(2 * nb);
+  shape_.resize(nb);
+  as_j_.resize(nb);
   for (size_t b = 0; b < nb; ++b) {
     const NeighborPair& pr = pairs[static_cast<size_t>(bridge_pair_[b])];
     const double ri = g.radius[pr.i], rj = g.radius[pr.j];
     volume_[b] = p.grain_liquid(ri) / static_cast<double>(count_[pr.i]) +
                  p.grain_liquid(rj) / static_cast<double>(count_[pr.j]);
     radius_star_[b] = derjaguin_radius(ri, rj);
-    bridge_[b] = Bridge{pr.i,     pr.j,
-                        pr.shift, pr.shift != ImageShift{},
-                        ri + rj,  bridge_shape(p.bridge, fit_, radius_star_[b], volume_[b])};
+    bridge_[b] = Bridge{pr.i, pr.j, pr.shift, pr.shift != ImageShift{}};
+    shape_[b] = bridge_shape(p.bridge, fit_, radius_star_[b], volume_[b]);
   }
-  // Each grain's bridges as i, then as j (header), in pair order in each part
-  // (the order bridge_pair_ has; count_ becomes each grain's next slot).
-  second_.resize(static_cast<size_t>(n));
-  for (Index k = 0; k < n; ++k) count_[k] = begin_[k];
-  for (size_t b = 0; b < nb; ++b) entries_[count_[bridge_[b].i]++] = static_cast<Index>(b);
-  for (Index k = 0; k < n; ++k) second_[k] = count_[k];
-  for (size_t b = 0; b < nb; ++b) entries_[count_[bridge_[b].j]++] = static_cast<Index>(b);
-  on_i_.assign(nb, Vec3::Zero());
-  force_.assign(nb, 0.0);
-  gap_.assign(nb, 0.0);
+  // The pairs are sorted by (i, j, n): a grain's bridges as i are
+  // first_as_i_[k] .. first_as_i_[k + 1], ascending. Its bridges as j, in
+  // pair order too (count_ becomes each grain's next slot).
+  for (Index k = 0; k < n; ++k) count_[k] = first_as_j_[k];
+  for (size_t b = 0; b < nb; ++b) as_j_[count_[bridge_[b].j]++] = {static_cast<Index>(b), bridge_[b].i};
+  // The lanes' arrays, padded so that the last batch's spare lanes read
+  // numbers (the last bridge's: never stored nor summed).
+  const size_t padded = nb + kLanes;
+  for (std::vector<double>* v : {&lane_.radii, &lane_.scale, &lane_.inverse_length, &lane_.rupture, &lane_.f1,
+                                 &lane_.f2, &lane_.f3, &lane_.f4, &lane_.on_x, &lane_.on_y, &lane_.on_z})
+    v->assign(padded, 0.0);
+  for (size_t b = 0; b < padded && nb > 0; ++b) {
+    const size_t last = std::min(b, nb - 1);
+    const NeighborPair& pr = pairs[static_cast<size_t>(bridge_pair_[last])];
+    const BridgeShape<double>& shape = shape_[last];
+    lane_.radii[b] = g.radius[pr.i] + g.radius[pr.j];
+    lane_.scale[b] = shape.scale, lane_.inverse_length[b] = shape.inverse_length;
+    lane_.rupture[b] = shape.rupture;
+    lane_.f1[b] = shape.f1, lane_.f2[b] = shape.f2, lane_.f3[b] = shape.f3, lane_.f4[b] = shape.f4;
+  }
+  force_.assign(padded, 0.0);
+  gap_.assign(padded, 0.0);
   broken_.assign(nb, 0);
   block_stress_.assign(static_cast<size_t>(blocks), Mat3::Zero());
 }
@@ -128,13 +199,17 @@ void Bridges::measure(const Vec3* x, const Mat3& h, const Grains& g, const WallS
   }
 }
 
+BridgeShape<double> Bridges::wall_shape(const Wall& wall, Index k, double r) const {
+  // Against a wall the Derjaguin radius is 2 R* of the wall's contact law (R*
+  // = R: 2 R against a plane, section 14; inside a cylinder its R*, the same
+  // approximation as the contact's, dynamics/walls.hpp).
+  const double r_star = wall.shape == WallShape::Plane ? r : cylinder_reduced_radius(r, wall.radius);
+  return bridge_shape(params_.bridge, fit_, 2.0 * r_star, wall_share_[static_cast<size_t>(k)]);
+}
+
 template <bool kApply>
 void Bridges::evaluate_walls(Index b0, Index b1, const Vec3* x, const Grains& g, const WallSet& walls,
                              Vec3* force, Vec3* wall_force) {
-  // Against a wall the Derjaguin radius is 2 R* of the wall's contact law (R*
-  // = R: 2 R against a plane, section 14; inside a cylinder its R*, the same
-  // approximation as the contact's, dynamics/walls.hpp), the volume the
-  // grain's share alone (a wall carries no liquid).
   for (size_t w = 0; w < walls.walls.size(); ++w) {
     const Wall& wall = walls.walls[w];
     const std::vector<std::uint8_t>& bridged = walls.contacts[w].bridged;
@@ -143,8 +218,7 @@ void Bridges::evaluate_walls(Index b0, Index b1, const Vec3* x, const Grains& g,
       if (!bridged[k]) continue;
       const double r = g.radius[k];
       const WallSurfaceGap at = wall_surface_gap(wall, x[k], r);
-      const double r_star = wall.shape == WallShape::Plane ? r : cylinder_reduced_radius(r, wall.radius);
-      const BridgeShape<double> shape = bridge_shape(params_.bridge, fit_, 2.0 * r_star, wall_share_[k]);
+      const BridgeShape<double> shape = wall_shape(wall, k, r);
       const bool broken = at.gap > shape.rupture;
       const double f = broken ? 0.0 : bridge_force(params_.bridge, shape, at.gap);
       wall_broken_[w][k] = broken ? 1 : 0;
@@ -162,45 +236,95 @@ void Bridges::evaluate_walls(Index b0, Index b1, const Vec3* x, const Grains& g,
 template <bool kApply>
 void Bridges::evaluate(Index range_begin, Index b0, Index b1, Index block, const Vec3* x, const Mat3& h,
                        Vec3* force) {
-  // One bridge's force on i: the same operations wherever it is evaluated.
-  auto on_i = [&](const Bridge& br, double& f, double& gap, bool& broken) {
-    Vec3 r = x[br.j] - x[br.i];
-    if (br.imaged) r += h * br.shift.as_vec();
-    const double d = r.norm();
-    gap = d - br.radii;
-    broken = gap > br.shape.rupture;
-    f = broken ? 0.0 : bridge_force(params_.bridge, br.shape, gap);
-    return std::pair{Vec3((f / d) * r), r};
+  const LiquidBridgeParams& law = params_.bridge;
+  const Index lo = first_as_i_[b0], hi = first_as_i_[b1];
+  const size_t m = static_cast<size_t>(hi - lo);
+  // The branch vectors of the bridges whose i the block holds, side by side
+  // in this thread's scratch (padded with the last one), then the law on
+  // kLanes of them at a time: the lanes load what the first loop stored long
+  // before (a gather of lanes through the stack stalls on every load).
+  thread_local std::vector<double> rs;
+  const size_t padded = (m + kLanes - 1) / kLanes * kLanes;
+  rs.resize(3 * padded);
+  double* const rx = rs.data();
+  double* const ry = rx + padded;
+  double* const rz = ry + padded;
+  for (size_t q = 0; q < m; ++q) {
+    const Bridge& br = bridge_[static_cast<size_t>(lo) + q];
+    const Vec3 r = branch_vector(x, br.i, br.j, br.imaged, br.shift, h);
+    rx[q] = r.x(), ry[q] = r.y(), rz[q] = r.z();
+  }
+  for (size_t q = m; q < padded; ++q) rx[q] = rx[m - 1], ry[q] = ry[m - 1], rz[q] = rz[m - 1];
+  auto load = [](const double* at) {
+    Lanes v;
+    std::memcpy(&v, at, sizeof v);
+    return v;
   };
-  Mat3 stress = Mat3::Zero();
-  for (Index k = b0; k < b1; ++k) {
-    Vec3 sum = Vec3::Zero();
-    for (Index e = begin_[k]; e < second_[k]; ++e) {  // k is i
-      const Index nb = entries_[e];
-      double f, gap;
-      bool broken;
-      const auto [pull, r] = on_i(bridge_[nb], f, gap, broken);
-      sum += pull;
-      on_i_[nb] = pull;
-      force_[nb] = f;
-      gap_[nb] = gap;
-      broken_[nb] = broken ? 1 : 0;
-      stress.noalias() -= pull * r.transpose();  // f_j (x) r_ij, f_j = -on_i
+  auto store = [](double* at, Lanes v, int lanes) {
+    if (lanes == kLanes)
+      std::memcpy(at, &v, sizeof v);
+    else
+      for (int l = 0; l < lanes; ++l) at[l] = v[l];
+  };
+  std::array<Lanes, 9> stress{};
+  for (size_t q = 0; q < m; q += kLanes) {
+    const size_t b = static_cast<size_t>(lo) + q;
+    const int lanes = static_cast<int>(std::min<size_t>(kLanes, m - q));
+    const Vec3T<Lanes> r{load(rx + q), load(ry + q), load(rz + q)};
+    // The spare lanes of the last batch read the next bridges' constants (the
+    // arrays are padded): their results are neither stored nor summed.
+    const BridgeShape<Lanes> shape{load(&lane_.scale[b]),   load(&lane_.inverse_length[b]),
+                                   load(&lane_.rupture[b]), load(&lane_.f1[b]),
+                                   load(&lane_.f2[b]),      load(&lane_.f3[b]),
+                                   load(&lane_.f4[b])};
+    const Pull<Lanes> p = pull_on_i(law, r, load(&lane_.radii[b]), shape);
+    const LaneMask broken = p.gap > shape.rupture;
+    store(&lane_.on_x[b], p.on_i.x, lanes);
+    store(&lane_.on_y[b], p.on_i.y, lanes);
+    store(&lane_.on_z[b], p.on_i.z, lanes);
+    store(&force_[b], p.force, lanes);
+    store(&gap_[b], p.gap, lanes);
+    for (int l = 0; l < lanes; ++l) broken_[b + static_cast<size_t>(l)] = broken[l] != 0 ? 1 : 0;
+    // f_j (x) r_ij, f_j = -on_i: row a, column c; the spare lanes add 0.
+    Lanes valid;
+    for (int l = 0; l < kLanes; ++l) valid[l] = l < lanes ? 1.0 : 0.0;
+    const Lanes* pa[3] = {&p.on_i.x, &p.on_i.y, &p.on_i.z};
+    const Lanes* rc[3] = {&r.x, &r.y, &r.z};
+    for (int a = 0; a < 3; ++a)
+      for (int c = 0; c < 3; ++c) stress[3 * a + c] -= valid * (*pa[a] * *rc[c]);
+  }
+  Mat3 sum_stress;
+  for (int a = 0; a < 3; ++a)
+    for (int c = 0; c < 3; ++c) {
+      double v = 0.0;
+      for (int l = 0; l < kLanes; ++l) v += stress[3 * a + c][l];
+      sum_stress(a, c) = v;
     }
-    for (Index e = second_[k]; e < begin_[k + 1]; ++e) {  // k is j
-      const Index nb = entries_[e];
-      const Bridge& br = bridge_[nb];
-      if (br.i >= range_begin) {
-        sum -= on_i_[nb];
+  block_stress_[static_cast<size_t>(block)] = sum_stress;
+  if constexpr (!kApply) return;
+  // Each grain: its bridges as i, then minus those as j. A bridge whose i is
+  // in an earlier range (another thread may not have reached it) is
+  // evaluated again, alone: the same operations on the same positions.
+  const double* const ox = lane_.on_x.data();
+  const double* const oy = lane_.on_y.data();
+  const double* const oz = lane_.on_z.data();
+  for (Index k = b0; k < b1; ++k) {
+    double sx = 0.0, sy = 0.0, sz = 0.0;
+    for (Index b = first_as_i_[k]; b < first_as_i_[k + 1]; ++b) sx += ox[b], sy += oy[b], sz += oz[b];
+    for (Index e = first_as_j_[k]; e < first_as_j_[k + 1]; ++e) {
+      const auto [nb, i] = as_j_[static_cast<size_t>(e)];
+      if (i >= range_begin) {
+        sx -= ox[nb], sy -= oy[nb], sz -= oz[nb];
       } else {
-        double f, gap;
-        bool broken;
-        sum -= on_i(br, f, gap, broken).first;
+        const Bridge& br = bridge_[static_cast<size_t>(nb)];
+        const Vec3 r = branch_vector(x, br.i, br.j, br.imaged, br.shift, h);
+        const Pull<double> p =
+            pull_on_i(law, Vec3T<double>{r.x(), r.y(), r.z()}, lane_.radii[nb], shape_[nb]);
+        sx -= p.on_i.x, sy -= p.on_i.y, sz -= p.on_i.z;
       }
     }
-    if constexpr (kApply) force[k] += sum;
+    force[k] += Vec3(sx, sy, sz);
   }
-  block_stress_[static_cast<size_t>(block)] = stress;
 }
 
 bool Bridges::update(std::span<const std::uint8_t> touching, std::vector<std::uint8_t>& bridged,
@@ -208,31 +332,32 @@ bool Bridges::update(std::span<const std::uint8_t> touching, std::vector<std::ui
   bool changed = false;
   for (size_t w = 0; walls && w < walls->contacts.size(); ++w) {
     WallContacts& c = walls->contacts[w];
-    for (size_t k = 0; k < c.bridged.size(); ++k) {
-      if (c.bridged[k] && w < wall_broken_.size() && k < wall_broken_[w].size() && wall_broken_[w][k]) {
+    if (w < wall_broken_.size()) {
+      const size_t n = std::min(c.bridged.size(), wall_broken_[w].size());
+      for_each_flag(wall_broken_[w].data(), nullptr, n, [&](size_t k) {
+        if (!c.bridged[k]) return;
         c.bridged[k] = 0;
         ++ruptured_;
         changed = true;
-      } else if (!c.bridged[k] && c.touching[k]) {
-        c.bridged[k] = 1;
-        ++formed_;
-        changed = true;
-      }
+      });
     }
+    for_each_flag(c.touching.data(), c.bridged.data(), std::min(c.touching.size(), c.bridged.size()),
+                  [&](size_t k) {
+                    c.bridged[k] = 1;
+                    ++formed_;
+                    changed = true;
+                  });
   }
-  for (size_t b = 0; b < broken_.size(); ++b)
-    if (broken_[b]) {
-      bridged[static_cast<size_t>(bridge_pair_[b])] = 0;
-      ++ruptured_;
-      changed = true;
-    }
-  const size_t np = std::min(touching.size(), bridged.size());
-  for (size_t q = 0; q < np; ++q)
-    if (touching[q] && !bridged[q]) {
-      bridged[q] = 1;
-      ++formed_;
-      changed = true;
-    }
+  for_each_flag(broken_.data(), nullptr, broken_.size(), [&](size_t b) {
+    bridged[static_cast<size_t>(bridge_pair_[b])] = 0;
+    ++ruptured_;
+    changed = true;
+  });
+  for_each_flag(touching.data(), bridged.data(), std::min(touching.size(), bridged.size()), [&](size_t q) {
+    bridged[q] = 1;
+    ++formed_;
+    changed = true;
+  });
   return changed;
 }
 
@@ -272,9 +397,14 @@ BridgeSummary Bridges::summary(double volume) const {
 }
 
 std::size_t Bridges::memory_bytes() const {
-  return begin_.capacity() * sizeof(Index) + entries_.capacity() * sizeof(Index) +
-         bridge_.capacity() * sizeof(Bridge) + (count_.capacity() + second_.capacity()) * sizeof(Index) +
-         on_i_.capacity() * sizeof(Vec3) + bridge_pair_.capacity() * sizeof(Index) +
+  return (first_as_i_.capacity() + first_as_j_.capacity()) * sizeof(Index) + as_j_.capacity() * sizeof(AsJ) +
+         bridge_.capacity() * sizeof(Bridge) + shape_.capacity() * sizeof(BridgeShape<double>) +
+         count_.capacity() * sizeof(Index) +
+         (lane_.radii.capacity() + lane_.scale.capacity() + lane_.inverse_length.capacity() +
+          lane_.rupture.capacity() + lane_.f1.capacity() + lane_.f2.capacity() + lane_.f3.capacity() +
+          lane_.f4.capacity() + lane_.on_x.capacity() + lane_.on_y.capacity() + lane_.on_z.capacity()) *
+             sizeof(double) +
+         bridge_pair_.capacity() * sizeof(Index) +
          (volume_.capacity() + force_.capacity() + gap_.capacity() + radius_star_.capacity()) *
              sizeof(double) +
          broken_.capacity() + block_stress_.capacity() * sizeof(Mat3);

@@ -24,14 +24,19 @@
 // a bridged pair the rebuild leaves out is one whose gap is beyond that, and
 // would break anyway.
 //
-// The forces: each grain's bridges, in ascending pair order (a list per
-// grain, rebuilt when a bridge forms or breaks or the list is rebuilt), are
-// added to it by the force pass's per-block hook (ForcePassInput::body_forces)
-// after its pairs and walls, each bridge evaluated from the same positions
-// for both of its grains: the same bits with any number of threads. The
-// attraction F acts along the centres' line, F r / |r| on i and the opposite
-// on j, no torque; the capillary stress (1/V) sum f_j (x) r_ij (negative in
-// tension) is summed per block of grains, in block order.
+// The forces: each grain's bridges, in ascending pair order (lists rebuilt
+// when a bridge forms or breaks or the list is rebuilt), are added to it by
+// the force pass's per-block hook (ForcePassInput::body_forces) after its
+// pairs and walls, each bridge evaluated from the same positions for both of
+// its grains: the same bits with any number of threads. The bridges whose
+// first grain a block holds are contiguous (the list is sorted by (i, j, n))
+// and are evaluated kLanes at a time (contact/lanes.hpp), element-wise IEEE
+// operations whose bits do not depend on the lane, so that a bridge evaluated
+// alone for its second grain (below) gets the same force. The attraction F
+// acts along the centres' line, F r / |r| on i and the opposite on j, no
+// torque; the capillary stress (1/V) sum f_j (x) r_ij (negative in tension) is
+// summed per block of grains, lane by lane and then over the lanes in order,
+// and over the blocks in block order.
 #pragma once
 
 #include <cstdint>
@@ -102,10 +107,12 @@ class Bridges {
   /// The pair of the list of each bridge, ascending, and bridge b's law's
   /// constants (for the bridges as consumers see them: contact_view.hpp).
   [[nodiscard]] std::span<const Index> pairs() const { return bridge_pair_; }
-  [[nodiscard]] const BridgeShape<double>& shape(Index b) const {
-    return bridge_[static_cast<size_t>(b)].shape;
-  }
+  [[nodiscard]] const BridgeShape<double>& shape(Index b) const { return shape_[static_cast<size_t>(b)]; }
   [[nodiscard]] double volume(Index b) const { return volume_[static_cast<size_t>(b)]; }
+  /// The law's constants of grain k's bridge (radius r) with `wall`, if it
+  /// has one (WallContacts::bridged): the Derjaguin radius 2 R* of the wall's
+  /// contact law, the grain's share of its liquid (a wall carries none).
+  [[nodiscard]] BridgeShape<double> wall_shape(const Wall& wall, Index k, double r) const;
   [[nodiscard]] const LiquidBridgeParams& law() const { return params_.bridge; }
   /// `n` bridged pairs left out of a rebuilt list (they are gone with it).
   void note_lost(long n) { lost_ += n; }
@@ -122,20 +129,27 @@ class Bridges {
   template <bool kApply>
   void evaluate_walls(Index b0, Index b1, const Vec3* x, const Grains& g, const WallSet& walls, Vec3* force,
                       Vec3* wall_force);
-  struct Bridge {  // what an evaluation reads of a bridge, in one record
+  struct Bridge {  // its grains, in one small record (12 bytes)
     Index i, j;
     ImageShift shift;
-    bool imaged;   // shift is not zero
-    double radii;  // R_i + R_j [m]
-    BridgeShape<double> shape;
+    bool imaged;  // shift is not zero
+  };
+  /// What the lanes load of each bridge, side by side (padded by kLanes).
+  struct Lanewise {
+    std::vector<double> radii, scale, inverse_length, rupture, f1, f2, f3, f4;
+    std::vector<double> on_x, on_y, on_z;  // the force on i of the last pass [N]
   };
   CapillaryParams params_;
   WillettFit fit_;
-  std::vector<Index> begin_;          // per grain, into entries_ (CSR): its bridges as i, then as j
-  std::vector<Index> second_;         // per grain: where its bridges as j begin
-  std::vector<Index> entries_;        // each bridge twice, once per grain, pairs ascending in each part
-  std::vector<Vec3> on_i_;            // per bridge: its force on i at this pass
-  std::vector<Bridge> bridge_;        // per bridge, pairs ascending
+  std::vector<Index> first_as_i_;  // per grain (and one past): its first bridge as i (bridges sorted by i)
+  std::vector<Index> first_as_j_;  // per grain (and one past), into as_j_ (CSR)
+  struct AsJ {
+    Index bridge, i;  // the bridge, and its first grain
+  };
+  std::vector<AsJ> as_j_;                   // the bridges of each grain as j, pairs ascending
+  std::vector<Bridge> bridge_;              // per bridge, pairs ascending
+  std::vector<BridgeShape<double>> shape_;  // per bridge: its law's constants
+  Lanewise lane_;  // per bridge: R_i + R_j [m], the constants and the force on i, side by side
   std::vector<Index> bridge_pair_;    // per bridge: its pair of the list
   std::vector<double> volume_;        // per bridge: V_ij
   std::vector<double> force_;         // per bridge: F of the last pass [N]
@@ -143,7 +157,7 @@ class Bridges {
   std::vector<std::uint8_t> broken_;  // per bridge: past its rupture distance at the last pass
   std::vector<Mat3> block_stress_;    // per grain block: sum f_j (x) r_ij of the bridges whose i it holds
   std::vector<double> radius_star_;   // per bridge: the Derjaguin radius
-  std::vector<Index> count_;          // scratch of refresh(): bridges per grain
+  std::vector<Index> count_;          // scratch of refresh(): bridges per grain, then next slots
   std::vector<double> wall_share_;    // per grain: L_i / n_i, a bridge to a wall's volume [m^3]
   std::vector<std::vector<std::uint8_t>> wall_broken_;  // per wall, per grain: past rupture at the last pass
   std::vector<std::vector<double>> wall_force_;         // per wall, per grain: the pull of the last pass [N]

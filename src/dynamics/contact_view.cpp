@@ -118,4 +118,31 @@ std::vector<BridgeView> bridge_views(const Simulation& sim) {
   return out;
 }
 
+std::vector<WallBridgeView> wall_bridge_views(const Simulation& sim) {
+  std::vector<WallBridgeView> out;
+  const Bridges& set = sim.bridge_set();
+  const WallSet& walls = sim.walls();
+  const Grains& g = sim.grains();
+  if (set.wall_count() == 0) return out;
+  for (std::size_t w = 0; w < walls.walls.size(); ++w) {
+    const std::vector<std::uint8_t>& bridged = walls.contacts[w].bridged;
+    for (Index k = 0; k < g.size() && static_cast<size_t>(k) < bridged.size(); ++k) {
+      if (!bridged[k]) continue;
+      const Wall& wall = walls.walls[w];
+      const WallSurfaceGap at = wall_surface_gap(wall, sim.cell().matrix() * g.reduced[k], g.radius[k]);
+      const BridgeShape<double> shape = set.wall_shape(wall, k, g.radius[k]);
+      WallBridgeView v;
+      v.wall = w;
+      v.grain = k;
+      v.normal = at.toward;
+      v.branch = (g.radius[k] + at.gap) * at.toward;
+      v.gap = at.gap;
+      v.force = bridge_force(set.law(), shape, at.gap);
+      v.stiffness = bridge_stiffness(set.law(), shape, at.gap);
+      out.push_back(v);
+    }
+  }
+  return out;
+}
+
 }  // namespace packwave

@@ -88,6 +88,22 @@ struct WallContactView {
 /// The grains' force-carrying wall contacts of the last pass, wall by wall, in grain order.
 [[nodiscard]] std::vector<WallContactView> wall_contacts(const Simulation& sim);
 
+/// A grain's liquid bridge with a wall (dynamics/capillary.hpp) at the current
+/// positions: the branch from the centre to the wall (length R + s), the
+/// normal toward the wall, the gap s (negative in overlap), its pull F and
+/// dF/ds.
+struct WallBridgeView {
+  std::size_t wall = 0;
+  Index grain = 0;
+  Vec3 branch = Vec3::Zero();  ///< centre to the wall [m]
+  Vec3 normal = Vec3::Zero();  ///< toward the wall [-]
+  double gap = 0.0;            ///< [m]
+  double force = 0.0;          ///< F, attractive [N]
+  double stiffness = 0.0;      ///< dF/ds [N/m], <= 0
+};
+/// The grains' bridges with the walls, wall by wall, in grain order (none when dry).
+[[nodiscard]] std::vector<WallBridgeView> wall_bridge_views(const Simulation& sim);
+
 /// Elastic energy of the touching contacts, sum (2/5) F_N^e h + |F_T|^2 / (2 K_T)
 /// [J] (docs/physics.md, section 2: (2/5) F_N^e h = (4/15) E~ sqrt(R*) h^(5/2) is
 /// the potential of the Hertz force; the tangential spring's energy with it),

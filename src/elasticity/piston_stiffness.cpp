@@ -122,6 +122,33 @@ PistonStiffness compute_once(const Simulation& sim, const StiffnessOptions& opti
         options.tangential ? v.tangential_stiffness * (v.sliding ? options.sliding_tangential : 1.0) : 0.0;
     walls.push_back({v, kt, static_cast<int>(v.wall) == out.sample.piston});
   }
+  // The liquid bridges to the walls, as the pairs' (stiffness_contacts,
+  // docs/physics.md, section 15): a touching grain's pull lowers its
+  // contact's pre-stress; a grain apart is held by a spring of its own, K_N =
+  // dF/ds (negative), no K_T, pre-stress -F, its lever the radius.
+  std::vector<std::vector<Index>> link_of(sim.walls().walls.size());
+  for (size_t l = 0; l < walls.size(); ++l) {
+    std::vector<Index>& at = link_of[walls[l].view.wall];
+    at.resize(static_cast<size_t>(n), -1);
+    at[static_cast<size_t>(walls[l].view.grain)] = static_cast<Index>(l);
+  }
+  for (const WallBridgeView& b : wall_bridge_views(sim)) {
+    const std::vector<Index>& at = link_of[b.wall];
+    if (!at.empty() && at[static_cast<size_t>(b.grain)] >= 0) {
+      walls[static_cast<size_t>(at[static_cast<size_t>(b.grain)])].view.normal_elastic -= b.force;
+      continue;
+    }
+    if (!(b.gap > 0.0) || b.force == 0.0) continue;  // touching without force, or past rupture
+    WallContactView v;
+    v.wall = b.wall;
+    v.grain = b.grain;
+    v.branch = b.branch;
+    v.normal = b.normal;
+    v.lever = grains.radius[b.grain];
+    v.normal_stiffness = b.stiffness;
+    v.normal_elastic = -b.force;
+    walls.push_back({v, 0.0, static_cast<int>(b.wall) == out.sample.piston});
+  }
   out.affine_stiffness = affine_piston_stiffness(sim, pairs, walls, out.sample, options.geometric);
   Network net;
   held_network(n, pairs, walls, options, net);

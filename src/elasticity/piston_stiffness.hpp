@@ -58,8 +58,9 @@ struct PistonStiffness : StiffnessSolve {
   double shear_modulus = 0.0;                               ///< G_p [Pa]
   double modulus_affine = 0.0, shear_modulus_affine = 0.0;  ///< [Pa]
   double v_p = 0.0, v_s = 0.0;                              ///< sqrt(M / rho), sqrt(G_p / rho) [m/s]
-  Index wall_contacts = 0;                                  ///< grain-wall contacts in the system
-  Index piston_contacts = 0;                                ///< of them, the piston's
+  Index wall_contacts =
+      0;  ///< grain-wall contacts in the system (liquid bridges to a wall apart from it included)
+  Index piston_contacts = 0;  ///< of them, the piston's
 };
 
 /// The piston's stiffness of the walled sample held by `sim` (header).

@@ -6,10 +6,13 @@
 // each layer's grain tied to the next by 4 contacts at 45 degrees,
 // K_layer = 4 [(K_N + K_T) / 2 - F_N / (2 r)] (the geometric term's share
 // along z of -(F_N / r)(I - n n^T)), and the crystal's interior is the
-// periodic crystal's C_zzzz = K_layer / a (elasticity/stiffness.hpp).
+// periodic crystal's C_zzzz = K_layer / a (elasticity/stiffness.hpp); a wet
+// grain held to the piston by a liquid bridge is its contact and the
+// bridge's dF/ds in series.
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <numbers>
 
 #include "elasticity/piston_stiffness.hpp"
 #include "support/packings.hpp"
@@ -111,4 +114,53 @@ TEST(PistonStiffness, FccInteriorIsThePeriodicCrystal) {
   const Moduli m = compute_moduli(crystal);
   ASSERT_EQ(m.status, ModuliStatus::Ok) << m.message;
   EXPECT_NEAR(m.stiffness(2, 2) / (layer_stiffness(c, true) / c.lattice), 1.0, 1e-9);
+}
+
+TEST(PistonStiffness, WetGrainHeldToThePistonByABridgeIsItsSpringsInSeries) {
+  // One wet grain between the floor and the piston (a chain of one), its
+  // bridges to both formed in contact (each with half the grain's liquid).
+  // Touching both, the bridges only lower the contacts' pre-stress, which a
+  // plane's block does not see: K_zz is the dry chain's to rounding. With the
+  // piston lifted to a gap s inside the rupture distance, the piston holds
+  // the grain by its bridge alone: K_zz = 1 / (1 / K_floor + 1 / F'(s)), F'
+  // the derivative of Willett's pull with the Derjaguin radius 2 R, written
+  // here from the closed form and differentiated by a central difference
+  // (relative step 1e-5: truncation ~1e-10, rounding ~1e-11 of F'). The
+  // rolling mode on the floor is regularised (1e-10 of the mean diagonal,
+  // as in the chain above): tolerance 1e-7.
+  test::Chain c = test::chain(kGlass, 1, 0.05, 0.3);
+  const PistonStiffness dry = compute_piston_stiffness(c.sim);
+  CapillaryParams wet;
+  wet.liquid_content = 0.005;
+  wet.bridge.surface_tension = 0.032;
+  c.sim.set_capillary(wet);
+  c.sim.compute_forces();
+  ASSERT_EQ(c.sim.bridges().wall_bridges, 2);
+  const PistonStiffness touching = compute_piston_stiffness(c.sim);
+  EXPECT_NEAR(touching.stiffness(2, 2) / dry.stiffness(2, 2), 1.0, 1e-12);
+  EXPECT_EQ(touching.wall_contacts, 2);
+
+  const double r = 0.5 * kGlass.diameter;
+  const double volume = 0.5 * 0.005 * 4.0 / 3.0 * std::numbers::pi * r * r * r;
+  const double rupture = std::cbrt(volume);
+  const double gap = 0.2 * rupture;
+  const int piston = c.sim.walls().find("piston");
+  const double top = (c.sim.cell().matrix() * c.sim.grains().reduced[0]).z() + r;
+  c.sim.mutable_walls().walls[static_cast<size_t>(piston)].position = top + gap;
+  c.sim.compute_forces();
+  ASSERT_EQ(c.sim.bridges().wall_bridges, 2);  // still held: inside the rupture distance
+  auto pull = [&](double s) {
+    const double r_d = 2.0 * r;
+    const double s_plus = 0.5 * s * std::sqrt(r_d / volume);
+    return 2.0 * std::numbers::pi * r_d * 0.032 / (1.0 + 2.1 * s_plus + 10.0 * s_plus * s_plus);
+  };
+  const double ds = 1e-5 * gap;
+  const double slope = (pull(gap + ds) - pull(gap - ds)) / (2.0 * ds);  // dF/ds < 0
+  ASSERT_LT(slope, 0.0);
+  const PistonStiffness apart = compute_piston_stiffness(c.sim);
+  EXPECT_EQ(apart.piston_contacts, 1) << apart.message;
+  const double series = 1.0 / (1.0 / c.k_wall + 1.0 / slope);
+  EXPECT_NEAR(apart.stiffness(2, 2) / series, 1.0, 1e-7) << apart.message;
+  EXPECT_LT(apart.stiffness(2, 2), 0.0);  // a bridge being pulled apart softens: no P wave through it
+  EXPECT_EQ(apart.v_p, 0.0);
 }
