@@ -3,7 +3,10 @@
 one with a liquid (examples/wet.toml) and its dry twin
 (examples/wet_dry_twin.toml), compared step by step (docs/capillary.md).
 
-    /usr/bin/python3 scripts/wet_dry.py WET_DIR DRY_DIR --output OUT
+    /usr/bin/python3 scripts/wet_dry.py WET_DIR DRY_DIR [WET_DIR DRY_DIR ...] --output OUT
+
+Several pairs (studies of different procedures, e.g. one per procedure at
+4000 grains) are compared together, each wet study with the dry one after it.
 
 Writes OUT/wet_dry.md (a table per procedure: Phi, z*, V_P, V_S wet and dry
 and their ratios, the bridges per grain, the capillary pressure over the
@@ -61,17 +64,27 @@ def grains_of(directory, procedure, seed):
 
 def main():
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    parser.add_argument("wet")
-    parser.add_argument("dry")
+    parser.add_argument("studies", nargs="+", metavar="WET_DIR DRY_DIR")
     parser.add_argument("--output", required=True)
     args = parser.parse_args()
-    wet, dry = read_table(args.wet), read_table(args.dry)
+    if len(args.studies) % 2 != 0:
+        sys.exit("wet_dry.py: the studies come in pairs: WET_DIR DRY_DIR [WET_DIR DRY_DIR ...]")
+    wet_dirs, dry_dirs = args.studies[0::2], args.studies[1::2]
+    wet, dry = [], []
+    wet_dir_of = {}  # procedure -> the wet study that holds it (for its grains)
+    for wet_dir, dry_dir in zip(wet_dirs, dry_dirs):
+        rows_wet = read_table(wet_dir)
+        for r in rows_wet:
+            wet_dir_of.setdefault(r["procedure"], wet_dir)
+        wet += rows_wet
+        dry += read_table(dry_dir)
     rows = pairs(wet, dry)
     if not rows:
         sys.exit("wet_dry.py: no step is in equilibrium in both studies")
     os.makedirs(args.output, exist_ok=True)
     lines = ["# Wet against dry", "",
-             f"Wet: `{args.wet}`, dry: `{args.dry}` (scripts/wet_dry.py). Means over the seeds in "
+             f"Wet: {', '.join(f'`{d}`' for d in wet_dirs)}, dry: {', '.join(f'`{d}`' for d in dry_dirs)} "
+             "(scripts/wet_dry.py). Means over the seeds in "
              "equilibrium in both studies, +- their standard deviation (one seed: none); speeds' ratios "
              "wet / dry of each seed, over the seeds whose two states have moduli. N_b / N: bridges per grain, "
              "those between separated grains in brackets (a grain touches twice that many bridges); "
@@ -100,7 +113,7 @@ def main():
     summary = {}
     for procedure, at in sorted(by_procedure.items()):
         seeds = sorted({w["seed"] for items in at.values() for w, _ in items})
-        n = grains_of(args.wet, procedure, seeds[0])
+        n = grains_of(wet_dir_of[procedure], procedure, seeds[0])
         lines += [f"## {procedure} (seeds {', '.join(seeds)}, {n} grains)", "",
                   "| P [Pa] | Phi wet | Phi dry | z* wet | z* dry | V_P wet / dry | V_S wet / dry | "
                   "N_b / N | P_cap / P |",
