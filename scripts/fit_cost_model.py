@@ -14,6 +14,12 @@ scale * (N / 4000)^exponent of N grains (study/cost_model.hpp):
 - path_steps: the mean steps per point of the paths (the `steps` column);
 - moduli_seconds: the mean moduli_seconds per point, scaled to 1e7
   particle-steps/s (times rate / 1e7);
+- a wet study (its study.toml with [capillary] liquid_content > 0) measures
+  the terms of its own keys instead: preparation_steps of <procedure>_wet and
+  path_steps of wet (its slower steps and longer assemblies in steps of the
+  dry rate the study measured), and no moduli_seconds; a term the table does
+  not have yet is added, with its dry twin's exponent where one grain count
+  is all the studies hold;
 - laboratory_pulse_steps: for each laboratory sample (E1, E2) with pulses,
   the wall time of its four pulses per step of the path (pulse/step_NN_*/
   pulse.json: wall_seconds, and the static solve of the step once) in steps
@@ -62,6 +68,18 @@ def samples(study):
         yield procedure, summary["grains"], summary, rows
 
 
+def is_wet(study):
+    """Whether the study's configuration has a liquid ([capillary] liquid_content > 0)."""
+    import tomllib
+
+    path = os.path.join(study, "study.toml")
+    try:
+        with open(path, "rb") as f:
+            return float(tomllib.load(f).get("capillary", {}).get("liquid_content", 0.0)) > 0.0
+    except (OSError, ValueError) as e:
+        sys.exit(f"fit_cost_model: {path}: {e}")
+
+
 def measurements(studies):
     """{(quantity, key): [(grains, value), ...]} over the studies."""
     out = {}
@@ -69,16 +87,21 @@ def measurements(studies):
         with open(os.path.join(study, "cost.json")) as f:
             cost = json.load(f)
         rate, end_game = cost["rate"], cost.get("end_game", "minimise")
+        wet = is_wet(study)
         for procedure, n, summary, rows in samples(study):
             if not summary.get("equilibrium"):
                 continue
             key = "A_minimised" if procedure == "A" and end_game == "minimise" else procedure
+            if wet:
+                key = procedure + "_wet"
             out.setdefault(("preparation_steps", key), []).append((n, summary["wall_seconds"] * rate / n))
             done = [r for r in rows if r["equilibrium"] == "true"]
             if done:
-                out.setdefault(("path_steps", "all"), []).append((n, sum(float(r["steps"]) for r in done) / len(done)))
+                out.setdefault(("path_steps", "wet" if wet else "all"), []).append(
+                    (n, sum(float(r["wall_seconds"]) for r in done) / len(done) * rate / n if wet
+                     else sum(float(r["steps"]) for r in done) / len(done)))
                 timed = [float(r["moduli_seconds"]) for r in done if r["moduli_seconds"] not in ("", "0")]
-                if timed:
+                if timed and not wet:
                     out.setdefault(("moduli_seconds", "all"), []).append((n, sum(timed) / len(timed) * rate / 1e7))
         for n, per_step in laboratory_pulses(study):
             out.setdefault(("laboratory_pulse_steps", "all"), []).append((n, per_step * rate / n))
@@ -126,6 +149,18 @@ def main(argv=None):
             return 2
     comments, header, terms = read_table(args.table)
     measured = measurements(args.studies)
+    # Terms measured that the table does not have yet (the wet ones): added
+    # after their dry twin, with its exponent and unit.
+    for quantity, key in sorted(measured):
+        if any(t["quantity"] == quantity and t["key"] == key for t in terms):
+            continue
+        dry_key = key[: -len("_wet")] if key.endswith("_wet") else "all"
+        twin = next((k for k, t in enumerate(terms) if t["quantity"] == quantity and t["key"] == dry_key), None)
+        if twin is None:
+            continue
+        terms.insert(twin + 1, {"quantity": quantity, "key": key, "scale": terms[twin]["scale"],
+                                "exponent": terms[twin]["exponent"],
+                                "unit": terms[twin]["unit"].split(" (")[0] + " (wet: a [capillary] liquid)"})
     for t in terms:
         points = measured.get((t["quantity"], t["key"]))
         if points:

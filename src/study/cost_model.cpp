@@ -47,6 +47,12 @@ const std::vector<CostTerm>& cost_model() {
   return terms;
 }
 
+bool has_cost_term(const std::string& quantity, const std::string& key) {
+  for (const CostTerm& t : cost_model())
+    if (t.quantity == quantity && t.key == key) return true;
+  return false;
+}
+
 double cost_term(const std::string& quantity, const std::string& key, double grains) {
   const CostTerm* found = nullptr;
   for (const CostTerm& t : cost_model())

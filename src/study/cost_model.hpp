@@ -11,7 +11,7 @@ namespace packwave {
 
 struct CostTerm {
   std::string quantity;  ///< preparation_steps, path_steps, moduli_seconds, pulse_steps, pulse_rate
-  std::string key;       ///< a procedure (A_minimised: A with the minimising end game), or "all"
+  std::string key;       ///< a procedure (A_minimised: A with the minimising end game; A_wet: with a liquid), "wet" or "all"
   double scale = 0.0;    ///< at 4000 grains, in the row's unit
   double exponent = 0.0;
   std::string unit;
@@ -24,6 +24,9 @@ struct CostTerm {
 
 /// The embedded table's rows.
 [[nodiscard]] const std::vector<CostTerm>& cost_model();
+
+/// Whether the embedded table has the term (quantity, key) itself.
+[[nodiscard]] bool has_cost_term(const std::string& quantity, const std::string& key);
 
 /// scale (N / 4000)^exponent of the embedded term (quantity, key); a key absent
 /// for its quantity falls back to "all". A term missing from the table is a bug

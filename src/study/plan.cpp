@@ -239,7 +239,9 @@ fs::path stage_log(const StudySample& sample, SampleStage stage) {
   return sample.dir / (stage == SampleStage::Reference ? "isotropic.log" : "path.log");
 }
 
-double expected_preparation_steps(const std::string& procedure, double grains, EndGame end_game) {
+double expected_preparation_steps(const std::string& procedure, double grains, EndGame end_game, bool wet) {
+  if (wet && has_cost_term("preparation_steps", procedure + "_wet"))
+    return cost_term("preparation_steps", procedure + "_wet", grains);
   return cost_term("preparation_steps",
                    procedure == "A" && end_game == EndGame::Minimise ? std::string("A_minimised") : procedure,
                    grains);
@@ -266,9 +268,10 @@ double sample_seconds(const Config& cfg, const std::string& procedure, bool repo
   const double points =
       static_cast<double>(cfg.study.pressures.size()) * (cfg.study.cycle ? 2.0 : 1.0) *
       (cfg.study.path == Loading::Isotropic ? 1.0 : 2.0);  // the isotropic reference of an oedometric study
-  double steps = expected_preparation_steps(procedure, n, cfg.preparation.end_game), seconds = 0.0;
+  const bool wet = cfg.capillary.liquid_content > 0.0;
+  double steps = expected_preparation_steps(procedure, n, cfg.preparation.end_game, wet), seconds = 0.0;
   if (reported) {
-    steps += cost_term("path_steps", "all", n) * points;
+    steps += cost_term("path_steps", wet ? "wet" : "all", n) * points;  // "all" where the table has no "wet"
     seconds += moduli_seconds(n, rate) * points;
   }
   return steps * n / rate + seconds;

@@ -106,9 +106,11 @@ struct StudyPlan {
 /// The steps a sample of `procedure` takes to equilibrium at N grains
 /// (C: after its A state), in steps of the measured rate (measure_rate): the
 /// cost model's preparation_steps (study/cost_model.hpp; A_minimised for A
-/// with the minimising end game, its force evaluations in steps).
+/// with the minimising end game, its force evaluations in steps; with a
+/// liquid, `wet`, the procedure's _wet term where the table has one: its
+/// slower steps and its longer assembly are both in it).
 [[nodiscard]] double expected_preparation_steps(const std::string& procedure, double grains,
-                                                EndGame end_game = EndGame::Minimise);
+                                                EndGame end_game = EndGame::Minimise, bool wet = false);
 
 /// The cost of the study [core-seconds] at `rate` particle-steps per second
 /// per core (measure_rate): the preparations, the cost model's path_steps per

@@ -250,6 +250,15 @@ TEST(StudyPlan, ExpectedCostFollowsTheStepModel) {
   cfg.study.procedures = {"D"};
   cfg.study.path = Loading::Oedometric;
   EXPECT_NEAR(expected_core_seconds(cfg, rate), (d4000 + 4 * path) * 4000 / rate + 4 * moduli, 1e-9);
+  // A liquid: D's wet steps and the wet path's, where the table has them; a
+  // procedure never measured wet (B) takes its dry term.
+  const double d_wet = term("preparation_steps", "D_wet").scale, path_wet = term("path_steps", "wet").scale;
+  EXPECT_DOUBLE_EQ(expected_preparation_steps("D", 4000, EndGame::Dynamics, true), d_wet);
+  EXPECT_DOUBLE_EQ(expected_preparation_steps("B", 4000, EndGame::Dynamics, true),
+                   expected_preparation_steps("B", 4000, EndGame::Dynamics));
+  cfg.study.path = Loading::Isotropic;
+  cfg.capillary.liquid_content = 0.005;
+  EXPECT_NEAR(expected_core_seconds(cfg, rate), (d_wet + 2 * path_wet) * 4000 / rate + 2 * moduli, 1e-9);
 }
 
 TEST(StudyCostModel, TheTableParsesAndItsRowsAreChecked) {
