@@ -73,6 +73,8 @@ def is_wet(study):
     import tomllib
 
     path = os.path.join(study, "study.toml")
+    if not os.path.isfile(path):  # a study from before the configuration was kept: dry
+        return False
     try:
         with open(path, "rb") as f:
             return float(tomllib.load(f).get("capillary", {}).get("liquid_content", 0.0)) > 0.0
