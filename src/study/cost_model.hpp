@@ -11,7 +11,8 @@ namespace packwave {
 
 struct CostTerm {
   std::string quantity;  ///< preparation_steps, path_steps, moduli_seconds, pulse_steps, pulse_rate
-  std::string key;       ///< a procedure (A_minimised: A with the minimising end game; A_wet: with a liquid), "wet" or "all"
+  std::string key;       ///< a procedure (A_minimised: A with the minimising end game; A_wet: with a liquid),
+                         ///< "wet" or "all"
   double scale = 0.0;    ///< at 4000 grains, in the row's unit
   double exponent = 0.0;
   std::string unit;
