@@ -11,6 +11,7 @@
 #include "dynamics/contact_view.hpp"
 #include "io/atomic_file.hpp"
 #include "io/binary.hpp"
+#include "io/state_bridges.hpp"
 #include "io/state_walls.hpp"
 
 namespace packwave {
@@ -369,10 +370,7 @@ std::string encode_state(const Simulation& sim, const StateMetadata& metadata) {
   }
 
   put_walls(w, sim.walls());
-  for (size_t k = 0; k < pairs.size(); ++k)
-    w.put(static_cast<std::uint8_t>(k < table.bridged.size() ? table.bridged[k] : 0));
-  for (const WallContacts& c : sim.walls().contacts)
-    for (size_t k = 0; k < n; ++k) w.put(static_cast<std::uint8_t>(k < c.bridged.size() ? c.bridged[k] : 0));
+  put_bridges(w, table.bridged, pairs.size(), sim.walls(), n);
 
   std::string& out = w.str();
   const std::uint64_t payload_size = out.size() - kHeader;
@@ -486,19 +484,7 @@ Simulation decode_state(std::string_view bytes, const std::string& source, int t
   }
   if (version >= 5) saved.walls = get_walls(r, n);
   table.bridged.assign(snap.pairs.size(), 0);
-  if (version >= 6) {
-    for (auto& b : table.bridged) {
-      b = r.get<std::uint8_t>("pair.bridged");
-      if (b > 1) throw InputError(source + ": state file has an invalid bridge flag");
-    }
-    for (WallContacts& c : saved.walls.contacts) {
-      c.bridged.resize(n);
-      for (auto& b : c.bridged) {
-        b = r.get<std::uint8_t>("wall.bridged");
-        if (b > 1) throw InputError(source + ": state file has an invalid wall bridge flag");
-      }
-    }
-  }
+  if (version >= 6) get_bridges(r, source, table.bridged, snap.pairs.size(), saved.walls, n);
   if (const auto e = capillary_error(p.capillary))
     throw InputError(fmt::format("{}: state file capillary parameters: {}", source, *e));
   saved.capillary = p.capillary;

@@ -36,7 +36,7 @@
 //     per wall and grain u8 1 when a bridge holds the grain to the wall
 //     (dynamics/capillary.hpp; the liquid's parameters are the keyed
 //     "capillary.*": liquid content, surface tension [N/m], contact angle
-//     [rad], law); earlier files are dry.
+//     [rad], law; io/state_bridges.hpp); earlier files are dry.
 // Versions 1-3 hold the parameters by position instead of the keyed section
 // (version 3 added the cell's deviatoric damping ratio, equal to its damping
 // ratio before; version 1 kept each pair's force and torques instead of its
