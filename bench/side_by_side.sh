@@ -1,8 +1,14 @@
 #!/usr/bin/env bash
 # Side-by-side throughput of packwave and LAMMPS on the same packing.
 #
-#   bash bench/side_by_side.sh [--state FILE] [--grains N] [--replicate K] [--steps S] [--repeats R]
-#                              [--packwave BIN]
+#   bash bench/side_by_side.sh [--state FILE | --data FILE | --lammps-packing] [--grains N]
+#                              [--replicate K] [--steps S] [--repeats R] [--packwave BIN]
+#
+# --data FILE takes a LAMMPS data file (atom_style sphere) that both programs
+# read as it is; --lammps-packing first makes one with LAMMPS
+# (bench/lammps_packing.in: 4000 grains of 0.1 mm, about 6 min), the packing
+# of issue 36. packwave renumbers such a packing along a Morton curve before it
+# steps it (dynamics/grain_order.hpp); LAMMPS sorts its atoms in memory itself.
 #
 # One command: installs Debian's lammps package if `lmp` is missing, prepares a
 # dense frictional packing with packwave (procedure D, mu = 0.3, at 10 kPa, N =
@@ -24,6 +30,8 @@ set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
 pw="$here/build/packwave"
 state=""
+data=""
+make_lammps=0
 grains=4000
 steps=5000
 repeats=3
@@ -31,12 +39,14 @@ replicate=1
 while [ $# -gt 0 ]; do
   case "$1" in
     --state) state="$2"; shift 2 ;;
+    --data) data="$2"; shift 2 ;;
+    --lammps-packing) make_lammps=1; shift ;;
     --grains) grains="$2"; shift 2 ;;
     --steps) steps="$2"; shift 2 ;;
     --repeats) repeats="$2"; shift 2 ;;
     --replicate) replicate="$2"; shift 2 ;;
     --packwave) pw="$2"; shift 2 ;;
-    -h|--help) sed -n '2,20p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,27p' "$0"; exit 0 ;;
     *) echo "side_by_side.sh: unknown argument '$1' (see --help)" >&2; exit 2 ;;
   esac
 done
@@ -49,7 +59,17 @@ fi
 
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
-if [ -z "$state" ]; then
+if [ "$make_lammps" = 1 ]; then
+  echo "making a 4000-grain packing of 0.1 mm beads with LAMMPS (bench/lammps_packing.in)"
+  (cd "$tmp" && lmp -in "$here/bench/lammps_packing.in" -log none -echo none > make.out 2>&1) ||
+    { echo "side_by_side.sh: LAMMPS failed to make the packing:" >&2; tail -5 "$tmp/make.out" >&2; exit 1; }
+  data="$tmp/packing.data"
+fi
+if [ -n "$data" ]; then
+  [ "$replicate" = 1 ] || { echo "side_by_side.sh: --replicate takes a state (--state), not a data file" >&2; exit 2; }
+  [ "$data" = "$tmp/packing.data" ] || cp "$data" "$tmp/packing.data"
+  state="$tmp/packing.data"
+elif [ -z "$state" ]; then
   echo "preparing a D packing of $grains grains at 10 kPa (packwave prepare)"
   "$pw" prepare --protocol D --grains "$grains" --seed 1 --output "$tmp/prep" > "$tmp/prep.log" 2>&1 ||
     { echo "side_by_side.sh: preparation failed, see below" >&2; tail -5 "$tmp/prep.log" >&2; exit 1; }
@@ -59,7 +79,7 @@ if [ "$replicate" != 1 ]; then
   "$pw" convert "$state" "$tmp/replicated.pwstate" --replicate "$replicate" > /dev/null
   state="$tmp/replicated.pwstate"
 fi
-"$pw" convert "$state" "$tmp/packing.data" > /dev/null
+[ -n "$data" ] || "$pw" convert "$state" "$tmp/packing.data" > /dev/null
 info=$("$pw" info "$state" --json)
 field() { /usr/bin/python3 -c "import json,sys; print(json.loads(sys.argv[1])['$1'])" "$info"; }
 n=$(field grains)

@@ -20,7 +20,7 @@ packwave_module(contact SOURCES contact/hertz_mindlin.cpp contact/liquid_bridge.
 packwave_module(dynamics SOURCES dynamics/grains.cpp dynamics/cell_control.cpp dynamics/contact_table.cpp
                 dynamics/contact_view.cpp dynamics/force_pass.cpp dynamics/force_partition.cpp
                 dynamics/simulation.cpp dynamics/time_step.cpp dynamics/walls.cpp
-                dynamics/reference_forces.cpp dynamics/equilibrium.cpp dynamics/replicate.cpp
+                dynamics/reference_forces.cpp dynamics/equilibrium.cpp dynamics/replicate.cpp dynamics/grain_order.cpp
                 dynamics/capillary.cpp
                 DEPS packwave::geometry packwave::contact fmt::fmt OpenMP::OpenMP_CXX)
 packwave_module(analysis SOURCES analysis/packing_stats.cpp analysis/laboratory_measures.cpp DEPS packwave::dynamics)

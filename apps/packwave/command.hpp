@@ -65,6 +65,10 @@ class Command {
                                        const std::string& form);
 
 // --- output
+/// Said after a command that stepped a packing renumbered along a Morton curve
+/// (dynamics/grain_order.hpp): its output numbers the grains in that order.
+inline constexpr const char* kRenumberedNote =
+    " (its grains renumbered along a Morton curve: the input's order was too scattered for the threads)";
 void print_stats(const PackingStats& s);
 [[nodiscard]] std::string residual_text(const EquilibriumResiduals& r, const EquilibriumTolerances& t);
 /// Print a JSON value on standard output.

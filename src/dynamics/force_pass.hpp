@@ -156,6 +156,10 @@ class ForcePass {
   [[nodiscard]] Vec3 pair_branch(const NeighborPair& pair, Index p, const ContactTable& table,
                                  const Mat3& h) const;
   [[nodiscard]] int threads() const { return threads_; }
+  /// Pairs of the partition whose grains two ranges own, and grains that have
+  /// a ghost (what crosses between the threads each step).
+  [[nodiscard]] Index cross_pair_count() const { return static_cast<Index>(cross_.size()); }
+  [[nodiscard]] Index ghost_count() const { return static_cast<Index>(ghost_grain_.size()) - 1; }
   /// Touching contacts per grain at the last pass.
   [[nodiscard]] std::span<const std::uint16_t> contact_counts() const { return contact_count_; }
   [[nodiscard]] std::size_t memory_bytes() const;

@@ -1,5 +1,7 @@
 #include "report/reports.hpp"
 
+#include "dynamics/grain_order.hpp"
+
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -74,6 +76,10 @@ Json packing_info_json(const Simulation& sim, const PackingStats& s) {
   o["time_step"] = sim.integration().time_step;
   o["skin"] = sim.integration().skin;
   o["list_pairs"] = sim.neighbors().pairs().size();
+  // How far apart in index the numbering puts neighbours (dynamics/grain_order.hpp).
+  const GrainOrderSpread spread = grain_order_spread(sim);
+  o["grain_order"] = {
+      {"spread", spread.current}, {"morton_spread", spread.morton}, {"scattered", scattered(sim)}};
   o["damping_ratio"] = sim.law().damping_ratio;
   o["poisson_ratio"] = sim.law().poisson_ratio;
   o["young_modulus"] = sim.material().young_modulus;

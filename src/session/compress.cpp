@@ -9,6 +9,7 @@
 #include "analysis/packing_stats.hpp"
 #include "config/domain.hpp"
 #include "dynamics/contact_view.hpp"
+#include "dynamics/grain_order.hpp"
 #include "io/atomic_file.hpp"
 #include "io/directory_lock.hpp"
 #include "io/state_file.hpp"
@@ -125,6 +126,9 @@ CompressResult compress(Simulation& sim, const Config& cfg, const CompressReques
       resumed = true;
     }
   }
+  // A packing in another program's order is threaded badly (dynamics/grain_order.hpp);
+  // a resumed path's states are in the order its start gave them.
+  result.renumbered = !resumed && renumber_if_scattered(sim);
   if (!resumed) {
     apply_path_friction(sim, cfg);
     l0 = cell_lengths(sim.cell());

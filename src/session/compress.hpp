@@ -57,6 +57,9 @@ struct CompressResult {
   std::vector<PathRow> rows;    ///< every step of the path so far (a resumed one's included)
   bool completed = false;       ///< false: a step without equilibrium, or stopped
   std::filesystem::path table;  ///< output/path.csv, when written
+  /// The packing was renumbered along a Morton curve before the path
+  /// (dynamics/grain_order.hpp): its states number the grains in that order.
+  bool renumbered = false;
   /// Why the path stopped at a step that left the model's domain (config/domain.hpp:
   /// its mean overlap beyond validation.max_mean_overlap), that step neither
   /// saved nor in the table; empty otherwise.

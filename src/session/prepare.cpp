@@ -5,6 +5,7 @@
 #include <chrono>
 
 #include "config/domain.hpp"
+#include "dynamics/grain_order.hpp"
 #include "io/atomic_file.hpp"
 #include "io/checkpoint.hpp"
 #include "io/directory_lock.hpp"
@@ -132,6 +133,9 @@ PrepareResult prepare(const Config& cfg, const PrepareRequest& req, const Prepar
   if (start.resumed && observer.resumed) observer.resumed(*start.resumed);
   const bool from_packing = start.sim.has_value();
   Simulation sim = from_packing ? std::move(*start.sim) : make_gas_simulation(cfg, assembly_friction(plan));
+  // A packing in another program's order is threaded badly (dynamics/grain_order.hpp);
+  // a resumed preparation keeps the order its start gave it.
+  result.renumbered = from_packing && !start.resumed && renumber_if_scattered(sim);
   choose_threads(sim, cfg.run.threads, from_packing ? ThreadTrial::Packing : ThreadTrial::Gas);
 
   const EquilibriumTolerances& tol = plan.settings.compression.tolerances;
@@ -178,6 +182,7 @@ PrepareResult prepare(const Config& cfg, const PrepareRequest& req, const Prepar
       sim, result.stats, out,
       {protocol, static_cast<long long>(cfg.preparation.seed), cfg.preparation.pressure, steps, evaluations,
        start.stage.resumed, result.wall_seconds, plan.settings.time_step});
+  if (result.renumbered) result.summary["renumbered"] = true;
   // A state beyond the small overlaps Hertz's law vouches for is not kept
   // (config/domain.hpp): its summary says why, and no state is written.
   // (A run stopped by its observer is checked when it is resumed and finishes.)

@@ -66,6 +66,8 @@ struct PrepareResult {
   PackingStats stats;
   std::optional<PrepareResume> resumed;
   double assembly_friction = 0.0;  ///< of the procedure's first stage (A: 0, B: mu0, C: 0, D: mu)
+  /// The --from packing was renumbered along a Morton curve (dynamics/grain_order.hpp).
+  bool renumbered = false;
   double wall_seconds = 0.0;
   /// summary.json (report/reports.hpp), with "state" when it was written.
   Json summary;

@@ -11,6 +11,7 @@
 #include "config/domain.hpp"
 #include "core/errors.hpp"
 #include "core/parse.hpp"
+#include "dynamics/grain_order.hpp"
 #include "io/packing_file.hpp"
 #include "report/reports.hpp"
 #include "session/resources.hpp"
@@ -76,6 +77,8 @@ RunResult run(Simulation& sim, const Config& cfg, const RunRequest& req,
         if (!e.empty()) throw InputError(e);
       }
   }
+  // A packing in another program's order is threaded badly (dynamics/grain_order.hpp).
+  const bool renumbered = renumber_if_scattered(sim);
   if (req.friction) sim.set_friction(*req.friction, false);
   if (req.time_step) sim.set_time_step(*req.time_step);
   CellControl control = sim.control();
@@ -110,6 +113,7 @@ RunResult run(Simulation& sim, const Config& cfg, const RunRequest& req,
   r.report = sim.run(req.steps, &obs);
   r.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   r.json = run_report_json(sim, r.report, r.wall_seconds);
+  r.json["renumbered"] = renumbered;
   if (!r.left_domain.empty()) {
     r.json["left_domain"] = r.left_domain;
     return r;

@@ -122,6 +122,15 @@ Simulation read_packing_unchecked(const std::filesystem::path& path, const Confi
   const double r_min = *std::min_element(lp.radius.begin(), lp.radius.end());
   Simulation sim(material, local.contact_law(), lp.cell, grains_from_lammps(lp),
                  integration_for(local, r_min, config.preparation.pressure), CellControl{}, threads);
+  // A LAMMPS file has no time step of ours: the step is sized for the larger
+  // of the configured pressure and the packing's own (at 56 MPa, a step for
+  // 1 kPa moves grains by more than max_step_displacement at once).
+  if (const double p = sim.pressure(); p > config.preparation.pressure) {
+    const IntegrationParams ip = integration_for(local, r_min, p);
+    sim.set_time_step(ip.time_step);
+    sim.set_free_grain_damping(ip.free_grain_damping);
+    sim.set_global_damping(ip.global_damping);
+  }
   validate_packing(sim, path.string(), config.validation);
   apply_capillary(sim, config);
   return sim;

@@ -100,10 +100,12 @@ struct CompressCommand : Command {
         session::compress(sim, cfg, request, observer, session::ArgumentStyle::Cli);
     progress.finish();
     if (common.json)
-      print_json(
-          Json{{"table", r.table.string()}, {"completed", r.completed}, {"left_domain", r.left_domain}});
+      print_json(Json{{"table", r.table.string()},
+                      {"completed", r.completed},
+                      {"left_domain", r.left_domain},
+                      {"renumbered", r.renumbered}});
     else
-      fmt::print("wrote {}\n", r.table.string());
+      fmt::print("wrote {}{}\n", r.table.string(), r.renumbered ? kRenumberedNote : "");
     if (!r.completed) {
       const std::string why =
           r.left_domain.empty()

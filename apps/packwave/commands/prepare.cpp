@@ -125,8 +125,8 @@ struct PrepareCommand : Command {
     for (const StageCost& c : out.stages)
       fmt::print("  {:<17} {:>9} force evaluations  {:8.2f} s\n", c.stage, c.evaluations, c.seconds);
     if (!r.state_path.empty())
-      fmt::print("wrote               {} and {}\n", r.state_path.string(),
-                 (r.state_path.parent_path() / "summary.json").string());
+      fmt::print("wrote               {} and {}{}\n", r.state_path.string(),
+                 (r.state_path.parent_path() / "summary.json").string(), r.renumbered ? kRenumberedNote : "");
   }
 
   [[nodiscard]] static int exit_code(const PreparationOutcome& out, const Config& cfg) {

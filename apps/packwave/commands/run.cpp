@@ -85,8 +85,9 @@ struct RunCommand : Command {
     } else {
       fmt::print("advanced {} steps in {:.3f} s ({:.3g} particle-steps/s on {} thread(s))\n", r.report.steps,
                  r.wall_seconds, r.json["particle_steps_per_second"].get<double>(), sim.threads());
-      fmt::print("pressure {:.6g} Pa, Phi {:.5f}; {}\n", sim.pressure(), sim.solid_fraction(),
-                 r.left_domain.empty() ? "wrote " + output : "nothing written");
+      fmt::print("pressure {:.6g} Pa, Phi {:.5f}; {}{}\n", sim.pressure(), sim.solid_fraction(),
+                 r.left_domain.empty() ? "wrote " + output : "nothing written",
+                 r.json["renumbered"].get<bool>() ? kRenumberedNote : "");
     }
     if (!r.left_domain.empty()) {
       std::fprintf(stderr, "packwave: %s\n", r.left_domain.c_str());

@@ -1,0 +1,158 @@
+// The numbering of the grains as the threads see it (dynamics/grain_order.hpp):
+// a packing read in another program's order is renumbered along a Morton
+// curve, which leaves its physics as it was and its thread ranges as narrow as
+// those of a packing packwave made; and the thread partition of a packing does
+// not depend on its grains' absolute size.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <map>
+#include <numeric>
+#include <random>
+
+#include "dynamics/force_pass.hpp"
+#include "dynamics/grain_order.hpp"
+#include "support/packings.hpp"
+
+using namespace packwave;
+
+namespace {
+
+/// Pairs that two thread ranges share when `sim`'s list is split over `threads`.
+Index cross_pairs(const Simulation& sim, int threads) {
+  ForcePass pass;
+  pass.partition(sim.neighbors().pairs(), sim.grains().size(), threads, sim.contacts().touching);
+  return pass.cross_pair_count();
+}
+
+/// The same packing, its grains in the order `perm` (grain k of the copy is
+/// grain perm[k] of `sim`), built afresh from positions, radii and velocities.
+Simulation permuted(const Simulation& sim, const std::vector<Index>& perm) {
+  const Grains& g = sim.grains();
+  std::vector<double> radii;
+  std::vector<Vec3> reduced;
+  for (const Index k : perm) {
+    radii.push_back(g.radius[k]);
+    reduced.push_back(g.reduced[k]);
+  }
+  Grains out = Grains::make(sim.material(), radii, reduced);
+  for (size_t k = 0; k < perm.size(); ++k) {
+    out.velocity[k] = g.velocity[perm[k]];
+    out.omega[k] = g.omega[perm[k]];
+  }
+  return Simulation(sim.material(), sim.law(), sim.cell(), std::move(out), sim.integration(), sim.control(),
+                    sim.threads());
+}
+
+std::vector<Index> shuffled(Index n, unsigned seed) {
+  std::vector<Index> perm(static_cast<size_t>(n));
+  std::iota(perm.begin(), perm.end(), 0);
+  std::mt19937 rng(seed);
+  std::shuffle(perm.begin(), perm.end(), rng);
+  return perm;
+}
+
+const Material kGlass = test::glass();
+
+}  // namespace
+
+TEST(GrainOrder, AShuffledPackingIsRenumberedToTheThreadRangesOfAMadeOne) {
+  const Simulation made =
+      test::dense_random(kGlass, test::law_of(kGlass, 0.3, 0.98), 3000, 0.62, 3, 0.0, 0.0);
+  const Index n = made.grains().size();
+  EXPECT_FALSE(scattered(made));  // packwave's gas is numbered along the curve
+  Simulation sim = permuted(made, shuffled(n, 11));
+  const GrainOrderSpread spread = grain_order_spread(sim);
+  // A random order spreads a pair over N / 3 on average.
+  EXPECT_NEAR(spread.current, double(n) / 3.0, 0.05 * double(n));
+  ASSERT_TRUE(scattered(sim));
+  const Index cross_made = cross_pairs(made, 2);
+  const Index cross_shuffled = cross_pairs(sim, 2);
+  // Half the pairs of a random order join the two halves; a made packing's
+  // boundary is a plane through the cell (a few per cent of the pairs).
+  EXPECT_GT(cross_shuffled, 5 * cross_made);
+
+  ASSERT_TRUE(renumber_if_scattered(sim));
+  EXPECT_FALSE(scattered(sim));
+  EXPECT_FALSE(renumber_if_scattered(sim));  // once: a resumed run does not renumber again
+  // The curve's boundary: within 1.5 times the made packing's (the two curves
+  // differ by where they start; 1028 against 834 here).
+  EXPECT_LT(cross_pairs(sim, 2), 3 * cross_made / 2);
+
+  // The same packing: every grain at its place with its radius, its list's
+  // pairs, and the force the original feels. Tolerance 1e-12 of the mean
+  // contact force: the forces are the same sums in another order (rounding of
+  // some tens of terms, 1e-15 each).
+  ASSERT_EQ(sim.grains().size(), n);
+  EXPECT_EQ(sim.neighbors().pairs().size(), made.neighbors().pairs().size());
+  std::map<std::array<double, 3>, Index> at;
+  for (Index k = 0; k < n; ++k) {
+    const Vec3& s = made.grains().reduced[k];
+    at[{s.x(), s.y(), s.z()}] = k;
+  }
+  double mean_force = 0.0;
+  long touching = 0;
+  for (size_t p = 0; p < made.contacts().normal_force.size(); ++p)
+    if (made.contacts().touching[p]) {
+      mean_force += made.contacts().normal_force[p];
+      ++touching;
+    }
+  ASSERT_GT(touching, 3000);
+  mean_force /= double(touching);
+  for (Index k = 0; k < n; ++k) {
+    const Vec3& s = sim.grains().reduced[k];
+    const auto it = at.find({s.x(), s.y(), s.z()});
+    ASSERT_NE(it, at.end()) << "grain " << k << " is nowhere in the original";
+    const Index i = it->second;
+    EXPECT_EQ(sim.grains().radius[k], made.grains().radius[i]);
+    EXPECT_LT((sim.grains().force[k] - made.grains().force[i]).norm(), 1e-12 * mean_force) << "grain " << k;
+  }
+}
+
+TEST(GrainOrder, ARenumberedPackingRunsTheSameBitsOnAnyThreadCount) {
+  const Simulation made =
+      test::dense_random(kGlass, test::law_of(kGlass, 0.3, 0.98), 1500, 0.62, 4, 1e-2, 50.0);
+  std::vector<Simulation> runs;
+  for (const int threads : {1, 2, 3}) {
+    Simulation sim = permuted(made, shuffled(made.grains().size(), 5));
+    ASSERT_TRUE(renumber_if_scattered(sim));
+    sim.set_threads(threads);
+    ASSERT_EQ(sim.run(100).status, RunStatus::Completed);
+    runs.push_back(std::move(sim));
+  }
+  for (size_t r = 1; r < runs.size(); ++r)
+    for (Index k = 0; k < made.grains().size(); ++k) {
+      ASSERT_EQ(runs[r].grains().reduced[k], runs[0].grains().reduced[k])
+          << "threads " << r + 1 << " grain " << k;
+      ASSERT_EQ(runs[r].grains().velocity[k], runs[0].grains().velocity[k]);
+    }
+}
+
+TEST(GrainOrder, ThePartitionOfAPackingDoesNotDependOnItsGrainsSize) {
+  // The same packing of 0.1 mm and of 0.35 mm beads (the gas and its affine
+  // compression in units of the diameter; the skin 0.1 d): the same pairs, the
+  // same thread ranges, the same cross pairs and ghosts, and it stays so as
+  // both run (time steps in proportion to the size, so the same motion in
+  // diameters per step).
+  const Material small = test::glass(0.1e-3);
+  const Material large = test::glass(0.35e-3);
+  Simulation a = test::dense_random(small, test::law_of(small, 0.3, 0.98), 2000, 0.62, 6, 0.0, 0.0);
+  Simulation b = test::dense_random(large, test::law_of(large, 0.3, 0.98), 2000, 0.62, 6, 0.0, 0.0);
+  EXPECT_EQ(a.neighbors().pairs().size(), b.neighbors().pairs().size());
+  const Index cross = cross_pairs(b, 2);
+  EXPECT_GT(cross, 0);
+  EXPECT_EQ(cross_pairs(a, 2), cross);
+  ForcePass pa;
+  ForcePass pb;
+  pa.partition(a.neighbors().pairs(), a.grains().size(), 2, a.contacts().touching);
+  pb.partition(b.neighbors().pairs(), b.grains().size(), 2, b.contacts().touching);
+  EXPECT_EQ(pa.ghost_count(), pb.ghost_count());
+  a.set_time_step(2e-9 * 0.1 / 0.35);
+  b.set_time_step(2e-9);
+  a.set_threads(2);
+  b.set_threads(2);
+  ASSERT_EQ(a.run(300).status, RunStatus::Completed);
+  ASSERT_EQ(b.run(300).status, RunStatus::Completed);
+  EXPECT_EQ(a.neighbors().builds(), b.neighbors().builds());
+  EXPECT_EQ(cross_pairs(a, 2), cross_pairs(b, 2));
+}
