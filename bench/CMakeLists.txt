@@ -15,3 +15,6 @@ target_link_libraries(bench_preparation PRIVATE packwave::packwave fmt::fmt)
 
 add_executable(bench_moduli bench_moduli.cpp)
 target_link_libraries(bench_moduli PRIVATE packwave_bench_support fmt::fmt)
+
+add_executable(bench_partition bench_partition.cpp)
+target_link_libraries(bench_partition PRIVATE packwave::packwave fmt::fmt)

@@ -13,7 +13,50 @@ namespace {
 // the screening alone (docs/performance.md, "Where the time goes": 59 % of
 // the pass over 8365 touching pairs, 21 % over 14 902 screened ones).
 constexpr std::int64_t kTouchingCost = 5;
+// Passes between two rebalances of the ranges.
+constexpr int kBalancePasses = 64;
 }  // namespace
+
+std::vector<double> ForcePass::next_cost_shares(std::span<const double> shares,
+                                                std::span<const double> seconds,
+                                                std::span<const double> cost) {
+  const size_t nt = shares.size();
+  // Cost per second of each range; the next shares in proportion, so that each
+  // range's time is the same.
+  std::vector<double> speed(nt, 0.0);
+  double sum = 0.0;
+  for (size_t t = 0; t < nt; ++t) {
+    if (!(seconds[t] > 0.0 && cost[t] > 0.0)) return {shares.begin(), shares.end()};  // nothing to learn
+    speed[t] = cost[t] / seconds[t];
+    sum += speed[t];
+  }
+  std::vector<double> next(nt);
+  double total = 0.0;
+  for (size_t t = 0; t < nt; ++t) {
+    // Within half and twice the even share: a range is never emptied by a
+    // pause of its thread.
+    const double target = std::clamp(speed[t] / sum, 0.5 / double(nt), 2.0 / double(nt));
+    next[t] = shares[t] + kBalanceStep * (target - shares[t]);
+    total += next[t];
+  }
+  for (double& f : next) f /= total;
+  return next;
+}
+
+void ForcePass::balance_after_pass() {
+  if (threads_ < 2 || ++timed_passes_ < kBalancePasses) return;
+  const auto nt = static_cast<size_t>(threads_);
+  std::vector<double> seconds(nt);
+  std::vector<double> cost(nt);
+  for (size_t t = 0; t < nt; ++t) {
+    seconds[t] = range_time_[t].seconds;
+    cost[t] = range_time_[t].cost;
+  }
+  cost_share_ = next_cost_shares(cost_share_, seconds, cost);
+  timed_passes_ = 0;
+  range_time_.assign(nt, RangeTime{});
+  rebalance_ = true;
+}
 
 void ForcePass::partition(std::span<const NeighborPair> pairs, Index n, int threads,
                           std::span<const std::uint8_t> touching) {
@@ -25,6 +68,13 @@ void ForcePass::partition(std::span<const NeighborPair> pairs, Index n, int thre
   for (Index k = 0; k < n; ++k) pair_begin_by_grain_[k + 1] += pair_begin_by_grain_[k];
   const int nt = threads_;
   const Index nblocks = (n + kGrainBlock - 1) / kGrainBlock;
+  rebalance_ = false;
+  if (static_cast<int>(cost_share_.size()) != nt) {
+    cost_share_.assign(static_cast<size_t>(nt), 1.0 / double(nt));
+    range_time_.assign(static_cast<size_t>(nt), RangeTime{});
+    timed_passes_ = 0;
+  }
+  range_cost_.assign(static_cast<size_t>(nt), 0);
   if (nt == 1) {
     thread_grain_begin_ = {0, n};
   } else {
@@ -42,15 +92,19 @@ void ForcePass::partition(std::span<const NeighborPair> pairs, Index n, int thre
     // at t W / T counts the incoming cross cost I_t of each range, and the
     // ranges are then drawn again at t (W + I) / T - I_0 - ... - I_(t-1) (with
     // two threads: (W + I) / 2, the second range the lighter in its own pairs).
-    // Any split gives the same bits.
+    // t / T is the sum of the shares of the ranges before t, even until
+    // balance_after_pass() has measured them. Any split gives the same bits.
     const std::int64_t total = cost_before[static_cast<size_t>(n)];
     auto split = [&](const std::vector<std::int64_t>& cross_before) {
       thread_grain_begin_.assign(static_cast<size_t>(nt) + 1, n);
       thread_grain_begin_[0] = 0;
       Index b = 0;
       const std::int64_t total_cross = cross_before[static_cast<size_t>(nt)];
+      double before = 0.0;  // the shares of the ranges before t
       for (int t = 1; t < nt; ++t) {
-        const std::int64_t target = (total + total_cross) * t / nt - cross_before[static_cast<size_t>(t)];
+        before += cost_share_[static_cast<size_t>(t) - 1];
+        const auto target = static_cast<std::int64_t>(double(total + total_cross) * before) -
+                            cross_before[static_cast<size_t>(t)];
         while (b < nblocks && cost_before[static_cast<size_t>(std::min(n, b * kGrainBlock))] < target) ++b;
         thread_grain_begin_[t] = std::min(n, b * kGrainBlock);
       }
@@ -74,6 +128,12 @@ void ForcePass::partition(std::span<const NeighborPair> pairs, Index n, int thre
     };
     split(std::vector<std::int64_t>(static_cast<size_t>(nt) + 1, 0));
     split(count_cross());
+    const std::vector<std::int64_t> incoming = count_cross();
+    for (int t = 0; t < nt; ++t)
+      range_cost_[static_cast<size_t>(t)] = cost_before[static_cast<size_t>(thread_grain_begin_[t + 1])] -
+                                            cost_before[static_cast<size_t>(thread_grain_begin_[t])] +
+                                            incoming[static_cast<size_t>(t) + 1] -
+                                            incoming[static_cast<size_t>(t)];
   }
 
   // Cross pairs (second grain owned by a later thread), by owner of the first

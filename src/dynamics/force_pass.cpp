@@ -376,7 +376,7 @@ void ForcePass::prepare(const ForcePassInput& in, Grains& grains, ContactTable& 
   table.normal_force.resize(np);
   const Index n = grains.size();
   contact_count_.resize(static_cast<size_t>(n));
-  if (static_cast<int>(screened_.size()) != threads_ || grains_ != n)
+  if (static_cast<int>(screened_.size()) != threads_ || grains_ != n || rebalance_)
     partition(in.pairs, n, threads_, table.touching);
   refresh_images(in.cell);  // the image table of this pass
   position_.resize(static_cast<size_t>(n));
@@ -386,7 +386,11 @@ void ForcePass::ranges(const Context& c, int tid, int nth) {
   // By thread range, after share_boundary() of every range and a barrier; with
   // fewer threads than ranges, one thread runs several (as schedule(static, 1)
   // would).
-  for (int t = tid; t < threads_; t += nth) range_pass(c, t);
+  for (int t = tid; t < threads_; t += nth) {
+    const double start = omp_get_wtime();
+    range_pass(c, t);
+    time_range(t, omp_get_wtime() - start);
+  }
 }
 
 Mat3 ForcePass::stress(double volume) const {
@@ -419,14 +423,17 @@ Mat3 ForcePass::run(const ForcePassInput& in, Grains& grains, ContactTable& tabl
       // Each range's positions by the thread that runs it (no grain's lines
       // written by two cores), then its ghosts.
       for (int t = tid; t < threads_; t += nth) {
+        const double start = omp_get_wtime();
         if (!fresh)
           for (Index k = thread_grain_begin_[t]; k < thread_grain_begin_[t + 1]; ++k)
             position_[k] = apply(h, hdiag, grains.reduced[k]);
         share_boundary(c, t);
+        range_time_[static_cast<size_t>(t)].seconds += omp_get_wtime() - start;
       }
 #pragma omp barrier
       ranges(c, tid, nth);
     }
+    balance_after_pass();
   }
   return stress(in.volume);
 }
@@ -448,8 +455,10 @@ DriftFlags ForcePass::drift_and_run(const ForcePassInput& in, Grains& grains, Co
     // few grains of the cross pairs.
     DriftFlags mine;
     for (int t = tid; t < threads_; t += nth) {
+      const double start = omp_get_wtime();
       drift(thread_grain_begin_[t], thread_grain_begin_[t + 1], mine);
       share_boundary(c, t);
+      range_time_[static_cast<size_t>(t)].seconds += omp_get_wtime() - start;
     }
     drift_flags_[static_cast<size_t>(tid)].flags = mine;
     // The step's one barrier: every grain drifted, every range's copies made.
@@ -464,7 +473,10 @@ DriftFlags ForcePass::drift_and_run(const ForcePassInput& in, Grains& grains, Co
       forces = go;
     }
   }
-  if (forces) stress_out = stress(in.volume);
+  if (forces) {
+    stress_out = stress(in.volume);
+    balance_after_pass();
+  }
   all.forces = forces;
   return all;
 }

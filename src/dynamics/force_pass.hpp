@@ -160,6 +160,25 @@ class ForcePass {
   /// a ghost (what crosses between the threads each step).
   [[nodiscard]] Index cross_pair_count() const { return static_cast<Index>(cross_.size()); }
   [[nodiscard]] Index ghost_count() const { return static_cast<Index>(ghost_grain_.size()) - 1; }
+  /// Each range's pairs' and incoming cross pairs' cost (partition's units:
+  /// a screened pair 1, a touching one 6), and the share of the total the
+  /// split aimed at.
+  [[nodiscard]] std::span<const std::int64_t> range_costs() const { return range_cost_; }
+  [[nodiscard]] std::span<const double> cost_shares() const { return cost_share_; }
+  /// How far one rebalance goes to the measured balance: half way (the timings
+  /// of a shared machine scatter by a few per cent from pass to pass; the
+  /// shares settle within three rebalances).
+  static constexpr double kBalanceStep = 0.5;
+  /// The shares after a rebalance: the ranges' measured cost per second (their
+  /// `cost` over their `seconds`) is the share each would take for equal
+  /// times; `shares` move kBalanceStep of the way to it, each held within
+  /// [1/(2T), 2/T], normalised. Unchanged where a range has no time or no cost.
+  [[nodiscard]] static std::vector<double> next_cost_shares(std::span<const double> shares,
+                                                            std::span<const double> seconds,
+                                                            std::span<const double> cost);
+  /// Aim the split at these shares (sum 1, one per range) from the next
+  /// partition on, as measured balances do.
+  void set_cost_shares(std::vector<double> shares) { cost_share_ = std::move(shares); }
   /// Touching contacts per grain at the last pass.
   [[nodiscard]] std::span<const std::uint16_t> contact_counts() const { return contact_count_; }
   [[nodiscard]] std::size_t memory_bytes() const;
@@ -232,6 +251,27 @@ class ForcePass {
     DriftFlags flags;
   };
   std::vector<PaddedFlags> drift_flags_;
+  // The ranges' balance as measured (force_partition.cpp): the cost model of
+  // partition() does not know what each core makes of its range (the first range
+  // of a 32 000-grain packing ran 5 % slower per unit of cost), so the split
+  // follows the measured seconds per unit of cost. Any split gives the same
+  // bits (the header); only the time changes.
+  struct alignas(64) RangeTime {  // one cache line per range: each thread writes its own
+    double seconds = 0.0;         // in its ranges' drift, copies and pass, since the last rebalance
+    double cost = 0.0;            // their cost (partition's units) summed over the same passes
+  };
+  std::vector<double> cost_share_;        // per range: the share of the cost the split aims at, sums to 1
+  std::vector<std::int64_t> range_cost_;  // per range: its pairs' and incoming cross pairs' cost
+  std::vector<RangeTime> range_time_;     // per range
+  int timed_passes_ = 0;
+  bool rebalance_ = false;  // new shares: partition again before the next pass
+  /// After each pass of several ranges: the shares follow the measured rates
+  /// every kBalancePasses passes.
+  void balance_after_pass();
+  void time_range(int t, double seconds) {
+    range_time_[static_cast<size_t>(t)].seconds += seconds;
+    range_time_[static_cast<size_t>(t)].cost += double(range_cost_[static_cast<size_t>(t)]);
+  }
 };
 
 }  // namespace packwave

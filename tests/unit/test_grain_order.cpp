@@ -1,8 +1,9 @@
 // The numbering of the grains as the threads see it (dynamics/grain_order.hpp):
 // a packing read in another program's order is renumbered along a Morton
 // curve, which leaves its physics as it was and its thread ranges as narrow as
-// those of a packing packwave made; and the thread partition of a packing does
-// not depend on its grains' absolute size.
+// those of a packing packwave made; the thread partition of a packing does not
+// depend on its grains' absolute size; and it follows the measured balance of
+// its ranges (dynamics/force_partition.cpp).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -155,4 +156,38 @@ TEST(GrainOrder, ThePartitionOfAPackingDoesNotDependOnItsGrainsSize) {
   ASSERT_EQ(b.run(300).status, RunStatus::Completed);
   EXPECT_EQ(a.neighbors().builds(), b.neighbors().builds());
   EXPECT_EQ(cross_pairs(a, 2), cross_pairs(b, 2));
+}
+
+TEST(GrainOrder, TheSplitFollowsTheMeasuredBalanceOfTheRanges) {
+  // Range 1 took twice range 0's time for the same cost: equal times want
+  // shares 2/3 and 1/3; one rebalance goes half way there.
+  const std::vector<double> even{0.5, 0.5};
+  std::vector<double> next =
+      ForcePass::next_cost_shares(even, std::vector<double>{1.0, 2.0}, std::vector<double>{1.0, 1.0});
+  ASSERT_EQ(next.size(), 2U);
+  EXPECT_NEAR(next[0], 0.5 + 0.5 * (2.0 / 3.0 - 0.5), 1e-15);
+  EXPECT_NEAR(next[1], 0.5 + 0.5 * (1.0 / 3.0 - 0.5), 1e-15);
+  // A thread that stalled (100 times slower) does not empty its range: its
+  // target is held at half the even share, then the shares are normalised.
+  next = ForcePass::next_cost_shares(even, std::vector<double>{1.0, 100.0}, std::vector<double>{1.0, 1.0});
+  const double a = 0.5 + 0.5 * (100.0 / 101.0 - 0.5);
+  const double b = 0.5 + 0.5 * (0.25 - 0.5);
+  EXPECT_NEAR(next[0], a / (a + b), 1e-15);
+  EXPECT_NEAR(next[1], b / (a + b), 1e-15);
+  // Nothing measured: nothing changes.
+  next = ForcePass::next_cost_shares(even, std::vector<double>{0.0, 1.0}, std::vector<double>{1.0, 1.0});
+  EXPECT_EQ(next, even);
+
+  // The partition aims at the shares: on 8000 grains (32 blocks of 256) the
+  // ranges' costs are the shares of the total within the cost of about one
+  // block (1/32 of it).
+  const Simulation sim = test::dense_random(kGlass, test::law_of(kGlass, 0.3, 0.98), 8000, 0.62, 8, 0.0, 0.0);
+  for (const double first : {0.5, 0.3, 0.7}) {
+    ForcePass pass;
+    pass.set_cost_shares({first, 1.0 - first});
+    pass.partition(sim.neighbors().pairs(), sim.grains().size(), 2, sim.contacts().touching);
+    const auto costs = pass.range_costs();
+    const double total = double(costs[0] + costs[1]);
+    EXPECT_NEAR(double(costs[0]) / total, first, 1.0 / 32.0) << "share " << first;
+  }
 }
