@@ -3,6 +3,7 @@
 #include "dynamics/force_pass.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <vector>
 
 namespace packwave {
@@ -52,9 +53,17 @@ void ForcePass::balance_after_pass() {
     seconds[t] = range_time_[t].seconds;
     cost[t] = range_time_[t].cost;
   }
-  cost_share_ = next_cost_shares(cost_share_, seconds, cost);
+  std::vector<double> next = next_cost_shares(cost_share_, seconds, cost);
   timed_passes_ = 0;
   range_time_.assign(nt, RangeTime{});
+  // A new partition only when a boundary would move by a quarter of a block
+  // or more (the split is by whole blocks; a partition of 108 000 grains costs
+  // about half a step).
+  const double block = double(kGrainBlock) / double(std::max<Index>(grains_, 1));
+  double moved = 0.0;
+  for (size_t t = 0; t < nt; ++t) moved = std::max(moved, std::abs(next[t] - cost_share_[t]));
+  if (moved < 0.25 * block) return;
+  cost_share_ = std::move(next);
   rebalance_ = true;
 }
 
