@@ -59,6 +59,8 @@ set_tests_properties(cli_bad_input PROPERTIES LABELS cli)
 # Cross-check of the virial pressure with LAMMPS (pair_style granular hertz/material).
 add_test(NAME lammps_pressure COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/lammps/check_pressure.sh $<TARGET_FILE:packwave>)
 set_tests_properties(lammps_pressure PROPERTIES LABELS "physics;lammps" SKIP_RETURN_CODE 77)
+add_test(NAME lammps_oedometric COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/lammps/check_oedometric.sh $<TARGET_FILE:packwave>)
+set_tests_properties(lammps_oedometric PROPERTIES LABELS "physics;lammps" SKIP_RETURN_CODE 77)
 add_test(NAME example_frictional_small COMMAND $<TARGET_FILE:packwave> prepare --protocol D --config ${PROJECT_SOURCE_DIR}/examples/frictional_small.toml --output ${CMAKE_CURRENT_BINARY_DIR}/example_out)
 set_tests_properties(example_frictional_small PROPERTIES LABELS cli)
 # The laboratory's deposition killed and resumed ends bit for bit where an uninterrupted one does.
