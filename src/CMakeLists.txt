@@ -56,3 +56,10 @@ target_link_libraries(packwave_all INTERFACE packwave::study packwave::session p
                       packwave::protocols packwave::wave
                       packwave::elasticity packwave::analysis)
 add_library(packwave::packwave ALIAS packwave_all)
+# The use cases, their documents and the file formats each parse nlohmann-json,
+# fmt and the configuration's headers: compiled in batches of three sources (a
+# unity build) they parse them once per batch, half the build time of these four
+# libraries (docs/performance.md, "The first command"). The other modules keep
+# one unit per source (names in anonymous namespaces repeat across their files).
+set_target_properties(packwave_session packwave_report packwave_study packwave_io PROPERTIES UNITY_BUILD ON
+                      UNITY_BUILD_BATCH_SIZE 3)
