@@ -1,9 +1,14 @@
 // The thread ranges of the force pass and its cross pairs (force_pass.hpp):
-// which grains, and so which pairs, each thread runs.
+// which grains, and so which pairs, each thread runs, balanced by the times
+// measured as the threads run them; and the memory the pass and its partition
+// hold.
 #include "dynamics/force_pass.hpp"
+
+#include <omp.h>
 
 #include <algorithm>
 #include <cmath>
+#include <type_traits>
 #include <vector>
 
 namespace packwave {
@@ -188,6 +193,29 @@ void ForcePass::partition(std::span<const NeighborPair> pairs, Index n, int thre
     ghost_begin_[nt] = static_cast<Index>(ghost_grain_.size());
   }
   ghosts_.resize(ghost_grain_.size());
+}
+
+void ForcePass::ranges(const Context& c, int tid, int nth) {
+  // By thread range, after share_boundary() of every range and a barrier; with
+  // fewer threads than ranges, one thread runs several (as schedule(static, 1)
+  // would).
+  for (int t = tid; t < threads_; t += nth) {
+    const double start = omp_get_wtime();
+    range_pass(c, t);
+    time_range(t, omp_get_wtime() - start);
+  }
+}
+
+std::size_t ForcePass::memory_bytes() const {
+  auto bytes = [](const auto& v) {
+    return v.capacity() * sizeof(typename std::decay_t<decltype(v)>::value_type);
+  };
+  std::size_t total = bytes(contact_count_) + bytes(thread_grain_begin_) + bytes(pair_begin_by_grain_) +
+                      bytes(cross_) + bytes(cross_begin_) + bytes(incoming_) + bytes(incoming_begin_) +
+                      bytes(cross_history_) + bytes(ghosts_) + bytes(ghost_of_) + bytes(ghost_grain_) +
+                      bytes(ghost_begin_) + bytes(position_) + bytes(block_stress_);
+  for (const auto& s : screened_) total += bytes(s);
+  return total;
 }
 
 }  // namespace packwave

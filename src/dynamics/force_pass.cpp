@@ -3,7 +3,6 @@
 #include <omp.h>
 
 #include <algorithm>
-#include <type_traits>
 
 #include "core/diagonal_apply.hpp"
 #include "dynamics/pair_inputs.hpp"
@@ -382,17 +381,6 @@ void ForcePass::prepare(const ForcePassInput& in, Grains& grains, ContactTable& 
   position_.resize(static_cast<size_t>(n));
 }
 
-void ForcePass::ranges(const Context& c, int tid, int nth) {
-  // By thread range, after share_boundary() of every range and a barrier; with
-  // fewer threads than ranges, one thread runs several (as schedule(static, 1)
-  // would).
-  for (int t = tid; t < threads_; t += nth) {
-    const double start = omp_get_wtime();
-    range_pass(c, t);
-    time_range(t, omp_get_wtime() - start);
-  }
-}
-
 Mat3 ForcePass::stress(double volume) const {
   Mat3 total = Mat3::Zero();
   for (const Mat3& m : block_stress_) total += m;
@@ -496,18 +484,6 @@ Vec3 ForcePass::pair_branch(const NeighborPair& pair, Index p, const ContactTabl
                             const Mat3& h) const {
   const Branches branch{position_.data(), image_.data(), table.image_code.data(), h};
   return branch(pair, p);
-}
-
-std::size_t ForcePass::memory_bytes() const {
-  auto bytes = [](const auto& v) {
-    return v.capacity() * sizeof(typename std::decay_t<decltype(v)>::value_type);
-  };
-  std::size_t total = bytes(contact_count_) + bytes(thread_grain_begin_) + bytes(pair_begin_by_grain_) +
-                      bytes(cross_) + bytes(cross_begin_) + bytes(incoming_) + bytes(incoming_begin_) +
-                      bytes(cross_history_) + bytes(ghosts_) + bytes(ghost_of_) + bytes(ghost_grain_) +
-                      bytes(ghost_begin_) + bytes(position_) + bytes(block_stress_);
-  for (const auto& s : screened_) total += bytes(s);
-  return total;
 }
 
 }  // namespace packwave

@@ -161,10 +161,8 @@ class ForcePass {
   [[nodiscard]] Index cross_pair_count() const { return static_cast<Index>(cross_.size()); }
   [[nodiscard]] Index ghost_count() const { return static_cast<Index>(ghost_grain_.size()) - 1; }
   /// Each range's pairs' and incoming cross pairs' cost (partition's units:
-  /// a screened pair 1, a touching one 6), and the share of the total the
-  /// split aimed at.
+  /// a screened pair 1, a touching one 6).
   [[nodiscard]] std::span<const std::int64_t> range_costs() const { return range_cost_; }
-  [[nodiscard]] std::span<const double> cost_shares() const { return cost_share_; }
   /// How far one rebalance goes to the measured balance: half way (the timings
   /// of a shared machine scatter by a few per cent from pass to pass; the
   /// shares settle within three rebalances).

@@ -1,6 +1,6 @@
 #include "dynamics/grain_order.hpp"
 
-#include <cstdlib>
+#include <cmath>
 #include <vector>
 
 #include "dynamics/replicate.hpp"
@@ -27,17 +27,12 @@ GrainOrderSpread grain_order_spread(const Simulation& sim) {
   }
   s.current = current / double(pairs.size());
   s.morton = morton / double(pairs.size());
+  s.scattered = !sim.walls().active() && s.current > kRenumberSpread * s.morton;
   return s;
 }
 
-bool scattered(const Simulation& sim) {
-  if (sim.walls().active()) return false;
-  const GrainOrderSpread s = grain_order_spread(sim);
-  return s.current > kRenumberSpread * s.morton;
-}
-
 bool renumber_if_scattered(Simulation& sim) {
-  if (!scattered(sim)) return false;
+  if (!grain_order_spread(sim).scattered) return false;
   sim = replicate(sim, {1, 1, 1}, sim.threads());
   return true;
 }

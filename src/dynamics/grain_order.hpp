@@ -17,10 +17,12 @@ namespace packwave {
 
 /// How the numbering spreads neighbours: the mean |i - j| over the pairs of
 /// the neighbour list, in the current numbering (`current`) and along a
-/// Morton curve through bins of one mean diameter (`morton`), in grains.
+/// Morton curve through bins of one mean diameter (`morton`), in grains; and
+/// whether renumber_if_scattered() renumbers it (`scattered`, below).
 struct GrainOrderSpread {
   double current = 0.0;
   double morton = 0.0;
+  bool scattered = false;
 };
 [[nodiscard]] GrainOrderSpread grain_order_spread(const Simulation& sim);
 
@@ -33,14 +35,11 @@ struct GrainOrderSpread {
 /// its curve (docs/performance.md, "Any packing").
 inline constexpr double kRenumberSpread = 2.0;
 
-/// Whether `sim` is renumbered by renumber_if_scattered(): a periodic packing
-/// without walls (the walls' contact tables and imposed motions are per grain,
-/// and a walled sample is made by packwave, in order) whose spread exceeds
-/// kRenumberSpread times its curve's.
-[[nodiscard]] bool scattered(const Simulation& sim);
-
 /// Renumbers `sim` along a Morton curve (its grains, pairs, histories and
-/// bridges, as replicate() with one tile) when scattered(sim); returns whether
+/// bridges, as replicate() with one tile) when it is scattered: a periodic
+/// packing without walls (the walls' contact tables and imposed motions are
+/// per grain, and a walled sample is made by packwave, in order) whose spread
+/// exceeds kRenumberSpread times its curve's; returns whether
 /// it did. Depends on the state alone, not on the thread count, so the bits stay
 /// the same for any number of threads; a renumbered state is not scattered, so a
 /// resumed run does not renumber again.

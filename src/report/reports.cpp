@@ -79,7 +79,7 @@ Json packing_info_json(const Simulation& sim, const PackingStats& s) {
   // How far apart in index the numbering puts neighbours (dynamics/grain_order.hpp).
   const GrainOrderSpread spread = grain_order_spread(sim);
   o["grain_order"] = {
-      {"spread", spread.current}, {"morton_spread", spread.morton}, {"scattered", scattered(sim)}};
+      {"spread", spread.current}, {"morton_spread", spread.morton}, {"scattered", spread.scattered}};
   o["damping_ratio"] = sim.law().damping_ratio;
   o["poisson_ratio"] = sim.law().poisson_ratio;
   o["young_modulus"] = sim.material().young_modulus;

@@ -123,8 +123,8 @@ Simulation read_packing_unchecked(const std::filesystem::path& path, const Confi
   Simulation sim(material, local.contact_law(), lp.cell, grains_from_lammps(lp),
                  integration_for(local, r_min, config.preparation.pressure), CellControl{}, threads);
   // A LAMMPS file has no time step of ours: the step is sized for the larger
-  // of the configured pressure and the packing's own (at 56 MPa, a step for
-  // 1 kPa moves grains by more than max_step_displacement at once).
+  // of preparation.pressure and the packing's own (at 56 MPa, the step for
+  // 10 kPa moved grains by more than max_step_displacement in four steps).
   if (const double p = sim.pressure(); p > config.preparation.pressure) {
     const IntegrationParams ip = integration_for(local, r_min, p);
     sim.set_time_step(ip.time_step);

@@ -61,12 +61,12 @@ TEST(GrainOrder, AShuffledPackingIsRenumberedToTheThreadRangesOfAMadeOne) {
   const Simulation made =
       test::dense_random(kGlass, test::law_of(kGlass, 0.3, 0.98), 3000, 0.62, 3, 0.0, 0.0);
   const Index n = made.grains().size();
-  EXPECT_FALSE(scattered(made));  // packwave's gas is numbered along the curve
+  EXPECT_FALSE(grain_order_spread(made).scattered);  // packwave's gas is numbered along the curve
   Simulation sim = permuted(made, shuffled(n, 11));
   const GrainOrderSpread spread = grain_order_spread(sim);
   // A random order spreads a pair over N / 3 on average.
   EXPECT_NEAR(spread.current, double(n) / 3.0, 0.05 * double(n));
-  ASSERT_TRUE(scattered(sim));
+  ASSERT_TRUE(spread.scattered);
   const Index cross_made = cross_pairs(made, 2);
   const Index cross_shuffled = cross_pairs(sim, 2);
   // Half the pairs of a random order join the two halves; a made packing's
@@ -74,7 +74,7 @@ TEST(GrainOrder, AShuffledPackingIsRenumberedToTheThreadRangesOfAMadeOne) {
   EXPECT_GT(cross_shuffled, 5 * cross_made);
 
   ASSERT_TRUE(renumber_if_scattered(sim));
-  EXPECT_FALSE(scattered(sim));
+  EXPECT_FALSE(grain_order_spread(sim).scattered);
   EXPECT_FALSE(renumber_if_scattered(sim));  // once: a resumed run does not renumber again
   // The curve's boundary: within 1.5 times the made packing's (the two curves
   // differ by where they start; 1028 against 834 here).
