@@ -438,13 +438,27 @@ DepositionOutcome deposit(Simulation& sim, const LaboratoryPlan& plan, Depositio
   // The moduli restored by stages (header), each settled; the last exactly the material's.
   const double r_min = 0.5 * p.size_min * m.diameter;
   const double mu = sim.law().friction;
+  // The stiffening's settling damped (header): every grain, those on one
+  // contact too, at stiffening_damping / t_g.
+  if (where.stiffened < stiffening_stages(p) && p.stiffening_damping > 0.0) {
+    const double floor_stress = sim.grains().total_mass() * p.gravity / geo.area;
+    sim.set_free_grain_damping(0.0);
+    sim.set_free_grains(1, true);
+    sim.set_global_damping(p.stiffening_damping / (m.diameter * std::sqrt(m.density / floor_stress)));
+  }
   while (where.stiffened < stiffening_stages(p)) {
     const HertzMindlinParams law = grain_law(m, plan, mu, stiffness_after(p, where.stiffened + 1));
     sim.set_law(law);
     sim.set_time_step(deposition_time_step(m, plan, law, r_min));
     const std::string stage = fmt::format("stiffening {}/{}", where.stiffened + 1, stiffening_stages(p));
     if (!settle(sim, plan, stage, where, progress, report, out.steps)) return stopped();
-    ++where.stiffened;  // done: the checkpoint resumes after it
+    ++where.stiffened;                              // done: the checkpoint resumes after it
+    if (where.stiffened == stiffening_stages(p)) {  // the deposition's damping again (make_container)
+      const IntegrationParams none;
+      sim.set_free_grain_damping(0.0);
+      sim.set_free_grains(none.free_contacts, none.free_global != 0);
+      sim.set_global_damping(0.0);
+    }
     if (progress && !progress(stage, sim, where, true)) {
       report.status = RunStatus::Stopped;
       return stopped();

@@ -21,6 +21,11 @@
 // modulus (MODEL.md s.2), and the impact time step grows as E^(-2/5), 16
 // times at 1e-3. The moduli are then restored by stages of a factor of 10 at
 // most, each stage settled as a layer is, the last exactly the material's.
+// That settling is a numerical step between two static beds, so every grain
+// is damped viscously there, at stiffening_damping / t_g with t_g = a sqrt(rho_s
+// / sigma_g), sigma_g the bed's weight over its floor: undamped, a rattler
+// rolling on the floor (no rolling resistance, MODEL.md s.2) kept the energy
+// above the bound and each stage ran to settle_time (docs/laboratory.md).
 // Tapping: the floor and the side (the container) rise and fall by one cosine
 // bump, z(t) = Z (1 - cos(2 pi t / tau)) / 2, Z = 2 Gamma g (tau / 2 pi)^2, so
 // that its peak acceleration is Gamma g; then the settling.

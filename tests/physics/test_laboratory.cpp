@@ -54,7 +54,27 @@ TEST(Laboratory, FloorOfAFrictionlessCylinderBearsTheWeight) {
   // the weight; what is left is the sum of the grains' net forces, below 1e-4
   // of the weight once settled (plan()): 1e-3 allowed.
   const LaboratoryPlan p = plan(Container::Cylinder, 6.0, 5.0, 0.0);
-  const Simulation sim = deposited(p);
+  Simulation sim = make_container(kGlass, p, 1);
+  DepositionProgress where;
+  // Each stage of the stiffening ends at rest, within its settle_time: the
+  // damping of that settling (stiffening_damping) stops the rattlers that
+  // roll on the floor; without it (0) all three stages ran to settle_time.
+  std::vector<long> stage_steps, stage_budget;
+  long last = 0;
+  const DepositionOutcome out = deposit(
+      sim, p, where,
+      [&](const std::string& stage, const Simulation& s, const DepositionProgress&, bool checkpoint) {
+        if (!checkpoint) return true;
+        if (stage.starts_with("stiffening")) {
+          stage_steps.push_back(s.step() - last);
+          stage_budget.push_back(std::lround(std::ceil(p.params.settle_time / s.integration().time_step)));
+        }
+        last = s.step();
+        return true;
+      });
+  ASSERT_TRUE(out.completed) << out.message;
+  ASSERT_EQ(stage_steps.size(), 3u);
+  for (std::size_t k = 0; k < stage_steps.size(); ++k) EXPECT_LT(stage_steps[k], stage_budget[k]) << k;
   const double floor = -sim.walls().walls[sim.walls().find("floor")].force.z();
   EXPECT_NEAR(floor / weight(sim, p.params.gravity), 1.0, 1e-3);
   const LaboratoryMeasures m = measure_laboratory(sim, 0.0);
@@ -200,7 +220,9 @@ TEST(Laboratory, SoftenedDepositionMakesTheSameBed) {
       p.params.deposition_stiffness = soft ? 1e-3 : 1.0;
       p.seed = 11 + static_cast<std::uint64_t>(s);
       Simulation sim = deposited(p);
-      if (soft) EXPECT_EQ(sim.law().plane_strain_modulus, kGlass.plane_strain_modulus());
+      if (soft) {
+        EXPECT_EQ(sim.law().plane_strain_modulus, kGlass.plane_strain_modulus());
+      }
       const double ph = bulk_phi(sim), c = coordination(sim);
       const OedometerStep st = oedometer_step(sim, p, 30e3);
       EXPECT_TRUE(st.equilibrium) << st.message;
