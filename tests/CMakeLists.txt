@@ -9,10 +9,28 @@ add_library(packwave_test_support STATIC support/packings.cpp support/walled.cpp
 target_include_directories(packwave_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(packwave_test_support PUBLIC packwave::packwave GTest::gtest GTest::gtest_main)
 target_compile_definitions(packwave_test_support PUBLIC PACKWAVE_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
+# The tests' own code is set-up and checks; the numerical code they drive is
+# the library's, built at -O3. What takes their compile time is GoogleTest's
+# and Eigen's templates: generated at -O1, and parsed once, in the first
+# test's precompiled header, for all of them (an executable's, so that the
+# flags match; docs/performance.md, "The first command").
+# GCC 12 at -O1 raises two false warnings the library's -O3 does not: the
+# self-initialised _mm512_undefined_pd of its avx512fintrin.h (Eigen's 8 x 8
+# transposes, -march=native) taken for an uninitialised use, and a string
+# built from a literal by operator+ taken for an overflow.
+target_compile_options(packwave_test_support PUBLIC -O1 -Wno-uninitialized -Wno-stringop-overflow)
 
 function(packwave_test name label)
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE packwave_test_support)
+  get_property(pch_owner GLOBAL PROPERTY PACKWAVE_TEST_PCH)
+  if(pch_owner)
+    target_precompile_headers(${name} REUSE_FROM ${pch_owner})
+  else()
+    target_precompile_headers(${name} PRIVATE <gtest/gtest.h> <Eigen/Dense> <cmath> <vector> <string>
+                              "${CMAKE_CURRENT_SOURCE_DIR}/support/packings.hpp")
+    set_property(GLOBAL PROPERTY PACKWAVE_TEST_PCH ${name})
+  endif()
   gtest_discover_tests(${name} PROPERTIES LABELS ${label} DISCOVERY_TIMEOUT 60)
 endfunction()
 

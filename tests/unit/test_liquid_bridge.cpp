@@ -61,8 +61,10 @@ TEST(LiquidBridge, RupturesExactlyAtLianDistance) {
   for (const BridgeLaw law : {BridgeLaw::Willett, BridgeLaw::WillettFit})
     for (const double theta : {0.0, 0.4}) {
       const LiquidBridgeParams p = params(law, theta);
-      const double sc = (1.0 + 0.5 * theta) * std::cbrt(kV);
-      EXPECT_DOUBLE_EQ(p.rupture_distance(kV), sc);
+      // The formula within 4 ulps (this file, at -O1, and the library, at
+      // -O3, came one ulp apart); the force ends on the law's own distance.
+      EXPECT_DOUBLE_EQ(p.rupture_distance(kV), (1.0 + 0.5 * theta) * std::cbrt(kV));
+      const double sc = p.rupture_distance(kV);
       EXPECT_GT(force(p, sc), 0.0);
       EXPECT_EQ(force(p, std::nextafter(sc, 1.0)), 0.0);
       const BridgeResult r = liquid_bridge(p, 2.0 * kR + sc, kR, kR, kV);
