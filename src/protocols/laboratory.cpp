@@ -214,10 +214,10 @@ bool run_for(Simulation& sim, long steps, const LaboratoryPlan& plan, const std:
 }
 
 /// Run until the kinetic energy per grain is below settle_energy m g a and
-/// every grain's net force below settle_force m g, or settle_time.
-bool settle(Simulation& sim, const LaboratoryPlan& plan, const std::string& stage,
-            const DepositionProgress& where, const LaboratoryProgress& progress, RunReport& report,
-            long& steps) {
+/// every grain's net force below settle_force m g, or settle_time (counted in
+/// where.unsettled: a bed handed on while it still moves is said).
+bool settle(Simulation& sim, const LaboratoryPlan& plan, const std::string& stage, DepositionProgress& where,
+            const LaboratoryProgress& progress, RunReport& report, long& steps) {
   const LaboratoryParams& p = plan.params;
   const Material& m = sim.material();
   const double weight = m.sphere_mass(0.5 * m.diameter) * p.gravity;
@@ -234,8 +234,13 @@ bool settle(Simulation& sim, const LaboratoryPlan& plan, const std::string& stag
     // The energy alone is small at the turning points of the bed's vibration too.
     double fmax = 0.0;
     for (const Vec3& f : sim.grains().force) fmax = std::max(fmax, f.norm());
-    if (fmax < force_bound) break;
+    if (fmax < force_bound) {
+      ++where.settlings;
+      return true;
+    }
   }
+  ++where.settlings;
+  ++where.unsettled;
   return true;
 }
 

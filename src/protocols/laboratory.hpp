@@ -77,6 +77,8 @@ struct DepositionProgress {
   std::int64_t tap = 0;        ///< taps done in the current layer
   bool settled = false;        ///< the current layer's pouring has settled
   std::int64_t stiffened = 0;  ///< stages of the moduli's restoring done (after the layers)
+  std::int64_t settlings = 0;  ///< settlings done (after each layer, tap and stiffening stage)
+  std::int64_t unsettled = 0;  ///< of them, those that ended at settle_time, not at rest
 };
 
 /// The grains the container is filled with: the count for the bed's height

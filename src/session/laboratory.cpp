@@ -54,6 +54,8 @@ StateMetadata metadata_of(const Place& p) {
   m["laboratory.tap"] = std::to_string(p.where.tap);
   m["laboratory.settled"] = p.where.settled ? "1" : "0";
   m["laboratory.stiffened"] = std::to_string(p.where.stiffened);
+  m["laboratory.settlings"] = std::to_string(p.where.settlings);
+  m["laboratory.unsettled"] = std::to_string(p.where.unsettled);
   m["laboratory.next_step"] = std::to_string(p.next_step);
   m["laboratory.rows"] = p.rows.dump();
   m["laboratory.profiles"] = p.profiles;
@@ -81,6 +83,9 @@ Place place_of(const StateMetadata& m, const std::string& source) {
   p.where.tap = integer("laboratory.tap");
   p.where.settled = integer("laboratory.settled") != 0;
   p.where.stiffened = integer("laboratory.stiffened");
+  // Absent from the checkpoints written before the count was kept.
+  p.where.settlings = m.contains("laboratory.settlings") ? integer("laboratory.settlings") : 0;
+  p.where.unsettled = m.contains("laboratory.unsettled") ? integer("laboratory.unsettled") : 0;
   p.next_step = static_cast<int>(integer("laboratory.next_step"));
   p.rows = Json::parse(get("laboratory.rows"));
   p.profiles = get("laboratory.profiles");
@@ -141,6 +146,8 @@ LaboratoryResult laboratory(const Config& cfg, const LaboratoryRequest& req,
                         {"particle_steps_per_second",
                          double(sim.step() - step0) * double(sim.grains().size()) / std::max(wall, 1e-9)},
                         {"threads", sim.threads()},
+                        {"settlings", place.where.settlings},
+                        {"unsettled_settlings", place.where.unsettled},
                         {"measures", laboratory_measures_json(measure_laboratory(
                                          sim, plan.params.core_margin * cfg.material.diameter))}};
     place.profiles =

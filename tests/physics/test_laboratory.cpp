@@ -75,6 +75,11 @@ TEST(Laboratory, FloorOfAFrictionlessCylinderBearsTheWeight) {
   ASSERT_TRUE(out.completed) << out.message;
   ASSERT_EQ(stage_steps.size(), 3u);
   for (std::size_t k = 0; k < stage_steps.size(); ++k) EXPECT_LT(stage_steps[k], stage_budget[k]) << k;
+  // The deposition counts them: its layer's settling and the three stages,
+  // of which only the first, undamped (the deposition's own path), may end at
+  // settle_time (it does here: the rattler); undamped stages gave 4.
+  EXPECT_EQ(where.settlings, 4);
+  EXPECT_LE(where.unsettled, 1);
   const double floor = -sim.walls().walls[sim.walls().find("floor")].force.z();
   EXPECT_NEAR(floor / weight(sim, p.params.gravity), 1.0, 1e-3);
   const LaboratoryMeasures m = measure_laboratory(sim, 0.0);
