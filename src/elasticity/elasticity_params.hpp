@@ -41,7 +41,7 @@ struct LinearProbeParams {
   double reference_strain = 1e-6;  ///< amplitude at which probe.force_tolerance holds as given [-]
   double ratio = 4.0;              ///< the second amplitude is e / ratio [-]
   double linearity = 1e-2;         ///< bound on the relative difference of the two C [-]
-  double reversibility = 1e-2;     ///< bound on the stress change a probe leaves when undone [-]
+  double reversibility = 5e-3;     ///< bound on the stress change a probe leaves when undone [-]
   int refinements = 2;             ///< further pairs, each `ratio` smaller, for a scaled amplitude [-]
 };
 

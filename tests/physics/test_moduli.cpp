@@ -207,6 +207,8 @@ TEST(Moduli, LinearProbesFindTheSmallElasticRangeOfAPoorlyCoordinatedState) {
   // The probes go down by 4 (one refinement) and are linear at 1.4e-8, where
   // their C agrees with the stiffness matrix on all six diagonal entries within
   // 1 % of each entry (measured: 0.5 % at most; the budget of the test above).
+  // The pair's larger amplitude leaves more of its stress change than the
+  // bound (0.5 %) when undone: the elastic range is the smaller one's.
   const Simulation sim = test::prepared_sample(Protocol::D, 200, 5);
   const Moduli mod = compute_moduli(sim);
   ASSERT_EQ(mod.status, ModuliStatus::Ok) << mod.message;
@@ -215,7 +217,7 @@ TEST(Moduli, LinearProbesFindTheSmallElasticRangeOfAPoorlyCoordinatedState) {
   ASSERT_TRUE(lin.converged) << lin.message;
   ASSERT_TRUE(lin.linear) << lin.message;
   EXPECT_LT(lin.strain, lin.first_strain);
-  EXPECT_EQ(lin.elastic_range, lin.strain);
+  EXPECT_EQ(lin.elastic_range, lin.strain / params.ratio);
   for (int k = 0; k < 6; ++k)
     EXPECT_NEAR(lin.stiffness(k, k), mod.stiffness(k, k), 1e-2 * mod.stiffness(k, k))
         << "C" << k + 1 << k + 1;
