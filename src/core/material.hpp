@@ -36,6 +36,10 @@ struct Material {
   }
   /// Mass of a sphere of radius r [kg].
   [[nodiscard]] double sphere_mass(double radius) const { return density * sphere_volume(radius); }
+  /// Inertial time t_i = a sqrt(rho_s / P) [s]: the damping rates' unit.
+  [[nodiscard]] double inertial_time(double pressure) const {
+    return diameter * std::sqrt(density / pressure);
+  }
   /// Moment of inertia of a solid sphere, (2/5) m r^2 [kg m^2].
   [[nodiscard]] double sphere_inertia(double radius) const {
     return 0.4 * sphere_mass(radius) * radius * radius;

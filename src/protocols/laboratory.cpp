@@ -225,7 +225,8 @@ bool settle(Simulation& sim, const LaboratoryPlan& plan, const std::string& stag
   const double force_bound = p.settle_force * weight;
   const double dt = sim.integration().time_step;
   const long budget = static_cast<long>(std::ceil(p.settle_time / dt));
-  for (long done = 0; done < budget;) {
+  bool at_rest = false;
+  for (long done = 0; done < budget && !at_rest;) {
     const long n = std::min<long>(p.check_interval, budget - done);
     if (!run_for(sim, n, plan, stage, where, progress, report)) return false;
     done += n;
@@ -234,14 +235,20 @@ bool settle(Simulation& sim, const LaboratoryPlan& plan, const std::string& stag
     // The energy alone is small at the turning points of the bed's vibration too.
     double fmax = 0.0;
     for (const Vec3& f : sim.grains().force) fmax = std::max(fmax, f.norm());
-    if (fmax < force_bound) {
-      ++where.settlings;
-      return true;
-    }
+    at_rest = fmax < force_bound;
   }
   ++where.settlings;
-  ++where.unsettled;
+  if (!at_rest) ++where.unsettled;
   return true;
+}
+
+/// Every grain damped at `rate` [1/s], those on one contact or none too: the
+/// stiffening's settling (header); 0 is the deposition's own damping, none
+/// (make_container).
+void damp_every_grain(Simulation& sim, double rate) {
+  sim.set_free_grain_damping(0.0);
+  sim.set_free_grains(1, true);
+  sim.set_global_damping(rate);
 }
 
 /// The stages that restore the moduli from deposition_stiffness, a factor of
@@ -443,27 +450,18 @@ DepositionOutcome deposit(Simulation& sim, const LaboratoryPlan& plan, Depositio
   // The moduli restored by stages (header), each settled; the last exactly the material's.
   const double r_min = 0.5 * p.size_min * m.diameter;
   const double mu = sim.law().friction;
-  // The stiffening's settling damped (header): every grain, those on one
-  // contact too, at stiffening_damping / t_g.
-  if (where.stiffened < stiffening_stages(p) && p.stiffening_damping > 0.0) {
-    const double floor_stress = sim.grains().total_mass() * p.gravity / geo.area;
-    sim.set_free_grain_damping(0.0);
-    sim.set_free_grains(1, true);
-    sim.set_global_damping(p.stiffening_damping / (m.diameter * std::sqrt(m.density / floor_stress)));
-  }
+  // The stiffening's settling damped at stiffening_damping / t_g (header).
+  if (where.stiffened < stiffening_stages(p))
+    damp_every_grain(
+        sim, p.stiffening_damping / m.inertial_time(sim.grains().total_mass() * p.gravity / geo.area));
   while (where.stiffened < stiffening_stages(p)) {
     const HertzMindlinParams law = grain_law(m, plan, mu, stiffness_after(p, where.stiffened + 1));
     sim.set_law(law);
     sim.set_time_step(deposition_time_step(m, plan, law, r_min));
     const std::string stage = fmt::format("stiffening {}/{}", where.stiffened + 1, stiffening_stages(p));
     if (!settle(sim, plan, stage, where, progress, report, out.steps)) return stopped();
-    ++where.stiffened;                              // done: the checkpoint resumes after it
-    if (where.stiffened == stiffening_stages(p)) {  // the deposition's damping again (make_container)
-      const IntegrationParams none;
-      sim.set_free_grain_damping(0.0);
-      sim.set_free_grains(none.free_contacts, none.free_global != 0);
-      sim.set_global_damping(0.0);
-    }
+    ++where.stiffened;  // done: the checkpoint resumes after it
+    if (where.stiffened == stiffening_stages(p)) damp_every_grain(sim, 0.0);
     if (progress && !progress(stage, sim, where, true)) {
       report.status = RunStatus::Stopped;
       return stopped();

@@ -112,7 +112,7 @@ OedometerStep oedometer_step(Simulation& sim, const LaboratoryPlan& plan, double
   const double r_min = min_radius(sim);
   const double dt_pairs = stable_time_step(m, sim.law(), r_min, target, plan.dt_factor, plan.force_factor);
   sim.set_time_step(dt_pairs * std::min(1.0, std::sqrt(wall_time_ratio2(m, sim.law(), p.wall, r_min))));
-  const double t_i = a * std::sqrt(m.density / target);
+  const double t_i = m.inertial_time(target);
   // Grains that cannot rest under gravity (fewer than two contacts, walls
   // included) are not damped: damped viscously, such a grain creeps down its
   // cage or rolls over its one neighbour at the terminal speed g / rate (3 mm/s

@@ -14,19 +14,14 @@
 
 namespace packwave {
 
-double inertial_time(const Material& material, double pressure) {
-  return material.diameter * std::sqrt(material.density / pressure);
-}
-
 IntegrationParams integration_for(const Config& config, double min_radius, double max_pressure) {
   IntegrationParams ip;
   ip.time_step = stable_time_step(config.material, config.contact_law(), min_radius, max_pressure,
                                   config.integration.dt_factor, config.integration.force_factor);
   ip.skin = config.integration.skin * config.material.diameter;
   ip.max_step_displacement = config.integration.max_step_displacement;
-  ip.free_grain_damping =
-      config.integration.free_grain_damping / inertial_time(config.material, max_pressure);
-  ip.global_damping = config.integration.global_damping / inertial_time(config.material, max_pressure);
+  ip.free_grain_damping = config.integration.free_grain_damping / config.material.inertial_time(max_pressure);
+  ip.global_damping = config.integration.global_damping / config.material.inertial_time(max_pressure);
   return ip;
 }
 

@@ -16,9 +16,6 @@
 
 namespace packwave {
 
-/// Inertial time t_i = a sqrt(rho_s / P) [s].
-[[nodiscard]] double inertial_time(const Material& material, double pressure);
-
 /// Integration parameters (time step for pressures up to max_pressure [Pa], skin).
 [[nodiscard]] IntegrationParams integration_for(const Config& config, double min_radius, double max_pressure);
 
