@@ -22,13 +22,14 @@ void ContactTable::carry(std::span<const Index> previous, std::size_t pairs) {
 }
 
 void ContactTable::refresh_derived(std::span<const NeighborPair> pairs, const Grains& grains) {
-  reduced.resize(pairs.size());
+  constants.resize(pairs.size());
   image_code.resize(pairs.size());
   for (std::size_t p = 0; p < pairs.size(); ++p) {
     const NeighborPair& pr = pairs[p];
     image_code[p] = packwave::image_code(pr.shift);
-    reduced[p] = {reduced_radius(grains.radius[pr.i], grains.radius[pr.j]),
-                  reduced_mass(grains.mass[pr.i], grains.mass[pr.j])};
+    constants[p] = {reduced_radius(grains.radius[pr.i], grains.radius[pr.j]),
+                    reduced_mass(grains.mass[pr.i], grains.mass[pr.j]), grains.radius[pr.i],
+                    grains.radius[pr.j]};
   }
 }
 
@@ -49,7 +50,7 @@ void ContactTable::mark_pairs_with_history() {
 
 std::size_t ContactTable::memory_bytes() const {
   return history.capacity() * sizeof(ContactHistory) + normal_force.capacity() * sizeof(double) +
-         touching.capacity() + bridged.capacity() + reduced.capacity() * sizeof(std::array<double, 2>) +
+         touching.capacity() + bridged.capacity() + constants.capacity() * sizeof(PairConstants) +
          image_code.capacity();
 }
 

@@ -8,7 +8,8 @@
 //   normal_force   F_N = max(0, F_N^e + F_N^v) of the last evaluation    [N]
 //   touching       1 when the pair touched at the last evaluation (the
 //                  touching predicate of contact/hertz_mindlin.hpp)
-//   reduced        R* and m* (fixed for a pair: computed at each build)  [m, kg]
+//   constants      R*, m* and the two radii (fixed for a pair: computed at
+//                  each build)                                        [m, kg, m, m]
 //   image_code     the slot of the pair's image shift in the force pass's
 //                  table of image vectors, or kNoImage
 //   bridged        1 when the pair holds a liquid bridge (dynamics/capillary.hpp)
@@ -42,11 +43,22 @@ inline constexpr std::uint8_t kNoImage = 255;
   return {double(x), double(y), double(z)};
 }
 
+/// What the force pass reads of a pair that is fixed while the list lasts, in
+/// this order: it reads them as one row of four doubles (dynamics/pair_inputs.hpp,
+/// rows_to_lanes).
+struct PairConstants {
+  double reduced_radius = 0.0;  ///< R* [m]
+  double reduced_mass = 0.0;    ///< m* [kg]
+  double radius_i = 0.0;        ///< [m]
+  double radius_j = 0.0;        ///< [m]
+};
+static_assert(sizeof(PairConstants) == 4 * sizeof(double));
+
 struct ContactTable {
   std::vector<ContactHistory> history;
   std::vector<double> normal_force;
   std::vector<std::uint8_t> touching;
-  std::vector<std::array<double, 2>> reduced;
+  std::vector<PairConstants> constants;
   std::vector<std::uint8_t> image_code;
   std::vector<std::uint8_t> bridged;
 
@@ -55,7 +67,7 @@ struct ContactTable {
   /// After a rebuild of the list: entry p takes the state of the old entry
   /// previous[p] (or a fresh contact when it is -1 or there was no old list).
   void carry(std::span<const Index> previous, std::size_t pairs);
-  /// R*, m* and the image codes of the pairs (after a build or a restore).
+  /// The pairs' constants and image codes (after a build or a restore).
   void refresh_derived(std::span<const NeighborPair> pairs, const Grains& grains);
   /// Every contact forgets its history, force and bridge (the list is kept).
   void forget_all();

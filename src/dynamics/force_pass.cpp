@@ -16,12 +16,15 @@ constexpr Index kPrefetch = 16;
 // prefetches only cost (5 % at 4000 grains); above, they save 15-40 %
 // (docs/performance.md, "Size").
 constexpr Index kPrefetchGrains = 16384;
+// Batches of kLanes pairs whose inputs are gathered before the law runs on them.
+constexpr Index kStagedBatches = 8;
 
 }  // namespace
 
 using pass_detail::Branches;
 using pass_detail::forget;
 using pass_detail::pair_input;
+using pass_detail::rows_to_lanes;
 using pass_detail::set_geometry_lane;
 
 /// The constants of one pass, shared by its ranges.
@@ -82,12 +85,12 @@ void ForcePass::incoming(const Context& c, int t) {
       const Index p = cross_[s.pair];
       const NeighborPair& pr = pairs[p];
       if constexpr (kElastic) {
-        set_geometry_lane(in, l, g, pr, s.branch, c.table.reduced[p]);
+        set_geometry_lane(in, l, g, pr, s.branch, c.table.constants[p]);
       } else {
         const Ghost& gi = ghosts_[s.ghost];
         set_lane(in, l,
                  pair_input(g, pr, gi.v, gi.w, g.velocity[pr.j], g.omega[pr.j], s.branch, L, diagonal,
-                            c.table.reduced[p], cross_history_[s.pair]));
+                            c.table.constants[p], cross_history_[s.pair]));
       }
     }
     const LawOutput<Lanes> res =
@@ -132,9 +135,14 @@ template <bool kSeveral, bool kElastic>
   // writes goes through local pointers: its byte stores (`touching`) may alias
   // any object, and through the members the compiler read every pointer again
   // after each of them (docs/performance.md, "Local pointers in the pass").
+  // Screening: every pair is written to the list, and the list advances only
+  // past touching ones (no branch on the outcome). What the loop reads and
+  // writes goes through local pointers: its byte stores (`touching`) may alias
+  // any object, and through the members the compiler read every pointer again
+  // after each of them (docs/performance.md, "Local pointers in the pass").
   list.resize(static_cast<size_t>(p1 - p0));
   const NeighborPair* const pair_at = pairs.data();
-  const double* const radius = g.radius.data();
+  const PairConstants* const constants = table.constants.data();
   const Vec3* const position = position_.data();
   std::uint8_t* const touched = table.touching.data();
   Screened* const out = list.data();
@@ -164,7 +172,7 @@ template <bool kSeveral, bool kElastic>
     } else {
       r = branch(pr, p);
     }
-    const bool touches = touching(r, radius[pr.i] + radius[pr.j]);
+    const bool touches = touching(r, constants[p].radius_i + constants[p].radius_j);
     // One comparison, and one branch, on a contact that opened (touching
     // before, 1 > 0 now; rare): written as `!touches && table.touching[p]`
     // (or with `&`) the compiler branched on one of the two first, a coin
@@ -180,8 +188,8 @@ template <bool kSeveral, bool kElastic>
 }
 
 template <bool kSeveral, bool kElastic>
-[[gnu::always_inline]] inline LawInput<Lanes> ForcePass::gather_lanes(const Context& c, const Screened* batch,
-                                                                      int lanes) const {
+[[gnu::always_inline]] inline void ForcePass::gather_lanes(const Context& c, const Screened* batch, int lanes,
+                                                           LawInput<Lanes>& in) const {
   const auto pairs = c.in.pairs;
   const Mat3 L = c.in.velocity_gradient;
   const bool diagonal = c.diagonal;
@@ -189,27 +197,81 @@ template <bool kSeveral, bool kElastic>
   const ContactTable& table = c.table;
   // The grains' own velocities and spins (the closing kick comes after the
   // pairs), but for the second grain of a cross pair: its ghost's.
-  LawInput<Lanes> in;
+  // The rows of each lane's vectors (branch, the pair's constants, history,
+  // velocities, spins), then each as lanes by a transpose (pair_inputs.hpp,
+  // rows_to_lanes). The elastic law reads the branch and the constants only.
+  const double* branch_row[kLanes];
+  const double* constant_row[kLanes];
+  Lanes col[4];
+  if constexpr (kElastic) {
+    for (int l = 0; l < kLanes; ++l) {
+      const Screened& s = batch[std::min(l, lanes - 1)];  // spare lanes repeat the last pair
+      branch_row[l] = s.branch.data();
+      constant_row[l] = &table.constants[s.pair].reduced_radius;
+    }
+    rows_to_lanes<3>(branch_row, col);
+    in.branch = {col[0], col[1], col[2]};
+    rows_to_lanes<4>(constant_row, col);
+    in.reduced_radius = col[0];
+    in.radius_i = col[2];
+    in.radius_j = col[3];
+    return;
+  }
+  const double* history_row[kLanes];
+  const double* vi_row[kLanes];
+  const double* wi_row[kLanes];
+  const double* vj_row[kLanes];
+  const double* wj_row[kLanes];
   for (int l = 0; l < kLanes; ++l) {
     const Screened& s = batch[std::min(l, lanes - 1)];  // spare lanes repeat the last pair
     const NeighborPair& pr = pairs[s.pair];
-    if constexpr (kElastic) {
-      set_geometry_lane(in, l, g, pr, s.branch, table.reduced[s.pair]);
-    } else {
-      const Vec3* vj = &g.velocity[pr.j];
-      const Vec3* wj = &g.omega[pr.j];
-      if constexpr (kSeveral) {
-        if (s.ghost != 0) {
-          vj = &ghosts_[s.ghost].v;
-          wj = &ghosts_[s.ghost].w;
-        }
+    const Vec3* vj = &g.velocity[pr.j];
+    const Vec3* wj = &g.omega[pr.j];
+    if constexpr (kSeveral) {
+      if (s.ghost != 0) {
+        vj = &ghosts_[s.ghost].v;
+        wj = &ghosts_[s.ghost].w;
       }
-      set_lane(in, l,
-               pair_input(g, pr, g.velocity[pr.i], g.omega[pr.i], *vj, *wj, s.branch, L, diagonal,
-                          table.reduced[s.pair], table.history[s.pair]));
+    }
+    branch_row[l] = s.branch.data();
+    history_row[l] = table.history[s.pair].tangential_force.data();
+    vi_row[l] = g.velocity[pr.i].data();
+    wi_row[l] = g.omega[pr.i].data();
+    vj_row[l] = vj->data();
+    wj_row[l] = wj->data();
+    constant_row[l] = &table.constants[s.pair].reduced_radius;
+  }
+  rows_to_lanes<4>(constant_row, col);
+  in.reduced_radius = col[0];
+  in.reduced_mass = col[1];
+  in.radius_i = col[2];
+  in.radius_j = col[3];
+  rows_to_lanes<3>(branch_row, col);
+  in.branch = {col[0], col[1], col[2]};
+  rows_to_lanes<4>(history_row, col);
+  in.tangential_force = {col[0], col[1], col[2]};
+  in.tangential_stiffness = col[3];
+  rows_to_lanes<3>(wi_row, col);
+  in.omega_i = {col[0], col[1], col[2]};
+  rows_to_lanes<3>(wj_row, col);
+  in.omega_j = {col[0], col[1], col[2]};
+  // v_j - v_i + L r_ij, as relative_velocity() (pair_inputs.hpp) computes it
+  // for one pair: the same operations per lane.
+  Lanes vi[3], vj[3];
+  rows_to_lanes<3>(vi_row, vi);
+  rows_to_lanes<3>(vj_row, vj);
+  Vec3T<Lanes> lr;
+  if (diagonal) {
+    lr = {L(0, 0) * in.branch.x, L(1, 1) * in.branch.y, L(2, 2) * in.branch.z};
+  } else {
+    for (int l = 0; l < kLanes; ++l) {
+      const Vec3 a = apply(L, false, Vec3(in.branch.x[l], in.branch.y[l], in.branch.z[l]));
+      lr.x[l] = a.x();
+      lr.y[l] = a.y();
+      lr.z[l] = a.z();
     }
   }
-  return in;
+  in.relative_velocity = {(vj[0] - vi[0]) + lr.x, (vj[1] - vi[1]) + lr.y, (vj[2] - vi[2]) + lr.z};
 }
 
 template <bool kSeveral, bool kElastic>
@@ -251,49 +313,60 @@ template <bool kSeveral, bool kElastic>
     t_cur = g.torque[i];
     n_cur = contact_count_[i];
   };
-  for (Index e0 = 0; e0 < m; e0 += kLanes) {
-    const int lanes = static_cast<int>(std::min<Index>(kLanes, m - e0));
-    const LawInput<Lanes> in = gather_lanes<kSeveral, kElastic>(c, list + e0, lanes);
-    const LawOutput<Lanes> res =
-        kElastic ? hertz_mindlin_elastic(law, in) : hertz_mindlin_touching(law, in, dt);
-    Vec3T<Lanes> f_stress = res.force_on_i;  // spare lanes 0
-    for (int l = 0; l < kLanes; ++l)
-      if (l >= lanes) f_stress.x[l] = f_stress.y[l] = f_stress.z[l] = 0.0;
-    for (int l = 0; l < lanes; ++l) {
-      const Screened& s = list[e0 + l];
-      const NeighborPair& pr = pairs[s.pair];
-      take(pr.i);
-      const Vec3 f(res.force_on_i.x[l], res.force_on_i.y[l], res.force_on_i.z[l]);
-      f_cur += f;
-      // The elastic law's torques are zeros, which a sum from +0 never
-      // keeps (hertz_mindlin.hpp): the grains' torques stay +0 unadded.
-      if constexpr (!kElastic) t_cur += Vec3(res.torque_i.x[l], res.torque_i.y[l], res.torque_i.z[l]);
-      ++n_cur;
-      // j > i: never the grain in registers; a cross pair's j is a later
-      // range's (its owner adds the share), and its contribution goes to a
-      // sink, so that the loop has no branch. One range has no cross pairs,
-      // and its loop no sink (without this split the one-barrier pass was
-      // slower on one thread than the two-barrier pass before it:
-      // docs/performance.md, "Two threads").
-      const bool mine = !kSeveral || s.ghost == 0;
-      Vec3& f_j = mine ? g.force[pr.j] : sink_force;
-      Vec3& t_j = mine ? g.torque[pr.j] : sink_torque;
-      std::uint16_t& n_j = mine ? contact_count_[pr.j] : sink_count;
-      f_j -= f;
-      if constexpr (!kElastic) t_j += Vec3(res.torque_j.x[l], res.torque_j.y[l], res.torque_j.z[l]);
-      ++n_j;
-      table.normal_force[s.pair] = res.normal_total[l];
-      ContactHistory& hist = table.history[s.pair];
-      hist.tangential_force = {res.tangential_force.x[l], res.tangential_force.y[l],
-                               res.tangential_force.z[l]};
-      hist.tangential_stiffness = res.tangential_stiffness[l];
+  // The inputs of kStagedBatches batches gathered first, then the law on each:
+  // the law's loads then read lines the gather's stores left well before (a
+  // vector load of what was just stored piecewise cannot be forwarded from
+  // the store buffer).
+  LawInput<Lanes> staged[kStagedBatches];
+  for (Index s0 = 0; s0 < m; s0 += kStagedBatches * kLanes) {
+    const Index s1 = std::min<Index>(m, s0 + kStagedBatches * kLanes);
+    for (Index e0 = s0, b = 0; e0 < s1; e0 += kLanes, ++b)
+      gather_lanes<kSeveral, kElastic>(c, list + e0, static_cast<int>(std::min<Index>(kLanes, m - e0)),
+                                       staged[b]);
+    for (Index e0 = s0, b = 0; e0 < s1; e0 += kLanes, ++b) {
+      const int lanes = static_cast<int>(std::min<Index>(kLanes, m - e0));
+      const LawInput<Lanes>& in = staged[b];
+      const LawOutput<Lanes> res =
+          kElastic ? hertz_mindlin_elastic(law, in) : hertz_mindlin_touching(law, in, dt);
+      Vec3T<Lanes> f_stress = res.force_on_i;  // spare lanes 0
+      for (int l = 0; l < kLanes; ++l)
+        if (l >= lanes) f_stress.x[l] = f_stress.y[l] = f_stress.z[l] = 0.0;
+      for (int l = 0; l < lanes; ++l) {
+        const Screened& s = list[e0 + l];
+        const NeighborPair& pr = pairs[s.pair];
+        take(pr.i);
+        const Vec3 f(res.force_on_i.x[l], res.force_on_i.y[l], res.force_on_i.z[l]);
+        f_cur += f;
+        // The elastic law's torques are zeros, which a sum from +0 never
+        // keeps (hertz_mindlin.hpp): the grains' torques stay +0 unadded.
+        if constexpr (!kElastic) t_cur += Vec3(res.torque_i.x[l], res.torque_i.y[l], res.torque_i.z[l]);
+        ++n_cur;
+        // j > i: never the grain in registers; a cross pair's j is a later
+        // range's (its owner adds the share), and its contribution goes to a
+        // sink, so that the loop has no branch. One range has no cross pairs,
+        // and its loop no sink (without this split the one-barrier pass was
+        // slower on one thread than the two-barrier pass before it:
+        // docs/performance.md, "Two threads").
+        const bool mine = !kSeveral || s.ghost == 0;
+        Vec3& f_j = mine ? g.force[pr.j] : sink_force;
+        Vec3& t_j = mine ? g.torque[pr.j] : sink_torque;
+        std::uint16_t& n_j = mine ? contact_count_[pr.j] : sink_count;
+        f_j -= f;
+        if constexpr (!kElastic) t_j += Vec3(res.torque_j.x[l], res.torque_j.y[l], res.torque_j.z[l]);
+        ++n_j;
+        table.normal_force[s.pair] = res.normal_total[l];
+        ContactHistory& hist = table.history[s.pair];
+        hist.tangential_force = {res.tangential_force.x[l], res.tangential_force.y[l],
+                                 res.tangential_force.z[l]};
+        hist.tangential_stiffness = res.tangential_stiffness[l];
+      }
+      // f_j (x) r_ij, f_j = -f_i
+      const Vec3T<Lanes>& r = in.branch;
+      const Lanes* fa[3] = {&f_stress.x, &f_stress.y, &f_stress.z};
+      const Lanes* rb[3] = {&r.x, &r.y, &r.z};
+      for (int a = 0; a < 3; ++a)
+        for (int k = 0; k < 3; ++k) lane_stress[3 * a + k] -= *fa[a] * *rb[k];
     }
-    // f_j (x) r_ij, f_j = -f_i
-    const Vec3T<Lanes>& r = in.branch;
-    const Lanes* fa[3] = {&f_stress.x, &f_stress.y, &f_stress.z};
-    const Lanes* rb[3] = {&r.x, &r.y, &r.z};
-    for (int a = 0; a < 3; ++a)
-      for (int b = 0; b < 3; ++b) lane_stress[3 * a + b] -= *fa[a] * *rb[b];
   }
   flush();  // the last grain of the block
   return lane_stress;

@@ -216,7 +216,7 @@ class ForcePass {
   Index screen_block(const Context& c, Index g1, Index p0, Index p1, std::vector<Screened>& list);
   /// The law's input of `lanes` screened pairs (spare lanes repeat the last).
   template <bool kSeveral, bool kElastic>
-  LawInput<Lanes> gather_lanes(const Context& c, const Screened* batch, int lanes) const;
+  void gather_lanes(const Context& c, const Screened* batch, int lanes, LawInput<Lanes>& in) const;
   /// The law on a block's m touching pairs, its forces, torques and counts added
   /// to the grains, the table updated; returns the block's contact stress per lane.
   template <bool kSeveral, bool kElastic>

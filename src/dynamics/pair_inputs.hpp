@@ -6,7 +6,12 @@
 #pragma once
 
 #include <array>
+#include <bit>
+#include <cstddef>
 #include <cstdint>
+#if defined(__AVX512F__) && defined(__AVX512VL__)
+#include <immintrin.h>
+#endif
 
 #include "contact/hertz_mindlin.hpp"
 #include "core/diagonal_apply.hpp"
@@ -53,7 +58,7 @@ struct Branches {
 [[gnu::always_inline]] inline LawInput<double> pair_input(const Grains& g, const NeighborPair& p,
                                                           const Vec3& vi, const Vec3& wi, const Vec3& vj,
                                                           const Vec3& wj, const Vec3& r, const Mat3& L,
-                                                          bool diagonal, const std::array<double, 2>& reduced,
+                                                          bool diagonal, const PairConstants& constants,
                                                           const ContactHistory& h) {
   return {lanes_of(r),
           lanes_of(relative_velocity(vi, vj, r, L, diagonal)),
@@ -61,8 +66,8 @@ struct Branches {
           lanes_of(wj),
           g.radius[p.i],
           g.radius[p.j],
-          reduced[0],
-          reduced[1],
+          constants.reduced_radius,
+          constants.reduced_mass,
           lanes_of(h.tangential_force),
           h.tangential_stiffness};
 }
@@ -71,14 +76,52 @@ struct Branches {
 /// radii, R*.
 [[gnu::always_inline]] inline void set_geometry_lane(LawInput<Lanes>& in, int l, const Grains& g,
                                                      const NeighborPair& p, const Vec3& r,
-                                                     const std::array<double, 2>& reduced) {
+                                                     const PairConstants& constants) {
   in.branch.x[l] = r.x();
   in.branch.y[l] = r.y();
   in.branch.z[l] = r.z();
   in.radius_i[l] = g.radius[p.i];
   in.radius_j[l] = g.radius[p.j];
-  in.reduced_radius[l] = reduced[0];
+  in.reduced_radius[l] = constants.reduced_radius;
 }
+
+/// Rows of kColumns consecutive doubles (3: a Vec3; 4: a ContactHistory, F_T
+/// then K_T), one row per lane, as kColumns lane vectors: column c, lane l =
+/// rows[l][c]. A copy, so the same bits whichever way it is made; with
+/// AVX-512 by a transpose in registers (8 row loads, 11-12 shuffles, the
+/// columns left in registers), which replaced 8 kColumns scalar loads and as
+/// many stores into the lanes (docs/performance.md, "The law's inputs by
+/// transposes").
+template <int kColumns>
+[[gnu::always_inline]] inline void rows_to_lanes(const double* const* rows, Lanes* columns) {
+  static_assert(kColumns == 3 || kColumns == 4);
+#if defined(__AVX512F__) && defined(__AVX512VL__)
+  static_assert(kLanes == 8);
+  auto row = [&](int l) __attribute__((always_inline)) {
+    // A Vec3's three doubles only (a fourth may be past the array's end).
+    return kColumns == 4 ? _mm256_loadu_pd(rows[l]) : _mm256_maskz_loadu_pd(0x7, rows[l]);
+  };
+  auto pair_of = [&](int a, int b) __attribute__((always_inline)) {
+    return _mm512_insertf64x4(_mm512_castpd256_pd512(row(a)), row(b), 1);
+  };
+  // Rows (0, 2), (1, 3), (4, 6), (5, 7) in one register each, then the
+  // 128-bit halves of columns (0, 2) and (1, 3) of rows 0-3 and 4-7
+  // interleaved, then each column's four halves put in lane order.
+  const __m512d z0 = pair_of(0, 2), z1 = pair_of(1, 3), z2 = pair_of(4, 6), z3 = pair_of(5, 7);
+  const __m512d t0 = _mm512_unpacklo_pd(z0, z1), t1 = _mm512_unpackhi_pd(z0, z1);
+  const __m512d t2 = _mm512_unpacklo_pd(z2, z3), t3 = _mm512_unpackhi_pd(z2, z3);
+  columns[0] = std::bit_cast<Lanes>(_mm512_shuffle_f64x2(t0, t2, 0x88));
+  columns[1] = std::bit_cast<Lanes>(_mm512_shuffle_f64x2(t1, t3, 0x88));
+  columns[2] = std::bit_cast<Lanes>(_mm512_shuffle_f64x2(t0, t2, 0xDD));
+  if constexpr (kColumns == 4) columns[3] = std::bit_cast<Lanes>(_mm512_shuffle_f64x2(t1, t3, 0xDD));
+#else
+  for (int l = 0; l < kLanes; ++l)
+    for (int k = 0; k < kColumns; ++k) columns[k][l] = rows[l][k];
+#endif
+}
+static_assert(sizeof(ContactHistory) == 4 * sizeof(double) &&
+                  offsetof(ContactHistory, tangential_stiffness) == 3 * sizeof(double),
+              "rows_to_lanes<4> reads a history as F_T then K_T");
 
 /// A contact that opened: it forgets its history and its normal force.
 [[gnu::always_inline]] inline void forget(ContactHistory& history, double& normal_force) {

@@ -365,25 +365,61 @@ RunReport Simulation::run(long steps, const RunObserver* observer) {
     const double* const inverse_inertia = inverse_inertia_.data();
     const Vec3* const reference = s_ref.data();
     Vec3* const x = position.data();
-    auto drift = [=](Index k, double& disp2, int& nonfinite, int& moved) __attribute__((always_inline)) {
-      Vec3& v = velocity[k];
-      v += (half * inverse_mass[k]) * force[k];
-      Vec3& w = omega[k];
-      w += (half * inverse_inertia[k]) * torque[k];
-      Vec3& sk = reduced[k];
-      sk += dt * apply(hinv, hdiag, v);
-      x[k] = apply(h, hdiag, sk);
-      const double d2 = dt * dt * v.squaredNorm();
-      if (!std::isfinite(d2)) nonfinite = 1;
-      disp2 = std::max(disp2, d2);
-      if (!list_stale && apply(h, hdiag, sk - reference[k]).squaredNorm() >= list_limit2) moved = 1;
+    // The drift of grains [begin, end). Where H is diagonal (and so H^-1) its
+    // products are written per component: as Eigen expressions the compiler
+    // stored the diagonal product in two halves and read it back as one
+    // 16-byte load, which store forwarding cannot serve (as in the force
+    // pass: dynamics/pair_inputs.hpp, relative_velocity). The same operations
+    // in the same order (core/diagonal_apply.hpp): the same bits.
+    auto drift = [=](Index begin, Index end, DriftFlags & flags) __attribute__((always_inline)) {
+      double disp2 = 0.0;
+      int nonfinite = 0, moved = 0;
+      auto one = [&](Index k, const Mat3& hk, const Mat3& hinvk, bool diagonal)
+          __attribute__((always_inline)) {
+        Vec3& v = velocity[k];
+        v += (half * inverse_mass[k]) * force[k];
+        Vec3& w = omega[k];
+        w += (half * inverse_inertia[k]) * torque[k];
+        Vec3& sk = reduced[k];
+        double d2_list;
+        if (diagonal) {
+          sk.x() += dt * (hinvk(0, 0) * v.x());
+          sk.y() += dt * (hinvk(1, 1) * v.y());
+          sk.z() += dt * (hinvk(2, 2) * v.z());
+          x[k] = {hk(0, 0) * sk.x(), hk(1, 1) * sk.y(), hk(2, 2) * sk.z()};
+          const double dx = hk(0, 0) * (sk.x() - reference[k].x());
+          const double dy = hk(1, 1) * (sk.y() - reference[k].y());
+          const double dz = hk(2, 2) * (sk.z() - reference[k].z());
+          d2_list = (dx * dx + dy * dy) + dz * dz;  // squaredNorm's order
+        } else {
+          sk += dt * apply(hinvk, false, v);
+          x[k] = apply(hk, false, sk);
+          d2_list = apply(hk, false, sk - reference[k]).squaredNorm();
+        }
+        const double d2 = dt * dt * v.squaredNorm();
+        if (!std::isfinite(d2)) nonfinite = 1;
+        disp2 = std::max(disp2, d2);
+        if (!list_stale && d2_list >= list_limit2) moved = 1;
+      };
+      const Mat3 hk = h, hinvk = hinv;
+      if (hdiag)
+        for (Index k = begin; k < end; ++k) one(k, hk, hinvk, true);
+      else
+        for (Index k = begin; k < end; ++k) one(k, hk, hinvk, false);
+      flags.max_displacement2 = std::max(flags.max_displacement2, disp2);
+      flags.nonfinite |= nonfinite;
+      flags.moved |= moved;
     };
     kick_factor_all_ = std::exp(-integration_.global_damping * dt);
     kick_factor_free_ = (integration_.free_global != 0 ? kick_factor_all_ : 1.0) *
                         std::exp(-integration_.free_grain_damping * dt);
     bool forces_done = false;
     if (threads_ == 1) {
-      for (Index k = 0; k < n; ++k) drift(k, max_disp2, bad, rebuild);
+      DriftFlags f;
+      drift(0, n, f);
+      max_disp2 = f.max_displacement2;
+      bad = f.nonfinite;
+      rebuild = f.moved;
     } else {
       // 4-7 in one parallel region: each thread drifts the grains whose forces
       // it then computes (force_pass.hpp, drift_and_run), the step's one
@@ -391,14 +427,7 @@ RunReport Simulation::run(long steps, const RunObserver* observer) {
       // stale or a grain has moved far enough.
       const DriftFlags f = pass_.drift_and_run(
           pass_input(true), grains_, table_,
-          [&](Index begin, Index end, DriftFlags& out) {
-            // Local flags: through `out` (a reference the compiler cannot
-            // keep in registers) the loop stored them at every grain.
-            DriftFlags f;
-            for (Index k = begin; k < end; ++k) drift(k, f.max_displacement2, f.nonfinite, f.moved);
-            out.combine(f);
-          },
-          list_stale, stress_);
+          [&](Index begin, Index end, DriftFlags& out) { drift(begin, end, out); }, list_stale, stress_);
       max_disp2 = f.max_displacement2;
       bad = f.nonfinite;
       rebuild = f.moved;

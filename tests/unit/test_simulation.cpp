@@ -8,7 +8,9 @@
 #include <algorithm>
 #include <cstring>
 #include <string>
+#include <vector>
 
+#include "dynamics/pair_inputs.hpp"
 #include "dynamics/reference_forces.hpp"
 #include "io/state_file.hpp"
 #include "support/packings.hpp"
@@ -83,6 +85,32 @@ TEST(Simulation, FastPathMatchesTheAllPairsReference) {
     EXPECT_NEAR((sim.grains().torque[k] - ref.torque[k]).norm(), 0.0, 1e-9 * fmax * lever) << "grain " << k;
   }
   EXPECT_LT((sim.stress() - ref.stress).norm(), 1e-9 * sim.stress().norm());
+}
+
+TEST(Simulation, ThePassTransposesRowsIntoLanesExactly) {
+  // The force pass gathers each lane's vectors (branch, history, velocities,
+  // spins, the pair's constants) as rows and transposes them into lanes
+  // (dynamics/pair_inputs.hpp, rows_to_lanes): element k of row l must be
+  // lane l of column k, bit for bit (a copy). Rows in a scattered order, as
+  // the pairs' grains are; the three-column form on Vec3s, the last of them at
+  // the end of its array (it must not need a fourth double).
+  std::vector<double> records(4 * kLanes);
+  for (size_t k = 0; k < records.size(); ++k) records[k] = 1.0 + 0.25 * double(k);
+  std::vector<Vec3> vectors(kLanes);
+  for (int l = 0; l < kLanes; ++l) vectors[l] = Vec3(10.0 * l + 1.0, 10.0 * l + 2.0, -(10.0 * l + 3.0));
+  const double* rows4[kLanes];
+  const double* rows3[kLanes];
+  for (int l = 0; l < kLanes; ++l) {
+    rows4[l] = &records[4 * ((5 * l + 3) % kLanes)];  // a permutation: 5 is prime to 4 and 8
+    rows3[l] = vectors[kLanes - 1 - l].data();
+  }
+  Lanes c4[4], c3[3];
+  pass_detail::rows_to_lanes<4>(rows4, c4);
+  pass_detail::rows_to_lanes<3>(rows3, c3);
+  for (int l = 0; l < kLanes; ++l) {
+    for (int k = 0; k < 4; ++k) EXPECT_EQ(c4[k][l], rows4[l][k]) << "lane " << l << ", column " << k;
+    for (int k = 0; k < 3; ++k) EXPECT_EQ(c3[k][l], rows3[l][k]) << "lane " << l << ", column " << k;
+  }
 }
 
 TEST(Simulation, SameBitsForAnyThreadCount) {
