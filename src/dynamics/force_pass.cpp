@@ -22,10 +22,10 @@ constexpr Index kStagedBatches = 8;
 }  // namespace
 
 using pass_detail::Branches;
+using pass_detail::elastic_lanes;
 using pass_detail::forget;
-using pass_detail::pair_input;
-using pass_detail::rows_to_lanes;
-using pass_detail::set_geometry_lane;
+using pass_detail::LaneRows;
+using pass_detail::law_lanes;
 
 /// The constants of one pass, shared by its ranges.
 struct ForcePass::Context {
@@ -75,24 +75,31 @@ void ForcePass::incoming(const Context& c, int t) {
     const Index ghost = ghost_of_[pr.i];
     const Vec3 r = c.branch.between(ghosts_[ghost].x, position_[pr.j], pr, cross_[slot]);
     list[m] = {slot, ghost, r};  // here `pair` holds the slot of cross_, `ghost` the first grain's
-    m += touching(r, g.radius[pr.i] + g.radius[pr.j]) ? 1 : 0;
+    const PairConstants& k = c.table.constants[cross_[slot]];
+    m += touching(r, k.radius_i + k.radius_j) ? 1 : 0;
   }
   for (Index e0 = 0; e0 < m; e0 += kLanes) {
     const int lanes = static_cast<int>(std::min<Index>(kLanes, m - e0));
-    LawInput<Lanes> in;
+    LaneRows rows;  // as the owner's (gather_lanes), from the ghost of i and the history's copy
     for (int l = 0; l < kLanes; ++l) {
       const Screened& s = list[e0 + std::min(l, lanes - 1)];  // spare lanes repeat the last pair
       const Index p = cross_[s.pair];
       const NeighborPair& pr = pairs[p];
-      if constexpr (kElastic) {
-        set_geometry_lane(in, l, g, pr, s.branch, c.table.constants[p]);
-      } else {
-        const Ghost& gi = ghosts_[s.ghost];
-        set_lane(in, l,
-                 pair_input(g, pr, gi.v, gi.w, g.velocity[pr.j], g.omega[pr.j], s.branch, L, diagonal,
-                            c.table.constants[p], cross_history_[s.pair]));
+      rows.branch[l] = s.branch.data();
+      rows.constants[l] = &c.table.constants[p].reduced_radius;
+      if constexpr (!kElastic) {
+        rows.history[l] = cross_history_[s.pair].tangential_force.data();
+        rows.vi[l] = ghosts_[s.ghost].v.data();
+        rows.wi[l] = ghosts_[s.ghost].w.data();
+        rows.vj[l] = g.velocity[pr.j].data();
+        rows.wj[l] = g.omega[pr.j].data();
       }
     }
+    LawInput<Lanes> in;
+    if constexpr (kElastic)
+      elastic_lanes(rows, in);
+    else
+      law_lanes(rows, L, diagonal, in);
     const LawOutput<Lanes> res =
         kElastic ? hertz_mindlin_elastic(law, in) : hertz_mindlin_touching(law, in, dt);
     for (int l = 0; l < lanes; ++l) {
@@ -195,83 +202,36 @@ template <bool kSeveral, bool kElastic>
   const bool diagonal = c.diagonal;
   const Grains& g = c.grains;
   const ContactTable& table = c.table;
-  // The grains' own velocities and spins (the closing kick comes after the
-  // pairs), but for the second grain of a cross pair: its ghost's.
-  // The rows of each lane's vectors (branch, the pair's constants, history,
-  // velocities, spins), then each as lanes by a transpose (pair_inputs.hpp,
-  // rows_to_lanes). The elastic law reads the branch and the constants only.
-  const double* branch_row[kLanes];
-  const double* constant_row[kLanes];
-  Lanes col[4];
-  if constexpr (kElastic) {
-    for (int l = 0; l < kLanes; ++l) {
-      const Screened& s = batch[std::min(l, lanes - 1)];  // spare lanes repeat the last pair
-      branch_row[l] = s.branch.data();
-      constant_row[l] = &table.constants[s.pair].reduced_radius;
-    }
-    rows_to_lanes<3>(branch_row, col);
-    in.branch = {col[0], col[1], col[2]};
-    rows_to_lanes<4>(constant_row, col);
-    in.reduced_radius = col[0];
-    in.radius_i = col[2];
-    in.radius_j = col[3];
-    return;
-  }
-  const double* history_row[kLanes];
-  const double* vi_row[kLanes];
-  const double* wi_row[kLanes];
-  const double* vj_row[kLanes];
-  const double* wj_row[kLanes];
+  // The rows of each lane's vectors, then as lanes by transposes
+  // (pair_inputs.hpp, law_lanes): the grains' own velocities and spins (the
+  // closing kick comes after the pairs), but for the second grain of a cross
+  // pair, its ghost's.
+  LaneRows rows;
   for (int l = 0; l < kLanes; ++l) {
     const Screened& s = batch[std::min(l, lanes - 1)];  // spare lanes repeat the last pair
-    const NeighborPair& pr = pairs[s.pair];
-    const Vec3* vj = &g.velocity[pr.j];
-    const Vec3* wj = &g.omega[pr.j];
-    if constexpr (kSeveral) {
-      if (s.ghost != 0) {
-        vj = &ghosts_[s.ghost].v;
-        wj = &ghosts_[s.ghost].w;
+    rows.branch[l] = s.branch.data();
+    rows.constants[l] = &table.constants[s.pair].reduced_radius;
+    if constexpr (!kElastic) {
+      const NeighborPair& pr = pairs[s.pair];
+      const Vec3* vj = &g.velocity[pr.j];
+      const Vec3* wj = &g.omega[pr.j];
+      if constexpr (kSeveral) {
+        if (s.ghost != 0) {
+          vj = &ghosts_[s.ghost].v;
+          wj = &ghosts_[s.ghost].w;
+        }
       }
-    }
-    branch_row[l] = s.branch.data();
-    history_row[l] = table.history[s.pair].tangential_force.data();
-    vi_row[l] = g.velocity[pr.i].data();
-    wi_row[l] = g.omega[pr.i].data();
-    vj_row[l] = vj->data();
-    wj_row[l] = wj->data();
-    constant_row[l] = &table.constants[s.pair].reduced_radius;
-  }
-  rows_to_lanes<4>(constant_row, col);
-  in.reduced_radius = col[0];
-  in.reduced_mass = col[1];
-  in.radius_i = col[2];
-  in.radius_j = col[3];
-  rows_to_lanes<3>(branch_row, col);
-  in.branch = {col[0], col[1], col[2]};
-  rows_to_lanes<4>(history_row, col);
-  in.tangential_force = {col[0], col[1], col[2]};
-  in.tangential_stiffness = col[3];
-  rows_to_lanes<3>(wi_row, col);
-  in.omega_i = {col[0], col[1], col[2]};
-  rows_to_lanes<3>(wj_row, col);
-  in.omega_j = {col[0], col[1], col[2]};
-  // v_j - v_i + L r_ij, as relative_velocity() (pair_inputs.hpp) computes it
-  // for one pair: the same operations per lane.
-  Lanes vi[3], vj[3];
-  rows_to_lanes<3>(vi_row, vi);
-  rows_to_lanes<3>(vj_row, vj);
-  Vec3T<Lanes> lr;
-  if (diagonal) {
-    lr = {L(0, 0) * in.branch.x, L(1, 1) * in.branch.y, L(2, 2) * in.branch.z};
-  } else {
-    for (int l = 0; l < kLanes; ++l) {
-      const Vec3 a = apply(L, false, Vec3(in.branch.x[l], in.branch.y[l], in.branch.z[l]));
-      lr.x[l] = a.x();
-      lr.y[l] = a.y();
-      lr.z[l] = a.z();
+      rows.history[l] = table.history[s.pair].tangential_force.data();
+      rows.vi[l] = g.velocity[pr.i].data();
+      rows.wi[l] = g.omega[pr.i].data();
+      rows.vj[l] = vj->data();
+      rows.wj[l] = wj->data();
     }
   }
-  in.relative_velocity = {(vj[0] - vi[0]) + lr.x, (vj[1] - vi[1]) + lr.y, (vj[2] - vi[2]) + lr.z};
+  if constexpr (kElastic)
+    elastic_lanes(rows, in);
+  else
+    law_lanes(rows, L, diagonal, in);
 }
 
 template <bool kSeveral, bool kElastic>

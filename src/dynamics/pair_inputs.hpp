@@ -39,52 +39,6 @@ struct Branches {
   }
 };
 
-/// v_j - v_i + L r_ij: the one expression of the relative velocity. Written per
-/// component: as an Eigen expression the compiler stored the diagonal product
-/// L r in two halves and read it back as one 16-byte load, which the store
-/// forwarding cannot serve; in the pass of several ranges that stall held a
-/// large share of its samples (docs/performance.md, "Two threads"). The same
-/// operations in the same order: the same bits.
-[[gnu::always_inline]] inline Vec3 relative_velocity(const Vec3& vi, const Vec3& vj, const Vec3& r,
-                                                     const Mat3& L, bool diagonal) {
-  const Vec3 lr = apply(L, diagonal, r);
-  return {(vj.x() - vi.x()) + lr.x(), (vj.y() - vi.y()) + lr.y(), (vj.z() - vi.z()) + lr.z()};
-}
-
-/// The law's input for a pair of the force pass: as law_input() of a
-/// PairKinematics, with R* and m* from the contact table instead of two
-/// divisions; the velocities and spins of the pass, each grain's own or, for a
-/// grain of another range, its ghost's.
-[[gnu::always_inline]] inline LawInput<double> pair_input(const Grains& g, const NeighborPair& p,
-                                                          const Vec3& vi, const Vec3& wi, const Vec3& vj,
-                                                          const Vec3& wj, const Vec3& r, const Mat3& L,
-                                                          bool diagonal, const PairConstants& constants,
-                                                          const ContactHistory& h) {
-  return {lanes_of(r),
-          lanes_of(relative_velocity(vi, vj, r, L, diagonal)),
-          lanes_of(wi),
-          lanes_of(wj),
-          g.radius[p.i],
-          g.radius[p.j],
-          constants.reduced_radius,
-          constants.reduced_mass,
-          lanes_of(h.tangential_force),
-          h.tangential_stiffness};
-}
-
-/// What hertz_mindlin_elastic reads of a pair, into lane l: the branch, the
-/// radii, R*.
-[[gnu::always_inline]] inline void set_geometry_lane(LawInput<Lanes>& in, int l, const Grains& g,
-                                                     const NeighborPair& p, const Vec3& r,
-                                                     const PairConstants& constants) {
-  in.branch.x[l] = r.x();
-  in.branch.y[l] = r.y();
-  in.branch.z[l] = r.z();
-  in.radius_i[l] = g.radius[p.i];
-  in.radius_j[l] = g.radius[p.j];
-  in.reduced_radius[l] = constants.reduced_radius;
-}
-
 /// Rows of kColumns consecutive doubles (3: a Vec3; 4: a ContactHistory, F_T
 /// then K_T), one row per lane, as kColumns lane vectors: column c, lane l =
 /// rows[l][c]. A copy, so the same bits whichever way it is made; with
@@ -122,6 +76,71 @@ template <int kColumns>
 static_assert(sizeof(ContactHistory) == 4 * sizeof(double) &&
                   offsetof(ContactHistory, tangential_stiffness) == 3 * sizeof(double),
               "rows_to_lanes<4> reads a history as F_T then K_T");
+
+/// Where each lane's inputs are, one row per lane and vector (spare lanes
+/// point at the last pair's): the branch r_ij, the pair's constants (a
+/// PairConstants), its history (a ContactHistory) and both grains' velocities
+/// v~ and spins of the pass, each grain's own or, for a grain of another range,
+/// its ghost's (force_pass.hpp).
+struct LaneRows {
+  const double* branch[kLanes];
+  const double* constants[kLanes];
+  const double* history[kLanes];
+  const double* vi[kLanes];
+  const double* wi[kLanes];
+  const double* vj[kLanes];
+  const double* wj[kLanes];
+};
+
+/// What hertz_mindlin_elastic reads (the branch, the radii, R*), as lanes.
+[[gnu::always_inline]] inline void elastic_lanes(const LaneRows& rows, LawInput<Lanes>& in) {
+  Lanes col[4];
+  rows_to_lanes<3>(rows.branch, col);
+  in.branch = {col[0], col[1], col[2]};
+  rows_to_lanes<4>(rows.constants, col);
+  in.reduced_radius = col[0];
+  in.radius_i = col[2];
+  in.radius_j = col[3];
+}
+
+/// The full law's input as lanes: the one gathering of the force pass (its own
+/// pairs and the cross pairs that reach a range), so both get the same bits.
+/// The relative velocity v_j - v_i + L r_ij is formed in lanes, per component
+/// and in this order for each lane; L r by the diagonal of L where L is
+/// diagonal (core/diagonal_apply.hpp), otherwise by apply() lane by lane.
+[[gnu::always_inline]] inline void law_lanes(const LaneRows& rows, const Mat3& L, bool diagonal,
+                                             LawInput<Lanes>& in) {
+  Lanes col[4];
+  rows_to_lanes<4>(rows.constants, col);
+  in.reduced_radius = col[0];
+  in.reduced_mass = col[1];
+  in.radius_i = col[2];
+  in.radius_j = col[3];
+  rows_to_lanes<3>(rows.branch, col);
+  in.branch = {col[0], col[1], col[2]};
+  rows_to_lanes<4>(rows.history, col);
+  in.tangential_force = {col[0], col[1], col[2]};
+  in.tangential_stiffness = col[3];
+  rows_to_lanes<3>(rows.wi, col);
+  in.omega_i = {col[0], col[1], col[2]};
+  rows_to_lanes<3>(rows.wj, col);
+  in.omega_j = {col[0], col[1], col[2]};
+  Lanes vi[3], vj[3];
+  rows_to_lanes<3>(rows.vi, vi);
+  rows_to_lanes<3>(rows.vj, vj);
+  Vec3T<Lanes> lr;
+  if (diagonal) {
+    lr = {L(0, 0) * in.branch.x, L(1, 1) * in.branch.y, L(2, 2) * in.branch.z};
+  } else {
+    for (int l = 0; l < kLanes; ++l) {
+      const Vec3 a = apply(L, false, Vec3(in.branch.x[l], in.branch.y[l], in.branch.z[l]));
+      lr.x[l] = a.x();
+      lr.y[l] = a.y();
+      lr.z[l] = a.z();
+    }
+  }
+  in.relative_velocity = {(vj[0] - vi[0]) + lr.x, (vj[1] - vi[1]) + lr.y, (vj[2] - vi[2]) + lr.z};
+}
 
 /// A contact that opened: it forgets its history and its normal force.
 [[gnu::always_inline]] inline void forget(ContactHistory& history, double& normal_force) {
