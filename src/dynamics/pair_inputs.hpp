@@ -1,8 +1,9 @@
 // What the force pass reads of a pair (dynamics/force_pass.cpp): the branch
-// vector, the relative velocity, the law's input gathered into a lane, and the
-// forgetting of a contact that opened. Each is the one expression of its
-// quantity in the pass, so that every path through it (one range, several,
-// the elastic law) gets the same bits. Internal to the force pass.
+// vector, the law's inputs gathered from rows into lanes (with the relative
+// velocity), and the forgetting of a contact that opened. Each is the one
+// expression of its quantity in the pass, so that every path through it (one
+// range, several, the elastic law) gets the same bits. Internal to the force
+// pass.
 #pragma once
 
 #include <array>

@@ -368,8 +368,8 @@ RunReport Simulation::run(long steps, const RunObserver* observer) {
     // The drift of grains [begin, end). Where H is diagonal (and so H^-1) its
     // products are written per component: as Eigen expressions the compiler
     // stored the diagonal product in two halves and read it back as one
-    // 16-byte load, which store forwarding cannot serve (as in the force
-    // pass: dynamics/pair_inputs.hpp, relative_velocity). The same operations
+    // 16-byte load, which store forwarding cannot serve (docs/performance.md,
+    // "The law's inputs by transposes"). The same operations
     // in the same order (core/diagonal_apply.hpp): the same bits.
     auto drift = [=](Index begin, Index end, DriftFlags & flags) __attribute__((always_inline)) {
       double disp2 = 0.0;
