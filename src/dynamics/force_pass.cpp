@@ -16,8 +16,6 @@ constexpr Index kPrefetch = 16;
 // prefetches only cost (5 % at 4000 grains); above, they save 15-40 %
 // (docs/performance.md, "Size").
 constexpr Index kPrefetchGrains = 16384;
-// Batches of kLanes pairs whose inputs are gathered before the law runs on them.
-constexpr Index kStagedBatches = 8;
 
 }  // namespace
 
@@ -137,11 +135,6 @@ template <bool kSeveral, bool kElastic>
   Grains& g = c.grains;
   ContactTable& table = c.table;
   const bool prefetch = g.size() > kPrefetchGrains;
-  // Screening: every pair is written to the list, and the list advances only
-  // past touching ones (no branch on the outcome). What the loop reads and
-  // writes goes through local pointers: its byte stores (`touching`) may alias
-  // any object, and through the members the compiler read every pointer again
-  // after each of them (docs/performance.md, "Local pointers in the pass").
   // Screening: every pair is written to the list, and the list advances only
   // past touching ones (no branch on the outcome). What the loop reads and
   // writes goes through local pointers: its byte stores (`touching`) may alias
@@ -273,60 +266,50 @@ template <bool kSeveral, bool kElastic>
     t_cur = g.torque[i];
     n_cur = contact_count_[i];
   };
-  // The inputs of kStagedBatches batches gathered first, then the law on each:
-  // the law's loads then read lines the gather's stores left well before (a
-  // vector load of what was just stored piecewise cannot be forwarded from
-  // the store buffer).
-  LawInput<Lanes> staged[kStagedBatches];
-  for (Index s0 = 0; s0 < m; s0 += kStagedBatches * kLanes) {
-    const Index s1 = std::min<Index>(m, s0 + kStagedBatches * kLanes);
-    for (Index e0 = s0, b = 0; e0 < s1; e0 += kLanes, ++b)
-      gather_lanes<kSeveral, kElastic>(c, list + e0, static_cast<int>(std::min<Index>(kLanes, m - e0)),
-                                       staged[b]);
-    for (Index e0 = s0, b = 0; e0 < s1; e0 += kLanes, ++b) {
-      const int lanes = static_cast<int>(std::min<Index>(kLanes, m - e0));
-      const LawInput<Lanes>& in = staged[b];
-      const LawOutput<Lanes> res =
-          kElastic ? hertz_mindlin_elastic(law, in) : hertz_mindlin_touching(law, in, dt);
-      Vec3T<Lanes> f_stress = res.force_on_i;  // spare lanes 0
-      for (int l = 0; l < kLanes; ++l)
-        if (l >= lanes) f_stress.x[l] = f_stress.y[l] = f_stress.z[l] = 0.0;
-      for (int l = 0; l < lanes; ++l) {
-        const Screened& s = list[e0 + l];
-        const NeighborPair& pr = pairs[s.pair];
-        take(pr.i);
-        const Vec3 f(res.force_on_i.x[l], res.force_on_i.y[l], res.force_on_i.z[l]);
-        f_cur += f;
-        // The elastic law's torques are zeros, which a sum from +0 never
-        // keeps (hertz_mindlin.hpp): the grains' torques stay +0 unadded.
-        if constexpr (!kElastic) t_cur += Vec3(res.torque_i.x[l], res.torque_i.y[l], res.torque_i.z[l]);
-        ++n_cur;
-        // j > i: never the grain in registers; a cross pair's j is a later
-        // range's (its owner adds the share), and its contribution goes to a
-        // sink, so that the loop has no branch. One range has no cross pairs,
-        // and its loop no sink (without this split the one-barrier pass was
-        // slower on one thread than the two-barrier pass before it:
-        // docs/performance.md, "Two threads").
-        const bool mine = !kSeveral || s.ghost == 0;
-        Vec3& f_j = mine ? g.force[pr.j] : sink_force;
-        Vec3& t_j = mine ? g.torque[pr.j] : sink_torque;
-        std::uint16_t& n_j = mine ? contact_count_[pr.j] : sink_count;
-        f_j -= f;
-        if constexpr (!kElastic) t_j += Vec3(res.torque_j.x[l], res.torque_j.y[l], res.torque_j.z[l]);
-        ++n_j;
-        table.normal_force[s.pair] = res.normal_total[l];
-        ContactHistory& hist = table.history[s.pair];
-        hist.tangential_force = {res.tangential_force.x[l], res.tangential_force.y[l],
-                                 res.tangential_force.z[l]};
-        hist.tangential_stiffness = res.tangential_stiffness[l];
-      }
-      // f_j (x) r_ij, f_j = -f_i
-      const Vec3T<Lanes>& r = in.branch;
-      const Lanes* fa[3] = {&f_stress.x, &f_stress.y, &f_stress.z};
-      const Lanes* rb[3] = {&r.x, &r.y, &r.z};
-      for (int a = 0; a < 3; ++a)
-        for (int k = 0; k < 3; ++k) lane_stress[3 * a + k] -= *fa[a] * *rb[k];
+  for (Index e0 = 0; e0 < m; e0 += kLanes) {
+    const int lanes = static_cast<int>(std::min<Index>(kLanes, m - e0));
+    LawInput<Lanes> in;
+    gather_lanes<kSeveral, kElastic>(c, list + e0, lanes, in);
+    const LawOutput<Lanes> res =
+        kElastic ? hertz_mindlin_elastic(law, in) : hertz_mindlin_touching(law, in, dt);
+    Vec3T<Lanes> f_stress = res.force_on_i;  // spare lanes 0
+    for (int l = 0; l < kLanes; ++l)
+      if (l >= lanes) f_stress.x[l] = f_stress.y[l] = f_stress.z[l] = 0.0;
+    for (int l = 0; l < lanes; ++l) {
+      const Screened& s = list[e0 + l];
+      const NeighborPair& pr = pairs[s.pair];
+      take(pr.i);
+      const Vec3 f(res.force_on_i.x[l], res.force_on_i.y[l], res.force_on_i.z[l]);
+      f_cur += f;
+      // The elastic law's torques are zeros, which a sum from +0 never
+      // keeps (hertz_mindlin.hpp): the grains' torques stay +0 unadded.
+      if constexpr (!kElastic) t_cur += Vec3(res.torque_i.x[l], res.torque_i.y[l], res.torque_i.z[l]);
+      ++n_cur;
+      // j > i: never the grain in registers; a cross pair's j is a later
+      // range's (its owner adds the share), and its contribution goes to a
+      // sink, so that the loop has no branch. One range has no cross pairs,
+      // and its loop no sink (without this split the one-barrier pass was
+      // slower on one thread than the two-barrier pass before it:
+      // docs/performance.md, "Two threads").
+      const bool mine = !kSeveral || s.ghost == 0;
+      Vec3& f_j = mine ? g.force[pr.j] : sink_force;
+      Vec3& t_j = mine ? g.torque[pr.j] : sink_torque;
+      std::uint16_t& n_j = mine ? contact_count_[pr.j] : sink_count;
+      f_j -= f;
+      if constexpr (!kElastic) t_j += Vec3(res.torque_j.x[l], res.torque_j.y[l], res.torque_j.z[l]);
+      ++n_j;
+      table.normal_force[s.pair] = res.normal_total[l];
+      ContactHistory& hist = table.history[s.pair];
+      hist.tangential_force = {res.tangential_force.x[l], res.tangential_force.y[l],
+                               res.tangential_force.z[l]};
+      hist.tangential_stiffness = res.tangential_stiffness[l];
     }
+    // f_j (x) r_ij, f_j = -f_i
+    const Vec3T<Lanes>& r = in.branch;
+    const Lanes* fa[3] = {&f_stress.x, &f_stress.y, &f_stress.z};
+    const Lanes* rb[3] = {&r.x, &r.y, &r.z};
+    for (int a = 0; a < 3; ++a)
+      for (int k = 0; k < 3; ++k) lane_stress[3 * a + k] -= *fa[a] * *rb[k];
   }
   flush();  // the last grain of the block
   return lane_stress;
