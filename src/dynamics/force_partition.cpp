@@ -1,7 +1,7 @@
 // The thread ranges of the force pass and its cross pairs (force_pass.hpp):
 // which grains, and so which pairs, each thread runs, balanced by the times
-// measured as the threads run them; and the memory the pass and its partition
-// hold.
+// measured as the threads run them; the copies that cross between them each
+// step (share_boundary); and the memory the pass and its partition hold.
 #include "dynamics/force_pass.hpp"
 
 #include <omp.h>
@@ -193,6 +193,20 @@ void ForcePass::partition(std::span<const NeighborPair> pairs, Index n, int thre
     ghost_begin_[nt] = static_cast<Index>(ghost_grain_.size());
   }
   ghosts_.resize(ghost_grain_.size());
+}
+
+void ForcePass::share_boundary(const Grains& g, const ContactTable& table, int t) {
+  // What the other ranges read of this one while they run their pairs: the
+  // ghosts of its grains of cross pairs (position, velocity and spin of the
+  // pass: the closing kick then overwrites the grains'), and the history of its
+  // cross pairs before this pass updates it; both contiguous, so that they
+  // cross to the other cores as whole lines and the grains' own arrays stay
+  // with this core (force_pass.hpp).
+  for (Index s = ghost_begin_[t]; s < ghost_begin_[t + 1]; ++s) {
+    const Index k = ghost_grain_[s];
+    ghosts_[s] = {position_[k], g.velocity[k], g.omega[k]};
+  }
+  for (Index k = cross_begin_[t]; k < cross_begin_[t + 1]; ++k) cross_history_[k] = table.history[cross_[k]];
 }
 
 void ForcePass::ranges(const Context& c, int tid, int nth) {

@@ -34,22 +34,6 @@ struct ForcePass::Context {
   Branches branch;
 };
 
-void ForcePass::share_boundary(const Context& c, int t) {
-  // What the other ranges read of this one while they run their pairs: the
-  // ghosts of its grains of cross pairs (position, velocity and spin of the
-  // pass: the closing kick then overwrites the grains'), and the history of its
-  // cross pairs before this pass updates it; both contiguous, so that they
-  // cross to the other cores as whole lines and the grains' own arrays stay
-  // with this core (force_pass.hpp).
-  const Grains& g = c.grains;
-  for (Index s = ghost_begin_[t]; s < ghost_begin_[t + 1]; ++s) {
-    const Index k = ghost_grain_[s];
-    ghosts_[s] = {position_[k], g.velocity[k], g.omega[k]};
-  }
-  for (Index k = cross_begin_[t]; k < cross_begin_[t + 1]; ++k)
-    cross_history_[k] = c.table.history[cross_[k]];
-}
-
 template <bool kElastic>
 void ForcePass::incoming(const Context& c, int t) {
   const auto pairs = c.in.pairs;
@@ -431,7 +415,7 @@ Mat3 ForcePass::run(const ForcePassInput& in, Grains& grains, ContactTable& tabl
         if (!fresh)
           for (Index k = thread_grain_begin_[t]; k < thread_grain_begin_[t + 1]; ++k)
             position_[k] = apply(h, hdiag, grains.reduced[k]);
-        share_boundary(c, t);
+        share_boundary(grains, table, t);
         range_time_[static_cast<size_t>(t)].seconds += omp_get_wtime() - start;
       }
 #pragma omp barrier
@@ -461,7 +445,7 @@ DriftFlags ForcePass::drift_and_run(const ForcePassInput& in, Grains& grains, Co
     for (int t = tid; t < threads_; t += nth) {
       const double start = omp_get_wtime();
       drift(thread_grain_begin_[t], thread_grain_begin_[t + 1], mine);
-      share_boundary(c, t);
+      share_boundary(grains, table, t);
       range_time_[static_cast<size_t>(t)].seconds += omp_get_wtime() - start;
     }
     drift_flags_[static_cast<size_t>(tid)].flags = mine;

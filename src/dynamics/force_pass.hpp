@@ -185,7 +185,7 @@ class ForcePass {
   struct Context;
   /// The copies the other ranges read while range t runs (the ghosts of its
   /// grains of cross pairs, cross_history_ of its cross pairs).
-  void share_boundary(const Context& c, int t);
+  void share_boundary(const Grains& g, const ContactTable& table, int t);
   /// The shares of the cross pairs that reach range t's grains, from the
   /// copies of share_boundary(); several ranges only.
   template <bool kElastic>

@@ -93,32 +93,29 @@ struct LaneRows {
   const double* wj[kLanes];
 };
 
-/// What hertz_mindlin_elastic reads (the branch, the radii, R*), as lanes.
+/// The branch and the pair's constants as lanes: all that hertz_mindlin_elastic
+/// reads (it has no use for m*).
 [[gnu::always_inline]] inline void elastic_lanes(const LaneRows& rows, LawInput<Lanes>& in) {
   Lanes col[4];
   rows_to_lanes<3>(rows.branch, col);
   in.branch = {col[0], col[1], col[2]};
   rows_to_lanes<4>(rows.constants, col);
   in.reduced_radius = col[0];
+  in.reduced_mass = col[1];
   in.radius_i = col[2];
   in.radius_j = col[3];
 }
 
-/// The full law's input as lanes: the one gathering of the force pass (its own
+/// The full law's input as lanes (elastic_lanes, then the history, spins and
+/// velocities): the one gathering of the force pass (its own
 /// pairs and the cross pairs that reach a range), so both get the same bits.
 /// The relative velocity v_j - v_i + L r_ij is formed in lanes, per component
 /// and in this order for each lane; L r by the diagonal of L where L is
 /// diagonal (core/diagonal_apply.hpp), otherwise by apply() lane by lane.
 [[gnu::always_inline]] inline void law_lanes(const LaneRows& rows, const Mat3& L, bool diagonal,
                                              LawInput<Lanes>& in) {
+  elastic_lanes(rows, in);
   Lanes col[4];
-  rows_to_lanes<4>(rows.constants, col);
-  in.reduced_radius = col[0];
-  in.reduced_mass = col[1];
-  in.radius_i = col[2];
-  in.radius_j = col[3];
-  rows_to_lanes<3>(rows.branch, col);
-  in.branch = {col[0], col[1], col[2]};
   rows_to_lanes<4>(rows.history, col);
   in.tangential_force = {col[0], col[1], col[2]};
   in.tangential_stiffness = col[3];

@@ -406,9 +406,7 @@ RunReport Simulation::run(long steps, const RunObserver* observer) {
         for (Index k = begin; k < end; ++k) one(k, hk, hinvk, true);
       else
         for (Index k = begin; k < end; ++k) one(k, hk, hinvk, false);
-      flags.max_displacement2 = std::max(flags.max_displacement2, disp2);
-      flags.nonfinite |= nonfinite;
-      flags.moved |= moved;
+      flags.combine({disp2, nonfinite, moved});
     };
     kick_factor_all_ = std::exp(-integration_.global_damping * dt);
     kick_factor_free_ = (integration_.free_global != 0 ? kick_factor_all_ : 1.0) *
