@@ -72,6 +72,7 @@ StrainProbeResult strain_probe_moduli(const Simulation& state, const StrainProbe
     return out;
   }
   out.steps += s;
+  const Vec6 sigma0 = voigt_of(base.stress());
   const double dt = base.integration().time_step;
   for (int k = 0; k < 6; ++k) {
     Vec6 sigma[2], back[2];
@@ -123,6 +124,8 @@ StrainProbeResult strain_probe_moduli(const Simulation& state, const StrainProbe
     if (const double change = (sigma[0] - sigma[1]).norm(); params.reversal && change > 0.0)
       out.irreversibility = std::max(out.irreversibility, (back[0] - back[1]).norm() / change);
     out.stiffness.col(k) = -(sigma[0] - sigma[1]) / (applied[0] - applied[1]);
+    for (int side = 0; side < 2; ++side)
+      out.stiffness_sides[side].col(k) = -(sigma[side] - sigma0) / applied[side];
   }
   out.converged = true;
   return out;
@@ -165,6 +168,7 @@ LinearProbeResult linear_probe_moduli(const Simulation& state, const LinearProbe
     }
     if (pair == 0) out.stiffness_large = large.stiffness;
     out.stiffness_last = small.stiffness;
+    for (int side = 0; side < 2; ++side) out.stiffness_sides[side] = small.stiffness_sides[side];
     // Each diagonal entry against its own value: a shear entry three times
     // smaller than the compressions' is held to the same relative accuracy.
     out.nonlinearity = 0.0;

@@ -34,6 +34,15 @@ struct StrainProbeResult {
   /// relaxed: the largest |sigma_back(+e) - sigma_back(-e)| / |sigma(+e) -
   /// sigma(-e)| over the six components (0 when elastic) [-]
   double irreversibility = 0.0;
+  /// The one-sided C of each side against the relaxed start, column k =
+  /// -(sigma(side) - sigma_0) / e(side): [0] the +e probes (the axial columns
+  /// in extension), [1] the -e probes (in compression). Their mean is
+  /// `stiffness` to second order. They differ where the law is not smooth at
+  /// the state: a contact's F_T is scaled by K_T(new) / K_T(old) only where K_T
+  /// decreases (contact/hertz_mindlin.hpp, step 2), a term of the extension
+  /// side that the stiffness matrix, linear in the loading branch, does not
+  /// have (docs/physics.md, "The tangential rescaling and the B excess") [Pa]
+  Mat6 stiffness_sides[2] = {Mat6::Zero(), Mat6::Zero()};
   std::string message;
 };
 
@@ -97,6 +106,8 @@ struct LinearProbeResult {
   /// C of the smallest amplitude tried, whatever the verdict: what the probes
   /// measured, a modulus only when `linear` [Pa]
   Mat6 stiffness_last = Mat6::Zero();
+  /// The one-sided C of that amplitude (StrainProbeResult::stiffness_sides) [Pa]
+  Mat6 stiffness_sides[2] = {Mat6::Zero(), Mat6::Zero()};
   long steps = 0;
   std::string message;
 };

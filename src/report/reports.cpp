@@ -167,6 +167,10 @@ Json moduli_report_json(const Moduli& m, const PackingStats& s, const StiffnessO
                       {"B_measured", bulk_modulus_of(pr.stiffness_last)},
                       {"G_measured", shear_modulus_of(pr.stiffness_last)},
                       {"C_measured", json_matrix(pr.stiffness_last)},
+                      // The same amplitude's one-sided bulk moduli: every axis
+                      // stretched, every axis compressed (docs/physics.md).
+                      {"B_extension", bulk_modulus_of(pr.stiffness_sides[0])},
+                      {"B_compression", bulk_modulus_of(pr.stiffness_sides[1])},
                       {"nonlinearity", pr.nonlinearity},
                       {"elastic", pr.elastic},
                       {"irreversibility", pr.irreversibility},

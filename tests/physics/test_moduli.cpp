@@ -171,6 +171,16 @@ TEST(Moduli, LinearProbesSayWhetherTheyMeasuredAModulus) {
   // Within it, the stress comes back (measured: 1e-5 on the 1000-grain A state).
   EXPECT_TRUE(lin.elastic);
   EXPECT_LT(lin.irreversibility, 1e-3);
+  // Each side alone (every axis stretched, every axis compressed) is the
+  // matrix's B too: F_T = 0 at the start, so the law's rescaling of F_T on
+  // unloading has nothing to scale. Budget: the Hertz non-linearity of one
+  // side, (1/4) of the overlaps' relative change (1e-3 here), and P / B.
+  // Measured 1.0000 and 1.0001.
+  const double extension = bulk_modulus_of(lin.stiffness_sides[0]) / mod.bulk;
+  const double compression = bulk_modulus_of(lin.stiffness_sides[1]) / mod.bulk;
+  std::printf("one-sided B / matrix B: extension %.5f compression %.5f\n", extension, compression);
+  EXPECT_NEAR(extension, 1.0, 1e-3);
+  EXPECT_NEAR(compression, 1.0, 1e-3);
 }
 
 TEST(Moduli, ProbesThatAgreeAtTwoAmplitudesButDoNotComeBackAreNotElastic) {
@@ -221,6 +231,22 @@ TEST(Moduli, LinearProbesFindTheSmallElasticRangeOfAPoorlyCoordinatedState) {
   for (int k = 0; k < 6; ++k)
     EXPECT_NEAR(lin.stiffness(k, k), mod.stiffness(k, k), 1e-2 * mod.stiffness(k, k))
         << "C" << k + 1 << k + 1;
+  // The B excess of frictional states (docs/physics.md, "The tangential
+  // rescaling and the B excess"): stretched, every contact unloads and its F_T
+  // is scaled by K_T(new) / K_T(old) (contact/hertz_mindlin.hpp, step 2), a
+  // term the matrix, linear in the loading branch, does not have; compressed,
+  // none is. Measured here: extension 1.0138, compression 0.9966, their mean
+  // (the central difference) 1.005; with the scaling taken out of the law,
+  // 1.0000 and 0.9999 on the 1000-grain D state of seed 5. Bounds: the
+  // extension at least 0.5 % above the matrix and 1 % above the compression
+  // (the scaling's part), the compression within 0.5 % (that side's
+  // non-linearity and relaxation).
+  const double extension = bulk_modulus_of(lin.stiffness_sides[0]) / mod.bulk;
+  const double compression = bulk_modulus_of(lin.stiffness_sides[1]) / mod.bulk;
+  std::printf("one-sided B / matrix B: extension %.5f compression %.5f\n", extension, compression);
+  EXPECT_GT(extension - 1.0, 5e-3);
+  EXPECT_GT(extension - compression, 1e-2);
+  EXPECT_NEAR(compression, 1.0, 5e-3);
   // Without refinement the same state says it is not linear, with no modulus.
   params.refinements = 0;
   const LinearProbeResult once = linear_probe_moduli(sim, params);
