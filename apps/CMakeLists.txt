@@ -38,3 +38,8 @@ endif()
 target_precompile_headers(packwave PRIVATE <CLI/CLI.hpp> <nlohmann/json.hpp> <fmt/format.h> <Eigen/Dense>
                           <Eigen/Sparse> "${PROJECT_SOURCE_DIR}/apps/packwave/command.hpp")
 target_compile_options(packwave PRIVATE -O1)
+# Those headers' inline functions are still generated in every unit that
+# uses them: compiled four sources at a time (a unity build), once per batch
+# (docs/performance.md, "The first command"). The names in the commands'
+# anonymous namespaces must stay distinct, as a unity build needs.
+set_target_properties(packwave PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 4)

@@ -12,6 +12,10 @@ case "${1:-}" in
   *) echo "bootstrap.sh: unknown argument '$1' (expected nothing, or --tests)" >&2; exit 2 ;;
 esac
 
+# What the packwave command and its main job need (the library, the CLI, MPI
+# for studies over ranks, matplotlib for the study's figures, pybind11 and the
+# Python headers so that the library is compiled once, position-independent,
+# for both the command and the Python package of --tests).
 packages=(
   build-essential cmake ninja-build pkg-config  # toolchain
   libeigen3-dev                                 # small dense algebra (Vec3, Mat3)
@@ -20,16 +24,20 @@ packages=(
   libtomlplusplus-dev                           # TOML configuration
   libcli11-dev                                  # command line
   libfmt-dev                                    # formatting
-  libgtest-dev libgmock-dev                     # tests
-  libbenchmark-dev                              # benchmarks
   nlohmann-json3-dev                            # JSON (summary files, --json)
-  clang-format                                  # the format check of the tests
   libopenmpi-dev openmpi-bin                    # packwave study over MPI ranks (mpirun)
-  lammps                                        # cross-check test (lmp)
   python3-matplotlib                            # figures of the study report (/usr/bin/python3)
   pybind11-dev python3-dev python3-numpy        # the Python package (build/python/packwave)
-  python3-pytest python3-mypy                   # its tests (mypy --strict on a use of the package)
 )
+# What only the tests, the benchmarks and the Python package's checks need.
+test_packages=(
+  libgtest-dev libgmock-dev                     # tests
+  libbenchmark-dev                              # benchmarks
+  clang-format                                  # the format check of the tests
+  lammps                                        # cross-check test (lmp)
+  python3-pytest python3-mypy                   # the Python package's tests (mypy --strict on a use of it)
+)
+[ ${#target[@]} -eq 0 ] && packages+=("${test_packages[@]}")
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
@@ -43,5 +51,16 @@ if [ ${#missing[@]} -gt 0 ]; then
 fi
 
 jobs=$(nproc 2>/dev/null || echo 2)
-[ -f build/build.ninja ] || cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release > /dev/null
+# The first command configures without the tests and benchmarks (their
+# packages are not installed yet); --tests turns them on in the same build
+# directory, whose library and command are then already built.
+if [ ${#target[@]} -eq 0 ]; then with=ON; else with=OFF; fi
+if [ ! -f build/build.ninja ]; then
+  cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release \
+    -DPACKWAVE_BUILD_TESTS=$with -DPACKWAVE_BUILD_BENCH=$with > /dev/null
+elif [ "$with" = ON ]; then
+  grep -q '^PACKWAVE_BUILD_TESTS:BOOL=ON' build/CMakeCache.txt &&
+    grep -q '^PACKWAVE_BUILD_BENCH:BOOL=ON' build/CMakeCache.txt ||
+    cmake -S . -B build -DPACKWAVE_BUILD_TESTS=ON -DPACKWAVE_BUILD_BENCH=ON > /dev/null
+fi
 cmake --build build --parallel "$jobs" "${target[@]}"

@@ -11,6 +11,15 @@ foreach(h ${PACKWAVE_HEADERS})
 endforeach()
 add_library(packwave_headers_self_contained OBJECT ${HEADER_SOURCES})
 target_link_libraries(packwave_headers_self_contained PRIVATE packwave::packwave)
+# What these units check is the includes, so they are compiled without
+# optimisation and for the baseline instruction set: Eigen's AVX-512 packet
+# code is then not parsed (a fifth of their compile time, docs/performance.md,
+# "The second command's build and tests"). The branches of a header under
+# __AVX512F__ (contact/lanes.hpp, dynamics/pair_inputs.hpp) are compiled, with
+# -march=native, by the library's own sources that include them.
+get_target_property(header_check_options packwave_headers_self_contained COMPILE_OPTIONS)
+list(REMOVE_ITEM header_check_options -march=native)
+set_target_properties(packwave_headers_self_contained PROPERTIES COMPILE_OPTIONS "${header_check_options};-O0")
 
 add_test(NAME format_check COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/format_check.sh)
 set_tests_properties(format_check PROPERTIES LABELS unit SKIP_RETURN_CODE 77)
