@@ -14,7 +14,9 @@ Writes OUT/PROTOCOL_sSEED/ (the states and each moduli JSON) and
 OUT/probe_matrix.csv (one row per state); a state or JSON already made is
 not made again, so an interrupted run resumes. The ratios are those of the
 smallest amplitude tried (`B_measured`, `G_measured`, `C_measured`), whatever
-the verdict: a modulus of the state only where `linear` is true.
+the verdict: a modulus of the state only where `linear` is true; the last
+two columns are that amplitude's one-sided B (every axis stretched, every
+axis compressed) over the matrix's.
 """
 import argparse
 import csv
@@ -77,6 +79,10 @@ def main():
                 for k in range(6):
                     row[f"C{k + 1}{k + 1}_ratio"] = pr["C_measured"][k][k] / j["C"][k][k]
                 row["probe_steps"] = pr["steps"]
+                # Each side alone (docs/physics.md, "The tangential rescaling and
+                # the B excess"); absent from the moduli of builds before 9977fa3.
+                for side in ("extension", "compression"):
+                    row[f"B_{side}_ratio"] = pr.get(f"B_{side}", float("nan")) / j["B"]
                 rows.append(row)
     if rows:
         tmp = os.path.join(a.output, "probe_matrix.csv.tmp")
