@@ -49,6 +49,9 @@ struct State {
   /// one thread against auto_threads() on copies and keeps the faster, as the
   /// CLI does (dynamics/simulation.hpp, measured_auto_threads).
   bool threads_unmeasured = false;
+  /// The last run or path renumbered the grains along a Morton curve
+  /// (dynamics/grain_order.hpp): arrays taken before it are in the old order.
+  bool renumbered = false;
 };
 
 /// The Python exception of a callback, kept until the GIL-free call returns.
@@ -288,6 +291,7 @@ py::object run(State& st, long steps, const std::optional<double>& pressure,
         session::ArgumentStyle::Python);
   }
   st.threads_unmeasured = false;
+  st.renumbered = r.json.value("renumbered", false);
   pending.rethrow();
   // As the CLI's exit 1: the run stopped where it left the model's domain, nothing written.
   if (!r.left_domain.empty() && PyErr_WarnEx(PyExc_RuntimeWarning, r.left_domain.c_str(), 1) != 0)
@@ -328,6 +332,7 @@ std::string compress(State& st, const std::string& path, std::optional<int> axis
     r = session::compress(*st.sim, local, request, observer, session::ArgumentStyle::Python);
   }
   st.threads_unmeasured = false;
+  st.renumbered = r.renumbered;
   pending.rethrow();
   // The table so far, and why it ends early (session/compress.hpp).
   if (!r.left_domain.empty() && PyErr_WarnEx(PyExc_RuntimeWarning, r.left_domain.c_str(), 1) != 0)
@@ -404,6 +409,7 @@ PYBIND11_MODULE(_core, m) {
       .def_property_readonly("time_step", [](const State& s) { return s.sim->integration().time_step; })
       .def_property_readonly("threads", [](const State& s) { return s.sim->threads(); })
       .def_readonly("file", &State::file)
+      .def_readonly("renumbered", &State::renumbered)
       .def("set_threads",
            [](State& s, int t) {
              s.sim->set_threads(t);

@@ -7,6 +7,7 @@ their shortest round-trip form, so equal means equal bits.
 
 import json
 import os
+import random
 import subprocess
 
 import numpy as np
@@ -144,6 +145,43 @@ def test_compress_gives_the_cli_table(d300, tmp_path):
         np.testing.assert_array_equal(table[col], [float(r[k]) for r in rows])
     assert table["equilibrium"].dtype == bool and table["equilibrium"].all()
     assert state.pressure == pytest.approx(1e5, rel=2e-4)  # advanced in place
+
+
+def test_a_scattered_packing_says_it_was_renumbered(d300, tmp_path):
+    # The D state as a LAMMPS file with its atoms in a random order
+    # (dynamics/grain_order.hpp): the first path renumbers its grains, and the
+    # state says so; the next, on the renumbered state, does not.
+    state, _, _ = d300
+    state.save(str(tmp_path / "in.data"))
+    lines = (tmp_path / "in.data").read_text().split("\n")
+
+    def section(name):
+        a = next(k for k, line in enumerate(lines) if line.startswith(name)) + 2
+        b = a
+        while b < len(lines) and lines[b].strip():
+            b += 1
+        return a, b
+
+    a, b = section("Atoms")  # new IDs 1..N in a random order of the atoms
+    order = list(range(b - a))
+    random.Random(7).shuffle(order)
+    new_id = {lines[a + k].split()[0]: str(n + 1) for n, k in enumerate(order)}
+    lines[a:b] = [" ".join([str(n + 1)] + lines[a + k].split()[1:]) for n, k in enumerate(order)]
+    a, b = section("Velocities")
+    lines[a:b] = sorted(
+        (" ".join([new_id[line.split()[0]]] + line.split()[1:]) for line in lines[a:b]),
+        key=lambda line: int(line.split()[0]),
+    )
+    (tmp_path / "shuffled.data").write_text("\n".join(lines))
+    shuffled = packwave.load(str(tmp_path / "shuffled.data"))
+    assert not shuffled.renumbered
+    packwave.compress(shuffled, pressures=[1.2e4], moduli=False)
+    assert shuffled.renumbered
+    packwave.compress(shuffled, pressures=[1.4e4], moduli=False)
+    assert not shuffled.renumbered
+    prepared = state.copy()
+    packwave.run(prepared, steps=10)
+    assert not prepared.renumbered  # prepared by packwave: in order
 
 
 @pytest.mark.parametrize(
