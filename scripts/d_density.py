@@ -6,7 +6,7 @@ solid fraction Phi and reduced coordination z* against each candidate.
 
     /usr/bin/python3 scripts/d_density.py --packwave build/packwave \
         --grains 1000 --seeds 1,2,3 --output OUT [--candidates base,zeta0.05,...]
-    /usr/bin/python3 scripts/d_density.py --output OUT --figure-only
+    /usr/bin/python3 scripts/d_density.py --output OUT --figure-only   (OUT's runs, or OUT/d_density.csv alone)
 
 Writes OUT/out_N/CANDIDATE_sSEED/ (the preparation's summary.json and
 state), OUT/d_density.csv (one row per preparation: candidate, grains, seed,
@@ -42,6 +42,9 @@ CANDIDATES = {
     "devdamp1": ("[cell]\nassembly_deviatoric_damping_ratio = 1.0\n", []),
     "aspect112": ("", ["--aspect", "1,1,2"]),
     "aspect114": ("", ["--aspect", "1,1,4"]),
+    # The tangential law without its rescaling on unloading (a diagnostic,
+    # contact/hertz_mindlin.hpp, step 2), during the whole preparation.
+    "kept": ("[contact]\ntangential_unloading = \"kept\"\n", []),
 }
 PUBLISHED = {"phi": 0.593, "z_star": 4.5}  # Agnolin & Roux, Phys. Rev. E 76, 061302 (2007), abstract
 FIELDS = ["candidate", "grains", "seed", "phi", "z_star", "x0", "sliding_fraction", "fabric_anisotropy", "steps",
@@ -131,6 +134,15 @@ def main():
             for seed in a.seeds.split(","):
                 prepare(a.packwave, a.output, cand, a.grains, int(seed))
     rows = collect(a.output)
+    csv_path = os.path.join(a.output, "d_density.csv")
+    if a.figure_only and not rows and os.path.exists(csv_path):
+        # The figure of a table kept without its runs (docs/results/d_density.csv).
+        with open(csv_path) as f:
+            kinds = {"candidate": str, "equilibrium": lambda v: v == "True", "grains": int, "seed": int,
+                     "steps": int}
+            rows = [{k: kinds.get(k, float)(v) for k, v in r.items()} for r in csv.DictReader(f)]
+        figure(rows, os.path.join(a.output, "d_density.png"))
+        return
     tmp = os.path.join(a.output, "d_density.csv.tmp")
     with open(tmp, "w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=FIELDS)

@@ -247,6 +247,7 @@ HertzMindlinParams Config::contact_law() const {
   law.friction = contact.friction;
   law.damping_ratio = contact.damping_ratio;
   law.lever_arm = contact.lever_arm;
+  law.tangential_unloading = contact.tangential_unloading;
   return law;
 }
 

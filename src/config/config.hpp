@@ -35,6 +35,7 @@ struct ContactConfig {
   double friction = 0.3;        ///< mu for loading (and procedures C, D) [-]
   double damping_ratio = 0.98;  ///< zeta [-]
   LeverArm lever_arm = LeverArm::ContactPoint;
+  TangentialUnloading tangential_unloading = TangentialUnloading::Rescaled;
 
   template <class Self, class Visit>
   static void parameters(Self& p, Visit&& visit) {
@@ -49,6 +50,11 @@ struct ContactConfig {
           ParameterSpec{
               "lever_arm", "-",
               "lever arm of the contact point: mid-overlap (objective under rigid rotations) or the radius"});
+    visit(
+        p.tangential_unloading,
+        ParameterSpec{"tangential_unloading", "-",
+                      "F_T where K_T decreases: rescaled by K_T(new) / K_T(old), the law (no energy created "
+                      "on unloading), or kept, a diagnostic of what the rescaling does (docs/physics.md)"});
   }
 };
 

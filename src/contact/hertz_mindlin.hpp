@@ -51,12 +51,27 @@ struct EnumNames<LeverArm> {
                                     std::pair{LeverArm::Radius, "radius"}};
 };
 
+/// contact.tangential_unloading: step 2 of the tangential law (above). `Rescaled`
+/// is the law of docs/physics.md (Agnolin & Roux 2007-I, App. A); `Kept` leaves
+/// F_T as it is when K_T decreases, which creates elastic energy on unloading:
+/// a diagnostic of what step 2 does (the strain probes' B against the stiffness
+/// matrix, docs/physics.md, "The tangential rescaling and the B excess"), not a
+/// law to make packings with.
+enum class TangentialUnloading { Rescaled, Kept };
+template <>
+struct EnumNames<TangentialUnloading> {
+  static constexpr std::string_view what = "tangential unloading";
+  static constexpr std::array table{std::pair{TangentialUnloading::Rescaled, "rescaled"},
+                                    std::pair{TangentialUnloading::Kept, "kept"}};
+};
+
 struct HertzMindlinParams {
   double plane_strain_modulus = 70e9 / (1 - 0.09);  ///< E~ = E / (1 - nu^2) [Pa]
   double poisson_ratio = 0.3;                       ///< nu [-]
   double friction = 0.3;                            ///< Coulomb coefficient mu [-]
   double damping_ratio = 0.98;                      ///< zeta, fraction of critical damping [-]
   LeverArm lever_arm = LeverArm::ContactPoint;
+  TangentialUnloading tangential_unloading = TangentialUnloading::Rescaled;
 
   /// K_T / K_N = 2 (1 - nu) / (2 - nu) [-].
   [[nodiscard]] double tangential_ratio() const {
@@ -235,7 +250,9 @@ template <class T>
   // |F_T| = 0, or F_T along n (m2 = 0): nothing to carry.
   const Mask carried = Mask((mag2 > 0.0) & (m2 > 0.0));
   // 2. Scaled by K_T / K_T(old) when K_T decreased (a factor 1 is exact).
-  const T shrink = select(kt < ktp, kt * (mag2 * d), zero + 1.0);
+  const T shrink = law.tangential_unloading == TangentialUnloading::Rescaled
+                       ? select(kt < ktp, kt * (mag2 * d), zero + 1.0)
+                       : zero + 1.0;
   Vec3T<T> ft = select(carried, shrink * (factor * ftr), zero3);
   ft = select(ktp > 0.0, ft, zero3);  // a new contact starts with no tangential force
   // 3. Elastic increment.

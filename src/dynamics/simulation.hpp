@@ -152,6 +152,8 @@ class Simulation {
   void set_time_step(double dt) { integration_.time_step = dt; }
   void set_free_grain_damping(double rate) { integration_.free_grain_damping = rate; }
   void set_global_damping(double rate) { integration_.global_damping = rate; }
+  /// Step 2 of the tangential law (contact/hertz_mindlin.hpp), a diagnostic switch.
+  void set_tangential_unloading(TangentialUnloading u) { law_.tangential_unloading = u; }
   /// Which grains are free for the damping, and whether they take the global
   /// damping too (IntegrationParams::free_contacts, free_global).
   void set_free_grains(std::int64_t below_contacts, bool global_damping) {

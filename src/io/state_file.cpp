@@ -53,6 +53,7 @@ void visit_parameters(P& p, Visit&& v) {
   v("contact.friction", p.law.friction);
   v("contact.damping_ratio", p.law.damping_ratio);
   v("contact.lever_arm", p.law.lever_arm);
+  v("contact.tangential_unloading", p.law.tangential_unloading);
   v("integration.time_step", p.integration.time_step);
   v("integration.skin", p.integration.skin);
   v("integration.max_step_displacement", p.integration.max_step_displacement);
@@ -166,10 +167,12 @@ void take(const Entry& e, const std::string& src, const std::string& key, LeverA
   if (!a) bad_entry(src, key, "a lever arm (contact_point or radius; 0 or 1 in earlier files)");
   v = *a;
 }
-void take(const Entry& e, const std::string& src, const std::string& key, BridgeLaw& v) {
-  std::optional<BridgeLaw> a;
-  if (e.kind == Kind::Text) a = parse_enum<BridgeLaw>(e.text);
-  if (!a) bad_entry(src, key, "a bridge law (willett or willett-fit)");
+/// An enum written by its name only (the bridge law, the tangential unloading).
+template <NamedEnum E>
+void take(const Entry& e, const std::string& src, const std::string& key, E& v) {
+  std::optional<E> a;
+  if (e.kind == Kind::Text) a = parse_enum<E>(e.text);
+  if (!a) bad_entry(src, key, fmt::format("a {} ({})", EnumNames<E>::what, expected_names<E>()).c_str());
   v = *a;
 }
 std::vector<double> finite_reals(const Entry& e, const std::string& src, const std::string& key, size_t n) {

@@ -44,6 +44,11 @@ Simulation make_gas_simulation(const Config& config, double friction) {
   return sim;
 }
 
+void apply_tangential_unloading(Simulation& sim, const Config& config) {
+  if (config.contact.tangential_unloading != TangentialUnloading::Rescaled)
+    sim.set_tangential_unloading(config.contact.tangential_unloading);
+}
+
 void apply_capillary(Simulation& sim, const Config& config) {
   if (config.capillary.liquid_content > 0.0 && !sim.capillary().active()) {
     sim.set_capillary(config.capillary.params());
@@ -102,6 +107,7 @@ Simulation read_packing_unchecked(const std::filesystem::path& path, const Confi
   if (input_format(path, bytes) == PackingFormat::State) {
     if (format) *format = PackingFormat::State;
     Simulation sim = decode_state(bytes, path.string(), threads, config.validation);
+    apply_tangential_unloading(sim, config);
     apply_capillary(sim, config);
     return sim;
   }

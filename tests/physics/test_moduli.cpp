@@ -236,17 +236,34 @@ TEST(Moduli, LinearProbesFindTheSmallElasticRangeOfAPoorlyCoordinatedState) {
   // is scaled by K_T(new) / K_T(old) (contact/hertz_mindlin.hpp, step 2), a
   // term the matrix, linear in the loading branch, does not have; compressed,
   // none is. Measured here: extension 1.0138, compression 0.9966, their mean
-  // (the central difference) 1.005; with the scaling taken out of the law,
-  // 1.0000 and 0.9999 on the 1000-grain D state of seed 5. Bounds: the
-  // extension at least 0.5 % above the matrix and 1 % above the compression
-  // (the scaling's part), the compression within 0.5 % (that side's
-  // non-linearity and relaxation).
+  // (the central difference) 1.005. Bounds: the extension at least 0.5 %
+  // above the matrix and 1 % above the compression (the scaling's part), the
+  // compression within 0.5 % (that side's non-linearity and relaxation).
   const double extension = bulk_modulus_of(lin.stiffness_sides[0]) / mod.bulk;
   const double compression = bulk_modulus_of(lin.stiffness_sides[1]) / mod.bulk;
   std::printf("one-sided B / matrix B: extension %.5f compression %.5f\n", extension, compression);
   EXPECT_GT(extension - 1.0, 5e-3);
   EXPECT_GT(extension - compression, 1e-2);
   EXPECT_NEAR(compression, 1.0, 5e-3);
+  // The same probes, same amplitude, with the law's step 2 switched off
+  // (contact.tangential_unloading = "kept"; the matrix does not depend on it):
+  // both sides are the matrix's B, and so is the central difference, within
+  // the budget of the frictionless state above (1e-3; P / B is 1.5e-4 here).
+  // Measured here: 1.0001 and 1.0001.
+  Simulation kept = sim;
+  kept.set_tangential_unloading(TangentialUnloading::Kept);
+  StrainProbeParams at = params.probe;
+  at.strain = lin.strain / params.ratio;
+  at.force_tolerance = params.probe.force_tolerance * std::min(1.0, at.strain / params.reference_strain);
+  const StrainProbeResult without = strain_probe_moduli(kept, at);
+  ASSERT_TRUE(without.converged) << without.message;
+  const double kept_extension = bulk_modulus_of(without.stiffness_sides[0]) / mod.bulk;
+  const double kept_compression = bulk_modulus_of(without.stiffness_sides[1]) / mod.bulk;
+  std::printf("without the rescaling: extension %.5f compression %.5f central %.5f\n", kept_extension,
+              kept_compression, bulk_modulus_of(without.stiffness) / mod.bulk);
+  EXPECT_NEAR(kept_extension, 1.0, 1e-3);
+  EXPECT_NEAR(kept_compression, 1.0, 1e-3);
+  EXPECT_NEAR(bulk_modulus_of(without.stiffness) / mod.bulk, 1.0, 1e-3);
   // Without refinement the same state says it is not linear, with no modulus.
   params.refinements = 0;
   const LinearProbeResult once = linear_probe_moduli(sim, params);

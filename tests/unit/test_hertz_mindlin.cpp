@@ -93,41 +93,75 @@ TEST(HertzMindlin, TangentialLoadingFollowsMindlinThenCoulomb) {
   EXPECT_NEAR(hist.tangential_force.norm(), bound, 1e-12 * bound);
 }
 
-TEST(HertzMindlin, NoEnergyIsCreatedOverALoadingCycle) {
-  // Cycle: tangential displacement u1 at overlap h1, normal unloading to h2 at
-  // fixed u, tangential return to u = 0, normal reloading to h1. With the
-  // rescaling F_T *= K_T(h2)/K_T(h1) on unloading, the work done on the contact
-  // over the cycle is W = (K_T(h1) - K_T(h2)) u1^2 / 2 >= 0 (the energy stored
-  // in the spring is released in proportion); without it, the contact would
-  // return more work than it received. Trapezoidal work with 4e4 steps: 1e-3.
-  const auto law = test::law_of(kGlass, 10.0, 0.0);  // no sliding in this cycle
+namespace {
+
+// Cycle: tangential displacement u1 at overlap h1, normal unloading to h2 at
+// fixed u, tangential return to u = 0, normal reloading to h1; trapezoidal
+// work done on the contact, 1e4 steps per leg.
+struct LoadingCycle {
+  double k1 = 0.0, k2 = 0.0, u1 = 0.0;              // K_T(h1), K_T(h2) [N/m], [m]
+  double loaded = 0.0, unloaded = 0.0, back = 0.0;  // F_T.x after legs 1, 2, 3 [N]
+  double work = 0.0;                                // [J]
+};
+LoadingCycle loading_cycle(TangentialUnloading unloading) {
+  auto law = test::law_of(kGlass, 10.0, 0.0);  // no sliding in this cycle
+  law.tangential_unloading = unloading;
   const double h1 = 2e-6, h2 = 1e-6, u1 = 2e-8, dt = 1e-9;
   const int steps = 10000;
   ContactHistory hist = hertz_mindlin(law, pair_along_z(h1, Vec3::Zero()), {}, dt).history;
-  double work = 0.0;
+  LoadingCycle c;
+  c.u1 = u1;
   double h = h1;
   auto advance = [&](double dh, double du) {
     const Vec3 f_before = hist.tangential_force;
     const double fn_before = law.normal_force(0.5 * kR, h);
     h += dh;
-    const ContactResult c = hertz_mindlin(law, pair_along_z(h, Vec3(du / dt, 0, -dh / dt)), hist, dt);
-    hist = c.history;
+    const ContactResult r = hertz_mindlin(law, pair_along_z(h, Vec3(du / dt, 0, -dh / dt)), hist, dt);
+    hist = r.history;
     // The agent moves j by (du, 0, -dh): against -F_T tangentially, against F_N normally.
-    work += 0.5 * (f_before.x() + hist.tangential_force.x()) * du + 0.5 * (fn_before + c.normal_elastic) * dh;
+    c.work +=
+        0.5 * (f_before.x() + hist.tangential_force.x()) * du + 0.5 * (fn_before + r.normal_elastic) * dh;
   };
   for (int s = 0; s < steps; ++s) advance(0.0, u1 / steps);
-  const double ft_loaded = hist.tangential_force.x();
+  c.loaded = hist.tangential_force.x();
   for (int s = 0; s < steps; ++s) advance((h2 - h1) / steps, 0.0);
-  const double k1 = law.tangential_ratio() * law.normal_stiffness(0.5 * kR, h1);
-  const double k2 = law.tangential_ratio() * law.normal_stiffness(0.5 * kR, h2);
-  // The rescaling compounds step by step into exactly K_T(h2)/K_T(h1).
-  EXPECT_NEAR(hist.tangential_force.x(), ft_loaded * k2 / k1, 1e-9 * ft_loaded);
+  c.unloaded = hist.tangential_force.x();
   for (int s = 0; s < steps; ++s) advance(0.0, -u1 / steps);
-  EXPECT_NEAR(hist.tangential_force.x(), 0.0, 1e-9 * ft_loaded);  // no residual force
+  c.back = hist.tangential_force.x();
   for (int s = 0; s < steps; ++s) advance((h1 - h2) / steps, 0.0);
-  const double expected = 0.5 * (k1 - k2) * u1 * u1;
-  EXPECT_GT(work, 0.0);
-  EXPECT_NEAR(work, expected, 1e-3 * expected);
+  c.k1 = law.tangential_ratio() * law.normal_stiffness(0.5 * kR, h1);
+  c.k2 = law.tangential_ratio() * law.normal_stiffness(0.5 * kR, h2);
+  return c;
+}
+
+}  // namespace
+
+TEST(HertzMindlin, NoEnergyIsCreatedOverALoadingCycle) {
+  // With the rescaling F_T *= K_T(h2)/K_T(h1) on unloading (step 2), the work
+  // done on the contact over the cycle is W = (K_T(h1) - K_T(h2)) u1^2 / 2 >=
+  // 0 (the energy stored in the spring is released in proportion); without
+  // it, the contact would return more work than it received. Trapezoidal work
+  // with 4e4 steps: 1e-3.
+  const LoadingCycle c = loading_cycle(TangentialUnloading::Rescaled);
+  // The rescaling compounds step by step into exactly K_T(h2)/K_T(h1).
+  EXPECT_NEAR(c.unloaded, c.loaded * c.k2 / c.k1, 1e-9 * c.loaded);
+  EXPECT_NEAR(c.back, 0.0, 1e-9 * c.loaded);  // no residual force
+  const double expected = 0.5 * (c.k1 - c.k2) * c.u1 * c.u1;
+  EXPECT_GT(c.work, 0.0);
+  EXPECT_NEAR(c.work, expected, 1e-3 * expected);
+}
+
+TEST(HertzMindlin, KeptTangentialForceCreatesEnergyOnUnloading) {
+  // contact.tangential_unloading = "kept", the diagnostic without step 2: F_T
+  // stays K_T(h1) u1 through the normal unloading, the return at K_T(h2)
+  // leaves (K_T(h1) - K_T(h2)) u1, and the cycle gives back what the rescaled
+  // law keeps: W = -(K_T(h1) - K_T(h2)) u1^2 / 2 (same steps and tolerance).
+  const LoadingCycle c = loading_cycle(TangentialUnloading::Kept);
+  EXPECT_NEAR(c.loaded, c.k1 * c.u1, 1e-9 * c.loaded);
+  EXPECT_NEAR(c.unloaded, c.loaded, 1e-12 * c.loaded);
+  EXPECT_NEAR(c.back, (c.k1 - c.k2) * c.u1, 1e-6 * c.loaded);
+  const double expected = -0.5 * (c.k1 - c.k2) * c.u1 * c.u1;
+  EXPECT_NEAR(c.work, expected, 1e-3 * std::abs(expected));
 }
 
 namespace {
