@@ -32,7 +32,7 @@ packwave_module(elasticity SOURCES elasticity/stiffness.cpp elasticity/stiffness
 packwave_module(wave SOURCES wave/source_signal.cpp wave/signal_analysis.cpp wave/pulse.cpp wave/pulse_analysis.cpp wave/piston_pulse.cpp
                 DEPS packwave::elasticity fmt::fmt)
 find_package(nlohmann_json 3.10 REQUIRED)
-packwave_module(io SOURCES io/atomic_file.cpp io/state_file.cpp io/state_walls.cpp io/state_bridges.cpp io/state_validation.cpp io/lammps_data.cpp io/vtk_writer.cpp
+packwave_module(io SOURCES io/atomic_file.cpp io/state_file.cpp io/state_entries.cpp io/state_walls.cpp io/state_bridges.cpp io/state_validation.cpp io/lammps_data.cpp io/vtk_writer.cpp
                 io/packing_file.cpp io/path_table.cpp io/directory_lock.cpp io/checkpoint.cpp io/json.cpp
                 DEPS packwave::dynamics fmt::fmt nlohmann_json::nlohmann_json)
 packwave_module(config SOURCES config/config.cpp config/domain.cpp
