@@ -56,7 +56,8 @@ struct EnumNames<LeverArm> {
 /// F_T as it is when K_T decreases, which creates elastic energy on unloading:
 /// a diagnostic of what step 2 does (the strain probes' B against the stiffness
 /// matrix, docs/physics.md, "The tangential rescaling and the B excess"), not a
-/// law to make packings with.
+/// law to make packings with. It is the grains' law with each other; the
+/// grain-wall contacts (dynamics/walls.hpp) keep step 2.
 enum class TangentialUnloading { Rescaled, Kept };
 template <>
 struct EnumNames<TangentialUnloading> {

@@ -44,11 +44,6 @@ Simulation make_gas_simulation(const Config& config, double friction) {
   return sim;
 }
 
-void apply_tangential_unloading(Simulation& sim, const Config& config) {
-  if (config.contact.tangential_unloading != TangentialUnloading::Rescaled)
-    sim.set_tangential_unloading(config.contact.tangential_unloading);
-}
-
 void apply_capillary(Simulation& sim, const Config& config) {
   if (config.capillary.liquid_content > 0.0 && !sim.capillary().active()) {
     sim.set_capillary(config.capillary.params());
@@ -98,6 +93,14 @@ CompressionParams compression_for(const Config& config, double pressure) {
 }
 
 namespace {
+
+/// contact.tangential_unloading = "kept" switches a packing read from a file to
+/// the diagnostic law (a packing made with it keeps it: state files hold it);
+/// the default leaves the packing's own.
+void apply_tangential_unloading(Simulation& sim, const Config& config) {
+  if (config.contact.tangential_unloading != TangentialUnloading::Rescaled)
+    sim.set_tangential_unloading(config.contact.tangential_unloading);
+}
 
 Simulation read_packing_unchecked(const std::filesystem::path& path, const Config& config, int threads,
                                   PackingFormat* format) {

@@ -23,11 +23,6 @@ namespace packwave {
 /// friction `friction`, under isotropic control at the assembly pressure.
 [[nodiscard]] Simulation make_gas_simulation(const Config& config, double friction);
 
-/// contact.tangential_unloading = "kept" switches a packing read from a file to
-/// the diagnostic law (a packing made with it keeps it: state files hold it);
-/// the default leaves the packing's own.
-void apply_tangential_unloading(Simulation& sim, const Config& config);
-
 /// Wet a dry packing with the configuration's liquid ([capillary], when its
 /// liquid_content is not 0), its forces and stress evaluated again with the
 /// bridges; a packing that carries a liquid keeps its own.
