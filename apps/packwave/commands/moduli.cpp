@@ -131,6 +131,9 @@ struct ModuliCommand : Command {
           "undone within {:.2g}, {} steps)\n",
           bulk_modulus_of(pr->stiffness), shear_modulus_of(pr->stiffness), pr->strain,
           pr->strain / pr->mean_deflection, pr->nonlinearity, pr->irreversibility, pr->steps);
+    if (pr && pr->converged && pr->linear)
+      fmt::print("  one-sided B       {:.6g} Pa stretched, {:.6g} Pa compressed (docs/physics.md)\n",
+                 bulk_modulus_of(pr->stiffness_sides[0]), bulk_modulus_of(pr->stiffness_sides[1]));
     else if (pr)
       fmt::print("strain probes       no modulus: {}\n", pr->message);
   }
