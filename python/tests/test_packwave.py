@@ -7,8 +7,8 @@ their shortest round-trip form, so equal means equal bits.
 
 import json
 import os
-import random
 import subprocess
+import sys
 
 import numpy as np
 import pytest
@@ -153,26 +153,8 @@ def test_a_scattered_packing_says_it_was_renumbered(d300, tmp_path):
     # state says so; the next, on the renumbered state, does not.
     state, _, _ = d300
     state.save(str(tmp_path / "in.data"))
-    lines = (tmp_path / "in.data").read_text().split("\n")
-
-    def section(name):
-        a = next(k for k, line in enumerate(lines) if line.startswith(name)) + 2
-        b = a
-        while b < len(lines) and lines[b].strip():
-            b += 1
-        return a, b
-
-    a, b = section("Atoms")  # new IDs 1..N in a random order of the atoms
-    order = list(range(b - a))
-    random.Random(7).shuffle(order)
-    new_id = {lines[a + k].split()[0]: str(n + 1) for n, k in enumerate(order)}
-    lines[a:b] = [" ".join([str(n + 1)] + lines[a + k].split()[1:]) for n, k in enumerate(order)]
-    a, b = section("Velocities")
-    lines[a:b] = sorted(
-        (" ".join([new_id[line.split()[0]]] + line.split()[1:]) for line in lines[a:b]),
-        key=lambda line: int(line.split()[0]),
-    )
-    (tmp_path / "shuffled.data").write_text("\n".join(lines))
+    shuffle = os.path.join(os.path.dirname(__file__), "..", "..", "tests", "support", "shuffle_lammps.py")
+    subprocess.run([sys.executable, shuffle, str(tmp_path / "in.data"), str(tmp_path / "shuffled.data")], check=True)
     shuffled = packwave.load(str(tmp_path / "shuffled.data"))
     assert not shuffled.renumbered
     packwave.compress(shuffled, pressures=[1.2e4], moduli=False)

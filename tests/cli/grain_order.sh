@@ -13,26 +13,8 @@ trap 'rm -rf "$tmp"' EXIT
 fail=0
 "$PW" convert "$DATA/D4000_long_z.pwstate" "$tmp/in.data" > /dev/null || { echo "FAIL: convert"; exit 1; }
 # Shuffle the Atoms and Velocities sections alike (new IDs in a random order).
-/usr/bin/python3 - "$tmp/in.data" "$tmp/shuffled.data" <<'PY' || { echo "FAIL: shuffle"; exit 1; }
-import random, sys
-lines = open(sys.argv[1]).read().split("\n")
-def section(name):
-    a = next(k for k, l in enumerate(lines) if l.startswith(name)) + 2
-    b = a
-    while b < len(lines) and lines[b].strip():
-        b += 1
-    return a, b
-a, b = section("Atoms")
-order = list(range(b - a))
-random.Random(7).shuffle(order)
-new_id = {lines[a + k].split()[0]: str(n + 1) for n, k in enumerate(order)}
-atoms = [" ".join([str(n + 1)] + lines[a + k].split()[1:]) for n, k in enumerate(order)]
-lines[a:b] = atoms
-va, vb = section("Velocities")
-vel = sorted(lines[va:vb], key=lambda l: int(new_id[l.split()[0]]))
-lines[va:vb] = [" ".join([new_id[l.split()[0]]] + l.split()[1:]) for l in vel]
-open(sys.argv[2], "w").write("\n".join(lines))
-PY
+/usr/bin/python3 "$(dirname "$0")/../support/shuffle_lammps.py" "$tmp/in.data" "$tmp/shuffled.data" \
+  || { echo "FAIL: shuffle"; exit 1; }
 "$PW" info "$tmp/shuffled.data" --json > "$tmp/info.json" || { echo "FAIL: info"; exit 1; }
 for t in 1 2; do
   "$PW" run "$tmp/shuffled.data" --steps 50 --strain-rate 0 --threads $t --output "$tmp/out$t.pwstate" --json \
