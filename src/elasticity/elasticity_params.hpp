@@ -3,6 +3,8 @@
 // holds without the engine.
 #pragma once
 
+#include <algorithm>
+
 namespace packwave {
 
 struct StiffnessOptions {
@@ -43,6 +45,16 @@ struct LinearProbeParams {
   double linearity = 1e-2;         ///< bound on the relative difference of the two C [-]
   double reversibility = 5e-3;     ///< bound on the stress change a probe leaves when undone [-]
   int refinements = 2;             ///< further pairs, each `ratio` smaller, for a scaled amplitude [-]
+
+  /// The probe at amplitude `strain`, its relaxation bound scaled with it
+  /// (probe.force_tolerance times strain / reference_strain, capped at
+  /// probe.force_tolerance; elasticity/strain_probe.hpp).
+  [[nodiscard]] StrainProbeParams at(double strain) const {
+    StrainProbeParams p = probe;
+    p.strain = strain;
+    p.force_tolerance = probe.force_tolerance * std::min(1.0, strain / reference_strain);
+    return p;
+  }
 };
 
 }  // namespace packwave

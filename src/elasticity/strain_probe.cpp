@@ -147,19 +147,14 @@ LinearProbeResult linear_probe_moduli(const Simulation& state, const LinearProbe
     return out;
   }
   out.first_strain = out.strain;
-  StrainProbeParams p = params.probe;
-  auto at = [&](double strain) {
-    p.strain = strain;
-    p.force_tolerance = params.probe.force_tolerance * std::min(1.0, strain / params.reference_strain);
-    return p;
-  };
   const int pairs = 1 + (params.probe.strain > 0.0 ? 0 : std::max(0, params.refinements));
-  StrainProbeResult large = strain_probe_moduli(state, at(out.strain));
+  StrainProbeResult large = strain_probe_moduli(state, params.at(out.strain));
   out.steps = large.steps;
   for (int pair = 0; pair < pairs; ++pair) {
     if (pair > 0) out.strain /= params.ratio;
-    const StrainProbeResult small =
-        large.converged ? strain_probe_moduli(state, at(out.strain / params.ratio)) : StrainProbeResult{};
+    const StrainProbeResult small = large.converged
+                                        ? strain_probe_moduli(state, params.at(out.strain / params.ratio))
+                                        : StrainProbeResult{};
     out.steps += small.steps;
     out.converged = large.converged && small.converged;
     if (!out.converged) {

@@ -252,10 +252,7 @@ TEST(Moduli, LinearProbesFindTheSmallElasticRangeOfAPoorlyCoordinatedState) {
   // Measured here: 1.0001 and 1.0001.
   Simulation kept = sim;
   kept.set_tangential_unloading(TangentialUnloading::Kept);
-  StrainProbeParams at = params.probe;
-  at.strain = lin.strain / params.ratio;
-  at.force_tolerance = params.probe.force_tolerance * std::min(1.0, at.strain / params.reference_strain);
-  const StrainProbeResult without = strain_probe_moduli(kept, at);
+  const StrainProbeResult without = strain_probe_moduli(kept, params.at(lin.strain / params.ratio));
   ASSERT_TRUE(without.converged) << without.message;
   const double kept_extension = bulk_modulus_of(without.stiffness_sides[0]) / mod.bulk;
   const double kept_compression = bulk_modulus_of(without.stiffness_sides[1]) / mod.bulk;
