@@ -111,26 +111,38 @@ template <class T>
   return b;
 }
 
-/// The force [N] of a bridge of shape b at full gap s [m] (negative in
-/// overlap): its magnitude, attractive, 0 past the rupture distance.
+/// F / q for a bridge of shape b at full gap s [m] (negative in overlap),
+/// F its force: its magnitude, attractive, 0 past the rupture distance. With
+/// q = |r_ij| it is what a pull along r_ij is made of, F r / |r| = (F / q) r,
+/// the willett law's one division taking q in (dynamics/capillary.cpp); with
+/// q = 1 it is F itself (bridge_force, below: the same bits, since x / 1 and
+/// x * 1 are x).
 template <class T>
-[[nodiscard, gnu::always_inline]] inline T bridge_force(const LiquidBridgeParams& p, const BridgeShape<T>& b,
-                                                        T gap) {
+[[nodiscard, gnu::always_inline]] inline T bridge_force_over(const LiquidBridgeParams& p,
+                                                             const BridgeShape<T>& b, T gap, T q) {
   using Mask = decltype(T{} < T{});
   const T zero = T{} * 0.0;
   const T s = select(gap > 0.0, gap, zero);  // in contact: the value at s = 0
   const T s_hat = s * b.inverse_length;
   T f;
   if (p.law == BridgeLaw::Willett) {
-    f = b.scale / (1.0 + s_hat * (1.05 + 2.5 * s_hat));
+    f = b.scale / ((1.0 + s_hat * (1.05 + 2.5 * s_hat)) * q);
   } else {
     const T s_plus = 0.5 * s_hat;
     const Mask apart = s_plus > 0.0;
     const T ls = lane_log(select(apart, s_plus, zero + 1.0));
     const T decay = select(apart, b.f2 * lane_exp(ls * (b.f3 + b.f4 * ls)), zero);
-    f = b.scale * lane_exp(b.f1 - decay);
+    f = b.scale * lane_exp(b.f1 - decay) / q;
   }
   return select(gap > b.rupture, zero, f);
+}
+
+/// The force [N] of a bridge of shape b at full gap s [m] (negative in
+/// overlap): its magnitude, attractive, 0 past the rupture distance.
+template <class T>
+[[nodiscard, gnu::always_inline]] inline T bridge_force(const LiquidBridgeParams& p, const BridgeShape<T>& b,
+                                                        T gap) {
+  return bridge_force_over(p, b, gap, T{} * 0.0 + 1.0);
 }
 
 /// dF/ds [N/m] of a bridge of shape b at full gap s: the derivative of

@@ -19,15 +19,15 @@ namespace {
 template <class T>
 struct Pull {
   Vec3T<T> on_i;  // F r / |r| [N]
-  T force, gap;   // F [N], 0 past rupture; s = |r| - R_i - R_j [m]
+  T force, gap;   // F [N] (as (F / |r|) |r|), 0 past rupture; s = |r| - R_i - R_j [m]
 };
 template <class T>
 [[gnu::always_inline]] inline Pull<T> pull_on_i(const LiquidBridgeParams& p, const Vec3T<T>& r, T radii,
                                                 const BridgeShape<T>& shape) {
   const T d = lane_sqrt(dot(r, r));
   const T gap = d - radii;
-  const T f = bridge_force(p, shape, gap);
-  return {(f / d) * r, f, gap};
+  const T f_over_d = bridge_force_over(p, shape, gap, d);  // one division (willett)
+  return {f_over_d * r, f_over_d * d, gap};
 }
 
 /// r_ij = x_j - x_i (+ h n across the periodic boundary): one expression for
@@ -167,8 +167,10 @@ void Bridges::refresh(const CapillaryParams& p, std::span<const NeighborPair> pa
   // numbers (the last bridge's: never stored nor summed).
   const size_t padded = nb + kLanes;
   for (std::vector<double>* v : {&lane_.radii, &lane_.scale, &lane_.inverse_length, &lane_.rupture, &lane_.f1,
-                                 &lane_.f2, &lane_.f3, &lane_.f4, &lane_.on_x, &lane_.on_y, &lane_.on_z})
+                                 &lane_.f2, &lane_.f3, &lane_.f4})
     v->assign(padded, 0.0);
+  sum_.assign(static_cast<size_t>(n), Vec3::Zero());
+  on_.assign(padded, Vec3::Zero());
   for (size_t b = 0; b < padded && nb > 0; ++b) {
     const size_t last = std::min(b, nb - 1);
     const NeighborPair& pr = pairs[static_cast<size_t>(bridge_pair_[last])];
@@ -184,16 +186,16 @@ void Bridges::refresh(const CapillaryParams& p, std::span<const NeighborPair> pa
   block_stress_.assign(static_cast<size_t>(blocks), Mat3::Zero());
 }
 
-void Bridges::add_forces(Index range_begin, Index b0, Index b1, Index block, const Vec3* x, const Mat3& h,
-                         Grains& g, const WallSet* walls, Vec3* wall_force) {
-  evaluate<true>(range_begin, b0, b1, block, x, h, g.force.data());
+void Bridges::add_forces(Index range_begin, Index range_end, Index b0, Index b1, Index block, const Vec3* x,
+                         const Mat3& h, Grains& g, const WallSet* walls, Vec3* wall_force) {
+  evaluate<true>(range_begin, range_end, b0, b1, block, x, h, g.force.data());
   if (walls && wall_bridges_ > 0) evaluate_walls<true>(b0, b1, x, g, *walls, g.force.data(), wall_force);
 }
 
 void Bridges::measure(const Vec3* x, const Mat3& h, const Grains& g, const WallSet* walls) {
   const Index n = g.size();
   for (Index b0 = 0, block = 0; b0 < n; b0 += block_size_, ++block) {
-    evaluate<false>(0, b0, std::min(n, b0 + block_size_), block, x, h, nullptr);
+    evaluate<false>(0, n, b0, std::min(n, b0 + block_size_), block, x, h, nullptr);
     if (walls && wall_bridges_ > 0)
       evaluate_walls<false>(b0, std::min(n, b0 + block_size_), x, g, *walls, nullptr, nullptr);
   }
@@ -234,11 +236,45 @@ void Bridges::evaluate_walls(Index b0, Index b1, const Vec3* x, const Grains& g,
 }
 
 template <bool kApply>
-void Bridges::evaluate(Index range_begin, Index b0, Index b1, Index block, const Vec3* x, const Mat3& h,
-                       Vec3* force) {
-  const LiquidBridgeParams& law = params_.bridge;
+void Bridges::evaluate(Index range_begin, Index range_end, Index b0, Index b1, Index block, const Vec3* x,
+                       const Mat3& h, Vec3* force) {
+  const LiquidBridgeParams law = params_.bridge;  // a local copy: no aliasing with the outputs
   const Index lo = first_as_i_[b0], hi = first_as_i_[b1];
   const size_t m = static_cast<size_t>(hi - lo);
+  // What the loops read and write, through local pointers: their stores may
+  // alias any member, and through the members the compiler read every
+  // pointer again after each store (as in the force pass).
+  const Bridge* const bridge = bridge_.data();
+  const double* const radii = lane_.radii.data();
+  const double* const scale = lane_.scale.data();
+  const double* const inverse_length = lane_.inverse_length.data();
+  const double* const rupture = lane_.rupture.data();
+  const double* const f1 = lane_.f1.data();
+  const double* const f2 = lane_.f2.data();
+  const double* const f3 = lane_.f3.data();
+  const double* const f4 = lane_.f4.data();
+  Vec3* const sum = sum_.data();
+  const Index* const first_as_j = first_as_j_.data();
+  const AsJ* const as_j = as_j_.data();
+  if constexpr (kApply) {
+    // The range's first block: the bridges whose first grain an earlier range
+    // holds (another thread may not have reached it) are evaluated again,
+    // alone, for their second grain: the same operations on the same
+    // positions. They come first in each grain's pair order.
+    if (b0 == range_begin && range_begin > 0)
+      for (Index k = range_begin; k < range_end; ++k)
+        for (Index e = first_as_j[k]; e < first_as_j[k + 1] && as_j[e].i < range_begin; ++e) {
+          const Index nb = as_j[e].bridge;
+          const Bridge& br = bridge[nb];
+          const Vec3 r = branch_vector(x, br.i, br.j, br.imaged, br.shift, h);
+          const Pull<double> p = pull_on_i(law, Vec3T<double>{r.x(), r.y(), r.z()}, radii[nb], shape_[nb]);
+          sum[k] -= Vec3(p.on_i.x, p.on_i.y, p.on_i.z);
+        }
+  }
+  Vec3* const on = on_.data();
+  double* const force_out = force_.data();
+  double* const gap_out = gap_.data();
+  std::uint8_t* const broken_out = broken_.data();
   // The branch vectors of the bridges whose i the block holds, side by side
   // in this thread's scratch (padded with the last one), then the law on
   // kLanes of them at a time: the lanes load what the first loop stored long
@@ -250,7 +286,7 @@ void Bridges::evaluate(Index range_begin, Index b0, Index b1, Index block, const
   double* const ry = rx + padded;
   double* const rz = ry + padded;
   for (size_t q = 0; q < m; ++q) {
-    const Bridge& br = bridge_[static_cast<size_t>(lo) + q];
+    const Bridge& br = bridge[static_cast<size_t>(lo) + q];
     const Vec3 r = branch_vector(x, br.i, br.j, br.imaged, br.shift, h);
     rx[q] = r.x(), ry[q] = r.y(), rz[q] = r.z();
   }
@@ -266,64 +302,71 @@ void Bridges::evaluate(Index range_begin, Index b0, Index b1, Index block, const
     else
       for (int l = 0; l < lanes; ++l) at[l] = v[l];
   };
-  std::array<Lanes, 9> stress{};
-  for (size_t q = 0; q < m; q += kLanes) {
-    const size_t b = static_cast<size_t>(lo) + q;
-    const int lanes = static_cast<int>(std::min<size_t>(kLanes, m - q));
-    const Vec3T<Lanes> r{load(rx + q), load(ry + q), load(rz + q)};
-    // The spare lanes of the last batch read the next bridges' constants (the
-    // arrays are padded): their results are neither stored nor summed.
-    const BridgeShape<Lanes> shape{load(&lane_.scale[b]),   load(&lane_.inverse_length[b]),
-                                   load(&lane_.rupture[b]), load(&lane_.f1[b]),
-                                   load(&lane_.f2[b]),      load(&lane_.f3[b]),
-                                   load(&lane_.f4[b])};
-    const Pull<Lanes> p = pull_on_i(law, r, load(&lane_.radii[b]), shape);
-    const LaneMask broken = p.gap > shape.rupture;
-    store(&lane_.on_x[b], p.on_i.x, lanes);
-    store(&lane_.on_y[b], p.on_i.y, lanes);
-    store(&lane_.on_z[b], p.on_i.z, lanes);
-    store(&force_[b], p.force, lanes);
-    store(&gap_[b], p.gap, lanes);
-    for (int l = 0; l < lanes; ++l) broken_[b + static_cast<size_t>(l)] = broken[l] != 0 ? 1 : 0;
-    // f_j (x) r_ij, f_j = -on_i: row a, column c; the spare lanes add 0.
-    Lanes valid;
-    for (int l = 0; l < kLanes; ++l) valid[l] = l < lanes ? 1.0 : 0.0;
-    const Lanes* pa[3] = {&p.on_i.x, &p.on_i.y, &p.on_i.z};
-    const Lanes* rc[3] = {&r.x, &r.y, &r.z};
-    for (int a = 0; a < 3; ++a)
-      for (int c = 0; c < 3; ++c) stress[3 * a + c] -= valid * (*pa[a] * *rc[c]);
-  }
-  Mat3 sum_stress;
-  for (int a = 0; a < 3; ++a)
-    for (int c = 0; c < 3; ++c) {
-      double v = 0.0;
-      for (int l = 0; l < kLanes; ++l) v += stress[3 * a + c][l];
-      sum_stress(a, c) = v;
-    }
-  block_stress_[static_cast<size_t>(block)] = sum_stress;
-  if constexpr (!kApply) return;
-  // Each grain: its bridges as i, then minus those as j. A bridge whose i is
-  // in an earlier range (another thread may not have reached it) is
-  // evaluated again, alone: the same operations on the same positions.
-  const double* const ox = lane_.on_x.data();
-  const double* const oy = lane_.on_y.data();
-  const double* const oz = lane_.on_z.data();
-  for (Index k = b0; k < b1; ++k) {
-    double sx = 0.0, sy = 0.0, sz = 0.0;
-    for (Index b = first_as_i_[k]; b < first_as_i_[k + 1]; ++b) sx += ox[b], sy += oy[b], sz += oz[b];
-    for (Index e = first_as_j_[k]; e < first_as_j_[k + 1]; ++e) {
-      const auto [nb, i] = as_j_[static_cast<size_t>(e)];
-      if (i >= range_begin) {
-        sx -= ox[nb], sy -= oy[nb], sz -= oz[nb];
+  // The stress of a central force, f_j (x) r_ij = -(F / |r|) r (x) r, is
+  // symmetric: its six components, the lower ones mirrored.
+  constexpr int kRow[6] = {0, 0, 0, 1, 1, 2}, kCol[6] = {0, 1, 2, 1, 2, 2};
+  std::array<Lanes, 6> stress{};
+  // The willett law reads no f1..f4 (zeros): its batches load four arrays fewer.
+  auto batches = [&]<bool kFit>() __attribute__((always_inline)) {
+    for (size_t q = 0; q < m; q += kLanes) {
+      const size_t b = static_cast<size_t>(lo) + q;
+      const int lanes = static_cast<int>(std::min<size_t>(kLanes, m - q));
+      const Vec3T<Lanes> r{load(rx + q), load(ry + q), load(rz + q)};
+      // The spare lanes of the last batch read the next bridges' constants (the
+      // arrays are padded): their results are neither stored nor summed.
+      const Lanes zero = Lanes{} * 0.0;
+      const BridgeShape<Lanes> shape{load(scale + b),
+                                     load(inverse_length + b),
+                                     load(rupture + b),
+                                     kFit ? load(f1 + b) : zero,
+                                     kFit ? load(f2 + b) : zero,
+                                     kFit ? load(f3 + b) : zero,
+                                     kFit ? load(f4 + b) : zero};
+      const Pull<Lanes> p = pull_on_i(law, r, load(radii + b), shape);
+      const LaneMask broken = p.gap > shape.rupture;
+      // The force on i, one row per bridge, for the sums below.
+      for (int l = 0; l < lanes; ++l)
+        on[b + static_cast<size_t>(l)] = Vec3(p.on_i.x[l], p.on_i.y[l], p.on_i.z[l]);
+      store(force_out + b, p.force, lanes);
+      store(gap_out + b, p.gap, lanes);
+      for (int l = 0; l < lanes; ++l) broken_out[b + static_cast<size_t>(l)] = broken[l] != 0 ? 1 : 0;
+      // Row a, column c; the spare lanes add 0.
+      const Lanes* pa[3] = {&p.on_i.x, &p.on_i.y, &p.on_i.z};
+      const Lanes* rc[3] = {&r.x, &r.y, &r.z};
+      if (lanes == kLanes) {
+        for (int e = 0; e < 6; ++e) stress[e] -= *pa[kRow[e]] * *rc[kCol[e]];
       } else {
-        const Bridge& br = bridge_[static_cast<size_t>(nb)];
-        const Vec3 r = branch_vector(x, br.i, br.j, br.imaged, br.shift, h);
-        const Pull<double> p =
-            pull_on_i(law, Vec3T<double>{r.x(), r.y(), r.z()}, lane_.radii[nb], shape_[nb]);
-        sx -= p.on_i.x, sy -= p.on_i.y, sz -= p.on_i.z;
+        Lanes valid;
+        for (int l = 0; l < kLanes; ++l) valid[l] = l < lanes ? 1.0 : 0.0;
+        for (int e = 0; e < 6; ++e) stress[e] -= valid * (*pa[kRow[e]] * *rc[kCol[e]]);
       }
     }
-    force[k] += Vec3(sx, sy, sz);
+  };
+  if (law.law == BridgeLaw::WillettFit)
+    batches.template operator()<true>();
+  else
+    batches.template operator()<false>();
+  Mat3 sum_stress;
+  for (int e = 0; e < 6; ++e) {
+    double v = 0.0;
+    for (int l = 0; l < kLanes; ++l) v += stress[e][l];
+    sum_stress(kRow[e], kCol[e]) = sum_stress(kCol[e], kRow[e]) = v;
+  }
+  block_stress_[static_cast<size_t>(block)] = sum_stress;
+  if constexpr (!kApply) return;
+  // Each grain's sum, in pair order: its bridges as j (earlier pairs, each
+  // added to the second grain's sum by its first grain's block, here in
+  // pair order; a second grain of a later range takes its share there,
+  // above), then its bridges as i, contiguous. Then the sum joins the
+  // grain's force, and is zeroed for the next pass.
+  for (Index b = lo; b < hi; ++b)
+    if (bridge[b].j < range_end) sum[bridge[b].j] -= on[b];
+  const Index* const first_as_i = first_as_i_.data();
+  for (Index k = b0; k < b1; ++k) {
+    Vec3 s = sum[k];
+    for (Index b = first_as_i[k]; b < first_as_i[k + 1]; ++b) s += on[b];
+    force[k] += s;
+    sum[k].setZero();
   }
 }
 
@@ -402,9 +445,9 @@ std::size_t Bridges::memory_bytes() const {
          count_.capacity() * sizeof(Index) +
          (lane_.radii.capacity() + lane_.scale.capacity() + lane_.inverse_length.capacity() +
           lane_.rupture.capacity() + lane_.f1.capacity() + lane_.f2.capacity() + lane_.f3.capacity() +
-          lane_.f4.capacity() + lane_.on_x.capacity() + lane_.on_y.capacity() + lane_.on_z.capacity()) *
+          lane_.f4.capacity()) *
              sizeof(double) +
-         bridge_pair_.capacity() * sizeof(Index) +
+         (sum_.capacity() + on_.capacity()) * sizeof(Vec3) + bridge_pair_.capacity() * sizeof(Index) +
          (volume_.capacity() + force_.capacity() + gap_.capacity() + radius_star_.capacity()) *
              sizeof(double) +
          broken_.capacity() + block_stress_.capacity() * sizeof(Mat3);

@@ -24,19 +24,22 @@
 // a bridged pair the rebuild leaves out is one whose gap is beyond that, and
 // would break anyway.
 //
-// The forces: each grain's bridges, in ascending pair order (lists rebuilt
-// when a bridge forms or breaks or the list is rebuilt), are added to it by
-// the force pass's per-block hook (ForcePassInput::body_forces) after its
-// pairs and walls, each bridge evaluated from the same positions for both of
-// its grains: the same bits with any number of threads. The bridges whose
-// first grain a block holds are contiguous (the list is sorted by (i, j, n))
-// and are evaluated kLanes at a time (contact/lanes.hpp), element-wise IEEE
-// operations whose bits do not depend on the lane, so that a bridge evaluated
-// alone for its second grain (below) gets the same force. The attraction F
-// acts along the centres' line, F r / |r| on i and the opposite on j, no
-// torque; the capillary stress (1/V) sum f_j (x) r_ij (negative in tension) is
-// summed per block of grains, lane by lane and then over the lanes in order,
-// and over the blocks in block order.
+// The forces: the bridges whose first grain a block holds are evaluated by
+// the force pass's per-block hook (ForcePassInput::body_forces) after the
+// block's pairs and walls, from the pass's positions. They are contiguous
+// (the list is sorted by (i, j, n)) and are evaluated kLanes at a time
+// (contact/lanes.hpp), element-wise IEEE operations whose bits do not depend
+// on the lane, so that a bridge evaluated alone gets the same force. The
+// attraction F acts along the centres' line, F r / |r| on i and the opposite
+// on j, no torque, and is summed per grain, from zero, in pair order: a
+// grain's bridges as j (ascending i, added by their first grain's block),
+// then as i; the sum joins the grain's force when its block is done. A
+// bridge whose first grain belongs to an earlier thread range is evaluated
+// again, alone, by its second grain's range before its first block: those
+// come first in that grain's pair order, so the sums, and the bits, are the
+// same with any number of threads. The capillary stress (1/V) sum f_j (x)
+// r_ij (negative in tension) is summed per block of grains, lane by lane and
+// then over the lanes in order, and over the blocks in block order.
 #pragma once
 
 #include <cstdint>
@@ -82,17 +85,17 @@ class Bridges {
                std::span<const std::uint8_t> bridged, const Grains& grains, Index block_size,
                const WallSet* walls = nullptr);
   /// The force pass's hook for grains [b0, b1), block `block` of the thread
-  /// range that begins at grain `range_begin`: adds each of their bridges'
-  /// forces at positions x (cell h), the block's stress, and marks the
-  /// bridges past their rupture distance. A bridge is evaluated where its
-  /// first grain i is; its second grain j takes the opposite of that force
-  /// when i is in the same range (done earlier: i < j), and evaluates it
-  /// again, the same operations on the same positions, when i belongs to an
-  /// earlier range (another thread may not have reached it).
-  /// Then its bridges to the walls: the pull toward the wall on the grain,
-  /// its reaction added to wall_force[w] (the block's sum for wall w).
-  void add_forces(Index range_begin, Index b0, Index b1, Index block, const Vec3* x, const Mat3& h,
-                  Grains& grains, const WallSet* walls = nullptr, Vec3* wall_force = nullptr);
+  /// range [range_begin, range_end): adds each of their bridges' forces at
+  /// positions x (cell h), the block's stress, and marks the bridges past
+  /// their rupture distance. A bridge is evaluated where its first grain i
+  /// is, and its force added to both grains' sums (header); its second grain
+  /// j, when it belongs to a later range, evaluates it again, the same
+  /// operations on the same positions, before its range's first block
+  /// (another thread may not have reached i). Then its bridges to the walls:
+  /// the pull toward the wall on the grain, its reaction added to
+  /// wall_force[w] (the block's sum for wall w).
+  void add_forces(Index range_begin, Index range_end, Index b0, Index b1, Index block, const Vec3* x,
+                  const Mat3& h, Grains& grains, const WallSet* walls = nullptr, Vec3* wall_force = nullptr);
   /// The same without adding the forces to the grains: the bridges' forces,
   /// gaps and stress at positions x, for summary() outside a pass.
   void measure(const Vec3* x, const Mat3& h, const Grains& grains, const WallSet* walls = nullptr);
@@ -123,8 +126,8 @@ class Bridges {
 
  private:
   template <bool kApply>
-  void evaluate(Index range_begin, Index b0, Index b1, Index block, const Vec3* x, const Mat3& h,
-                Vec3* force);
+  void evaluate(Index range_begin, Index range_end, Index b0, Index b1, Index block, const Vec3* x,
+                const Mat3& h, Vec3* force);
   /// The bridges of grains [b0, b1) with the walls (kApply: their forces added).
   template <bool kApply>
   void evaluate_walls(Index b0, Index b1, const Vec3* x, const Grains& g, const WallSet& walls, Vec3* force,
@@ -137,7 +140,6 @@ class Bridges {
   /// What the lanes load of each bridge, side by side (padded by kLanes).
   struct Lanewise {
     std::vector<double> radii, scale, inverse_length, rupture, f1, f2, f3, f4;
-    std::vector<double> on_x, on_y, on_z;  // the force on i of the last pass [N]
   };
   CapillaryParams params_;
   WillettFit fit_;
@@ -146,10 +148,12 @@ class Bridges {
   struct AsJ {
     Index bridge, i;  // the bridge, and its first grain
   };
-  std::vector<AsJ> as_j_;                   // the bridges of each grain as j, pairs ascending
-  std::vector<Bridge> bridge_;              // per bridge, pairs ascending
+  std::vector<AsJ> as_j_;       // each grain's bridges as j, pairs ascending (read for an earlier range's i)
+  std::vector<Bridge> bridge_;  // per bridge, pairs ascending
   std::vector<BridgeShape<double>> shape_;  // per bridge: its law's constants
-  Lanewise lane_;  // per bridge: R_i + R_j [m], the constants and the force on i, side by side
+  Lanewise lane_;                           // per bridge: R_i + R_j [m] and the law's constants, side by side
+  std::vector<Vec3> sum_;             // per grain: its bridges' forces as j of this pass, pair order [N]
+  std::vector<Vec3> on_;              // per bridge (padded by kLanes): the force on i of this pass [N]
   std::vector<Index> bridge_pair_;    // per bridge: its pair of the list
   std::vector<double> volume_;        // per bridge: V_ij
   std::vector<double> force_;         // per bridge: F of the last pass [N]

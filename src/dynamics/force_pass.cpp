@@ -363,7 +363,7 @@ void ForcePass::range_pass_with(const Context& c, int t) {
         screen_block<kSeveral, kElastic>(c, g1, pair_begin_by_grain_[b0], pair_begin_by_grain_[b1], list);
     const std::array<Lanes, 9> lane_stress = contact_law_block<kSeveral, kElastic>(c, list.data(), m);
     if (c.in.body_forces)
-      c.in.body_forces(g0, b0, b1, b0 / kGrainBlock, position_.data(), contact_count_.data());
+      c.in.body_forces(g0, g1, b0, b1, b0 / kGrainBlock, position_.data(), contact_count_.data());
     block_stress_[static_cast<size_t>(b0 / kGrainBlock)] = block_stress(lane_stress, g, b0, b1);
   }
   if (c.in.kick) closing_kick(c, g0, g1);

@@ -110,11 +110,11 @@ struct ForcePassInput {
   /// (dynamics/capillary.hpp), added to the grains of each block of
   /// kGrainBlock grains once its pairs are done (every pair contribution to a
   /// block's grains is in by then: its pairs' first grains are in it or
-  /// before it), before the closing kick, with the first grain of the block's
-  /// thread range (the range's earlier blocks are done, and what the hook
-  /// wrote for them may be read), the block's index (for sums in block
+  /// before it), before the closing kick, with the block's thread range (its
+  /// earlier blocks are done, and what the hook wrote for them may be read;
+  /// its later blocks and later ranges are not), the block's index (for sums in block
   /// order), the pass's positions and the contact counts; empty: none.
-  std::function<void(Index range_begin, Index b0, Index b1, Index block, const Vec3* x,
+  std::function<void(Index range_begin, Index range_end, Index b0, Index b1, Index block, const Vec3* x,
                      std::uint16_t* counts)>
       body_forces;
 };

@@ -229,13 +229,13 @@ ForcePassInput Simulation::pass_input(bool kick) {
     const Mat3 h = in.cell;
     // The walls' contacts, then the bridges (dynamics/capillary.hpp), after the
     // block's pairs: the same order with any number of threads.
-    in.body_forces = [this, body, nw, walls, wet, h](Index range_begin, Index b0, Index b1, Index block,
-                                                     const Vec3* x, std::uint16_t* counts) {
+    in.body_forces = [this, body, nw, walls, wet, h](Index range_begin, Index range_end, Index b0, Index b1,
+                                                     Index block, const Vec3* x, std::uint16_t* counts) {
       if (walls)
         add_body_forces(body, b0, b1, x, grains_, walls_.contacts, counts,
                         wall_block_force_.data() + static_cast<size_t>(block) * nw);
       if (wet)
-        bridges_.add_forces(range_begin, b0, b1, block, x, h, grains_, &walls_,
+        bridges_.add_forces(range_begin, range_end, b0, b1, block, x, h, grains_, &walls_,
                             nw ? wall_block_force_.data() + static_cast<size_t>(block) * nw : nullptr);
     };
   }
