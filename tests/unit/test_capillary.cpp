@@ -117,6 +117,33 @@ TEST(Capillary, UnequalBeadsPullWithTheDerjaguinRadius) {
   EXPECT_NEAR(force_at_gap(sim, gap), willett(gap, r_star, volume), 1e-13 * willett(gap, r_star, volume));
 }
 
+TEST(Capillary, TwoBeadsPullWithTheFitsForceWhenTheFitIsTheLaw) {
+  // The engine evaluates the fit's law with its four exponents (the willett
+  // law's batches do not load them): two beads apart against the law's own
+  // function (contact/liquid_bridge.hpp, tested on its own in
+  // test_liquid_bridge.cpp). Tolerance 1e-13 relative: the engine's pull is
+  // (F / |r|) |r|, a rounding or two from F.
+  Simulation sim = two_beads(kR, kR);
+  CapillaryParams fit = liquid();
+  fit.bridge.law = BridgeLaw::WillettFit;
+  fit.bridge.contact_angle = 0.3;
+  sim.set_capillary(fit);
+  force_at_gap(sim, -1e-6 * kR);  // forms the bridge
+  const double volume = 2.0 * grain_liquid(kR);
+  const double rupture = fit.bridge.rupture_distance(volume);
+  for (const double f : {0.05, 0.3, 0.7}) {
+    const double gap = f * rupture;
+    const double expected = bridge_force(fit.bridge, willett_fit(fit.bridge.contact_angle), gap, kR, volume);
+    EXPECT_GT(expected, 0.0);
+    EXPECT_NEAR(force_at_gap(sim, gap), expected, 1e-13 * expected) << f;
+  }
+  // The willett law at the same gap is another number: the fit's exponents were read.
+  const double gap = 0.3 * rupture;
+  EXPECT_GT(std::abs(bridge_force(fit.bridge, willett_fit(fit.bridge.contact_angle), gap, kR, volume) -
+                     willett(gap, kR, volume) * std::cos(0.3)),
+            1e-3 * willett(gap, kR, volume));
+}
+
 TEST(Capillary, ABridgeAcrossThePeriodicBoundaryPullsAsInside) {
   Simulation inside = two_beads(kR, kR);
   Simulation across = two_beads(kR, kR);
