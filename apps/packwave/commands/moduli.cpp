@@ -125,17 +125,17 @@ struct ModuliCommand : Command {
     fmt::print("network             {} grains ({} left out), {} contacts, {} unknowns, {} floppy modes\n",
                m.grains, m.removed_grains, m.contacts, m.unknowns, m.floppy_modes);
     fmt::print("solve               {:.3f} s, relative residual {:.2e}\n", m.solve_seconds, m.residual);
-    if (pr && pr->converged && pr->linear)
+    if (pr && pr->converged && pr->linear) {
       fmt::print(
           "strain probes       B {:.6g} Pa, G {:.6g} Pa (strain {:.3g} = {:.3g} h/a, linear within {:.2g}, "
           "undone within {:.2g}, {} steps)\n",
           bulk_modulus_of(pr->stiffness), shear_modulus_of(pr->stiffness), pr->strain,
           pr->strain / pr->mean_deflection, pr->nonlinearity, pr->irreversibility, pr->steps);
-    if (pr && pr->converged && pr->linear)
       fmt::print("  one-sided B       {:.6g} Pa stretched, {:.6g} Pa compressed (docs/physics.md)\n",
                  bulk_modulus_of(pr->stiffness_sides[0]), bulk_modulus_of(pr->stiffness_sides[1]));
-    else if (pr)
+    } else if (pr) {
       fmt::print("strain probes       no modulus: {}\n", pr->message);
+    }
   }
 };
 
