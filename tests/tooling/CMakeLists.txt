@@ -1,9 +1,38 @@
 # Every public header compiles on its own (ArborX's headers_self_contained):
 # one translation unit per header under src/, built with the library, so a
 # header that forgets an include breaks the build.
+#
+# A header whose own source (module/name.cpp for module/name.hpp) is compiled
+# as a unit of its own and opens with it (its first preprocessor line is
+# that include, LLVM's and Google's rule for the main header) is already
+# compiled alone, first, by that source: it gets no unit here, which saves
+# 38 of the 86 units (docs/performance.md, "The second command's build and
+# tests"). The unity-built modules' sources are not units of their own (a
+# batch's earlier sources come first), so their headers all keep a unit.
 file(GLOB_RECURSE PACKWAVE_HEADERS RELATIVE ${PROJECT_SOURCE_DIR}/src CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/*.hpp)
+function(packwave_header_checked_by_source header result)
+  set(${result} FALSE PARENT_SCOPE)
+  string(REGEX REPLACE "\\.hpp$" ".cpp" source ${header})
+  string(REGEX MATCH "^[^/]+" module ${header})
+  if(NOT EXISTS ${PROJECT_SOURCE_DIR}/src/${source} OR NOT TARGET packwave_${module})
+    return()
+  endif()
+  get_target_property(unity packwave_${module} UNITY_BUILD)
+  get_target_property(sources packwave_${module} SOURCES)
+  if(unity OR NOT source IN_LIST sources)
+    return()
+  endif()
+  file(STRINGS ${PROJECT_SOURCE_DIR}/src/${source} first REGEX "^[ \t]*#" LIMIT_COUNT 1)
+  if(first STREQUAL "#include \"${header}\"")
+    set(${result} TRUE PARENT_SCOPE)
+  endif()
+endfunction()
 set(HEADER_SOURCES)
 foreach(h ${PACKWAVE_HEADERS})
+  packwave_header_checked_by_source(${h} checked)
+  if(checked)
+    continue()
+  endif()
   string(MAKE_C_IDENTIFIER ${h} id)
   set(cpp ${CMAKE_CURRENT_BINARY_DIR}/headers/${id}.cpp)
   file(CONFIGURE OUTPUT ${cpp} CONTENT "#include \"${h}\"  // must compile alone\n")
