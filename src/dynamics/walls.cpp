@@ -152,8 +152,40 @@ void add_body_forces(const BodyForceInput& in, Index b0, Index b1, const Vec3* x
     const HertzMindlinParams& law = in.laws[w];
     const Vec3 wall_velocity = wall.lateral_velocity + Vec3(0.0, 0.0, wall.velocity);
     Vec3 reaction = Vec3::Zero();
-    for (Index k = b0; k < b1; ++k) {
-      const double r = g.radius[k];
+    // Most grains of a sample are away from each wall: they are told apart
+    // first, without a branch, by the plane's own test (wall_gap's, the same
+    // arithmetic) or, for the cylinder, by their axis distance well inside
+    // R_c - r; the others, and those that touched it at the last pass, go
+    // through wall_gap and the law. A contact that opened forgets its history
+    // (the rest hold zeros: WallContacts). Without this screening the three
+    // walls of a sample cost 17 % of a 32 000-grain periodic packing's step
+    // when they touched none of its grains (docs/performance.md, "The walls'
+    // test of the grains").
+    thread_local std::vector<Index> near;
+    near.resize(static_cast<size_t>(b1 - b0));
+    Index* const candidate = near.data();
+    const double* const radius = g.radius.data();
+    const std::uint8_t* const was = c.touching.data();
+    size_t m = 0;
+    if (wall.shape == WallShape::Plane) {
+      const double facing = wall.facing, position = wall.position;
+      for (Index k = b0; k < b1; ++k) {
+        candidate[m] = k;
+        const bool apart = !(facing * (x[k].z() - position) < radius[k]);
+        m += apart && !was[k] ? 0 : 1;
+      }
+    } else {
+      const double cx = wall.center_x, cy = wall.center_y, rc = wall.radius;
+      for (Index k = b0; k < b1; ++k) {
+        candidate[m] = k;
+        const double dx = x[k].x() - cx, dy = x[k].y() - cy, inner = rc - radius[k];
+        const bool apart = inner > 0.0 && dx * dx + dy * dy < (1.0 - 1e-9) * inner * inner;
+        m += apart && !was[k] ? 0 : 1;
+      }
+    }
+    for (size_t q = 0; q < m; ++q) {
+      const Index k = candidate[q];
+      const double r = radius[k];
       const WallGap at = wall_gap(wall, x[k], r);
       if (!at.touching) {
         c.touching[k] = 0;
@@ -173,13 +205,13 @@ void add_body_forces(const BodyForceInput& in, Index b0, Index b1, const Vec3* x
                                 g.mass[k],
                                 lanes_of(c.history[k].tangential_force),
                                 c.history[k].tangential_stiffness};
-      const LawOutput<double> out = hertz_mindlin_touching(law, li, in.dt);
-      const Vec3 f = vec_of(out.force_on_i);
+      const LawOutput<double> res = hertz_mindlin_touching(law, li, in.dt);
+      const Vec3 f = vec_of(res.force_on_i);
       g.force[k] += f;
-      g.torque[k] += vec_of(out.torque_i);
+      g.torque[k] += vec_of(res.torque_i);
       reaction -= f;
-      c.history[k] = {vec_of(out.tangential_force), out.tangential_stiffness};
-      c.normal_force[k] = out.normal_total;
+      c.history[k] = {vec_of(res.tangential_force), res.tangential_stiffness};
+      c.normal_force[k] = res.normal_total;
       c.touching[k] = 1;
       ++counts[k];
     }

@@ -93,7 +93,9 @@ struct Wall {
   Vec3 force = Vec3::Zero();  ///< force of the grains on the wall at the last pass [N]
 };
 
-/// What each grain keeps of its contact with one wall.
+/// What each grain keeps of its contact with one wall: history and F_N are
+/// zero where `touching` is 0 (the pass clears them when a contact opens and
+/// touches nothing else; a state file's are made so when read).
 struct WallContacts {
   std::vector<ContactHistory> history;  ///< per grain
   std::vector<double> normal_force;     ///< F_N at the last pass [N]

@@ -63,6 +63,10 @@ WallSet get_walls(binary::Reader& r, size_t grains) {
       c.normal_force[g] = r.real("wall.normal_force");
       c.touching[g] = r.get<std::uint8_t>("wall.touching");
       if (c.touching[g] > 1) throw InputError(r.source() + ": state file has an invalid wall touching flag");
+      if (!c.touching[g]) {  // what the pass keeps of an open contact (dynamics/walls.hpp)
+        c.history[g] = {};
+        c.normal_force[g] = 0.0;
+      }
     }
     set.walls.push_back(std::move(wall));
     set.contacts.push_back(std::move(c));

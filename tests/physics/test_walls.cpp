@@ -339,3 +339,129 @@ TEST(Walls, StateWithAWallInsideAGrainIsRefused) {
     EXPECT_NE(what.find("inside.pwstate: wall 'floor' starts inside grain"), std::string::npos) << what;
   }
 }
+
+TEST(Walls, TheScreeningOfTheGrainsKeepsEveryContactWithItsBits) {
+  // add_body_forces tells most grains apart from each wall before wall_gap
+  // (dynamics/walls.cpp). Against every grain put through wall_gap and the
+  // law, as it was before that screening (written out here): grains near each
+  // wall at gaps of -1e-3 r to +1e-3 r, at the cylinder's screening bound
+  // (axis distance R_c - r times 1 -+ 1e-12 and -+ 1e-9) and anywhere inside,
+  // some with a contact at the last pass that has now opened. The same
+  // forces, torques, histories, flags, counts and reactions, bit for bit.
+  const double rc = 8 * kR, height = 12 * kR, cx = 9 * kR, cy = 9 * kR;
+  WallSet set;
+  set.walls.push_back(floor_at(kR, 0.3, 0.5));
+  Wall top = floor_at(kR + height, 0.3, 0.5);
+  top.name = "piston";
+  top.facing = -1.0;
+  set.walls.push_back(top);
+  Wall side;
+  side.name = "side";
+  side.shape = WallShape::Cylinder;
+  side.center_x = cx;
+  side.center_y = cy;
+  side.radius = rc;
+  side.material.friction = 0.3;
+  side.material.damping_ratio = 0.5;
+  set.walls.push_back(side);
+  const int n = 600;
+  std::vector<Vec3> x;
+  std::vector<double> radii;
+  auto u = [](int k, int c) { return random_uniform(7, RngStream::Test, static_cast<std::uint64_t>(c), k); };
+  for (int k = 0; k < n; ++k) {
+    const double r = kR * (0.8 + 0.4 * u(k, 0));
+    const double phi = 2 * std::numbers::pi * u(k, 1);
+    const double gap = r * 1e-3 * (2 * u(k, 2) - 1);
+    double rho = (rc - 2 * r) * std::sqrt(u(k, 3));
+    double z = kR + r + (height - 2 * r) * u(k, 4);
+    switch (k % 6) {
+      case 0:
+        z = kR + r + gap;
+        break;  // at the floor
+      case 1:
+        z = kR + height - r - gap;
+        break;  // at the piston
+      case 2:
+        rho = rc - r - gap;
+        break;   // at the side
+      case 3: {  // at the side's screening bound
+        const double eps[4] = {-1e-12, 1e-12, -1e-9, 1e-9};
+        rho = (rc - r) * (1 + eps[(k / 6) % 4]);
+        break;
+      }
+      default:
+        break;  // inside
+    }
+    x.emplace_back(cx + rho * std::cos(phi), cy + rho * std::sin(phi), z);
+    radii.push_back(r);
+  }
+  const Vec3 box(18 * kR, 18 * kR, 14 * kR);
+  Simulation sim = walled(x, radii, box, set, 0.3, 0.5, 1e-8);
+  Grains g = sim.grains();
+  for (int k = 0; k < n; ++k) {
+    g.velocity[k] = Vec3(u(k, 5) - 0.5, u(k, 6) - 0.5, u(k, 7) - 0.5) * 1e-2;
+    g.omega[k] = Vec3(u(k, 8) - 0.5, u(k, 9) - 0.5, u(k, 10) - 0.5) * 10.0;
+    g.force[k] = g.torque[k] = Vec3::Zero();
+  }
+  std::vector<WallContacts> contacts = sim.walls().contacts;
+  for (WallContacts& c : contacts)  // contacts of the last pass, some now open
+    for (int k = 0; k < n; k += 5) {
+      c.touching[k] = 1;
+      c.history[k] = {Vec3(1e-4, -2e-4, 3e-5), 1e3};
+      c.normal_force[k] = 1e-3;
+    }
+  std::vector<HertzMindlinParams> laws;
+  for (const Wall& w : set.walls) laws.push_back(wall_law(kGlass, w.material, LeverArm::ContactPoint));
+  const BodyForceInput in{&sim.walls(), laws.data(), 1e-8, Vec3::Zero()};
+  Grains ref = g;
+  std::vector<WallContacts> ref_contacts = contacts;
+  std::vector<std::uint16_t> counts(n, 0), ref_counts(n, 0);
+  std::vector<Vec3> reaction(3, Vec3::Zero()), ref_reaction(3, Vec3::Zero());
+  add_body_forces(in, 0, n, x.data(), g, contacts, counts.data(), reaction.data());
+  long touching = 0;
+  for (size_t w = 0; w < set.walls.size(); ++w) {
+    const Wall& wall = sim.walls().walls[w];
+    WallContacts& c = ref_contacts[w];
+    for (int k = 0; k < n; ++k) {
+      const WallGap at = wall_gap(wall, x[k], radii[k]);
+      if (!at.touching) {
+        c.touching[k] = 0;
+        c.history[k] = {};
+        c.normal_force[k] = 0.0;
+        continue;
+      }
+      ++touching;
+      const LawInput<double> li{lanes_of(at.branch),
+                                lanes_of(Vec3(-ref.velocity[k])),
+                                lanes_of(ref.omega[k]),
+                                Vec3T<double>{0.0, 0.0, 0.0},
+                                radii[k],
+                                0.0,
+                                at.reduced_radius,
+                                ref.mass[k],
+                                lanes_of(c.history[k].tangential_force),
+                                c.history[k].tangential_stiffness};
+      const LawOutput<double> res = hertz_mindlin_touching(laws[w], li, 1e-8);
+      ref.force[k] += vec_of(res.force_on_i);
+      ref.torque[k] += vec_of(res.torque_i);
+      ref_reaction[w] -= vec_of(res.force_on_i);
+      c.history[k] = {vec_of(res.tangential_force), res.tangential_stiffness};
+      c.normal_force[k] = res.normal_total;
+      c.touching[k] = 1;
+      ++ref_counts[k];
+    }
+  }
+  EXPECT_GT(touching, n / 6);  // the walls' grains at negative gaps, and some at the bound
+  EXPECT_EQ(std::memcmp(g.force.data(), ref.force.data(), n * sizeof(Vec3)), 0);
+  EXPECT_EQ(std::memcmp(g.torque.data(), ref.torque.data(), n * sizeof(Vec3)), 0);
+  EXPECT_EQ(counts, ref_counts);
+  EXPECT_EQ(std::memcmp(reaction.data(), ref_reaction.data(), 3 * sizeof(Vec3)), 0);
+  for (size_t w = 0; w < set.walls.size(); ++w) {
+    EXPECT_EQ(contacts[w].touching, ref_contacts[w].touching) << w;
+    EXPECT_EQ(contacts[w].normal_force, ref_contacts[w].normal_force) << w;
+    EXPECT_EQ(
+        std::memcmp(contacts[w].history.data(), ref_contacts[w].history.data(), n * sizeof(ContactHistory)),
+        0)
+        << w;
+  }
+}
