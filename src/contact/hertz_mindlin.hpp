@@ -183,6 +183,7 @@ struct LawInput {
 template <class T>
 struct LawOutput {
   Vec3T<T> force_on_i, torque_i, torque_j;
+  Vec3T<T> normal;            ///< n, the unit normal from i to j (a bridge's pull on i is F n)
   Vec3T<T> tangential_force;  ///< history after this step
   T tangential_stiffness;
   T overlap, normal_elastic, normal_total;
@@ -274,6 +275,7 @@ template <class T>
   const Vec3T<T> nxft = cross(n, ft);
   out.torque_i = li * nxft;
   out.torque_j = lj * nxft;
+  out.normal = n;
   out.tangential_force = ft;
   out.tangential_stiffness = kt;
   out.overlap = h;
@@ -313,6 +315,7 @@ template <class T>
   const Vec3T<T> nxft = cross(geo.normal, zero3);
   out.torque_i = geo.lever_i * nxft;
   out.torque_j = geo.lever_j * nxft;
+  out.normal = geo.normal;
   out.tangential_force = zero3;
   out.tangential_stiffness = law.tangential_ratio() * kn;
   out.overlap = h;

@@ -6,8 +6,11 @@
 #include <array>
 #include <cmath>
 #include <cstring>
+#include <functional>
 #include <limits>
 #include <numbers>
+
+#include "contact/hertz_mindlin.hpp"
 
 namespace packwave {
 
@@ -138,11 +141,7 @@ void Bridges::refresh(const CapillaryParams& p, std::span<const NeighborPair> pa
       if (walls->contacts[w].bridged[k]) liquid_in_wall_bridges_ += wall_share_[k];
   // Refreshed whenever a bridge forms or breaks: the arrays keep their memory.
   wall_broken_.resize(nw);
-  wall_force_.resize(nw);
-  for (size_t w = 0; w < nw; ++w) {
-    wall_broken_[w].assign(static_cast<size_t>(n), 0);
-    wall_force_[w].assign(static_cast<size_t>(n), 0.0);
-  }
+  for (size_t w = 0; w < nw; ++w) wall_broken_[w].assign(static_cast<size_t>(n), 0);
   // V_ij = L_i / n_i + L_j / n_j (header), n counting the bridges to the walls.
   volume_.resize(nb);
   radius_star_.resize(nb);
@@ -158,6 +157,10 @@ void Bridges::refresh(const CapillaryParams& p, std::span<const NeighborPair> pa
     bridge_[b] = Bridge{pr.i, pr.j, pr.shift, pr.shift != ImageShift{}};
     shape_[b] = bridge_shape(p.bridge, fit_, radius_star_[b], volume_[b]);
   }
+  // F_0 of each bridged pair: the bridge's force at s <= 0.
+  touching_pull_.assign(pairs.size(), 0.0);
+  for (size_t b = 0; b < nb; ++b)
+    touching_pull_[static_cast<size_t>(bridge_pair_[b])] = bridge_force(p.bridge, shape_[b], 0.0);
   // The pairs are sorted by (i, j, n): a grain's bridges as i are
   // first_as_i_[k] .. first_as_i_[k + 1], ascending. Its bridges as j, in
   // pair order too (count_ becomes each grain's next slot).
@@ -170,7 +173,6 @@ void Bridges::refresh(const CapillaryParams& p, std::span<const NeighborPair> pa
                                  &lane_.f2, &lane_.f3, &lane_.f4})
     v->assign(padded, 0.0);
   sum_.assign(static_cast<size_t>(n), Vec3::Zero());
-  on_.assign(padded, Vec3::Zero());
   for (size_t b = 0; b < padded && nb > 0; ++b) {
     const size_t last = std::min(b, nb - 1);
     const NeighborPair& pr = pairs[static_cast<size_t>(bridge_pair_[last])];
@@ -180,25 +182,15 @@ void Bridges::refresh(const CapillaryParams& p, std::span<const NeighborPair> pa
     lane_.rupture[b] = shape.rupture;
     lane_.f1[b] = shape.f1, lane_.f2[b] = shape.f2, lane_.f3[b] = shape.f3, lane_.f4[b] = shape.f4;
   }
-  force_.assign(padded, 0.0);
-  gap_.assign(padded, 0.0);
   broken_.assign(nb, 0);
   block_stress_.assign(static_cast<size_t>(blocks), Mat3::Zero());
 }
 
 void Bridges::add_forces(Index range_begin, Index range_end, Index b0, Index b1, Index block, const Vec3* x,
-                         const Mat3& h, Grains& g, const WallSet* walls, Vec3* wall_force) {
-  evaluate<true>(range_begin, range_end, b0, b1, block, x, h, g.force.data());
-  if (walls && wall_bridges_ > 0) evaluate_walls<true>(b0, b1, x, g, *walls, g.force.data(), wall_force);
-}
-
-void Bridges::measure(const Vec3* x, const Mat3& h, const Grains& g, const WallSet* walls) {
-  const Index n = g.size();
-  for (Index b0 = 0, block = 0; b0 < n; b0 += block_size_, ++block) {
-    evaluate<false>(0, n, b0, std::min(n, b0 + block_size_), block, x, h, nullptr);
-    if (walls && wall_bridges_ > 0)
-      evaluate_walls<false>(b0, std::min(n, b0 + block_size_), x, g, *walls, nullptr, nullptr);
-  }
+                         const Mat3& h, const std::uint8_t* touching, Grains& g, const WallSet* walls,
+                         Vec3* wall_force) {
+  evaluate(range_begin, range_end, b0, b1, block, x, h, touching, g.force.data());
+  if (walls && wall_bridges_ > 0) evaluate_walls(b0, b1, x, g, *walls, g.force.data(), wall_force);
 }
 
 BridgeShape<double> Bridges::wall_shape(const Wall& wall, Index k, double r) const {
@@ -209,7 +201,6 @@ BridgeShape<double> Bridges::wall_shape(const Wall& wall, Index k, double r) con
   return bridge_shape(params_.bridge, fit_, 2.0 * r_star, wall_share_[static_cast<size_t>(k)]);
 }
 
-template <bool kApply>
 void Bridges::evaluate_walls(Index b0, Index b1, const Vec3* x, const Grains& g, const WallSet& walls,
                              Vec3* force, Vec3* wall_force) {
   for (size_t w = 0; w < walls.walls.size(); ++w) {
@@ -224,27 +215,22 @@ void Bridges::evaluate_walls(Index b0, Index b1, const Vec3* x, const Grains& g,
       const bool broken = at.gap > shape.rupture;
       const double f = broken ? 0.0 : bridge_force(params_.bridge, shape, at.gap);
       wall_broken_[w][k] = broken ? 1 : 0;
-      wall_force_[w][k] = f;
-      if constexpr (kApply) {
-        force[k] += f * at.toward;
-        reaction -= f * at.toward;
-      }
+      force[k] += f * at.toward;
+      reaction -= f * at.toward;
     }
-    if constexpr (kApply)
-      if (wall_force) wall_force[w] += reaction;
+    if (wall_force) wall_force[w] += reaction;
   }
 }
 
-template <bool kApply>
 void Bridges::evaluate(Index range_begin, Index range_end, Index b0, Index b1, Index block, const Vec3* x,
-                       const Mat3& h, Vec3* force) {
+                       const Mat3& h, const std::uint8_t* touched, Vec3* force) {
   const LiquidBridgeParams law = params_.bridge;  // a local copy: no aliasing with the outputs
   const Index lo = first_as_i_[b0], hi = first_as_i_[b1];
-  const size_t m = static_cast<size_t>(hi - lo);
   // What the loops read and write, through local pointers: their stores may
   // alias any member, and through the members the compiler read every
   // pointer again after each store (as in the force pass).
   const Bridge* const bridge = bridge_.data();
+  const Index* const bridge_pair = bridge_pair_.data();
   const double* const radii = lane_.radii.data();
   const double* const scale = lane_.scale.data();
   const double* const inverse_length = lane_.inverse_length.data();
@@ -256,51 +242,66 @@ void Bridges::evaluate(Index range_begin, Index range_end, Index b0, Index b1, I
   Vec3* const sum = sum_.data();
   const Index* const first_as_j = first_as_j_.data();
   const AsJ* const as_j = as_j_.data();
-  if constexpr (kApply) {
-    // The range's first block: the bridges whose first grain an earlier range
-    // holds (another thread may not have reached it) are evaluated again,
-    // alone, for their second grain: the same operations on the same
-    // positions. They come first in each grain's pair order.
-    if (b0 == range_begin && range_begin > 0)
-      for (Index k = range_begin; k < range_end; ++k)
-        for (Index e = first_as_j[k]; e < first_as_j[k + 1] && as_j[e].i < range_begin; ++e) {
-          const Index nb = as_j[e].bridge;
-          const Bridge& br = bridge[nb];
-          const Vec3 r = branch_vector(x, br.i, br.j, br.imaged, br.shift, h);
-          const Pull<double> p = pull_on_i(law, Vec3T<double>{r.x(), r.y(), r.z()}, radii[nb], shape_[nb]);
-          sum[k] -= Vec3(p.on_i.x, p.on_i.y, p.on_i.z);
-        }
-  }
-  Vec3* const on = on_.data();
-  double* const force_out = force_.data();
-  double* const gap_out = gap_.data();
+  // The range's first block: the bridges apart whose first grain an earlier
+  // range holds (another thread may not have reached it) are evaluated again,
+  // alone, for their second grain: the same operations on the same positions,
+  // and the pass's touching test on the same r_ij (those that touch are the
+  // pass's cross pairs'). They come first in each grain's pair order.
+  if (b0 == range_begin && range_begin > 0)
+    for (Index k = range_begin; k < range_end; ++k)
+      for (Index e = first_as_j[k]; e < first_as_j[k + 1] && as_j[e].i < range_begin; ++e) {
+        const Index nb = as_j[e].bridge;
+        const Bridge& br = bridge[nb];
+        const Vec3 r = branch_vector(x, br.i, br.j, br.imaged, br.shift, h);
+        if (touching(r, radii[nb])) continue;
+        const Pull<double> p = pull_on_i(law, Vec3T<double>{r.x(), r.y(), r.z()}, radii[nb], shape_[nb]);
+        sum[k] -= Vec3(p.on_i.x, p.on_i.y, p.on_i.z);
+      }
   std::uint8_t* const broken_out = broken_.data();
-  // The branch vectors of the bridges whose i the block holds, side by side
-  // in this thread's scratch (padded with the last one), then the law on
-  // kLanes of them at a time: the lanes load what the first loop stored long
-  // before (a gather of lanes through the stack stalls on every load).
+  // The block's bridges apart, compacted in this thread's scratch (each
+  // index written, the count advanced past those apart: no branch on the
+  // outcome), then their branch vectors side by side (padded with the last
+  // one), then the law on kLanes of them at a time, their constants gathered
+  // by index (the lanes load what the loop before stored long before: a
+  // gather of lanes through the stack stalls on every load).
+  const size_t all = static_cast<size_t>(hi - lo);
+  // The force on i of each, this pass [N], as lanes (whole lanes stored: the
+  // sums' scalar loads of it are forwarded from them; rows of three scalar
+  // stores read back as a vector were not, and stalled).
   thread_local std::vector<double> rs;
-  const size_t padded = (m + kLanes - 1) / kLanes * kLanes;
-  rs.resize(3 * padded);
+  thread_local std::vector<Index> apart;
+  const size_t room = (all + kLanes - 1) / kLanes * kLanes + kLanes;
+  rs.resize(6 * room);
+  apart.resize(room);
   double* const rx = rs.data();
-  double* const ry = rx + padded;
-  double* const rz = ry + padded;
+  double* const ry = rx + room;
+  double* const rz = ry + room;
+  double* const onx = rz + room;
+  double* const ony = onx + room;
+  double* const onz = ony + room;
+  Index* const idx = apart.data();
+  size_t m = 0;
+  for (Index b = lo; b < hi; ++b) {
+    idx[m] = b;
+    m += touched[bridge_pair[b]] ? 0 : 1;
+  }
   for (size_t q = 0; q < m; ++q) {
-    const Bridge& br = bridge[static_cast<size_t>(lo) + q];
+    const Bridge& br = bridge[idx[q]];
     const Vec3 r = branch_vector(x, br.i, br.j, br.imaged, br.shift, h);
     rx[q] = r.x(), ry[q] = r.y(), rz[q] = r.z();
   }
-  for (size_t q = m; q < padded; ++q) rx[q] = rx[m - 1], ry[q] = ry[m - 1], rz[q] = rz[m - 1];
+  const size_t padded = (m + kLanes - 1) / kLanes * kLanes;
+  for (size_t q = m; q < padded; ++q)
+    idx[q] = idx[m - 1], rx[q] = rx[m - 1], ry[q] = ry[m - 1], rz[q] = rz[m - 1];
   auto load = [](const double* at) {
     Lanes v;
     std::memcpy(&v, at, sizeof v);
     return v;
   };
-  auto store = [](double* at, Lanes v, int lanes) {
-    if (lanes == kLanes)
-      std::memcpy(at, &v, sizeof v);
-    else
-      for (int l = 0; l < lanes; ++l) at[l] = v[l];
+  auto gather = [](const double* a, const Index* at) {
+    Lanes v;
+    for (int l = 0; l < kLanes; ++l) v[l] = a[at[l]];
+    return v;
   };
   // The stress of a central force, f_j (x) r_ij = -(F / |r|) r (x) r, is
   // symmetric: its six components, the lower ones mirrored.
@@ -309,27 +310,24 @@ void Bridges::evaluate(Index range_begin, Index range_end, Index b0, Index b1, I
   // The willett law reads no f1..f4 (zeros): its batches load four arrays fewer.
   auto batches = [&]<bool kFit>() __attribute__((always_inline)) {
     for (size_t q = 0; q < m; q += kLanes) {
-      const size_t b = static_cast<size_t>(lo) + q;
       const int lanes = static_cast<int>(std::min<size_t>(kLanes, m - q));
+      const Index* const at = idx + q;
       const Vec3T<Lanes> r{load(rx + q), load(ry + q), load(rz + q)};
-      // The spare lanes of the last batch read the next bridges' constants (the
-      // arrays are padded): their results are neither stored nor summed.
       const Lanes zero = Lanes{} * 0.0;
-      const BridgeShape<Lanes> shape{load(scale + b),
-                                     load(inverse_length + b),
-                                     load(rupture + b),
-                                     kFit ? load(f1 + b) : zero,
-                                     kFit ? load(f2 + b) : zero,
-                                     kFit ? load(f3 + b) : zero,
-                                     kFit ? load(f4 + b) : zero};
-      const Pull<Lanes> p = pull_on_i(law, r, load(radii + b), shape);
+      const BridgeShape<Lanes> shape{gather(scale, at),
+                                     gather(inverse_length, at),
+                                     gather(rupture, at),
+                                     kFit ? gather(f1, at) : zero,
+                                     kFit ? gather(f2, at) : zero,
+                                     kFit ? gather(f3, at) : zero,
+                                     kFit ? gather(f4, at) : zero};
+      const Pull<Lanes> p = pull_on_i(law, r, gather(radii, at), shape);
       const LaneMask broken = p.gap > shape.rupture;
-      // The force on i, one row per bridge, for the sums below.
-      for (int l = 0; l < lanes; ++l)
-        on[b + static_cast<size_t>(l)] = Vec3(p.on_i.x[l], p.on_i.y[l], p.on_i.z[l]);
-      store(force_out + b, p.force, lanes);
-      store(gap_out + b, p.gap, lanes);
-      for (int l = 0; l < lanes; ++l) broken_out[b + static_cast<size_t>(l)] = broken[l] != 0 ? 1 : 0;
+      // The force on i, for the sums below (the spare lanes' are never read).
+      std::memcpy(onx + q, &p.on_i.x, sizeof(Lanes));
+      std::memcpy(ony + q, &p.on_i.y, sizeof(Lanes));
+      std::memcpy(onz + q, &p.on_i.z, sizeof(Lanes));
+      for (int l = 0; l < lanes; ++l) broken_out[at[l]] = broken[l] != 0 ? 1 : 0;
       // Row a, column c; the spare lanes add 0.
       const Lanes* pa[3] = {&p.on_i.x, &p.on_i.y, &p.on_i.z};
       const Lanes* rc[3] = {&r.x, &r.y, &r.z};
@@ -353,19 +351,19 @@ void Bridges::evaluate(Index range_begin, Index range_end, Index b0, Index b1, I
     sum_stress(kRow[e], kCol[e]) = sum_stress(kCol[e], kRow[e]) = v;
   }
   block_stress_[static_cast<size_t>(block)] = sum_stress;
-  if constexpr (!kApply) return;
-  // Each grain's sum, in pair order: its bridges as j (earlier pairs, each
-  // added to the second grain's sum by its first grain's block, here in
+  // Each grain's sum, in pair order: its bridges apart as j (earlier pairs,
+  // each added to the second grain's sum by its first grain's block, here in
   // pair order; a second grain of a later range takes its share there,
-  // above), then its bridges as i, contiguous. Then the sum joins the
-  // grain's force, and is zeroed for the next pass.
-  for (Index b = lo; b < hi; ++b)
-    if (bridge[b].j < range_end) sum[bridge[b].j] -= on[b];
-  const Index* const first_as_i = first_as_i_.data();
+  // above), then its bridges apart as i, consecutive in the compacted list.
+  // Then the sum joins the grain's force, and is zeroed for the next pass.
+  // (Both over the compacted list, without a branch on a grain's count.)
+  for (size_t q = 0; q < m; ++q) {
+    const Index j = bridge[idx[q]].j;
+    if (j < range_end) sum[j] -= Vec3(onx[q], ony[q], onz[q]);
+  }
+  for (size_t q = 0; q < m; ++q) sum[bridge[idx[q]].i] += Vec3(onx[q], ony[q], onz[q]);
   for (Index k = b0; k < b1; ++k) {
-    Vec3 s = sum[k];
-    for (Index b = first_as_i[k]; b < first_as_i[k + 1]; ++b) s += on[b];
-    force[k] += s;
+    force[k] += sum[k];
     sum[k].setZero();
   }
 }
@@ -410,11 +408,10 @@ Mat3 Bridges::stress(double volume) const {
   return total / volume;
 }
 
-BridgeSummary Bridges::summary(double volume) const {
+BridgeSummary Bridges::summary(double volume, const std::function<Vec3(Index pair)>& branch) const {
   BridgeSummary s;
   s.bridges = count();
   s.wall_bridges = wall_bridges_;
-  s.stress = stress(volume);
   s.liquid = liquid_;
   s.liquid_on_grains = liquid_on_grains_;
   s.formed = formed_;
@@ -422,14 +419,21 @@ BridgeSummary Bridges::summary(double volume) const {
   s.lost = lost_;
   double sum = 0.0;
   double lo = std::numeric_limits<double>::infinity(), hi = 0.0;
+  Mat3 stress = Mat3::Zero();
   for (size_t b = 0; b < bridge_pair_.size(); ++b) {
-    if (gap_[b] > 0.0) ++s.separated;
-    sum += force_[b];
+    // The pass's pull of each bridge, touching or apart (the same function).
+    const Vec3 r = branch(bridge_pair_[b]);
+    const Pull<double> p =
+        pull_on_i(params_.bridge, Vec3T<double>{r.x(), r.y(), r.z()}, lane_.radii[b], shape_[b]);
+    if (p.gap > 0.0) ++s.separated;
+    sum += p.force;
+    stress -= Vec3(p.on_i.x, p.on_i.y, p.on_i.z) * r.transpose();  // f_j (x) r_ij, f_j = -f_i
     s.liquid_in_bridges += volume_[b];
     const double v_star = volume_[b] / (radius_star_[b] * radius_star_[b] * radius_star_[b]);
     lo = std::min(lo, v_star);
     hi = std::max(hi, v_star);
   }
+  s.stress = stress / volume;
   s.liquid_in_bridges += liquid_in_wall_bridges_;  // each grain's share in its bridges to the walls
   if (s.bridges > 0) {
     s.mean_force = sum / static_cast<double>(s.bridges);
@@ -447,9 +451,8 @@ std::size_t Bridges::memory_bytes() const {
           lane_.rupture.capacity() + lane_.f1.capacity() + lane_.f2.capacity() + lane_.f3.capacity() +
           lane_.f4.capacity()) *
              sizeof(double) +
-         (sum_.capacity() + on_.capacity()) * sizeof(Vec3) + bridge_pair_.capacity() * sizeof(Index) +
-         (volume_.capacity() + force_.capacity() + gap_.capacity() + radius_star_.capacity()) *
-             sizeof(double) +
+         sum_.capacity() * sizeof(Vec3) + bridge_pair_.capacity() * sizeof(Index) +
+         (touching_pull_.capacity() + volume_.capacity() + radius_star_.capacity()) * sizeof(double) +
          broken_.capacity() + block_stress_.capacity() * sizeof(Mat3);
 }
 

@@ -24,25 +24,35 @@
 // a bridged pair the rebuild leaves out is one whose gap is beyond that, and
 // would break anyway.
 //
-// The forces: the bridges whose first grain a block holds are evaluated by
-// the force pass's per-block hook (ForcePassInput::body_forces) after the
-// block's pairs and walls, from the pass's positions. They are contiguous
-// (the list is sorted by (i, j, n)) and are evaluated kLanes at a time
-// (contact/lanes.hpp), element-wise IEEE operations whose bits do not depend
-// on the lane, so that a bridge evaluated alone gets the same force. The
-// attraction F acts along the centres' line, F r / |r| on i and the opposite
-// on j, no torque, and is summed per grain, from zero, in pair order: a
-// grain's bridges as j (ascending i, added by their first grain's block),
-// then as i; the sum joins the grain's force when its block is done. A
-// bridge whose first grain belongs to an earlier thread range is evaluated
-// again, alone, by its second grain's range before its first block: those
-// come first in that grain's pair order, so the sums, and the bits, are the
-// same with any number of threads. The capillary stress (1/V) sum f_j (x)
-// r_ij (negative in tension) is summed per block of grains, lane by lane and
-// then over the lanes in order, and over the blocks in block order.
+// The forces. The attraction F acts along the centres' line, F r / |r| on i
+// and the opposite on j, no torque. A bridge between grains that touch pulls
+// with its force at s = 0 (contact/liquid_bridge.hpp), a constant of the
+// bridge, F_0 n (n the unit normal from i to j): the force pass adds it to the
+// pair's contact force, in its lanes, with the law's own n (touching_pull(),
+// per pair of the list; ForcePassInput::touching_pull), so that these
+// bridges, most of a wet packing's, cost the pass one load and three products
+// per contact, and are in its contact stress (docs/performance.md, "The
+// touching bridges in the pass"). The bridges apart (the pass's touching flag clear)
+// are evaluated by the force pass's per-block hook (ForcePassInput::body_forces)
+// after the block's pairs and walls, from the pass's positions: those whose
+// first grain the block holds, compacted, kLanes at a time (contact/lanes.hpp),
+// element-wise IEEE operations whose bits do not depend on the lane, so that
+// a bridge evaluated alone gets the same force. Their pulls are summed per
+// grain, from zero, in pair order: a grain's bridges as j (ascending i, added
+// by their first grain's block), then as i; the sum joins the grain's force
+// when its block is done. A bridge whose first grain belongs to an earlier
+// thread range is evaluated again, alone, by its second grain's range before
+// its first block (if apart: the pass's cross pairs carry the touching ones,
+// force_pass.hpp, and the test is the pass's, touching() on the same r_ij):
+// those come first in that grain's pair order, so the sums, and the bits, are
+// the same with any number of threads. The capillary stress of the bridges
+// apart (1/V) sum f_j (x) r_ij (negative in tension) is summed per block of
+// grains, lane by lane and then over the lanes in order, and over the blocks
+// in block order; summary() gives that of all the bridges.
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <span>
 #include <vector>
 
@@ -85,28 +95,34 @@ class Bridges {
                std::span<const std::uint8_t> bridged, const Grains& grains, Index block_size,
                const WallSet* walls = nullptr);
   /// The force pass's hook for grains [b0, b1), block `block` of the thread
-  /// range [range_begin, range_end): adds each of their bridges' forces at
-  /// positions x (cell h), the block's stress, and marks the bridges past
-  /// their rupture distance. A bridge is evaluated where its first grain i
-  /// is, and its force added to both grains' sums (header); its second grain
-  /// j, when it belongs to a later range, evaluates it again, the same
-  /// operations on the same positions, before its range's first block
-  /// (another thread may not have reached i). Then its bridges to the walls:
+  /// range [range_begin, range_end): adds the forces of their bridges apart
+  /// (`touching`: the pass's flags of the pairs of the list) at positions x
+  /// (cell h), the block's stress, and marks the bridges past their rupture
+  /// distance. A bridge is evaluated where its first grain i is, and its
+  /// force added to both grains' sums (header); its second grain j, when it
+  /// belongs to a later range, evaluates it again, the same operations on
+  /// the same positions, before its range's first block (another thread may
+  /// not have reached i). Then its bridges to the walls:
   /// the pull toward the wall on the grain, its reaction added to
   /// wall_force[w] (the block's sum for wall w).
   void add_forces(Index range_begin, Index range_end, Index b0, Index b1, Index block, const Vec3* x,
-                  const Mat3& h, Grains& grains, const WallSet* walls = nullptr, Vec3* wall_force = nullptr);
-  /// The same without adding the forces to the grains: the bridges' forces,
-  /// gaps and stress at positions x, for summary() outside a pass.
-  void measure(const Vec3* x, const Mat3& h, const Grains& grains, const WallSet* walls = nullptr);
+                  const Mat3& h, const std::uint8_t* touching, Grains& grains, const WallSet* walls = nullptr,
+                  Vec3* wall_force = nullptr);
+  /// Per pair of the list: F_0, the pull of its bridge while its grains touch
+  /// (its force at s <= 0), 0 without a bridge [N]; the force pass adds F_0 n
+  /// to the touching pairs' force on i (header).
+  [[nodiscard]] std::span<const double> touching_pull() const { return touching_pull_; }
   /// After the pass: a bridge forms on every touching pair without one and
   /// breaks where add_forces marked it; returns whether any flag changed.
   /// The same for the bridges to the walls (touching and bridged of `walls`).
   bool update(std::span<const std::uint8_t> touching, std::vector<std::uint8_t>& bridged,
               WallSet* walls = nullptr);
-  /// The bridges' stress of the last pass, blocks summed in block order [Pa].
+  /// The stress of the bridges apart of the last pass, blocks summed in
+  /// block order [Pa] (the touching ones are in the pass's contact stress).
   [[nodiscard]] Mat3 stress(double volume) const;
-  [[nodiscard]] BridgeSummary summary(double volume) const;
+  /// The bridges at branch vectors `branch(pair of the list)` [m] (the grains'
+  /// positions now): their forces, gaps and stress, all of them, and their liquid.
+  [[nodiscard]] BridgeSummary summary(double volume, const std::function<Vec3(Index pair)>& branch) const;
   /// The pair of the list of each bridge, ascending, and bridge b's law's
   /// constants (for the bridges as consumers see them: contact_view.hpp).
   [[nodiscard]] std::span<const Index> pairs() const { return bridge_pair_; }
@@ -125,11 +141,9 @@ class Bridges {
   [[nodiscard]] std::size_t memory_bytes() const;
 
  private:
-  template <bool kApply>
   void evaluate(Index range_begin, Index range_end, Index b0, Index b1, Index block, const Vec3* x,
-                const Mat3& h, Vec3* force);
-  /// The bridges of grains [b0, b1) with the walls (kApply: their forces added).
-  template <bool kApply>
+                const Mat3& h, const std::uint8_t* touching, Vec3* force);
+  /// The bridges of grains [b0, b1) with the walls, their forces added.
   void evaluate_walls(Index b0, Index b1, const Vec3* x, const Grains& g, const WallSet& walls, Vec3* force,
                       Vec3* wall_force);
   struct Bridge {  // its grains, in one small record (12 bytes)
@@ -152,19 +166,16 @@ class Bridges {
   std::vector<Bridge> bridge_;  // per bridge, pairs ascending
   std::vector<BridgeShape<double>> shape_;  // per bridge: its law's constants
   Lanewise lane_;                           // per bridge: R_i + R_j [m] and the law's constants, side by side
-  std::vector<Vec3> sum_;             // per grain: its bridges' forces as j of this pass, pair order [N]
-  std::vector<Vec3> on_;              // per bridge (padded by kLanes): the force on i of this pass [N]
-  std::vector<Index> bridge_pair_;    // per bridge: its pair of the list
-  std::vector<double> volume_;        // per bridge: V_ij
-  std::vector<double> force_;         // per bridge: F of the last pass [N]
-  std::vector<double> gap_;           // per bridge: the gap of the last pass [m]
-  std::vector<std::uint8_t> broken_;  // per bridge: past its rupture distance at the last pass
-  std::vector<Mat3> block_stress_;    // per grain block: sum f_j (x) r_ij of the bridges whose i it holds
-  std::vector<double> radius_star_;   // per bridge: the Derjaguin radius
-  std::vector<Index> count_;          // scratch of refresh(): bridges per grain, then next slots
-  std::vector<double> wall_share_;    // per grain: L_i / n_i, a bridge to a wall's volume [m^3]
+  std::vector<Vec3> sum_;              // per grain: its bridges' forces as j of this pass, pair order [N]
+  std::vector<Index> bridge_pair_;     // per bridge: its pair of the list
+  std::vector<double> touching_pull_;  // per pair of the list: F_0 of its bridge, 0 without [N]
+  std::vector<double> volume_;         // per bridge: V_ij
+  std::vector<std::uint8_t> broken_;   // per bridge: past its rupture distance at the last pass
+  std::vector<Mat3> block_stress_;     // per grain block: sum f_j (x) r_ij of the bridges whose i it holds
+  std::vector<double> radius_star_;    // per bridge: the Derjaguin radius
+  std::vector<Index> count_;           // scratch of refresh(): bridges per grain, then next slots
+  std::vector<double> wall_share_;     // per grain: L_i / n_i, a bridge to a wall's volume [m^3]
   std::vector<std::vector<std::uint8_t>> wall_broken_;  // per wall, per grain: past rupture at the last pass
-  std::vector<std::vector<double>> wall_force_;         // per wall, per grain: the pull of the last pass [N]
   Index wall_bridges_ = 0;
   double liquid_in_wall_bridges_ = 0.0;
   double liquid_ = 0.0;

@@ -17,6 +17,14 @@ constexpr Index kPrefetch = 16;
 // (docs/performance.md, "Size").
 constexpr Index kPrefetchGrains = 16384;
 
+/// The pull of the touching pairs' bridges added to their force on i, F_0 n
+/// (dynamics/capillary.hpp), n the law's unit normal from i to j.
+[[gnu::always_inline]] inline void add_touching_pull(Lanes pull, const Vec3T<Lanes>& n, Vec3T<Lanes>& f) {
+  f.x += pull * n.x;
+  f.y += pull * n.y;
+  f.z += pull * n.z;
+}
+
 }  // namespace
 
 using pass_detail::Branches;
@@ -34,13 +42,14 @@ struct ForcePass::Context {
   Branches branch;
 };
 
-template <bool kElastic>
+template <bool kElastic, bool kWet>
 void ForcePass::incoming(const Context& c, int t) {
   const auto pairs = c.in.pairs;
   const HertzMindlinParams law = c.in.law;
   const Mat3 L = c.in.velocity_gradient;
   const double dt = c.in.dt;
   const bool diagonal = c.diagonal;
+  const double* const pull = c.in.touching_pull;
   Grains& g = c.grains;
   // The cross pairs that reach this thread's grains come first in pair order
   // (their first grain belongs to an earlier thread): evaluated here again, from
@@ -82,8 +91,12 @@ void ForcePass::incoming(const Context& c, int t) {
       elastic_lanes(rows, in);
     else
       law_lanes(rows, L, diagonal, in);
-    const LawOutput<Lanes> res =
-        kElastic ? hertz_mindlin_elastic(law, in) : hertz_mindlin_touching(law, in, dt);
+    LawOutput<Lanes> res = kElastic ? hertz_mindlin_elastic(law, in) : hertz_mindlin_touching(law, in, dt);
+    if constexpr (kWet) {
+      Lanes a;
+      for (int l = 0; l < kLanes; ++l) a[l] = pull[cross_[list[e0 + std::min(l, lanes - 1)].pair]];
+      add_touching_pull(a, res.normal, res.force_on_i);
+    }
     for (int l = 0; l < lanes; ++l) {
       const Index j = pairs[cross_[list[e0 + l].pair]].j;
       g.force[j] -= Vec3(res.force_on_i.x[l], res.force_on_i.y[l], res.force_on_i.z[l]);
@@ -95,22 +108,32 @@ void ForcePass::incoming(const Context& c, int t) {
 
 void ForcePass::range_pass(const Context& c, int t) {
   // Only the elastic normal force is left (hertz_mindlin.hpp,
-  // hertz_mindlin_elastic): the short law, without the velocities.
+  // hertz_mindlin_elastic): the short law, without the velocities. A dry
+  // pass is compiled without the bridges' pulls (kWet): their test and the
+  // law's normal kept for them cost a dry pass 2 % (docs/performance.md, "The
+  // touching bridges in the pass").
   const bool elastic = c.in.law.friction == 0.0 && (c.in.law.damping_ratio == 0.0 || c.in.at_rest);
+  const bool wet = c.in.touching_pull != nullptr;
+  auto with = [&]<bool kSeveral, bool kElastic>() {
+    if (wet)
+      range_pass_with<kSeveral, kElastic, true>(c, t);
+    else
+      range_pass_with<kSeveral, kElastic, false>(c, t);
+  };
   if (threads_ > 1) {
     if (elastic)
-      range_pass_with<true, true>(c, t);
+      with.template operator()<true, true>();
     else
-      range_pass_with<true, false>(c, t);
+      with.template operator()<true, false>();
   } else {
     if (elastic)
-      range_pass_with<false, true>(c, t);
+      with.template operator()<false, true>();
     else
-      range_pass_with<false, false>(c, t);
+      with.template operator()<false, false>();
   }
 }
 
-// The parts of range_pass_with(), forced inline into its four instantiations:
+// The parts of range_pass_with(), forced inline into its eight instantiations:
 // the pass stays one function, with no call in its loops.
 template <bool kSeveral, bool kElastic>
 [[gnu::always_inline]] inline Index ForcePass::screen_block(const Context& c, Index g1, Index p0, Index p1,
@@ -211,13 +234,14 @@ template <bool kSeveral, bool kElastic>
     law_lanes(rows, L, diagonal, in);
 }
 
-template <bool kSeveral, bool kElastic>
+template <bool kSeveral, bool kElastic, bool kWet>
 [[gnu::always_inline]] inline std::array<Lanes, 9> ForcePass::contact_law_block(const Context& c,
                                                                                 const Screened* list,
                                                                                 Index m) {
   const auto pairs = c.in.pairs;
   const HertzMindlinParams law = c.in.law;  // a local copy: no aliasing with the outputs
   const double dt = c.in.dt;
+  const double* const pull = c.in.touching_pull;
   Grains& g = c.grains;
   ContactTable& table = c.table;
   // The contact law on the touching pairs, kLanes at a time, then added to
@@ -254,8 +278,12 @@ template <bool kSeveral, bool kElastic>
     const int lanes = static_cast<int>(std::min<Index>(kLanes, m - e0));
     LawInput<Lanes> in;
     gather_lanes<kSeveral, kElastic>(c, list + e0, lanes, in);
-    const LawOutput<Lanes> res =
-        kElastic ? hertz_mindlin_elastic(law, in) : hertz_mindlin_touching(law, in, dt);
+    LawOutput<Lanes> res = kElastic ? hertz_mindlin_elastic(law, in) : hertz_mindlin_touching(law, in, dt);
+    if constexpr (kWet) {
+      Lanes a;
+      for (int l = 0; l < kLanes; ++l) a[l] = pull[list[e0 + std::min(l, lanes - 1)].pair];
+      add_touching_pull(a, res.normal, res.force_on_i);
+    }
     Vec3T<Lanes> f_stress = res.force_on_i;  // spare lanes 0
     for (int l = 0; l < kLanes; ++l)
       if (l >= lanes) f_stress.x[l] = f_stress.y[l] = f_stress.z[l] = 0.0;
@@ -343,7 +371,7 @@ template <bool kSeveral, bool kElastic>
   }
 }
 
-template <bool kSeveral, bool kElastic>
+template <bool kSeveral, bool kElastic, bool kWet>
 void ForcePass::range_pass_with(const Context& c, int t) {
   // The incoming shares, then by block the screening, the law, the stress; the kick.
   Grains& g = c.grains;
@@ -355,13 +383,13 @@ void ForcePass::range_pass_with(const Context& c, int t) {
     g.torque[k].setZero();
     contact_count_[k] = 0;
   }
-  if constexpr (kSeveral) incoming<kElastic>(c, t);
+  if constexpr (kSeveral) incoming<kElastic, kWet>(c, t);
   std::vector<Screened>& list = screened_[t];
   for (Index b0 = g0; b0 < g1; b0 += kGrainBlock) {
     const Index b1 = std::min(g1, b0 + kGrainBlock);
     const Index m =
         screen_block<kSeveral, kElastic>(c, g1, pair_begin_by_grain_[b0], pair_begin_by_grain_[b1], list);
-    const std::array<Lanes, 9> lane_stress = contact_law_block<kSeveral, kElastic>(c, list.data(), m);
+    const std::array<Lanes, 9> lane_stress = contact_law_block<kSeveral, kElastic, kWet>(c, list.data(), m);
     if (c.in.body_forces)
       c.in.body_forces(g0, g1, b0, b1, b0 / kGrainBlock, position_.data(), contact_count_.data());
     block_stress_[static_cast<size_t>(b0 / kGrainBlock)] = block_stress(lane_stress, g, b0, b1);

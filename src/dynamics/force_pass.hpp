@@ -106,6 +106,11 @@ struct ForcePassInput {
   /// C's mixing). Simulation::evaluate_forces sets it (docs/performance.md, "The
   /// elastic law").
   bool at_rest = false;
+  /// Per pair of `pairs`: F_0 [N], the pull of the pair's liquid bridge while
+  /// its grains touch (dynamics/capillary.hpp), 0 without one; null: none.
+  /// The pass adds F_0 n (the law's unit normal from i to j) to each touching
+  /// pair's force on i.
+  const double* touching_pull = nullptr;
   /// Gravity, the walls (dynamics/walls.hpp) and the liquid bridges
   /// (dynamics/capillary.hpp), added to the grains of each block of
   /// kGrainBlock grains once its pairs are done (every pair contribution to a
@@ -188,10 +193,10 @@ class ForcePass {
   void share_boundary(const Grains& g, const ContactTable& table, int t);
   /// The shares of the cross pairs that reach range t's grains, from the
   /// copies of share_boundary(); several ranges only.
-  template <bool kElastic>
+  template <bool kElastic, bool kWet>
   void incoming(const Context& c, int t);
   void range_pass(const Context& c, int t);
-  template <bool kSeveral, bool kElastic>
+  template <bool kSeveral, bool kElastic, bool kWet>
   void range_pass_with(const Context& c, int t);
   void refresh_images(const Mat3& h);
   void prepare(const ForcePassInput& in, Grains& grains, ContactTable& table);
@@ -219,7 +224,7 @@ class ForcePass {
   void gather_lanes(const Context& c, const Screened* batch, int lanes, LawInput<Lanes>& in) const;
   /// The law on a block's m touching pairs, its forces, torques and counts added
   /// to the grains, the table updated; returns the block's contact stress per lane.
-  template <bool kSeveral, bool kElastic>
+  template <bool kSeveral, bool kElastic, bool kWet>
   std::array<Lanes, 9> contact_law_block(const Context& c, const Screened* list, Index m);
   /// A block's stress: the lanes' contact parts summed, plus the kinetic part
   /// of grains [b0, b1).

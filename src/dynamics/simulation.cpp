@@ -56,7 +56,6 @@ Simulation Simulation::restore(const Material& material, const HertzMindlinParam
   sim.capillary_ = saved.capillary;
   sim.table_.bridged.resize(sim.table_.size(), 0);
   sim.refresh_bridges();
-  sim.measure_bridges(true);  // refresh_geometry above made the positions
   sim.velocity_gradient_ = saved.velocity_gradient;
   sim.stress_ = saved.stress;
   sim.step_ = saved.step;
@@ -93,18 +92,10 @@ void Simulation::refresh_bridges() {
   bridges_.refresh(capillary_, list_.pairs(), table_.bridged, grains_, ForcePass::kGrainBlock, &walls_);
 }
 
-void Simulation::measure_bridges(bool positions_of_pass) {
-  if (!capillary_.active()) return;
-  // Outside a pass the positions are made again (a rebuild wraps s).
-  if (!positions_of_pass) pass_.refresh_geometry(cell_.matrix(), grains_.reduced);
-  bridges_.measure(pass_.positions().data(), cell_.matrix(), grains_, &walls_);
-}
-
 void Simulation::set_capillary(const CapillaryParams& capillary) {
   capillary_ = capillary;
   rebuild_neighbors();  // the skin may have changed
   if (capillary_.active() && bridges_.update(table_.touching, table_.bridged, &walls_)) refresh_bridges();
-  measure_bridges(false);
 }
 
 void Simulation::finish_pass() {
@@ -112,10 +103,7 @@ void Simulation::finish_pass() {
   if (!capillary_.active()) return;
   stress_ += bridges_.stress(cell_.volume());
   table_.bridged.resize(table_.size(), 0);
-  if (bridges_.update(table_.touching, table_.bridged, &walls_)) {
-    refresh_bridges();
-    measure_bridges(true);
-  }
+  if (bridges_.update(table_.touching, table_.bridged, &walls_)) refresh_bridges();
 }
 
 void Simulation::reset_contacts() {
@@ -217,6 +205,8 @@ ForcePassInput Simulation::pass_input(bool kick) {
   in.inverse_mass = inverse_mass_.data();
   in.inverse_inertia = inverse_inertia_.data();
   const bool wet = capillary_.active() && (bridges_.count() > 0 || bridges_.wall_count() > 0);
+  // The bridges of touching pairs pull in the pass's own lanes (dynamics/capillary.hpp).
+  in.touching_pull = capillary_.active() && bridges_.count() > 0 ? bridges_.touching_pull().data() : nullptr;
   if (walls_.active() || wet) {
     const size_t nw = walls_.walls.size();
     wall_laws_.resize(nw);
@@ -235,7 +225,8 @@ ForcePassInput Simulation::pass_input(bool kick) {
         add_body_forces(body, b0, b1, x, grains_, walls_.contacts, counts,
                         wall_block_force_.data() + static_cast<size_t>(block) * nw);
       if (wet)
-        bridges_.add_forces(range_begin, range_end, b0, b1, block, x, h, grains_, &walls_,
+        bridges_.add_forces(range_begin, range_end, b0, b1, block, x, h, table_.touching.data(), grains_,
+                            &walls_,
                             nw ? wall_block_force_.data() + static_cast<size_t>(block) * nw : nullptr);
     };
   }

@@ -208,8 +208,11 @@ class Simulation {
   [[nodiscard]] PairContact pair_contact(Index p) const;
   [[nodiscard]] const WallSet& walls() const { return walls_; }
   [[nodiscard]] const CapillaryParams& capillary() const { return capillary_; }
-  /// The liquid bridges at the last pass (none when dry).
-  [[nodiscard]] BridgeSummary bridges() const { return bridges_.summary(cell_.volume()); }
+  /// The liquid bridges at the grains' positions now (none when dry).
+  [[nodiscard]] BridgeSummary bridges() const {
+    const auto pairs = list_.pairs();
+    return bridges_.summary(cell_.volume(), [&](Index p) { return branch(pairs[static_cast<size_t>(p)]); });
+  }
   /// Which pairs hold a bridge, with their volumes and laws (contact_view.hpp, bridge_views).
   [[nodiscard]] const Bridges& bridge_set() const { return bridges_; }
   /// The pair law of grains against wall w as the force pass uses it
@@ -272,9 +275,6 @@ class Simulation {
   [[nodiscard]] double list_skin() const;
   /// The bridges' lists after their flags or the pairs changed.
   void refresh_bridges();
-  /// Their forces and stress for bridges() without a pass; `positions_of_pass`:
-  /// the pass's positions are those of the grains now.
-  void measure_bridges(bool positions_of_pass);
 
   Material material_;
   HertzMindlinParams law_;
