@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <string>
+#include <string_view>
 #include <vector>
 
 // What the configuration holds, and nothing of the engine that runs it: the
@@ -396,7 +397,13 @@ struct Config {
   StateValidation validation;
   LaboratoryParams laboratory;
   CapillaryConfig capillary;
+  /// The keys the parsed documents set ("section.key"), the defaults' not:
+  /// what a configuration asks for, as against what it leaves to the state
+  /// it is applied to (session/setup.hpp, apply_capillary).
+  std::vector<std::string> given;
 
+  /// Whether a parsed document set a key of `section` ("capillary").
+  [[nodiscard]] bool sets_section(std::string_view section) const;
   /// The contact law the configuration describes.
   [[nodiscard]] HertzMindlinParams contact_law() const;
 };

@@ -45,10 +45,10 @@ struct SchemaField {
 
 /// Parse `text` (TOML) into `target` with the schema `fields`. `source` names
 /// the file in messages. Throws InputErrors with every problem found; on error
-/// `target` is unchanged.
+/// `target` is unchanged. `given` (if not null) receives the keys the text set.
 template <class Target>
 void parse_with_schema(const std::vector<SchemaField<Target>>& fields, const std::string& text,
-                       const std::string& source, Target& target);
+                       const std::string& source, Target& target, std::vector<std::string>* given = nullptr);
 
 /// The commented TOML document of the defaults (values of a default Target).
 template <class Target>

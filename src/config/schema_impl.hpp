@@ -97,7 +97,7 @@ std::string SchemaField<Target>::expected() const {
 
 template <class Target>
 void parse_with_schema(const std::vector<SchemaField<Target>>& fields, const std::string& text,
-                       const std::string& source, Target& target) {
+                       const std::string& source, Target& target, std::vector<std::string>* given) {
   toml::table doc;
   try {
     doc = toml::parse(text, source);
@@ -110,6 +110,7 @@ void parse_with_schema(const std::vector<SchemaField<Target>>& fields, const std
 
   std::vector<std::string> errors;
   Target result = target;
+  std::vector<std::string> set_keys;
   auto where = [&](const toml::node& n) { return fmt::format("{}:{}", source, n.source().begin.line); };
   std::function<void(const toml::table&, const std::string&)> walk = [&](const toml::table& t,
                                                                          const std::string& prefix) {
@@ -217,11 +218,13 @@ void parse_with_schema(const std::vector<SchemaField<Target>>& fields, const std
         continue;
       }
       f.set(result, v);
+      set_keys.push_back(key);
     }
   };
   walk(doc, "");
   if (!errors.empty()) throw InputErrors(errors);
   target = std::move(result);
+  if (given) given->insert(given->end(), set_keys.begin(), set_keys.end());
 }
 
 template <class Target>

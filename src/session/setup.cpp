@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 
 #include "core/errors.hpp"
 #include "dynamics/time_step.hpp"
@@ -44,8 +45,36 @@ Simulation make_gas_simulation(const Config& config, double friction) {
   return sim;
 }
 
-void apply_capillary(Simulation& sim, const Config& config) {
-  if (config.capillary.liquid_content > 0.0 && !sim.capillary().active()) {
+void apply_capillary(Simulation& sim, const Config& config, const std::string& source) {
+  const CapillaryParams& has = sim.capillary();
+  if (has.active()) {
+    // A wet packing keeps its liquid: a key of [capillary] the configuration
+    // sets to another value than the packing's is refused, not ignored (the
+    // defaults of the keys it leaves out ask nothing).
+    const CapillaryParams asked = config.capillary.params();
+    const auto given = [&](const char* key) {
+      return std::find(config.given.begin(), config.given.end(), std::string("capillary.") + key) !=
+             config.given.end();
+    };
+    std::string differs;
+    if (given("liquid_content") && asked.liquid_content != has.liquid_content)
+      differs =
+          fmt::format("liquid_content = {:g} is not its {:g}", asked.liquid_content, has.liquid_content);
+    else if (given("surface_tension") && asked.bridge.surface_tension != has.bridge.surface_tension)
+      differs = fmt::format("surface_tension = {:g} is not its {:g} N/m", asked.bridge.surface_tension,
+                            has.bridge.surface_tension);
+    else if (given("contact_angle") && asked.bridge.contact_angle != has.bridge.contact_angle)
+      differs = fmt::format("contact_angle = {:g} is not its {:g} degrees", config.capillary.contact_angle,
+                            has.bridge.contact_angle * 180.0 / std::numbers::pi);
+    else if (given("law") && asked.bridge.law != has.bridge.law)
+      differs = fmt::format("law = \"{}\" is not its \"{}\"", to_string(asked.bridge.law),
+                            to_string(has.bridge.law));
+    if (!differs.empty())
+      throw InputError(fmt::format("{}: a wet packing keeps its liquid: [capillary] {} (leave the key out)",
+                                   source, differs));
+    return;
+  }
+  if (config.capillary.liquid_content > 0.0) {
     sim.set_capillary(config.capillary.params());
     sim.evaluate_forces();  // the bridges' forces and stress in the state's
   }
@@ -111,7 +140,7 @@ Simulation read_packing_unchecked(const std::filesystem::path& path, const Confi
     if (format) *format = PackingFormat::State;
     Simulation sim = decode_state(bytes, path.string(), threads, config.validation);
     apply_tangential_unloading(sim, config);
-    apply_capillary(sim, config);
+    apply_capillary(sim, config, path.string());
     return sim;
   }
   if (format) *format = PackingFormat::LammpsData;
@@ -136,7 +165,7 @@ Simulation read_packing_unchecked(const std::filesystem::path& path, const Confi
     sim.set_global_damping(ip.global_damping);
   }
   validate_packing(sim, path.string(), config.validation);
-  apply_capillary(sim, config);
+  apply_capillary(sim, config, path.string());
   return sim;
 }
 

@@ -25,8 +25,10 @@ namespace packwave {
 
 /// Wet a dry packing with the configuration's liquid ([capillary], when its
 /// liquid_content is not 0), its forces and stress evaluated again with the
-/// bridges; a packing that carries a liquid keeps its own.
-void apply_capillary(Simulation& sim, const Config& config);
+/// bridges; a packing that carries a liquid keeps its own, and a key of
+/// [capillary] the configuration sets to another value is an InputError
+/// naming `source` (the packing's file) and the key.
+void apply_capillary(Simulation& sim, const Config& config, const std::string& source = "the packing");
 
 /// The plan of procedure `protocol` with the parameters of the configuration.
 [[nodiscard]] PreparationPlan preparation_plan(const Config& config, Protocol protocol);

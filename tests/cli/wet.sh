@@ -48,5 +48,15 @@ cmp -s "$tmp/path/state_01_1e+05Pa.pwstate" "$tmp/again/state_01_1e+05Pa.pwstate
 "$PW" run "$tmp/dry/state.pwstate" --steps 10 --pressure -50 --output "$tmp/td.pwstate" > "$tmp/td.log" 2>&1
 rc=$?
 [ "$rc" = 2 ] && grep -q "dry packing has no cohesion" "$tmp/td.log" || { echo "FAIL: dry tension not refused ($rc)"; fail=1; }
-[ "$fail" = 0 ] && echo "wet packing: prepare, info, compress, resume, tension: ok"
+# The wet state with its own [capillary] given again runs; the state keeps its
+# liquid, so a configuration that asks for another is refused (the bad-input
+# case capillary_wet_state_other_liquid: drying it with liquid_content = 0).
+"$PW" run "$tmp/d/state.pwstate" --config "$tmp/wet.toml" --steps 10 --output "$tmp/same.pwstate" > /dev/null 2>&1 \
+  || { echo "FAIL: the wet state refused its own [capillary]"; fail=1; }
+printf '[capillary]\nsurface_tension = 0.05\n' > "$tmp/gamma.toml"
+"$PW" run "$tmp/d/state.pwstate" --config "$tmp/gamma.toml" --steps 10 --output "$tmp/g.pwstate" > "$tmp/g.log" 2>&1
+rc=$?
+[ "$rc" = 2 ] && grep -q "surface_tension = 0.05 is not its 0.032 N/m" "$tmp/g.log" && [ ! -e "$tmp/g.pwstate" ] \
+  || { echo "FAIL: another surface tension for the wet state not refused ($rc)"; cat "$tmp/g.log"; fail=1; }
+[ "$fail" = 0 ] && echo "wet packing: prepare, info, compress, resume, tension, its liquid kept: ok"
 exit $fail
