@@ -158,8 +158,8 @@ struct BodyForceInput {
 
 /// Adds gravity and the grain-wall contacts to the forces and torques of
 /// grains [b0, b1) at positions x, counts their wall contacts in `counts`,
-/// updates their histories in `contacts`, and adds the reactions, force of the
-/// grains on wall w, to wall_force[w]. Pure in everything but its outputs.
+/// updates their histories in `contacts`, and sets wall_force[w] to the
+/// reaction, the force of these grains on wall w. Pure in everything but its outputs.
 void add_body_forces(const BodyForceInput& in, Index b0, Index b1, const Vec3* x, Grains& grains,
                      std::vector<WallContacts>& contacts, std::uint16_t* counts, Vec3* wall_force);
 
