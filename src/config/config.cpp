@@ -7,7 +7,6 @@
 
 #include <fmt/format.h>
 
-#include <algorithm>
 #include <cmath>
 #include <functional>
 #include <numbers>
@@ -269,13 +268,6 @@ Config parse_config(const std::string& text, const std::string& source, const Co
     if (std::string e = r.check(c); !e.empty()) errors.push_back(source + ": " + e);
   if (!errors.empty()) throw InputErrors(errors);
   return c;
-}
-
-bool Config::sets_section(std::string_view section) const {
-  return std::any_of(given.begin(), given.end(), [&](const std::string& key) {
-    return key.size() > section.size() && key.compare(0, section.size(), section) == 0 &&
-           key[section.size()] == '.';
-  });
 }
 
 Config load_config(const std::filesystem::path& path) { return parse_config(read_file(path), path.string()); }

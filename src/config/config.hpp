@@ -6,7 +6,6 @@
 #include <cstdint>
 #include <filesystem>
 #include <string>
-#include <string_view>
 #include <vector>
 
 // What the configuration holds, and nothing of the engine that runs it: the
@@ -402,8 +401,6 @@ struct Config {
   /// it is applied to (session/setup.hpp, apply_capillary).
   std::vector<std::string> given;
 
-  /// Whether a parsed document set a key of `section` ("capillary").
-  [[nodiscard]] bool sets_section(std::string_view section) const;
   /// The contact law the configuration describes.
   [[nodiscard]] HertzMindlinParams contact_law() const;
 };

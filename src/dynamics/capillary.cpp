@@ -166,17 +166,15 @@ void Bridges::refresh(const CapillaryParams& p, std::span<const NeighborPair> pa
   // pair order too (count_ becomes each grain's next slot).
   for (Index k = 0; k < n; ++k) count_[k] = first_as_j_[k];
   for (size_t b = 0; b < nb; ++b) as_j_[count_[bridge_[b].j]++] = {static_cast<Index>(b), bridge_[b].i};
-  // The lanes' arrays, padded so that the last batch's spare lanes read
-  // numbers (the last bridge's: never stored nor summed).
-  const size_t padded = nb + kLanes;
+  // The lanes' arrays (gathered by index: a batch's spare lanes repeat its
+  // last bridge).
   for (std::vector<double>* v : {&lane_.radii, &lane_.scale, &lane_.inverse_length, &lane_.rupture, &lane_.f1,
                                  &lane_.f2, &lane_.f3, &lane_.f4})
-    v->assign(padded, 0.0);
+    v->assign(nb, 0.0);
   sum_.assign(static_cast<size_t>(n), Vec3::Zero());
-  for (size_t b = 0; b < padded && nb > 0; ++b) {
-    const size_t last = std::min(b, nb - 1);
-    const NeighborPair& pr = pairs[static_cast<size_t>(bridge_pair_[last])];
-    const BridgeShape<double>& shape = shape_[last];
+  for (size_t b = 0; b < nb; ++b) {
+    const NeighborPair& pr = pairs[static_cast<size_t>(bridge_pair_[b])];
+    const BridgeShape<double>& shape = shape_[b];
     lane_.radii[b] = g.radius[pr.i] + g.radius[pr.j];
     lane_.scale[b] = shape.scale, lane_.inverse_length[b] = shape.inverse_length;
     lane_.rupture[b] = shape.rupture;

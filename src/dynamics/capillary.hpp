@@ -65,7 +65,7 @@
 
 namespace packwave {
 
-/// What the bridges of a packing are at the last pass.
+/// What the bridges of a packing are at the grains' positions now.
 struct BridgeSummary {
   Index bridges = 0;                  ///< pairs that hold a bridge
   Index wall_bridges = 0;             ///< grains held to a wall by a bridge (not in `bridges`)

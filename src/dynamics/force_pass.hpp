@@ -111,8 +111,9 @@ struct ForcePassInput {
   /// The pass adds F_0 n (the law's unit normal from i to j) to each touching
   /// pair's force on i.
   const double* touching_pull = nullptr;
-  /// Gravity, the walls (dynamics/walls.hpp) and the liquid bridges
-  /// (dynamics/capillary.hpp), added to the grains of each block of
+  /// Gravity, the walls (dynamics/walls.hpp) and the liquid bridges apart
+  /// (dynamics/capillary.hpp; those of touching pairs are the pass's own,
+  /// touching_pull above), added to the grains of each block of
   /// kGrainBlock grains once its pairs are done (every pair contribution to a
   /// block's grains is in by then: its pairs' first grains are in it or
   /// before it), before the closing kick, with the block's thread range (its

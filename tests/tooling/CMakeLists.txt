@@ -6,8 +6,9 @@
 # as a unit of its own and opens with it (its first preprocessor line is
 # that include, LLVM's and Google's rule for the main header) is already
 # compiled alone, first, by that source: it gets no unit here, which saves
-# 38 of the 86 units (docs/performance.md, "The second command's build and
-# tests"). The unity-built modules' sources are not units of their own (a
+# 38 of the 86 units (docs/performance.md, "The headers their own sources
+# compile first"). The sources read are configure dependencies, so a source
+# that stops opening with its header gives the header its unit again. The unity-built modules' sources are not units of their own (a
 # batch's earlier sources come first), so their headers all keep a unit.
 file(GLOB_RECURSE PACKWAVE_HEADERS RELATIVE ${PROJECT_SOURCE_DIR}/src CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/*.hpp)
 function(packwave_header_checked_by_source header result)
@@ -22,6 +23,7 @@ function(packwave_header_checked_by_source header result)
   if(unity OR NOT source IN_LIST sources)
     return()
   endif()
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/${source})
   file(STRINGS ${PROJECT_SOURCE_DIR}/src/${source} first REGEX "^[ \t]*#" LIMIT_COUNT 1)
   if(first STREQUAL "#include \"${header}\"")
     set(${result} TRUE PARENT_SCOPE)
