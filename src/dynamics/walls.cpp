@@ -140,6 +140,14 @@ WallSurfaceGap wall_surface_gap(const Wall& wall, const Vec3& x, double r) {
   return out;
 }
 
+namespace {
+struct WallHit {  // a grain that touches the wall, as the law takes it
+  Index grain;
+  Vec3 branch;
+  double reduced_radius;
+};
+}  // namespace
+
 void add_body_forces(const BodyForceInput& in, Index b0, Index b1, const Vec3* x, Grains& g,
                      std::vector<WallContacts>& contacts, std::uint16_t* counts, Vec3* wall_force) {
   const std::vector<Wall>& walls = in.set->walls;
@@ -183,37 +191,59 @@ void add_body_forces(const BodyForceInput& in, Index b0, Index b1, const Vec3* x
         m += apart && !was[k] ? 0 : 1;
       }
     }
+    // The candidates that touch, their branch vectors and R*, then the law
+    // on kLanes of them at a time (contact/lanes.hpp: element-wise, so each
+    // contact has the bits it has alone), added in ascending grain order.
+    thread_local std::vector<WallHit> hits;
+    hits.resize(m);
+    size_t nh = 0;
     for (size_t q = 0; q < m; ++q) {
       const Index k = candidate[q];
-      const double r = radius[k];
-      const WallGap at = wall_gap(wall, x[k], r);
+      const WallGap at = wall_gap(wall, x[k], radius[k]);
       if (!at.touching) {
         c.touching[k] = 0;
         c.history[k] = {};
         c.normal_force[k] = 0.0;
         continue;
       }
-      const Vec3& branch = at.branch;
-      const double r_star = at.reduced_radius;
-      const LawInput<double> li{lanes_of(branch),
-                                lanes_of(Vec3(wall_velocity - g.velocity[k])),
-                                lanes_of(g.omega[k]),
-                                Vec3T<double>{0.0, 0.0, 0.0},
-                                r,
-                                0.0,
-                                r_star,
-                                g.mass[k],
-                                lanes_of(c.history[k].tangential_force),
-                                c.history[k].tangential_stiffness};
-      const LawOutput<double> res = hertz_mindlin_touching(law, li, in.dt);
-      const Vec3 f = vec_of(res.force_on_i);
-      g.force[k] += f;
-      g.torque[k] += vec_of(res.torque_i);
-      reaction -= f;
-      c.history[k] = {vec_of(res.tangential_force), res.tangential_stiffness};
-      c.normal_force[k] = res.normal_total;
-      c.touching[k] = 1;
-      ++counts[k];
+      hits[nh++] = {k, at.branch, at.reduced_radius};
+    }
+    for (size_t e0 = 0; e0 < nh; e0 += kLanes) {
+      const int lanes = static_cast<int>(std::min<size_t>(kLanes, nh - e0));
+      LawInput<Lanes> li;
+      for (int l = 0; l < kLanes; ++l) {
+        const WallHit& hit =
+            hits[e0 + static_cast<size_t>(std::min(l, lanes - 1))];  // spare lanes repeat the last
+        const Index k = hit.grain;
+        const Vec3 v = wall_velocity - g.velocity[k];
+        const ContactHistory& hist = c.history[k];
+        li.branch.x[l] = hit.branch.x(), li.branch.y[l] = hit.branch.y(), li.branch.z[l] = hit.branch.z();
+        li.relative_velocity.x[l] = v.x(), li.relative_velocity.y[l] = v.y(),
+        li.relative_velocity.z[l] = v.z();
+        li.omega_i.x[l] = g.omega[k].x(), li.omega_i.y[l] = g.omega[k].y(), li.omega_i.z[l] = g.omega[k].z();
+        li.omega_j.x[l] = li.omega_j.y[l] = li.omega_j.z[l] = 0.0;
+        li.radius_i[l] = radius[k];
+        li.radius_j[l] = 0.0;
+        li.reduced_radius[l] = hit.reduced_radius;
+        li.reduced_mass[l] = g.mass[k];
+        li.tangential_force.x[l] = hist.tangential_force.x(),
+        li.tangential_force.y[l] = hist.tangential_force.y(),
+        li.tangential_force.z[l] = hist.tangential_force.z();
+        li.tangential_stiffness[l] = hist.tangential_stiffness;
+      }
+      const LawOutput<Lanes> res = hertz_mindlin_touching(law, li, in.dt);
+      for (int l = 0; l < lanes; ++l) {
+        const Index k = hits[e0 + static_cast<size_t>(l)].grain;
+        const Vec3 f(res.force_on_i.x[l], res.force_on_i.y[l], res.force_on_i.z[l]);
+        g.force[k] += f;
+        g.torque[k] += Vec3(res.torque_i.x[l], res.torque_i.y[l], res.torque_i.z[l]);
+        reaction -= f;
+        c.history[k] = {Vec3(res.tangential_force.x[l], res.tangential_force.y[l], res.tangential_force.z[l]),
+                        res.tangential_stiffness[l]};
+        c.normal_force[k] = res.normal_total[l];
+        c.touching[k] = 1;
+        ++counts[k];
+      }
     }
     wall_force[w] = reaction;
   }

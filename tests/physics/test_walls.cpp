@@ -341,9 +341,10 @@ TEST(Walls, StateWithAWallInsideAGrainIsRefused) {
 }
 
 TEST(Walls, TheScreeningOfTheGrainsKeepsEveryContactWithItsBits) {
-  // add_body_forces tells most grains apart from each wall before wall_gap
-  // (dynamics/walls.cpp). Against every grain put through wall_gap and the
-  // law, as it was before that screening (written out here): grains near each
+  // add_body_forces tells most grains apart from each wall before wall_gap,
+  // and runs the law on the others in lanes (dynamics/walls.cpp). Against
+  // every grain put through wall_gap and the scalar law, as it was before
+  // (written out here): grains near each
   // wall at gaps of -1e-3 r to +1e-3 r, at the cylinder's screening bound
   // (axis distance R_c - r times 1 -+ 1e-12 and -+ 1e-9) and anywhere inside,
   // some with a contact at the last pass that has now opened. The same
