@@ -166,20 +166,12 @@ void Bridges::refresh(const CapillaryParams& p, std::span<const NeighborPair> pa
   // pair order too (count_ becomes each grain's next slot).
   for (Index k = 0; k < n; ++k) count_[k] = first_as_j_[k];
   for (size_t b = 0; b < nb; ++b) as_j_[count_[bridge_[b].j]++] = {static_cast<Index>(b), bridge_[b].i};
-  // The lanes' arrays (gathered by index: a batch's spare lanes repeat its
-  // last bridge).
-  for (std::vector<double>* v : {&lane_.radii, &lane_.scale, &lane_.inverse_length, &lane_.rupture, &lane_.f1,
-                                 &lane_.f2, &lane_.f3, &lane_.f4})
-    v->assign(nb, 0.0);
-  sum_.assign(static_cast<size_t>(n), Vec3::Zero());
+  radii_.resize(nb);
   for (size_t b = 0; b < nb; ++b) {
     const NeighborPair& pr = pairs[static_cast<size_t>(bridge_pair_[b])];
-    const BridgeShape<double>& shape = shape_[b];
-    lane_.radii[b] = g.radius[pr.i] + g.radius[pr.j];
-    lane_.scale[b] = shape.scale, lane_.inverse_length[b] = shape.inverse_length;
-    lane_.rupture[b] = shape.rupture;
-    lane_.f1[b] = shape.f1, lane_.f2[b] = shape.f2, lane_.f3[b] = shape.f3, lane_.f4[b] = shape.f4;
+    radii_[b] = g.radius[pr.i] + g.radius[pr.j];
   }
+  sum_.assign(static_cast<size_t>(n), Vec3::Zero());
   broken_.assign(nb, 0);
   block_stress_.assign(static_cast<size_t>(blocks), Mat3::Zero());
 }
@@ -229,14 +221,8 @@ void Bridges::evaluate(Index range_begin, Index range_end, Index b0, Index b1, I
   // pointer again after each store (as in the force pass).
   const Bridge* const bridge = bridge_.data();
   const Index* const bridge_pair = bridge_pair_.data();
-  const double* const radii = lane_.radii.data();
-  const double* const scale = lane_.scale.data();
-  const double* const inverse_length = lane_.inverse_length.data();
-  const double* const rupture = lane_.rupture.data();
-  const double* const f1 = lane_.f1.data();
-  const double* const f2 = lane_.f2.data();
-  const double* const f3 = lane_.f3.data();
-  const double* const f4 = lane_.f4.data();
+  const double* const radii = radii_.data();
+  const BridgeShape<double>* const shapes = shape_.data();
   Vec3* const sum = sum_.data();
   const Index* const first_as_j = first_as_j_.data();
   const AsJ* const as_j = as_j_.data();
@@ -296,9 +282,10 @@ void Bridges::evaluate(Index range_begin, Index range_end, Index b0, Index b1, I
     std::memcpy(&v, at, sizeof v);
     return v;
   };
-  auto gather = [](const double* a, const Index* at) {
+  // A constant of kLanes bridges from their shapes (`field`: a member of BridgeShape).
+  auto gather = [shapes](double BridgeShape<double>::*field, const Index* at) {
     Lanes v;
-    for (int l = 0; l < kLanes; ++l) v[l] = a[at[l]];
+    for (int l = 0; l < kLanes; ++l) v[l] = shapes[at[l]].*field;
     return v;
   };
   // The stress of a central force, f_j (x) r_ij = -(F / |r|) r (x) r, is
@@ -312,14 +299,17 @@ void Bridges::evaluate(Index range_begin, Index range_end, Index b0, Index b1, I
       const Index* const at = idx + q;
       const Vec3T<Lanes> r{load(rx + q), load(ry + q), load(rz + q)};
       const Lanes zero = Lanes{} * 0.0;
-      const BridgeShape<Lanes> shape{gather(scale, at),
-                                     gather(inverse_length, at),
-                                     gather(rupture, at),
-                                     kFit ? gather(f1, at) : zero,
-                                     kFit ? gather(f2, at) : zero,
-                                     kFit ? gather(f3, at) : zero,
-                                     kFit ? gather(f4, at) : zero};
-      const Pull<Lanes> p = pull_on_i(law, r, gather(radii, at), shape);
+      using S = BridgeShape<double>;
+      const BridgeShape<Lanes> shape{gather(&S::scale, at),
+                                     gather(&S::inverse_length, at),
+                                     gather(&S::rupture, at),
+                                     kFit ? gather(&S::f1, at) : zero,
+                                     kFit ? gather(&S::f2, at) : zero,
+                                     kFit ? gather(&S::f3, at) : zero,
+                                     kFit ? gather(&S::f4, at) : zero};
+      Lanes radius_sum;
+      for (int l = 0; l < kLanes; ++l) radius_sum[l] = radii[at[l]];
+      const Pull<Lanes> p = pull_on_i(law, r, radius_sum, shape);
       const LaneMask broken = p.gap > shape.rupture;
       // The force on i, for the sums below (the spare lanes' are never read).
       std::memcpy(onx + q, &p.on_i.x, sizeof(Lanes));
@@ -422,7 +412,7 @@ BridgeSummary Bridges::summary(double volume, const std::function<Vec3(Index pai
     // The pass's pull of each bridge, touching or apart (the same function).
     const Vec3 r = branch(bridge_pair_[b]);
     const Pull<double> p =
-        pull_on_i(params_.bridge, Vec3T<double>{r.x(), r.y(), r.z()}, lane_.radii[b], shape_[b]);
+        pull_on_i(params_.bridge, Vec3T<double>{r.x(), r.y(), r.z()}, radii_[b], shape_[b]);
     if (p.gap > 0.0) ++s.separated;
     sum += p.force;
     stress -= Vec3(p.on_i.x, p.on_i.y, p.on_i.z) * r.transpose();  // f_j (x) r_ij, f_j = -f_i
@@ -444,11 +434,7 @@ BridgeSummary Bridges::summary(double volume, const std::function<Vec3(Index pai
 std::size_t Bridges::memory_bytes() const {
   return (first_as_i_.capacity() + first_as_j_.capacity()) * sizeof(Index) + as_j_.capacity() * sizeof(AsJ) +
          bridge_.capacity() * sizeof(Bridge) + shape_.capacity() * sizeof(BridgeShape<double>) +
-         count_.capacity() * sizeof(Index) +
-         (lane_.radii.capacity() + lane_.scale.capacity() + lane_.inverse_length.capacity() +
-          lane_.rupture.capacity() + lane_.f1.capacity() + lane_.f2.capacity() + lane_.f3.capacity() +
-          lane_.f4.capacity()) *
-             sizeof(double) +
+         count_.capacity() * sizeof(Index) + radii_.capacity() * sizeof(double) +
          sum_.capacity() * sizeof(Vec3) + bridge_pair_.capacity() * sizeof(Index) +
          (touching_pull_.capacity() + volume_.capacity() + radius_star_.capacity()) * sizeof(double) +
          broken_.capacity() + block_stress_.capacity() * sizeof(Mat3);

@@ -151,10 +151,6 @@ class Bridges {
     ImageShift shift;
     bool imaged;  // shift is not zero
   };
-  /// What the lanes load of each bridge, side by side (padded by kLanes).
-  struct Lanewise {
-    std::vector<double> radii, scale, inverse_length, rupture, f1, f2, f3, f4;
-  };
   CapillaryParams params_;
   WillettFit fit_;
   std::vector<Index> first_as_i_;  // per grain (and one past): its first bridge as i (bridges sorted by i)
@@ -165,7 +161,7 @@ class Bridges {
   std::vector<AsJ> as_j_;       // each grain's bridges as j, pairs ascending (read for an earlier range's i)
   std::vector<Bridge> bridge_;  // per bridge, pairs ascending
   std::vector<BridgeShape<double>> shape_;  // per bridge: its law's constants
-  Lanewise lane_;                           // per bridge: R_i + R_j [m] and the law's constants, side by side
+  std::vector<double> radii_;               // per bridge: R_i + R_j [m]
   std::vector<Vec3> sum_;              // per grain: its bridges' forces as j of this pass, pair order [N]
   std::vector<Index> bridge_pair_;     // per bridge: its pair of the list
   std::vector<double> touching_pull_;  // per pair of the list: F_0 of its bridge, 0 without [N]
