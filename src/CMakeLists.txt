@@ -18,7 +18,7 @@ packwave_module(geometry SOURCES geometry/periodic_cell.cpp geometry/neighbor_li
                 DEPS packwave::core OpenMP::OpenMP_CXX)
 packwave_module(contact SOURCES contact/hertz_mindlin.cpp contact/liquid_bridge.cpp DEPS packwave::core fmt::fmt)
 packwave_module(dynamics SOURCES dynamics/grains.cpp dynamics/cell_control.cpp dynamics/contact_table.cpp
-                dynamics/contact_view.cpp dynamics/force_pass.cpp dynamics/force_partition.cpp
+                dynamics/contact_view.cpp dynamics/force_pass.cpp dynamics/force_pass_region.cpp dynamics/force_partition.cpp
                 dynamics/simulation.cpp dynamics/time_step.cpp dynamics/walls.cpp
                 dynamics/reference_forces.cpp dynamics/equilibrium.cpp dynamics/replicate.cpp dynamics/grain_order.cpp
                 dynamics/capillary.cpp
