@@ -139,6 +139,17 @@ void Bridges::refresh(const CapillaryParams& p, std::span<const NeighborPair> pa
   for (size_t w = 0; w < nw; ++w)
     for (Index k = 0; k < n && static_cast<size_t>(k) < walls->contacts[w].bridged.size(); ++k)
       if (walls->contacts[w].bridged[k]) liquid_in_wall_bridges_ += wall_share_[k];
+  // Each wall's bridges with their constants (the wall's shape and the
+  // grain's share are fixed until a bridge forms or breaks, and then this
+  // runs again): a step evaluates them without the cosine, square and cube
+  // roots of bridge_shape (docs/performance.md, "The walls' bridges").
+  wall_list_.resize(nw);
+  for (size_t w = 0; w < nw; ++w) {
+    wall_list_[w].clear();
+    const std::vector<std::uint8_t>& on = walls->contacts[w].bridged;
+    for (Index k = 0; k < n && static_cast<size_t>(k) < on.size(); ++k)
+      if (on[k]) wall_list_[w].push_back({k, wall_shape(walls->walls[w], k, g.radius[k])});
+  }
   // Refreshed whenever a bridge forms or breaks: the arrays keep their memory.
   wall_broken_.resize(nw);
   for (size_t w = 0; w < nw; ++w) wall_broken_[w].assign(static_cast<size_t>(n), 0);
@@ -193,15 +204,16 @@ BridgeShape<double> Bridges::wall_shape(const Wall& wall, Index k, double r) con
 
 void Bridges::evaluate_walls(Index b0, Index b1, const Vec3* x, const Grains& g, const WallSet& walls,
                              Vec3* force, Vec3* wall_force) {
-  for (size_t w = 0; w < walls.walls.size(); ++w) {
+  for (size_t w = 0; w < walls.walls.size() && w < wall_list_.size(); ++w) {
     const Wall& wall = walls.walls[w];
-    const std::vector<std::uint8_t>& bridged = walls.contacts[w].bridged;
     Vec3 reaction = Vec3::Zero();
-    for (Index k = b0; k < b1; ++k) {
-      if (!bridged[k]) continue;
-      const double r = g.radius[k];
-      const WallSurfaceGap at = wall_surface_gap(wall, x[k], r);
-      const BridgeShape<double> shape = wall_shape(wall, k, r);
+    const std::vector<WallBridge>& list = wall_list_[w];
+    auto e = std::lower_bound(list.begin(), list.end(), b0,
+                              [](const WallBridge& wb, Index k) { return wb.grain < k; });
+    for (; e != list.end() && e->grain < b1; ++e) {
+      const Index k = e->grain;
+      const BridgeShape<double>& shape = e->shape;
+      const WallSurfaceGap at = wall_surface_gap(wall, x[k], g.radius[k]);
       const bool broken = at.gap > shape.rupture;
       const double f = broken ? 0.0 : bridge_force(params_.bridge, shape, at.gap);
       wall_broken_[w][k] = broken ? 1 : 0;
@@ -432,12 +444,14 @@ BridgeSummary Bridges::summary(double volume, const std::function<Vec3(Index pai
 }
 
 std::size_t Bridges::memory_bytes() const {
+  std::size_t wall_list_bytes = 0;
+  for (const std::vector<WallBridge>& l : wall_list_) wall_list_bytes += l.capacity() * sizeof(WallBridge);
   return (first_as_i_.capacity() + first_as_j_.capacity()) * sizeof(Index) + as_j_.capacity() * sizeof(AsJ) +
          bridge_.capacity() * sizeof(Bridge) + shape_.capacity() * sizeof(BridgeShape<double>) +
          count_.capacity() * sizeof(Index) + radii_.capacity() * sizeof(double) +
          sum_.capacity() * sizeof(Vec3) + bridge_pair_.capacity() * sizeof(Index) +
          (touching_pull_.capacity() + volume_.capacity() + radius_star_.capacity()) * sizeof(double) +
-         broken_.capacity() + block_stress_.capacity() * sizeof(Mat3);
+         broken_.capacity() + block_stress_.capacity() * sizeof(Mat3) + wall_list_bytes;
 }
 
 }  // namespace packwave

@@ -171,6 +171,11 @@ class Bridges {
   std::vector<double> radius_star_;    // per bridge: the Derjaguin radius
   std::vector<Index> count_;           // scratch of refresh(): bridges per grain, then next slots
   std::vector<double> wall_share_;     // per grain: L_i / n_i, a bridge to a wall's volume [m^3]
+  struct WallBridge {  // a grain's bridge to a wall, its law's constants fixed until the next refresh
+    Index grain;
+    BridgeShape<double> shape;
+  };
+  std::vector<std::vector<WallBridge>> wall_list_;      // per wall: its bridges, grains ascending
   std::vector<std::vector<std::uint8_t>> wall_broken_;  // per wall, per grain: past rupture at the last pass
   Index wall_bridges_ = 0;
   double liquid_in_wall_bridges_ = 0.0;

@@ -27,12 +27,12 @@ GrainOrderSpread grain_order_spread(const Simulation& sim) {
   }
   s.current = current / double(pairs.size());
   s.morton = morton / double(pairs.size());
-  s.scattered = !sim.walls().active() && s.current > kRenumberSpread * s.morton;
+  s.scattered = s.current > kRenumberSpread * s.morton;
   return s;
 }
 
-bool renumber_if_scattered(Simulation& sim) {
-  if (!grain_order_spread(sim).scattered) return false;
+bool renumber_if_scattered(Simulation& sim, Index min_grains) {
+  if (sim.grains().size() < min_grains || !grain_order_spread(sim).scattered) return false;
   sim = replicate(sim, {1, 1, 1}, sim.threads());
   return true;
 }

@@ -36,13 +36,14 @@ struct GrainOrderSpread {
 inline constexpr double kRenumberSpread = 2.0;
 
 /// Renumbers `sim` along a Morton curve (its grains, pairs, histories and
-/// bridges, as replicate() with one tile) when it is scattered: a periodic
-/// packing without walls (the walls' contact tables and imposed motions are
-/// per grain, and a walled sample is made by packwave, in order) whose spread
-/// exceeds kRenumberSpread times its curve's; returns whether
-/// it did. Depends on the state alone, not on the thread count, so the bits stay
-/// the same for any number of threads; a renumbered state is not scattered, so a
-/// resumed run does not renumber again.
-bool renumber_if_scattered(Simulation& sim);
+/// bridges, and its contacts and bridges with the walls, as replicate() with
+/// one tile) when it is scattered and has at least `min_grains` grains: its
+/// spread exceeds kRenumberSpread times its curve's (a laboratory's sample,
+/// numbered in the order its beads were poured, is 4.9 times its curve at
+/// 32 000 beads: docs/performance.md, "The order of a poured sample");
+/// returns whether it did. Depends on the state alone, not on the thread
+/// count, so the bits stay the same for any number of threads; a renumbered
+/// state is not scattered, so a resumed run does not renumber again.
+bool renumber_if_scattered(Simulation& sim, Index min_grains = 0);
 
 }  // namespace packwave

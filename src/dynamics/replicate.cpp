@@ -16,6 +16,10 @@ Simulation replicate(const Simulation& sim, const std::array<int, 3>& times, int
                        std::to_string(times[a]));
   const Index n = sim.grains().size();
   const long tiles = long(times[0]) * times[1] * times[2];
+  if (tiles > 1 && !sim.walls().walls.empty())
+    throw InputError(
+        "replicate: a sample in walls (a laboratory's container) is not periodic across them: it "
+        "can be renumbered (1 x 1 x 1), not repeated");
   if (tiles * n >= (1L << 31)) throw InputError("replicate: the copy would have 2^31 grains or more");
   const auto total = static_cast<Index>(tiles * n);
   const Grains& g = sim.grains();
@@ -129,8 +133,26 @@ Simulation replicate(const Simulation& sim, const std::array<int, 3>& times, int
     saved.contacts.bridged.push_back(c.bridged);
   }
   saved.capillary = sim.capillary();
-  return Simulation::restore(sim.material(), sim.law(), PeriodicCell(h), std::move(out), sim.integration(),
-                             sim.control(), std::move(saved), threads);
+  Simulation copy = Simulation::restore(sim.material(), sim.law(), PeriodicCell(h), std::move(out),
+                                        sim.integration(), sim.control(), std::move(saved), threads);
+  if (sim.walls().active()) {
+    // One tile (above): gravity, the walls, and each grain's contact and
+    // bridge with each wall, under the grain's new index.
+    WallSet walls = sim.walls();
+    for (size_t w = 0; w < walls.contacts.size(); ++w) {
+      const WallContacts& from = sim.walls().contacts[w];
+      WallContacts& to = walls.contacts[w];
+      for (size_t c = 0; c < order.size() && c < from.history.size(); ++c) {
+        const auto k = static_cast<size_t>(rank[c]);
+        to.history[k] = from.history[c];
+        to.normal_force[k] = from.normal_force[c];
+        to.touching[k] = from.touching[c];
+        to.bridged[k] = from.bridged[c];
+      }
+    }
+    copy.set_walls(std::move(walls));
+  }
+  return copy;
 }
 
 }  // namespace packwave

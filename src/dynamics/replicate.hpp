@@ -23,7 +23,9 @@
 namespace packwave {
 
 /// Throws InputError unless every k is in [1, 1000] and the copy has fewer
-/// than 2^31 grains.
+/// than 2^31 grains. A sample in walls (not periodic across them) is only
+/// renumbered: one tile, its gravity and walls kept and each grain's contact
+/// and bridge with each wall under its new index; more tiles throw.
 [[nodiscard]] Simulation replicate(const Simulation& sim, const std::array<int, 3>& times, int threads = 1);
 
 }  // namespace packwave

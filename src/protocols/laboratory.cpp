@@ -7,6 +7,7 @@
 #include <numbers>
 
 #include "core/rng.hpp"
+#include "dynamics/grain_order.hpp"
 #include "dynamics/time_step.hpp"
 
 namespace packwave {
@@ -195,6 +196,14 @@ double deposition_time_step(const Material& m, const LaboratoryPlan& plan, const
   const double dt_wall = std::sqrt(mass / wl.normal_stiffness(r_min, hw));
   return plan.dt_factor * std::min(dt_pair, dt_wall);
 }
+
+/// The poured samples smaller than this keep the order of their pouring:
+/// `--threads auto` gives them one thread (one per 2000 grains), so no range
+/// boundary, and their engine (0.5-1 kB per grain, docs/performance.md) stays
+/// within a core's 1-2 MB L2 cache, where the order hardly changes a step's
+/// time; so the small samples of the tests and examples keep the
+/// trajectories their checks were written on.
+constexpr Index kPouredRenumberGrains = 2048;
 
 /// Run `steps` steps in chunks, the progress asked between them; false when stopped.
 bool run_for(Simulation& sim, long steps, const LaboratoryPlan& plan, const std::string& stage,
@@ -401,7 +410,17 @@ DepositionOutcome deposit(Simulation& sim, const LaboratoryPlan& plan, Depositio
       const Index want = std::min<Index>(capacity, target - static_cast<Index>(where.poured));
       const Batch b = release_batch(&sim, geo, m, diameters, where.poured, want, where.batch, plan.seed);
       const auto inserted = static_cast<Index>(b.x.size());
-      if (inserted > 0) sim.add_grains(grains_of(b, m, geo, speed));
+      if (inserted > 0) {
+        sim.add_grains(grains_of(b, m, geo, speed));
+        // The beads come numbered in the order they are poured, each batch
+        // over the whole section: along a Morton curve again when that order
+        // spreads neighbours too far for the pass (dynamics/grain_order.hpp;
+        // a 32 000-bead cylinder poured so was 4.9 times its curve, and
+        // stepped 6-8 % slower: docs/performance.md, "The order of a poured
+        // sample"). It depends on the state alone, so a resumed deposition
+        // renumbers where the first did. Not below kPouredRenumberGrains.
+        renumber_if_scattered(sim, kPouredRenumberGrains);
+      }
       where.poured += inserted;
       ++where.batch;
       const long steps = std::max<long>(1, std::lround(pour_time(inserted) / dt));

@@ -347,6 +347,70 @@ TEST(Capillary, AGrainIsHeldToAWallByABridgeOfItsOwnLiquid) {
   EXPECT_NEAR(sim.bridges().liquid_on_grains, volume, 1e-15 * volume);
 }
 
+TEST(Capillary, ABridgeToAWallTakesTheShareOfTheLiquidItHasNow) {
+  // A grain bridged to the floor, then to a second grain: its liquid is
+  // shared by its two bridges (V = L / 2 each, MODEL.md section 14), and the
+  // floor's pull at a gap is Willett's with that volume; once the grains
+  // part beyond rupture, the whole liquid again. Inside a cylinder (the side
+  // wall of radius R_c, the grain at a gap from it) the Derjaguin radius is
+  // 2 R* of the wall's contact law, R* = sqrt(R_a R), 1/R_a = 1/R - 1/R_c
+  // (dynamics/walls.hpp). Tolerance 1e-13 relative: a few operations from the
+  // same numbers, computed here from the closed form.
+  const double edge = 10.0 * kGlass.diameter, z_floor = 0.1 * edge;
+  for (const WallShape shape : {WallShape::Plane, WallShape::Cylinder}) {
+    const bool plane = shape == WallShape::Plane;
+    Grains g = Grains::make(kGlass, {kR, kR}, {Vec3(0.5, 0.5, 0.5), Vec3(0.9, 0.9, 0.5)});
+    IntegrationParams ip;
+    ip.time_step = 1e-9;
+    ip.skin = 0.1 * kGlass.diameter;
+    Simulation sim(kGlass, test::law_of(kGlass, 0.0, 0.0), PeriodicCell(Mat3::Identity() * edge),
+                   std::move(g), ip, CellControl{CellDrive::fixed(), CellLaw{}});
+    WallSet walls;
+    Wall w;
+    w.name = plane ? "floor" : "side";
+    w.shape = shape;
+    w.facing = 1.0;
+    w.position = w.base = z_floor;
+    w.center_x = w.center_y = 0.5 * edge;
+    w.radius = 0.4 * edge;
+    walls.walls.push_back(w);
+    sim.set_walls(walls);
+    sim.set_capillary(liquid());
+    const double volume = grain_liquid(kR);
+    const double r_a = 1.0 / (1.0 / kR - 1.0 / w.radius), r_star = plane ? kR : std::sqrt(r_a * kR);
+    // Grain 0 at `gap` from the wall (over the floor, or on the cylinder's
+    // +x side), grain 1 at `pair_gap` from grain 0 across the wall's normal,
+    // or (`far`) at the cell's centre, clear of both.
+    const double far = -1.0;
+    auto pull = [&](double gap, double pair_gap) {
+      Grains& gr = sim.mutable_grains();
+      const Vec3 x0 = plane ? Vec3(0.5 * edge, 0.5 * edge, z_floor + kR + gap)
+                            : Vec3(0.5 * edge + w.radius - kR - gap, 0.5 * edge, 0.5 * edge);
+      const Vec3 across = plane ? Vec3::UnitX() : Vec3::UnitZ();
+      gr.reduced[0] = x0 / edge;
+      gr.reduced[1] =
+          pair_gap == far ? Vec3(0.5, 0.5, 0.5) : Vec3((x0 + (2.0 * kR + pair_gap) * across) / edge);
+      sim.evaluate_forces();
+      return plane ? -sim.grains().force[0].z() : sim.grains().force[0].x();
+    };
+    pull(-1e-6 * kR, far);  // touching the wall: its bridge forms
+    EXPECT_EQ(sim.bridges().wall_bridges, 1) << w.name;
+    const double gap = 0.3 * std::cbrt(volume);
+    EXPECT_NEAR(pull(gap, far), willett(gap, 2.0 * r_star, volume),
+                1e-13 * willett(gap, 2.0 * r_star, volume))
+        << w.name;
+    pull(gap, -1e-6 * kR);  // the grains touch: their bridge forms, each grain's liquid in two
+    EXPECT_EQ(sim.bridges().bridges, 1) << w.name;
+    const double shared = willett(gap, 2.0 * r_star, 0.5 * volume);
+    EXPECT_NEAR(pull(gap, 0.5 * std::cbrt(volume)), shared, 1e-13 * shared) << w.name;
+    pull(gap, far);  // parted beyond rupture: the whole liquid back in the wall's bridge
+    EXPECT_EQ(sim.bridges().bridges, 0) << w.name;
+    EXPECT_NEAR(pull(gap, far), willett(gap, 2.0 * r_star, volume),
+                1e-13 * willett(gap, 2.0 * r_star, volume))
+        << w.name;
+  }
+}
+
 TEST(Capillary, WetGrainsOnAFloorKeepTheirLiquidAndTheirBitsWithAnyThreads) {
   // An agitated wet gas falling on a floor under gravity (20 000 steps of
   // 2 ns, 1 m/s down: the lowest tenth of a diameter reaches the floor):

@@ -13,6 +13,7 @@
 
 #include "dynamics/force_pass.hpp"
 #include "dynamics/grain_order.hpp"
+#include "dynamics/replicate.hpp"
 #include "support/packings.hpp"
 
 using namespace packwave;
@@ -108,6 +109,81 @@ TEST(GrainOrder, AShuffledPackingIsRenumberedToTheThreadRangesOfAMadeOne) {
     EXPECT_EQ(sim.grains().radius[k], made.grains().radius[i]);
     EXPECT_LT((sim.grains().force[k] - made.grains().force[i]).norm(), 1e-12 * mean_force) << "grain " << k;
   }
+}
+
+TEST(GrainOrder, AWalledWetSampleIsRenumberedWithItsContactsAndBridgesToTheWalls) {
+  // A laboratory's sample is numbered in the order its beads were poured
+  // (protocols/laboratory.cpp): a shuffled wet packing on a floor, under
+  // gravity, whose grains touch and are bridged to the floor, is renumbered
+  // with each grain's contact with the floor (its history, normal force,
+  // touching and bridge flags) moved with it; then each grain feels the force
+  // it felt, to 1e-12 of its own force plus the mean contact force (the same
+  // sums in another order), and the floor the same total force.
+  const Simulation made =
+      test::dense_random(kGlass, test::law_of(kGlass, 0.3, 0.98), 1500, 0.62, 4, 0.0, 0.0);
+  Simulation sim = permuted(made, shuffled(made.grains().size(), 7));
+  WallSet walls;
+  Wall floor;
+  floor.name = "floor";
+  floor.shape = WallShape::Plane;
+  floor.facing = 1.0;
+  floor.position = floor.base = 0.0;  // the grains whose centres are within a radius of z = 0 touch it
+  floor.material.friction = 0.3;
+  walls.walls.push_back(floor);
+  walls.gravity = Vec3(0.0, 0.0, -9.81);
+  sim.set_walls(walls);
+  CapillaryParams wet;
+  wet.liquid_content = 0.005;
+  wet.bridge.surface_tension = 0.072;  // water
+  sim.set_capillary(wet);
+  for (int k = 0; k < 3; ++k) ASSERT_EQ(sim.run(10).status, RunStatus::Completed);  // bridges form
+  ASSERT_GT(sim.bridges().wall_bridges, 20);
+  ASSERT_GT(sim.bridges().bridges, 1000);
+  ASSERT_TRUE(grain_order_spread(sim).scattered);
+
+  Simulation re = sim;
+  ASSERT_TRUE(renumber_if_scattered(re));
+  EXPECT_FALSE(grain_order_spread(re).scattered);
+  EXPECT_EQ(re.bridges().bridges, sim.bridges().bridges);
+  EXPECT_EQ(re.bridges().wall_bridges, sim.bridges().wall_bridges);
+  const Index n = sim.grains().size();
+  std::map<std::array<double, 3>, Index> at;
+  for (Index k = 0; k < n; ++k) {
+    const Vec3& s = sim.grains().reduced[k];
+    at[{s.x(), s.y(), s.z()}] = k;
+  }
+  std::vector<Index> original(static_cast<size_t>(n));
+  const WallContacts& before = sim.walls().contacts[0];
+  const WallContacts& after = re.walls().contacts[0];
+  for (Index k = 0; k < n; ++k) {
+    const Vec3& s = re.grains().reduced[k];
+    const auto it = at.find({s.x(), s.y(), s.z()});
+    ASSERT_NE(it, at.end()) << "grain " << k << " is nowhere in the original";
+    const Index i = original[k] = it->second;
+    EXPECT_EQ(after.touching[k], before.touching[i]) << k;
+    EXPECT_EQ(after.bridged[k], before.bridged[i]) << k;
+    EXPECT_EQ(after.normal_force[k], before.normal_force[i]) << k;
+    EXPECT_EQ(after.history[k].tangential_force, before.history[i].tangential_force) << k;
+  }
+  sim.evaluate_forces();
+  re.evaluate_forces();
+  double mean_force = 0.0;
+  long touching = 0;
+  for (size_t p = 0; p < sim.contacts().normal_force.size(); ++p)
+    if (sim.contacts().touching[p]) {
+      mean_force += sim.contacts().normal_force[p];
+      ++touching;
+    }
+  mean_force /= double(touching);
+  for (Index k = 0; k < n; ++k) {
+    const Vec3& f = sim.grains().force[original[k]];
+    EXPECT_LT((re.grains().force[k] - f).norm(), 1e-12 * (f.norm() + mean_force)) << "grain " << k;
+  }
+  const Vec3 floor_force = sim.walls().walls[0].force;
+  EXPECT_LT((re.walls().walls[0].force - floor_force).norm(), 1e-12 * floor_force.norm());
+
+  // Not periodic across its walls: it is not repeated.
+  EXPECT_THROW((void)replicate(sim, {2, 1, 1}), InputError);
 }
 
 TEST(GrainOrder, ARenumberedPackingRunsTheSameBitsOnAnyThreadCount) {
