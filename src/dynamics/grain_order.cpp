@@ -31,8 +31,10 @@ GrainOrderSpread grain_order_spread(const Simulation& sim) {
   return s;
 }
 
-bool renumber_if_scattered(Simulation& sim, Index min_grains) {
-  if (sim.grains().size() < min_grains || !grain_order_spread(sim).scattered) return false;
+bool renumber_if_scattered(Simulation& sim, Index min_grains, double spread) {
+  if (sim.grains().size() < min_grains) return false;
+  const GrainOrderSpread s = grain_order_spread(sim);
+  if (!(s.current > spread * s.morton)) return false;
   sim = replicate(sim, {1, 1, 1}, sim.threads());
   return true;
 }

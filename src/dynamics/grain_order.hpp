@@ -38,12 +38,12 @@ inline constexpr double kRenumberSpread = 2.0;
 /// Renumbers `sim` along a Morton curve (its grains, pairs, histories and
 /// bridges, and its contacts and bridges with the walls, as replicate() with
 /// one tile) when it is scattered and has at least `min_grains` grains: its
-/// spread exceeds kRenumberSpread times its curve's (a laboratory's sample,
+/// spread exceeds `spread` (kRenumberSpread) times its curve's (a laboratory's sample,
 /// numbered in the order its beads were poured, is 4.9 times its curve at
 /// 32 000 beads: docs/performance.md, "The order of a poured sample");
 /// returns whether it did. Depends on the state alone, not on the thread
 /// count, so the bits stay the same for any number of threads; a renumbered
 /// state is not scattered, so a resumed run does not renumber again.
-bool renumber_if_scattered(Simulation& sim, Index min_grains = 0);
+bool renumber_if_scattered(Simulation& sim, Index min_grains = 0, double spread = kRenumberSpread);
 
 }  // namespace packwave

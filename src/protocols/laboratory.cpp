@@ -433,6 +433,10 @@ DepositionOutcome deposit(Simulation& sim, const LaboratoryPlan& plan, Depositio
       }
     }
     if (!where.settled) {
+      // The layer poured: its settling, taps and the oedometer run along the
+      // curve itself (the batches since the last renumbering came in their
+      // own order: a 32 000-bead pour ended 2.55 times its curve without this).
+      renumber_if_scattered(sim, kPouredRenumberGrains, 1.0);
       if (!settle(sim, plan, layer + " settling", where, progress, report, out.steps)) return stopped();
       where.settled = true;
       if (progress && !progress(layer + " settled", sim, where, true)) {
