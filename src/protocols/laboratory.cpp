@@ -200,9 +200,9 @@ double deposition_time_step(const Material& m, const LaboratoryPlan& plan, const
 /// The poured samples smaller than this keep the order of their pouring:
 /// `--threads auto` gives them one thread (one per 2000 grains), so no range
 /// boundary, and their engine (0.5-1 kB per grain, docs/performance.md) stays
-/// within a core's 1-2 MB L2 cache, where the order hardly changes a step's
-/// time; so the small samples of the tests and examples keep the
-/// trajectories their checks were written on.
+/// within a core's 1-2 MB L2 cache (the order's cost was measured at 32 000
+/// beads, not below); so the small samples of the tests and examples keep
+/// the trajectories their checks were written on.
 constexpr Index kPouredRenumberGrains = 2048;
 
 /// Run `steps` steps in chunks, the progress asked between them; false when stopped.
@@ -416,7 +416,7 @@ DepositionOutcome deposit(Simulation& sim, const LaboratoryPlan& plan, Depositio
         // over the whole section: along a Morton curve again when that order
         // spreads neighbours too far for the pass (dynamics/grain_order.hpp;
         // a 32 000-bead cylinder poured so was 4.9 times its curve, and
-        // stepped 6-8 % slower: docs/performance.md, "The order of a poured
+        // stepped 5-8 % slower: docs/performance.md, "The order of a poured
         // sample"). It depends on the state alone, so a resumed deposition
         // renumbers where the first did. Not below kPouredRenumberGrains.
         renumber_if_scattered(sim, kPouredRenumberGrains);
