@@ -56,6 +56,28 @@ std::vector<Index> shuffled(Index n, unsigned seed) {
 
 const Material kGlass = test::glass();
 
+/// Each grain's place (its reduced position, bit for bit) -> its index.
+std::map<std::array<double, 3>, Index> places(const Simulation& sim) {
+  std::map<std::array<double, 3>, Index> at;
+  for (Index k = 0; k < sim.grains().size(); ++k) {
+    const Vec3& s = sim.grains().reduced[k];
+    at[{s.x(), s.y(), s.z()}] = k;
+  }
+  return at;
+}
+
+/// The touching contacts of the last pass and their mean normal force [N].
+std::pair<long, double> touching_and_mean_force(const Simulation& sim) {
+  double sum = 0.0;
+  long touching = 0;
+  for (size_t p = 0; p < sim.contacts().normal_force.size(); ++p)
+    if (sim.contacts().touching[p]) {
+      sum += sim.contacts().normal_force[p];
+      ++touching;
+    }
+  return {touching, touching > 0 ? sum / double(touching) : 0.0};
+}
+
 }  // namespace
 
 TEST(GrainOrder, AShuffledPackingIsRenumberedToTheThreadRangesOfAMadeOne) {
@@ -87,20 +109,9 @@ TEST(GrainOrder, AShuffledPackingIsRenumberedToTheThreadRangesOfAMadeOne) {
   // some tens of terms, 1e-15 each).
   ASSERT_EQ(sim.grains().size(), n);
   EXPECT_EQ(sim.neighbors().pairs().size(), made.neighbors().pairs().size());
-  std::map<std::array<double, 3>, Index> at;
-  for (Index k = 0; k < n; ++k) {
-    const Vec3& s = made.grains().reduced[k];
-    at[{s.x(), s.y(), s.z()}] = k;
-  }
-  double mean_force = 0.0;
-  long touching = 0;
-  for (size_t p = 0; p < made.contacts().normal_force.size(); ++p)
-    if (made.contacts().touching[p]) {
-      mean_force += made.contacts().normal_force[p];
-      ++touching;
-    }
+  const std::map<std::array<double, 3>, Index> at = places(made);
+  const auto [touching, mean_force] = touching_and_mean_force(made);
   ASSERT_GT(touching, 3000);
-  mean_force /= double(touching);
   for (Index k = 0; k < n; ++k) {
     const Vec3& s = sim.grains().reduced[k];
     const auto it = at.find({s.x(), s.y(), s.z()});
@@ -147,11 +158,7 @@ TEST(GrainOrder, AWalledWetSampleIsRenumberedWithItsContactsAndBridgesToTheWalls
   EXPECT_EQ(re.bridges().bridges, sim.bridges().bridges);
   EXPECT_EQ(re.bridges().wall_bridges, sim.bridges().wall_bridges);
   const Index n = sim.grains().size();
-  std::map<std::array<double, 3>, Index> at;
-  for (Index k = 0; k < n; ++k) {
-    const Vec3& s = sim.grains().reduced[k];
-    at[{s.x(), s.y(), s.z()}] = k;
-  }
+  const std::map<std::array<double, 3>, Index> at = places(sim);
   std::vector<Index> original(static_cast<size_t>(n));
   const WallContacts& before = sim.walls().contacts[0];
   const WallContacts& after = re.walls().contacts[0];
@@ -167,14 +174,7 @@ TEST(GrainOrder, AWalledWetSampleIsRenumberedWithItsContactsAndBridgesToTheWalls
   }
   sim.evaluate_forces();
   re.evaluate_forces();
-  double mean_force = 0.0;
-  long touching = 0;
-  for (size_t p = 0; p < sim.contacts().normal_force.size(); ++p)
-    if (sim.contacts().touching[p]) {
-      mean_force += sim.contacts().normal_force[p];
-      ++touching;
-    }
-  mean_force /= double(touching);
+  const double mean_force = touching_and_mean_force(sim).second;
   for (Index k = 0; k < n; ++k) {
     const Vec3& f = sim.grains().force[original[k]];
     EXPECT_LT((re.grains().force[k] - f).norm(), 1e-12 * (f.norm() + mean_force)) << "grain " << k;
