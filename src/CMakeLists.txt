@@ -25,7 +25,7 @@ packwave_module(dynamics SOURCES dynamics/grains.cpp dynamics/cell_control.cpp d
                 DEPS packwave::geometry packwave::contact fmt::fmt OpenMP::OpenMP_CXX)
 packwave_module(analysis SOURCES analysis/packing_stats.cpp analysis/laboratory_measures.cpp DEPS packwave::dynamics)
 packwave_module(protocols SOURCES protocols/granular_gas.cpp protocols/compression.cpp protocols/mixing.cpp protocols/preparation.cpp protocols/pressure_path.cpp
-                        protocols/enthalpy_minimiser.cpp protocols/laboratory.cpp protocols/oedometer.cpp
+                        protocols/enthalpy_minimiser.cpp protocols/laboratory.cpp protocols/laboratory_pour.cpp protocols/oedometer.cpp
                 DEPS packwave::dynamics packwave::analysis)
 packwave_module(elasticity SOURCES elasticity/stiffness.cpp elasticity/stiffness_system.cpp elasticity/piston_stiffness.cpp elasticity/isotropic_moduli.cpp elasticity/strain_probe.cpp elasticity/christoffel.cpp
                 DEPS packwave::analysis SuiteSparse::CHOLMOD fmt::fmt OpenMP::OpenMP_CXX)
