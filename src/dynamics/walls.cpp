@@ -215,21 +215,11 @@ void add_body_forces(const BodyForceInput& in, Index b0, Index b1, const Vec3* x
         const WallHit& hit =
             hits[e0 + static_cast<size_t>(std::min(l, lanes - 1))];  // spare lanes repeat the last
         const Index k = hit.grain;
-        const Vec3 v = wall_velocity - g.velocity[k];
         const ContactHistory& hist = c.history[k];
-        li.branch.x[l] = hit.branch.x(), li.branch.y[l] = hit.branch.y(), li.branch.z[l] = hit.branch.z();
-        li.relative_velocity.x[l] = v.x(), li.relative_velocity.y[l] = v.y(),
-        li.relative_velocity.z[l] = v.z();
-        li.omega_i.x[l] = g.omega[k].x(), li.omega_i.y[l] = g.omega[k].y(), li.omega_i.z[l] = g.omega[k].z();
-        li.omega_j.x[l] = li.omega_j.y[l] = li.omega_j.z[l] = 0.0;
-        li.radius_i[l] = radius[k];
-        li.radius_j[l] = 0.0;
-        li.reduced_radius[l] = hit.reduced_radius;
-        li.reduced_mass[l] = g.mass[k];
-        li.tangential_force.x[l] = hist.tangential_force.x(),
-        li.tangential_force.y[l] = hist.tangential_force.y(),
-        li.tangential_force.z[l] = hist.tangential_force.z();
-        li.tangential_stiffness[l] = hist.tangential_stiffness;
+        set_lane(li, l,
+                 {lanes_of(hit.branch), lanes_of(Vec3(wall_velocity - g.velocity[k])), lanes_of(g.omega[k]),
+                  Vec3T<double>{0.0, 0.0, 0.0}, radius[k], 0.0, hit.reduced_radius, g.mass[k],
+                  lanes_of(hist.tangential_force), hist.tangential_stiffness});
       }
       const LawOutput<Lanes> res = hertz_mindlin_touching(law, li, in.dt);
       for (int l = 0; l < lanes; ++l) {
