@@ -148,11 +148,8 @@ void Bridges::refresh(const CapillaryParams& p, std::span<const NeighborPair> pa
     wall_list_[w].clear();
     const std::vector<std::uint8_t>& on = walls->contacts[w].bridged;
     for (Index k = 0; k < n && static_cast<size_t>(k) < on.size(); ++k)
-      if (on[k]) wall_list_[w].push_back({k, wall_shape(walls->walls[w], k, g.radius[k])});
+      if (on[k]) wall_list_[w].push_back({k, wall_shape(walls->walls[w], k, g.radius[k]), false});
   }
-  // Refreshed whenever a bridge forms or breaks: the arrays keep their memory.
-  wall_broken_.resize(nw);
-  for (size_t w = 0; w < nw; ++w) wall_broken_[w].assign(static_cast<size_t>(n), 0);
   // V_ij = L_i / n_i + L_j / n_j (header), n counting the bridges to the walls.
   volume_.resize(nb);
   radius_star_.resize(nb);
@@ -207,7 +204,7 @@ void Bridges::evaluate_walls(Index b0, Index b1, const Vec3* x, const Grains& g,
   for (size_t w = 0; w < walls.walls.size() && w < wall_list_.size(); ++w) {
     const Wall& wall = walls.walls[w];
     Vec3 reaction = Vec3::Zero();
-    const std::vector<WallBridge>& list = wall_list_[w];
+    std::vector<WallBridge>& list = wall_list_[w];
     auto e = std::lower_bound(list.begin(), list.end(), b0,
                               [](const WallBridge& wb, Index k) { return wb.grain < k; });
     for (; e != list.end() && e->grain < b1; ++e) {
@@ -216,7 +213,7 @@ void Bridges::evaluate_walls(Index b0, Index b1, const Vec3* x, const Grains& g,
       const WallSurfaceGap at = wall_surface_gap(wall, x[k], g.radius[k]);
       const bool broken = at.gap > shape.rupture;
       const double f = broken ? 0.0 : bridge_force(params_.bridge, shape, at.gap);
-      wall_broken_[w][k] = broken ? 1 : 0;
+      e->broken = broken;
       force[k] += f * at.toward;
       reaction -= f * at.toward;
     }
@@ -373,15 +370,14 @@ bool Bridges::update(std::span<const std::uint8_t> touching, std::vector<std::ui
   bool changed = false;
   for (size_t w = 0; walls && w < walls->contacts.size(); ++w) {
     WallContacts& c = walls->contacts[w];
-    if (w < wall_broken_.size()) {
-      const size_t n = std::min(c.bridged.size(), wall_broken_[w].size());
-      for_each_flag(wall_broken_[w].data(), nullptr, n, [&](size_t k) {
-        if (!c.bridged[k]) return;
+    if (w < wall_list_.size())
+      for (const WallBridge& e : wall_list_[w]) {
+        const auto k = static_cast<size_t>(e.grain);
+        if (!e.broken || k >= c.bridged.size() || !c.bridged[k]) continue;
         c.bridged[k] = 0;
         ++ruptured_;
         changed = true;
-      });
-    }
+      }
     for_each_flag(c.touching.data(), c.bridged.data(), std::min(c.touching.size(), c.bridged.size()),
                   [&](size_t k) {
                     c.bridged[k] = 1;

@@ -174,9 +174,9 @@ class Bridges {
   struct WallBridge {  // a grain's bridge to a wall, its law's constants fixed until the next refresh
     Index grain;
     BridgeShape<double> shape;
+    bool broken;  // past its rupture distance at the last pass
   };
-  std::vector<std::vector<WallBridge>> wall_list_;      // per wall: its bridges, grains ascending
-  std::vector<std::vector<std::uint8_t>> wall_broken_;  // per wall, per grain: past rupture at the last pass
+  std::vector<std::vector<WallBridge>> wall_list_;  // per wall: its bridges, grains ascending
   Index wall_bridges_ = 0;
   double liquid_in_wall_bridges_ = 0.0;
   double liquid_ = 0.0;
