@@ -74,17 +74,17 @@ bool run_for(Simulation& sim, long steps, const LaboratoryPlan& plan, const std:
 }
 
 /// Run until the kinetic energy per grain is below settle_energy m g a and
-/// every grain's net force below settle_force m g, or settle_time (counted in
-/// where.unsettled: a bed handed on while it still moves is said).
-bool settle(Simulation& sim, const LaboratoryPlan& plan, const std::string& stage, DepositionProgress& where,
-            const LaboratoryProgress& progress, RunReport& report, long& steps) {
+/// every grain's net force below settle_force m g, or for `longest` seconds
+/// (counted in where.unsettled: a bed handed on while it still moves is said).
+bool settle(Simulation& sim, const LaboratoryPlan& plan, double longest, const std::string& stage,
+            DepositionProgress& where, const LaboratoryProgress& progress, RunReport& report, long& steps) {
   const LaboratoryParams& p = plan.params;
   const Material& m = sim.material();
   const double weight = m.sphere_mass(0.5 * m.diameter) * p.gravity;
   const double bound = p.settle_energy * weight * m.diameter;
   const double force_bound = p.settle_force * weight;
   const double dt = sim.integration().time_step;
-  const long budget = static_cast<long>(std::ceil(p.settle_time / dt));
+  const long budget = static_cast<long>(std::ceil(longest / dt));
   bool at_rest = false;
   for (long done = 0; done < budget && !at_rest;) {
     const long n = std::min<long>(p.check_interval, budget - done);
@@ -120,6 +120,12 @@ std::int64_t stiffening_stages(const LaboratoryParams& p) {
                    1, static_cast<std::int64_t>(std::ceil(-std::log10(p.deposition_stiffness) - 1e-9)));
 }
 
+/// The longest settling of a stage of the stiffening in a bed of inertial
+/// time t_g: a layer's, settle_time, and no more than stiffening_time t_g (header).
+double stiffening_settle_time(const LaboratoryParams& p, double t_g) {
+  return std::min(p.settle_time, p.stiffening_time * t_g);
+}
+
 /// The moduli's factor after `stage` of the stiffening's stages: f^(1 - stage / stages).
 double stiffness_after(const LaboratoryParams& p, std::int64_t stage) {
   const std::int64_t n = stiffening_stages(p);
@@ -150,10 +156,13 @@ double expected_laboratory_steps(const Material& material, const LaboratoryPlan&
   const double taps = p.deposition == Deposition::Layers ? double(p.taps) : 0.0;
   const double pour = 0.6 * material.density * p.height * material.diameter / p.flux;
   const double time = pour + layers * p.settle_time + layers * taps * (p.tap_duration + p.settle_time);
+  // t_g of the bed poured at a solid fraction of 0.6 (laboratory_diameters).
+  const double t_g =
+      material.inertial_time(0.6 * material.density * p.gravity * p.height * material.diameter);
   double stiffening = 0.0;
   for (std::int64_t s = 1; s <= stiffening_stages(p); ++s)
     stiffening +=
-        p.settle_time /
+        stiffening_settle_time(p, t_g) /
         deposition_time_step(material, plan, grain_law(material, plan, mu, stiffness_after(p, s)), r_min);
   return time / dt + stiffening + kOedometerSteps * double(p.preload.size() + p.stresses.size());
 }
@@ -288,7 +297,8 @@ DepositionOutcome deposit(Simulation& sim, const LaboratoryPlan& plan, Depositio
       // curve itself (the batches since the last renumbering came in their
       // own order: a 32 000-bead pour ended 2.55 times its curve without this).
       renumber_if_scattered(sim, kPouredRenumberGrains, 1.0);
-      if (!settle(sim, plan, layer + " settling", where, progress, report, out.steps)) return stopped();
+      if (!settle(sim, plan, p.settle_time, layer + " settling", where, progress, report, out.steps))
+        return stopped();
       where.settled = true;
       if (progress && !progress(layer + " settled", sim, where, true)) {
         report.status = RunStatus::Stopped;
@@ -311,7 +321,8 @@ DepositionOutcome deposit(Simulation& sim, const LaboratoryPlan& plan, Depositio
       sim.mutable_walls().imposed_offset = nullptr;
       if (!ran) return stopped();
       out.steps += steps;
-      if (!settle(sim, plan, tap + " settling", where, progress, report, out.steps)) return stopped();
+      if (!settle(sim, plan, p.settle_time, tap + " settling", where, progress, report, out.steps))
+        return stopped();
       ++where.tap;  // done: the checkpoint resumes after it
       if (progress && !progress(tap, sim, where, true)) {
         report.status = RunStatus::Stopped;
@@ -324,16 +335,17 @@ DepositionOutcome deposit(Simulation& sim, const LaboratoryPlan& plan, Depositio
   // The moduli restored by stages (header), each settled; the last exactly the material's.
   const double r_min = 0.5 * p.size_min * m.diameter;
   const double mu = sim.law().friction;
-  // The stiffening's settling damped at stiffening_damping / t_g (header).
-  if (where.stiffened < stiffening_stages(p))
-    damp_every_grain(
-        sim, p.stiffening_damping / m.inertial_time(sim.grains().total_mass() * p.gravity / geo.area));
+  // The stiffening's settling damped at stiffening_damping / t_g, each stage
+  // at most settle_time and stiffening_time t_g (header).
+  const double t_g = m.inertial_time(sim.grains().total_mass() * p.gravity / geo.area);
+  if (where.stiffened < stiffening_stages(p)) damp_every_grain(sim, p.stiffening_damping / t_g);
   while (where.stiffened < stiffening_stages(p)) {
     const HertzMindlinParams law = grain_law(m, plan, mu, stiffness_after(p, where.stiffened + 1));
     sim.set_law(law);
     sim.set_time_step(deposition_time_step(m, plan, law, r_min));
     const std::string stage = fmt::format("stiffening {}/{}", where.stiffened + 1, stiffening_stages(p));
-    if (!settle(sim, plan, stage, where, progress, report, out.steps)) return stopped();
+    if (!settle(sim, plan, stiffening_settle_time(p, t_g), stage, where, progress, report, out.steps))
+      return stopped();
     ++where.stiffened;  // done: the checkpoint resumes after it
     if (where.stiffened == stiffening_stages(p)) damp_every_grain(sim, 0.0);
     if (progress && !progress(stage, sim, where, true)) {

@@ -26,6 +26,12 @@
 // / sigma_g), sigma_g the bed's weight over its floor: undamped, a rattler
 // rolling on the floor (no rolling resistance, MODEL.md s.2) kept the energy
 // above the bound and each stage ran to settle_time (docs/laboratory.md).
+// A stage lasts at most settle_time, and no more than stiffening_time t_g
+// where that is shorter (deep beds, long settle_time): the contacts
+// re-equilibrate under the new moduli within a fraction of t_g, and what still
+// moves after it, beads of the surface rolling under their weight, goes on in
+// the next stage or the oedometer at the same pace whatever the moduli, at a
+// time step that the stiffer stages make up to 16 times smaller.
 // Tapping: the floor and the side (the container) rise and fall by one cosine
 // bump, z(t) = Z (1 - cos(2 pi t / tau)) / 2, Z = 2 Gamma g (tau / 2 pi)^2, so
 // that its peak acceleration is Gamma g; then the settling.
@@ -78,7 +84,7 @@ struct DepositionProgress {
   bool settled = false;        ///< the current layer's pouring has settled
   std::int64_t stiffened = 0;  ///< stages of the moduli's restoring done (after the layers)
   std::int64_t settlings = 0;  ///< settlings done (after each layer, tap and stiffening stage)
-  std::int64_t unsettled = 0;  ///< of them, those that ended at settle_time, not at rest
+  std::int64_t unsettled = 0;  ///< of them, those that ended at their longest, not at rest
 };
 
 /// The grains the container is filled with: the count for the bed's height

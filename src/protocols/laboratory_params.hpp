@@ -57,6 +57,7 @@ struct LaboratoryParams {
   double lubricated_friction = 0.02;   ///< mu0 of the lubricated deposition [-]
   double deposition_stiffness = 1e-3;  ///< Young moduli during the deposition over their own [-]
   double stiffening_damping = 0.3;     ///< damping of the stiffening's settling, rate in 1/t_g [-]
+  double stiffening_time = 2.0;        ///< longest settling of each stiffening stage [t_g]
   double gravity = 9.81;               ///< g along -z [m/s^2]
   double gravity_ramp = 0.0;           ///< time over which g grows from zero [s]
   WallMaterial wall;
@@ -115,6 +116,10 @@ struct LaboratoryParams {
                       "viscous damping of every grain while the moduli are restored, rate in units of 1/t_g, "
                       "t_g = a sqrt(rho_s / floor's weight stress); 0: none (choice)",
                       0.0});
+    visit(p.stiffening_time, ParameterSpec{"stiffening_time", "-",
+                                           "longest settling of each stage of the moduli's restoring, in "
+                                           "units of t_g, where shorter than settle_time (choice)",
+                                           0.0, kNoBound, true});
     visit(p.gravity, ParameterSpec{"gravity", "m/s^2", "gravity g along -z", 0.0, kNoBound, true});
     visit(p.gravity_ramp, ParameterSpec{"gravity_ramp", "s", "time over which g grows from zero (0: at once)",
                                         0.0, kNoBound});

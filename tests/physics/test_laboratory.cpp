@@ -53,12 +53,14 @@ TEST(Laboratory, FloorOfAFrictionlessCylinderBearsTheWeight) {
   // mu_w = 0: the side's forces are horizontal, so at rest the floor takes all
   // the weight; what is left is the sum of the grains' net forces, below 1e-4
   // of the weight once settled (plan()): 1e-3 allowed.
-  const LaboratoryPlan p = plan(Container::Cylinder, 6.0, 5.0, 0.0);
+  LaboratoryPlan p = plan(Container::Cylinder, 6.0, 5.0, 0.0);
+  // Each stage of the stiffening, given the layer's settle_time (0.1 s, 30 t_g
+  // here: stiffening_time above that), ends at rest within it: the damping of
+  // that settling (stiffening_damping) stops the rattlers that roll on the
+  // floor; without it (0) all three stages ran to settle_time.
+  p.params.stiffening_time = 1000.0;
   Simulation sim = make_container(kGlass, p, 1);
   DepositionProgress where;
-  // Each stage of the stiffening ends at rest, within its settle_time: the
-  // damping of that settling (stiffening_damping) stops the rattlers that
-  // roll on the floor; without it (0) all three stages ran to settle_time.
   std::vector<long> stage_steps, stage_budget;
   long last = 0;
   const DepositionOutcome out = deposit(
@@ -87,8 +89,34 @@ TEST(Laboratory, FloorOfAFrictionlessCylinderBearsTheWeight) {
 }
 
 TEST(Laboratory, FloorOfAPeriodicBoxBearsTheWeight) {
+  // With the stiffening's stages at their default length (stiffening_time,
+  // 2 t_g, about 7 ms here, against the layer's settle_time of 0.1 s): the bed
+  // they hand on is static enough that its floor bears the weight to 1e-3.
   const LaboratoryPlan p = plan(Container::Periodic, 6.0, 5.0, 0.3);
-  const Simulation sim = deposited(p);
+  Simulation sim = make_container(kGlass, p, 1);
+  DepositionProgress where;
+  std::vector<long> stage_steps, stage_budget;
+  long last = 0;
+  const DepositionOutcome out = deposit(
+      sim, p, where,
+      [&](const std::string& stage, const Simulation& s, const DepositionProgress&, bool checkpoint) {
+        if (!checkpoint) return true;
+        if (stage.starts_with("stiffening")) {
+          // t_g = a sqrt(rho_s / sigma_g), sigma_g the bed's weight over the box's floor.
+          const double area = s.cell().matrix()(0, 0) * s.cell().matrix()(1, 1);
+          const double t_g = kGlass.inertial_time(weight(s, p.params.gravity) / area);
+          stage_steps.push_back(s.step() - last);
+          stage_budget.push_back(std::lround(std::ceil(
+              std::min(p.params.settle_time, p.params.stiffening_time * t_g) / s.integration().time_step)));
+        }
+        last = s.step();
+        return true;
+      });
+  ASSERT_TRUE(out.completed) << out.message;
+  ASSERT_EQ(stage_steps.size(), 3u);
+  // Each stage within min(settle_time, stiffening_time t_g) (the settling
+  // checks every check_interval steps and stops at that budget).
+  for (std::size_t k = 0; k < stage_steps.size(); ++k) EXPECT_LE(stage_steps[k], stage_budget[k]) << k;
   const LaboratoryMeasures m = measure_laboratory(sim, 0.0);
   EXPECT_NEAR(m.sigma_bottom * m.area / weight(sim, p.params.gravity), 1.0, 1e-3);
 }
@@ -209,7 +237,7 @@ TEST(Laboratory, SoftenedDepositionMakesTheSameBed) {
   // pourings at 1e-3 and at 1 (the material's moduli throughout), then loaded
   // to 30 kPa in the oedometer. Deposited, the softened beds have more
   // contacts (those it closed at its 100 times larger overlaps stay closed:
-  // 4.6 against 4.3 per grain, printed) but the same Phi; at 30 kPa, where the
+  // 4.5 against 4.3 per grain, printed) but the same Phi; at 30 kPa, where the
   // oedometer's path begins, the same coordination and Phi. Tolerances from
   // the spread of single beds (printed, standard deviations at 30 kPa: Phi
   // 0.0003-0.003, coordination 0.02-0.04): the mean of three within 0.005 in Phi (the

@@ -62,8 +62,10 @@ struct LaboratoryCommand : Command {
                  r.json["grains"].get<long>(), d["wall_seconds"].get<double>(),
                  d["particle_steps_per_second"].get<double>());
       if (const long n = d.value("unsettled_settlings", 0L); n > 0)
-        fmt::print("note: {} of the deposition's {} settlings ended at laboratory.settle_time, not at rest\n",
-                   n, d.value("settlings", 0L));
+        fmt::print(
+            "note: {} of the deposition's {} settlings ended at their longest (laboratory.settle_time, "
+            "stiffening_time for the stiffening's stages), not at rest\n",
+            n, d.value("settlings", 0L));
       fmt::print("{:>4} {:>8} {:>11} {:>11} {:>11} {:>7} {:>7} {:>7} {:>7}  {}\n", "step", "phase",
                  "sigma [Pa]", "top [Pa]", "bottom [Pa]", "K0", "Phi", "Phi_c", "z*_c", "equilibrium");
       for (const Json& row : r.json["path"]) {
