@@ -9,6 +9,8 @@
 # most 200 characters, and change nothing in $OUT (which holds a sentinel file,
 # and whatever setup put there).
 set -u
+# Byte lengths for the message bound (the C locale: bash counts bytes).
+export LC_ALL=C
 PW=$(realpath "$1")
 CASES=$(dirname "$0")/../bad_input
 TMP=$(mktemp -d)
@@ -26,25 +28,27 @@ for dir in "$CASES"/*/; do
   cp "$STATE" "$OUT/sentinel.pwstate"
   export D OUT STATE PW
   [ -f "$D/setup" ] && bash "$D/setup"
-  before=$(cd "$OUT" && find . -type f | sort | xargs md5sum)
-  code=$(sed -n 1p "$D/expect")
-  frag=$(sed -n 2p "$D/expect")
+  # Few processes per case (109 cases, a fork is milliseconds): bash's own
+  # reads and pattern tests, one find for the directory's checksums.
+  before=$(find "$OUT" -type f -exec md5sum {} + | sort)
+  { read -r code; read -r frag; } < "$D/expect"
   args=$(envsubst '$D $OUT $STATE' < "$D/args")
   # shellcheck disable=SC2086
   out=$("$PW" $args 2>&1)
   rc=$?
-  after=$(cd "$OUT" && find . -type f | sort | xargs md5sum)
+  after=$(find "$OUT" -type f -exec md5sum {} + | sort)
+  first=${out%%$'\n'*}
   n=$((n + 1))
   if [ "$rc" != "$code" ]; then
     echo "FAIL $name: exit $rc, expected $code"; echo "$out" | head -3; fail=1
-  elif ! grep -qF -- "$frag" <<< "$out"; then
+  elif [[ "$out" != *"$frag"* ]]; then
     echo "FAIL $name: message lacks '$frag'"; echo "$out" | head -3; fail=1
-  elif [ "$(head -1 <<< "$out" | wc -c)" -gt 200 ]; then
-    echo "FAIL $name: message of $(head -1 <<< "$out" | wc -c) characters (at most 200)"; fail=1
+  elif [ "${#first}" -ge 200 ]; then
+    echo "FAIL $name: message of $((${#first} + 1)) characters (at most 200)"; fail=1
   elif [ "$before" != "$after" ]; then
     echo "FAIL $name: files in the output directory changed"; fail=1
   else
-    echo "ok   $name: $(head -1 <<< "$out" | cut -c1-150)"
+    echo "ok   $name: ${first:0:150}"
   fi
 done
 echo "$n bad-input cases, $([ $fail = 0 ] && echo all passed || echo some FAILED)"
