@@ -10,6 +10,7 @@
 #include <type_traits>
 
 #include "core/diagonal_apply.hpp"
+#include "core/errors.hpp"
 
 namespace packwave {
 
@@ -93,6 +94,8 @@ void Simulation::refresh_bridges() {
 }
 
 void Simulation::set_capillary(const CapillaryParams& capillary) {
+  // The state file refuses these (io/state_file.cpp): a run must not make what it cannot read back.
+  if (const auto e = capillary_error(capillary)) throw InputError("capillary: " + *e);
   capillary_ = capillary;
   rebuild_neighbors();  // the skin may have changed
   if (capillary_.active() && bridges_.update(table_.touching, table_.bridged, &walls_)) refresh_bridges();

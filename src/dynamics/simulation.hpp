@@ -186,6 +186,7 @@ class Simulation {
   /// (dynamics/capillary.hpp) form at once on every pair that touched at the
   /// last pass, and later on every pair that comes to touch; the list is
   /// rebuilt with a skin that reaches the largest bridge's rupture distance.
+  /// Throws InputError, changing nothing, for a liquid capillary_error refuses.
   void set_capillary(const CapillaryParams& capillary);
   /// Append grains (deposition: protocols/laboratory.hpp); they touch nothing
   /// yet; the list is rebuilt before the next pass.

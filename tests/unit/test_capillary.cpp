@@ -10,6 +10,7 @@
 #include <cstring>
 #include <numbers>
 
+#include "core/errors.hpp"
 #include "dynamics/replicate.hpp"
 #include "io/state_file.hpp"
 #include "support/packings.hpp"
@@ -105,6 +106,29 @@ TEST(Capillary, TwoBeadsFollowWillettsLawWithTheHysteresisOfFormationAndRupture)
   EXPECT_EQ(sim.bridges().formed, 1);
   EXPECT_EQ(sim.bridges().ruptured, 1);
   EXPECT_EQ(sim.bridges().lost, 0);
+}
+
+TEST(Capillary, ALiquidTheStateFileRefusesIsRefusedAndChangesNothing) {
+  // set_capillary checks what the state file's reader checks (capillary_error):
+  // no surface tension, or a liquid beyond the pendular bound, throws
+  // InputError and leaves the grains wet as they were, their bridge pulling.
+  Simulation sim = two_beads(kR, kR);
+  force_at_gap(sim, -1e-6 * kR);  // the pass that sees them touching forms the bridge
+  ASSERT_EQ(sim.bridges().bridges, 1);
+  const double gap = 0.1 * std::cbrt(2.0 * grain_liquid(kR));  // a tenth of the rupture distance
+  const double wet = force_at_gap(sim, gap);
+  ASSERT_GT(wet, 0.0);  // the bridge pulls grain 0 towards grain 1 (+x)
+  CapillaryParams none = liquid();
+  none.bridge.surface_tension = 0.0;
+  EXPECT_THROW(sim.set_capillary(none), InputError);
+  CapillaryParams flooded = liquid(2.0 * kPendularLiquidContent);
+  EXPECT_THROW(sim.set_capillary(flooded), InputError);
+  EXPECT_EQ(sim.capillary().bridge.surface_tension, liquid().bridge.surface_tension);
+  EXPECT_EQ(force_at_gap(sim, gap), wet);
+  EXPECT_EQ(sim.bridges().bridges, 1);
+  // Dry (no liquid) is a liquid the reader takes, whatever the tension.
+  CapillaryParams dry;
+  EXPECT_NO_THROW(sim.set_capillary(dry));
 }
 
 TEST(Capillary, UnequalBeadsPullWithTheDerjaguinRadius) {
