@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <functional>
 #include <numbers>
 
 #include "analysis/laboratory_measures.hpp"
@@ -47,6 +48,30 @@ Simulation deposited(const LaboratoryPlan& p) {
 
 double weight(const Simulation& sim, double g) { return sim.grains().total_mass() * g; }
 
+/// The steps each stage of the stiffening took in the deposition of `p`, and
+/// its budget: `longest(sim)` seconds over the stage's time step.
+struct StageSteps {
+  std::vector<long> steps, budget;
+};
+StageSteps deposit_counting_stages(Simulation& sim, const LaboratoryPlan& p, DepositionProgress& where,
+                                   const std::function<double(const Simulation&)>& longest) {
+  StageSteps stages;
+  long last = 0;
+  const DepositionOutcome out =
+      deposit(sim, p, where,
+              [&](const std::string& stage, const Simulation& s, const DepositionProgress&, bool checkpoint) {
+                if (!checkpoint) return true;
+                if (stage.starts_with("stiffening")) {
+                  stages.steps.push_back(s.step() - last);
+                  stages.budget.push_back(std::lround(std::ceil(longest(s) / s.integration().time_step)));
+                }
+                last = s.step();
+                return true;
+              });
+  EXPECT_TRUE(out.completed) << out.message;
+  return stages;
+}
+
 }  // namespace
 
 TEST(Laboratory, FloorOfAFrictionlessCylinderBearsTheWeight) {
@@ -61,22 +86,10 @@ TEST(Laboratory, FloorOfAFrictionlessCylinderBearsTheWeight) {
   p.params.stiffening_time = 1000.0;
   Simulation sim = make_container(kGlass, p, 1);
   DepositionProgress where;
-  std::vector<long> stage_steps, stage_budget;
-  long last = 0;
-  const DepositionOutcome out = deposit(
-      sim, p, where,
-      [&](const std::string& stage, const Simulation& s, const DepositionProgress&, bool checkpoint) {
-        if (!checkpoint) return true;
-        if (stage.starts_with("stiffening")) {
-          stage_steps.push_back(s.step() - last);
-          stage_budget.push_back(std::lround(std::ceil(p.params.settle_time / s.integration().time_step)));
-        }
-        last = s.step();
-        return true;
-      });
-  ASSERT_TRUE(out.completed) << out.message;
-  ASSERT_EQ(stage_steps.size(), 3u);
-  for (std::size_t k = 0; k < stage_steps.size(); ++k) EXPECT_LT(stage_steps[k], stage_budget[k]) << k;
+  const StageSteps stages =
+      deposit_counting_stages(sim, p, where, [&](const Simulation&) { return p.params.settle_time; });
+  ASSERT_EQ(stages.steps.size(), 3u);
+  for (std::size_t k = 0; k < stages.steps.size(); ++k) EXPECT_LT(stages.steps[k], stages.budget[k]) << k;
   // The deposition counts them: its layer's settling and the three stages,
   // of which only the first, undamped (the deposition's own path), may end at
   // settle_time (it does here: the rattler); undamped stages gave 4.
@@ -95,28 +108,16 @@ TEST(Laboratory, FloorOfAPeriodicBoxBearsTheWeight) {
   const LaboratoryPlan p = plan(Container::Periodic, 6.0, 5.0, 0.3);
   Simulation sim = make_container(kGlass, p, 1);
   DepositionProgress where;
-  std::vector<long> stage_steps, stage_budget;
-  long last = 0;
-  const DepositionOutcome out = deposit(
-      sim, p, where,
-      [&](const std::string& stage, const Simulation& s, const DepositionProgress&, bool checkpoint) {
-        if (!checkpoint) return true;
-        if (stage.starts_with("stiffening")) {
-          // t_g = a sqrt(rho_s / sigma_g), sigma_g the bed's weight over the box's floor.
-          const double area = s.cell().matrix()(0, 0) * s.cell().matrix()(1, 1);
-          const double t_g = kGlass.inertial_time(weight(s, p.params.gravity) / area);
-          stage_steps.push_back(s.step() - last);
-          stage_budget.push_back(std::lround(std::ceil(
-              std::min(p.params.settle_time, p.params.stiffening_time * t_g) / s.integration().time_step)));
-        }
-        last = s.step();
-        return true;
-      });
-  ASSERT_TRUE(out.completed) << out.message;
-  ASSERT_EQ(stage_steps.size(), 3u);
+  const StageSteps stages = deposit_counting_stages(sim, p, where, [&](const Simulation& s) {
+    // t_g = a sqrt(rho_s / sigma_g), sigma_g the bed's weight over the box's floor.
+    const double area = s.cell().matrix()(0, 0) * s.cell().matrix()(1, 1);
+    const double t_g = kGlass.inertial_time(weight(s, p.params.gravity) / area);
+    return std::min(p.params.settle_time, p.params.stiffening_time * t_g);
+  });
+  ASSERT_EQ(stages.steps.size(), 3u);
   // Each stage within min(settle_time, stiffening_time t_g) (the settling
   // checks every check_interval steps and stops at that budget).
-  for (std::size_t k = 0; k < stage_steps.size(); ++k) EXPECT_LE(stage_steps[k], stage_budget[k]) << k;
+  for (std::size_t k = 0; k < stages.steps.size(); ++k) EXPECT_LE(stages.steps[k], stages.budget[k]) << k;
   const LaboratoryMeasures m = measure_laboratory(sim, 0.0);
   EXPECT_NEAR(m.sigma_bottom * m.area / weight(sim, p.params.gravity), 1.0, 1e-3);
 }
