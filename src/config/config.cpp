@@ -226,6 +226,7 @@ const std::vector<std::pair<std::string, std::string>> kSections = {
     {"study", "The study run by 'packwave study' (procedures, samples, pressures)"},
     {"run", "Execution"},
     {"validation", "Checks on input packings"},
+    {"laboratory", "The laboratory's sample, 'packwave laboratory' (docs/laboratory.md)"},
     {"capillary", "Liquid bridges of wet packings (docs/physics.md, section 14)"},
 };
 

@@ -3,6 +3,8 @@
 
 #include <cmath>
 #include <numbers>
+#include <sstream>
+#include <string>
 
 #include "config/config.hpp"
 #include "config/domain.hpp"
@@ -15,6 +17,32 @@ TEST(Config, DefaultDocumentParsesToTheDefaults) {
   EXPECT_EQ(config_toml(c), config_toml(Config{}));
   EXPECT_DOUBLE_EQ(c.material.young_modulus, 70e9);
   EXPECT_DOUBLE_EQ(c.contact.damping_ratio, 0.98);
+}
+
+TEST(Config, TheDefaultDocumentListsEveryKey) {
+  // Every key of the schema, as config_toml writes them all, in its section of
+  // the commented defaults that the error messages send users to (the
+  // laboratory's keys were missing from it).
+  const std::string doc = default_config_toml();
+  std::istringstream all(config_toml(Config{}));
+  std::string line, section;
+  int keys = 0;
+  while (std::getline(all, line)) {
+    if (line.empty()) continue;
+    if (line.front() == '[') {
+      section = line;
+      EXPECT_NE(doc.find("\n" + section + "\n"), std::string::npos) << section;
+      continue;
+    }
+    const std::string key = line.substr(0, line.find(" = "));
+    const auto at = doc.find("\n" + section + "\n");
+    if (at == std::string::npos) continue;  // the section's absence is reported above
+    const auto next = doc.find("\n[", at + 1);
+    const auto in_section = doc.substr(at, next == std::string::npos ? std::string::npos : next - at);
+    EXPECT_NE(in_section.find("\n" + key + " = "), std::string::npos) << section << " " << key;
+    ++keys;
+  }
+  EXPECT_GT(keys, 100);
 }
 
 TEST(Config, ValuesAreRead) {
