@@ -160,6 +160,10 @@ void ForcePass::partition(std::span<const NeighborPair> pairs, Index n, int thre
       if (pairs[p].j >= g1) cross_.push_back(p);
     cross_begin_[t + 1] = static_cast<Index>(cross_.size());
   }
+  // The blocks whose pairs read a ghost: the others run the pass of one range
+  // (range_pass_with), whose gather has no ghost to pick.
+  block_cross_.assign(static_cast<size_t>(nblocks), 0);
+  for (const Index p : cross_) block_cross_[static_cast<size_t>(pairs[p].i / kGrainBlock)] = 1;
   incoming_.clear();
   incoming_begin_.assign(static_cast<size_t>(nt) + 1, 0);
   for (int t = 0; t < nt; ++t) {
@@ -225,9 +229,9 @@ std::size_t ForcePass::memory_bytes() const {
     return v.capacity() * sizeof(typename std::decay_t<decltype(v)>::value_type);
   };
   std::size_t total = bytes(contact_count_) + bytes(thread_grain_begin_) + bytes(pair_begin_by_grain_) +
-                      bytes(cross_) + bytes(cross_begin_) + bytes(incoming_) + bytes(incoming_begin_) +
-                      bytes(cross_history_) + bytes(ghosts_) + bytes(ghost_of_) + bytes(ghost_grain_) +
-                      bytes(ghost_begin_) + bytes(position_) + bytes(block_stress_);
+                      bytes(cross_) + bytes(cross_begin_) + bytes(block_cross_) + bytes(incoming_) +
+                      bytes(incoming_begin_) + bytes(cross_history_) + bytes(ghosts_) + bytes(ghost_of_) +
+                      bytes(ghost_grain_) + bytes(ghost_begin_) + bytes(position_) + bytes(block_stress_);
   for (const auto& s : screened_) total += bytes(s);
   return total;
 }

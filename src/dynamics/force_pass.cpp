@@ -380,9 +380,21 @@ void ForcePass::range_pass_with(const Context& c, int t) {
   std::vector<Screened>& list = screened_[t];
   for (Index b0 = g0; b0 < g1; b0 += kGrainBlock) {
     const Index b1 = std::min(g1, b0 + kGrainBlock);
-    const Index m =
-        screen_block<kSeveral, kElastic>(c, g1, pair_begin_by_grain_[b0], pair_begin_by_grain_[b1], list);
-    const std::array<Lanes, 9> lane_stress = contact_law_block<kSeveral, kElastic, kWet>(c, list.data(), m);
+    const Index p0 = pair_begin_by_grain_[b0], p1 = pair_begin_by_grain_[b1];
+    // A block without cross pairs (every block of the last range, most of the
+    // others) reads no ghost and writes no sink: the one-range code, the same
+    // bits (a pair's branch and law are the same from either), without the
+    // ghost's pick in the gather of every pair, which cost the pass 7-9 % at
+    // 4000 grains (docs/performance.md, "The blocks without cross pairs").
+    Index m = 0;
+    std::array<Lanes, 9> lane_stress;
+    if (kSeveral && block_cross_[static_cast<size_t>(b0 / kGrainBlock)] != 0) {
+      m = screen_block<kSeveral, kElastic>(c, g1, p0, p1, list);
+      lane_stress = contact_law_block<kSeveral, kElastic, kWet>(c, list.data(), m);
+    } else {
+      m = screen_block<false, kElastic>(c, g1, p0, p1, list);
+      lane_stress = contact_law_block<false, kElastic, kWet>(c, list.data(), m);
+    }
     if (c.in.body_forces)
       c.in.body_forces(g0, g1, b0, b1, b0 / kGrainBlock, position_.data(), contact_count_.data());
     block_stress_[static_cast<size_t>(b0 / kGrainBlock)] = block_stress(lane_stress, g, b0, b1);

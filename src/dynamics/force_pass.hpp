@@ -41,7 +41,9 @@
 // screening. The build forbids FMA contraction (-ffp-contract=off), so a pair
 // evaluated in a lane or alone gives the same bits. With one range there are
 // no cross pairs, and its pass is compiled without them (range_pass_with<false>:
-// no ghosts, no sink in the scatter), so one thread pays nothing for the others.
+// no ghosts, no sink in the scatter), so one thread pays nothing for the others;
+// with several, so are the blocks that have none (block_cross_: every block of
+// the last range, and most of the others' in a large packing).
 // (docs/performance.md, "Two threads": one barrier per step, the same bits as
 // the two-barrier pass before it.)
 #pragma once
@@ -238,6 +240,7 @@ class ForcePass {
   std::vector<Index> pair_begin_by_grain_;       // CSR of pairs by first grain
   std::vector<Index> cross_;                     // cross pairs, ascending
   std::vector<Index> cross_begin_;               // per thread (owner of i), into cross_
+  std::vector<std::uint8_t> block_cross_;        // per grain block: 1 if it has a cross pair
   std::vector<Index> incoming_;                  // slots of cross_, grouped by owner of j, ascending
   std::vector<Index> incoming_begin_;            // per thread, into incoming_
   std::vector<ContactHistory> cross_history_;    // per slot of cross_: before this pass
