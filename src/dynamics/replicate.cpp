@@ -17,9 +17,7 @@ Simulation replicate(const Simulation& sim, const std::array<int, 3>& times, int
   const Index n = sim.grains().size();
   const long tiles = long(times[0]) * times[1] * times[2];
   if (tiles > 1 && !sim.walls().walls.empty())
-    throw InputError(
-        "replicate: a sample in walls (a laboratory's container) is not periodic across them: it "
-        "can be renumbered (1 x 1 x 1), not repeated");
+    throw InputError("replicate: the sample is in walls, not periodic: it cannot be repeated");
   if (tiles * n >= (1L << 31)) throw InputError("replicate: the copy would have 2^31 grains or more");
   const auto total = static_cast<Index>(tiles * n);
   const Grains& g = sim.grains();

@@ -41,10 +41,11 @@ struct ConvertCommand : Command {
     if (!times.empty()) {
       const std::array<int, 3> k = times.size() == 1 ? std::array<int, 3>{times[0], times[0], times[0]}
                                                      : std::array<int, 3>{times[0], times[1], times[2]};
-      if (!sim.walls().walls.empty() && k != std::array<int, 3>{1, 1, 1})
-        throw InputError(
-            fmt::format("--replicate: {} is in walls, not periodic: it cannot be repeated (expects 1)", in));
-      sim = replicate(sim, k, threads);
+      try {
+        sim = replicate(sim, k, threads);
+      } catch (const InputError& e) {  // replicate's own checks (a sample in walls), with the option and file
+        throw InputError(fmt::format("--replicate: {}: {}", in, e.what()));
+      }
     }
     write_packing(out, sim);
     fmt::print("wrote {} ({} grains)\n", out, sim.grains().size());
