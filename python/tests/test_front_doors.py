@@ -188,10 +188,12 @@ def test_laboratory_documents_are_the_same(tmp_path):
     for name in ("deposited.pwstate", "step_01.pwstate", "step_02.pwstate", "profiles.csv"):
         assert (tmp_path / "py" / name).read_bytes() == (tmp_path / "cli" / name).read_bytes(), name
     # The pulse between its pistons (docs/physics.md section 12): the same document, the signals as arrays.
+    # At 1e5 Hz (an S wavelength of 5.5 a): at 2e5 (4.2 a, in a bed 3 a high) some of this tiny bed's
+    # states give the cross-correlation no arrival, and the table an empty cell.
     step = str(tmp_path / "py" / "step_02.pwstate")
-    ref = json.loads(cli("pulse", step, "--wave", "S", "--frequency", "2e5", "--output", str(tmp_path / "pc"),
+    ref = json.loads(cli("pulse", step, "--wave", "S", "--frequency", "1e5", "--output", str(tmp_path / "pc"),
                          "--json", "--no-figures"))
-    p = packwave.pulse(packwave.load(step), wave="S", frequency=2e5, output=tmp_path / "pp")
+    p = packwave.pulse(packwave.load(step), wave="S", frequency=1e5, output=tmp_path / "pp")
     assert p["sample"] == "pistons" and p["status"] == "ok"
     assert p["pistons"].shape == (2, p["signals"].shape[1]) and p["signals"].shape[0] == len(p["receivers"])
     assert_same_document({k: v for k, v in p.items() if k not in ("time", "signals", "pistons")}, ref)
@@ -209,7 +211,7 @@ def test_laboratory_documents_are_the_same(tmp_path):
     assert p["velocity_stiffness"] == pytest.approx(m["V_S"], rel=1e-12)
     # Every step of the laboratory's path (`packwave pulse DIR/laboratory.csv`): a row per step with the
     # speeds at the frequency asked and at the long wavelength, and the static ones of the same states.
-    table = json.loads(cli("pulse", str(tmp_path / "py" / "laboratory.csv"), "--frequency", "2e5",
+    table = json.loads(cli("pulse", str(tmp_path / "py" / "laboratory.csv"), "--frequency", "1e5",
                            "--output", str(tmp_path / "lp"), "--json", "--no-figures"))
     assert table["failed"] == 0
     with open(tmp_path / "lp" / "pulses.csv") as f:

@@ -54,7 +54,7 @@ struct IntegrationParams {
   double global_damping = 0.0;
   /// A grain with fewer touching contacts (walls included) than this is free
   /// for the damping: 1, those that touch nothing. Under gravity a grain on
-  /// one contact cannot rest either (protocols/oedometer.cpp takes 2).
+  /// one or two contacts cannot rest either (protocols/oedometer.cpp takes 3).
   std::int64_t free_contacts = 1;
   /// 1: free grains take the global damping too; 0: only free_grain_damping
   /// (under gravity, a viscous damping makes a grain that cannot rest creep

@@ -104,7 +104,7 @@ struct DepositionProgress {
 /// three samples of docs/performance.md, "The laboratory's sample", which
 /// does not grow with the sample's size there). For the study's cost
 /// (study/plan.hpp).
-inline constexpr double kOedometerSteps = 1.1e5;
+inline constexpr double kOedometerSteps = 7.3e4;
 [[nodiscard]] double expected_laboratory_steps(const Material& material, const LaboratoryPlan& plan);
 
 /// Reasons the plan cannot make a sample, for the front doors' messages: a

@@ -58,6 +58,7 @@ struct LaboratoryParams {
   double deposition_stiffness = 1e-3;  ///< Young moduli during the deposition over their own [-]
   double stiffening_damping = 0.3;     ///< damping of the stiffening's settling, rate in 1/t_g [-]
   double stiffening_time = 2.0;        ///< longest settling of each stiffening stage [t_g]
+  double loose_grain_damping = 0.1;    ///< oedometer: damping of grains on < 3 contacts, rate in 1/t_i [-]
   double gravity = 9.81;               ///< g along -z [m/s^2]
   double gravity_ramp = 0.0;           ///< time over which g grows from zero [s]
   WallMaterial wall;
@@ -120,6 +121,13 @@ struct LaboratoryParams {
                                            "longest settling of each stage of the moduli's restoring, in "
                                            "units of t_g, where shorter than settle_time (choice)",
                                            0.0, kNoBound, true});
+    visit(p.loose_grain_damping,
+          ParameterSpec{
+              "loose_grain_damping", "-",
+              "viscous damping in the oedometer of the grains on fewer than three contacts (walls "
+              "included), which cannot rest under gravity, rate in units of 1/t_i, t_i = a sqrt(rho_s "
+              "/ sigma); the others take [integration] global_damping (choice)",
+              0.0});
     visit(p.gravity, ParameterSpec{"gravity", "m/s^2", "gravity g along -z", 0.0, kNoBound, true});
     visit(p.gravity_ramp, ParameterSpec{"gravity_ramp", "s", "time over which g grows from zero (0: at once)",
                                         0.0, kNoBound});

@@ -113,15 +113,16 @@ OedometerStep oedometer_step(Simulation& sim, const LaboratoryPlan& plan, double
   const double dt_pairs = stable_time_step(m, sim.law(), r_min, target, plan.dt_factor, plan.force_factor);
   sim.set_time_step(dt_pairs * std::min(1.0, std::sqrt(wall_time_ratio2(m, sim.law(), p.wall, r_min))));
   const double t_i = m.inertial_time(target);
-  // Grains that cannot rest under gravity (fewer than two contacts, walls
-  // included) are not damped: damped viscously, such a grain creeps down its
-  // cage or rolls over its one neighbour at the terminal speed g / rate (3 mm/s
-  // at 30 kPa under the global damping alone), which held the 30 kPa steps of
-  // a 20 x 20 a cylinder for 4e5 steps at 1.4 times the force tolerance
-  // (docs/laboratory.md); undamped it falls into place, where its contacts
-  // damp it. The others take the global damping.
-  sim.set_free_grain_damping(0.0);
-  sim.set_free_grains(2, false);
+  // Grains that cannot rest under gravity (fewer than three contacts, walls
+  // included: a sphere on two rolls down their groove) take their own, weaker
+  // damping, loose_grain_damping / t_i. At the global rate such a grain creeps
+  // at the terminal speed g / rate (3 mm/s at 30 kPa) and held a 30 kPa step
+  // of a 20 x 20 a cylinder for 4e5 steps at 1.4 times the force tolerance;
+  // undamped (on fewer than two contacts, before) it falls but keeps its
+  // energy; at a third of the global rate the 10 x 10 a cylinder's path took
+  // half the steps (docs/laboratory.md, "Found"). The others take the global damping.
+  sim.set_free_grain_damping(p.loose_grain_damping / t_i);
+  sim.set_free_grains(3, false);
   sim.set_global_damping(plan.global_damping / t_i);
 
   OedometerStep out;
