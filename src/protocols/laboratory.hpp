@@ -69,8 +69,9 @@ struct LaboratoryPlan {
   double max_inertia_number = 1e-3;  ///< the piston's speed cap [-]
   double skin = 0.1;                 ///< Verlet skin [a]
   /// Global damping of the oedometer's steps (none during deposition; grains
-  /// that touch nothing undamped, oedometer.cpp), in units of 1 / t_i, t_i =
-  /// a sqrt(rho_s / sigma) (config/config.hpp, [integration]) [-].
+  /// on fewer than three contacts take params.loose_grain_damping instead,
+  /// oedometer.cpp), in units of 1 / t_i, t_i = a sqrt(rho_s / sigma)
+  /// (config/config.hpp, [integration]) [-].
   double global_damping = 0.3;
   EquilibriumTolerances tolerances;
 };
