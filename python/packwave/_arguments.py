@@ -86,7 +86,9 @@ def _progress(progress: Progress, total: Optional[int], unit: str) -> Tuple[Any,
         bar = tqdm(total=total, unit=unit)
 
         def update(info: Dict[str, Any]) -> bool:
-            key = "step" if "step" in info and total is not None and unit == "step" else None
+            if bar.total is None and info.get("expected_steps"):
+                bar.total = info["expected_steps"]  # the laboratory's plan: a guide, not a bound
+            key = "step" if "step" in info and bar.total is not None and unit == "step" else None
             if key:
                 bar.update(info["step"] - bar.n)
             elif "index" in info:

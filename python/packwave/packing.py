@@ -90,7 +90,10 @@ def laboratory(
     (the keys of ``summary.json``; ``status`` says whether every step reached
     equilibrium, or ``left_domain`` with its ``message`` when a step's state
     left the model's domain and the path stopped there). The same seed and
-    threads give the CLI's bits.
+    threads give the CLI's bits. ``progress`` gets ``stage``, ``step``,
+    ``grains``, ``time`` and ``expected_steps``, the whole run's steps as the
+    plan expects them (summary.json's ``expected_steps``; within a factor of
+    1.5 of those taken on the samples of docs/laboratory.md).
     """
     run = {} if threads is None else {"threads": int(_declared("threads", threads, "run.threads"))}
     cfg = _with(config, {"run": run})

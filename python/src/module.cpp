@@ -191,6 +191,7 @@ py::object laboratory(const Config& cfg, const py::object& progress, const std::
         d["step"] = e.step;
         d["grains"] = e.grains;
         d["time"] = e.time;
+        d["expected_steps"] = e.expected_steps;
         return d;
       });
     });

@@ -180,10 +180,15 @@ def test_laboratory_documents_are_the_same(tmp_path):
         "max_steps = 300000\n"
     )
     ref = json.loads(cli("laboratory", "--config", str(lab), "--threads", "1", "--output", str(tmp_path / "cli"), "--json"))
-    summary = packwave.laboratory(tmp_path / "py", config=lab, threads=1)
+    events = []
+    summary = packwave.laboratory(tmp_path / "py", config=lab, threads=1,
+                                  progress=lambda e: events.append(e) or True)
     written = json.loads((tmp_path / "py" / "summary.json").read_text())
     assert_same_document(summary, written)
     assert_same_document(ref, written)
+    # The progress says how far the run is against the plan's expected steps, the summary's.
+    assert events and all(e["expected_steps"] == summary["expected_steps"] > 0 for e in events)
+    assert events[-1]["step"] > events[0]["step"]
     assert summary["status"] == "completed"
     for name in ("deposited.pwstate", "step_01.pwstate", "step_02.pwstate", "profiles.csv"):
         assert (tmp_path / "py" / name).read_bytes() == (tmp_path / "cli" / name).read_bytes(), name

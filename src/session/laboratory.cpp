@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 
 #include <chrono>
+#include <cmath>
 #include <optional>
 
 #include "analysis/packing_stats.hpp"
@@ -105,6 +106,7 @@ LaboratoryResult laboratory(const Config& cfg, const LaboratoryRequest& req,
   const LaboratoryPlan plan = laboratory_plan(cfg);
   const auto total = static_cast<Index>(laboratory_diameters(plan.params, cfg.material, plan.seed).size());
   const int threads = cfg.run.threads > 0 ? static_cast<int>(cfg.run.threads) : auto_threads(total);
+  const long expected_steps = std::lround(expected_laboratory_steps(cfg.material, plan));
 
   Place place;
   std::optional<Simulation> loaded;
@@ -125,7 +127,8 @@ LaboratoryResult laboratory(const Config& cfg, const LaboratoryRequest& req,
       save_state(checkpoint, s, metadata_of(place));
     }
     if (!progress) return true;
-    return progress({stage, s.step(), static_cast<long>(s.grains().size()), s.time(), seconds()});
+    return progress(
+        {stage, s.step(), static_cast<long>(s.grains().size()), s.time(), seconds(), expected_steps});
   };
 
   if (!place.deposited) {
@@ -166,6 +169,7 @@ LaboratoryResult laboratory(const Config& cfg, const LaboratoryRequest& req,
     j["height"] = plan.params.height;
     j["grains"] = sim.grains().size();
     j["seed"] = plan.seed;
+    j["expected_steps"] = expected_steps;
     j["deposited"] = place.deposition;
     j["path"] = place.rows;
     return j;

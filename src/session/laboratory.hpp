@@ -38,6 +38,10 @@ struct LaboratoryEvent {
   long grains = 0;
   double time = 0.0;          ///< physical time [s]
   double wall_seconds = 0.0;  ///< since the start of this call
+  /// The whole run's steps as the plan expects them (expected_laboratory_steps,
+  /// protocols/laboratory.hpp): a guide to how far `step` is, the path's share
+  /// a mean per stress.
+  long expected_steps = 0;
 };
 
 struct LaboratoryResult {

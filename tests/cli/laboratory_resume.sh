@@ -53,4 +53,18 @@ done
 [ -f "$tmp/path/checkpoint.pwstate" ] && { echo "FAIL: checkpoint left after a finished run"; fail=1; }
 # The piston carries its load at equilibrium (the criterion's stress tolerance, 1e-4).
 awk -F, 'NR == 2 { r = ($6 - $3) / $3; if (r < 0) r = -r; if (r > 1e-4 || $4 != 1) { print "FAIL: step 1 top stress " $6 " for " $3 ", equilibrium " $4; exit 1 } }' "$tmp/path/laboratory.csv" || fail=1
+# The plan's expected steps (summary.json's expected_steps, protocols/laboratory.hpp's
+# expected_laboratory_steps: the deposition's times at their longest over its time step, the
+# path's kOedometerSteps per stress) against the steps taken: 0.80-1.45 times them on the
+# samples of docs/laboratory.md ("Interfaces"), 0.97 here; within a factor of 2.
+/usr/bin/python3 - "$tmp/path" <<'PY' || fail=1
+import csv, json, sys
+d = sys.argv[1]
+j = json.load(open(d + "/summary.json"))
+taken = j["deposited"]["steps"] + sum(int(r["steps"]) for r in csv.DictReader(open(d + "/laboratory.csv")))
+ratio = j["expected_steps"] / taken
+if not 0.5 <= ratio <= 2.0:
+    sys.exit(f"FAIL: expected_steps {j['expected_steps']} against {taken} taken ({ratio:.2f})")
+print(f"ok: expected {j['expected_steps']} steps, {taken} taken ({ratio:.2f})")
+PY
 exit $fail

@@ -48,8 +48,9 @@ struct LaboratoryCommand : Command {
     Progress progress(common.json);
     const session::LaboratoryResult r =
         session::laboratory(cfg, {output, resume, deposit_only}, [&](const session::LaboratoryEvent& e) {
-          progress.update(fmt::format("{}  step {}  {} grains  t {:.4g} s  wall {:.0f} s", e.stage, e.step,
-                                      e.grains, e.time, e.wall_seconds));
+          progress.update(fmt::format("{}  step {} of about {:.2g}  {} grains  t {:.4g} s  wall {:.0f} s",
+                                      e.stage, e.step, double(e.expected_steps), e.grains, e.time,
+                                      e.wall_seconds));
           return true;
         });
     progress.finish();
