@@ -92,8 +92,8 @@ def laboratory(
     left the model's domain and the path stopped there). The same seed and
     threads give the CLI's bits. ``progress`` gets ``stage``, ``step``,
     ``grains``, ``time`` and ``expected_steps``, the whole run's steps as the
-    plan expects them (summary.json's ``expected_steps``; within a factor of
-    1.5 of those taken on the samples of docs/laboratory.md).
+    plan expects them (summary.json's ``expected_steps``; how close it comes:
+    docs/laboratory.md, "Interfaces").
     """
     run = {} if threads is None else {"threads": int(_declared("threads", threads, "run.threads"))}
     cfg = _with(config, {"run": run})

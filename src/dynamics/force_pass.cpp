@@ -384,8 +384,8 @@ void ForcePass::range_pass_with(const Context& c, int t) {
     // A block without cross pairs (every block of the last range, most of the
     // others) reads no ghost and writes no sink: the one-range code, the same
     // bits (a pair's branch and law are the same from either), without the
-    // ghost's pick in the gather of every pair, which cost the pass 7-9 % at
-    // 4000 grains (docs/performance.md, "The blocks without cross pairs").
+    // ghost's pick in the gather of every pair (its cost: docs/performance.md,
+    // "The blocks without cross pairs").
     Index m = 0;
     std::array<Lanes, 9> lane_stress;
     if (kSeveral && block_cross_[static_cast<size_t>(b0 / kGrainBlock)] != 0) {

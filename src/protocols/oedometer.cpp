@@ -115,12 +115,10 @@ OedometerStep oedometer_step(Simulation& sim, const LaboratoryPlan& plan, double
   const double t_i = m.inertial_time(target);
   // Grains that cannot rest under gravity (fewer than three contacts, walls
   // included: a sphere on two rolls down their groove) take their own, weaker
-  // damping, loose_grain_damping / t_i. At the global rate such a grain creeps
-  // at the terminal speed g / rate (3 mm/s at 30 kPa) and held a 30 kPa step
-  // of a 20 x 20 a cylinder for 4e5 steps at 1.4 times the force tolerance;
-  // undamped (on fewer than two contacts, before) it falls but keeps its
-  // energy; at a third of the global rate the 10 x 10 a cylinder's path took
-  // half the steps (docs/laboratory.md, "Found"). The others take the global damping.
+  // damping, loose_grain_damping / t_i: at the global rate such a grain creeps
+  // at the terminal speed g / rate and holds the force criterion, undamped it
+  // bounces in its cage (docs/laboratory.md, "Found", measures both). The
+  // others take the global damping.
   sim.set_free_grain_damping(p.loose_grain_damping / t_i);
   sim.set_free_grains(3, false);
   sim.set_global_damping(plan.global_damping / t_i);
