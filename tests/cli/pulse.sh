@@ -8,8 +8,46 @@ set -euo pipefail
 PW=$1
 TMP=$(mktemp -d)
 trap 'rm -rf "$TMP"' EXIT
-"$PW" prepare --protocol D --grains 200 --output "$TMP/D" > /dev/null
-"$PW" pulse "$TMP/D/state.pwstate" --axis x --wave P --copies 12 --wavelength 10 --receivers 8 \
+# The study's pulses (study.pulse): every state of the first sample's path gets
+# a P and an S pulse; table.csv carries the speeds of their pulse.json, the
+# report its figure; a second run finds them done. The pulses' path is short
+# (pulse.min_path 20 diameters: 11 copies instead of the default 20): this
+# checks where the speeds go, not what they are (tests/physics/test_pulse.cpp).
+cat > "$TMP/study.toml" <<'TOML'
+[preparation]
+grains = 100
+[study]
+procedures = ["D"]
+pressures = [1e4, 1e5]
+pulse = true
+[pulse]
+wavelength = 10
+receivers = 8
+min_path = 20
+TOML
+"$PW" study "$TMP/study.toml" --output "$TMP/s" > "$TMP/s.log" 2>&1
+[ -s "$TMP/s/figures/time_of_flight.png" ] || { echo "no time_of_flight figure"; cat "$TMP/s.log"; exit 1; }
+grep -q "Time of flight against the stiffness matrix" "$TMP/s/report.md"
+/usr/bin/python3 - "$TMP/s" <<'PY'
+import csv, json, os, sys
+d = sys.argv[1]
+rows = list(csv.DictReader(open(d + "/table.csv")))
+assert len(rows) == 2
+for r in rows:
+    stem = os.path.splitext(os.path.basename(r["state"]))[0]
+    for w in "PS":
+        j = json.load(open(f"{d}/D/s1/pulse/{stem}_{w}/pulse.json"))
+        assert abs(float(r[f"V_{w}_tof"]) - j["velocity_xcorr"]) < 1e-8 * j["velocity_xcorr"], (w, r[f"V_{w}_tof"])
+        assert j["axis"] == "z" and j["wave"] == w
+print("study pulses: table.csv holds the pulses' speeds")
+PY
+"$PW" study "$TMP/study.toml" --output "$TMP/s" > "$TMP/s2.log" 2>&1
+if grep -q "pulses started" "$TMP/s2.log"; then echo "the second study run sent the pulses again"; exit 1; fi
+# The pulse command on the study's prepared state, the output of `packwave
+# prepare --protocol D --grains 100` (seed 1): a second preparation of its own
+# would cost more than the pulses.
+STATE="$TMP/s/D/s1/prepare/state.pwstate"
+"$PW" pulse "$STATE" --axis x --wave P --copies 12 --wavelength 10 --receivers 8 \
   --output "$TMP/p" --threads 1 > "$TMP/log.txt"
 for f in pulse.json signals.csv stresses.csv pulse_figures.py figures/seismogram.png figures/seismogram.svg \
          figures/dispersion.png figures/dispersion.svg; do
@@ -45,39 +83,7 @@ for p in j["dispersion"]:
 print("pulse.json consistent:", j["velocity_xcorr"], "m/s by cross-correlation,", j["velocity_stiffness"], "stiffness")
 PY
 # The same pulse twice gives the same bits (a seed and a thread count fix a run).
-"$PW" pulse "$TMP/D/state.pwstate" --axis x --wave P --copies 12 --wavelength 10 --receivers 8 \
+"$PW" pulse "$STATE" --axis x --wave P --copies 12 --wavelength 10 --receivers 8 \
   --output "$TMP/q" --threads 1 --no-figures > /dev/null
 cmp "$TMP/p/signals.csv" "$TMP/q/signals.csv"
-# The study's pulses (study.pulse): every state of the first sample's path gets
-# a P and an S pulse; table.csv carries the speeds of their pulse.json, the
-# report its figure; a second run finds them done.
-cat > "$TMP/study.toml" <<'TOML'
-[preparation]
-grains = 100
-[study]
-procedures = ["D"]
-pressures = [1e4, 1e5]
-pulse = true
-[pulse]
-wavelength = 10
-receivers = 8
-TOML
-"$PW" study "$TMP/study.toml" --output "$TMP/s" > "$TMP/s.log" 2>&1
-[ -s "$TMP/s/figures/time_of_flight.png" ] || { echo "no time_of_flight figure"; cat "$TMP/s.log"; exit 1; }
-grep -q "Time of flight against the stiffness matrix" "$TMP/s/report.md"
-/usr/bin/python3 - "$TMP/s" <<'PY'
-import csv, json, os, sys
-d = sys.argv[1]
-rows = list(csv.DictReader(open(d + "/table.csv")))
-assert len(rows) == 2
-for r in rows:
-    stem = os.path.splitext(os.path.basename(r["state"]))[0]
-    for w in "PS":
-        j = json.load(open(f"{d}/D/s1/pulse/{stem}_{w}/pulse.json"))
-        assert abs(float(r[f"V_{w}_tof"]) - j["velocity_xcorr"]) < 1e-8 * j["velocity_xcorr"], (w, r[f"V_{w}_tof"])
-        assert j["axis"] == "z" and j["wave"] == w
-print("study pulses: table.csv holds the pulses' speeds")
-PY
-"$PW" study "$TMP/study.toml" --output "$TMP/s" > "$TMP/s2.log" 2>&1
-if grep -q "pulses started" "$TMP/s2.log"; then echo "the second study run sent the pulses again"; exit 1; fi
 echo "pulse: ok"

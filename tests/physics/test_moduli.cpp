@@ -250,9 +250,14 @@ TEST(Moduli, LinearProbesFindTheSmallElasticRangeOfAPoorlyCoordinatedState) {
   // both sides are the matrix's B, and so is the central difference, within
   // the budget of the frictionless state above (1e-3; P / B is 1.5e-4 here).
   // Measured here: 1.0001 and 1.0001.
+  // Only the one-sided C is read here: the reversal, which runs after each
+  // side's stress is read (elasticity/strain_probe.cpp), is left out; the
+  // sides are the same bits with or without it, at half the steps.
   Simulation kept = sim;
   kept.set_tangential_unloading(TangentialUnloading::Kept);
-  const StrainProbeResult without = strain_probe_moduli(kept, params.at(lin.strain / params.ratio));
+  StrainProbeParams kept_probe = params.at(lin.strain / params.ratio);
+  kept_probe.reversal = false;
+  const StrainProbeResult without = strain_probe_moduli(kept, kept_probe);
   ASSERT_TRUE(without.converged) << without.message;
   const double kept_extension = bulk_modulus_of(without.stiffness_sides[0]) / mod.bulk;
   const double kept_compression = bulk_modulus_of(without.stiffness_sides[1]) / mod.bulk;

@@ -188,20 +188,22 @@ TEST(Pulse, SourceWorkIsTheEnergyTheSampleGained) {
 }
 
 TEST(Pulse, RandomPackingTimeOfFlightIsTheStiffnessMatrixSpeed) {
-  // The D packing of `packwave prepare --protocol D --grains 1000 --seed 1` at
-  // 10 kPa made 16 times longer (155 diameters), a wavelength of 25
-  // diameters, the state's damping (zeta 0.98). Measured against the
-  // stiffness-matrix speeds (P 281.1, S 161.5 m/s): cross-correlation +1.4 %,
-  // -1.5 %; envelope peak +0.2 %, -3.3 %; first arrival +25 %, +14 % (and on
-  // the 500-grain state +0.8 %, -0.3 %; -2.0 %, -4.2 %; +26 %, +13 %). The
-  // strong damping (Q about 7-9) broadens the pulse as it goes, which moves
-  // the envelope's peak back and a threshold at a fixed fraction of each
-  // receiver's own peak forward: the cross-correlation, which compares whole
-  // waveforms, is the picker to use; the tolerances are 3 % and 6 % (the
-  // measured scatter over the states of docs/physics.md, section 11, is up to
-  // 2.6 % and 4.2 % at 10 kPa); the first arrival only bounds the speed from
+  // The D packing of `packwave prepare --protocol D --grains 500 --seed 1` at
+  // 10 kPa made 16 times longer (122 diameters, a path of 60 to the last
+  // receiver, pulse.min_path's default), a wavelength of 25 diameters, the
+  // state's damping (zeta 0.98). Measured against the stiffness-matrix speeds
+  // (P 273.2, S 154.0 m/s): cross-correlation +0.8 %, -0.3 %; envelope peak
+  // -2.0 %, -4.2 %; first arrival +26 %, +13 % (and on the 1000-grain state,
+  // 155 diameters, a path of 90, 2.5 times the cost: +1.4 %, -1.5 %; +0.2 %,
+  // -3.3 %; +25 %, +14 %). The strong damping (Q about 7-9) broadens the
+  // pulse as it goes, which moves the envelope's peak back and a threshold at
+  // a fixed fraction of each receiver's own peak forward: the
+  // cross-correlation, which compares whole waveforms, is the picker to use;
+  // the tolerances are 3 % and 6 % (the measured scatter over the states of
+  // docs/physics.md, section 11, is up to 2.6 % and 4.2 % at 10 kPa, the 4.2 %
+  // this state's S envelope); the first arrival only bounds the speed from
   // above.
-  const Simulation sim = test::prepared_sample(Protocol::D, 1000, 1);
+  const Simulation sim = test::prepared_sample(Protocol::D, 500, 1);
   for (WaveType w : {WaveType::P, WaveType::S}) {
     PulseParams p;
     p.axis = 2;
@@ -254,17 +256,22 @@ TEST(Pulse, HalfTheAmplitudeGivesHalfTheSignal) {
 TEST(Pulse, PhaseVelocityOfADisorderedPackingDropsAtShorterWavelengths) {
   // tests/data/D4000_long_z.pwstate: `packwave prepare --protocol D --grains
   // 4000 --aspect 1,1,4 --seed 1` (December 2026; 9.2 x 9.1 x 42.4 diameters,
-  // Phi 0.591, 1.49 million steps, 12 minutes: stored, not remade). Four
-  // copies along z (170 diameters, 16 000 grains) put the copies' first band
-  // gap at a wavelength of 2 L0 = 85 diameters, far from the band studied here,
-  // wavelengths of 15 to 35 diameters (a 1000-grain cube's copies have theirs
-  // at 19.5: docs/physics.md, section 11). An S pulse at a wavelength of 25.
-  // The phase velocity of a disordered packing falls as the wavelength nears
-  // the grains' scale (the FCC lattice's closed form, by contrast, is flat to
-  // 0.3 % at these wavelengths). Measured: a least-squares line of the phase
-  // velocity against 1 / wavelength falls by 9.1 % from 35 to 15 diameters, the
-  // points scattered about it by 0.8 % rms (1.4 % at most). Asserted: a fall of
-  // at least 4 % and at least 4 times the scatter, the scatter under 2 %.
+  // Phi 0.591, 1.49 million steps, 12 minutes: stored, not remade). Three
+  // copies along z (127 diameters, 12 000 grains, receivers over a path of 64)
+  // put the copies' first band gap at a wavelength of 2 L0 = 85 diameters, far
+  // from the band studied here, wavelengths of 15 to 35 diameters (a
+  // 1000-grain cube's copies have theirs at 19.5: docs/physics.md, section
+  // 11). An S pulse at a wavelength of 25. The phase velocity of a disordered
+  // packing falls as the wavelength nears the grains' scale (the FCC lattice's
+  // closed form, by contrast, is flat to 0.3 % at these wavelengths).
+  // Measured: a least-squares line of the phase velocity against 1 /
+  // wavelength falls by 7.2 % from 35 to 15 diameters, the points scattered
+  // about it by 0.9 % rms (2.6 % at most), 22 points; four copies (a path of
+  // 107 diameters, 1.5 times the cost) give 9.1 % and 0.8 % (1.4 %): the shorter
+  // path measures the phases less well, the fall is there at both. Asserted:
+  // a fall of at least 4 % and at least 4 times the scatter (7.8 times here),
+  // the scatter under 2 %: a speed flat to the scatter, as the lattice's,
+  // fails both.
   // (20 % of this state's contacts are at the Coulomb bound: they set the
   // level 6.5 % below V_C, not the trend; with a friction no contact reaches,
   // the fall is the same, 154.2 to 141.7 m/s: docs/physics.md, section 11.)
@@ -272,7 +279,7 @@ TEST(Pulse, PhaseVelocityOfADisorderedPackingDropsAtShorterWavelengths) {
   PulseParams p;
   p.axis = 2;
   p.wave = WaveType::S;
-  p.copies = 4;
+  p.copies = 3;
   p.wavelength = 25.0;
   const PulseRecord r = run_pulse(sim, p);
   ASSERT_EQ(r.status, PulseStatus::Ok) << r.message;
