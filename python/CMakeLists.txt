@@ -4,6 +4,10 @@
 pybind11_add_module(_core MODULE NO_EXTRAS src/module.cpp)  # no LTO: the static libraries are not built for it
 target_link_libraries(_core PRIVATE packwave::packwave)
 target_compile_definitions(_core PRIVATE PACKWAVE_VERSION="${PROJECT_VERSION}")
+# The bindings convert arguments and results; the work they call is the
+# library's, built at -O3. At -O1 the module compiles in 80 % of the time
+# (docs/performance.md, "The tests' unity builds").
+target_compile_options(_core PRIVATE -O1)
 set_target_properties(_core PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/python/packwave)
 
 set(PACKWAVE_PY_FILES packwave/__init__.py packwave/_arguments.py packwave/configuration.py packwave/packing.py

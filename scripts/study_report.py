@@ -59,8 +59,12 @@ def series(summary, proc, key):
 
 def save(fig, outdir, name):
     os.makedirs(os.path.join(outdir, "figures"), exist_ok=True)
+    # The layout fitted once, before the two formats: bbox_inches="tight" would
+    # draw each figure twice per format (a third of the report's time,
+    # docs/performance.md, "The tests' unity builds").
+    fig.tight_layout()
     for ext in ("png", "svg"):
-        fig.savefig(os.path.join(outdir, "figures", name + "." + ext), dpi=130, bbox_inches="tight")
+        fig.savefig(os.path.join(outdir, "figures", name + "." + ext), dpi=130)
     plt.close(fig)
     return "figures/" + name + ".png"
 

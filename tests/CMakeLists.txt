@@ -12,7 +12,7 @@ target_compile_definitions(packwave_test_support PUBLIC PACKWAVE_TEST_DATA="${CM
 # The tests' own code is set-up and checks; the numerical code they drive is
 # the library's, built at -O3. What takes their compile time is GoogleTest's
 # and Eigen's templates: generated at -O1, and parsed once, in the first
-# test's precompiled header, for all of them (an executable's, so that the
+# tier's precompiled header, for all of them (an executable's, so that the
 # flags match; docs/performance.md, "The first command").
 # GCC 12 at -O1 raises two false warnings the library's -O3 does not: the
 # self-initialised _mm512_undefined_pd of its avx512fintrin.h (Eigen's 8 x 8
@@ -20,56 +20,73 @@ target_compile_definitions(packwave_test_support PUBLIC PACKWAVE_TEST_DATA="${CM
 # built from a literal by operator+ taken for an overflow.
 target_compile_options(packwave_test_support PUBLIC -O1 -Wno-uninitialized -Wno-stringop-overflow)
 
-function(packwave_test name label)
-  add_executable(${name} ${ARGN})
-  target_link_libraries(${name} PRIVATE packwave_test_support)
-  get_property(pch_owner GLOBAL PROPERTY PACKWAVE_TEST_PCH)
-  if(pch_owner)
-    target_precompile_headers(${name} REUSE_FROM ${pch_owner})
-  else()
-    target_precompile_headers(${name} PRIVATE <gtest/gtest.h> <Eigen/Dense> <cmath> <vector> <string>
-                              "${CMAKE_CURRENT_SOURCE_DIR}/support/packings.hpp")
-    set_property(GLOBAL PROPERTY PACKWAVE_TEST_PCH ${name})
-  endif()
-  gtest_discover_tests(${name} PROPERTIES LABELS ${label} DISCOVERY_TIMEOUT 60)
+# The test files of a tier are one executable (packwave_<tier>_tests), a
+# unity build of batches of six files: what GoogleTest's and Eigen's
+# templates cost is then paid once per batch, not once per file (a batch of
+# four unit test files compiles in 40 % of their separate times,
+# docs/performance.md, "The tests' unity builds"). Each file keeps its names
+# in a namespace of its own (packwave_<file>). `packwave_test(tier files...)`
+# adds the files to their tier's executable; the executables are made at the
+# end of this file.
+function(packwave_test label)
+  set_property(GLOBAL APPEND PROPERTY PACKWAVE_TEST_TIERS ${label})
+  set_property(GLOBAL APPEND PROPERTY PACKWAVE_TEST_SOURCES_${label} ${ARGN})
+endfunction()
+function(packwave_test_executables)
+  get_property(tiers GLOBAL PROPERTY PACKWAVE_TEST_TIERS)
+  list(REMOVE_DUPLICATES tiers)
+  set(pch_owner "")
+  foreach(label ${tiers})
+    set(name packwave_${label}_tests)
+    get_property(sources GLOBAL PROPERTY PACKWAVE_TEST_SOURCES_${label})
+    add_executable(${name} ${sources})
+    target_link_libraries(${name} PRIVATE packwave_test_support)
+    set_target_properties(${name} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 6)
+    if(pch_owner)
+      target_precompile_headers(${name} REUSE_FROM ${pch_owner})
+    else()
+      target_precompile_headers(${name} PRIVATE <gtest/gtest.h> <Eigen/Dense> <cmath> <vector> <string>
+                                "${CMAKE_CURRENT_SOURCE_DIR}/support/packings.hpp")
+      set(pch_owner ${name})
+    endif()
+    gtest_discover_tests(${name} PROPERTIES LABELS ${label} DISCOVERY_TIMEOUT 60)
+  endforeach()
 endfunction()
 
-packwave_test(test_hertz_mindlin unit unit/test_hertz_mindlin.cpp)
-packwave_test(test_liquid_bridge unit unit/test_liquid_bridge.cpp)
-packwave_test(test_capillary unit unit/test_capillary.cpp)
-packwave_test(test_neighbor_list unit unit/test_neighbor_list.cpp)
-packwave_test(test_simulation unit unit/test_simulation.cpp)
-packwave_test(test_cell_law unit unit/test_cell_law.cpp)
-packwave_test(test_christoffel unit unit/test_christoffel.cpp)
-packwave_test(test_wave_signals unit unit/test_wave_signals.cpp)
-packwave_test(test_config unit unit/test_config.cpp)
-packwave_test(test_state_file unit unit/test_state_file.cpp)
-packwave_test(test_lammps_data unit unit/test_lammps_data.cpp)
-packwave_test(test_stiffness unit unit/test_stiffness.cpp)
-packwave_test(test_replicate unit unit/test_replicate.cpp)
-packwave_test(test_grain_order unit unit/test_grain_order.cpp)
-packwave_test(test_path_table unit unit/test_path_table.cpp)
-packwave_test(test_study unit unit/test_study.cpp)
-packwave_test(test_names unit unit/test_names.cpp)
+packwave_test(unit unit/test_hertz_mindlin.cpp)
+packwave_test(unit unit/test_liquid_bridge.cpp)
+packwave_test(unit unit/test_capillary.cpp)
+packwave_test(unit unit/test_neighbor_list.cpp)
+packwave_test(unit unit/test_simulation.cpp)
+packwave_test(unit unit/test_cell_law.cpp)
+packwave_test(unit unit/test_christoffel.cpp)
+packwave_test(unit unit/test_wave_signals.cpp)
+packwave_test(unit unit/test_config.cpp)
+packwave_test(unit unit/test_state_file.cpp)
+packwave_test(unit unit/test_lammps_data.cpp)
+packwave_test(unit unit/test_stiffness.cpp)
+packwave_test(unit unit/test_replicate.cpp)
+packwave_test(unit unit/test_grain_order.cpp)
+packwave_test(unit unit/test_path_table.cpp)
+packwave_test(unit unit/test_study.cpp)
+packwave_test(unit unit/test_names.cpp)
 # The study's child processes: the scheduler's source compiled in (it belongs
 # to the program, not the library).
-packwave_test(test_study_scheduler unit unit/test_study_scheduler.cpp
+packwave_test(unit unit/test_study_scheduler.cpp
               ${PROJECT_SOURCE_DIR}/apps/packwave/commands/study_scheduler.cpp)
-target_include_directories(test_study_scheduler PRIVATE ${PROJECT_SOURCE_DIR}/apps)
-target_link_libraries(test_study_scheduler PRIVATE fmt::fmt)
-packwave_test(test_hertz_impact physics physics/test_hertz_impact.cpp)
-packwave_test(test_fcc_stress physics physics/test_fcc_stress.cpp)
-packwave_test(test_energy physics physics/test_energy.cpp)
-packwave_test(test_stress_control physics physics/test_stress_control.cpp)
-packwave_test(test_procedures slow physics/test_procedures.cpp)
-packwave_test(test_minimiser slow physics/test_minimiser.cpp)
-packwave_test(test_moduli physics physics/test_moduli.cpp)
-packwave_test(test_oedometric physics physics/test_oedometric.cpp)
-packwave_test(test_walls physics physics/test_walls.cpp)
-packwave_test(test_piston_pulse physics physics/test_piston_pulse.cpp)
-packwave_test(test_piston_stiffness physics physics/test_piston_stiffness.cpp)
-packwave_test(test_laboratory slow physics/test_laboratory.cpp)
-packwave_test(test_triaxial slow physics/test_triaxial.cpp)
+packwave_test(physics physics/test_hertz_impact.cpp)
+packwave_test(physics physics/test_fcc_stress.cpp)
+packwave_test(physics physics/test_energy.cpp)
+packwave_test(physics physics/test_stress_control.cpp)
+packwave_test(slow physics/test_procedures.cpp)
+packwave_test(slow physics/test_minimiser.cpp)
+packwave_test(physics physics/test_moduli.cpp)
+packwave_test(physics physics/test_oedometric.cpp)
+packwave_test(physics physics/test_walls.cpp)
+packwave_test(physics physics/test_piston_pulse.cpp)
+packwave_test(physics physics/test_piston_stiffness.cpp)
+packwave_test(slow physics/test_laboratory.cpp)
+packwave_test(slow physics/test_triaxial.cpp)
 
 # Bad input (the case directory tests/bad_input): one clear error, a non-zero exit, no output changed.
 add_test(NAME cli_bad_input COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/bad_input_cases.sh $<TARGET_FILE:packwave>)
@@ -104,10 +121,18 @@ add_test(NAME mpi_study COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mpi/study_mpi.s
 set_tests_properties(mpi_study PROPERTIES LABELS mpi SKIP_RETURN_CODE 77)
 
 add_subdirectory(tooling)
-packwave_test(test_pulse slow physics/test_pulse.cpp)
+packwave_test(slow physics/test_pulse.cpp)
 add_test(NAME cli_pulse COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/pulse.sh $<TARGET_FILE:packwave>)
 set_tests_properties(cli_pulse PROPERTIES LABELS cli)
 add_test(NAME cli_wet COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/wet.sh $<TARGET_FILE:packwave>)
 set_tests_properties(cli_wet PROPERTIES LABELS cli)
 add_test(NAME cli_grain_order COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/grain_order.sh $<TARGET_FILE:packwave> ${CMAKE_CURRENT_SOURCE_DIR}/data)
 set_tests_properties(cli_grain_order PROPERTIES LABELS cli)
+
+packwave_test_executables()
+# The scheduler's source is the program's, compiled alone (not in a batch of
+# test files) with the program's include directory.
+target_include_directories(packwave_unit_tests PRIVATE ${PROJECT_SOURCE_DIR}/apps)
+target_link_libraries(packwave_unit_tests PRIVATE fmt::fmt)
+set_source_files_properties(${PROJECT_SOURCE_DIR}/apps/packwave/commands/study_scheduler.cpp PROPERTIES
+                            SKIP_UNITY_BUILD_INCLUSION ON)

@@ -10,6 +10,9 @@
 #include "dynamics/contact_view.hpp"
 #include "support/packings.hpp"
 
+// This file's names in a namespace of its own: the test executables are
+// unity builds of several files (tests/CMakeLists.txt).
+namespace packwave_test_energy {
 using namespace packwave;
 
 namespace {
@@ -42,3 +45,5 @@ TEST(Energy, ElasticFrictionlessGasConservesEnergy) {
   EXPECT_LT(worst, 2e-4);
   EXPECT_LT(std::abs(total_energy(sim) - e0) / e0, 2e-4);
 }
+
+}  // namespace packwave_test_energy

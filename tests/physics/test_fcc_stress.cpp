@@ -11,6 +11,9 @@
 #include "analysis/packing_stats.hpp"
 #include "support/packings.hpp"
 
+// This file's names in a namespace of its own: the test executables are
+// unity builds of several files (tests/CMakeLists.txt).
+namespace packwave_test_fcc_stress {
 using namespace packwave;
 
 TEST(FccStress, IsotropicStressMatchesTheClosedForm) {
@@ -35,3 +38,5 @@ TEST(FccStress, IsotropicStressMatchesTheClosedForm) {
     for (const auto& fg : sim.grains().force) EXPECT_LT(fg.norm(), 1e-14 / rel_overlap * f);
   }
 }
+
+}  // namespace packwave_test_fcc_stress

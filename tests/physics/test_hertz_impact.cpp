@@ -16,6 +16,9 @@
 
 #include "support/packings.hpp"
 
+// This file's names in a namespace of its own: the test executables are
+// unity builds of several files (tests/CMakeLists.txt).
+namespace packwave_test_hertz_impact {
 using namespace packwave;
 
 namespace {
@@ -135,3 +138,5 @@ TEST(HertzImpact, RestitutionFollowsTheDampingRatio) {
     EXPECT_NEAR(fast.restitution, r.restitution, 2e-3) << "zeta " << zeta;
   }
 }
+
+}  // namespace packwave_test_hertz_impact

@@ -13,6 +13,9 @@
 #include "protocols/laboratory.hpp"
 #include "support/packings.hpp"
 
+// This file's names in a namespace of its own: the test executables are
+// unity builds of several files (tests/CMakeLists.txt).
+namespace packwave_test_laboratory {
 using namespace packwave;
 
 namespace {
@@ -276,3 +279,5 @@ TEST(Laboratory, SoftenedDepositionMakesTheSameBed) {
   EXPECT_NEAR(phi30[1], phi30[0], 0.005);
   EXPECT_NEAR(z30[1], z30[0], 0.1);
 }
+
+}  // namespace packwave_test_laboratory

@@ -14,6 +14,9 @@
 #include "session/setup.hpp"
 #include "support/packings.hpp"
 
+// This file's names in a namespace of its own: the test executables are
+// unity builds of several files (tests/CMakeLists.txt).
+namespace packwave_test_minimiser {
 using namespace packwave;
 
 namespace {
@@ -160,3 +163,5 @@ TEST(EnthalpyMinimiser, EndsProcedureAInTheStrictEquilibrium) {
 }
 
 }  // namespace
+
+}  // namespace packwave_test_minimiser

@@ -20,6 +20,9 @@
 #include "session/setup.hpp"
 #include "support/packings.hpp"
 
+// This file's names in a namespace of its own: the test executables are
+// unity builds of several files (tests/CMakeLists.txt).
+namespace packwave_test_moduli {
 using namespace packwave;
 
 TEST(Moduli, FccLatticeMatchesTheAffineClosedForm) {
@@ -371,3 +374,5 @@ TEST(Moduli, WetPackingStiffnessMatrixAgreesWithStrainProbes) {
               static_cast<long>(b.bridges), static_cast<long>(b.separated), b.stress.trace() / 3.0, mod.bulk,
               bulk_modulus_of(lin.stiffness), mod.shear, shear_modulus_of(lin.stiffness));
 }
+
+}  // namespace packwave_test_moduli

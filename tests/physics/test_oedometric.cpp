@@ -13,6 +13,9 @@
 #include "session/setup.hpp"
 #include "support/packings.hpp"
 
+// This file's names in a namespace of its own: the test executables are
+// unity builds of several files (tests/CMakeLists.txt).
+namespace packwave_test_oedometric {
 using namespace packwave;
 
 namespace {
@@ -140,3 +143,5 @@ TEST(Oedometric, UnloadingReloadingCycleReturnsWhereNoContactSlid) {
   EXPECT_LT(frictional.length_error, 2e-2);
   EXPECT_LT(frictional.stress_error, 2e-4);
 }
+
+}  // namespace packwave_test_oedometric

@@ -16,6 +16,9 @@
 #include "support/walled.hpp"
 #include "wave/piston_pulse.hpp"
 
+// This file's names in a namespace of its own: the test executables are
+// unity builds of several files (tests/CMakeLists.txt).
+namespace packwave_test_piston_pulse {
 using namespace packwave;
 
 namespace {
@@ -216,3 +219,5 @@ TEST(PistonPulse, BadInputIsRefused) {
   open.set_walls(set);
   EXPECT_THROW((void)run_piston_pulse(open, chain_params(1e5)), InputError);
 }
+
+}  // namespace packwave_test_piston_pulse

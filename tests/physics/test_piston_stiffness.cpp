@@ -18,6 +18,9 @@
 #include "support/packings.hpp"
 #include "support/walled.hpp"
 
+// This file's names in a namespace of its own: the test executables are
+// unity builds of several files (tests/CMakeLists.txt).
+namespace packwave_test_piston_stiffness {
 using namespace packwave;
 
 namespace {
@@ -164,3 +167,5 @@ TEST(PistonStiffness, WetGrainHeldToThePistonByABridgeIsItsSpringsInSeries) {
   EXPECT_LT(apart.stiffness(2, 2), 0.0);  // a bridge being pulled apart softens: no P wave through it
   EXPECT_EQ(apart.v_p, 0.0);
 }
+
+}  // namespace packwave_test_piston_stiffness

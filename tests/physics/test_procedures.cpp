@@ -12,6 +12,9 @@
 #include "protocols/pressure_path.hpp"
 #include "session/setup.hpp"
 
+// This file's names in a namespace of its own: the test executables are
+// unity builds of several files (tests/CMakeLists.txt).
+namespace packwave_test_procedures {
 using namespace packwave;
 
 namespace {
@@ -141,3 +144,5 @@ TEST(Procedures, PressureCycleReturnsToItsStartingPressure) {
   EXPECT_GT(results[2].stats.phi, results[0].stats.phi);
   EXPECT_NEAR(results[4].stats.phi, results[0].stats.phi, 2e-3);
 }
+
+}  // namespace packwave_test_procedures

@@ -24,6 +24,9 @@
 #include "support/packings.hpp"
 #include "wave/pulse.hpp"
 
+// This file's names in a namespace of its own: the test executables are
+// unity builds of several files (tests/CMakeLists.txt).
+namespace packwave_test_pulse {
 using namespace packwave;
 
 namespace {
@@ -313,3 +316,5 @@ TEST(Pulse, PhaseVelocityOfADisorderedPackingDropsAtShorterWavelengths) {
   EXPECT_GT(fall, 4.0 * scatter);
   EXPECT_LT(scatter, 0.02);
 }
+
+}  // namespace packwave_test_pulse

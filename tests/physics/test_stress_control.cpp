@@ -13,6 +13,9 @@
 #include "protocols/compression.hpp"
 #include "session/setup.hpp"
 
+// This file's names in a namespace of its own: the test executables are
+// unity builds of several files (tests/CMakeLists.txt).
+namespace packwave_test_stress_control {
 using namespace packwave;
 
 TEST(StressControl, CompressionReachesEquilibriumAtTheTargetPressure) {
@@ -116,3 +119,5 @@ TEST(StressControl, ShapeChangesHaveTheirOwnDamping) {
     }
   }
 }
+
+}  // namespace packwave_test_stress_control

@@ -13,6 +13,9 @@
 #include "session/setup.hpp"
 #include "support/packings.hpp"
 
+// This file's names in a namespace of its own: the test executables are
+// unity builds of several files (tests/CMakeLists.txt).
+namespace packwave_test_triaxial {
 using namespace packwave;
 
 namespace {
@@ -90,3 +93,5 @@ TEST(Triaxial, DenseSamplePeaksEarlyAndDilatesLooseSampleContracts) {
   EXPECT_LT(loose_peak, 0.75 * dense_peak);
   EXPECT_LT(loose.q_over_p[1], 0.5 * dense.q_over_p[1]);
 }
+
+}  // namespace packwave_test_triaxial

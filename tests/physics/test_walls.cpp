@@ -15,6 +15,9 @@
 #include "io/state_file.hpp"
 #include "support/packings.hpp"
 
+// This file's names in a namespace of its own: the test executables are
+// unity builds of several files (tests/CMakeLists.txt).
+namespace packwave_test_walls {
 using namespace packwave;
 
 namespace {
@@ -466,3 +469,5 @@ TEST(Walls, TheScreeningOfTheGrainsKeepsEveryContactWithItsBits) {
         << w;
   }
 }
+
+}  // namespace packwave_test_walls

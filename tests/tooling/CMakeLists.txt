@@ -29,7 +29,42 @@ function(packwave_header_checked_by_source header result)
     set(${result} TRUE PARENT_SCOPE)
   endif()
 endfunction()
-set(HEADER_SOURCES)
+# The units that remain parse, most of them, the same two libraries: Eigen
+# (through core/types.hpp) and nlohmann-json (through io/json.hpp), 1.2 and
+# 1.7 s of each unit's 0.4-4 s (docs/performance.md, "The tests' unity
+# builds"). A header that reaches core/types.hpp through its
+# includes (itself excepted) is compiled after a precompiled <Eigen/Dense>, one
+# that reaches io/json.hpp after <Eigen/Dense> and <nlohmann/json.hpp>: what
+# they get from the precompiled header they would get from those includes
+# anyway, and the headers that own the includes, and those that do not reach
+# them, are compiled alone. The includes are read here, at configure time,
+# and every header is a configure dependency, so a changed include moves its
+# header to the right group.
+function(packwave_header_reaches header)  # sets packwave_reach_<id> to the project headers it includes, recursively
+  string(MAKE_C_IDENTIFIER ${header} id)
+  get_property(done GLOBAL PROPERTY packwave_reach_${id} SET)
+  if(done)
+    return()
+  endif()
+  set_property(GLOBAL PROPERTY packwave_reach_${id} "")  # a cycle stops here
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/${header})
+  file(STRINGS ${PROJECT_SOURCE_DIR}/src/${header} lines REGEX "^[ \t]*#[ \t]*include[ \t]*\"")
+  set(reach)
+  foreach(line ${lines})
+    string(REGEX REPLACE "^[^\"]*\"([^\"]+)\".*$" "\\1" inc "${line}")
+    if(EXISTS ${PROJECT_SOURCE_DIR}/src/${inc})
+      packwave_header_reaches(${inc})
+      string(MAKE_C_IDENTIFIER ${inc} inc_id)
+      get_property(below GLOBAL PROPERTY packwave_reach_${inc_id})
+      list(APPEND reach ${inc} ${below})
+    endif()
+  endforeach()
+  list(REMOVE_DUPLICATES reach)
+  set_property(GLOBAL PROPERTY packwave_reach_${id} "${reach}")
+endfunction()
+set(HEADERS_ALONE)
+set(HEADERS_EIGEN)
+set(HEADERS_JSON)
 foreach(h ${PACKWAVE_HEADERS})
   packwave_header_checked_by_source(${h} checked)
   if(checked)
@@ -38,19 +73,39 @@ foreach(h ${PACKWAVE_HEADERS})
   string(MAKE_C_IDENTIFIER ${h} id)
   set(cpp ${CMAKE_CURRENT_BINARY_DIR}/headers/${id}.cpp)
   file(CONFIGURE OUTPUT ${cpp} CONTENT "#include \"${h}\"  // must compile alone\n")
-  list(APPEND HEADER_SOURCES ${cpp})
+  packwave_header_reaches(${h})
+  get_property(reach GLOBAL PROPERTY packwave_reach_${id})
+  if("io/json.hpp" IN_LIST reach)
+    list(APPEND HEADERS_JSON ${cpp})
+  elseif("core/types.hpp" IN_LIST reach)
+    list(APPEND HEADERS_EIGEN ${cpp})
+  else()
+    list(APPEND HEADERS_ALONE ${cpp})
+  endif()
 endforeach()
-add_library(packwave_headers_self_contained OBJECT ${HEADER_SOURCES})
-target_link_libraries(packwave_headers_self_contained PRIVATE packwave::packwave)
 # What these units check is the includes, so they are compiled without
 # optimisation and for the baseline instruction set: Eigen's AVX-512 packet
 # code is then not parsed (a fifth of their compile time, docs/performance.md,
 # "The second command's build and tests"). The branches of a header under
 # __AVX512F__ (contact/lanes.hpp, dynamics/pair_inputs.hpp) are compiled, with
 # -march=native, by the library's own sources that include them.
-get_target_property(header_check_options packwave_headers_self_contained COMPILE_OPTIONS)
-list(REMOVE_ITEM header_check_options -march=native)
-set_target_properties(packwave_headers_self_contained PROPERTIES COMPILE_OPTIONS "${header_check_options};-O0")
+function(packwave_header_units name sources)
+  add_library(${name} OBJECT ${sources})
+  target_link_libraries(${name} PRIVATE packwave::packwave)
+  get_target_property(options ${name} COMPILE_OPTIONS)
+  list(REMOVE_ITEM options -march=native)
+  set_target_properties(${name} PROPERTIES COMPILE_OPTIONS "${options};-O0")
+  if(ARGN)
+    target_precompile_headers(${name} PRIVATE ${ARGN})
+  endif()
+endfunction()
+packwave_header_units(packwave_headers_self_contained "${HEADERS_ALONE}")
+if(HEADERS_EIGEN)
+  packwave_header_units(packwave_headers_after_eigen "${HEADERS_EIGEN}" <Eigen/Dense>)
+endif()
+if(HEADERS_JSON)
+  packwave_header_units(packwave_headers_after_json "${HEADERS_JSON}" <Eigen/Dense> <nlohmann/json.hpp>)
+endif()
 
 add_test(NAME format_check COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/format_check.sh)
 set_tests_properties(format_check PROPERTIES LABELS unit SKIP_RETURN_CODE 77)

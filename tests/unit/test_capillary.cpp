@@ -15,6 +15,9 @@
 #include "io/state_file.hpp"
 #include "support/packings.hpp"
 
+// This file's names in a namespace of its own: the test executables are
+// unity builds of several files (tests/CMakeLists.txt).
+namespace packwave_test_capillary {
 using namespace packwave;
 
 namespace {
@@ -472,3 +475,5 @@ TEST(Capillary, WetGrainsOnAFloorKeepTheirLiquidAndTheirBitsWithAnyThreads) {
   EXPECT_EQ(std::memcmp(one.walls().walls[0].force.data(), two.walls().walls[0].force.data(), sizeof(Vec3)),
             0);
 }
+
+}  // namespace packwave_test_capillary

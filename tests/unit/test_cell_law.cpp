@@ -4,6 +4,9 @@
 
 #include "dynamics/cell_control.hpp"
 
+// This file's names in a namespace of its own: the test executables are
+// unity builds of several files (tests/CMakeLists.txt).
+namespace packwave_test_cell_law {
 using namespace packwave;
 
 namespace {
@@ -94,3 +97,5 @@ TEST(CellLaw, ScalesFollowTheReferencePressure) {
   EXPECT_DOUBLE_EQ(cell_law_scales(c, glass).bulk_estimate, expected_bulk_modulus(glass, 1e6));
   EXPECT_EQ(cell_law_scales({}, glass).rate_cap, 0.0);  // no stress axis, no reference
 }
+
+}  // namespace packwave_test_cell_law

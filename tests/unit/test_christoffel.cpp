@@ -8,6 +8,9 @@
 #include "elasticity/christoffel.hpp"
 #include "support/packings.hpp"
 
+// This file's names in a namespace of its own: the test executables are
+// unity builds of several files (tests/CMakeLists.txt).
+namespace packwave_test_christoffel {
 using namespace packwave;
 
 namespace {
@@ -65,3 +68,5 @@ TEST(Christoffel, CubicLatticeFollowsTheClosedFormsAlongItsAxes) {
   // A cubic crystal is anisotropic unless 2 C44 = C11 - C12 (Zener ratio 1).
   EXPECT_GT(anisotropy_index(c), 1e-3);
 }
+
+}  // namespace packwave_test_christoffel

@@ -10,6 +10,9 @@
 #include "config/domain.hpp"
 #include "core/errors.hpp"
 
+// This file's names in a namespace of its own: the test executables are
+// unity builds of several files (tests/CMakeLists.txt).
+namespace packwave_test_config {
 using namespace packwave;
 
 TEST(Config, DefaultDocumentParsesToTheDefaults) {
@@ -122,3 +125,5 @@ TEST(Domain, MeanOverlapIsHertzsAtTheDensePackingsMeanForce) {
   const std::string e = stress_domain_error(c, 2.0 * limit, "preparation.pressure");
   EXPECT_EQ(e.rfind("preparation.pressure: ", 0), 0u) << e;
 }
+
+}  // namespace packwave_test_config

@@ -16,6 +16,9 @@
 #include "dynamics/replicate.hpp"
 #include "support/packings.hpp"
 
+// This file's names in a namespace of its own: the test executables are
+// unity builds of several files (tests/CMakeLists.txt).
+namespace packwave_test_grain_order {
 using namespace packwave;
 
 namespace {
@@ -267,3 +270,5 @@ TEST(GrainOrder, TheSplitFollowsTheMeasuredBalanceOfTheRanges) {
     EXPECT_NEAR(double(costs[0]) / total, first, 1.0 / 32.0) << "share " << first;
   }
 }
+
+}  // namespace packwave_test_grain_order

@@ -12,6 +12,9 @@
 #include "contact/hertz_mindlin.hpp"
 #include "support/packings.hpp"
 
+// This file's names in a namespace of its own: the test executables are
+// unity builds of several files (tests/CMakeLists.txt).
+namespace packwave_test_hertz_mindlin {
 using namespace packwave;
 
 namespace {
@@ -416,3 +419,5 @@ TEST(HertzMindlin, CarriedForceKeepsItsMagnitudeOnRotation) {
     EXPECT_NEAR(r.history.tangential_force.z(), 0.0, 1e-18) << "tilt " << tilt;  // in the tangent plane
   }
 }
+
+}  // namespace packwave_test_hertz_mindlin

@@ -5,6 +5,9 @@
 #include "io/lammps_data.hpp"
 #include "support/packings.hpp"
 
+// This file's names in a namespace of its own: the test executables are
+// unity builds of several files (tests/CMakeLists.txt).
+namespace packwave_test_lammps_data {
 using namespace packwave;
 
 TEST(LammpsData, RoundTripKeepsGeometryAndVelocities) {
@@ -65,3 +68,5 @@ TEST(LammpsData, BadFilesNameTheLine) {
   EXPECT_NE(message(head + "1 1 3e-4 2500 0 0\n").find("7 or 10 columns"), std::string::npos);
   EXPECT_NE(message("comment\n\n2 atoms\n").find("xlo xhi"), std::string::npos);
 }
+
+}  // namespace packwave_test_lammps_data

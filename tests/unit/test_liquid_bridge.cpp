@@ -13,6 +13,9 @@
 
 #include "contact/liquid_bridge.hpp"
 
+// This file's names in a namespace of its own: the test executables are
+// unity builds of several files (tests/CMakeLists.txt).
+namespace packwave_test_liquid_bridge {
 using namespace packwave;
 
 namespace {
@@ -193,3 +196,5 @@ TEST(LiquidBridge, StiffnessIsTheDerivativeOfTheForce) {
       EXPECT_EQ(bridge_stiffness(p, b, 1.01 * sc), 0.0);
     }
 }
+
+}  // namespace packwave_test_liquid_bridge

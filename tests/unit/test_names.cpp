@@ -25,6 +25,9 @@
 #include "support/packings.hpp"
 #include "wave/pulse.hpp"
 
+// This file's names in a namespace of its own: the test executables are
+// unity builds of several files (tests/CMakeLists.txt).
+namespace packwave_test_names {
 using namespace packwave;
 
 namespace {
@@ -200,3 +203,5 @@ TEST(Names, StateFilesHoldTheLeverArmAndTheModesByNameAndReadTheOldNumbers) {
   EXPECT_EQ(back.control().drive.mode, control.drive.mode);
   EXPECT_EQ(encode_state(back), bytes);
 }
+
+}  // namespace packwave_test_names

@@ -8,6 +8,9 @@
 #include "core/rng.hpp"
 #include "geometry/neighbor_list.hpp"
 
+// This file's names in a namespace of its own: the test executables are
+// unity builds of several files (tests/CMakeLists.txt).
+namespace packwave_test_neighbor_list {
 using namespace packwave;
 
 namespace {
@@ -155,3 +158,5 @@ TEST(NeighborList, NarrowCellIsAnError) {
   NeighborList list;
   EXPECT_THROW(list.build(cell, p.s, p.r, 0.01), std::exception);
 }
+
+}  // namespace packwave_test_neighbor_list

@@ -4,6 +4,9 @@
 #include "core/errors.hpp"
 #include "io/path_table.hpp"
 
+// This file's names in a namespace of its own: the test executables are
+// unity builds of several files (tests/CMakeLists.txt).
+namespace packwave_test_path_table {
 using namespace packwave;
 
 namespace {
@@ -79,3 +82,5 @@ TEST(PathTable, BadFieldsNameTheRowAndColumn) {
         << e.what();
   }
 }
+
+}  // namespace packwave_test_path_table

@@ -10,6 +10,9 @@
 #include "dynamics/replicate.hpp"
 #include "support/packings.hpp"
 
+// This file's names in a namespace of its own: the test executables are
+// unity builds of several files (tests/CMakeLists.txt).
+namespace packwave_test_replicate {
 using namespace packwave;
 
 namespace {
@@ -104,3 +107,5 @@ TEST(Replicate, RejectsBadCounts) {
   EXPECT_THROW((void)replicate(small, {0, 1, 1}), InputError);
   EXPECT_THROW((void)replicate(small, {1, 1, 1001}), InputError);
 }
+
+}  // namespace packwave_test_replicate

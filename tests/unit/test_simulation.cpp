@@ -15,6 +15,9 @@
 #include "io/state_file.hpp"
 #include "support/packings.hpp"
 
+// This file's names in a namespace of its own: the test executables are
+// unity builds of several files (tests/CMakeLists.txt).
+namespace packwave_test_simulation {
 using namespace packwave;
 
 namespace {
@@ -207,3 +210,5 @@ TEST(Simulation, BlowUpIsReportedNotHidden) {
   EXPECT_FALSE(r.message.empty());
   EXPECT_LT(r.steps, 2000);
 }
+
+}  // namespace packwave_test_simulation

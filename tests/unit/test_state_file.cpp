@@ -12,6 +12,9 @@
 #include "protocols/preparation.hpp"
 #include "support/packings.hpp"
 
+// This file's names in a namespace of its own: the test executables are
+// unity builds of several files (tests/CMakeLists.txt).
+namespace packwave_test_state_file {
 using namespace packwave;
 
 namespace {
@@ -203,3 +206,5 @@ TEST(Checkpoint, KeepsTheSettlingStageAndTheMinimisersEvaluations) {
   EXPECT_THROW((void)checkpoint_stage(damaged->record.stage, "ck"), InputError);
   std::filesystem::remove_all(dir);
 }
+
+}  // namespace packwave_test_state_file

@@ -14,6 +14,9 @@
 #include "elasticity/stiffness.hpp"
 #include "support/packings.hpp"
 
+// This file's names in a namespace of its own: the test executables are
+// unity builds of several files (tests/CMakeLists.txt).
+namespace packwave_test_stiffness {
 using namespace packwave;
 
 namespace {
@@ -247,3 +250,5 @@ TEST(Stiffness, AFiniteClusterIsLeftOutAndAnEmptyNetworkSaysSo) {
   EXPECT_FALSE(mod.message.empty());
   EXPECT_EQ(mod.bulk, 0.0);
 }
+
+}  // namespace packwave_test_stiffness

@@ -10,6 +10,9 @@
 #include "study/plan.hpp"
 #include "study/tables.hpp"
 
+// This file's names in a namespace of its own: the test executables are
+// unity builds of several files (tests/CMakeLists.txt).
+namespace packwave_test_study {
 using namespace packwave;
 namespace fs = std::filesystem;
 
@@ -292,3 +295,5 @@ TEST(StudyPlan, MeasuredRateIsPositiveAndFinite) {
   EXPECT_TRUE(std::isfinite(r));
   EXPECT_GT(r, 1e4);  // particle-steps/s: any machine that runs the tests is above this
 }
+
+}  // namespace packwave_test_study

@@ -9,6 +9,9 @@
 #include "wave/signal_analysis.hpp"
 #include "wave/source_signal.hpp"
 
+// This file's names in a namespace of its own: the test executables are
+// unity builds of several files (tests/CMakeLists.txt).
+namespace packwave_test_wave_signals {
 using namespace packwave;
 
 namespace {
@@ -104,3 +107,5 @@ TEST(Traces, DispersionRecoversAPrescribedPhaseVelocity) {
   for (const DispersionPoint& p : points)
     EXPECT_NEAR(p.phase_velocity, phase_velocity(p.frequency), 2e-3 * c0) << p.frequency;
 }
+
+}  // namespace packwave_test_wave_signals
