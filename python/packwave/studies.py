@@ -36,6 +36,7 @@ def study(
     parallel: Optional[int] = None,
     threads: Optional[int] = None,
     quiet: bool = True,
+    report: bool = True,
 ) -> Dict[str, Any]:
     """Run a study (``packwave study CONFIG --output DIR``) and return its tables.
 
@@ -47,6 +48,8 @@ def study(
     (written to ``output/study_input.toml``). Returns ``{"table": Table of
     table.csv, "summary": Table of summary.csv, "report": path of report.md
     or None, "returncode": ...}``; InputError (exit 2) with the CLI's message.
+    ``report=False`` (``--no-report``): the tables only, no figures or report
+    (no matplotlib needed).
     """
     out = os.fspath(output)
     if isinstance(config, dict):
@@ -64,6 +67,8 @@ def study(
         args += ["--parallel", str(_declared("parallel", parallel, "study.parallel"))]
     if threads is not None:
         args += ["--threads", str(_declared("threads", threads, "run.threads"))]
+    if not report:
+        args.append("--no-report")
     r = subprocess.run(args, capture_output=quiet, text=True)
     if r.returncode == 2:
         raise InputError((r.stderr or "").strip().removeprefix("packwave: ") or "study: bad input")

@@ -254,6 +254,14 @@ def test_study_from_a_dict_gives_the_tables(tmp_path):
         packwave.study({"study": {"pressures": [1e5, 1e4]}}, tmp_path / "bad")
 
 
+def test_study_without_its_report_gives_the_tables_only(tmp_path):
+    cfg = {"preparation": {"grains": 60}, "study": {"procedures": ["D"], "samples": 1, "pressures": [1e4]}}
+    r = packwave.study(cfg, tmp_path / "s", report=False)
+    assert r["returncode"] == 0 and r["report"] is None
+    assert list(r["table"]["procedure"]) == ["D"]
+    assert not (tmp_path / "s" / "report.md").exists() and not (tmp_path / "s" / "figures").exists()
+
+
 def test_ctrl_c_stops_a_run_cleanly(d300, tmp_path):
     """A real SIGINT (Ctrl-C) during a long run: KeyboardInterrupt in Python, the state whole."""
     import signal

@@ -28,7 +28,7 @@ for dir in "$CASES"/*/; do
   cp "$STATE" "$OUT/sentinel.pwstate"
   export D OUT STATE PW
   [ -f "$D/setup" ] && bash "$D/setup"
-  # Few processes per case (109 cases, a fork is milliseconds): bash's own
+  # Few processes per case (a hundred cases, a fork is milliseconds): bash's own
   # reads and pattern tests, one find for the directory's checksums.
   before=$(find "$OUT" -type f -exec md5sum {} + | sort)
   { read -r code; read -r frag; } < "$D/expect"

@@ -41,7 +41,7 @@ for r in rows:
         assert j["axis"] == "z" and j["wave"] == w
 print("study pulses: table.csv holds the pulses' speeds")
 PY
-"$PW" study "$TMP/study.toml" --output "$TMP/s" > "$TMP/s2.log" 2>&1
+"$PW" study "$TMP/study.toml" --output "$TMP/s" --no-report > "$TMP/s2.log" 2>&1
 if grep -q "pulses started" "$TMP/s2.log"; then echo "the second study run sent the pulses again"; exit 1; fi
 # The pulse command on the study's prepared state, the output of `packwave
 # prepare --protocol D --grains 100` (seed 1): a second preparation of its own

@@ -54,8 +54,8 @@ print("study table checked:", len(rows), "rows")
 PY
 grep -q "Findings of the paper" "$TMP/out/report.md"
 grep -q "data:image/png;base64" "$TMP/out/report.html"
-# A second run does not redo finished samples.
-"$PW" study "$TMP/tiny.toml" --output "$TMP/out" > "$TMP/log2.txt"
+# A second run does not redo finished samples (the tables only: the report is checked above).
+"$PW" study "$TMP/tiny.toml" --output "$TMP/out" --no-report > "$TMP/log2.txt"
 grep -q "C s1: finished before, kept" "$TMP/log2.txt"
 if grep -q "started" "$TMP/log2.txt"; then echo "the second run restarted a sample"; exit 1; fi
 # A bad overlay file: exit 2, the file and the columns named, nothing changed.
@@ -72,9 +72,13 @@ grep -q "lab.csv: expected the columns source,sample,pressure,V_P,V_S" "$TMP/log
 # (plan.hpp, stage_tier), whatever the plan's sample order (A, C, D).
 sed -e 's/^parallel = 2/parallel = 1/' -e 's/^pressures = .*/pressures = [1e4]/' -e '/^lab_data/d' \
   "$TMP/tiny.toml" > "$TMP/one.toml"
-"$PW" study "$TMP/one.toml" --output "$TMP/one" > "$TMP/log4.txt"
+"$PW" study "$TMP/one.toml" --output "$TMP/one" --no-report > "$TMP/log4.txt"
 grep -o "[ACD] s1: [a-z ]* started" "$TMP/log4.txt" > "$TMP/order.txt"
 printf '%s\n' "A s1: preparation started" "C s1: preparation started" "D s1: preparation started" \
   "C s1: compression path started" "D s1: compression path started" | diff - "$TMP/order.txt" \
   || { echo "one slot: the stages did not start in tier order"; exit 1; }
+# --no-report: the tables, exit 0, no report or figures (and the script that makes them later).
+grep -q "(no report: --no-report)" "$TMP/log4.txt"
+[ -s "$TMP/one/table.csv" ] && [ -s "$TMP/one/study_report.py" ]
+if [ -e "$TMP/one/report.md" ] || [ -e "$TMP/one/figures" ]; then echo "--no-report made a report"; exit 1; fi
 echo "study: all checks passed"

@@ -4,7 +4,8 @@
 # ranks; a study whose worker rank is killed stops (mpirun stops the other
 # ranks, the children die with their ranks) and, run again with another
 # number of ranks, finishes the remaining samples only, with the same table.
-# Skipped (77) without mpirun or in a build without MPI.
+# Skipped (77) without mpirun or in a build without MPI. The tables only
+# (--no-report): the report is the one-process study's (tests/cli/study.sh).
 set -u
 PW=$(realpath "$1")
 HERE=$(dirname "$0")
@@ -21,8 +22,8 @@ samples = 2
 pressures = [1e4, 1e5]
 TOML
 fail=0
-"$PW" study "$TMP/tiny.toml" --output "$TMP/one" --parallel 1 > "$TMP/one.log" 2>&1 || { echo "FAIL: one-process study"; exit 1; }
-$MPIRUN -n 3 "$PW" study "$TMP/tiny.toml" --output "$TMP/ranks" > "$TMP/ranks.log" 2>&1
+"$PW" study "$TMP/tiny.toml" --output "$TMP/one" --no-report --parallel 1 > "$TMP/one.log" 2>&1 || { echo "FAIL: one-process study"; exit 1; }
+$MPIRUN -n 3 "$PW" study "$TMP/tiny.toml" --output "$TMP/ranks" --no-report > "$TMP/ranks.log" 2>&1
 rc=$?
 if grep -q "this build has no MPI" "$TMP/ranks.log"; then echo "built without MPI: skipped"; exit 77; fi
 [ $rc = 0 ] || { echo "FAIL: mpirun -n 3 exited $rc"; cat "$TMP/ranks.log"; exit 1; }
@@ -39,8 +40,8 @@ procedures = ["D"]
 samples = 4
 pressures = [1e4, 1e5, 1e6]
 TOML
-"$PW" study "$TMP/longer.toml" --output "$TMP/ref" --parallel 2 > "$TMP/ref.log" 2>&1 || { echo "FAIL: reference study"; exit 1; }
-$MPIRUN -n 3 "$PW" study "$TMP/longer.toml" --output "$TMP/killed" > "$TMP/killed.log" 2>&1 &
+"$PW" study "$TMP/longer.toml" --output "$TMP/ref" --no-report --parallel 2 > "$TMP/ref.log" 2>&1 || { echo "FAIL: reference study"; exit 1; }
+$MPIRUN -n 3 "$PW" study "$TMP/longer.toml" --output "$TMP/killed" --no-report > "$TMP/killed.log" 2>&1 &
 runner=$!
 rank1=""
 for _ in $(seq 1 200); do
@@ -62,7 +63,7 @@ sleep 0.5
 left=$(pgrep -f "$TMP/killed/" | wc -l)
 [ "$left" = 0 ] && echo "ok: no packwave child left running" || { echo "FAIL: $left children left"; fail=1; }
 before=$(grep -c "finished before, kept" "$TMP/killed.log")
-$MPIRUN -n 2 "$PW" study "$TMP/longer.toml" --output "$TMP/killed" > "$TMP/resumed.log" 2>&1 || { echo "FAIL: resume"; cat "$TMP/resumed.log"; fail=1; }
+$MPIRUN -n 2 "$PW" study "$TMP/longer.toml" --output "$TMP/killed" --no-report > "$TMP/resumed.log" 2>&1 || { echo "FAIL: resume"; cat "$TMP/resumed.log"; fail=1; }
 kept=$(grep -c "finished before, kept" "$TMP/resumed.log")
 [ "$kept" -ge 1 ] && echo "ok: resumed with 2 ranks, $kept sample(s) kept from the killed run" || { echo "FAIL: nothing kept"; fail=1; }
 grep -q "over 2 MPI rank(s)" "$TMP/resumed.log" || { echo "FAIL: the resume did not run over 2 ranks"; fail=1; }

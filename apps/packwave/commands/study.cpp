@@ -90,6 +90,7 @@ struct StudyCommand : Command {
   int parallel = 0;
   int threads = 1;
   bool report_only = false;
+  bool no_report = false;
 
   void add_to(CLI::App& app, Common& common) override {
     sub_ = app.add_subcommand("study",
@@ -103,7 +104,12 @@ struct StudyCommand : Command {
         ->required();
     sub_->add_option("--parallel", parallel, "samples run at once (default: study.parallel)")
         ->check(integer_in(1, 1024));
-    sub_->add_flag("--report-only", report_only, "only gather the tables and the report of what is finished");
+    CLI::Option* only = sub_->add_flag("--report-only", report_only,
+                                       "only gather the tables and the report of what is finished");
+    sub_->add_flag("--no-report", no_report,
+                   "the tables only, no figures or report (no python3-matplotlib needed; --report-only makes "
+                   "them later)")
+        ->excludes(only);
     sub_->add_option("--threads", threads, "threads of each sample's run (default 1: one core per sample)")
         ->check(integer_in(1, 1024));
     sub_->add_flag("--json", common.json, "print a machine-readable summary at the end");
@@ -209,8 +215,8 @@ struct StudyCommand : Command {
     write_file_atomically(plan.output / "failures.csv", failures);
     write_file_atomically(plan.output / "study_report.py", embedded_report_script());
     const std::string python = "/usr/bin/python3";
-    int plot_rc = 127;
-    if (fs::exists(python)) {
+    int plot_rc = no_report ? 0 : 127;
+    if (!no_report && fs::exists(python)) {
       plot_rc =
           *wait_child(spawn_child({python, (plan.output / "study_report.py").string(), plan.output.string()},
                                   (plan.output / "report.log").string()),
@@ -221,15 +227,16 @@ struct StudyCommand : Command {
       print_json(Json{{"output", plan.output.string()},
                       {"samples", plan.samples.size()},
                       {"failed", failed},
-                      {"report", plot_rc == 0},
+                      {"report", !no_report && plot_rc == 0},
                       {"wall_seconds", wall}});
     } else {
       fmt::print("study: {} sample(s), {} not finished; {:.0f} s\n", plan.samples.size(), failed, wall);
       fmt::print(
           "wrote {}, {}{}\n", (plan.output / "table.csv").string(), (plan.output / "summary.csv").string(),
-          plot_rc == 0 ? fmt::format(", {} and the figures in {}", (plan.output / "report.md").string(),
-                                     (plan.output / "figures").string())
-                       : "");
+          no_report      ? std::string(" (no report: --no-report)")
+          : plot_rc == 0 ? fmt::format(", {} and the figures in {}", (plan.output / "report.md").string(),
+                                       (plan.output / "figures").string())
+                         : std::string());
     }
     if (plot_rc != 0)
       std::fprintf(
