@@ -31,8 +31,10 @@ if(PACKWAVE_BUILD_TESTS)
   add_test(NAME python_package COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider
                                        ${CMAKE_CURRENT_SOURCE_DIR}/tests)
   set_tests_properties(python_package PROPERTIES LABELS python ENVIRONMENT "${PACKWAVE_PY_ENV}")
+  # The tutorial's whole path at 200 grains (its default, 500, is the
+  # reader's: 10 s against 3 s here, the same calls).
   add_test(NAME python_tutorial
            COMMAND ${Python_EXECUTABLE} ${PROJECT_SOURCE_DIR}/examples/python/tutorial.py
-                   --output ${PROJECT_BINARY_DIR}/python_tutorial)
+                   --output ${PROJECT_BINARY_DIR}/python_tutorial --grains 200)
   set_tests_properties(python_tutorial PROPERTIES LABELS "python;slow" ENVIRONMENT "${PACKWAVE_PY_ENV}")
 endif()
