@@ -242,8 +242,10 @@ def test_a_run_continues_as_the_cli_run(d300, tmp_path):
 
 def test_study_from_a_dict_gives_the_tables(tmp_path):
     cfg = {"preparation": {"grains": 60}, "study": {"procedures": ["D"], "samples": 2, "pressures": [1e4, 1e5]}}
-    r = packwave.study(cfg, tmp_path / "s", parallel=2)
-    assert r["returncode"] == 0 and r["report"] is not None
+    # The tables only (report=False, --no-report): the report itself is tests/cli/study.sh's.
+    r = packwave.study(cfg, tmp_path / "s", parallel=2, report=False)
+    assert r["returncode"] == 0 and r["report"] is None
+    assert not (tmp_path / "s" / "report.md").exists() and not (tmp_path / "s" / "figures").exists()
     summary, table = r["summary"], r["table"]
     assert list(table["procedure"]) == ["D"] * 4 and sorted(set(table["seed"])) == [1.0, 2.0]
     # summary.csv's mean is the mean of the samples' rows (study/tables.cpp), 9 digits.
@@ -252,14 +254,6 @@ def test_study_from_a_dict_gives_the_tables(tmp_path):
         assert summary["V_P_mean"][k] == pytest.approx(table["V_P"][rows].mean(), rel=1e-8)
     with pytest.raises(packwave.InputError, match="study.pressures"):
         packwave.study({"study": {"pressures": [1e5, 1e4]}}, tmp_path / "bad")
-
-
-def test_study_without_its_report_gives_the_tables_only(tmp_path):
-    cfg = {"preparation": {"grains": 60}, "study": {"procedures": ["D"], "samples": 1, "pressures": [1e4]}}
-    r = packwave.study(cfg, tmp_path / "s", report=False)
-    assert r["returncode"] == 0 and r["report"] is None
-    assert list(r["table"]["procedure"]) == ["D"]
-    assert not (tmp_path / "s" / "report.md").exists() and not (tmp_path / "s" / "figures").exists()
 
 
 def test_ctrl_c_stops_a_run_cleanly(d300, tmp_path):
