@@ -25,10 +25,22 @@ target_compile_options(packwave_test_support PUBLIC -O1 -Wno-uninitialized -Wno-
 # templates cost is then paid once per batch, not once per file (a batch of
 # four unit test files compiles in 40 % of their separate times,
 # docs/performance.md, "The tests' unity builds"). Each file keeps its names
-# in a namespace of its own (packwave_<file>). `packwave_test(tier files...)`
+# in a namespace of its own, packwave_<file> (checked here, at configure
+# time, so that two files' helpers of one name never meet in a batch that a
+# later file joins). `packwave_test(tier files...)`
 # adds the files to their tier's executable; the executables are made at the
 # end of this file.
 function(packwave_test label)
+  foreach(f ${ARGN})  # the program's own sources (the scheduler's, absolute paths) keep theirs
+    get_filename_component(stem ${f} NAME_WE)
+    if(NOT IS_ABSOLUTE ${f})
+      file(STRINGS ${f} opens REGEX "^namespace packwave_${stem} {")
+      if(NOT opens)
+        message(FATAL_ERROR "tests/${f}: its names must be in `namespace packwave_${stem} {` (after the "
+                            "includes): the tier's files are built together (tests/CMakeLists.txt)")
+      endif()
+    endif()
+  endforeach()
   set_property(GLOBAL APPEND PROPERTY PACKWAVE_TEST_TIERS ${label})
   set_property(GLOBAL APPEND PROPERTY PACKWAVE_TEST_SOURCES_${label} ${ARGN})
 endfunction()

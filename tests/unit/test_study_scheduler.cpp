@@ -11,7 +11,10 @@
 
 #include "packwave/commands/study_scheduler.hpp"
 
-namespace packwave::cli {
+// This file's names in a namespace of its own: the test executables are
+// unity builds of several files (tests/CMakeLists.txt).
+namespace packwave_test_study_scheduler {
+using namespace packwave::cli;
 namespace {
 
 TEST(StudyScheduler, RequestedThreadsIsTheCountAfterTheOption) {
@@ -51,4 +54,4 @@ TEST(StudyScheduler, ChildrenRunAtMostTheirThreads) {
 }
 
 }  // namespace
-}  // namespace packwave::cli
+}  // namespace packwave_test_study_scheduler
