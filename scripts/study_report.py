@@ -180,7 +180,6 @@ def fig_oedometric(summary, procs, outdir):
         ax.grid(True, which="both", alpha=0.3)
     axes[2].set_yscale("log")
     axes[0].legend()
-    fig.tight_layout()
     return save(fig, outdir, "oedometric")
 
 
@@ -257,7 +256,6 @@ def fig_laboratory_velocities(summary, procs, labs, oedometric, outdir):
     ax.grid(True, which="both", alpha=0.3)
     ax.legend(fontsize=6)
     fig.suptitle("Sound velocities of the laboratory's samples piston to piston, and of the periodic ones")
-    fig.tight_layout()
     return save(fig, outdir, "laboratory_velocities")
 
 

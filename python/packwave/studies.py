@@ -77,7 +77,7 @@ def study(
         f = os.path.join(out, name + ".csv")
         result[name] = Table.read(f) if os.path.isfile(f) else None
     md = os.path.join(out, "report.md")
-    if os.path.isfile(md):
+    if report and os.path.isfile(md):  # without it, a report there is an earlier run's
         result["report"] = md
     if r.returncode not in (0, 1):
         raise RuntimeError(f"packwave study exited with {r.returncode}: {(r.stderr or '').strip()[-500:]}")

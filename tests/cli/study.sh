@@ -79,6 +79,7 @@ printf '%s\n' "A s1: preparation started" "C s1: preparation started" "D s1: pre
   || { echo "one slot: the stages did not start in tier order"; exit 1; }
 # --no-report: the tables, exit 0, no report or figures (and the script that makes them later).
 grep -q "(no report: --no-report)" "$TMP/log4.txt"
-[ -s "$TMP/one/table.csv" ] && [ -s "$TMP/one/study_report.py" ]
+[ -s "$TMP/one/table.csv" ] || { echo "--no-report: no table.csv"; exit 1; }
+[ -s "$TMP/one/study_report.py" ] || { echo "--no-report: no study_report.py"; exit 1; }
 if [ -e "$TMP/one/report.md" ] || [ -e "$TMP/one/figures" ]; then echo "--no-report made a report"; exit 1; fi
 echo "study: all checks passed"

@@ -36,10 +36,11 @@ endfunction()
 # includes (itself excepted) is compiled after a precompiled <Eigen/Dense>, one
 # that reaches io/json.hpp after <Eigen/Dense> and <nlohmann/json.hpp>: what
 # they get from the precompiled header they would get from those includes
-# anyway, and the headers that own the includes, and those that do not reach
-# them, are compiled alone. The includes are read here, at configure time,
-# and every header is a configure dependency, so a changed include moves its
-# header to the right group.
+# anyway. core/types.hpp, which includes Eigen, and the headers that reach
+# neither are compiled alone; io/json.hpp, which includes nlohmann-json,
+# after Eigen only. The includes are read here, at configure time, and every
+# header is a configure dependency, so a changed include moves its header to
+# the right group (an edited header re-runs the configure, a few seconds).
 function(packwave_header_reaches header)  # sets packwave_reach_<id> to the project headers it includes, recursively
   string(MAKE_C_IDENTIFIER ${header} id)
   get_property(done GLOBAL PROPERTY packwave_reach_${id} SET)

@@ -233,7 +233,9 @@ struct StudyCommand : Command {
       fmt::print("study: {} sample(s), {} not finished; {:.0f} s\n", plan.samples.size(), failed, wall);
       fmt::print(
           "wrote {}, {}{}\n", (plan.output / "table.csv").string(), (plan.output / "summary.csv").string(),
-          no_report      ? std::string(" (no report: --no-report)")
+          no_report      ? std::string(fs::exists(plan.output / "report.md")
+                                           ? " (no report: --no-report; the report.md there is an earlier run's)"
+                                           : " (no report: --no-report)")
           : plot_rc == 0 ? fmt::format(", {} and the figures in {}", (plan.output / "report.md").string(),
                                        (plan.output / "figures").string())
                          : std::string());
