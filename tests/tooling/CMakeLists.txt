@@ -8,8 +8,14 @@
 # compiled alone, first, by that source: it gets no unit here, which saves
 # 38 of the 86 units (docs/performance.md, "The headers their own sources
 # compile first"). The sources read are configure dependencies, so a source
-# that stops opening with its header gives the header its unit again. The unity-built modules' sources are not units of their own (a
-# batch's earlier sources come first), so their headers all keep a unit.
+# that stops opening with its header gives the header its unit again. In the
+# unity-built modules only the first source of each batch opens its unit
+# (the batch's other sources come after it), so only its header is checked
+# by it: 10 of their headers (docs/performance.md, "The tests' unity
+# builds"). Which source is first is CMake's batching, the module's sources
+# in order, UNITY_BUILD_BATCH_SIZE at a time; the test unity_first_sources
+# reads the generated batches and fails if a header so skipped is not the
+# first include of one.
 file(GLOB_RECURSE PACKWAVE_HEADERS RELATIVE ${PROJECT_SOURCE_DIR}/src CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/*.hpp)
 function(packwave_header_checked_by_source header result)
   set(${result} FALSE PARENT_SCOPE)
@@ -20,8 +26,20 @@ function(packwave_header_checked_by_source header result)
   endif()
   get_target_property(unity packwave_${module} UNITY_BUILD)
   get_target_property(sources packwave_${module} SOURCES)
-  if(unity OR NOT source IN_LIST sources)
+  if(NOT source IN_LIST sources)
     return()
+  endif()
+  if(unity)
+    list(FILTER sources INCLUDE REGEX "\\.cpp$")
+    list(FIND sources ${source} position)
+    get_target_property(batch packwave_${module} UNITY_BUILD_BATCH_SIZE)
+    get_source_file_property(skipped ${PROJECT_SOURCE_DIR}/src/${source} TARGET_DIRECTORY packwave_${module}
+                             SKIP_UNITY_BUILD_INCLUSION)
+    math(EXPR rest "${position} % ${batch}")
+    if(skipped OR NOT rest EQUAL 0)
+      return()
+    endif()
+    set_property(GLOBAL APPEND PROPERTY PACKWAVE_HEADERS_FIRST_IN_BATCH "${module}=${source}")
   endif()
   set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/${source})
   file(STRINGS ${PROJECT_SOURCE_DIR}/src/${source} first REGEX "^[ \t]*#" LIMIT_COUNT 1)
@@ -107,6 +125,12 @@ endif()
 if(HEADERS_JSON)
   packwave_header_units(packwave_headers_after_json "${HEADERS_JSON}" <Eigen/Dense> <nlohmann/json.hpp>)
 endif()
+
+# The unity batches' first sources, as the build generated them.
+get_property(first_in_batch GLOBAL PROPERTY PACKWAVE_HEADERS_FIRST_IN_BATCH)
+add_test(NAME unity_first_sources COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/unity_first_sources.py
+                                          ${PROJECT_BINARY_DIR}/src ${PROJECT_SOURCE_DIR}/src ${first_in_batch})
+set_tests_properties(unity_first_sources PROPERTIES LABELS unit)
 
 add_test(NAME format_check COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/format_check.sh)
 set_tests_properties(format_check PROPERTIES LABELS unit SKIP_RETURN_CODE 77)
