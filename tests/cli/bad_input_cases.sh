@@ -3,9 +3,9 @@
 #   args     the packwave arguments (one line); $D is the case directory, $OUT a
 #            scratch directory, $STATE a valid state file (a 60-grain D packing)
 #   expect   line 1: the exit code; line 2: a fragment the message must contain
-#   setup    optional: bash run first (makes damaged inputs from $STATE; what
-#            several cases make alike it may keep in $SHARED, a scratch
-#            directory of the whole run)
+#   setup    optional: bash run first (makes damaged inputs from $STATE, or
+#            copies $UNRELAXED, a laboratory sample whose oedometer stopped
+#            short of equilibrium, made once from bad_input_unrelaxed_lab.toml)
 #   other files: the inputs
 # Each case must exit with its code, print the fragment in a first line of at
 # most 200 characters, and change nothing in $OUT (which holds a sentinel file,
@@ -19,9 +19,10 @@ TMP=$(mktemp -d)
 trap 'rm -rf "$TMP"' EXIT
 "$PW" prepare --protocol D --grains 60 --output "$TMP/ok" > /dev/null 2>&1
 STATE="$TMP/ok/state.pwstate"
-SHARED="$TMP/shared"
-mkdir -p "$SHARED"
 [ -f "$STATE" ] || { echo "FAIL: could not prepare the valid state"; exit 1; }
+UNRELAXED="$TMP/unrelaxed"
+"$PW" laboratory --config "$(dirname "$0")/bad_input_unrelaxed_lab.toml" --output "$UNRELAXED" > /dev/null 2>&1
+[ -f "$UNRELAXED/step_01.pwstate" ] || { echo "FAIL: could not make the unrelaxed laboratory sample"; exit 1; }
 fail=0
 n=0
 for dir in "$CASES"/*/; do
@@ -30,7 +31,7 @@ for dir in "$CASES"/*/; do
   OUT="$TMP/out_$name"
   mkdir -p "$OUT"
   cp "$STATE" "$OUT/sentinel.pwstate"
-  export D OUT STATE PW SHARED
+  export D OUT STATE PW UNRELAXED
   [ -f "$D/setup" ] && bash "$D/setup"
   # Few processes per case (a hundred cases, a fork is milliseconds): bash's own
   # reads and pattern tests, one find for the directory's checksums.

@@ -231,14 +231,16 @@ struct StudyCommand : Command {
                       {"wall_seconds", wall}});
     } else {
       fmt::print("study: {} sample(s), {} not finished; {:.0f} s\n", plan.samples.size(), failed, wall);
-      fmt::print(
-          "wrote {}, {}{}\n", (plan.output / "table.csv").string(), (plan.output / "summary.csv").string(),
-          no_report      ? std::string(fs::exists(plan.output / "report.md")
-                                           ? " (no report: --no-report; the report.md there is an earlier run's)"
-                                           : " (no report: --no-report)")
-          : plot_rc == 0 ? fmt::format(", {} and the figures in {}", (plan.output / "report.md").string(),
-                                       (plan.output / "figures").string())
-                         : std::string());
+      std::string made;
+      if (no_report)
+        made = fs::exists(plan.output / "report.md")
+                   ? " (no report: --no-report; the report.md there is an earlier run's)"
+                   : " (no report: --no-report)";
+      else if (plot_rc == 0)
+        made = fmt::format(", {} and the figures in {}", (plan.output / "report.md").string(),
+                           (plan.output / "figures").string());
+      fmt::print("wrote {}, {}{}\n", (plan.output / "table.csv").string(),
+                 (plan.output / "summary.csv").string(), made);
     }
     if (plot_rc != 0)
       std::fprintf(
